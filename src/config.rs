@@ -1,0 +1,302 @@
+//! The run configuration: every parameter of MODEL.md with its unit and default
+//! (the paper's table, then MODEL's [DEFAULT]s), read from TOML with unknown
+//! keys refused, and validated with messages that name the key, the value and
+//! what is allowed.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Beam element form (MODEL §1.5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BeamModel {
+    /// Φ = 0 [DEFAULT].
+    EulerBernoulli,
+    /// Φ = 12 E_b I_b /(κ G_b A_b l_0²), G_b = E_b/(2(1+ν)).
+    Timoshenko,
+}
+
+/// Reading of the breaking rule's side condition "ε ≥ 0" (MODEL §1.6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CompressionBreaking {
+    /// (a) literal: a compressed beam (ε < 0) never breaks [DEFAULT].
+    Never,
+    /// (b) the ε-term becomes max(ε, 0)²: compressed beams can fail by bending.
+    Bending,
+}
+
+/// Which contact forces act between polygons still joined by an intact beam
+/// (MODEL §5.8).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BondedContact {
+    /// Overlap force, damping and friction, like any other pair [DEFAULT].
+    Full,
+    /// Overlap force and normal damping, no friction.
+    NoFriction,
+}
+
+/// Direction of the projectile polygons' initial velocity (MODEL §1.9).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ProjectileVelocity {
+    /// All along −x [DEFAULT].
+    Parallel,
+    /// Each aimed at the disc centre.
+    Radial,
+}
+
+/// Whether the projectile polygons keep their beams to the rest of the disc.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ProjectileBeams {
+    /// They stay part of the disc [DEFAULT].
+    Keep,
+    /// Beams between projectile and target are removed at t = 0.
+    Cut,
+}
+
+/// Every parameter of one run. Units are cgs; angles in radians.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Config {
+    /// Random seed: lattice points and disc offset derive from it.
+    pub seed: u64,
+    /// Disc radius R (cm). Paper: 20 and 30.
+    pub radius: f64,
+    /// Projectile kinetic energy E_0 (erg). Paper's E_c for R = 20: 1.6e8.
+    pub energy: f64,
+    /// Simulated time (s). Absent: the stop rule (`min_duration_per_radius`,
+    /// `quiet_time`, `max_duration`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub duration: Option<f64>,
+    /// Stop rule: the run lasts at least this × R (s/cm); 5e-4 gives 10 ms at
+    /// R = 20 cm and 15 ms at R = 30 cm [DEFAULT].
+    pub min_duration_per_radius: f64,
+    /// Stop rule: and until no beam has broken for this long (s) [DEFAULT 2e-3].
+    pub quiet_time: f64,
+    /// Stop rule: never longer than this (s) [DEFAULT 0.05].
+    pub max_duration: f64,
+    /// Time step Δt (s). Paper: 1e-7.
+    pub time_step: f64,
+    /// Density ρ (g/cm³). Paper: 5.
+    pub density: f64,
+    /// Slab thickness h (cm) [DEFAULT 1].
+    pub thickness: f64,
+    /// Polygon (grain) Young's modulus E_p (dyne/cm²). Paper: 1e10.
+    pub grain_modulus: f64,
+    /// Beam Young's modulus E_b (dyne/cm²). Paper: 1e9.
+    pub beam_modulus: f64,
+    /// Failure elongation ε_max (1). Paper: 0.03.
+    pub strain_max: f64,
+    /// Failure bending angle θ_max (rad). Paper: 1° = 0.017453.
+    pub theta_max: f64,
+    /// Reading of "ε ≥ 0" in the breaking rule [DEFAULT never].
+    pub compression_breaking: CompressionBreaking,
+    /// Beam element [DEFAULT euler-bernoulli].
+    pub beam_model: BeamModel,
+    /// Poisson ratio ν of the beam material, Timoshenko only (1) [DEFAULT 0.25].
+    pub poisson_ratio: f64,
+    /// Shear correction κ, Timoshenko only (1) [DEFAULT 5/6].
+    pub shear_coefficient: f64,
+    /// Lattice cell size a (cm) ≈ polygon size [DEFAULT 1].
+    pub cell_size: f64,
+    /// Lattice disorder ξ in [0, 1] (1) [DEFAULT 1].
+    pub disorder: f64,
+    /// The circle is cut as a regular polygon with edges ≤ this × a (1) [DEFAULT 0.25].
+    pub cut_edge_fraction: f64,
+    /// Cells with area below this × a² are discarded (1) [DEFAULT 0.1].
+    pub sliver_fraction: f64,
+    /// Voronoi sides shorter than this × a are dropped, no beam (1) [DEFAULT 1e-6].
+    pub min_side_fraction: f64,
+    /// Normal damping ζ_n, fraction of critical (1) [DEFAULT 0.1].
+    pub damping_ratio: f64,
+    /// Coulomb friction coefficient μ (1) [DEFAULT 0.3].
+    pub friction: f64,
+    /// Tangential viscous coefficient γ_t as a multiple of γ_n (1) [DEFAULT 1].
+    pub tangential_damping: f64,
+    /// Contact forces between bonded polygons [DEFAULT full].
+    pub bonded_contact: BondedContact,
+    /// Projectile: the centre polygon plus this many shells of beam neighbours [DEFAULT 1].
+    pub projectile_shells: u32,
+    /// Projectile velocity direction [DEFAULT parallel].
+    pub projectile_velocity: ProjectileVelocity,
+    /// Projectile polygons keep or cut their beams to the disc [DEFAULT keep].
+    pub projectile_beams: ProjectileBeams,
+    /// Neighbour-list skin (cm) [DEFAULT 0.1]: numerics only, no physics.
+    pub neighbor_skin: f64,
+    /// Breaking off: beams never break (diagnostics and tests).
+    pub breaking: bool,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            seed: 1,
+            radius: 20.0,
+            energy: 1.6e8,
+            duration: None,
+            min_duration_per_radius: 5e-4,
+            quiet_time: 2e-3,
+            max_duration: 0.05,
+            time_step: 1e-7,
+            density: 5.0,
+            thickness: 1.0,
+            grain_modulus: 1e10,
+            beam_modulus: 1e9,
+            strain_max: 0.03,
+            theta_max: 1f64.to_radians(),
+            compression_breaking: CompressionBreaking::Never,
+            beam_model: BeamModel::EulerBernoulli,
+            poisson_ratio: 0.25,
+            shear_coefficient: 5.0 / 6.0,
+            cell_size: 1.0,
+            disorder: 1.0,
+            cut_edge_fraction: 0.25,
+            sliver_fraction: 0.1,
+            min_side_fraction: 1e-6,
+            damping_ratio: 0.1,
+            friction: 0.3,
+            tangential_damping: 1.0,
+            bonded_contact: BondedContact::Full,
+            projectile_shells: 1,
+            projectile_velocity: ProjectileVelocity::Parallel,
+            projectile_beams: ProjectileBeams::Keep,
+            neighbor_skin: 0.1,
+            breaking: true,
+        }
+    }
+}
+
+/// A user's mistake in the configuration or on the command line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConfigError {
+    /// The key or flag at fault.
+    pub key: String,
+    /// What was given.
+    pub value: String,
+    /// What is allowed.
+    pub allowed: String,
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "invalid `{}` = {}: must be {}", self.key, self.value, self.allowed)
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+impl Config {
+    /// Parse TOML text; unknown keys and wrong types are errors that name the key
+    /// with its line and column.
+    pub fn from_toml(text: &str) -> Result<Config, toml::de::Error> {
+        toml::from_str(text)
+    }
+
+    /// The fully resolved configuration as TOML.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a Config always serialises")
+    }
+
+    /// Check every value; the first violation is returned.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        fn check(key: &str, v: f64, ok: bool, allowed: &str) -> Result<(), ConfigError> {
+            if v.is_finite() && ok {
+                Ok(())
+            } else {
+                Err(ConfigError { key: key.into(), value: format!("{v}"), allowed: allowed.into() })
+            }
+        }
+        let pos = "a finite number > 0";
+        let nonneg = "a finite number ≥ 0";
+        check("radius", self.radius, self.radius > 0.0, pos)?;
+        check("energy", self.energy, self.energy > 0.0, pos)?;
+        if let Some(d) = self.duration {
+            check("duration", d, d > 0.0, "a finite number of seconds > 0")?;
+        }
+        check("min_duration_per_radius", self.min_duration_per_radius, self.min_duration_per_radius >= 0.0, nonneg)?;
+        check("quiet_time", self.quiet_time, self.quiet_time >= 0.0, nonneg)?;
+        check("max_duration", self.max_duration, self.max_duration > 0.0, pos)?;
+        check("time_step", self.time_step, self.time_step > 0.0 && self.time_step < 1e-3, "a finite number of seconds in (0, 1e-3)")?;
+        check("density", self.density, self.density > 0.0, pos)?;
+        check("thickness", self.thickness, self.thickness > 0.0, pos)?;
+        check("grain_modulus", self.grain_modulus, self.grain_modulus > 0.0, pos)?;
+        check("beam_modulus", self.beam_modulus, self.beam_modulus > 0.0, pos)?;
+        check("strain_max", self.strain_max, self.strain_max > 0.0, pos)?;
+        check("theta_max", self.theta_max, self.theta_max > 0.0 && self.theta_max <= std::f64::consts::PI, "an angle in (0, π] rad")?;
+        check("poisson_ratio", self.poisson_ratio, self.poisson_ratio > -1.0 && self.poisson_ratio < 0.5, "in (−1, 0.5)")?;
+        check("shear_coefficient", self.shear_coefficient, self.shear_coefficient > 0.0, pos)?;
+        check("cell_size", self.cell_size, self.cell_size > 0.0, pos)?;
+        check("cell_size", self.cell_size, self.radius / self.cell_size >= 2.0 && self.radius / self.cell_size <= 2000.0, "between radius/2000 and radius/2")?;
+        check("disorder", self.disorder, (0.0..=1.0).contains(&self.disorder), "in [0, 1]")?;
+        check("cut_edge_fraction", self.cut_edge_fraction, self.cut_edge_fraction > 0.0 && self.cut_edge_fraction <= 1.0, "in (0, 1]")?;
+        check("sliver_fraction", self.sliver_fraction, (0.0..1.0).contains(&self.sliver_fraction), "in [0, 1)")?;
+        check("min_side_fraction", self.min_side_fraction, self.min_side_fraction > 0.0 && self.min_side_fraction < 0.1, "in (0, 0.1)")?;
+        check("damping_ratio", self.damping_ratio, self.damping_ratio >= 0.0, nonneg)?;
+        check("friction", self.friction, self.friction >= 0.0, nonneg)?;
+        check("tangential_damping", self.tangential_damping, self.tangential_damping >= 0.0, nonneg)?;
+        check("neighbor_skin", self.neighbor_skin, self.neighbor_skin > 0.0 && self.neighbor_skin <= self.cell_size, "in (0, cell_size] cm")?;
+        if self.projectile_shells > 10 {
+            return Err(ConfigError {
+                key: "projectile_shells".into(),
+                value: self.projectile_shells.to_string(),
+                allowed: "an integer in [0, 10]".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Timoshenko shear parameter Φ = 12 E_b I_b /(κ G_b A_b l_0²) for a beam of
+    /// width d and length l_0 (1); 0 for Euler–Bernoulli.
+    pub fn beam_phi(&self, width: f64, l0: f64) -> f64 {
+        match self.beam_model {
+            BeamModel::EulerBernoulli => 0.0,
+            BeamModel::Timoshenko => {
+                // I_b/A_b = d²/12, so Φ = E_b d² /(κ G_b l_0²).
+                let g = self.beam_modulus / (2.0 * (1.0 + self.poisson_ratio));
+                self.beam_modulus * width * width / (self.shear_coefficient * g * l0 * l0)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_round_trip() {
+        let c = Config::default();
+        c.validate().unwrap();
+        assert_eq!(Config::from_toml(&c.to_toml()).unwrap(), c);
+    }
+
+    #[test]
+    fn unknown_key_is_named() {
+        let e = Config::from_toml("radus = 3.0").unwrap_err().to_string();
+        assert!(e.contains("radus"), "{e}");
+    }
+
+    #[test]
+    fn wrong_type_is_named() {
+        let e = Config::from_toml("radius = \"big\"").unwrap_err().to_string();
+        assert!(e.contains("radius"), "{e}");
+    }
+
+    #[test]
+    fn negative_radius_is_named() {
+        let c = Config { radius: -1.0, ..Config::default() };
+        assert_eq!(c.validate().unwrap_err().key, "radius");
+    }
+
+    #[test]
+    fn timoshenko_phi_for_hexagon_like_cell() {
+        // MODEL §1.5: d/l ≈ 0.58 gives Φ ≈ 1.0 with ν = 0.25, κ = 5/6.
+        let c = Config { beam_model: BeamModel::Timoshenko, ..Config::default() };
+        let phi = c.beam_phi(0.58, 1.0);
+        assert!((phi - 12.0 * 0.58f64.powi(2) / (12.0 * (5.0 / 6.0) / 2.5)).abs() < 1e-12);
+        assert!((phi - 1.0).abs() < 0.05, "{phi}");
+    }
+}

@@ -1,0 +1,439 @@
+//! Convex-polygon kernel: area, centroid, polar moment (MODEL §1.4), half-plane
+//! clipping with edge labels (the Voronoi construction, §1.2–1.3) and the exact
+//! overlap of two convex polygons with its contact line (§1.7).
+//!
+//! Polygons are slices of vertices in counter-clockwise order. Lengths in cm.
+
+use glam::DVec2;
+
+/// 2D cross product `a × b = a_x b_y − a_y b_x`.
+#[inline]
+pub fn cross(a: DVec2, b: DVec2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// Signed area `A = ½ Σ (x_k y_{k+1} − x_{k+1} y_k)` (cm²), positive for CCW.
+pub fn area(p: &[DVec2]) -> f64 {
+    let n = p.len();
+    let mut s = 0.0;
+    for k in 0..n {
+        s += cross(p[k], p[(k + 1) % n]);
+    }
+    0.5 * s
+}
+
+/// Area (cm²) and centroid (cm) of a simple polygon (shoelace formulas of §1.4).
+/// A degenerate polygon (|A| below 1e-300) returns its vertex mean.
+pub fn area_centroid(p: &[DVec2]) -> (f64, DVec2) {
+    let n = p.len();
+    if n == 0 {
+        return (0.0, DVec2::ZERO);
+    }
+    // Work relative to the first vertex: better conditioned for small polygons far
+    // from the origin.
+    let o = p[0];
+    let mut a2 = 0.0;
+    let mut c = DVec2::ZERO;
+    for k in 0..n {
+        let u = p[k] - o;
+        let v = p[(k + 1) % n] - o;
+        let ck = cross(u, v);
+        a2 += ck;
+        c += (u + v) * ck;
+    }
+    if a2.abs() < 1e-300 {
+        let mean = p.iter().copied().sum::<DVec2>() / n as f64;
+        return (0.0, mean);
+    }
+    (0.5 * a2, o + c / (3.0 * a2))
+}
+
+/// Polar second moment of area about the origin,
+/// `(1/12) Σ c_k (x_k² + x_k x_{k+1} + x_{k+1}² + y_k² + y_k y_{k+1} + y_{k+1}²)` (cm⁴).
+/// Multiply by ρh for the moment of inertia; pass vertices relative to the
+/// centroid to get it about the centroid.
+pub fn polar_moment(p: &[DVec2]) -> f64 {
+    let n = p.len();
+    let mut s = 0.0;
+    for k in 0..n {
+        let a = p[k];
+        let b = p[(k + 1) % n];
+        s += cross(a, b) * (a.dot(a) + a.dot(b) + b.dot(b));
+    }
+    s / 12.0
+}
+
+/// A polygon whose every edge carries a label: `labels[k]` names the edge from
+/// `verts[k]` to `verts[k+1]`. The Voronoi construction labels each edge with
+/// the lattice site that produced it.
+#[derive(Clone, Debug, Default)]
+pub struct LabeledPolygon {
+    /// Vertices, counter-clockwise (cm).
+    pub verts: Vec<DVec2>,
+    /// Label of the edge starting at the vertex of the same index.
+    pub labels: Vec<u32>,
+}
+
+impl LabeledPolygon {
+    /// An axis-aligned rectangle with all edges labelled `label`.
+    pub fn rectangle(lo: DVec2, hi: DVec2, label: u32) -> Self {
+        LabeledPolygon {
+            verts: vec![lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)],
+            labels: vec![label; 4],
+        }
+    }
+
+    /// Keep the half-plane `n·x ≤ c` (Sutherland–Hodgman for one line). The new
+    /// edge along the line is labelled `label`; cut edges keep theirs.
+    pub fn clip(&mut self, n: DVec2, c: f64, label: u32) {
+        let m = self.verts.len();
+        if m == 0 {
+            return;
+        }
+        let dist: Vec<f64> = self.verts.iter().map(|v| n.dot(*v) - c).collect();
+        if dist.iter().all(|&d| d <= 0.0) {
+            return;
+        }
+        let mut verts = Vec::with_capacity(m + 1);
+        let mut labels = Vec::with_capacity(m + 1);
+        for k in 0..m {
+            let k1 = (k + 1) % m;
+            let (a, b, da, db, l) = (self.verts[k], self.verts[k1], dist[k], dist[k1], self.labels[k]);
+            let ain = da <= 0.0;
+            let bin = db <= 0.0;
+            if ain {
+                verts.push(a);
+                labels.push(l);
+                if !bin {
+                    verts.push(a + (b - a) * (da / (da - db)));
+                    labels.push(label);
+                }
+            } else if bin {
+                verts.push(a + (b - a) * (da / (da - db)));
+                labels.push(l);
+            }
+        }
+        self.verts = verts;
+        self.labels = labels;
+    }
+
+    /// Remove edges shorter than `tol` (cm): the previous edge is extended over
+    /// the removed one. Leaves an empty polygon if fewer than 3 vertices remain.
+    pub fn drop_short_edges(&mut self, tol: f64) {
+        let mut k = 0;
+        while self.verts.len() >= 3 && k < self.verts.len() {
+            let n = self.verts.len();
+            if self.verts[k].distance(self.verts[(k + 1) % n]) < tol {
+                // Edge k is tiny: remove its start vertex, so edge k−1 now ends
+                // where edge k ended and keeps its own label.
+                self.verts.remove(k);
+                self.labels.remove(k);
+            } else {
+                k += 1;
+            }
+        }
+        if self.verts.len() < 3 {
+            self.verts.clear();
+            self.labels.clear();
+        }
+    }
+}
+
+/// Maximum vertices of a body polygon handled by the overlap kernel.
+pub const MAX_VERTS: usize = 32;
+/// Capacity of the overlap scratch buffers: the intersection of an n-gon and an
+/// m-gon has at most n + m vertices.
+const BUF: usize = 2 * MAX_VERTS;
+
+/// Result of [`overlap`]: the intersection polygon of two convex polygons.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Overlap {
+    /// Overlap area A_ov (cm²).
+    pub area: f64,
+    /// Centroid x_c of the overlap polygon (cm): where the contact force acts.
+    pub centroid: DVec2,
+    /// Unit normal ⊥ the contact line S₁S₂, oriented from polygon `a` towards
+    /// polygon `b`'s side (see [`overlap`]); not yet oriented by centres.
+    pub normal: DVec2,
+    /// Length ℓ_c = |S₂ − S₁| of the contact line (cm); 0 when it is undefined.
+    pub line_length: f64,
+}
+
+/// Fixed-capacity polygon with per-edge owner flags, for the allocation-free
+/// clipping in [`overlap`]. `own[k]` is `false` when edge k lies on the first
+/// polygon's boundary, `true` when it lies on the second's.
+struct Scratch {
+    v: [DVec2; BUF],
+    own: [bool; BUF],
+    n: usize,
+}
+
+/// Exact overlap of two convex CCW polygons by Sutherland–Hodgman clipping of
+/// `a` by every edge line of `b` (MODEL §1.7, step 1).
+///
+/// The boundary intersection points S are the vertices where the edge owner
+/// changes (an edge of `a` meets an edge of `b`). The contact line is S₁S₂ for
+/// the two such points farthest apart; its normal is returned as it comes, and
+/// the caller orients it by the centres. When there are fewer than two such
+/// points (one polygon inside the other) `line_length` is 0 and `normal` is
+/// zero: the caller uses the line of centres.
+///
+/// Returns `None` when the polygons do not overlap (empty intersection).
+pub fn overlap(a: &[DVec2], b: &[DVec2]) -> Option<Overlap> {
+    debug_assert!(a.len() <= MAX_VERTS && b.len() <= MAX_VERTS);
+    let mut cur = Scratch { v: [DVec2::ZERO; BUF], own: [false; BUF], n: a.len() };
+    cur.v[..a.len()].copy_from_slice(a);
+    let mut next = Scratch { v: [DVec2::ZERO; BUF], own: [false; BUF], n: 0 };
+    let nb = b.len();
+    for e in 0..nb {
+        let p = b[e];
+        let q = b[(e + 1) % nb];
+        // Inside of a CCW edge is on its left: cross(q − p, x − p) ≥ 0.
+        let t = q - p;
+        let side = |x: DVec2| cross(t, x - p);
+        let m = cur.n;
+        let mut all_in = true;
+        let mut any_in = false;
+        for k in 0..m {
+            let s = side(cur.v[k]);
+            all_in &= s >= 0.0;
+            any_in |= s >= 0.0;
+        }
+        if all_in {
+            continue;
+        }
+        if !any_in {
+            return None;
+        }
+        next.n = 0;
+        let push = |v: DVec2, own: bool, next: &mut Scratch| {
+            next.v[next.n] = v;
+            next.own[next.n] = own;
+            next.n += 1;
+        };
+        let mut sa = side(cur.v[0]);
+        for k in 0..m {
+            let k1 = if k + 1 == m { 0 } else { k + 1 };
+            let va = cur.v[k];
+            let vb = cur.v[k1];
+            let sb = side(vb);
+            let ain = sa >= 0.0;
+            let bin = sb >= 0.0;
+            if ain {
+                push(va, cur.own[k], &mut next);
+                if !bin {
+                    push(va + (vb - va) * (sa / (sa - sb)), true, &mut next);
+                }
+            } else if bin {
+                push(va + (vb - va) * (sa / (sa - sb)), cur.own[k], &mut next);
+            }
+            sa = sb;
+        }
+        std::mem::swap(&mut cur, &mut next);
+        if cur.n < 3 {
+            return None;
+        }
+    }
+    let poly = &cur.v[..cur.n];
+    let (area, centroid) = area_centroid(poly);
+    if area <= 0.0 {
+        return None;
+    }
+    // Boundary intersection points: where the owner of consecutive edges changes.
+    let mut s_pts = [DVec2::ZERO; BUF];
+    let mut ns = 0;
+    for k in 0..cur.n {
+        let prev = if k == 0 { cur.n - 1 } else { k - 1 };
+        if cur.own[prev] != cur.own[k] {
+            s_pts[ns] = cur.v[k];
+            ns += 1;
+        }
+    }
+    let (mut normal, mut line_length) = (DVec2::ZERO, 0.0);
+    if ns >= 2 {
+        let (mut best, mut bi, mut bj) = (-1.0, 0, 1);
+        for i in 0..ns {
+            for j in i + 1..ns {
+                let d = s_pts[i].distance_squared(s_pts[j]);
+                if d > best {
+                    (best, bi, bj) = (d, i, j);
+                }
+            }
+        }
+        line_length = best.sqrt();
+        if line_length > 0.0 {
+            let t = (s_pts[bj] - s_pts[bi]) / line_length;
+            normal = DVec2::new(t.y, -t.x);
+        }
+    }
+    Some(Overlap { area, centroid, normal, line_length })
+}
+
+/// Rotation of body-frame vertices by the angle whose cosine and sine are given,
+/// then translation by `x`: `x_k = R(φ) x_k^body + X`.
+#[inline]
+pub fn to_world(body: DVec2, cos: f64, sin: f64, x: DVec2) -> DVec2 {
+    DVec2::new(cos * body.x - sin * body.y + x.x, sin * body.x + cos * body.y + x.y)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn square(c: DVec2, s: f64) -> Vec<DVec2> {
+        let h = 0.5 * s;
+        vec![
+            c + DVec2::new(-h, -h),
+            c + DVec2::new(h, -h),
+            c + DVec2::new(h, h),
+            c + DVec2::new(-h, h),
+        ]
+    }
+
+    fn regular(n: usize, r: f64, rot: f64, c: DVec2) -> Vec<DVec2> {
+        (0..n)
+            .map(|k| {
+                let a = rot + 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+                c + DVec2::new(r * a.cos(), r * a.sin())
+            })
+            .collect()
+    }
+
+    fn close(a: f64, b: f64, tol: f64) -> bool {
+        (a - b).abs() <= tol * b.abs().max(1.0)
+    }
+
+    #[test]
+    fn square_area_centroid_inertia() {
+        let s = 2.5;
+        let c = DVec2::new(3.0, -1.0);
+        let p = square(c, s);
+        let (a, g) = area_centroid(&p);
+        assert!(close(a, s * s, 1e-14));
+        assert!(g.distance(c) < 1e-14);
+        let rel: Vec<_> = p.iter().map(|v| *v - g).collect();
+        // J/(ρh) = A (s² + s²)/12 for a square about its centre.
+        assert!(close(polar_moment(&rel), s.powi(4) / 6.0, 1e-14));
+    }
+
+    #[test]
+    fn triangle_area_centroid_inertia() {
+        // Right triangle with legs b (x) and h (y): A = bh/2, centroid (b/3, h/3),
+        // polar moment about centroid = A (b² + h²)/18.
+        let (b, h) = (3.0, 2.0);
+        let p = vec![DVec2::ZERO, DVec2::new(b, 0.0), DVec2::new(0.0, h)];
+        let (a, g) = area_centroid(&p);
+        assert!(close(a, b * h / 2.0, 1e-14));
+        assert!(g.distance(DVec2::new(b / 3.0, h / 3.0)) < 1e-14);
+        let rel: Vec<_> = p.iter().map(|v| *v - g).collect();
+        assert!(close(polar_moment(&rel), a * (b * b + h * h) / 18.0, 1e-13));
+    }
+
+    #[test]
+    fn hexagon_area_centroid_inertia() {
+        // Regular hexagon of side s: A = 3√3 s²/2, J/(ρh) = 5√3 s⁴/8.
+        let s = 1.3;
+        let c = DVec2::new(-2.0, 5.0);
+        let p = regular(6, s, 0.3, c);
+        let (a, g) = area_centroid(&p);
+        assert!(close(a, 1.5 * 3f64.sqrt() * s * s, 1e-14));
+        assert!(g.distance(c) < 1e-13);
+        let rel: Vec<_> = p.iter().map(|v| *v - g).collect();
+        assert!(close(polar_moment(&rel), 5.0 * 3f64.sqrt() * s.powi(4) / 8.0, 1e-13));
+    }
+
+    #[test]
+    fn overlap_of_axis_aligned_squares() {
+        // Unit squares offset by (0.3, 0.4): overlap (1−0.3)(1−0.4) = 0.42, centred
+        // halfway between the centres.
+        let a = square(DVec2::ZERO, 1.0);
+        let b = square(DVec2::new(0.3, 0.4), 1.0);
+        let o = overlap(&a, &b).unwrap();
+        assert!(close(o.area, 0.42, 1e-14));
+        assert!(o.centroid.distance(DVec2::new(0.15, 0.2)) < 1e-14);
+        // The contact line joins (0.5, −0.1) and (−0.2, 0.5).
+        assert!(close(o.line_length, (0.7f64 * 0.7 + 0.6 * 0.6).sqrt(), 1e-14));
+    }
+
+    #[test]
+    fn overlap_of_square_and_rotated_square() {
+        // A unit square and itself turned by 45°: a regular octagon of inradius ½,
+        // area 8 r² tan(π/8) = 2(√2 − 1).
+        let a = square(DVec2::ZERO, 1.0);
+        let b = regular(4, 0.5 * 2f64.sqrt(), 0.0, DVec2::ZERO);
+        let o = overlap(&a, &b).unwrap();
+        assert!(close(o.area, 2.0 * (2f64.sqrt() - 1.0), 1e-14));
+        assert!(o.centroid.length() < 1e-14);
+    }
+
+    #[test]
+    fn shared_edge_has_no_overlap() {
+        let a = square(DVec2::ZERO, 1.0);
+        let b = square(DVec2::new(1.0, 0.3), 1.0);
+        let area = overlap(&a, &b).map_or(0.0, |o| o.area);
+        assert!(area < 1e-12, "area {area}");
+    }
+
+    #[test]
+    fn contained_polygon_has_no_contact_line() {
+        let a = square(DVec2::ZERO, 2.0);
+        let b = square(DVec2::new(0.1, 0.0), 0.5);
+        let o = overlap(&a, &b).unwrap();
+        assert!(close(o.area, 0.25, 1e-14));
+        assert_eq!(o.line_length, 0.0);
+    }
+
+    #[test]
+    fn labeled_clip_keeps_and_creates_labels() {
+        let mut p = LabeledPolygon::rectangle(DVec2::ZERO, DVec2::new(2.0, 1.0), 7);
+        p.clip(DVec2::X, 1.0, 42); // keep x ≤ 1
+        assert_eq!(p.verts.len(), 4);
+        assert!(close(area(&p.verts), 1.0, 1e-15));
+        assert_eq!(p.labels.iter().filter(|&&l| l == 42).count(), 1);
+        let k = p.labels.iter().position(|&l| l == 42).unwrap();
+        assert!((p.verts[k].x - 1.0).abs() < 1e-15 && (p.verts[(k + 1) % 4].x - 1.0).abs() < 1e-15);
+    }
+
+    fn arb_convex() -> impl Strategy<Value = Vec<DVec2>> {
+        // Random convex polygon: sorted random angles on a circle of random radius.
+        (3usize..10, 0.3f64..2.0, prop::collection::vec(0.0f64..1.0, 10), -1.0f64..1.0, -1.0f64..1.0)
+            .prop_map(|(n, r, u, cx, cy)| {
+                let mut ang: Vec<f64> = u[..n].iter().map(|x| x * std::f64::consts::TAU).collect();
+                ang.sort_by(|a, b| a.partial_cmp(b).unwrap());
+                ang.dedup_by(|a, b| (*a - *b).abs() < 0.05);
+                let mut p: Vec<DVec2> = ang.iter().map(|a| DVec2::new(cx + r * a.cos(), cy + r * a.sin())).collect();
+                if p.len() < 3 {
+                    p = regular(3, r, 0.0, DVec2::new(cx, cy));
+                }
+                p
+            })
+    }
+
+    proptest! {
+        #[test]
+        fn overlap_symmetric_and_rigid_invariant(
+            a in arb_convex(), b in arb_convex(),
+            rot in -7.0f64..7.0, tx in -50.0f64..50.0, ty in -50.0f64..50.0,
+        ) {
+            let ab = overlap(&a, &b);
+            let ba = overlap(&b, &a);
+            let (c, s) = (rot.cos(), rot.sin());
+            let t = DVec2::new(tx, ty);
+            let mv = |p: &Vec<DVec2>| p.iter().map(|v| to_world(*v, c, s, t)).collect::<Vec<_>>();
+            let moved = overlap(&mv(&a), &mv(&b));
+            let area = |o: Option<Overlap>| o.map_or(0.0, |o| o.area);
+            let scale = 1e-12 * (1.0 + t.length()) * 10.0;
+            prop_assert!((area(ab) - area(ba)).abs() <= scale);
+            prop_assert!((area(ab) - area(moved)).abs() <= scale);
+            if let (Some(o1), Some(o2), Some(o3)) = (ab, ba, moved) {
+                if o1.area > 1e-6 {
+                    prop_assert!(o1.centroid.distance(o2.centroid) <= 1e-9);
+                    let expect = to_world(o1.centroid, c, s, t);
+                    prop_assert!(expect.distance(o3.centroid) <= 1e-9 * (1.0 + t.length()));
+                    prop_assert!((o1.line_length - o3.line_length).abs() <= 1e-9 * (1.0 + t.length()));
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,155 @@
+//! The 6-value (5th-order) Gear predictor–corrector (MODEL §1.8) over a flat
+//! array of degrees of freedom: for polygon k, entries 3k, 3k+1, 3k+2 are x, y
+//! (cm) and φ (rad). The predictor and corrector are plain loops over arrays.
+
+/// Corrector coefficients for forces that depend on velocity (damping,
+/// friction): c0 = 3/16, then 251/360, 1, 11/18, 1/6, 1/60 [SRC:6,7].
+pub const GEAR_VELOCITY_DEPENDENT: [f64; 6] = [3.0 / 16.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0];
+/// Corrector coefficients for position-only forces: c0 = 3/20.
+pub const GEAR_POSITION_ONLY: [f64; 6] = [3.0 / 20.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0];
+
+/// Gear state: `r[k][d]` is the k-th time derivative (unscaled) of DOF d.
+#[derive(Clone, Debug)]
+pub struct Gear {
+    /// Derivatives 0..=5 of every DOF.
+    pub r: [Vec<f64>; 6],
+    /// 1/m for translations, 1/J for rotations.
+    pub inv_mass: Vec<f64>,
+    /// Time step Δt (s).
+    pub dt: f64,
+    /// Corrector coefficients c0..c5.
+    pub c: [f64; 6],
+}
+
+impl Gear {
+    /// Gear state with positions `x` and velocities `v`; higher derivatives zero
+    /// (the unstressed disc has r2 = 0 at t = 0; call [`Gear::set_acceleration`]
+    /// otherwise).
+    pub fn new(x: Vec<f64>, v: Vec<f64>, inv_mass: Vec<f64>, dt: f64, c: [f64; 6]) -> Gear {
+        let n = x.len();
+        assert!(v.len() == n && inv_mass.len() == n);
+        Gear { r: [x, v, vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]], inv_mass, dt, c }
+    }
+
+    /// Number of degrees of freedom.
+    pub fn len(&self) -> usize {
+        self.r[0].len()
+    }
+
+    /// Whether there are no degrees of freedom.
+    pub fn is_empty(&self) -> bool {
+        self.r[0].is_empty()
+    }
+
+    /// Set r2 = F/m from the initial forces.
+    pub fn set_acceleration(&mut self, force: &[f64]) {
+        for d in 0..self.len() {
+            self.r[2][d] = force[d] * self.inv_mass[d];
+        }
+    }
+
+    /// Predictor: Taylor series of every derivative to 5th order.
+    pub fn predict(&mut self) {
+        let dt = self.dt;
+        let (c2, c3, c4, c5) = (dt * dt / 2.0, dt.powi(3) / 6.0, dt.powi(4) / 24.0, dt.powi(5) / 120.0);
+        let [r0, r1, r2, r3, r4, r5] = &mut self.r;
+        for d in 0..r0.len() {
+            let (a1, a2, a3, a4, a5) = (r1[d], r2[d], r3[d], r4[d], r5[d]);
+            r0[d] += dt * a1 + c2 * a2 + c3 * a3 + c4 * a4 + c5 * a5;
+            r1[d] = a1 + dt * a2 + c2 * a3 + c3 * a4 + c4 * a5;
+            r2[d] = a2 + dt * a3 + c2 * a4 + c3 * a5;
+            r3[d] = a3 + dt * a4 + c2 * a5;
+            r4[d] = a4 + dt * a5;
+        }
+    }
+
+    /// Corrector with the forces (dyne) and torques (dyne cm) evaluated at the
+    /// predicted state: Δa = F/m − r2p, r_k += c_k (Δt²/2) k!/Δt^k Δa.
+    pub fn correct(&mut self, force: &[f64]) {
+        let dt = self.dt;
+        let c = self.c;
+        let k0 = c[0] * dt * dt / 2.0;
+        let k1 = c[1] * dt / 2.0;
+        let k2 = c[2];
+        let k3 = c[3] * 3.0 / dt;
+        let k4 = c[4] * 12.0 / (dt * dt);
+        let k5 = c[5] * 60.0 / (dt * dt * dt);
+        let [r0, r1, r2, r3, r4, r5] = &mut self.r;
+        for d in 0..r0.len() {
+            let da = force[d] * self.inv_mass[d] - r2[d];
+            r0[d] += k0 * da;
+            r1[d] += k1 * da;
+            r2[d] += k2 * da;
+            r3[d] += k3 * da;
+            r4[d] += k4 * da;
+            r5[d] += k5 * da;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Harmonic oscillator ẍ = −ω² x, x(0) = 1, v(0) = 0, integrated for `steps`;
+    /// returns the maximum error against cos ωt.
+    fn oscillator_error(steps_per_period: usize, periods: usize) -> f64 {
+        let omega = 2.0 * std::f64::consts::PI; // period 1 s
+        let dt = 1.0 / steps_per_period as f64;
+        let mut g = Gear::new(vec![1.0], vec![0.0], vec![1.0], dt, GEAR_POSITION_ONLY);
+        g.set_acceleration(&[-omega * omega]);
+        // Exact higher derivatives at t = 0 so the start does not dominate the error.
+        g.r[3][0] = 0.0;
+        g.r[4][0] = omega.powi(4);
+        g.r[5][0] = 0.0;
+        let mut err: f64 = 0.0;
+        for s in 1..=steps_per_period * periods {
+            g.predict();
+            let f = -omega * omega * g.r[0][0];
+            g.correct(&[f]);
+            let t = s as f64 * dt;
+            err = err.max((g.r[0][0] - (omega * t).cos()).abs());
+        }
+        err
+    }
+
+    #[test]
+    fn harmonic_oscillator_over_1e5_steps() {
+        // 1000 steps per period for 100 periods (1e5 steps): close to the
+        // paper's resolution of the stiffest contact (≈ 950 steps per period).
+        let err = oscillator_error(1000, 100);
+        assert!(err < 1e-9, "max error {err}");
+    }
+
+    #[test]
+    fn error_falls_at_the_schemes_order() {
+        // Global error of the 6-value Gear scheme on a second-order ODE falls as
+        // Δt^4 or faster; measured over a fixed time span.
+        let e1 = oscillator_error(50, 10);
+        let e2 = oscillator_error(100, 10);
+        let e3 = oscillator_error(200, 10);
+        let p1 = (e1 / e2).log2();
+        let p2 = (e2 / e3).log2();
+        assert!(p1 > 3.8 && p2 > 3.8, "orders {p1} {p2} (errors {e1} {e2} {e3})");
+    }
+
+    #[test]
+    fn velocity_dependent_coefficients_on_a_damped_oscillator() {
+        // ẍ = −ω²x − 2ζω ẋ, underdamped; exact solution known.
+        let (omega, zeta) = (2.0 * std::f64::consts::PI, 0.1);
+        let dt = 1e-3;
+        let mut g = Gear::new(vec![1.0], vec![0.0], vec![1.0], dt, GEAR_VELOCITY_DEPENDENT);
+        g.set_acceleration(&[-omega * omega]);
+        let wd = omega * (1.0f64 - zeta * zeta).sqrt();
+        let mut err: f64 = 0.0;
+        for s in 1..=5000 {
+            g.predict();
+            let f = -omega * omega * g.r[0][0] - 2.0 * zeta * omega * g.r[1][0];
+            g.correct(&[f]);
+            let t = s as f64 * dt;
+            let exact = (-zeta * omega * t).exp() * ((wd * t).cos() + zeta * omega / wd * (wd * t).sin());
+            err = err.max((g.r[0][0] - exact).abs());
+        }
+        assert!(err < 1e-6, "{err}");
+    }
+}

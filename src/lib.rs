@@ -1,0 +1,36 @@
+//! `brittle`: the 2D discrete element model of *Fragmentation of a circular disc
+//! by projectiles* (Behera, Kun, McNamara, Herrmann).
+//!
+//! A disc is a tessellation of rigid convex Voronoi polygons (the vectorizable
+//! random lattice, cut to a disc) glued by elastic Euler–Bernoulli (or
+//! Timoshenko) beams along their shared sides. Beams break when stretched or
+//! bent too far; polygons that overlap repel with a force proportional to the
+//! overlap area, with damping and Coulomb friction. A few polygons at the +x
+//! edge are given the projectile's energy, and a 6-value Gear
+//! predictor–corrector follows every polygon. Fragments are the connected
+//! components of intact beams. Units are cgs throughout (cm, g, s, dyne, erg).
+//!
+//! The pipeline, one module each: [`lattice`] → [`bodies`] and [`beam`] →
+//! [`neighbors`] and [`contact`] → [`integrator`] → breaking (in [`beam`]) →
+//! [`fragments`] → [`output`]. [`sim::Simulation::step`] is the time step:
+//! predict → world vertices → neighbour list → beam forces → contact forces →
+//! correct → breaking → energy ledger. The physics is `MODEL.md`.
+#![warn(missing_docs)]
+
+pub mod beam;
+pub mod bodies;
+pub mod config;
+pub mod contact;
+pub mod fragments;
+pub mod geometry;
+pub mod impact;
+pub mod integrator;
+pub mod lattice;
+pub mod neighbors;
+pub mod output;
+pub mod rng;
+pub mod run;
+pub mod sim;
+
+/// The crate version, written into every summary.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

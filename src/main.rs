@@ -1,0 +1,172 @@
+//! The `brittle` command line. User mistakes exit with status 2 and a message
+//! naming the key or flag, the value and what is allowed.
+
+use brittle::config::Config;
+use brittle::run::{RunError, default_out, run};
+use brittle::sim::Simulation;
+use clap::{Args, Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(name = "brittle", version, about = "Fragmentation of a brittle disc by a projectile: 2D polygon–beam DEM (Behera, Kun, McNamara, Herrmann). Units: cgs.")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// One impact simulation. With no flags: the paper's set-up (R = 20 cm,
+    /// E_0 = 1.6e8 erg, seed 1).
+    Run(RunArgs),
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// TOML configuration; every key of `brittle run --print-config` may appear; flags override it.
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
+    /// Disc radius R in cm [default: 20].
+    #[arg(long, value_name = "CM")]
+    radius: Option<f64>,
+    /// Projectile energy E_0 in erg [default: 1.6e8].
+    #[arg(long, value_name = "ERG")]
+    energy: Option<f64>,
+    /// Random seed of the lattice [default: 1].
+    #[arg(long, value_name = "N")]
+    seed: Option<u64>,
+    /// Simulated time in s [default: the stop rule: ≥ 5e-4 s/cm × R and 2 ms without a break].
+    #[arg(long, value_name = "S")]
+    duration: Option<f64>,
+    /// Run folder [default: runs/R<radius>_E<energy>_seed<seed>].
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Replace an existing run folder.
+    #[arg(long)]
+    force: bool,
+    /// Override any configuration key, e.g. `--set damping_ratio=0.3 --set beam_model="timoshenko"` (TOML values).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Print the fully resolved configuration (every key, its value) and exit.
+    #[arg(long)]
+    print_config: bool,
+}
+
+/// A user's mistake: printed, exit status 2.
+struct Usage(String);
+
+fn resolve(args: &RunArgs) -> Result<Config, Usage> {
+    let mut table = match &args.config {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| Usage(format!("invalid `--config` = {}: must be a readable TOML file ({e})", path.display())))?;
+            text.parse::<toml::Table>().map_err(|e| Usage(format!("in {}: {e}", path.display())))?
+        }
+        None => toml::Table::new(),
+    };
+    for kv in &args.set {
+        let (k, v) = kv
+            .split_once('=')
+            .ok_or_else(|| Usage(format!("invalid `--set` = {kv}: must be KEY=VALUE")))?;
+        let value: toml::Value = format!("v = {v}")
+            .parse::<toml::Table>()
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .ok_or_else(|| Usage(format!("invalid `--set {k}` = {v}: must be a TOML value (quote strings: \"timoshenko\")")))?;
+        table.insert(k.trim().to_string(), value);
+    }
+    let mut cfg: Config = table.try_into().map_err(|e: toml::de::Error| {
+        let origin = args.config.as_ref().map_or("--set".to_string(), |p| format!("{} / --set", p.display()));
+        Usage(format!("in {origin}: {}", e.message()))
+    })?;
+    if let Some(v) = args.radius {
+        cfg.radius = v;
+    }
+    if let Some(v) = args.energy {
+        cfg.energy = v;
+    }
+    if let Some(v) = args.seed {
+        cfg.seed = v;
+    }
+    if let Some(v) = args.duration {
+        cfg.duration = Some(v);
+    }
+    cfg.validate().map_err(|e| {
+        let flag = match e.key.as_str() {
+            k @ ("radius" | "energy" | "seed" | "duration") => format!(" (--{k})"),
+            _ => String::new(),
+        };
+        Usage(format!("invalid `{}`{flag} = {}: must be {}", e.key, e.value, e.allowed))
+    })?;
+    Ok(cfg)
+}
+
+fn progress_bar(total_steps: u64) -> ProgressBar {
+    let bar = ProgressBar::new(total_steps);
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {percent:>3}% {msg} (eta {eta})")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar
+}
+
+fn cmd_run(args: RunArgs) -> Result<(), RunError> {
+    let cfg = match resolve(&args) {
+        Ok(c) => c,
+        Err(Usage(m)) => {
+            eprintln!("error: {m}");
+            std::process::exit(2);
+        }
+    };
+    if args.print_config {
+        print!("{}", cfg.to_toml());
+        return Ok(());
+    }
+    let out = args.out.clone().unwrap_or_else(|| default_out(&cfg));
+    let planned = (cfg.duration.unwrap_or(cfg.min_duration_per_radius * cfg.radius) / cfg.time_step).round() as u64;
+    let bar = progress_bar(planned.max(1));
+    let start = Instant::now();
+    let mut report = |sim: &Simulation| {
+        if sim.steps > bar.length().unwrap_or(0) {
+            bar.set_length(sim.steps + brittle::run::REPORT_EVERY * 20);
+        }
+        bar.set_position(sim.steps);
+        let rate = sim.steps as f64 / start.elapsed().as_secs_f64().max(1e-9);
+        bar.set_message(format!("t = {:.3} ms, {} broken, {:.0} steps/s", sim.time * 1e3, sim.breaks.len(), rate));
+    };
+    let summary = run(&cfg, &out, args.force, &mut report);
+    bar.finish_and_clear();
+    let s = summary?;
+    let mt = s.total_mass;
+    println!("run folder      {}", out.display());
+    println!("polygons        {} ({} beams, {} broken)", s.n_polygons, s.n_beams, s.n_broken);
+    println!("fragments       {}", s.n_fragments);
+    println!("m_max/m_tot     {:.4}", s.m_max / mt);
+    println!("m_2/m_tot       {:.4}", s.m_second / mt);
+    println!("E_d/E_0         {:.4}", s.cracking_energy / s.energy);
+    println!("energy error    {:.2e} of E_0", s.energy_balance.error / s.energy);
+    println!("simulated       {:.2} ms in {} steps", s.duration * 1e3, s.steps);
+    println!("wall time       {:.1} s ({:.2e} polygon-steps/s)", s.wall_seconds, s.polygon_steps_per_second);
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(args) => cmd_run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(match e {
+                RunError::Usage(_) => 2,
+                _ => 1,
+            })
+        }
+    }
+}

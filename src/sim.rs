@@ -1,0 +1,435 @@
+//! The simulation state and the time step, read top to bottom as its stages:
+//! predict → world vertices → neighbours (rebuilt past the skin) → beam forces →
+//! contact forces → correct → breaking → energy ledger.
+
+use crate::beam::{BreakMode, Beams, breaks};
+use crate::bodies::Bodies;
+use crate::config::{BondedContact, Config, ConfigError, ProjectileBeams};
+use crate::contact::{Body, ContactLaw, MIN_AREA_FRACTION};
+use crate::fragments::{Fragment, find_fragments};
+use crate::geometry::{cross, to_world};
+use crate::impact::{initial_velocities, projectile_polygons};
+use crate::integrator::{GEAR_VELOCITY_DEPENDENT, Gear};
+use crate::lattice::Lattice;
+use crate::neighbors::NeighborList;
+use glam::DVec2;
+
+/// One broken beam.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BreakEvent {
+    /// Beam id.
+    pub beam: usize,
+    /// Simulated time of the break (s).
+    pub time: f64,
+    /// Strain ε at the break (1).
+    pub strain: f64,
+    /// The end angle of larger magnitude at the break (rad).
+    pub theta: f64,
+    /// Which term of the rule dominated.
+    pub mode: BreakMode,
+    /// Elastic energy U_b released (erg).
+    pub energy: f64,
+}
+
+/// Energy bookkeeping (erg), MODEL §1.6.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Ledger {
+    /// Stored contact energy: minus the accumulated work of the elastic contact forces.
+    pub contact_elastic: f64,
+    /// Energy taken by damping and friction: minus their accumulated work.
+    pub dissipated: f64,
+    /// E_d, the sum of U_b of broken beams.
+    pub cracking: f64,
+    power_elastic: f64,
+    power_dissipative: f64,
+}
+
+/// The energy balance at one moment (erg).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct EnergyBalance {
+    /// Translational plus rotational kinetic energy of all polygons.
+    pub kinetic: f64,
+    /// Rotational part of `kinetic`.
+    pub kinetic_rotational: f64,
+    /// Σ U_b over intact beams.
+    pub beam_elastic: f64,
+    /// Stored contact energy.
+    pub contact_elastic: f64,
+    /// E_d.
+    pub cracking: f64,
+    /// Damping and friction.
+    pub damping: f64,
+    /// Sum of the above minus E_0 (should stay near 0).
+    pub error: f64,
+}
+
+/// A run that went numerically wrong.
+#[derive(Debug, thiserror::Error)]
+#[error("the state became non-finite at t = {time:e} s (polygon {polygon}); try a smaller time_step")]
+pub struct BlowUp {
+    /// Simulated time (s).
+    pub time: f64,
+    /// First polygon found non-finite.
+    pub polygon: usize,
+}
+
+/// A whole simulation.
+pub struct Simulation {
+    /// The resolved configuration.
+    pub cfg: Config,
+    /// The disc before impact (kept for the outputs).
+    pub lattice: Lattice,
+    /// Polygon properties.
+    pub bodies: Bodies,
+    /// Beams.
+    pub beams: Beams,
+    /// Gear state of x, y, φ of every polygon.
+    pub gear: Gear,
+    /// Projectile polygons.
+    pub projectile: Vec<usize>,
+    /// Projectile speed v₀ (cm/s).
+    pub projectile_speed: f64,
+    /// Projectile mass M_p (g).
+    pub projectile_mass: f64,
+    /// Simulated time (s).
+    pub time: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Broken beams in order of breaking.
+    pub breaks: Vec<BreakEvent>,
+    /// Energy ledger.
+    pub ledger: Ledger,
+    /// Initial kinetic energy (erg): E_0 by construction.
+    pub initial_energy: f64,
+    /// Candidate contact pairs.
+    pub neighbors: NeighborList,
+    law: ContactLaw,
+    /// Intact-beam pairs (i, j), sorted, for `bonded_contact = "no-friction"`.
+    bonded: Vec<(u32, u32)>,
+    world: Vec<DVec2>,
+    pos: Vec<DVec2>,
+    force: Vec<f64>,
+}
+
+impl Simulation {
+    /// Build the disc, the beams and the projectile of `cfg` (validated here).
+    pub fn new(cfg: &Config) -> Result<Simulation, ConfigError> {
+        cfg.validate()?;
+        let lattice = Lattice::generate(cfg);
+        if lattice.cells.len() < 2 {
+            return Err(ConfigError {
+                key: "radius".into(),
+                value: cfg.radius.to_string(),
+                allowed: "large enough for at least two polygons of cell_size".into(),
+            });
+        }
+        let bodies = Bodies::from_lattice(&lattice, cfg);
+        let mut beams = Beams::from_lattice(&lattice, cfg);
+        let projectile = projectile_polygons(&bodies, &beams, cfg);
+        if cfg.projectile_beams == ProjectileBeams::Cut {
+            let mut is_p = vec![false; bodies.len()];
+            projectile.iter().for_each(|&k| is_p[k] = true);
+            let keep: Vec<bool> = (0..beams.len())
+                .map(|b| is_p[beams.i[b] as usize] == is_p[beams.j[b] as usize])
+                .collect();
+            beams = retain_beams(&beams, &keep, cfg);
+        }
+        let (v, speed, pmass) = initial_velocities(&bodies, &projectile, cfg);
+        let n = bodies.len();
+        let mut x = Vec::with_capacity(3 * n);
+        let mut vel = Vec::with_capacity(3 * n);
+        let mut inv = Vec::with_capacity(3 * n);
+        for k in 0..n {
+            x.extend([bodies.x0[k].x, bodies.x0[k].y, 0.0]);
+            vel.extend([v[k].x, v[k].y, 0.0]);
+            inv.extend([1.0 / bodies.mass[k], 1.0 / bodies.mass[k], 1.0 / bodies.inertia[k]]);
+        }
+        let gear = Gear::new(x, vel, inv, cfg.time_step, GEAR_VELOCITY_DEPENDENT);
+        let law = ContactLaw {
+            modulus_thickness: cfg.grain_modulus * cfg.thickness,
+            damping_ratio: cfg.damping_ratio,
+            tangential_damping: cfg.tangential_damping,
+            friction: cfg.friction,
+            min_area: MIN_AREA_FRACTION * cfg.cell_size * cfg.cell_size,
+        };
+        let bonded = (0..beams.len()).map(|b| (beams.i[b], beams.j[b])).collect();
+        let mut sim = Simulation {
+            cfg: cfg.clone(),
+            lattice,
+            world: bodies.verts.clone(),
+            pos: bodies.x0.clone(),
+            force: vec![0.0; 3 * n],
+            bodies,
+            beams,
+            gear,
+            projectile,
+            projectile_speed: speed,
+            projectile_mass: pmass,
+            time: 0.0,
+            steps: 0,
+            breaks: Vec::new(),
+            ledger: Ledger::default(),
+            initial_energy: 0.0,
+            neighbors: NeighborList::new(cfg.neighbor_skin),
+            law,
+            bonded,
+        };
+        sim.initial_energy = sim.energy_balance().kinetic;
+        Ok(sim)
+    }
+
+    /// Number of polygons.
+    pub fn n_polygons(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// Advance by one time step Δt.
+    pub fn step(&mut self) {
+        self.gear.predict();
+        self.update_world();
+        self.neighbors.update(&self.pos, &self.bodies.radius_bound);
+        self.force.fill(0.0);
+        self.beam_forces();
+        let (p_el, p_diss) = self.contact_forces();
+        self.gear.correct(&self.force);
+        self.time = (self.steps + 1) as f64 * self.cfg.time_step;
+        self.steps += 1;
+        if self.cfg.breaking {
+            self.break_beams();
+        }
+        self.account(p_el, p_diss);
+    }
+
+    /// Centre of mass (cm) and angle (rad) of polygon `k` in the current Gear state.
+    #[inline]
+    fn centre(&self, k: usize) -> (DVec2, f64) {
+        let r = &self.gear.r[0];
+        (DVec2::new(r[3 * k], r[3 * k + 1]), r[3 * k + 2])
+    }
+
+    /// World vertices and centres from the (predicted) state.
+    fn update_world(&mut self) {
+        let r = &self.gear.r[0];
+        for k in 0..self.bodies.len() {
+            let x = DVec2::new(r[3 * k], r[3 * k + 1]);
+            let (s, c) = r[3 * k + 2].sin_cos();
+            self.pos[k] = x;
+            for v in self.bodies.start[k]..self.bodies.start[k + 1] {
+                self.world[v] = to_world(self.bodies.verts[v], c, s, x);
+            }
+        }
+    }
+
+    /// Beam forces and moments at the predicted state, added to `force`.
+    fn beam_forces(&mut self) {
+        let r = &self.gear.r[0];
+        let f = &mut self.force;
+        for b in 0..self.beams.len() {
+            if !self.beams.intact[b] {
+                continue;
+            }
+            let (i, j) = (self.beams.i[b] as usize, self.beams.j[b] as usize);
+            let k = self.beams.kinematics(b, self.pos[i], self.pos[j], r[3 * i + 2], r[3 * j + 2]);
+            let resp = self.beams.response(b, &k);
+            let fi = k.axis * resp.axial - k.axis.perp() * resp.shear;
+            f[3 * i] += fi.x;
+            f[3 * i + 1] += fi.y;
+            f[3 * i + 2] -= resp.moment_i;
+            f[3 * j] -= fi.x;
+            f[3 * j + 1] -= fi.y;
+            f[3 * j + 2] -= resp.moment_j;
+        }
+    }
+
+    /// Contact forces of all overlapping candidate pairs, added to `force`.
+    /// Returns the elastic and the dissipative power on all pairs (erg/s).
+    fn contact_forces(&mut self) -> (f64, f64) {
+        let r1 = &self.gear.r[1];
+        let b = &self.bodies;
+        let no_bonded_friction = self.cfg.bonded_contact == BondedContact::NoFriction;
+        let (mut p_el, mut p_diss) = (0.0, 0.0);
+        for &(i, j) in &self.neighbors.pairs {
+            let (i, j) = (i as usize, j as usize);
+            let body = |k: usize| Body {
+                verts: &self.world[b.start[k]..b.start[k + 1]],
+                x: self.pos[k],
+                v: DVec2::new(r1[3 * k], r1[3 * k + 1]),
+                omega: r1[3 * k + 2],
+                mass: b.mass[k],
+                radius_eq: b.radius_eq[k],
+            };
+            let (bi, bj) = (body(i), body(j));
+            let reach = b.radius_bound[i] + b.radius_bound[j];
+            if bi.x.distance_squared(bj.x) >= reach * reach {
+                continue;
+            }
+            let friction = !(no_bonded_friction && self.bonded.binary_search(&(i as u32, j as u32)).is_ok());
+            if let Some(c) = self.law.force(&bi, &bj, friction) {
+                let f = &mut self.force;
+                f[3 * i] -= c.force_on_j.x;
+                f[3 * i + 1] -= c.force_on_j.y;
+                f[3 * i + 2] += c.torque_i;
+                f[3 * j] += c.force_on_j.x;
+                f[3 * j + 1] += c.force_on_j.y;
+                f[3 * j + 2] += c.torque_j;
+                p_el += c.power_elastic;
+                p_diss += c.power_dissipative;
+            }
+        }
+        (p_el, p_diss)
+    }
+
+    /// Test every intact beam at the corrected state; remove those that break.
+    fn break_beams(&mut self) {
+        let mut any = false;
+        for b in 0..self.beams.len() {
+            if !self.beams.intact[b] {
+                continue;
+            }
+            let (i, j) = (self.beams.i[b] as usize, self.beams.j[b] as usize);
+            let ((xi, pi), (xj, pj)) = (self.centre(i), self.centre(j));
+            let k = self.beams.kinematics(b, xi, xj, pi, pj);
+            if let Some(mode) = breaks(&k, &self.cfg) {
+                let energy = self.beams.energy(b, &k);
+                let theta = if k.theta_i.abs() >= k.theta_j.abs() { k.theta_i } else { k.theta_j };
+                self.beams.intact[b] = false;
+                self.ledger.cracking += energy;
+                self.breaks.push(BreakEvent { beam: b, time: self.time, strain: k.strain, theta, mode, energy });
+                any = true;
+            }
+        }
+        if any && self.cfg.bonded_contact == BondedContact::NoFriction {
+            let beams = &self.beams;
+            self.bonded = (0..beams.len()).filter(|&b| beams.intact[b]).map(|b| (beams.i[b], beams.j[b])).collect();
+        }
+    }
+
+    /// Trapezoidal update of the contact work integrals.
+    fn account(&mut self, p_el: f64, p_diss: f64) {
+        let dt = self.cfg.time_step;
+        let l = &mut self.ledger;
+        l.contact_elastic -= 0.5 * dt * (l.power_elastic + p_el);
+        l.dissipated -= 0.5 * dt * (l.power_dissipative + p_diss);
+        l.power_elastic = p_el;
+        l.power_dissipative = p_diss;
+    }
+
+    /// Velocity (cm/s) and angular velocity (rad/s) of polygon `k`.
+    pub fn velocity(&self, k: usize) -> (DVec2, f64) {
+        let r = &self.gear.r[1];
+        (DVec2::new(r[3 * k], r[3 * k + 1]), r[3 * k + 2])
+    }
+
+    /// Centre (cm) and rotation (rad) of polygon `k`.
+    pub fn position(&self, k: usize) -> (DVec2, f64) {
+        self.centre(k)
+    }
+
+    /// Σ U_b over intact beams at the current state (erg).
+    pub fn beam_energy(&self) -> f64 {
+        (0..self.beams.len())
+            .filter(|&b| self.beams.intact[b])
+            .map(|b| {
+                let (i, j) = (self.beams.i[b] as usize, self.beams.j[b] as usize);
+                let ((xi, pi), (xj, pj)) = (self.centre(i), self.centre(j));
+                self.beams.energy(b, &self.beams.kinematics(b, xi, xj, pi, pj))
+            })
+            .sum()
+    }
+
+    /// The energy balance now.
+    pub fn energy_balance(&self) -> EnergyBalance {
+        let (mut trans, mut rot) = (0.0, 0.0);
+        for k in 0..self.bodies.len() {
+            let (v, w) = self.velocity(k);
+            trans += 0.5 * self.bodies.mass[k] * v.length_squared();
+            rot += 0.5 * self.bodies.inertia[k] * w * w;
+        }
+        let kinetic = trans + rot;
+        let beam_elastic = self.beam_energy();
+        let l = &self.ledger;
+        EnergyBalance {
+            kinetic,
+            kinetic_rotational: rot,
+            beam_elastic,
+            contact_elastic: l.contact_elastic,
+            cracking: l.cracking,
+            damping: l.dissipated,
+            error: kinetic + beam_elastic + l.contact_elastic + l.cracking + l.dissipated - self.initial_energy,
+        }
+    }
+
+    /// Total linear momentum (g cm/s) and angular momentum about the origin
+    /// (g cm²/s), orbital plus spin.
+    pub fn momentum(&self) -> (DVec2, f64) {
+        let (mut p, mut l) = (DVec2::ZERO, 0.0);
+        for k in 0..self.bodies.len() {
+            let (x, _) = self.centre(k);
+            let (v, w) = self.velocity(k);
+            let m = self.bodies.mass[k];
+            p += v * m;
+            l += m * cross(x, v) + self.bodies.inertia[k] * w;
+        }
+        (p, l)
+    }
+
+    /// Time of the last break (s), if any.
+    pub fn last_break_time(&self) -> Option<f64> {
+        self.breaks.last().map(|b| b.time)
+    }
+
+    /// Whether the run is over: a fixed `duration`, or the stop rule of MODEL §1.10.
+    pub fn finished(&self) -> bool {
+        let c = &self.cfg;
+        let eps = 0.5 * c.time_step;
+        match c.duration {
+            Some(d) => self.time >= d - eps,
+            None => {
+                if self.time >= c.max_duration - eps {
+                    return true;
+                }
+                let quiet = self.time - self.last_break_time().unwrap_or(0.0) >= c.quiet_time - eps;
+                self.time >= c.min_duration_per_radius * c.radius - eps && quiet
+            }
+        }
+    }
+
+    /// Simulated time the run will last at least (s): for progress estimates.
+    pub fn planned_duration(&self) -> f64 {
+        let c = &self.cfg;
+        c.duration.unwrap_or((c.min_duration_per_radius * c.radius).max(c.quiet_time).min(c.max_duration))
+    }
+
+    /// Cheap check for a blow-up: every position finite.
+    pub fn check_finite(&self) -> Result<(), BlowUp> {
+        match self.gear.r[0].iter().position(|v| !v.is_finite()) {
+            None => Ok(()),
+            Some(d) => Err(BlowUp { time: self.time, polygon: d / 3 }),
+        }
+    }
+
+    /// Fragments now, and the fragment id of every polygon.
+    pub fn fragments(&self) -> (Vec<Fragment>, Vec<usize>) {
+        let n = self.bodies.len();
+        let (mut x, mut v, mut w) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+        for k in 0..n {
+            x.push(self.centre(k).0);
+            let (vk, wk) = self.velocity(k);
+            v.push(vk);
+            w.push(wk);
+        }
+        let bonds = (0..self.beams.len())
+            .filter(|&b| self.beams.intact[b])
+            .map(|b| (self.beams.i[b] as usize, self.beams.j[b] as usize));
+        find_fragments(&self.bodies.mass, &self.bodies.inertia, &x, &v, &w, bonds)
+    }
+}
+
+/// The beams of `src` whose `keep` flag is set.
+fn retain_beams(src: &Beams, keep: &[bool], cfg: &Config) -> Beams {
+    let mut out = Beams::empty();
+    for b in (0..src.len()).filter(|&b| keep[b]) {
+        out.push(src.i[b] as usize, src.j[b] as usize, src.e0[b] * src.l0[b], src.width[b], src.side[b], cfg);
+    }
+    out
+}
