@@ -247,7 +247,9 @@ mod tests {
         let r = b.response(0, &k);
         let expect = cfg.beam_modulus * d * cfg.thickness * eps;
         assert!(rel(r.axial, expect) < 1e-12);
-        assert!(r.moment_i.abs() < 1e-9 && r.moment_j.abs() < 1e-9 && r.shear.abs() < 1e-9);
+        // Round-off only: the chord turn is ~1e-17 rad.
+        let scale = cfg.beam_modulus * d * cfg.thickness * l0;
+        assert!(r.moment_i.abs() < 1e-12 * scale && r.moment_j.abs() < 1e-12 * scale && r.shear.abs() < 1e-12 * scale);
     }
 
     #[test]

@@ -5,11 +5,14 @@
 //! at zero; viscously regularised Coulomb friction
 //! F_t = −sign(v_t) min(γ_t m_eff |v_t|, μ F_n).
 
-use crate::geometry::{Overlap, cross, overlap};
+use crate::geometry::{Overlap, OverlapScratch, cross, overlap_with};
 use glam::DVec2;
 
 /// Overlap areas below this × a² exert no force (shared Voronoi sides at t = 0).
 pub const MIN_AREA_FRACTION: f64 = 1e-12;
+/// Penetrations below this × a count as touching, not overlapping: the overlap
+/// area is then below ~1e-12 a², the [`MIN_AREA_FRACTION`] threshold.
+pub const TOUCH_FRACTION: f64 = 1e-12;
 
 /// Material and law constants of the contact model.
 #[derive(Clone, Copy, Debug)]
@@ -24,6 +27,9 @@ pub struct ContactLaw {
     pub friction: f64,
     /// Minimum overlap area (cm²).
     pub min_area: f64,
+    /// Pairs that a separating line divides up to this penetration (cm) are not
+    /// in contact: exactly touching bonded pairs are rejected before clipping.
+    pub touch_tolerance: f64,
 }
 
 /// The two polygons of a pair as the contact law sees them.
@@ -63,8 +69,8 @@ pub struct ContactForce {
 impl ContactLaw {
     /// Contact force between `i` and `j`, or `None` without overlap.
     /// `with_friction` is false for bonded pairs under `bonded_contact = "no-friction"`.
-    pub fn force(&self, i: &Body, j: &Body, with_friction: bool) -> Option<ContactForce> {
-        let ov = overlap(i.verts, j.verts)?;
+    pub fn force(&self, scratch: &mut OverlapScratch, i: &Body, j: &Body, with_friction: bool) -> Option<ContactForce> {
+        let ov = overlap_with(scratch, i.verts, j.verts, self.touch_tolerance)?;
         if ov.area < self.min_area {
             return None;
         }
@@ -121,7 +127,7 @@ mod tests {
     }
 
     fn law() -> ContactLaw {
-        ContactLaw { modulus_thickness: 1e10, damping_ratio: 0.1, tangential_damping: 1.0, friction: 0.3, min_area: 1e-12 }
+        ContactLaw { modulus_thickness: 1e10, damping_ratio: 0.1, tangential_damping: 1.0, friction: 0.3, min_area: 1e-12, touch_tolerance: 1e-12 }
     }
 
     fn body(verts: &[DVec2], x: DVec2, v: DVec2) -> Body<'_> {
@@ -131,7 +137,7 @@ mod tests {
     #[test]
     fn shared_edge_gives_no_force() {
         let (a, b) = (square(DVec2::ZERO, 1.0), square(DVec2::new(1.0, 0.0), 1.0));
-        let f = law().force(&body(&a, DVec2::ZERO, DVec2::ZERO), &body(&b, DVec2::new(1.0, 0.0), DVec2::ZERO), true);
+        let f = law().force(&mut OverlapScratch::default(), &body(&a, DVec2::ZERO, DVec2::ZERO), &body(&b, DVec2::new(1.0, 0.0), DVec2::ZERO), true);
         assert!(f.is_none());
     }
 
@@ -142,7 +148,7 @@ mod tests {
         let (a, b) = (square(DVec2::ZERO, 1.0), square(DVec2::new(1.0 - d, 0.0), 1.0));
         let bi = body(&a, DVec2::ZERO, DVec2::ZERO);
         let bj = body(&b, DVec2::new(1.0 - d, 0.0), DVec2::ZERO);
-        let f = law().force(&bi, &bj, true).unwrap();
+        let f = law().force(&mut OverlapScratch::default(), &bi, &bj, true).unwrap();
         let expect = 1e10 * d / bi.radius_eq;
         assert!((f.force_on_j.x - expect).abs() < 1e-9 * expect);
         assert!(f.force_on_j.y.abs() < 1e-9 * expect);
@@ -157,8 +163,8 @@ mod tests {
         let bi = body(&a, DVec2::ZERO, DVec2::ZERO);
         let approach = body(&b, DVec2::new(1.0 - d, 0.0), DVec2::new(-10.0, 5.0));
         let still = body(&b, DVec2::new(1.0 - d, 0.0), DVec2::ZERO);
-        let fa = law().force(&bi, &approach, true).unwrap();
-        let fs = law().force(&bi, &still, true).unwrap();
+        let fa = law().force(&mut OverlapScratch::default(), &bi, &approach, true).unwrap();
+        let fs = law().force(&mut OverlapScratch::default(), &bi, &still, true).unwrap();
         assert!(fa.force_on_j.x > fs.force_on_j.x);
         assert!(fa.force_on_j.y < 0.0, "friction must oppose v_t > 0");
         assert!(fa.power_dissipative < 0.0);

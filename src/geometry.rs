@@ -160,12 +160,33 @@ pub struct Overlap {
 }
 
 /// Fixed-capacity polygon with per-edge owner flags, for the allocation-free
-/// clipping in [`overlap`]. `own[k]` is `false` when edge k lies on the first
-/// polygon's boundary, `true` when it lies on the second's.
-struct Scratch {
+/// clipping in [`overlap_with`]. `own[k]` is `false` when edge k lies on the
+/// first polygon's boundary, `true` when it lies on the second's.
+#[derive(Clone)]
+struct Clipped {
     v: [DVec2; BUF],
     own: [bool; BUF],
     n: usize,
+}
+
+/// Reusable buffers of [`overlap_with`]; one per thread of work.
+#[derive(Clone)]
+pub struct OverlapScratch {
+    cur: Clipped,
+    next: Clipped,
+    side: [f64; BUF],
+}
+
+impl Default for OverlapScratch {
+    fn default() -> Self {
+        let c = Clipped { v: [DVec2::ZERO; BUF], own: [false; BUF], n: 0 };
+        OverlapScratch { cur: c.clone(), next: c, side: [0.0; BUF] }
+    }
+}
+
+/// [`overlap_with`] with fresh buffers: for tests and set-up, not the hot loop.
+pub fn overlap(a: &[DVec2], b: &[DVec2], tol: f64) -> Option<Overlap> {
+    overlap_with(&mut OverlapScratch::default(), a, b, tol)
 }
 
 /// Exact overlap of two convex CCW polygons by Sutherland–Hodgman clipping of
@@ -178,58 +199,67 @@ struct Scratch {
 /// points (one polygon inside the other) `line_length` is 0 and `normal` is
 /// zero: the caller uses the line of centres.
 ///
-/// Returns `None` when the polygons do not overlap (empty intersection).
-pub fn overlap(a: &[DVec2], b: &[DVec2]) -> Option<Overlap> {
+/// Returns `None` when the polygons do not overlap: empty intersection, or an
+/// edge line of `b` that `a` crosses by at most `tol` (cm). Clipping starts at
+/// the edge of `b` nearest to `a`, which is the separating one for most
+/// disjoint neighbours, so those cost one pass over `a`.
+pub fn overlap_with(scratch: &mut OverlapScratch, a: &[DVec2], b: &[DVec2], tol: f64) -> Option<Overlap> {
     debug_assert!(a.len() <= MAX_VERTS && b.len() <= MAX_VERTS);
-    let mut cur = Scratch { v: [DVec2::ZERO; BUF], own: [false; BUF], n: a.len() };
-    cur.v[..a.len()].copy_from_slice(a);
-    let mut next = Scratch { v: [DVec2::ZERO; BUF], own: [false; BUF], n: 0 };
     let nb = b.len();
+    let a_mean = a.iter().copied().sum::<DVec2>() / a.len() as f64;
+    let mut first = 0;
+    let mut best = f64::INFINITY;
     for e in 0..nb {
-        let p = b[e];
-        let q = b[(e + 1) % nb];
-        // Inside of a CCW edge is on its left: cross(q − p, x − p) ≥ 0.
-        let t = q - p;
-        let side = |x: DVec2| cross(t, x - p);
-        let m = cur.n;
-        let mut all_in = true;
-        let mut any_in = false;
-        for k in 0..m {
-            let s = side(cur.v[k]);
-            all_in &= s >= 0.0;
-            any_in |= s >= 0.0;
+        let mid = 0.5 * (b[e] + b[if e + 1 == nb { 0 } else { e + 1 }]);
+        let d = mid.distance_squared(a_mean);
+        if d < best {
+            (best, first) = (d, e);
         }
-        if all_in {
+    }
+    let OverlapScratch { cur, next, side } = scratch;
+    cur.n = a.len();
+    cur.v[..a.len()].copy_from_slice(a);
+    cur.own[..a.len()].fill(false);
+    for step in 0..nb {
+        let e = (first + step) % nb;
+        let p = b[e];
+        let t = b[if e + 1 == nb { 0 } else { e + 1 }] - p;
+        // Inside of a CCW edge is on its left: cross(t, x − p) ≥ 0.
+        let m = cur.n;
+        let (mut s_min, mut s_max) = (f64::INFINITY, f64::NEG_INFINITY);
+        for k in 0..m {
+            let s = cross(t, cur.v[k] - p);
+            side[k] = s;
+            s_min = s_min.min(s);
+            s_max = s_max.max(s);
+        }
+        if s_min >= 0.0 {
             continue;
         }
-        if !any_in {
+        if s_max <= 0.0 || s_max * s_max <= tol * tol * t.length_squared() {
             return None;
         }
         next.n = 0;
-        let push = |v: DVec2, own: bool, next: &mut Scratch| {
+        let mut push = |v: DVec2, own: bool| {
             next.v[next.n] = v;
             next.own[next.n] = own;
             next.n += 1;
         };
-        let mut sa = side(cur.v[0]);
         for k in 0..m {
             let k1 = if k + 1 == m { 0 } else { k + 1 };
-            let va = cur.v[k];
-            let vb = cur.v[k1];
-            let sb = side(vb);
+            let (va, vb, sa, sb) = (cur.v[k], cur.v[k1], side[k], side[k1]);
             let ain = sa >= 0.0;
             let bin = sb >= 0.0;
             if ain {
-                push(va, cur.own[k], &mut next);
+                push(va, cur.own[k]);
                 if !bin {
-                    push(va + (vb - va) * (sa / (sa - sb)), true, &mut next);
+                    push(va + (vb - va) * (sa / (sa - sb)), true);
                 }
             } else if bin {
-                push(va + (vb - va) * (sa / (sa - sb)), cur.own[k], &mut next);
+                push(va + (vb - va) * (sa / (sa - sb)), cur.own[k]);
             }
-            sa = sb;
         }
-        std::mem::swap(&mut cur, &mut next);
+        std::mem::swap(cur, next);
         if cur.n < 3 {
             return None;
         }
@@ -349,7 +379,7 @@ mod tests {
         // halfway between the centres.
         let a = square(DVec2::ZERO, 1.0);
         let b = square(DVec2::new(0.3, 0.4), 1.0);
-        let o = overlap(&a, &b).unwrap();
+        let o = overlap(&a, &b, 0.0).unwrap();
         assert!(close(o.area, 0.42, 1e-14));
         assert!(o.centroid.distance(DVec2::new(0.15, 0.2)) < 1e-14);
         // The contact line joins (0.5, −0.1) and (−0.2, 0.5).
@@ -362,7 +392,7 @@ mod tests {
         // area 8 r² tan(π/8) = 2(√2 − 1).
         let a = square(DVec2::ZERO, 1.0);
         let b = regular(4, 0.5 * 2f64.sqrt(), 0.0, DVec2::ZERO);
-        let o = overlap(&a, &b).unwrap();
+        let o = overlap(&a, &b, 0.0).unwrap();
         assert!(close(o.area, 2.0 * (2f64.sqrt() - 1.0), 1e-14));
         assert!(o.centroid.length() < 1e-14);
     }
@@ -371,7 +401,7 @@ mod tests {
     fn shared_edge_has_no_overlap() {
         let a = square(DVec2::ZERO, 1.0);
         let b = square(DVec2::new(1.0, 0.3), 1.0);
-        let area = overlap(&a, &b).map_or(0.0, |o| o.area);
+        let area = overlap(&a, &b, 0.0).map_or(0.0, |o| o.area);
         assert!(area < 1e-12, "area {area}");
     }
 
@@ -379,7 +409,7 @@ mod tests {
     fn contained_polygon_has_no_contact_line() {
         let a = square(DVec2::ZERO, 2.0);
         let b = square(DVec2::new(0.1, 0.0), 0.5);
-        let o = overlap(&a, &b).unwrap();
+        let o = overlap(&a, &b, 0.0).unwrap();
         assert!(close(o.area, 0.25, 1e-14));
         assert_eq!(o.line_length, 0.0);
     }
@@ -416,12 +446,12 @@ mod tests {
             a in arb_convex(), b in arb_convex(),
             rot in -7.0f64..7.0, tx in -50.0f64..50.0, ty in -50.0f64..50.0,
         ) {
-            let ab = overlap(&a, &b);
-            let ba = overlap(&b, &a);
+            let ab = overlap(&a, &b, 0.0);
+            let ba = overlap(&b, &a, 0.0);
             let (c, s) = (rot.cos(), rot.sin());
             let t = DVec2::new(tx, ty);
             let mv = |p: &Vec<DVec2>| p.iter().map(|v| to_world(*v, c, s, t)).collect::<Vec<_>>();
-            let moved = overlap(&mv(&a), &mv(&b));
+            let moved = overlap(&mv(&a), &mv(&b), 0.0);
             let area = |o: Option<Overlap>| o.map_or(0.0, |o| o.area);
             let scale = 1e-12 * (1.0 + t.length()) * 10.0;
             prop_assert!((area(ab) - area(ba)).abs() <= scale);

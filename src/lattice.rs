@@ -237,7 +237,7 @@ mod tests {
         for (i, a) in lat.cells.iter().enumerate() {
             for b in &lat.cells[i + 1..] {
                 if a.centroid.distance(b.centroid) < 4.0 {
-                    let ov = overlap(&a.polygon.verts, &b.polygon.verts).map_or(0.0, |o| o.area);
+                    let ov = overlap(&a.polygon.verts, &b.polygon.verts, 0.0).map_or(0.0, |o| o.area);
                     assert!(ov < 1e-12, "overlap {ov}");
                 }
             }
@@ -300,7 +300,7 @@ mod tests {
                 let dist_c = crate::geometry::cross(t, c - a).abs();
                 let dist_d = crate::geometry::cross(t, d - a).abs();
                 if dist_c < 1e-9 && dist_d < 1e-9 {
-                    let (s0, s1) = (0.0, (b - a).dot(t));
+                    let (s0, s1) = (0.0f64, (b - a).dot(t));
                     let (u0, u1) = ((c - a).dot(t), (d - a).dot(t));
                     let (u0, u1) = (u0.min(u1), u0.max(u1));
                     total += (s1.min(u1) - s0.max(u0)).max(0.0);
@@ -334,9 +334,17 @@ mod tests {
     fn polygon_count_and_mean_area() {
         let c = cfg(20.0, 1);
         let lat = Lattice::generate(&c);
+        // Interior cells have mean area a² (one site per square).
+        let interior: Vec<f64> = lat.cells.iter().filter(|c| !c.on_surface()).map(|c| c.area).collect();
+        let mean = interior.iter().sum::<f64>() / interior.len() as f64;
+        assert!((mean - 1.0).abs() < 0.02, "mean interior area {mean}");
+        // MODEL §5.10: m_tot ≈ ρπR²h ≈ 6.28 kg; slivers take well under 1%.
+        let kept: f64 = lat.cells.iter().map(|c| c.area).sum();
+        let disc = std::f64::consts::PI * 400.0;
+        assert!((kept / disc - 1.0).abs() < 0.005, "{kept} vs {disc}");
+        // N ≈ πR²/a² plus the partial cells of the surface.
         let n = lat.cells.len() as f64;
-        // MODEL §1.2: N ≈ πR²/a² ≈ 1257.
-        assert!((n - 1257.0).abs() < 40.0, "{n}");
+        assert!(n > 1257.0 && n < 1257.0 + 2.0 * std::f64::consts::PI * 20.0, "{n}");
     }
 
     #[test]

@@ -5,9 +5,9 @@
 use crate::beam::{BreakMode, Beams, breaks};
 use crate::bodies::Bodies;
 use crate::config::{BondedContact, Config, ConfigError, ProjectileBeams};
-use crate::contact::{Body, ContactLaw, MIN_AREA_FRACTION};
+use crate::contact::{Body, ContactLaw, MIN_AREA_FRACTION, TOUCH_FRACTION};
 use crate::fragments::{Fragment, find_fragments};
-use crate::geometry::{cross, to_world};
+use crate::geometry::{OverlapScratch, cross, to_world};
 use crate::impact::{initial_velocities, projectile_polygons};
 use crate::integrator::{GEAR_VELOCITY_DEPENDENT, Gear};
 use crate::lattice::Lattice;
@@ -106,6 +106,7 @@ pub struct Simulation {
     law: ContactLaw,
     /// Intact-beam pairs (i, j), sorted, for `bonded_contact = "no-friction"`.
     bonded: Vec<(u32, u32)>,
+    scratch: OverlapScratch,
     world: Vec<DVec2>,
     pos: Vec<DVec2>,
     force: Vec<f64>,
@@ -151,11 +152,13 @@ impl Simulation {
             tangential_damping: cfg.tangential_damping,
             friction: cfg.friction,
             min_area: MIN_AREA_FRACTION * cfg.cell_size * cfg.cell_size,
+            touch_tolerance: TOUCH_FRACTION * cfg.cell_size,
         };
         let bonded = (0..beams.len()).map(|b| (beams.i[b], beams.j[b])).collect();
         let mut sim = Simulation {
             cfg: cfg.clone(),
             lattice,
+            scratch: OverlapScratch::default(),
             world: bodies.verts.clone(),
             pos: bodies.x0.clone(),
             force: vec![0.0; 3 * n],
@@ -264,7 +267,7 @@ impl Simulation {
                 continue;
             }
             let friction = !(no_bonded_friction && self.bonded.binary_search(&(i as u32, j as u32)).is_ok());
-            if let Some(c) = self.law.force(&bi, &bj, friction) {
+            if let Some(c) = self.law.force(&mut self.scratch, &bi, &bj, friction) {
                 let f = &mut self.force;
                 f[3 * i] -= c.force_on_j.x;
                 f[3 * i + 1] -= c.force_on_j.y;
