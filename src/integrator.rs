@@ -118,19 +118,23 @@ mod tests {
         // 1000 steps per period for 100 periods (1e5 steps): close to the
         // paper's resolution of the stiffest contact (≈ 950 steps per period).
         let err = oscillator_error(1000, 100);
-        assert!(err < 1e-9, "max error {err}");
+        eprintln!("max error over 1e5 steps: {err:e}");
+        // Measured 1.7e-12; phase error grows linearly, so 1e-10 leaves room
+        // for round-off without hiding a lower-order scheme (which gives > 1e-8).
+        assert!(err < 1e-10, "max error {err}");
     }
 
     #[test]
     fn error_falls_at_the_schemes_order() {
-        // Global error of the 6-value Gear scheme on a second-order ODE falls as
-        // Δt^4 or faster; measured over a fixed time span.
+        // Global error over a fixed time span as Δt halves.
         let e1 = oscillator_error(50, 10);
         let e2 = oscillator_error(100, 10);
         let e3 = oscillator_error(200, 10);
         let p1 = (e1 / e2).log2();
         let p2 = (e2 / e3).log2();
-        assert!(p1 > 3.8 && p2 > 3.8, "orders {p1} {p2} (errors {e1} {e2} {e3})");
+        eprintln!("observed orders {p1:.2} {p2:.2}");
+        // The scheme is fifth order; on this linear problem it shows 6.0.
+        assert!(p1 > 4.8 && p2 > 4.8, "orders {p1} {p2} (errors {e1} {e2} {e3})");
     }
 
     #[test]
@@ -140,6 +144,11 @@ mod tests {
         let dt = 1e-3;
         let mut g = Gear::new(vec![1.0], vec![0.0], vec![1.0], dt, GEAR_VELOCITY_DEPENDENT);
         g.set_acceleration(&[-omega * omega]);
+        // Exact higher derivatives at t = 0, from differentiating the ODE.
+        let (w, z) = (omega, zeta);
+        g.r[3][0] = 2.0 * z * w.powi(3);
+        g.r[4][0] = w.powi(4) * (1.0 - 4.0 * z * z);
+        g.r[5][0] = w.powi(5) * (8.0 * z.powi(3) - 4.0 * z);
         let wd = omega * (1.0f64 - zeta * zeta).sqrt();
         let mut err: f64 = 0.0;
         for s in 1..=5000 {
@@ -150,6 +159,8 @@ mod tests {
             let exact = (-zeta * omega * t).exp() * ((wd * t).cos() + zeta * omega / wd * (wd * t).sin());
             err = err.max((g.r[0][0] - exact).abs());
         }
-        assert!(err < 1e-6, "{err}");
+        eprintln!("damped oscillator max error {err:e}");
+        // Same resolution as the undamped case (1000 steps per period): measured 1.3e-12.
+        assert!(err < 1e-10, "{err}");
     }
 }

@@ -30,16 +30,16 @@ struct RunArgs {
     #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
     /// Disc radius R in cm [default: 20].
-    #[arg(long, value_name = "CM")]
+    #[arg(long, value_name = "CM", allow_hyphen_values = true)]
     radius: Option<f64>,
     /// Projectile energy E_0 in erg [default: 1.6e8].
-    #[arg(long, value_name = "ERG")]
+    #[arg(long, value_name = "ERG", allow_hyphen_values = true)]
     energy: Option<f64>,
     /// Random seed of the lattice [default: 1].
     #[arg(long, value_name = "N")]
     seed: Option<u64>,
     /// Simulated time in s [default: the stop rule: ≥ 5e-4 s/cm × R and 2 ms without a break].
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
     duration: Option<f64>,
     /// Run folder [default: runs/R<radius>_E<energy>_seed<seed>].
     #[arg(long, value_name = "DIR")]
@@ -59,13 +59,13 @@ struct RunArgs {
 struct Usage(String);
 
 fn resolve(args: &RunArgs) -> Result<Config, Usage> {
-    let mut table = match &args.config {
+    let mut cfg = match &args.config {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| Usage(format!("invalid `--config` = {}: must be a readable TOML file ({e})", path.display())))?;
-            text.parse::<toml::Table>().map_err(|e| Usage(format!("in {}: {e}", path.display())))?
+            Config::from_toml(&text).map_err(|e| Usage(format!("in {}: {e}", path.display())))?
         }
-        None => toml::Table::new(),
+        None => Config::default(),
     };
     for kv in &args.set {
         let (k, v) = kv
@@ -76,12 +76,11 @@ fn resolve(args: &RunArgs) -> Result<Config, Usage> {
             .ok()
             .and_then(|mut t| t.remove("v"))
             .ok_or_else(|| Usage(format!("invalid `--set {k}` = {v}: must be a TOML value (quote strings: \"timoshenko\")")))?;
+        let mut table = toml::Table::try_from(&cfg).expect("a Config always serialises");
         table.insert(k.trim().to_string(), value);
+        cfg = Config::from_toml(&table.to_string())
+            .map_err(|e| Usage(format!("invalid `--set {kv}`: {}", e.message())))?;
     }
-    let mut cfg: Config = table.try_into().map_err(|e: toml::de::Error| {
-        let origin = args.config.as_ref().map_or("--set".to_string(), |p| format!("{} / --set", p.display()));
-        Usage(format!("in {origin}: {}", e.message()))
-    })?;
     if let Some(v) = args.radius {
         cfg.radius = v;
     }

@@ -116,7 +116,12 @@ impl Simulation {
     /// Build the disc, the beams and the projectile of `cfg` (validated here).
     pub fn new(cfg: &Config) -> Result<Simulation, ConfigError> {
         cfg.validate()?;
-        let lattice = Lattice::generate(cfg);
+        Simulation::with_lattice(cfg, Lattice::generate(cfg))
+    }
+
+    /// A simulation of the polygons and shared sides of `lattice` (a generated
+    /// disc, or a hand-built set of cells in tests), with the projectile of `cfg`.
+    pub fn with_lattice(cfg: &Config, lattice: Lattice) -> Result<Simulation, ConfigError> {
         if lattice.cells.len() < 2 {
             return Err(ConfigError {
                 key: "radius".into(),

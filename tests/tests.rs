@@ -1,1 +1,8 @@
+//! Integration tests, built as one binary (see `autotests = false` in Cargo.toml).
 
+mod common;
+
+mod breaking;
+mod cli;
+mod conservation;
+mod run_folder;

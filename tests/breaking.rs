@@ -1,0 +1,83 @@
+//! The breaking rule inside the time step (MODEL §1.6), on two bonded squares.
+
+use crate::common::bonded_squares;
+use brittle::beam::BreakMode;
+use brittle::config::{CompressionBreaking, Config};
+use brittle::sim::Simulation;
+
+/// Two bonded squares at rest, with polygon 1 displaced along the beam by
+/// `strain`·l_0 and polygon 0 turned by `theta`.
+fn pair(cfg: &Config, strain: f64, theta: f64) -> Simulation {
+    let cfg = Config { projectile_shells: 0, ..cfg.clone() };
+    let mut sim = Simulation::with_lattice(&cfg, bonded_squares()).unwrap();
+    sim.gear.r[1].fill(0.0);
+    sim.gear.r[0][3] += strain * 1.0;
+    sim.gear.r[0][2] = theta;
+    sim
+}
+
+#[test]
+fn pulled_past_strain_max_breaks_in_that_step() {
+    let cfg = Config::default();
+    let mut sim = pair(&cfg, 1.02 * cfg.strain_max, 0.0);
+    sim.step();
+    assert_eq!(sim.breaks.len(), 1);
+    let e = sim.breaks[0];
+    assert_eq!(e.mode, BreakMode::Stretching);
+    assert_eq!(e.time, cfg.time_step);
+    // U_b = ½ (E_b d h / l0) (ε l0)², to the step's tiny motion.
+    let expect = 0.5 * cfg.beam_modulus * (1.02 * cfg.strain_max).powi(2);
+    assert!((e.energy - expect).abs() < 1e-3 * expect, "{} vs {expect}", e.energy);
+    assert_eq!(sim.ledger.cracking, e.energy);
+    // Just below the threshold nothing breaks.
+    let mut sim = pair(&cfg, 0.98 * cfg.strain_max, 0.0);
+    sim.step();
+    assert!(sim.breaks.is_empty());
+}
+
+#[test]
+fn broken_beam_never_acts_again() {
+    let cfg = Config::default();
+    let mut sim = pair(&cfg, 1.1 * cfg.strain_max, 0.0);
+    sim.step();
+    assert!(!sim.beams.intact[0]);
+    for _ in 0..100 {
+        sim.step();
+        // Separated squares, no beam: no force at all, so no acceleration.
+        assert!(sim.gear.r[2].iter().all(|&a| a == 0.0));
+    }
+    assert_eq!(sim.breaks.len(), 1);
+}
+
+#[test]
+fn bent_past_theta_max_breaks() {
+    let cfg = Config::default();
+    let mut sim = pair(&cfg, 0.0, 1.05 * cfg.theta_max);
+    sim.step();
+    assert_eq!(sim.breaks.len(), 1);
+    assert_eq!(sim.breaks[0].mode, BreakMode::Bending);
+    let mut sim = pair(&cfg, 0.0, 0.95 * cfg.theta_max);
+    sim.step();
+    assert!(sim.breaks.is_empty());
+}
+
+#[test]
+fn compressed_and_bent_follows_the_chosen_reading() {
+    let literal = Config::default();
+    let mut sim = pair(&literal, -0.01, 1.5 * literal.theta_max);
+    sim.step();
+    assert!(sim.breaks.is_empty(), "reading (a): compressed beams never break");
+    let bending = Config { compression_breaking: CompressionBreaking::Bending, ..Config::default() };
+    let mut sim = pair(&bending, -0.01, 1.5 * bending.theta_max);
+    sim.step();
+    assert_eq!(sim.breaks.len(), 1);
+    assert_eq!(sim.breaks[0].mode, BreakMode::Bending);
+}
+
+#[test]
+fn breaking_off_keeps_every_beam() {
+    let cfg = Config { breaking: false, ..Config::default() };
+    let mut sim = pair(&cfg, 2.0 * cfg.strain_max, 0.0);
+    sim.step();
+    assert!(sim.breaks.is_empty() && sim.beams.intact[0]);
+}

@@ -1,0 +1,90 @@
+//! The command line: bad input exits with status 2, names the key or flag, and
+//! leaves no folder; good input writes the run folder.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn brittle(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_brittle")).args(args).current_dir(cwd).output().expect("runs")
+}
+
+/// Run with `args`, expect exit status 2, a message containing `name`, and
+/// nothing written in the working folder except `keep`.
+fn refused(args: &[&str], name: &str, keep: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    for k in keep {
+        std::fs::write(dir.path().join(k), "radus = 3.0\n").unwrap();
+    }
+    let out = brittle(args, dir.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(err.contains(name), "{args:?}: message should name `{name}`: {err}");
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left.len(), keep.len(), "{args:?} left {left:?}");
+}
+
+#[test]
+fn unknown_key_in_config() {
+    refused(&["run", "--config", "bad.toml", "--out", "o"], "radus", &["bad.toml"]);
+}
+
+#[test]
+fn wrong_type_and_unknown_key_via_set() {
+    refused(&["run", "--set", "radius=\"big\"", "--out", "o"], "radius", &[]);
+    refused(&["run", "--set", "frixion=0.2", "--out", "o"], "frixion", &[]);
+}
+
+#[test]
+fn negative_radius() {
+    refused(&["run", "--radius", "-3", "--out", "o"], "radius", &[]);
+}
+
+#[test]
+fn nan_energy() {
+    refused(&["run", "--energy", "NaN", "--out", "o"], "energy", &[]);
+}
+
+#[test]
+fn zero_duration() {
+    refused(&["run", "--duration", "0", "--out", "o"], "duration", &[]);
+}
+
+#[test]
+fn unwritable_out() {
+    // A path below a regular file cannot be created.
+    refused(&["run", "--radius", "4", "--duration", "1e-6", "--out", "bad.toml/run"], "--out", &["bad.toml"]);
+}
+
+#[test]
+fn unknown_flag() {
+    refused(&["run", "--radios", "4"], "--radios", &[]);
+}
+
+#[test]
+fn existing_out_needs_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = ["run", "--radius", "4", "--energy", "1e6", "--duration", "1e-5", "--out", "r"];
+    assert!(brittle(&args, dir.path()).status.success());
+    let again = brittle(&args, dir.path());
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
+    let mut forced = args.to_vec();
+    forced.push("--force");
+    assert!(brittle(&forced, dir.path()).status.success());
+}
+
+#[test]
+fn run_prints_summary_and_default_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = brittle(&["run", "--radius", "4", "--energy", "1e6", "--duration", "1e-5"], dir.path());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    for key in ["fragments", "m_max/m_tot", "m_2/m_tot", "E_d/E_0", "wall time"] {
+        assert!(text.contains(key), "{text}");
+    }
+    assert!(dir.path().join("runs/R4_E1e6_seed1/summary.json").exists());
+    // --print-config gives a config that parses back.
+    let cfg = brittle(&["run", "--print-config", "--radius", "7"], dir.path());
+    let parsed = brittle::config::Config::from_toml(&String::from_utf8_lossy(&cfg.stdout)).unwrap();
+    assert_eq!(parsed.radius, 7.0);
+}
