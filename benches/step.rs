@@ -1,1 +1,44 @@
-fn main(){}
+//! Cost of one time step, as polygon-steps per second (criterion's "elements"),
+//! on the paper's discs: R = 20 cm (≈ 1,300 polygons) and R = 30 cm (≈ 2,900).
+//!
+//! * `intact`: the disc at rest, no projectile (beams + broad phase + touching pairs);
+//! * `impact`: the paper's impact (E_0 scaled with m_tot from 1.6e8 erg at R = 20),
+//!   benchmarked from t = 0.5 ms on, while the compressive wave and the first
+//!   cracks run through the disc.
+//!
+//! Run: `cargo bench --bench step`.
+
+use brittle::config::Config;
+use brittle::sim::Simulation;
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use std::time::Duration;
+
+fn bench_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("step");
+    group
+        .sample_size(20)
+        .measurement_time(Duration::from_secs(10))
+        .warm_up_time(Duration::from_secs(2));
+    for radius in [20.0f64, 30.0] {
+        let energy = 1.6e8 * (radius / 20.0).powi(2);
+        let cfg = Config {
+            radius,
+            energy,
+            ..Config::default()
+        };
+        let mut rest = Simulation::new(&cfg).unwrap();
+        rest.gear.r[1].fill(0.0);
+        group.throughput(Throughput::Elements(rest.n_polygons() as u64));
+        group.bench_function(format!("intact/R{radius}"), |b| b.iter(|| rest.step()));
+        let mut sim = Simulation::new(&cfg).unwrap();
+        for _ in 0..5000 {
+            sim.step();
+        }
+        group.throughput(Throughput::Elements(sim.n_polygons() as u64));
+        group.bench_function(format!("impact/R{radius}"), |b| b.iter(|| sim.step()));
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_step);
+criterion_main!(benches);

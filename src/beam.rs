@@ -104,7 +104,15 @@ impl Beams {
     }
 
     /// Add one beam from polygon `i` to `j` with axis vector `d = X_j − X_i` at t = 0.
-    pub fn push(&mut self, i: usize, j: usize, d: DVec2, width: f64, side: [DVec2; 2], cfg: &Config) {
+    pub fn push(
+        &mut self,
+        i: usize,
+        j: usize,
+        d: DVec2,
+        width: f64,
+        side: [DVec2; 2],
+        cfg: &Config,
+    ) {
         let l0 = d.length();
         let h = cfg.thickness;
         let phi = cfg.beam_phi(width, l0);
@@ -116,7 +124,8 @@ impl Beams {
         self.e0.push(d / l0);
         self.width.push(width);
         self.k_axial.push(cfg.beam_modulus * area / l0);
-        self.k_bend.push(cfg.beam_modulus * second_moment / (l0 * (1.0 + phi)));
+        self.k_bend
+            .push(cfg.beam_modulus * second_moment / (l0 * (1.0 + phi)));
         self.phi.push(phi);
         self.side.push(side);
         self.intact.push(true);
@@ -189,7 +198,9 @@ impl Beams {
         let phi = self.phi[b];
         let (ti, tj) = (k.theta_i, k.theta_j);
         0.5 * self.k_axial[b] * dl * dl
-            + 0.5 * self.k_bend[b] * ((4.0 + phi) * (ti * ti + tj * tj) + 2.0 * (2.0 - phi) * ti * tj)
+            + 0.5
+                * self.k_bend[b]
+                * ((4.0 + phi) * (ti * ti + tj * tj) + 2.0 * (2.0 - phi) * ti * tj)
     }
 }
 
@@ -214,7 +225,11 @@ pub fn breaks(k: &Kinematics, cfg: &Config) -> Option<BreakMode> {
     };
     let bend = k.theta_i.abs().max(k.theta_j.abs()) / cfg.theta_max;
     if stretch + bend >= 1.0 {
-        Some(if stretch >= bend { BreakMode::Stretching } else { BreakMode::Bending })
+        Some(if stretch >= bend {
+            BreakMode::Stretching
+        } else {
+            BreakMode::Bending
+        })
     } else {
         None
     }
@@ -249,7 +264,11 @@ mod tests {
         assert!(rel(r.axial, expect) < 1e-12);
         // Round-off only: the chord turn is ~1e-17 rad.
         let scale = cfg.beam_modulus * d * cfg.thickness * l0;
-        assert!(r.moment_i.abs() < 1e-12 * scale && r.moment_j.abs() < 1e-12 * scale && r.shear.abs() < 1e-12 * scale);
+        assert!(
+            r.moment_i.abs() < 1e-12 * scale
+                && r.moment_j.abs() < 1e-12 * scale
+                && r.shear.abs() < 1e-12 * scale
+        );
     }
 
     #[test]
@@ -267,7 +286,10 @@ mod tests {
 
     #[test]
     fn one_end_rotated_gives_timoshenko_moments() {
-        let cfg = Config { beam_model: BeamModel::Timoshenko, ..Config::default() };
+        let cfg = Config {
+            beam_model: BeamModel::Timoshenko,
+            ..Config::default()
+        };
         let (l0, d, th) = (1.1, 0.6, 0.004);
         let b = one_beam(&cfg, l0, d, 2.0);
         let phi = b.phi[0];
@@ -296,7 +318,10 @@ mod tests {
             let k = b.kinematics(0, xi, xj, turn, turn);
             let r = b.response(0, &k);
             assert!(k.strain.abs() < 1e-14, "{turn}");
-            assert!(k.theta_i.abs() < 1e-12 && k.theta_j.abs() < 1e-12, "{turn}: {k:?}");
+            assert!(
+                k.theta_i.abs() < 1e-12 && k.theta_j.abs() < 1e-12,
+                "{turn}: {k:?}"
+            );
             let scale = cfg.beam_modulus * d;
             assert!(r.axial.abs() < 1e-12 * scale && r.moment_i.abs() < 1e-12 * scale);
             assert!(b.energy(0, &k) < 1e-18 * scale);
@@ -314,11 +339,27 @@ mod tests {
     #[test]
     fn forces_are_minus_gradient_of_energy() {
         for model in [BeamModel::EulerBernoulli, BeamModel::Timoshenko] {
-            let cfg = Config { beam_model: model, ..Config::default() };
+            let cfg = Config {
+                beam_model: model,
+                ..Config::default()
+            };
             let b = one_beam(&cfg, 1.05, 0.55, 0.7);
-            let q0 = [0.01, -0.02, 0.006, b.e0[0].x * 1.05 + 0.015, b.e0[0].y * 1.05 - 0.01, -0.004];
+            let q0 = [
+                0.01,
+                -0.02,
+                0.006,
+                b.e0[0].x * 1.05 + 0.015,
+                b.e0[0].y * 1.05 - 0.01,
+                -0.004,
+            ];
             let state = |q: &[f64; 6]| {
-                b.kinematics(0, DVec2::new(q[0], q[1]), DVec2::new(q[3], q[4]), q[2], q[5])
+                b.kinematics(
+                    0,
+                    DVec2::new(q[0], q[1]),
+                    DVec2::new(q[3], q[4]),
+                    q[2],
+                    q[5],
+                )
             };
             let k = state(&q0);
             let f = generalized_forces(&k, &b.response(0, &k));
@@ -330,7 +371,12 @@ mod tests {
                 let grad = (b.energy(0, &state(&qp)) - b.energy(0, &state(&qm))) / (2.0 * h);
                 // Central differences: error ~ h² U''' ; relative 1e-6 is ample.
                 let scale = f.iter().map(|v| v.abs()).fold(0.0, f64::max);
-                assert!((f[dof] + grad).abs() < 1e-6 * scale, "{model:?} dof {dof}: {} vs {}", f[dof], -grad);
+                assert!(
+                    (f[dof] + grad).abs() < 1e-6 * scale,
+                    "{model:?} dof {dof}: {} vs {}",
+                    f[dof],
+                    -grad
+                );
             }
         }
     }
@@ -343,26 +389,42 @@ mod tests {
         let k = b.kinematics(0, xi, xj, 0.01, -0.003);
         let f = generalized_forces(&k, &b.response(0, &k));
         assert!((f[0] + f[3]).abs() < 1e-6 && (f[1] + f[4]).abs() < 1e-6);
-        let torque = cross(xi, DVec2::new(f[0], f[1])) + cross(xj, DVec2::new(f[3], f[4])) + f[2] + f[5];
+        let torque =
+            cross(xi, DVec2::new(f[0], f[1])) + cross(xj, DVec2::new(f[3], f[4])) + f[2] + f[5];
         assert!(torque.abs() < 1e-9 * f[2].abs(), "{torque}");
     }
 
     fn kin(strain: f64, ti: f64, tj: f64) -> Kinematics {
-        Kinematics { length: 1.0 + strain, axis: DVec2::X, strain, theta_i: ti, theta_j: tj }
+        Kinematics {
+            length: 1.0 + strain,
+            axis: DVec2::X,
+            strain,
+            theta_i: ti,
+            theta_j: tj,
+        }
     }
 
     #[test]
     fn breaking_rule() {
         let cfg = Config::default();
-        assert_eq!(breaks(&kin(0.0301, 0.0, 0.0), &cfg), Some(BreakMode::Stretching));
+        assert_eq!(
+            breaks(&kin(0.0301, 0.0, 0.0), &cfg),
+            Some(BreakMode::Stretching)
+        );
         assert_eq!(breaks(&kin(0.0299, 0.0, 0.0), &cfg), None);
-        assert_eq!(breaks(&kin(0.0, 0.0, -0.0175), &cfg), Some(BreakMode::Bending));
+        assert_eq!(
+            breaks(&kin(0.0, 0.0, -0.0175), &cfg),
+            Some(BreakMode::Bending)
+        );
         assert_eq!(breaks(&kin(0.0, 0.0174, 0.0), &cfg), None);
         // Combined: (0.02/0.03)² + 0.6 = 1.044.
         assert!(breaks(&kin(0.02, 0.6 * cfg.theta_max, 0.0), &cfg).is_some());
         // Compressed and bent past θ_max: reading (a) never, reading (b) bending.
         assert_eq!(breaks(&kin(-0.01, 0.02, 0.0), &cfg), None);
-        let b = Config { compression_breaking: CompressionBreaking::Bending, ..Config::default() };
+        let b = Config {
+            compression_breaking: CompressionBreaking::Bending,
+            ..Config::default()
+        };
         assert_eq!(breaks(&kin(-0.01, 0.02, 0.0), &b), Some(BreakMode::Bending));
         assert_eq!(breaks(&kin(-0.01, 0.01, 0.0), &b), None);
     }

@@ -49,13 +49,23 @@ impl Bodies {
             on_surface: Vec::with_capacity(n),
         };
         for cell in &lat.cells {
-            let rel: Vec<DVec2> = cell.polygon.verts.iter().map(|v| *v - cell.centroid).collect();
-            assert!(rel.len() <= MAX_VERTS, "polygon with {} vertices", rel.len());
+            let rel: Vec<DVec2> = cell
+                .polygon
+                .verts
+                .iter()
+                .map(|v| *v - cell.centroid)
+                .collect();
+            assert!(
+                rel.len() <= MAX_VERTS,
+                "polygon with {} vertices",
+                rel.len()
+            );
             b.mass.push(rho_h * cell.area);
             b.area.push(cell.area);
             b.inertia.push(rho_h * polar_moment(&rel));
             b.radius_eq.push((cell.area / std::f64::consts::PI).sqrt());
-            b.radius_bound.push(rel.iter().map(|v| v.length()).fold(0.0, f64::max));
+            b.radius_bound
+                .push(rel.iter().map(|v| v.length()).fold(0.0, f64::max));
             b.x0.push(cell.centroid);
             b.generator.push(cell.generator);
             b.verts.extend_from_slice(&rel);

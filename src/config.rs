@@ -182,7 +182,11 @@ pub struct ConfigError {
 
 impl fmt::Display for ConfigError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "invalid `{}` = {}: must be {}", self.key, self.value, self.allowed)
+        write!(
+            f,
+            "invalid `{}` = {}: must be {}",
+            self.key, self.value, self.allowed
+        )
     }
 }
 
@@ -206,7 +210,11 @@ impl Config {
             if v.is_finite() && ok {
                 Ok(())
             } else {
-                Err(ConfigError { key: key.into(), value: format!("{v}"), allowed: allowed.into() })
+                Err(ConfigError {
+                    key: key.into(),
+                    value: format!("{v}"),
+                    allowed: allowed.into(),
+                })
             }
         }
         let pos = "a finite number > 0";
@@ -216,28 +224,113 @@ impl Config {
         if let Some(d) = self.duration {
             check("duration", d, d > 0.0, "a finite number of seconds > 0")?;
         }
-        check("min_duration_per_radius", self.min_duration_per_radius, self.min_duration_per_radius >= 0.0, nonneg)?;
-        check("quiet_time", self.quiet_time, self.quiet_time >= 0.0, nonneg)?;
-        check("max_duration", self.max_duration, self.max_duration > 0.0, pos)?;
-        check("time_step", self.time_step, self.time_step > 0.0 && self.time_step < 1e-3, "a finite number of seconds in (0, 1e-3)")?;
+        check(
+            "min_duration_per_radius",
+            self.min_duration_per_radius,
+            self.min_duration_per_radius >= 0.0,
+            nonneg,
+        )?;
+        check(
+            "quiet_time",
+            self.quiet_time,
+            self.quiet_time >= 0.0,
+            nonneg,
+        )?;
+        check(
+            "max_duration",
+            self.max_duration,
+            self.max_duration > 0.0,
+            pos,
+        )?;
+        check(
+            "time_step",
+            self.time_step,
+            self.time_step > 0.0 && self.time_step < 1e-3,
+            "a finite number of seconds in (0, 1e-3)",
+        )?;
         check("density", self.density, self.density > 0.0, pos)?;
         check("thickness", self.thickness, self.thickness > 0.0, pos)?;
-        check("grain_modulus", self.grain_modulus, self.grain_modulus > 0.0, pos)?;
-        check("beam_modulus", self.beam_modulus, self.beam_modulus > 0.0, pos)?;
+        check(
+            "grain_modulus",
+            self.grain_modulus,
+            self.grain_modulus > 0.0,
+            pos,
+        )?;
+        check(
+            "beam_modulus",
+            self.beam_modulus,
+            self.beam_modulus > 0.0,
+            pos,
+        )?;
         check("strain_max", self.strain_max, self.strain_max > 0.0, pos)?;
-        check("theta_max", self.theta_max, self.theta_max > 0.0 && self.theta_max <= std::f64::consts::PI, "an angle in (0, π] rad")?;
-        check("poisson_ratio", self.poisson_ratio, self.poisson_ratio > -1.0 && self.poisson_ratio < 0.5, "in (−1, 0.5)")?;
-        check("shear_coefficient", self.shear_coefficient, self.shear_coefficient > 0.0, pos)?;
+        check(
+            "theta_max",
+            self.theta_max,
+            self.theta_max > 0.0 && self.theta_max <= std::f64::consts::PI,
+            "an angle in (0, π] rad",
+        )?;
+        check(
+            "poisson_ratio",
+            self.poisson_ratio,
+            self.poisson_ratio > -1.0 && self.poisson_ratio < 0.5,
+            "in (−1, 0.5)",
+        )?;
+        check(
+            "shear_coefficient",
+            self.shear_coefficient,
+            self.shear_coefficient > 0.0,
+            pos,
+        )?;
         check("cell_size", self.cell_size, self.cell_size > 0.0, pos)?;
-        check("cell_size", self.cell_size, self.radius / self.cell_size >= 2.0 && self.radius / self.cell_size <= 2000.0, "between radius/2000 and radius/2")?;
-        check("disorder", self.disorder, (0.0..=1.0).contains(&self.disorder), "in [0, 1]")?;
-        check("cut_edge_fraction", self.cut_edge_fraction, self.cut_edge_fraction > 0.0 && self.cut_edge_fraction <= 1.0, "in (0, 1]")?;
-        check("sliver_fraction", self.sliver_fraction, (0.0..1.0).contains(&self.sliver_fraction), "in [0, 1)")?;
-        check("min_side_fraction", self.min_side_fraction, self.min_side_fraction > 0.0 && self.min_side_fraction < 0.1, "in (0, 0.1)")?;
-        check("damping_ratio", self.damping_ratio, self.damping_ratio >= 0.0, nonneg)?;
+        check(
+            "cell_size",
+            self.cell_size,
+            self.radius / self.cell_size >= 2.0 && self.radius / self.cell_size <= 2000.0,
+            "between radius/2000 and radius/2",
+        )?;
+        check(
+            "disorder",
+            self.disorder,
+            (0.0..=1.0).contains(&self.disorder),
+            "in [0, 1]",
+        )?;
+        check(
+            "cut_edge_fraction",
+            self.cut_edge_fraction,
+            self.cut_edge_fraction > 0.0 && self.cut_edge_fraction <= 1.0,
+            "in (0, 1]",
+        )?;
+        check(
+            "sliver_fraction",
+            self.sliver_fraction,
+            (0.0..1.0).contains(&self.sliver_fraction),
+            "in [0, 1)",
+        )?;
+        check(
+            "min_side_fraction",
+            self.min_side_fraction,
+            self.min_side_fraction > 0.0 && self.min_side_fraction < 0.1,
+            "in (0, 0.1)",
+        )?;
+        check(
+            "damping_ratio",
+            self.damping_ratio,
+            self.damping_ratio >= 0.0,
+            nonneg,
+        )?;
         check("friction", self.friction, self.friction >= 0.0, nonneg)?;
-        check("tangential_damping", self.tangential_damping, self.tangential_damping >= 0.0, nonneg)?;
-        check("neighbor_skin", self.neighbor_skin, self.neighbor_skin > 0.0 && self.neighbor_skin <= self.cell_size, "in (0, cell_size] cm")?;
+        check(
+            "tangential_damping",
+            self.tangential_damping,
+            self.tangential_damping >= 0.0,
+            nonneg,
+        )?;
+        check(
+            "neighbor_skin",
+            self.neighbor_skin,
+            self.neighbor_skin > 0.0 && self.neighbor_skin <= self.cell_size,
+            "in (0, cell_size] cm",
+        )?;
         if self.projectile_shells > 10 {
             return Err(ConfigError {
                 key: "projectile_shells".into(),
@@ -281,20 +374,28 @@ mod tests {
 
     #[test]
     fn wrong_type_is_named() {
-        let e = Config::from_toml("radius = \"big\"").unwrap_err().to_string();
+        let e = Config::from_toml("radius = \"big\"")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("radius"), "{e}");
     }
 
     #[test]
     fn negative_radius_is_named() {
-        let c = Config { radius: -1.0, ..Config::default() };
+        let c = Config {
+            radius: -1.0,
+            ..Config::default()
+        };
         assert_eq!(c.validate().unwrap_err().key, "radius");
     }
 
     #[test]
     fn timoshenko_phi_for_hexagon_like_cell() {
         // MODEL §1.5: d/l ≈ 0.58 gives Φ ≈ 1.0 with ν = 0.25, κ = 5/6.
-        let c = Config { beam_model: BeamModel::Timoshenko, ..Config::default() };
+        let c = Config {
+            beam_model: BeamModel::Timoshenko,
+            ..Config::default()
+        };
         let phi = c.beam_phi(0.58, 1.0);
         assert!((phi - 12.0 * 0.58f64.powi(2) / (12.0 * (5.0 / 6.0) / 2.5)).abs() < 1e-12);
         assert!((phi - 1.0).abs() < 0.05, "{phi}");

@@ -69,7 +69,13 @@ pub struct ContactForce {
 impl ContactLaw {
     /// Contact force between `i` and `j`, or `None` without overlap.
     /// `with_friction` is false for bonded pairs under `bonded_contact = "no-friction"`.
-    pub fn force(&self, scratch: &mut OverlapScratch, i: &Body, j: &Body, with_friction: bool) -> Option<ContactForce> {
+    pub fn force(
+        &self,
+        scratch: &mut OverlapScratch,
+        i: &Body,
+        j: &Body,
+        with_friction: bool,
+    ) -> Option<ContactForce> {
         let ov = overlap_with(scratch, i.verts, j.verts, self.touch_tolerance)?;
         if ov.area < self.min_area {
             return None;
@@ -77,7 +83,11 @@ impl ContactLaw {
         let centres = j.x - i.x;
         // Normal ⊥ contact line, pointing from i to j; the line of centres when
         // the contact line is undefined (one polygon inside the other).
-        let mut n = if ov.line_length > 0.0 { ov.normal } else { centres.normalize_or_zero() };
+        let mut n = if ov.line_length > 0.0 {
+            ov.normal
+        } else {
+            centres.normalize_or_zero()
+        };
         if n.dot(centres) < 0.0 {
             n = -n;
         }
@@ -95,7 +105,11 @@ impl ContactLaw {
         let (vn, vt) = (v_rel.dot(n), v_rel.dot(t));
         let m_eff = i.mass * j.mass / (i.mass + j.mass);
         // k_c uses ℓ_c, or the equivalent diameter when the line is undefined.
-        let contact_len = if ov.line_length > 0.0 { ov.line_length } else { l_c };
+        let contact_len = if ov.line_length > 0.0 {
+            ov.line_length
+        } else {
+            l_c
+        };
         let k_c = self.modulus_thickness * contact_len / l_c;
         let gamma_n = 2.0 * self.damping_ratio * (k_c / m_eff).sqrt();
         let f_n = (f_el - gamma_n * m_eff * vn).max(0.0);
@@ -123,21 +137,45 @@ mod tests {
 
     fn square(c: DVec2, s: f64) -> Vec<DVec2> {
         let h = 0.5 * s;
-        vec![c + DVec2::new(-h, -h), c + DVec2::new(h, -h), c + DVec2::new(h, h), c + DVec2::new(-h, h)]
+        vec![
+            c + DVec2::new(-h, -h),
+            c + DVec2::new(h, -h),
+            c + DVec2::new(h, h),
+            c + DVec2::new(-h, h),
+        ]
     }
 
     fn law() -> ContactLaw {
-        ContactLaw { modulus_thickness: 1e10, damping_ratio: 0.1, tangential_damping: 1.0, friction: 0.3, min_area: 1e-12, touch_tolerance: 1e-12 }
+        ContactLaw {
+            modulus_thickness: 1e10,
+            damping_ratio: 0.1,
+            tangential_damping: 1.0,
+            friction: 0.3,
+            min_area: 1e-12,
+            touch_tolerance: 1e-12,
+        }
     }
 
     fn body(verts: &[DVec2], x: DVec2, v: DVec2) -> Body<'_> {
-        Body { verts, x, v, omega: 0.0, mass: 5.0, radius_eq: (1.0 / std::f64::consts::PI).sqrt() }
+        Body {
+            verts,
+            x,
+            v,
+            omega: 0.0,
+            mass: 5.0,
+            radius_eq: (1.0 / std::f64::consts::PI).sqrt(),
+        }
     }
 
     #[test]
     fn shared_edge_gives_no_force() {
         let (a, b) = (square(DVec2::ZERO, 1.0), square(DVec2::new(1.0, 0.0), 1.0));
-        let f = law().force(&mut OverlapScratch::default(), &body(&a, DVec2::ZERO, DVec2::ZERO), &body(&b, DVec2::new(1.0, 0.0), DVec2::ZERO), true);
+        let f = law().force(
+            &mut OverlapScratch::default(),
+            &body(&a, DVec2::ZERO, DVec2::ZERO),
+            &body(&b, DVec2::new(1.0, 0.0), DVec2::ZERO),
+            true,
+        );
         assert!(f.is_none());
     }
 
@@ -145,10 +183,15 @@ mod tests {
     fn static_overlap_of_squares_gives_elastic_force_along_x() {
         // Unit squares overlapping by δ = 0.01 along x: A = 0.01, L_c = r, F = E_p h A / r.
         let d = 0.01;
-        let (a, b) = (square(DVec2::ZERO, 1.0), square(DVec2::new(1.0 - d, 0.0), 1.0));
+        let (a, b) = (
+            square(DVec2::ZERO, 1.0),
+            square(DVec2::new(1.0 - d, 0.0), 1.0),
+        );
         let bi = body(&a, DVec2::ZERO, DVec2::ZERO);
         let bj = body(&b, DVec2::new(1.0 - d, 0.0), DVec2::ZERO);
-        let f = law().force(&mut OverlapScratch::default(), &bi, &bj, true).unwrap();
+        let f = law()
+            .force(&mut OverlapScratch::default(), &bi, &bj, true)
+            .unwrap();
         let expect = 1e10 * d / bi.radius_eq;
         assert!((f.force_on_j.x - expect).abs() < 1e-9 * expect);
         assert!(f.force_on_j.y.abs() < 1e-9 * expect);
@@ -159,12 +202,19 @@ mod tests {
     #[test]
     fn damping_opposes_approach_and_friction_opposes_sliding() {
         let d = 0.01;
-        let (a, b) = (square(DVec2::ZERO, 1.0), square(DVec2::new(1.0 - d, 0.0), 1.0));
+        let (a, b) = (
+            square(DVec2::ZERO, 1.0),
+            square(DVec2::new(1.0 - d, 0.0), 1.0),
+        );
         let bi = body(&a, DVec2::ZERO, DVec2::ZERO);
         let approach = body(&b, DVec2::new(1.0 - d, 0.0), DVec2::new(-10.0, 5.0));
         let still = body(&b, DVec2::new(1.0 - d, 0.0), DVec2::ZERO);
-        let fa = law().force(&mut OverlapScratch::default(), &bi, &approach, true).unwrap();
-        let fs = law().force(&mut OverlapScratch::default(), &bi, &still, true).unwrap();
+        let fa = law()
+            .force(&mut OverlapScratch::default(), &bi, &approach, true)
+            .unwrap();
+        let fs = law()
+            .force(&mut OverlapScratch::default(), &bi, &still, true)
+            .unwrap();
         assert!(fa.force_on_j.x > fs.force_on_j.x);
         assert!(fa.force_on_j.y < 0.0, "friction must oppose v_t > 0");
         assert!(fa.power_dissipative < 0.0);

@@ -15,7 +15,10 @@ pub struct UnionFind {
 impl UnionFind {
     /// `n` singletons.
     pub fn new(n: usize) -> Self {
-        UnionFind { parent: (0..n as u32).collect(), size: vec![1; n] }
+        UnionFind {
+            parent: (0..n as u32).collect(),
+            size: vec![1; n],
+        }
     }
 
     /// Representative of `x`'s set.
@@ -90,12 +93,26 @@ pub fn find_fragments(
             let cv = polygons.iter().map(|&k| v[k] * mass[k]).sum::<DVec2>() / m;
             let internal = polygons
                 .iter()
-                .map(|&k| 0.5 * mass[k] * (v[k] - cv).length_squared() + 0.5 * inertia[k] * omega[k] * omega[k])
+                .map(|&k| {
+                    0.5 * mass[k] * (v[k] - cv).length_squared()
+                        + 0.5 * inertia[k] * omega[k] * omega[k]
+                })
                 .sum();
-            Fragment { polygons, mass: m, x: cx, v: cv, kinetic_energy: 0.5 * m * cv.length_squared(), internal_kinetic_energy: internal }
+            Fragment {
+                polygons,
+                mass: m,
+                x: cx,
+                v: cv,
+                kinetic_energy: 0.5 * m * cv.length_squared(),
+                internal_kinetic_energy: internal,
+            }
         })
         .collect();
-    frags.sort_by(|a, b| b.mass.total_cmp(&a.mass).then(a.polygons[0].cmp(&b.polygons[0])));
+    frags.sort_by(|a, b| {
+        b.mass
+            .total_cmp(&a.mass)
+            .then(a.polygons[0].cmp(&b.polygons[0]))
+    });
     let mut id = vec![0; n];
     for (f, frag) in frags.iter().enumerate() {
         for &k in &frag.polygons {
@@ -120,11 +137,24 @@ mod tests {
     fn components_masses_and_velocities() {
         let mass = [1.0, 2.0, 3.0, 4.0, 5.0];
         let inertia = [0.0; 5];
-        let x = [DVec2::ZERO, DVec2::X, DVec2::Y, DVec2::ONE, DVec2::splat(3.0)];
+        let x = [
+            DVec2::ZERO,
+            DVec2::X,
+            DVec2::Y,
+            DVec2::ONE,
+            DVec2::splat(3.0),
+        ];
         let v = [DVec2::X, DVec2::ZERO, DVec2::ZERO, DVec2::Y, DVec2::ZERO];
         let omega = [0.0; 5];
         // Chains 0–1 and 2–3; 4 alone.
-        let (f, id) = find_fragments(&mass, &inertia, &x, &v, &omega, [(0, 1), (3, 2)].into_iter());
+        let (f, id) = find_fragments(
+            &mass,
+            &inertia,
+            &x,
+            &v,
+            &omega,
+            [(0, 1), (3, 2)].into_iter(),
+        );
         assert_eq!(f.len(), 3);
         assert_eq!(f[0].polygons, vec![2, 3]);
         assert_eq!(f[0].mass, 7.0);
@@ -135,7 +165,10 @@ mod tests {
         assert_eq!(id, vec![2, 2, 0, 0, 1]);
         // Total kinetic energy = translational + internal.
         let total: f64 = (0..5).map(|k| 0.5 * mass[k] * v[k].length_squared()).sum();
-        let split: f64 = f.iter().map(|f| f.kinetic_energy + f.internal_kinetic_energy).sum();
+        let split: f64 = f
+            .iter()
+            .map(|f| f.kinetic_energy + f.internal_kinetic_energy)
+            .sum();
         assert!((total - split).abs() < 1e-14);
         assert_eq!(moments(&[7.0, 5.0, 3.0]), (8.0, 34.0));
     }

@@ -98,7 +98,13 @@ impl LabeledPolygon {
         let mut labels = Vec::with_capacity(m + 1);
         for k in 0..m {
             let k1 = (k + 1) % m;
-            let (a, b, da, db, l) = (self.verts[k], self.verts[k1], dist[k], dist[k1], self.labels[k]);
+            let (a, b, da, db, l) = (
+                self.verts[k],
+                self.verts[k1],
+                dist[k],
+                dist[k1],
+                self.labels[k],
+            );
             let ain = da <= 0.0;
             let bin = db <= 0.0;
             if ain {
@@ -179,8 +185,16 @@ pub struct OverlapScratch {
 
 impl Default for OverlapScratch {
     fn default() -> Self {
-        let c = Clipped { v: [DVec2::ZERO; BUF], own: [false; BUF], n: 0 };
-        OverlapScratch { cur: c.clone(), next: c, side: [0.0; BUF] }
+        let c = Clipped {
+            v: [DVec2::ZERO; BUF],
+            own: [false; BUF],
+            n: 0,
+        };
+        OverlapScratch {
+            cur: c.clone(),
+            next: c,
+            side: [0.0; BUF],
+        }
     }
 }
 
@@ -203,7 +217,12 @@ pub fn overlap(a: &[DVec2], b: &[DVec2], tol: f64) -> Option<Overlap> {
 /// edge line of `b` that `a` crosses by at most `tol` (cm). Clipping starts at
 /// the edge of `b` nearest to `a`, which is the separating one for most
 /// disjoint neighbours, so those cost one pass over `a`.
-pub fn overlap_with(scratch: &mut OverlapScratch, a: &[DVec2], b: &[DVec2], tol: f64) -> Option<Overlap> {
+pub fn overlap_with(
+    scratch: &mut OverlapScratch,
+    a: &[DVec2],
+    b: &[DVec2],
+    tol: f64,
+) -> Option<Overlap> {
     debug_assert!(a.len() <= MAX_VERTS && b.len() <= MAX_VERTS);
     let nb = b.len();
     let a_mean = a.iter().copied().sum::<DVec2>() / a.len() as f64;
@@ -296,14 +315,22 @@ pub fn overlap_with(scratch: &mut OverlapScratch, a: &[DVec2], b: &[DVec2], tol:
             normal = DVec2::new(t.y, -t.x);
         }
     }
-    Some(Overlap { area, centroid, normal, line_length })
+    Some(Overlap {
+        area,
+        centroid,
+        normal,
+        line_length,
+    })
 }
 
 /// Rotation of body-frame vertices by the angle whose cosine and sine are given,
 /// then translation by `x`: `x_k = R(φ) x_k^body + X`.
 #[inline]
 pub fn to_world(body: DVec2, cos: f64, sin: f64, x: DVec2) -> DVec2 {
-    DVec2::new(cos * body.x - sin * body.y + x.x, sin * body.x + cos * body.y + x.y)
+    DVec2::new(
+        cos * body.x - sin * body.y + x.x,
+        sin * body.x + cos * body.y + x.y,
+    )
 }
 
 #[cfg(test)]
@@ -370,7 +397,11 @@ mod tests {
         assert!(close(a, 1.5 * 3f64.sqrt() * s * s, 1e-14));
         assert!(g.distance(c) < 1e-13);
         let rel: Vec<_> = p.iter().map(|v| *v - g).collect();
-        assert!(close(polar_moment(&rel), 5.0 * 3f64.sqrt() * s.powi(4) / 8.0, 1e-13));
+        assert!(close(
+            polar_moment(&rel),
+            5.0 * 3f64.sqrt() * s.powi(4) / 8.0,
+            1e-13
+        ));
     }
 
     #[test]
@@ -383,7 +414,11 @@ mod tests {
         assert!(close(o.area, 0.42, 1e-14));
         assert!(o.centroid.distance(DVec2::new(0.15, 0.2)) < 1e-14);
         // The contact line joins (0.5, −0.1) and (−0.2, 0.5).
-        assert!(close(o.line_length, (0.7f64 * 0.7 + 0.6 * 0.6).sqrt(), 1e-14));
+        assert!(close(
+            o.line_length,
+            (0.7f64 * 0.7 + 0.6 * 0.6).sqrt(),
+            1e-14
+        ));
     }
 
     #[test]
@@ -427,12 +462,21 @@ mod tests {
 
     fn arb_convex() -> impl Strategy<Value = Vec<DVec2>> {
         // Random convex polygon: sorted random angles on a circle of random radius.
-        (3usize..10, 0.3f64..2.0, prop::collection::vec(0.0f64..1.0, 10), -1.0f64..1.0, -1.0f64..1.0)
+        (
+            3usize..10,
+            0.3f64..2.0,
+            prop::collection::vec(0.0f64..1.0, 10),
+            -1.0f64..1.0,
+            -1.0f64..1.0,
+        )
             .prop_map(|(n, r, u, cx, cy)| {
                 let mut ang: Vec<f64> = u[..n].iter().map(|x| x * std::f64::consts::TAU).collect();
                 ang.sort_by(|a, b| a.partial_cmp(b).unwrap());
                 ang.dedup_by(|a, b| (*a - *b).abs() < 0.05);
-                let mut p: Vec<DVec2> = ang.iter().map(|a| DVec2::new(cx + r * a.cos(), cy + r * a.sin())).collect();
+                let mut p: Vec<DVec2> = ang
+                    .iter()
+                    .map(|a| DVec2::new(cx + r * a.cos(), cy + r * a.sin()))
+                    .collect();
                 if p.len() < 3 {
                     p = regular(3, r, 0.0, DVec2::new(cx, cy));
                 }
@@ -456,13 +500,13 @@ mod tests {
             let scale = 1e-12 * (1.0 + t.length()) * 10.0;
             prop_assert!((area(ab) - area(ba)).abs() <= scale);
             prop_assert!((area(ab) - area(moved)).abs() <= scale);
-            if let (Some(o1), Some(o2), Some(o3)) = (ab, ba, moved) {
-                if o1.area > 1e-6 {
-                    prop_assert!(o1.centroid.distance(o2.centroid) <= 1e-9);
-                    let expect = to_world(o1.centroid, c, s, t);
-                    prop_assert!(expect.distance(o3.centroid) <= 1e-9 * (1.0 + t.length()));
-                    prop_assert!((o1.line_length - o3.line_length).abs() <= 1e-9 * (1.0 + t.length()));
-                }
+            if let (Some(o1), Some(o2), Some(o3)) = (ab, ba, moved)
+                && o1.area > 1e-6
+            {
+                prop_assert!(o1.centroid.distance(o2.centroid) <= 1e-9);
+                let expect = to_world(o1.centroid, c, s, t);
+                prop_assert!(expect.distance(o3.centroid) <= 1e-9 * (1.0 + t.length()));
+                prop_assert!((o1.line_length - o3.line_length).abs() <= 1e-9 * (1.0 + t.length()));
             }
         }
     }

@@ -31,14 +31,20 @@ pub fn projectile_polygons(bodies: &Bodies, beams: &Beams, cfg: &Config) -> Vec<
         next.sort_unstable();
         shell = next;
     }
-    let mut all: Vec<usize> = (0..bodies.len()).filter(|&k| member[k] && k != centre).collect();
+    let mut all: Vec<usize> = (0..bodies.len())
+        .filter(|&k| member[k] && k != centre)
+        .collect();
     all.insert(0, centre);
     all
 }
 
 /// Initial velocities (cm/s) of all polygons: v₀ along −x (or towards the disc
 /// centre) for the projectile, zero elsewhere. Returns them with v₀ and M_p (g).
-pub fn initial_velocities(bodies: &Bodies, projectile: &[usize], cfg: &Config) -> (Vec<DVec2>, f64, f64) {
+pub fn initial_velocities(
+    bodies: &Bodies,
+    projectile: &[usize],
+    cfg: &Config,
+) -> (Vec<DVec2>, f64, f64) {
     let mass: f64 = projectile.iter().map(|&k| bodies.mass[k]).sum();
     let v0 = (2.0 * cfg.energy / mass).sqrt();
     let mut v = vec![DVec2::ZERO; bodies.len()];

@@ -4,9 +4,23 @@
 
 /// Corrector coefficients for forces that depend on velocity (damping,
 /// friction): c0 = 3/16, then 251/360, 1, 11/18, 1/6, 1/60 [SRC:6,7].
-pub const GEAR_VELOCITY_DEPENDENT: [f64; 6] = [3.0 / 16.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0];
+pub const GEAR_VELOCITY_DEPENDENT: [f64; 6] = [
+    3.0 / 16.0,
+    251.0 / 360.0,
+    1.0,
+    11.0 / 18.0,
+    1.0 / 6.0,
+    1.0 / 60.0,
+];
 /// Corrector coefficients for position-only forces: c0 = 3/20.
-pub const GEAR_POSITION_ONLY: [f64; 6] = [3.0 / 20.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0];
+pub const GEAR_POSITION_ONLY: [f64; 6] = [
+    3.0 / 20.0,
+    251.0 / 360.0,
+    1.0,
+    11.0 / 18.0,
+    1.0 / 6.0,
+    1.0 / 60.0,
+];
 
 /// Gear state: `r[k][d]` is the k-th time derivative (unscaled) of DOF d.
 #[derive(Clone, Debug)]
@@ -28,7 +42,12 @@ impl Gear {
     pub fn new(x: Vec<f64>, v: Vec<f64>, inv_mass: Vec<f64>, dt: f64, c: [f64; 6]) -> Gear {
         let n = x.len();
         assert!(v.len() == n && inv_mass.len() == n);
-        Gear { r: [x, v, vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]], inv_mass, dt, c }
+        Gear {
+            r: [x, v, vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            inv_mass,
+            dt,
+            c,
+        }
     }
 
     /// Number of degrees of freedom.
@@ -51,7 +70,12 @@ impl Gear {
     /// Predictor: Taylor series of every derivative to 5th order.
     pub fn predict(&mut self) {
         let dt = self.dt;
-        let (c2, c3, c4, c5) = (dt * dt / 2.0, dt.powi(3) / 6.0, dt.powi(4) / 24.0, dt.powi(5) / 120.0);
+        let (c2, c3, c4, c5) = (
+            dt * dt / 2.0,
+            dt.powi(3) / 6.0,
+            dt.powi(4) / 24.0,
+            dt.powi(5) / 120.0,
+        );
         let [r0, r1, r2, r3, r4, r5] = &mut self.r;
         for d in 0..r0.len() {
             let (a1, a2, a3, a4, a5) = (r1[d], r2[d], r3[d], r4[d], r5[d]);
@@ -120,7 +144,7 @@ mod tests {
         let err = oscillator_error(1000, 100);
         eprintln!("max error over 1e5 steps: {err:e}");
         // Measured 1.7e-12; phase error grows linearly, so 1e-10 leaves room
-        // for round-off without hiding a lower-order scheme (which gives > 1e-8).
+        // for round-off; a fourth-order scheme would give ~(2π/1000)⁴ per radian, ~1e-6 here.
         assert!(err < 1e-10, "max error {err}");
     }
 
@@ -134,7 +158,10 @@ mod tests {
         let p2 = (e2 / e3).log2();
         eprintln!("observed orders {p1:.2} {p2:.2}");
         // The scheme is fifth order; on this linear problem it shows 6.0.
-        assert!(p1 > 4.8 && p2 > 4.8, "orders {p1} {p2} (errors {e1} {e2} {e3})");
+        assert!(
+            p1 > 4.8 && p2 > 4.8,
+            "orders {p1} {p2} (errors {e1} {e2} {e3})"
+        );
     }
 
     #[test]
@@ -156,7 +183,8 @@ mod tests {
             let f = -omega * omega * g.r[0][0] - 2.0 * zeta * omega * g.r[1][0];
             g.correct(&[f]);
             let t = s as f64 * dt;
-            let exact = (-zeta * omega * t).exp() * ((wd * t).cos() + zeta * omega / wd * (wd * t).sin());
+            let exact =
+                (-zeta * omega * t).exp() * ((wd * t).cos() + zeta * omega / wd * (wd * t).sin());
             err = err.max((g.r[0][0] - exact).abs());
         }
         eprintln!("damped oscillator max error {err:e}");

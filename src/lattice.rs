@@ -78,7 +78,8 @@ fn stencil() -> impl Iterator<Item = (i64, i64)> {
 /// The regular N_c-gon inscribed in the circle of radius R, N_c = ⌈2πR/(f a)⌉
 /// so that every edge is at most f·a long (f = `cut_edge_fraction`).
 pub fn surface_polygon(cfg: &Config) -> Vec<DVec2> {
-    let nc = (std::f64::consts::TAU * cfg.radius / (cfg.cut_edge_fraction * cfg.cell_size)).ceil() as usize;
+    let nc = (std::f64::consts::TAU * cfg.radius / (cfg.cut_edge_fraction * cfg.cell_size)).ceil()
+        as usize;
     let nc = nc.max(8);
     (0..nc)
         .map(|k| {
@@ -127,7 +128,11 @@ impl Lattice {
                 let u = rng.uniform();
                 let w = rng.uniform();
                 sites.push(
-                    origin + DVec2::new(i as f64 + 0.5 + xi * (u - 0.5), j as f64 + 0.5 + xi * (w - 0.5)) * a,
+                    origin
+                        + DVec2::new(
+                            i as f64 + 0.5 + xi * (u - 0.5),
+                            j as f64 + 0.5 + xi * (w - 0.5),
+                        ) * a,
                 );
             }
         }
@@ -175,7 +180,12 @@ impl Lattice {
                     continue;
                 }
                 cell_of_site[s] = cells.len() as u32;
-                cells.push(Cell { generator: sites[s], polygon: poly.clone(), area, centroid });
+                cells.push(Cell {
+                    generator: sites[s],
+                    polygon: poly.clone(),
+                    area,
+                    centroid,
+                });
             }
         }
         for cell in &mut cells {
@@ -198,12 +208,24 @@ impl Lattice {
                 }
                 if cells[j as usize].polygon.labels.contains(&(i as u32)) {
                     let (pa, pb) = (cell.polygon.verts[k], cell.polygon.verts[(k + 1) % m]);
-                    sides.push(Side { i, j: j as usize, a: pa, b: pb });
+                    sides.push(Side {
+                        i,
+                        j: j as usize,
+                        a: pa,
+                        b: pb,
+                    });
                 }
             }
         }
         sides.sort_by_key(|s| (s.i, s.j));
-        Lattice { cells, sides, center: DVec2::ZERO, surface, discarded_area, discarded }
+        Lattice {
+            cells,
+            sides,
+            center: DVec2::ZERO,
+            surface,
+            discarded_area,
+            discarded,
+        }
     }
 
     /// Indices of the cells sharing a side with each cell.
@@ -223,7 +245,11 @@ mod tests {
     use crate::geometry::{area, overlap};
 
     fn cfg(radius: f64, seed: u64) -> Config {
-        Config { radius, seed, ..Config::default() }
+        Config {
+            radius,
+            seed,
+            ..Config::default()
+        }
     }
 
     #[test]
@@ -232,12 +258,16 @@ mod tests {
         let lat = Lattice::generate(&c);
         let total: f64 = lat.cells.iter().map(|c| c.area).sum::<f64>() + lat.discarded_area;
         let target = area(&lat.surface);
-        assert!(((total - target) / target).abs() < 1e-9, "{total} vs {target}");
+        assert!(
+            ((total - target) / target).abs() < 1e-9,
+            "{total} vs {target}"
+        );
         // No two cells overlap (beyond round-off on shared sides).
         for (i, a) in lat.cells.iter().enumerate() {
             for b in &lat.cells[i + 1..] {
                 if a.centroid.distance(b.centroid) < 4.0 {
-                    let ov = overlap(&a.polygon.verts, &b.polygon.verts, 0.0).map_or(0.0, |o| o.area);
+                    let ov =
+                        overlap(&a.polygon.verts, &b.polygon.verts, 0.0).map_or(0.0, |o| o.area);
                     assert!(ov < 1e-12, "overlap {ov}");
                 }
             }
@@ -254,7 +284,14 @@ mod tests {
                 // Random convex combination of the vertices: a point in the cell.
                 let w: Vec<f64> = cell.polygon.verts.iter().map(|_| rng.uniform()).collect();
                 let s: f64 = w.iter().sum();
-                let p = cell.polygon.verts.iter().zip(&w).map(|(v, w)| *v * *w).sum::<DVec2>() / s;
+                let p = cell
+                    .polygon
+                    .verts
+                    .iter()
+                    .zip(&w)
+                    .map(|(v, w)| *v * *w)
+                    .sum::<DVec2>()
+                    / s;
                 let d = p.distance(cell.generator);
                 for other in &lat.cells {
                     assert!(d <= p.distance(other.generator) + 1e-12);
@@ -335,7 +372,12 @@ mod tests {
         let c = cfg(20.0, 1);
         let lat = Lattice::generate(&c);
         // Interior cells have mean area a² (one site per square).
-        let interior: Vec<f64> = lat.cells.iter().filter(|c| !c.on_surface()).map(|c| c.area).collect();
+        let interior: Vec<f64> = lat
+            .cells
+            .iter()
+            .filter(|c| !c.on_surface())
+            .map(|c| c.area)
+            .collect();
         let mean = interior.iter().sum::<f64>() / interior.len() as f64;
         assert!((mean - 1.0).abs() < 0.02, "mean interior area {mean}");
         // MODEL §5.10: m_tot ≈ ρπR²h ≈ 6.28 kg; slivers take well under 1%.
@@ -344,7 +386,10 @@ mod tests {
         assert!((kept / disc - 1.0).abs() < 0.005, "{kept} vs {disc}");
         // N ≈ πR²/a² plus the partial cells of the surface.
         let n = lat.cells.len() as f64;
-        assert!(n > 1257.0 && n < 1257.0 + 2.0 * std::f64::consts::PI * 20.0, "{n}");
+        assert!(
+            n > 1257.0 && n < 1257.0 + 2.0 * std::f64::consts::PI * 20.0,
+            "{n}"
+        );
     }
 
     #[test]

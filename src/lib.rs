@@ -16,6 +16,9 @@
 //! predict → world vertices → neighbour list → beam forces → contact forces →
 //! correct → breaking → energy ledger. The physics is `MODEL.md`.
 #![warn(missing_docs)]
+// Arrays per property are indexed in parallel by polygon or beam id: an index
+// loop says that more plainly than zipped iterators.
+#![allow(clippy::needless_range_loop)]
 
 pub mod beam;
 pub mod bodies;

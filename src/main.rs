@@ -11,7 +11,11 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 #[derive(Parser)]
-#[command(name = "brittle", version, about = "Fragmentation of a brittle disc by a projectile: 2D polygon–beam DEM (Behera, Kun, McNamara, Herrmann). Units: cgs.")]
+#[command(
+    name = "brittle",
+    version,
+    about = "Fragmentation of a brittle disc by a projectile: 2D polygon–beam DEM (Behera, Kun, McNamara, Herrmann). Units: cgs."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -61,8 +65,12 @@ struct Usage(String);
 fn resolve(args: &RunArgs) -> Result<Config, Usage> {
     let mut cfg = match &args.config {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| Usage(format!("invalid `--config` = {}: must be a readable TOML file ({e})", path.display())))?;
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                Usage(format!(
+                    "invalid `--config` = {}: must be a readable TOML file ({e})",
+                    path.display()
+                ))
+            })?;
             Config::from_toml(&text).map_err(|e| Usage(format!("in {}: {e}", path.display())))?
         }
         None => Config::default(),
@@ -98,7 +106,10 @@ fn resolve(args: &RunArgs) -> Result<Config, Usage> {
             k @ ("radius" | "energy" | "seed" | "duration") => format!(" (--{k})"),
             _ => String::new(),
         };
-        Usage(format!("invalid `{}`{flag} = {}: must be {}", e.key, e.value, e.allowed))
+        Usage(format!(
+            "invalid `{}`{flag} = {}: must be {}",
+            e.key, e.value, e.allowed
+        ))
     })?;
     Ok(cfg)
 }
@@ -106,9 +117,11 @@ fn resolve(args: &RunArgs) -> Result<Config, Usage> {
 fn progress_bar(total_steps: u64) -> ProgressBar {
     let bar = ProgressBar::new(total_steps);
     bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {percent:>3}% {msg} (eta {eta})")
-            .expect("valid template")
-            .progress_chars("=> "),
+        ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:30}] {percent:>3}% {msg} (eta {eta})",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
     );
     bar
 }
@@ -126,7 +139,11 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
         return Ok(());
     }
     let out = args.out.clone().unwrap_or_else(|| default_out(&cfg));
-    let planned = (cfg.duration.unwrap_or(cfg.min_duration_per_radius * cfg.radius) / cfg.time_step).round() as u64;
+    let planned = (cfg
+        .duration
+        .unwrap_or(cfg.min_duration_per_radius * cfg.radius)
+        / cfg.time_step)
+        .round() as u64;
     let bar = progress_bar(planned.max(1));
     let start = Instant::now();
     let mut report = |sim: &Simulation| {
@@ -135,21 +152,39 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
         }
         bar.set_position(sim.steps);
         let rate = sim.steps as f64 / start.elapsed().as_secs_f64().max(1e-9);
-        bar.set_message(format!("t = {:.3} ms, {} broken, {:.0} steps/s", sim.time * 1e3, sim.breaks.len(), rate));
+        bar.set_message(format!(
+            "t = {:.3} ms, {} broken, {:.0} steps/s",
+            sim.time * 1e3,
+            sim.breaks.len(),
+            rate
+        ));
     };
     let summary = run(&cfg, &out, args.force, &mut report);
     bar.finish_and_clear();
     let s = summary?;
     let mt = s.total_mass;
     println!("run folder      {}", out.display());
-    println!("polygons        {} ({} beams, {} broken)", s.n_polygons, s.n_beams, s.n_broken);
+    println!(
+        "polygons        {} ({} beams, {} broken)",
+        s.n_polygons, s.n_beams, s.n_broken
+    );
     println!("fragments       {}", s.n_fragments);
     println!("m_max/m_tot     {:.4}", s.m_max / mt);
     println!("m_2/m_tot       {:.4}", s.m_second / mt);
     println!("E_d/E_0         {:.4}", s.cracking_energy / s.energy);
-    println!("energy error    {:.2e} of E_0", s.energy_balance.error / s.energy);
-    println!("simulated       {:.2} ms in {} steps", s.duration * 1e3, s.steps);
-    println!("wall time       {:.1} s ({:.2e} polygon-steps/s)", s.wall_seconds, s.polygon_steps_per_second);
+    println!(
+        "energy error    {:.2e} of E_0",
+        s.energy_balance.error / s.energy
+    );
+    println!(
+        "simulated       {:.2} ms in {} steps",
+        s.duration * 1e3,
+        s.steps
+    );
+    println!(
+        "wall time       {:.1} s ({:.2e} polygon-steps/s)",
+        s.wall_seconds, s.polygon_steps_per_second
+    );
     Ok(())
 }
 

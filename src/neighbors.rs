@@ -26,7 +26,10 @@ pub struct NeighborList {
 impl NeighborList {
     /// A list with skin `skin` (cm); build it with [`NeighborList::update`].
     pub fn new(skin: f64) -> Self {
-        NeighborList { skin, ..Default::default() }
+        NeighborList {
+            skin,
+            ..Default::default()
+        }
     }
 
     /// Rebuild if any polygon moved more than skin/2 since the last build (or it
@@ -34,7 +37,10 @@ impl NeighborList {
     pub fn update(&mut self, pos: &[DVec2], radius: &[f64]) -> bool {
         let half = 0.5 * self.skin;
         let stale = self.anchor.len() != pos.len()
-            || pos.iter().zip(&self.anchor).any(|(p, a)| p.distance_squared(*a) > half * half);
+            || pos
+                .iter()
+                .zip(&self.anchor)
+                .any(|(p, a)| p.distance_squared(*a) > half * half);
         if stale {
             self.build(pos, radius);
         }
@@ -63,7 +69,9 @@ impl NeighborList {
         let mut side = reach;
         let max_cells = (4 * n).max(16) as f64;
         if (extent.x / side + 1.0) * (extent.y / side + 1.0) > max_cells {
-            side = ((extent.x + side) * (extent.y + side) / max_cells).sqrt().max(reach);
+            side = ((extent.x + side) * (extent.y + side) / max_cells)
+                .sqrt()
+                .max(reach);
         }
         let nx = (extent.x / side) as usize + 1;
         let ny = (extent.y / side) as usize + 1;
@@ -99,7 +107,9 @@ impl NeighborList {
             for gy in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
                 for gx in cx.saturating_sub(1)..=(cx + 1).min(nx - 1) {
                     let c = gy * nx + gx;
-                    for &j in &self.cell_items[self.cell_start[c] as usize..self.cell_start[c + 1] as usize] {
+                    for &j in &self.cell_items
+                        [self.cell_start[c] as usize..self.cell_start[c + 1] as usize]
+                    {
                         let j = j as usize;
                         if j <= i {
                             continue;
@@ -125,7 +135,9 @@ mod tests {
     fn matches_brute_force() {
         let mut rng = Stream::new(3, Purpose::DiscOffset);
         let n = 500;
-        let pos: Vec<DVec2> = (0..n).map(|_| DVec2::new(rng.uniform() * 30.0, rng.uniform() * 20.0)).collect();
+        let pos: Vec<DVec2> = (0..n)
+            .map(|_| DVec2::new(rng.uniform() * 30.0, rng.uniform() * 20.0))
+            .collect();
         let rad: Vec<f64> = (0..n).map(|_| 0.3 + 0.5 * rng.uniform()).collect();
         let mut nl = NeighborList::new(0.1);
         nl.update(&pos, &rad);
@@ -143,7 +155,11 @@ mod tests {
         let mut pos2 = pos.clone();
         pos2[7] = DVec2::new(1e5, -3e4);
         nl.update(&pos2, &rad);
-        let brute2: Vec<_> = brute.iter().copied().filter(|&(i, j)| i != 7 && j != 7).collect();
+        let brute2: Vec<_> = brute
+            .iter()
+            .copied()
+            .filter(|&(i, j)| i != 7 && j != 7)
+            .collect();
         assert_eq!(nl.pairs, brute2);
     }
 

@@ -68,7 +68,11 @@ mod tests {
 
     /// First outputs for (seed 1, lattice points), computed independently by a
     /// 20-line Python implementation of SplitMix64 and the reference xoshiro256++.
-    const PINNED: [u64; 3] = [5541870173357708063, 2487830478198815889, 14145361414991495843];
+    const PINNED: [u64; 3] = [
+        5541870173357708063,
+        2487830478198815889,
+        14145361414991495843,
+    ];
 
     #[test]
     fn streams_differ_by_seed_and_purpose() {

@@ -32,31 +32,61 @@ pub const REPORT_EVERY: u64 = 500;
 
 /// The default run folder for a configuration: `runs/R<radius>_E<energy>_seed<seed>`.
 pub fn default_out(cfg: &Config) -> PathBuf {
-    PathBuf::from("runs").join(format!("R{}_E{:e}_seed{}", cfg.radius, cfg.energy, cfg.seed))
+    PathBuf::from("runs").join(format!(
+        "R{}_E{:e}_seed{}",
+        cfg.radius, cfg.energy, cfg.seed
+    ))
 }
 
 fn out_error(out: &Path, allowed: &str) -> RunError {
-    RunError::Usage(ConfigError { key: "--out".into(), value: out.display().to_string(), allowed: allowed.into() })
+    RunError::Usage(ConfigError {
+        key: "--out".into(),
+        value: out.display().to_string(),
+        allowed: allowed.into(),
+    })
 }
 
 /// Run `cfg` and write its folder to `out`. An existing `out` is refused
 /// unless `force`. `progress` is called every [`REPORT_EVERY`] steps.
-pub fn run(cfg: &Config, out: &Path, force: bool, progress: &mut dyn FnMut(&Simulation)) -> Result<Summary, RunError> {
+pub fn run(
+    cfg: &Config,
+    out: &Path,
+    force: bool,
+    progress: &mut dyn FnMut(&Simulation),
+) -> Result<Summary, RunError> {
     cfg.validate()?;
     if out.exists() && !force {
-        return Err(out_error(out, "a path that does not exist yet (or pass --force to replace it)"));
+        return Err(out_error(
+            out,
+            "a path that does not exist yet (or pass --force to replace it)",
+        ));
     }
-    let name = out.file_name().ok_or_else(|| out_error(out, "a folder path with a final name"))?;
-    let parent = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let tmp = parent.join(format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id()));
+    let name = out
+        .file_name()
+        .ok_or_else(|| out_error(out, "a folder path with a final name"))?;
+    let parent = out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let tmp = parent.join(format!(
+        ".{}.tmp-{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
     std::fs::create_dir_all(parent)
         .and_then(|_| std::fs::create_dir(&tmp))
         .map_err(|e| out_error(out, &format!("a writable location ({e})")))?;
     let result = simulate_into(cfg, &tmp, progress).and_then(|summary| {
         if out.exists() {
-            std::fs::remove_dir_all(out).map_err(|source| RunError::Io { path: out.into(), source })?;
+            std::fs::remove_dir_all(out).map_err(|source| RunError::Io {
+                path: out.into(),
+                source,
+            })?;
         }
-        std::fs::rename(&tmp, out).map_err(|source| RunError::Io { path: out.into(), source })?;
+        std::fs::rename(&tmp, out).map_err(|source| RunError::Io {
+            path: out.into(),
+            source,
+        })?;
         Ok(summary)
     });
     if result.is_err() {
@@ -66,17 +96,24 @@ pub fn run(cfg: &Config, out: &Path, force: bool, progress: &mut dyn FnMut(&Simu
 }
 
 /// Simulate `cfg` to its end and write the run's files into the existing `dir`.
-pub fn simulate_into(cfg: &Config, dir: &Path, progress: &mut dyn FnMut(&Simulation)) -> Result<Summary, RunError> {
+pub fn simulate_into(
+    cfg: &Config,
+    dir: &Path,
+    progress: &mut dyn FnMut(&Simulation),
+) -> Result<Summary, RunError> {
     let mut sim = Simulation::new(cfg)?;
     let start = Instant::now();
     while !sim.finished() {
         sim.step();
-        if sim.steps % REPORT_EVERY == 0 {
+        if sim.steps.is_multiple_of(REPORT_EVERY) {
             sim.check_finite()?;
             progress(&sim);
         }
     }
     sim.check_finite()?;
     let wall = start.elapsed().as_secs_f64();
-    write_run(dir, &sim, wall).map_err(|source| RunError::Io { path: dir.into(), source })
+    write_run(dir, &sim, wall).map_err(|source| RunError::Io {
+        path: dir.into(),
+        source,
+    })
 }

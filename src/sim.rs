@@ -2,7 +2,7 @@
 //! predict → world vertices → neighbours (rebuilt past the skin) → beam forces →
 //! contact forces → correct → breaking → energy ledger.
 
-use crate::beam::{BreakMode, Beams, breaks};
+use crate::beam::{Beams, BreakMode, breaks};
 use crate::bodies::Bodies;
 use crate::config::{BondedContact, Config, ConfigError, ProjectileBeams};
 use crate::contact::{Body, ContactLaw, MIN_AREA_FRACTION, TOUCH_FRACTION};
@@ -65,7 +65,9 @@ pub struct EnergyBalance {
 
 /// A run that went numerically wrong.
 #[derive(Debug, thiserror::Error)]
-#[error("the state became non-finite at t = {time:e} s (polygon {polygon}); try a smaller time_step")]
+#[error(
+    "the state became non-finite at t = {time:e} s (polygon {polygon}); try a smaller time_step"
+)]
 pub struct BlowUp {
     /// Simulated time (s).
     pub time: f64,
@@ -148,7 +150,11 @@ impl Simulation {
         for k in 0..n {
             x.extend([bodies.x0[k].x, bodies.x0[k].y, 0.0]);
             vel.extend([v[k].x, v[k].y, 0.0]);
-            inv.extend([1.0 / bodies.mass[k], 1.0 / bodies.mass[k], 1.0 / bodies.inertia[k]]);
+            inv.extend([
+                1.0 / bodies.mass[k],
+                1.0 / bodies.mass[k],
+                1.0 / bodies.inertia[k],
+            ]);
         }
         let gear = Gear::new(x, vel, inv, cfg.time_step, GEAR_VELOCITY_DEPENDENT);
         let law = ContactLaw {
@@ -237,7 +243,9 @@ impl Simulation {
                 continue;
             }
             let (i, j) = (self.beams.i[b] as usize, self.beams.j[b] as usize);
-            let k = self.beams.kinematics(b, self.pos[i], self.pos[j], r[3 * i + 2], r[3 * j + 2]);
+            let k = self
+                .beams
+                .kinematics(b, self.pos[i], self.pos[j], r[3 * i + 2], r[3 * j + 2]);
             let resp = self.beams.response(b, &k);
             let fi = k.axis * resp.axial - k.axis.perp() * resp.shear;
             f[3 * i] += fi.x;
@@ -271,7 +279,8 @@ impl Simulation {
             if bi.x.distance_squared(bj.x) >= reach * reach {
                 continue;
             }
-            let friction = !(no_bonded_friction && self.bonded.binary_search(&(i as u32, j as u32)).is_ok());
+            let friction =
+                !(no_bonded_friction && self.bonded.binary_search(&(i as u32, j as u32)).is_ok());
             if let Some(c) = self.law.force(&mut self.scratch, &bi, &bj, friction) {
                 let f = &mut self.force;
                 f[3 * i] -= c.force_on_j.x;
@@ -299,16 +308,30 @@ impl Simulation {
             let k = self.beams.kinematics(b, xi, xj, pi, pj);
             if let Some(mode) = breaks(&k, &self.cfg) {
                 let energy = self.beams.energy(b, &k);
-                let theta = if k.theta_i.abs() >= k.theta_j.abs() { k.theta_i } else { k.theta_j };
+                let theta = if k.theta_i.abs() >= k.theta_j.abs() {
+                    k.theta_i
+                } else {
+                    k.theta_j
+                };
                 self.beams.intact[b] = false;
                 self.ledger.cracking += energy;
-                self.breaks.push(BreakEvent { beam: b, time: self.time, strain: k.strain, theta, mode, energy });
+                self.breaks.push(BreakEvent {
+                    beam: b,
+                    time: self.time,
+                    strain: k.strain,
+                    theta,
+                    mode,
+                    energy,
+                });
                 any = true;
             }
         }
         if any && self.cfg.bonded_contact == BondedContact::NoFriction {
             let beams = &self.beams;
-            self.bonded = (0..beams.len()).filter(|&b| beams.intact[b]).map(|b| (beams.i[b], beams.j[b])).collect();
+            self.bonded = (0..beams.len())
+                .filter(|&b| beams.intact[b])
+                .map(|b| (beams.i[b], beams.j[b]))
+                .collect();
         }
     }
 
@@ -340,7 +363,8 @@ impl Simulation {
             .map(|b| {
                 let (i, j) = (self.beams.i[b] as usize, self.beams.j[b] as usize);
                 let ((xi, pi), (xj, pj)) = (self.centre(i), self.centre(j));
-                self.beams.energy(b, &self.beams.kinematics(b, xi, xj, pi, pj))
+                self.beams
+                    .energy(b, &self.beams.kinematics(b, xi, xj, pi, pj))
             })
             .sum()
     }
@@ -363,7 +387,8 @@ impl Simulation {
             contact_elastic: l.contact_elastic,
             cracking: l.cracking,
             damping: l.dissipated,
-            error: kinetic + beam_elastic + l.contact_elastic + l.cracking + l.dissipated - self.initial_energy,
+            error: kinetic + beam_elastic + l.contact_elastic + l.cracking + l.dissipated
+                - self.initial_energy,
         }
     }
 
@@ -405,21 +430,32 @@ impl Simulation {
     /// Simulated time the run will last at least (s): for progress estimates.
     pub fn planned_duration(&self) -> f64 {
         let c = &self.cfg;
-        c.duration.unwrap_or((c.min_duration_per_radius * c.radius).max(c.quiet_time).min(c.max_duration))
+        c.duration.unwrap_or(
+            (c.min_duration_per_radius * c.radius)
+                .max(c.quiet_time)
+                .min(c.max_duration),
+        )
     }
 
     /// Cheap check for a blow-up: every position finite.
     pub fn check_finite(&self) -> Result<(), BlowUp> {
         match self.gear.r[0].iter().position(|v| !v.is_finite()) {
             None => Ok(()),
-            Some(d) => Err(BlowUp { time: self.time, polygon: d / 3 }),
+            Some(d) => Err(BlowUp {
+                time: self.time,
+                polygon: d / 3,
+            }),
         }
     }
 
     /// Fragments now, and the fragment id of every polygon.
     pub fn fragments(&self) -> (Vec<Fragment>, Vec<usize>) {
         let n = self.bodies.len();
-        let (mut x, mut v, mut w) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+        let (mut x, mut v, mut w) = (
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+        );
         for k in 0..n {
             x.push(self.centre(k).0);
             let (vk, wk) = self.velocity(k);
@@ -437,7 +473,14 @@ impl Simulation {
 fn retain_beams(src: &Beams, keep: &[bool], cfg: &Config) -> Beams {
     let mut out = Beams::empty();
     for b in (0..src.len()).filter(|&b| keep[b]) {
-        out.push(src.i[b] as usize, src.j[b] as usize, src.e0[b] * src.l0[b], src.width[b], src.side[b], cfg);
+        out.push(
+            src.i[b] as usize,
+            src.j[b] as usize,
+            src.e0[b] * src.l0[b],
+            src.width[b],
+            src.side[b],
+            cfg,
+        );
     }
     out
 }

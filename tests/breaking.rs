@@ -8,7 +8,10 @@ use brittle::sim::Simulation;
 /// Two bonded squares at rest, with polygon 1 displaced along the beam by
 /// `strain`·l_0 and polygon 0 turned by `theta`.
 fn pair(cfg: &Config, strain: f64, theta: f64) -> Simulation {
-    let cfg = Config { projectile_shells: 0, ..cfg.clone() };
+    let cfg = Config {
+        projectile_shells: 0,
+        ..cfg.clone()
+    };
     let mut sim = Simulation::with_lattice(&cfg, bonded_squares()).unwrap();
     sim.gear.r[1].fill(0.0);
     sim.gear.r[0][3] += strain * 1.0;
@@ -27,7 +30,11 @@ fn pulled_past_strain_max_breaks_in_that_step() {
     assert_eq!(e.time, cfg.time_step);
     // U_b = ½ (E_b d h / l0) (ε l0)², to the step's tiny motion.
     let expect = 0.5 * cfg.beam_modulus * (1.02 * cfg.strain_max).powi(2);
-    assert!((e.energy - expect).abs() < 1e-3 * expect, "{} vs {expect}", e.energy);
+    assert!(
+        (e.energy - expect).abs() < 1e-3 * expect,
+        "{} vs {expect}",
+        e.energy
+    );
     assert_eq!(sim.ledger.cracking, e.energy);
     // Just below the threshold nothing breaks.
     let mut sim = pair(&cfg, 0.98 * cfg.strain_max, 0.0);
@@ -66,8 +73,14 @@ fn compressed_and_bent_follows_the_chosen_reading() {
     let literal = Config::default();
     let mut sim = pair(&literal, -0.01, 1.5 * literal.theta_max);
     sim.step();
-    assert!(sim.breaks.is_empty(), "reading (a): compressed beams never break");
-    let bending = Config { compression_breaking: CompressionBreaking::Bending, ..Config::default() };
+    assert!(
+        sim.breaks.is_empty(),
+        "reading (a): compressed beams never break"
+    );
+    let bending = Config {
+        compression_breaking: CompressionBreaking::Bending,
+        ..Config::default()
+    };
     let mut sim = pair(&bending, -0.01, 1.5 * bending.theta_max);
     sim.step();
     assert_eq!(sim.breaks.len(), 1);
@@ -76,7 +89,10 @@ fn compressed_and_bent_follows_the_chosen_reading() {
 
 #[test]
 fn breaking_off_keeps_every_beam() {
-    let cfg = Config { breaking: false, ..Config::default() };
+    let cfg = Config {
+        breaking: false,
+        ..Config::default()
+    };
     let mut sim = pair(&cfg, 2.0 * cfg.strain_max, 0.0);
     sim.step();
     assert!(sim.breaks.is_empty() && sim.beams.intact[0]);

@@ -5,7 +5,11 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 fn brittle(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_brittle")).args(args).current_dir(cwd).output().expect("runs")
+    Command::new(env!("CARGO_BIN_EXE_brittle"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("runs")
 }
 
 /// Run with `args`, expect exit status 2, a message containing `name`, and
@@ -18,20 +22,38 @@ fn refused(args: &[&str], name: &str, keep: &[&str]) {
     let out = brittle(args, dir.path());
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(err.contains(name), "{args:?}: message should name `{name}`: {err}");
-    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert!(
+        err.contains(name),
+        "{args:?}: message should name `{name}`: {err}"
+    );
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(left.len(), keep.len(), "{args:?} left {left:?}");
 }
 
 #[test]
 fn unknown_key_in_config() {
-    refused(&["run", "--config", "bad.toml", "--out", "o"], "radus", &["bad.toml"]);
+    refused(
+        &["run", "--config", "bad.toml", "--out", "o"],
+        "radus",
+        &["bad.toml"],
+    );
 }
 
 #[test]
 fn wrong_type_and_unknown_key_via_set() {
-    refused(&["run", "--set", "radius=\"big\"", "--out", "o"], "radius", &[]);
-    refused(&["run", "--set", "frixion=0.2", "--out", "o"], "frixion", &[]);
+    refused(
+        &["run", "--set", "radius=\"big\"", "--out", "o"],
+        "radius",
+        &[],
+    );
+    refused(
+        &["run", "--set", "frixion=0.2", "--out", "o"],
+        "frixion",
+        &[],
+    );
 }
 
 #[test]
@@ -52,7 +74,19 @@ fn zero_duration() {
 #[test]
 fn unwritable_out() {
     // A path below a regular file cannot be created.
-    refused(&["run", "--radius", "4", "--duration", "1e-6", "--out", "bad.toml/run"], "--out", &["bad.toml"]);
+    refused(
+        &[
+            "run",
+            "--radius",
+            "4",
+            "--duration",
+            "1e-6",
+            "--out",
+            "bad.toml/run",
+        ],
+        "--out",
+        &["bad.toml"],
+    );
 }
 
 #[test]
@@ -63,7 +97,17 @@ fn unknown_flag() {
 #[test]
 fn existing_out_needs_force() {
     let dir = tempfile::tempdir().unwrap();
-    let args = ["run", "--radius", "4", "--energy", "1e6", "--duration", "1e-5", "--out", "r"];
+    let args = [
+        "run",
+        "--radius",
+        "4",
+        "--energy",
+        "1e6",
+        "--duration",
+        "1e-5",
+        "--out",
+        "r",
+    ];
     assert!(brittle(&args, dir.path()).status.success());
     let again = brittle(&args, dir.path());
     assert_eq!(again.status.code(), Some(2));
@@ -76,10 +120,31 @@ fn existing_out_needs_force() {
 #[test]
 fn run_prints_summary_and_default_folder() {
     let dir = tempfile::tempdir().unwrap();
-    let out = brittle(&["run", "--radius", "4", "--energy", "1e6", "--duration", "1e-5"], dir.path());
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = brittle(
+        &[
+            "run",
+            "--radius",
+            "4",
+            "--energy",
+            "1e6",
+            "--duration",
+            "1e-5",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8_lossy(&out.stdout);
-    for key in ["fragments", "m_max/m_tot", "m_2/m_tot", "E_d/E_0", "wall time"] {
+    for key in [
+        "fragments",
+        "m_max/m_tot",
+        "m_2/m_tot",
+        "E_d/E_0",
+        "wall time",
+    ] {
         assert!(text.contains(key), "{text}");
     }
     assert!(dir.path().join("runs/R4_E1e6_seed1/summary.json").exists());

@@ -8,15 +8,26 @@ use glam::DVec2;
 /// Two unit squares, [0,1]² and [1,2]×[0,1], bonded across x = 1.
 pub fn bonded_squares() -> Lattice {
     let square = |x0: f64, neighbour_edge: usize, neighbour: u32| {
-        let mut p = LabeledPolygon::rectangle(DVec2::new(x0, 0.0), DVec2::new(x0 + 1.0, 1.0), SURFACE);
+        let mut p =
+            LabeledPolygon::rectangle(DVec2::new(x0, 0.0), DVec2::new(x0 + 1.0, 1.0), SURFACE);
         p.labels[neighbour_edge] = neighbour;
         let centroid = DVec2::new(x0 + 0.5, 0.5);
-        Cell { generator: centroid, polygon: p, area: 1.0, centroid }
+        Cell {
+            generator: centroid,
+            polygon: p,
+            area: 1.0,
+            centroid,
+        }
     };
     // Rectangle edges: 0 bottom, 1 right, 2 top, 3 left.
     Lattice {
         cells: vec![square(0.0, 1, 1), square(1.0, 3, 0)],
-        sides: vec![Side { i: 0, j: 1, a: DVec2::new(1.0, 0.0), b: DVec2::new(1.0, 1.0) }],
+        sides: vec![Side {
+            i: 0,
+            j: 1,
+            a: DVec2::new(1.0, 0.0),
+            b: DVec2::new(1.0, 1.0),
+        }],
         center: DVec2::new(1.0, 0.5),
         surface: vec![],
         discarded_area: 0.0,
@@ -27,5 +38,10 @@ pub fn bonded_squares() -> Lattice {
 /// A small, short impact for tests: R = 6 cm, specific energy of the paper's E_c.
 pub fn small_impact() -> Config {
     let radius: f64 = 6.0;
-    Config { radius, energy: 1.6e8 * (radius / 20.0).powi(2), duration: Some(5e-4), ..Config::default() }
+    Config {
+        radius,
+        energy: 1.6e8 * (radius / 20.0).powi(2),
+        duration: Some(5e-4),
+        ..Config::default()
+    }
 }

@@ -21,7 +21,10 @@ fn momentum_is_conserved_in_an_impact() {
     // P changes only by round-off of the force sums: ~1e-16 per step.
     let dp = (p - p0).length() / scale_p;
     let dl = (l - l0).abs() / scale_l;
-    eprintln!("relative change of P {dp:e}, of L {dl:e}, {} broken", sim.breaks.len());
+    eprintln!(
+        "relative change of P {dp:e}, of L {dl:e}, {} broken",
+        sim.breaks.len()
+    );
     assert!(dp < 1e-12, "relative momentum change {dp:e}");
     // Beam and contact torques balance exactly; L is quadratic in the state, so
     // Gear keeps it to its truncation error, which at Δt = 1e-7 s is below
@@ -40,16 +43,22 @@ fn energy_is_conserved_without_damping_friction_and_breaking() {
     };
     let mut sim = Simulation::new(&cfg).unwrap();
     let e0 = sim.initial_energy;
-    assert!((e0 - cfg.energy).abs() < 1e-9 * cfg.energy, "E_0 given exactly");
+    assert!(
+        (e0 - cfg.energy).abs() < 1e-9 * cfg.energy,
+        "E_0 given exactly"
+    );
     let mut worst: f64 = 0.0;
     while !sim.finished() {
         sim.step();
-        if sim.steps % 100 == 0 {
+        if sim.steps.is_multiple_of(100) {
             worst = worst.max(sim.energy_balance().error.abs() / e0);
         }
     }
     let b = sim.energy_balance();
     eprintln!("worst ledger error {worst:e} of E_0; at the end {b:?}");
-    assert!(b.beam_elastic > 0.01 * e0, "the impact must load the beams: {b:?}");
+    assert!(
+        b.beam_elastic > 0.01 * e0,
+        "the impact must load the beams: {b:?}"
+    );
     assert!(worst < 1e-4, "energy ledger error {worst:e} of E_0 ({b:?})");
 }

@@ -12,13 +12,21 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<BTreeMap<String, String>>) {
     let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
     let rows = r
         .records()
-        .map(|rec| header.iter().cloned().zip(rec.unwrap().iter().map(String::from)).collect())
+        .map(|rec| {
+            header
+                .iter()
+                .cloned()
+                .zip(rec.unwrap().iter().map(String::from))
+                .collect()
+        })
         .collect();
     (header, rows)
 }
 
 fn num(row: &BTreeMap<String, String>, key: &str) -> f64 {
-    row[key].parse().unwrap_or_else(|_| panic!("{key} = {:?}", row[key]))
+    row[key]
+        .parse()
+        .unwrap_or_else(|_| panic!("{key} = {:?}", row[key]))
 }
 
 fn starts_with(header: &[String], spec: &str) {
@@ -31,32 +39,76 @@ fn starts_with(header: &[String], spec: &str) {
 fn folder_has_spec_files_that_agree() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let cfg = Config { duration: Some(1e-3), ..small_impact() };
+    let cfg = Config {
+        duration: Some(1e-3),
+        ..small_impact()
+    };
     run(&cfg, &out, false, &mut |_| {}).unwrap();
-    for f in ["config.toml", "summary.json", "polygons.csv", "vertices.csv", "beams.csv", "fragments.csv", "crack.png"] {
+    for f in [
+        "config.toml",
+        "summary.json",
+        "polygons.csv",
+        "vertices.csv",
+        "beams.csv",
+        "fragments.csv",
+        "crack.png",
+    ] {
         assert!(out.join(f).is_file(), "{f}");
     }
     // Nothing temporary left beside the folder.
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
 
     let (ph, polys) = read_csv(&out.join("polygons.csv"));
-    starts_with(&ph, "id, fragment, mass, area, gx, gy, x0, y0, x, y, vx, vy, omega, projectile");
+    starts_with(
+        &ph,
+        "id, fragment, mass, area, gx, gy, x0, y0, x, y, vx, vy, omega, projectile",
+    );
     let (vh, verts) = read_csv(&out.join("vertices.csv"));
     starts_with(&vh, "polygon, x, y");
     let (bh, beams) = read_csv(&out.join("beams.csv"));
-    starts_with(&bh, "id, i, j, length, width, broken, t_break, strain_break, theta_break, energy_break");
+    starts_with(
+        &bh,
+        "id, i, j, length, width, broken, t_break, strain_break, theta_break, energy_break",
+    );
     let (fh, frags) = read_csv(&out.join("fragments.csv"));
     starts_with(&fh, "id, n_polygons, mass, x, y, vx, vy, kinetic_energy");
-    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     for key in [
-        "version", "seed", "radius", "energy", "thickness", "total_mass", "projectile_mass", "n_polygons", "n_beams",
-        "n_broken", "n_fragments", "m_max", "m_second", "M1", "M2", "cracking_energy", "duration", "steps",
+        "version",
+        "seed",
+        "radius",
+        "energy",
+        "thickness",
+        "total_mass",
+        "projectile_mass",
+        "n_polygons",
+        "n_beams",
+        "n_broken",
+        "n_fragments",
+        "m_max",
+        "m_second",
+        "M1",
+        "M2",
+        "cracking_energy",
+        "duration",
+        "steps",
         "wall_seconds",
     ] {
         assert!(s.get(key).is_some(), "summary lacks {key}");
     }
-    for key in ["kinetic", "beam_elastic", "contact_elastic", "cracking", "damping", "error"] {
-        assert!(s["energy_balance"].get(key).is_some(), "energy_balance lacks {key}");
+    for key in [
+        "kinetic",
+        "beam_elastic",
+        "contact_elastic",
+        "cracking",
+        "damping",
+        "error",
+    ] {
+        assert!(
+            s["energy_balance"].get(key).is_some(),
+            "energy_balance lacks {key}"
+        );
     }
 
     // Fragments are the components of intact beams: recompute by depth-first search.
@@ -110,7 +162,11 @@ fn folder_has_spec_files_that_agree() {
     assert!((total - frag_total).abs() < 1e-9 * total);
     assert!((s["total_mass"].as_f64().unwrap() - total).abs() < 1e-9 * total);
     for (id, f) in frags.iter().enumerate() {
-        let m: f64 = polys.iter().filter(|p| num(p, "fragment") as usize == id).map(|p| num(p, "mass")).sum();
+        let m: f64 = polys
+            .iter()
+            .filter(|p| num(p, "fragment") as usize == id)
+            .map(|p| num(p, "mass"))
+            .sum();
         assert!((m - num(f, "mass")).abs() < 1e-9 * m);
     }
     // Largest first; M1, M2 exclude the largest.
@@ -132,26 +188,49 @@ fn folder_has_spec_files_that_agree() {
             .filter(|r| num(r, "polygon") as usize == k)
             .map(|r| (num(r, "x"), num(r, "y")))
             .collect();
-        let a: f64 = (0..v.len()).map(|m| v[m].0 * v[(m + 1) % v.len()].1 - v[(m + 1) % v.len()].0 * v[m].1).sum::<f64>() / 2.0;
-        assert!((a - num(p, "area")).abs() < 1e-9, "polygon {k}: {a} vs {}", num(p, "area"));
+        let a: f64 = (0..v.len())
+            .map(|m| v[m].0 * v[(m + 1) % v.len()].1 - v[(m + 1) % v.len()].0 * v[m].1)
+            .sum::<f64>()
+            / 2.0;
+        assert!(
+            (a - num(p, "area")).abs() < 1e-9,
+            "polygon {k}: {a} vs {}",
+            num(p, "area")
+        );
     }
     // config.toml repeats the run's configuration.
-    let again = Config::from_toml(&std::fs::read_to_string(out.join("config.toml")).unwrap()).unwrap();
+    let again =
+        Config::from_toml(&std::fs::read_to_string(out.join("config.toml")).unwrap()).unwrap();
     assert_eq!(again, cfg);
 }
 
 #[test]
 fn same_seed_gives_byte_identical_folders() {
     let dir = tempfile::tempdir().unwrap();
-    let cfg = Config { duration: Some(3e-4), ..small_impact() };
+    let cfg = Config {
+        duration: Some(3e-4),
+        ..small_impact()
+    };
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
     run(&cfg, &a, false, &mut |_| {}).unwrap();
     run(&cfg, &b, false, &mut |_| {}).unwrap();
-    for f in ["config.toml", "polygons.csv", "vertices.csv", "beams.csv", "fragments.csv", "crack.png"] {
-        assert!(std::fs::read(a.join(f)).unwrap() == std::fs::read(b.join(f)).unwrap(), "{f} differs");
+    for f in [
+        "config.toml",
+        "polygons.csv",
+        "vertices.csv",
+        "beams.csv",
+        "fragments.csv",
+        "crack.png",
+    ] {
+        assert!(
+            std::fs::read(a.join(f)).unwrap() == std::fs::read(b.join(f)).unwrap(),
+            "{f} differs"
+        );
     }
     let strip = |p: &Path| {
-        let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(p.join("summary.json")).unwrap()).unwrap();
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(p.join("summary.json")).unwrap())
+                .unwrap();
         let o = v.as_object_mut().unwrap();
         o.remove("wall_seconds");
         o.remove("polygon_steps_per_second");
@@ -161,18 +240,33 @@ fn same_seed_gives_byte_identical_folders() {
     // And another seed gives another disc.
     let c = dir.path().join("c");
     run(&Config { seed: 2, ..cfg }, &c, false, &mut |_| {}).unwrap();
-    assert!(std::fs::read(a.join("vertices.csv")).unwrap() != std::fs::read(c.join("vertices.csv")).unwrap());
+    assert!(
+        std::fs::read(a.join("vertices.csv")).unwrap()
+            != std::fs::read(c.join("vertices.csv")).unwrap()
+    );
 }
 
 #[test]
 fn crack_png_shows_the_disc() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    run(&Config { duration: Some(2e-4), ..small_impact() }, &out, false, &mut |_| {}).unwrap();
+    run(
+        &Config {
+            duration: Some(2e-4),
+            ..small_impact()
+        },
+        &out,
+        false,
+        &mut |_| {},
+    )
+    .unwrap();
     let bytes = std::fs::read(out.join("crack.png")).unwrap();
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
     // IHDR: width and height, big-endian, at bytes 16..24.
     let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
     let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
-    assert_eq!((w, h), (brittle::output::image::SIZE, brittle::output::image::SIZE));
+    assert_eq!(
+        (w, h),
+        (brittle::output::image::SIZE, brittle::output::image::SIZE)
+    );
 }

@@ -14,7 +14,10 @@ pub const SIZE: u32 = 1000;
 /// A distinct, saturated colour for fragment rank `k` (golden-angle hues).
 fn fragment_color(k: usize) -> Color {
     let h = (k as f64 * 0.618_033_988_749_895).fract() * 6.0;
-    let (s, v) = (0.55 + 0.35 * ((k * 7 % 5) as f64 / 4.0), 0.95 - 0.25 * ((k * 3 % 4) as f64 / 3.0));
+    let (s, v) = (
+        0.55 + 0.35 * ((k * 7 % 5) as f64 / 4.0),
+        0.95 - 0.25 * ((k * 3 % 4) as f64 / 3.0),
+    );
     let c = v * s;
     let x = c * (1.0 - ((h % 2.0) - 1.0).abs());
     let (r, g, b) = match h as u32 {
@@ -31,8 +34,15 @@ fn fragment_color(k: usize) -> Color {
 
 /// Render the crack pattern of `sim` (fragment id of each polygon in `frag_of`)
 /// to a PNG at `path`.
-pub fn write_crack_png(path: &Path, sim: &Simulation, frag_of: &[usize], n_fragments: usize) -> io::Result<()> {
-    let png = render_crack(sim, frag_of, n_fragments).encode_png().map_err(io::Error::other)?;
+pub fn write_crack_png(
+    path: &Path,
+    sim: &Simulation,
+    frag_of: &[usize],
+    n_fragments: usize,
+) -> io::Result<()> {
+    let png = render_crack(sim, frag_of, n_fragments)
+        .encode_png()
+        .map_err(io::Error::other)?;
     std::fs::write(path, png)
 }
 
@@ -47,7 +57,10 @@ pub fn render_crack(sim: &Simulation, frag_of: &[usize], n_fragments: usize) -> 
     let mut size = vec![0usize; n_fragments];
     frag_of.iter().for_each(|&f| size[f] += 1);
     let b = &sim.bodies;
-    let mut paint = Paint { anti_alias: true, ..Paint::default() };
+    let mut paint = Paint {
+        anti_alias: true,
+        ..Paint::default()
+    };
     for k in 0..b.len() {
         let mut pb = PathBuilder::new();
         for (n, v) in b.initial_verts(k).enumerate() {
@@ -60,11 +73,30 @@ pub fn render_crack(sim: &Simulation, frag_of: &[usize], n_fragments: usize) -> 
         pb.close();
         let Some(path) = pb.finish() else { continue };
         let f = frag_of[k];
-        let color = if size[f] > 1 { fragment_color(f) } else { Color::from_rgba8(170, 170, 170, 255) };
+        let color = if size[f] > 1 {
+            fragment_color(f)
+        } else {
+            Color::from_rgba8(170, 170, 170, 255)
+        };
         paint.set_color(color);
-        pm.fill_path(&path, &paint, FillRule::Winding, Transform::identity(), None);
+        pm.fill_path(
+            &path,
+            &paint,
+            FillRule::Winding,
+            Transform::identity(),
+            None,
+        );
         // A hairline in the fill colour closes the anti-aliasing seams.
-        pm.stroke_path(&path, &paint, &Stroke { width: 0.6, ..Stroke::default() }, Transform::identity(), None);
+        pm.stroke_path(
+            &path,
+            &paint,
+            &Stroke {
+                width: 0.6,
+                ..Stroke::default()
+            },
+            Transform::identity(),
+            None,
+        );
     }
     let mut cracks = PathBuilder::new();
     for e in &sim.breaks {
@@ -74,7 +106,10 @@ pub fn render_crack(sim: &Simulation, frag_of: &[usize], n_fragments: usize) -> 
     }
     if let Some(path) = cracks.finish() {
         paint.set_color_rgba8(20, 20, 20, 255);
-        let stroke = Stroke { width: (0.12 * scale * sim.cfg.cell_size).clamp(1.0, 4.0) as f32, ..Stroke::default() };
+        let stroke = Stroke {
+            width: (0.12 * scale * sim.cfg.cell_size).clamp(1.0, 4.0) as f32,
+            ..Stroke::default()
+        };
         pm.stroke_path(&path, &paint, &stroke, Transform::identity(), None);
     }
     pm

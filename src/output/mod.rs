@@ -107,7 +107,8 @@ impl Summary {
             momentum: [p.x, p.y],
             neighbor_builds: sim.neighbors.builds,
             wall_seconds,
-            polygon_steps_per_second: sim.n_polygons() as f64 * sim.steps as f64 / wall_seconds.max(1e-9),
+            polygon_steps_per_second: sim.n_polygons() as f64 * sim.steps as f64
+                / wall_seconds.max(1e-9),
         }
     }
 }
@@ -219,7 +220,13 @@ pub fn write_run(dir: &Path, sim: &Simulation, wall_seconds: f64) -> io::Result<
     )?;
     write_csv(
         &dir.join("vertices.csv"),
-        (0..b.len()).flat_map(|k| b.initial_verts(k).map(move |v| VertexRow { polygon: k, x: v.x, y: v.y })),
+        (0..b.len()).flat_map(|k| {
+            b.initial_verts(k).map(move |v| VertexRow {
+                polygon: k,
+                x: v.x,
+                y: v.y,
+            })
+        }),
     )?;
     let mut event = vec![None; sim.beams.len()];
     for e in &sim.breaks {
