@@ -70,6 +70,9 @@ pub struct Response {
 /// Wrap an angle into (−π, π].
 #[inline]
 pub fn wrap(a: f64) -> f64 {
+    if a > -PI && a <= PI {
+        return a;
+    }
     let mut w = a % (2.0 * PI);
     if w > PI {
         w -= 2.0 * PI;
@@ -214,16 +217,24 @@ pub enum BreakMode {
     Bending,
 }
 
+/// The two terms of the breaking rule: (max(ε, 0)/ε_max)² and
+/// max(|θ_i|, |θ_j|)/θ_max.
+#[inline]
+pub fn rule_terms(k: &Kinematics, cfg: &Config) -> (f64, f64) {
+    let stretch = (k.strain.max(0.0) / cfg.strain_max).powi(2);
+    let bend = k.theta_i.abs().max(k.theta_j.abs()) / cfg.theta_max;
+    (stretch, bend)
+}
+
 /// The breaking rule of MODEL §1.6:
 /// `(ε/ε_max)² + max(|θ_i|, |θ_j|)/θ_max ≥ 1` with the side condition ε ≥ 0 read
 /// as `cfg.compression_breaking` says. Returns the dominant mode if it breaks.
 #[inline]
 pub fn breaks(k: &Kinematics, cfg: &Config) -> Option<BreakMode> {
-    let stretch = match cfg.compression_breaking {
-        CompressionBreaking::Never if k.strain < 0.0 => return None,
-        _ => (k.strain.max(0.0) / cfg.strain_max).powi(2),
-    };
-    let bend = k.theta_i.abs().max(k.theta_j.abs()) / cfg.theta_max;
+    if cfg.compression_breaking == CompressionBreaking::Never && k.strain < 0.0 {
+        return None;
+    }
+    let (stretch, bend) = rule_terms(k, cfg);
     if stretch + bend >= 1.0 {
         Some(if stretch >= bend {
             BreakMode::Stretching

@@ -178,8 +178,8 @@ struct Clipped {
 /// Reusable buffers of [`overlap_with`]; one per thread of work.
 #[derive(Clone)]
 pub struct OverlapScratch {
-    cur: Clipped,
-    next: Clipped,
+    front: Clipped,
+    back: Clipped,
     side: [f64; BUF],
 }
 
@@ -191,8 +191,8 @@ impl Default for OverlapScratch {
             n: 0,
         };
         OverlapScratch {
-            cur: c.clone(),
-            next: c,
+            front: c.clone(),
+            back: c,
             side: [0.0; BUF],
         }
     }
@@ -235,24 +235,28 @@ pub fn overlap_with(
             (best, first) = (d, e);
         }
     }
-    let OverlapScratch { cur, next, side } = scratch;
+    let OverlapScratch { front, back, side } = scratch;
+    // Clip from `cur` into `next`, then swap the references, not the buffers.
+    let (mut cur, mut next) = (front, back);
     cur.n = a.len();
     cur.v[..a.len()].copy_from_slice(a);
     cur.own[..a.len()].fill(false);
-    for step in 0..nb {
-        let e = (first + step) % nb;
+    let mut e = first;
+    for _ in 0..nb {
         let p = b[e];
-        let t = b[if e + 1 == nb { 0 } else { e + 1 }] - p;
+        e = if e + 1 == nb { 0 } else { e + 1 };
+        let t = b[e] - p;
         // Inside of a CCW edge is on its left: cross(t, x − p) ≥ 0.
         let m = cur.n;
-        let (mut s_min, mut s_max) = (f64::INFINITY, f64::NEG_INFINITY);
+        let mut all_in = true;
+        let mut s_max = f64::NEG_INFINITY;
         for k in 0..m {
             let s = cross(t, cur.v[k] - p);
             side[k] = s;
-            s_min = s_min.min(s);
-            s_max = s_max.max(s);
+            all_in &= s >= 0.0;
+            s_max = if s > s_max { s } else { s_max };
         }
-        if s_min >= 0.0 {
+        if all_in {
             continue;
         }
         if s_max <= 0.0 || s_max * s_max <= tol * tol * t.length_squared() {
@@ -278,7 +282,7 @@ pub fn overlap_with(
                 push(va + (vb - va) * (sa / (sa - sb)), cur.own[k]);
             }
         }
-        std::mem::swap(cur, next);
+        std::mem::swap(&mut cur, &mut next);
         if cur.n < 3 {
             return None;
         }

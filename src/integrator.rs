@@ -68,6 +68,7 @@ impl Gear {
     }
 
     /// Predictor: Taylor series of every derivative to 5th order.
+    #[inline(never)]
     pub fn predict(&mut self) {
         let dt = self.dt;
         let (c2, c3, c4, c5) = (
@@ -89,6 +90,7 @@ impl Gear {
 
     /// Corrector with the forces (dyne) and torques (dyne cm) evaluated at the
     /// predicted state: Δa = F/m − r2p, r_k += c_k (Δt²/2) k!/Δt^k Δa.
+    #[inline(never)]
     pub fn correct(&mut self, force: &[f64]) {
         let dt = self.dt;
         let c = self.c;

@@ -34,6 +34,7 @@ impl NeighborList {
 
     /// Rebuild if any polygon moved more than skin/2 since the last build (or it
     /// was never built). Returns whether it rebuilt.
+    #[inline(never)]
     pub fn update(&mut self, pos: &[DVec2], radius: &[f64]) -> bool {
         let half = 0.5 * self.skin;
         let stale = self.anchor.len() != pos.len()

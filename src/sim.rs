@@ -2,7 +2,7 @@
 //! predict → world vertices → neighbours (rebuilt past the skin) → beam forces →
 //! contact forces → correct → breaking → energy ledger.
 
-use crate::beam::{Beams, BreakMode, breaks};
+use crate::beam::{Beams, BreakMode, breaks, rule_terms};
 use crate::bodies::Bodies;
 use crate::config::{BondedContact, Config, ConfigError, ProjectileBeams};
 use crate::contact::{Body, ContactLaw, MIN_AREA_FRACTION, TOUCH_FRACTION};
@@ -13,6 +13,14 @@ use crate::integrator::{GEAR_VELOCITY_DEPENDENT, Gear};
 use crate::lattice::Lattice;
 use crate::neighbors::NeighborList;
 use glam::DVec2;
+
+/// Screening threshold of the breaking test. The rule value
+/// (ε/ε_max)² + max|θ|/θ_max is computed at the predicted state in the force
+/// pass; only beams above this are tested exactly at the corrected state. The
+/// corrector moves a polygon by c0 Δt²/2 Δa per step, orders of magnitude
+/// less than the strain (0.5 ε_max ≈ 0.015 l_0) or angle (0.5°) needed to cross
+/// the margin, so the test is exactly the rule applied to every beam.
+const SCREEN: f64 = 0.5;
 
 /// One broken beam.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -109,6 +117,9 @@ pub struct Simulation {
     /// Intact-beam pairs (i, j), sorted, for `bonded_contact = "no-friction"`.
     bonded: Vec<(u32, u32)>,
     scratch: OverlapScratch,
+    /// Beams whose rule value at the predicted state exceeds [`SCREEN`]: the
+    /// only ones tested at the corrected state.
+    near_breaking: Vec<u32>,
     world: Vec<DVec2>,
     pos: Vec<DVec2>,
     force: Vec<f64>,
@@ -170,6 +181,7 @@ impl Simulation {
             cfg: cfg.clone(),
             lattice,
             scratch: OverlapScratch::default(),
+            near_breaking: Vec::new(),
             world: bodies.verts.clone(),
             pos: bodies.x0.clone(),
             force: vec![0.0; 3 * n],
@@ -222,6 +234,7 @@ impl Simulation {
     }
 
     /// World vertices and centres from the (predicted) state.
+    #[inline(never)] // a stage of the step: keep it visible in profiles
     fn update_world(&mut self) {
         let r = &self.gear.r[0];
         for k in 0..self.bodies.len() {
@@ -235,9 +248,11 @@ impl Simulation {
     }
 
     /// Beam forces and moments at the predicted state, added to `force`.
+    #[inline(never)] // a stage of the step: keep it visible in profiles
     fn beam_forces(&mut self) {
         let r = &self.gear.r[0];
         let f = &mut self.force;
+        self.near_breaking.clear();
         for b in 0..self.beams.len() {
             if !self.beams.intact[b] {
                 continue;
@@ -247,6 +262,10 @@ impl Simulation {
                 .beams
                 .kinematics(b, self.pos[i], self.pos[j], r[3 * i + 2], r[3 * j + 2]);
             let resp = self.beams.response(b, &k);
+            let (stretch, bend) = rule_terms(&k, &self.cfg);
+            if stretch + bend > SCREEN {
+                self.near_breaking.push(b as u32);
+            }
             let fi = k.axis * resp.axial - k.axis.perp() * resp.shear;
             f[3 * i] += fi.x;
             f[3 * i + 1] += fi.y;
@@ -259,6 +278,7 @@ impl Simulation {
 
     /// Contact forces of all overlapping candidate pairs, added to `force`.
     /// Returns the elastic and the dissipative power on all pairs (erg/s).
+    #[inline(never)] // a stage of the step: keep it visible in profiles
     fn contact_forces(&mut self) -> (f64, f64) {
         let r1 = &self.gear.r[1];
         let b = &self.bodies;
@@ -296,13 +316,13 @@ impl Simulation {
         (p_el, p_diss)
     }
 
-    /// Test every intact beam at the corrected state; remove those that break.
+    /// Test the intact beams near breaking at the corrected state; remove those
+    /// that break.
+    #[inline(never)] // a stage of the step: keep it visible in profiles
     fn break_beams(&mut self) {
         let mut any = false;
-        for b in 0..self.beams.len() {
-            if !self.beams.intact[b] {
-                continue;
-            }
+        for n in 0..self.near_breaking.len() {
+            let b = self.near_breaking[n] as usize;
             let (i, j) = (self.beams.i[b] as usize, self.beams.j[b] as usize);
             let ((xi, pi), (xj, pj)) = (self.centre(i), self.centre(j));
             let k = self.beams.kinematics(b, xi, xj, pi, pj);
