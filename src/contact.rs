@@ -49,6 +49,26 @@ pub struct Body<'a> {
     pub radius_eq: f64,
 }
 
+/// Power (erg/s) of the parts of contact forces on their pairs: F·(v_j − v_i)
+/// at the contact point. Sums over contacts add field by field.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactPower {
+    /// Elastic part, F_el v_n.
+    pub elastic: f64,
+    /// Normal damping, (F_n − F_el) v_n: ≤ 0 except where the zero clip acts.
+    pub damping: f64,
+    /// Friction, F_t v_t ≤ 0.
+    pub friction: f64,
+}
+
+impl std::ops::AddAssign for ContactPower {
+    fn add_assign(&mut self, o: ContactPower) {
+        self.elastic += o.elastic;
+        self.damping += o.damping;
+        self.friction += o.friction;
+    }
+}
+
 /// Force of one contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactForce {
@@ -58,10 +78,8 @@ pub struct ContactForce {
     pub torque_i: f64,
     /// Torque on j (dyne cm).
     pub torque_j: f64,
-    /// Power of the elastic part on the pair, F_el v_n (erg/s).
-    pub power_elastic: f64,
-    /// Power of damping and friction on the pair (erg/s), ≤ 0 up to the zero clip.
-    pub power_dissipative: f64,
+    /// Power of the contact's force parts on the pair.
+    pub power: ContactPower,
     /// The overlap geometry.
     pub overlap: Overlap,
 }
@@ -124,8 +142,11 @@ impl ContactLaw {
             force_on_j: f,
             torque_i: cross(ri, -f),
             torque_j: cross(rj, f),
-            power_elastic: f_el * vn,
-            power_dissipative: (f_n - f_el) * vn + f_t * vt,
+            power: ContactPower {
+                elastic: f_el * vn,
+                damping: (f_n - f_el) * vn,
+                friction: f_t * vt,
+            },
             overlap: ov,
         })
     }
@@ -217,7 +238,7 @@ mod tests {
             .unwrap();
         assert!(fa.force_on_j.x > fs.force_on_j.x);
         assert!(fa.force_on_j.y < 0.0, "friction must oppose v_t > 0");
-        assert!(fa.power_dissipative < 0.0);
+        assert!(fa.power.damping < 0.0 && fa.power.friction < 0.0);
         assert!(fa.force_on_j.y.abs() <= 0.3 * fa.force_on_j.x + 1e-9);
     }
 }

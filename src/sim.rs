@@ -5,7 +5,7 @@
 use crate::beam::{Beams, BreakMode, breaks, rule_terms};
 use crate::bodies::Bodies;
 use crate::config::{BondedContact, Config, ConfigError, ProjectileBeams};
-use crate::contact::{Body, ContactLaw, MIN_AREA_FRACTION, TOUCH_FRACTION};
+use crate::contact::{Body, ContactLaw, ContactPower, MIN_AREA_FRACTION, TOUCH_FRACTION};
 use crate::fragments::{Fragment, find_fragments};
 use crate::geometry::{OverlapScratch, cross, to_world};
 use crate::impact::{initial_velocities, projectile_polygons};
@@ -44,12 +44,14 @@ pub struct BreakEvent {
 pub struct Ledger {
     /// Stored contact energy: minus the accumulated work of the elastic contact forces.
     pub contact_elastic: f64,
-    /// Energy taken by damping and friction: minus their accumulated work.
-    pub dissipated: f64,
+    /// Energy taken by normal damping: minus its accumulated work.
+    pub damping: f64,
+    /// Energy taken by friction: minus its accumulated work.
+    pub friction: f64,
     /// E_d, the sum of U_b of broken beams.
     pub cracking: f64,
-    power_elastic: f64,
-    power_dissipative: f64,
+    /// Contact power of the previous step, for the trapezoid rule.
+    last_power: ContactPower,
 }
 
 /// The energy balance at one moment (erg).
@@ -65,8 +67,10 @@ pub struct EnergyBalance {
     pub contact_elastic: f64,
     /// E_d.
     pub cracking: f64,
-    /// Damping and friction.
+    /// Normal damping and friction together.
     pub damping: f64,
+    /// The friction part of `damping`.
+    pub friction: f64,
     /// Sum of the above minus E_0 (should stay near 0).
     pub error: f64,
 }
@@ -216,14 +220,14 @@ impl Simulation {
         self.neighbors.update(&self.pos, &self.bodies.radius_bound);
         self.force.fill(0.0);
         self.beam_forces();
-        let (p_el, p_diss) = self.contact_forces();
+        let power = self.contact_forces();
         self.gear.correct(&self.force);
         self.time = (self.steps + 1) as f64 * self.cfg.time_step;
         self.steps += 1;
         if self.cfg.breaking {
             self.break_beams();
         }
-        self.account(p_el, p_diss);
+        self.account(power);
     }
 
     /// Centre of mass (cm) and angle (rad) of polygon `k` in the current Gear state.
@@ -277,13 +281,13 @@ impl Simulation {
     }
 
     /// Contact forces of all overlapping candidate pairs, added to `force`.
-    /// Returns the elastic and the dissipative power on all pairs (erg/s).
+    /// Returns the summed power of the contact forces on their pairs.
     #[inline(never)] // a stage of the step: keep it visible in profiles
-    fn contact_forces(&mut self) -> (f64, f64) {
+    fn contact_forces(&mut self) -> ContactPower {
         let r1 = &self.gear.r[1];
         let b = &self.bodies;
         let no_bonded_friction = self.cfg.bonded_contact == BondedContact::NoFriction;
-        let (mut p_el, mut p_diss) = (0.0, 0.0);
+        let mut power = ContactPower::default();
         for &(i, j) in &self.neighbors.pairs {
             let (i, j) = (i as usize, j as usize);
             let body = |k: usize| Body {
@@ -309,11 +313,10 @@ impl Simulation {
                 f[3 * j] += c.force_on_j.x;
                 f[3 * j + 1] += c.force_on_j.y;
                 f[3 * j + 2] += c.torque_j;
-                p_el += c.power_elastic;
-                p_diss += c.power_dissipative;
+                power += c.power;
             }
         }
-        (p_el, p_diss)
+        power
     }
 
     /// Test the intact beams near breaking at the corrected state; remove those
@@ -356,13 +359,13 @@ impl Simulation {
     }
 
     /// Trapezoidal update of the contact work integrals.
-    fn account(&mut self, p_el: f64, p_diss: f64) {
-        let dt = self.cfg.time_step;
+    fn account(&mut self, p: ContactPower) {
+        let half_dt = 0.5 * self.cfg.time_step;
         let l = &mut self.ledger;
-        l.contact_elastic -= 0.5 * dt * (l.power_elastic + p_el);
-        l.dissipated -= 0.5 * dt * (l.power_dissipative + p_diss);
-        l.power_elastic = p_el;
-        l.power_dissipative = p_diss;
+        l.contact_elastic -= half_dt * (l.last_power.elastic + p.elastic);
+        l.damping -= half_dt * (l.last_power.damping + p.damping);
+        l.friction -= half_dt * (l.last_power.friction + p.friction);
+        l.last_power = p;
     }
 
     /// Velocity (cm/s) and angular velocity (rad/s) of polygon `k`.
@@ -406,8 +409,9 @@ impl Simulation {
             beam_elastic,
             contact_elastic: l.contact_elastic,
             cracking: l.cracking,
-            damping: l.dissipated,
-            error: kinetic + beam_elastic + l.contact_elastic + l.cracking + l.dissipated
+            damping: l.damping + l.friction,
+            friction: l.friction,
+            error: kinetic + beam_elastic + l.contact_elastic + l.cracking + l.damping + l.friction
                 - self.initial_energy,
         }
     }
