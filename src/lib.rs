@@ -12,7 +12,7 @@
 //!
 //! The pipeline, one module each: [`lattice`] → [`bodies`] and [`beam`] →
 //! [`neighbors`] and [`contact`] → [`integrator`] → breaking (in [`beam`]) →
-//! [`fragments`] → [`output`]. [`sim::Simulation::step`] is the time step:
+//! [`fragments`] → [`cracks`] → [`output`]. [`sim::Simulation::step`] is the time step:
 //! predict → world vertices → neighbour list → beam forces → contact forces →
 //! correct → breaking → energy ledger. The physics is `MODEL.md`.
 #![warn(missing_docs)]
@@ -24,6 +24,7 @@ pub mod beam;
 pub mod bodies;
 pub mod config;
 pub mod contact;
+pub mod cracks;
 pub mod fragments;
 pub mod geometry;
 pub mod impact;
@@ -31,6 +32,7 @@ pub mod integrator;
 pub mod lattice;
 pub mod neighbors;
 pub mod output;
+pub mod render;
 pub mod rng;
 pub mod run;
 pub mod sim;

@@ -2,6 +2,8 @@
 //! naming the key or flag, the value and what is allowed.
 
 use brittle::config::Config;
+use brittle::output::OutputOptions;
+use brittle::render::{RenderOptions, render};
 use brittle::run::{RunError, default_out, run};
 use brittle::sim::Simulation;
 use clap::{Args, Parser, Subcommand};
@@ -26,6 +28,27 @@ enum Command {
     /// One impact simulation. With no flags: the paper's set-up (R = 20 cm,
     /// E_0 = 1.6e8 erg, seed 1).
     Run(RunArgs),
+    /// Pictures from a finished run's snapshots: numbered PNG frames
+    /// (`RUN/frames/`, for ffmpeg) and/or an animated GIF (`RUN/animation.gif`).
+    Render(RenderArgs),
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    /// The run folder (made with --snapshots or --snapshot-every).
+    run: PathBuf,
+    /// Write RUN/animation.gif.
+    #[arg(long)]
+    gif: bool,
+    /// Write RUN/frames/frame_NNNN.png (the default when --gif is absent).
+    #[arg(long)]
+    frames: bool,
+    /// Also write SVG frames.
+    #[arg(long)]
+    svg: bool,
+    /// GIF frame duration in hundredths of a second.
+    #[arg(long, default_value_t = 10, value_name = "CS")]
+    delay: u16,
 }
 
 #[derive(Args)]
@@ -57,6 +80,22 @@ struct RunArgs {
     /// Print the fully resolved configuration (every key, its value) and exit.
     #[arg(long)]
     print_config: bool,
+    /// Snapshots at these simulated times in s, e.g. 0.25e-3,1.5e-3,2.25e-3,5.4e-3 (the paper's Fig. 1a–d):
+    /// snapshots/snapshot_NNNN.png (strain of every intact beam) and snapshots/states.csv.
+    #[arg(long, value_name = "S,S,...", value_delimiter = ',')]
+    snapshots: Vec<f64>,
+    /// A snapshot every DT seconds from t = 0.
+    #[arg(long, value_name = "DT")]
+    snapshot_every: Option<f64>,
+    /// Also write SVG snapshots.
+    #[arg(long)]
+    svg: bool,
+    /// Write a ParaView time series, vtk/series.pvd, at the snapshot times (every 2.5e-4 s if none are given).
+    #[arg(long)]
+    vtk: bool,
+    /// Crack classes: radial within this angle of the line from the impact point, transverse within it of perpendicular (degrees).
+    #[arg(long, default_value_t = 30.0, value_name = "DEG")]
+    crack_angle_deg: f64,
 }
 
 /// A user's mistake: printed, exit status 2.
@@ -159,7 +198,14 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
             rate
         ));
     };
-    let summary = run(&cfg, &out, args.force, &mut report);
+    let opts = OutputOptions {
+        snapshots: args.snapshots.clone(),
+        snapshot_every: args.snapshot_every,
+        svg: args.svg,
+        vtk: args.vtk,
+        crack_angle_deg: args.crack_angle_deg,
+    };
+    let summary = run(&cfg, &opts, &out, args.force, &mut report);
     bar.finish_and_clear();
     let s = summary?;
     let mt = s.total_mass;
@@ -182,9 +228,37 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
         s.steps
     );
     println!(
+        "cracks          {} radial, {} transverse, {} oblique (α = {}°)",
+        s.cracks.radial, s.cracks.transverse, s.cracks.oblique, s.cracks.class_angle_deg
+    );
+    println!(
         "wall time       {:.1} s ({:.2e} polygon-steps/s)",
         s.wall_seconds, s.polygon_steps_per_second
     );
+    Ok(())
+}
+
+fn cmd_render(args: RenderArgs) -> Result<(), RunError> {
+    let opts = RenderOptions {
+        gif: args.gif,
+        frames: args.frames || !args.gif,
+        svg: args.svg,
+        gif_delay: args.delay,
+    };
+    let written = render(&args.run, &opts)?;
+    let frames = written
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .count();
+    if frames > 0 {
+        println!("{frames} frames in {}", args.run.join("frames").display());
+    }
+    for gif in written
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "gif"))
+    {
+        println!("{}", gif.display());
+    }
     Ok(())
 }
 
@@ -192,6 +266,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => cmd_run(args),
+        Command::Render(args) => cmd_render(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

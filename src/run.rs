@@ -3,7 +3,7 @@
 //! file is complete, so a run folder that exists is a finished run.
 
 use crate::config::{Config, ConfigError};
-use crate::output::{Summary, write_run};
+use crate::output::{OutputOptions, Summary, write_run};
 use crate::sim::{BlowUp, Simulation};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -47,14 +47,17 @@ fn out_error(out: &Path, allowed: &str) -> RunError {
 }
 
 /// Run `cfg` and write its folder to `out`. An existing `out` is refused
-/// unless `force`. `progress` is called every [`REPORT_EVERY`] steps.
+/// unless `force`. `opts` says what is written beyond the standard files.
+/// `progress` is called every [`REPORT_EVERY`] steps.
 pub fn run(
     cfg: &Config,
+    opts: &OutputOptions,
     out: &Path,
     force: bool,
     progress: &mut dyn FnMut(&Simulation),
 ) -> Result<Summary, RunError> {
     cfg.validate()?;
+    opts.validate()?;
     if out.exists() && !force {
         return Err(out_error(
             out,
@@ -76,7 +79,7 @@ pub fn run(
     std::fs::create_dir_all(parent)
         .and_then(|_| std::fs::create_dir(&tmp))
         .map_err(|e| out_error(out, &format!("a writable location ({e})")))?;
-    let result = simulate_into(cfg, &tmp, progress).and_then(|summary| {
+    let result = simulate_into(cfg, opts, &tmp, progress).and_then(|summary| {
         if out.exists() {
             std::fs::remove_dir_all(out).map_err(|source| RunError::Io {
                 path: out.into(),
@@ -98,13 +101,22 @@ pub fn run(
 /// Simulate `cfg` to its end and write the run's files into the existing `dir`.
 pub fn simulate_into(
     cfg: &Config,
+    opts: &OutputOptions,
     dir: &Path,
     progress: &mut dyn FnMut(&Simulation),
 ) -> Result<Summary, RunError> {
     let mut sim = Simulation::new(cfg)?;
+    let mut schedule = opts.schedule(cfg.time_step);
+    let mut states = Vec::new();
+    if schedule.due(0.0) {
+        states.push(sim.state());
+    }
     let start = Instant::now();
     while !sim.finished() {
         sim.step();
+        if schedule.due(sim.time) {
+            states.push(sim.state());
+        }
         if sim.steps.is_multiple_of(REPORT_EVERY) {
             sim.check_finite()?;
             progress(&sim);
@@ -112,7 +124,7 @@ pub fn simulate_into(
     }
     sim.check_finite()?;
     let wall = start.elapsed().as_secs_f64();
-    write_run(dir, &sim, wall).map_err(|source| RunError::Io {
+    write_run(dir, &sim, opts, &states, wall).map_err(|source| RunError::Io {
         path: dir.into(),
         source,
     })

@@ -75,6 +75,23 @@ pub struct EnergyBalance {
     pub error: f64,
 }
 
+/// The state of every polygon and beam at one moment: what a snapshot shows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    /// Simulated time (s).
+    pub time: f64,
+    /// Centres of mass (cm).
+    pub x: Vec<DVec2>,
+    /// Rotations since t = 0 (rad).
+    pub phi: Vec<f64>,
+    /// Velocities (cm/s).
+    pub v: Vec<DVec2>,
+    /// Angular velocities (rad/s).
+    pub omega: Vec<f64>,
+    /// Whether each beam is intact.
+    pub intact: Vec<bool>,
+}
+
 /// A run that went numerically wrong.
 #[derive(Debug, thiserror::Error)]
 #[error(
@@ -377,6 +394,21 @@ impl Simulation {
     /// Centre (cm) and rotation (rad) of polygon `k`.
     pub fn position(&self, k: usize) -> (DVec2, f64) {
         self.centre(k)
+    }
+
+    /// The state now.
+    pub fn state(&self) -> State {
+        let n = self.bodies.len();
+        let (x, phi): (Vec<DVec2>, Vec<f64>) = (0..n).map(|k| self.centre(k)).unzip();
+        let (v, omega): (Vec<DVec2>, Vec<f64>) = (0..n).map(|k| self.velocity(k)).unzip();
+        State {
+            time: self.time,
+            x,
+            phi,
+            v,
+            omega,
+            intact: self.beams.intact.clone(),
+        }
     }
 
     /// Σ U_b over intact beams at the current state (erg).

@@ -3,6 +3,7 @@
 
 use crate::common::small_impact;
 use brittle::config::Config;
+use brittle::output::OutputOptions;
 use brittle::run::run;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -43,7 +44,7 @@ fn folder_has_spec_files_that_agree() {
         duration: Some(1e-3),
         ..small_impact()
     };
-    run(&cfg, &out, false, &mut |_| {}).unwrap();
+    run(&cfg, &OutputOptions::default(), &out, false, &mut |_| {}).unwrap();
     for f in [
         "config.toml",
         "summary.json",
@@ -212,8 +213,8 @@ fn same_seed_gives_byte_identical_folders() {
         ..small_impact()
     };
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
-    run(&cfg, &a, false, &mut |_| {}).unwrap();
-    run(&cfg, &b, false, &mut |_| {}).unwrap();
+    run(&cfg, &OutputOptions::default(), &a, false, &mut |_| {}).unwrap();
+    run(&cfg, &OutputOptions::default(), &b, false, &mut |_| {}).unwrap();
     for f in [
         "config.toml",
         "polygons.csv",
@@ -239,34 +240,16 @@ fn same_seed_gives_byte_identical_folders() {
     assert_eq!(strip(&a), strip(&b));
     // And another seed gives another disc.
     let c = dir.path().join("c");
-    run(&Config { seed: 2, ..cfg }, &c, false, &mut |_| {}).unwrap();
-    assert!(
-        std::fs::read(a.join("vertices.csv")).unwrap()
-            != std::fs::read(c.join("vertices.csv")).unwrap()
-    );
-}
-
-#[test]
-fn crack_png_shows_the_disc() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("run");
     run(
-        &Config {
-            duration: Some(2e-4),
-            ..small_impact()
-        },
-        &out,
+        &Config { seed: 2, ..cfg },
+        &OutputOptions::default(),
+        &c,
         false,
         &mut |_| {},
     )
     .unwrap();
-    let bytes = std::fs::read(out.join("crack.png")).unwrap();
-    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
-    // IHDR: width and height, big-endian, at bytes 16..24.
-    let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
-    let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
-    assert_eq!(
-        (w, h),
-        (brittle::output::image::SIZE, brittle::output::image::SIZE)
+    assert!(
+        std::fs::read(a.join("vertices.csv")).unwrap()
+            != std::fs::read(c.join("vertices.csv")).unwrap()
     );
 }

@@ -5,4 +5,6 @@ mod common;
 mod breaking;
 mod cli;
 mod conservation;
+mod pictures;
 mod run_folder;
+mod vtk;

@@ -1,18 +1,54 @@
-//! `crack.png`: the fragments put back at their initial positions, one colour
-//! per fragment (single polygons grey), each crack drawn dark as the Voronoi
-//! side shared by the two polygons of a broken beam (the paper's Fig. 1e, 2).
+//! The run's pictures, built as [`Scene`]s and written as PNG (and SVG):
+//!
+//! * `crack.png`: the fragments put back at their initial positions, one
+//!   colour per fragment (single polygons grey), each crack drawn dark as the
+//!   Voronoi side shared by the two polygons of a broken beam (the paper's
+//!   Fig. 1e, 2);
+//! * snapshots: the disc as it is at a time, polygons at their current
+//!   positions, intact beams coloured by their strain on a diverging map
+//!   centred at zero, projectile polygons dark (the paper's Fig. 1a–d).
 
-use crate::sim::Simulation;
+use super::scene::{Rgb, Scene, Shape};
+use super::text::Anchor;
+use crate::geometry::to_world;
+use crate::sim::{Simulation, State};
 use glam::DVec2;
-use std::io;
-use std::path::Path;
-use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Stroke, Transform};
 
-/// Image side in pixels.
+/// Side of the disc's square view in pixels.
 pub const SIZE: u32 = 1000;
+/// Width of the colour-bar panel of snapshots (px).
+pub const BAR_PANEL: u32 = 170;
+
+const GREY: Rgb = [170, 170, 170];
+const CRACK: Rgb = [20, 20, 20];
+const PROJECTILE: Rgb = [30, 30, 30];
+
+/// World (cm, y up) to pixels (y down): a square of half-width `half` (cm)
+/// around the origin mapped onto `size` px.
+#[derive(Clone, Copy, Debug)]
+struct View {
+    half: f64,
+    scale: f64,
+}
+
+impl View {
+    fn new(half: f64, size: u32) -> View {
+        View {
+            half,
+            scale: size as f64 / (2.0 * half),
+        }
+    }
+
+    fn px(&self, p: DVec2) -> (f32, f32) {
+        (
+            ((p.x + self.half) * self.scale) as f32,
+            ((self.half - p.y) * self.scale) as f32,
+        )
+    }
+}
 
 /// A distinct, saturated colour for fragment rank `k` (golden-angle hues).
-fn fragment_color(k: usize) -> Color {
+pub fn fragment_color(k: usize) -> Rgb {
     let h = (k as f64 * 0.618_033_988_749_895).fract() * 6.0;
     let (s, v) = (
         0.55 + 0.35 * ((k * 7 % 5) as f64 / 4.0),
@@ -29,88 +65,180 @@ fn fragment_color(k: usize) -> Color {
         _ => (c, 0.0, x),
     };
     let m = v - c;
-    Color::from_rgba((r + m) as f32, (g + m) as f32, (b + m) as f32, 1.0).expect("in range")
+    [
+        ((r + m) * 255.0) as u8,
+        ((g + m) * 255.0) as u8,
+        ((b + m) * 255.0) as u8,
+    ]
 }
 
-/// Render the crack pattern of `sim` (fragment id of each polygon in `frag_of`)
-/// to a PNG at `path`.
-pub fn write_crack_png(
-    path: &Path,
-    sim: &Simulation,
-    frag_of: &[usize],
-    n_fragments: usize,
-) -> io::Result<()> {
-    let png = render_crack(sim, frag_of, n_fragments)
-        .encode_png()
-        .map_err(io::Error::other)?;
-    std::fs::write(path, png)
+/// Diverging blue–grey–red map (after Moreland's cool-warm) of `s` ∈ [−1, 1];
+/// values beyond saturate.
+pub fn diverging(s: f64) -> Rgb {
+    const STOPS: [(f64, [f64; 3]); 5] = [
+        (-1.0, [59.0, 76.0, 192.0]),
+        (-0.5, [141.0, 176.0, 254.0]),
+        (0.0, [221.0, 221.0, 221.0]),
+        (0.5, [244.0, 154.0, 123.0]),
+        (1.0, [180.0, 4.0, 38.0]),
+    ];
+    let s = s.clamp(-1.0, 1.0);
+    let k = STOPS.iter().position(|(t, _)| s <= *t).unwrap_or(4).max(1);
+    let ((t0, c0), (t1, c1)) = (STOPS[k - 1], STOPS[k]);
+    let f = (s - t0) / (t1 - t0);
+    [0, 1, 2].map(|i| (c0[i] + f * (c1[i] - c0[i])).round() as u8)
 }
 
-/// The crack pattern as a pixmap of [`SIZE`]².
-pub fn render_crack(sim: &Simulation, frag_of: &[usize], n_fragments: usize) -> Pixmap {
-    let mut pm = Pixmap::new(SIZE, SIZE).expect("non-zero size");
-    pm.fill(Color::WHITE);
-    let r = sim.cfg.radius * 1.04;
-    let scale = SIZE as f64 / (2.0 * r);
-    let px = |p: DVec2| ((p.x + r) * scale) as f32;
-    let py = |p: DVec2| ((r - p.y) * scale) as f32;
+fn polygon_pts(view: &View, verts: impl Iterator<Item = DVec2>) -> Vec<(f32, f32)> {
+    verts.map(|v| view.px(v)).collect()
+}
+
+/// The crack pattern: fragment `frag_of[k]` of each polygon, `n_fragments` in all.
+pub fn crack_scene(sim: &Simulation, frag_of: &[usize], n_fragments: usize) -> Scene {
+    let view = View::new(sim.cfg.radius * 1.04, SIZE);
+    let mut scene = Scene::new(SIZE, SIZE);
     let mut size = vec![0usize; n_fragments];
     frag_of.iter().for_each(|&f| size[f] += 1);
     let b = &sim.bodies;
-    let mut paint = Paint {
-        anti_alias: true,
-        ..Paint::default()
-    };
     for k in 0..b.len() {
-        let mut pb = PathBuilder::new();
-        for (n, v) in b.initial_verts(k).enumerate() {
-            if n == 0 {
-                pb.move_to(px(v), py(v));
-            } else {
-                pb.line_to(px(v), py(v));
-            }
-        }
-        pb.close();
-        let Some(path) = pb.finish() else { continue };
         let f = frag_of[k];
-        let color = if size[f] > 1 {
-            fragment_color(f)
-        } else {
-            Color::from_rgba8(170, 170, 170, 255)
-        };
-        paint.set_color(color);
-        pm.fill_path(
-            &path,
-            &paint,
-            FillRule::Winding,
-            Transform::identity(),
-            None,
-        );
-        // A hairline in the fill colour closes the anti-aliasing seams.
-        pm.stroke_path(
-            &path,
-            &paint,
-            &Stroke {
-                width: 0.6,
-                ..Stroke::default()
-            },
-            Transform::identity(),
-            None,
-        );
+        let fill = if size[f] > 1 { fragment_color(f) } else { GREY };
+        scene.shapes.push(Shape::Polygon {
+            pts: polygon_pts(&view, b.initial_verts(k)),
+            fill,
+            stroke: None,
+        });
     }
-    let mut cracks = PathBuilder::new();
+    let width = (0.12 * view.scale * sim.cfg.cell_size).clamp(1.0, 4.0) as f32;
     for e in &sim.breaks {
         let [a, c] = sim.beams.side[e.beam];
-        cracks.move_to(px(a), py(a));
-        cracks.line_to(px(c), py(c));
+        scene.shapes.push(Shape::Line {
+            a: view.px(a),
+            b: view.px(c),
+            color: CRACK,
+            width,
+        });
     }
-    if let Some(path) = cracks.finish() {
-        paint.set_color_rgba8(20, 20, 20, 255);
-        let stroke = Stroke {
-            width: (0.12 * scale * sim.cfg.cell_size).clamp(1.0, 4.0) as f32,
-            ..Stroke::default()
-        };
-        pm.stroke_path(&path, &paint, &stroke, Transform::identity(), None);
+    scene
+}
+
+/// The disc at the moment of `state`.
+pub fn snapshot_scene(sim: &Simulation, state: &State) -> Scene {
+    let cfg = &sim.cfg;
+    let view = View::new(cfg.radius * 1.2, SIZE);
+    let mut scene = Scene::new(SIZE + BAR_PANEL, SIZE);
+    let b = &sim.bodies;
+    let mut is_p = vec![false; b.len()];
+    sim.projectile.iter().for_each(|&k| is_p[k] = true);
+    for k in 0..b.len() {
+        let (s, c) = state.phi[k].sin_cos();
+        let pts = polygon_pts(
+            &view,
+            b.body_verts(k)
+                .iter()
+                .map(|v| to_world(*v, c, s, state.x[k])),
+        );
+        let fill = if is_p[k] { PROJECTILE } else { [240, 240, 240] };
+        scene.shapes.push(Shape::Polygon {
+            pts,
+            fill,
+            stroke: Some(([185, 185, 185], 0.5)),
+        });
     }
-    pm
+    let width = (0.15 * view.scale * cfg.cell_size).clamp(1.0, 5.0) as f32;
+    let bm = &sim.beams;
+    for n in 0..bm.len() {
+        if !state.intact[n] {
+            continue;
+        }
+        let (i, j) = (bm.i[n] as usize, bm.j[n] as usize);
+        let strain = bm
+            .kinematics(n, state.x[i], state.x[j], state.phi[i], state.phi[j])
+            .strain;
+        let color = diverging(strain / cfg.strain_max);
+        scene.shapes.push(Shape::Line {
+            a: view.px(state.x[i]),
+            b: view.px(state.x[j]),
+            color,
+            width,
+        });
+    }
+    // Colour bar with its unit.
+    let (x0, y0, bw, bh) = (SIZE as f32 + 40.0, 140.0f32, 28.0f32, SIZE as f32 - 280.0);
+    let strips = 120;
+    for k in 0..strips {
+        let s = 1.0 - 2.0 * (k as f64 + 0.5) / strips as f64;
+        let y = y0 + bh * k as f32 / strips as f32;
+        scene.shapes.push(Shape::Rect {
+            xywh: (x0, y, bw, bh / strips as f32 + 0.5),
+            fill: diverging(s),
+        });
+    }
+    let black = [0, 0, 0];
+    for (s, label) in [
+        (1.0, format!("+{:.3}", cfg.strain_max)),
+        (0.0, "0".into()),
+        (-1.0, format!("−{:.3}", cfg.strain_max)),
+    ] {
+        let y = y0 + bh * (1.0 - s as f32) / 2.0;
+        scene.shapes.push(Shape::Line {
+            a: (x0 + bw, y),
+            b: (x0 + bw + 6.0, y),
+            color: black,
+            width: 1.5,
+        });
+        scene.shapes.push(Shape::Text {
+            at: (x0 + bw + 10.0, y + 6.0),
+            size: 17.0,
+            anchor: Anchor::Left,
+            color: black,
+            text: label,
+        });
+    }
+    let title = |y: f32, text: &str| Shape::Text {
+        at: (x0 + bw / 2.0, y),
+        size: 18.0,
+        anchor: Anchor::Center,
+        color: black,
+        text: text.into(),
+    };
+    scene.shapes.push(title(y0 - 40.0, "beam strain ε"));
+    scene.shapes.push(title(y0 - 16.0, "(dimensionless)"));
+    scene.shapes.push(title(y0 + bh + 30.0, "tension: red"));
+    scene
+        .shapes
+        .push(title(y0 + bh + 52.0, "compression: blue"));
+    scene.shapes.push(Shape::Text {
+        at: (20.0, 36.0),
+        size: 26.0,
+        anchor: Anchor::Left,
+        color: black,
+        text: format!("t = {:.3} ms", state.time * 1e3),
+    });
+    scene.shapes.push(Shape::Text {
+        at: (20.0, 64.0),
+        size: 18.0,
+        anchor: Anchor::Left,
+        color: [90, 90, 90],
+        text: format!(
+            "R = {} cm, E₀ = {:e} erg, seed {}; projectile dark",
+            cfg.radius, cfg.energy, cfg.seed
+        ),
+    });
+    scene
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn diverging_map_is_centred_and_saturates() {
+        assert_eq!(diverging(0.0), [221, 221, 221]);
+        assert_eq!(diverging(1.0), [180, 4, 38]);
+        assert_eq!(diverging(7.0), [180, 4, 38]);
+        assert_eq!(diverging(-1.0), [59, 76, 192]);
+        // Tension reddens, compression blues.
+        assert!(diverging(0.3)[0] > diverging(0.3)[2] && diverging(-0.3)[2] > diverging(-0.3)[0]);
+    }
 }

@@ -4,9 +4,16 @@
 //! temporary name and renames it when everything is written.
 
 pub mod image;
+pub mod plots;
+pub mod scene;
+pub mod text;
+pub mod vtk;
 
+use crate::config::ConfigError;
+use crate::cracks::{CrackSummary, cracks, histogram, summarize};
 use crate::fragments::{Fragment, moments};
-use crate::sim::{EnergyBalance, Simulation};
+use crate::sim::{EnergyBalance, Simulation, State};
+use plotters::style::RGBColor;
 use serde::Serialize;
 use std::io;
 use std::path::Path;
@@ -66,6 +73,10 @@ pub struct Summary {
     pub momentum: [f64; 2],
     /// Neighbour-list rebuilds.
     pub neighbor_builds: u64,
+    /// Crack classes, modes and timing.
+    pub cracks: CrackSummary,
+    /// Snapshots taken.
+    pub n_snapshots: usize,
     /// Wall-clock time of the simulation (s).
     pub wall_seconds: f64,
     /// Polygon-steps per wall-clock second.
@@ -74,7 +85,13 @@ pub struct Summary {
 
 impl Summary {
     /// The summary of a finished simulation that took `wall_seconds`.
-    pub fn of(sim: &Simulation, frags: &[Fragment], wall_seconds: f64) -> Summary {
+    pub fn of(
+        sim: &Simulation,
+        frags: &[Fragment],
+        cracks: CrackSummary,
+        n_snapshots: usize,
+        wall_seconds: f64,
+    ) -> Summary {
         let masses: Vec<f64> = frags.iter().map(|f| f.mass).collect();
         let (m1, m2) = moments(&masses);
         let (p, _) = sim.momentum();
@@ -106,6 +123,8 @@ impl Summary {
             energy_balance: sim.energy_balance(),
             momentum: [p.x, p.y],
             neighbor_builds: sim.neighbors.builds,
+            cracks,
+            n_snapshots,
             wall_seconds,
             polygon_steps_per_second: sim.n_polygons() as f64 * sim.steps as f64
                 / wall_seconds.max(1e-9),
@@ -159,6 +178,15 @@ struct BeamRow {
 }
 
 #[derive(Serialize)]
+struct CrackBinRow {
+    t_start: f64,
+    t_end: f64,
+    radial: usize,
+    transverse: usize,
+    oblique: usize,
+}
+
+#[derive(Serialize)]
 struct FragmentRow {
     id: usize,
     n_polygons: usize,
@@ -183,10 +211,178 @@ fn write_csv<T: Serialize>(path: &Path, rows: impl Iterator<Item = T>) -> io::Re
     w.flush()
 }
 
-/// Write every file of the run folder into `dir` (which must exist).
-pub fn write_run(dir: &Path, sim: &Simulation, wall_seconds: f64) -> io::Result<Summary> {
+/// What a run writes beyond the files every run has.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutputOptions {
+    /// Simulated times (s) of snapshots.
+    pub snapshots: Vec<f64>,
+    /// A snapshot every this many seconds, from t = 0.
+    pub snapshot_every: Option<f64>,
+    /// SVG copies of the snapshots.
+    pub svg: bool,
+    /// The ParaView series (`vtk/series.pvd`); without snapshot times it takes
+    /// one every [`DEFAULT_VTK_EVERY`].
+    pub vtk: bool,
+    /// α, half-width of the radial and transverse crack classes (degrees).
+    pub crack_angle_deg: f64,
+}
+
+/// Snapshot interval (s) of `--vtk` when no snapshot times are given.
+pub const DEFAULT_VTK_EVERY: f64 = 2.5e-4;
+
+impl Default for OutputOptions {
+    fn default() -> Self {
+        OutputOptions {
+            snapshots: vec![],
+            snapshot_every: None,
+            svg: false,
+            vtk: false,
+            crack_angle_deg: 30.0,
+        }
+    }
+}
+
+impl OutputOptions {
+    /// Check the values; errors name the flag.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let bad = |key: &str, value: String, allowed: &str| ConfigError {
+            key: key.into(),
+            value,
+            allowed: allowed.into(),
+        };
+        if let Some(t) = self.snapshots.iter().find(|t| !t.is_finite() || **t < 0.0) {
+            return Err(bad(
+                "--snapshots",
+                t.to_string(),
+                "finite times ≥ 0 s, comma-separated",
+            ));
+        }
+        if let Some(d) = self.snapshot_every
+            && !(d.is_finite() && d > 0.0)
+        {
+            return Err(bad(
+                "--snapshot-every",
+                d.to_string(),
+                "a finite interval > 0 s",
+            ));
+        }
+        if !(self.crack_angle_deg > 0.0 && self.crack_angle_deg <= 45.0) {
+            return Err(bad(
+                "--crack-angle-deg",
+                self.crack_angle_deg.to_string(),
+                "an angle in (0, 45] degrees",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The snapshot schedule of these options for time step `dt` (s).
+    pub fn schedule(&self, dt: f64) -> Schedule {
+        let mut explicit = self.snapshots.clone();
+        explicit.sort_by(f64::total_cmp);
+        explicit.dedup();
+        let every = self
+            .snapshot_every
+            .or((self.vtk && self.snapshots.is_empty()).then_some(DEFAULT_VTK_EVERY));
+        Schedule {
+            explicit,
+            next: 0,
+            every,
+            next_every: 0,
+            dt,
+        }
+    }
+}
+
+/// When to take snapshots: at the step nearest each requested time.
+#[derive(Clone, Debug)]
+pub struct Schedule {
+    explicit: Vec<f64>,
+    next: usize,
+    every: Option<f64>,
+    next_every: u64,
+    dt: f64,
+}
+
+impl Schedule {
+    /// Whether a snapshot is due at time `t` (s); consumes every request it answers.
+    pub fn due(&mut self, t: f64) -> bool {
+        let half = 0.5 * self.dt;
+        let mut due = false;
+        while self.next < self.explicit.len() && self.explicit[self.next] <= t + half {
+            self.next += 1;
+            due = true;
+        }
+        if let Some(d) = self.every {
+            while self.next_every as f64 * d <= t + half {
+                self.next_every += 1;
+                due = true;
+            }
+        }
+        due
+    }
+}
+
+#[derive(Serialize)]
+struct StateRow {
+    snapshot: usize,
+    time: f64,
+    polygon: usize,
+    x: f64,
+    y: f64,
+    phi: f64,
+    vx: f64,
+    vy: f64,
+    omega: f64,
+}
+
+/// Write a file through a temporary name beside it, then rename.
+fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, bytes)?;
+    std::fs::rename(tmp, path)
+}
+
+/// Write the snapshot pictures (`snapshot_NNNN.png`, and `.svg` if `svg`) of
+/// `states` into `dir`.
+pub fn write_snapshot_images(
+    dir: &Path,
+    sim: &Simulation,
+    states: &[State],
+    svg: bool,
+) -> io::Result<()> {
+    for (n, state) in states.iter().enumerate() {
+        let scene = image::snapshot_scene(sim, state);
+        write_atomic(&dir.join(format!("snapshot_{n:04}.png")), &scene.to_png())?;
+        if svg {
+            write_atomic(
+                &dir.join(format!("snapshot_{n:04}.svg")),
+                scene.to_svg().as_bytes(),
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// Write every file of the run folder into `dir` (which must exist), with
+/// the snapshots `states` taken during the run.
+pub fn write_run(
+    dir: &Path,
+    sim: &Simulation,
+    opts: &OutputOptions,
+    states: &[State],
+    wall_seconds: f64,
+) -> io::Result<Summary> {
     let (frags, frag_of) = sim.fragments();
-    let summary = Summary::of(sim, &frags, wall_seconds);
+    let alpha = opts.crack_angle_deg.to_radians();
+    let crack_list = cracks(sim, alpha);
+    let summary = Summary::of(
+        sim,
+        &frags,
+        summarize(&crack_list, opts.crack_angle_deg),
+        states.len(),
+        wall_seconds,
+    );
     std::fs::write(dir.join("config.toml"), sim.cfg.to_toml())?;
     let mut json = serde_json::to_string_pretty(&summary).map_err(io::Error::other)?;
     json.push('\n');
@@ -270,6 +466,71 @@ pub fn write_run(dir: &Path, sim: &Simulation, wall_seconds: f64) -> io::Result<
             internal_kinetic_energy: f.internal_kinetic_energy,
         }),
     )?;
-    image::write_crack_png(&dir.join("crack.png"), sim, &frag_of, frags.len())?;
+    let crack_scene = image::crack_scene(sim, &frag_of, frags.len());
+    std::fs::write(dir.join("crack.png"), crack_scene.to_png())?;
+    std::fs::write(dir.join("crack.svg"), crack_scene.to_svg())?;
+
+    write_csv(&dir.join("cracks.csv"), crack_list.iter())?;
+    let rows = histogram(&crack_list, sim.time.max(sim.cfg.time_step), 50);
+    write_csv(
+        &dir.join("cracks_time.csv"),
+        rows.iter().map(|r| CrackBinRow {
+            t_start: r.0,
+            t_end: r.1,
+            radial: r.2,
+            transverse: r.3,
+            oblique: r.4,
+        }),
+    )?;
+    let series =
+        |label: &str, color: RGBColor, pick: fn(&(f64, f64, usize, usize, usize)) -> usize| {
+            plots::Series {
+                label: label.into(),
+                color,
+                points: rows
+                    .iter()
+                    .flat_map(|r| [(r.0 * 1e3, pick(r) as f64), (r.1 * 1e3, pick(r) as f64)])
+                    .collect(),
+            }
+        };
+    let chart = plots::LineChart {
+        title: format!("Breaks per time bin (α = {}°)", opts.crack_angle_deg),
+        x_label: "time t (ms)".into(),
+        y_label: "broken beams per bin (count)".into(),
+        series: vec![
+            series("radial", RGBColor(200, 30, 30), |r| r.2),
+            series("transverse", RGBColor(30, 60, 200), |r| r.3),
+            series("oblique", RGBColor(120, 120, 120), |r| r.4),
+        ],
+    };
+    std::fs::write(dir.join("cracks_time.png"), chart.to_png()?)?;
+    std::fs::write(dir.join("cracks_time.svg"), chart.to_svg()?)?;
+
+    if !states.is_empty() {
+        let snap = dir.join("snapshots");
+        std::fs::create_dir_all(&snap)?;
+        write_snapshot_images(&snap, sim, states, opts.svg)?;
+        write_csv(
+            &snap.join("states.csv"),
+            states.iter().enumerate().flat_map(|(n, st)| {
+                (0..st.x.len()).map(move |k| StateRow {
+                    snapshot: n,
+                    time: st.time,
+                    polygon: k,
+                    x: st.x[k].x,
+                    y: st.x[k].y,
+                    phi: st.phi[k],
+                    vx: st.v[k].x,
+                    vy: st.v[k].y,
+                    omega: st.omega[k],
+                })
+            }),
+        )?;
+    }
+    if opts.vtk {
+        let v = dir.join("vtk");
+        std::fs::create_dir_all(&v)?;
+        vtk::write_series(&v, sim, states)?;
+    }
     Ok(summary)
 }

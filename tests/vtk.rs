@@ -1,0 +1,127 @@
+//! The ParaView series read back by VTK's own reader (Python `vtk`, installed
+//! by `.ci/run`): counts and values must match the run folder.
+
+use crate::common::small_impact;
+use brittle::config::Config;
+use brittle::output::OutputOptions;
+use brittle::run::run;
+use std::process::Command;
+
+fn vtk_available() -> bool {
+    let ok = Command::new("python3")
+        .args(["-c", "import vtk"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !ok {
+        assert!(
+            std::env::var_os("BRITTLE_REQUIRE_VTK").is_none(),
+            "BRITTLE_REQUIRE_VTK is set but `python3 -c 'import vtk'` fails: pip install vtk"
+        );
+        eprintln!(
+            "SKIPPED: the VTK round trip needs `pip install vtk` (CI sets BRITTLE_REQUIRE_VTK=1)"
+        );
+    }
+    ok
+}
+
+#[test]
+fn series_reads_back_with_vtk() {
+    if !vtk_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let cfg = Config {
+        duration: Some(6e-4),
+        ..small_impact()
+    };
+    let opts = OutputOptions {
+        snapshots: vec![3e-4, 6e-4],
+        vtk: true,
+        ..OutputOptions::default()
+    };
+    let summary = run(&cfg, &opts, &out, false, &mut |_| {}).unwrap();
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/support/read_vtk.py");
+    let res = Command::new("python3")
+        .arg(script)
+        .arg(out.join("vtk/series.pvd"))
+        .output()
+        .unwrap();
+    assert!(
+        res.status.success(),
+        "{}",
+        String::from_utf8_lossy(&res.stderr)
+    );
+    let sets: Vec<serde_json::Value> = serde_json::from_slice(&res.stdout).unwrap();
+    assert_eq!(sets.len(), 6, "two snapshots × three parts");
+
+    let mut polys = csv::Reader::from_path(out.join("polygons.csv")).unwrap();
+    let rows: Vec<csv::StringRecord> = polys.records().map(|r| r.unwrap()).collect();
+    let mut beams = csv::Reader::from_path(out.join("beams.csv")).unwrap();
+    let t_break: Vec<Option<f64>> = beams
+        .records()
+        .map(|r| r.unwrap()[6].parse().ok())
+        .collect();
+    let mut vertices = csv::Reader::from_path(out.join("vertices.csv")).unwrap();
+    let n_vertices = vertices.records().count();
+
+    for set in &sets {
+        let t = set["time"].as_f64().unwrap();
+        let broken_by_t = t_break
+            .iter()
+            .filter(|b| b.is_some_and(|b| b <= t + 1e-12))
+            .count();
+        match set["name"].as_str().unwrap() {
+            "polygons" => {
+                assert_eq!(set["polys"].as_u64().unwrap() as usize, summary.n_polygons);
+                assert_eq!(set["points"].as_u64().unwrap() as usize, n_vertices);
+                let a = &set["arrays"];
+                assert_eq!(a["velocity"].as_array().unwrap().len(), summary.n_polygons);
+                if (t - 6e-4).abs() < 1e-12 {
+                    // The last snapshot is the end state: it must equal polygons.csv.
+                    for (k, row) in rows.iter().enumerate() {
+                        assert_eq!(
+                            a["fragment"][k].as_i64().unwrap(),
+                            row[1].parse::<i64>().unwrap()
+                        );
+                        // We write shortest round-trip decimals; VTK's ASCII parser
+                        // can land one ulp away, so compare to a few ulps.
+                        let close = |a: f64, b: f64| (a - b).abs() <= 4.0 * f64::EPSILON * b.abs();
+                        assert!(close(
+                            a["velocity"][k][0].as_f64().unwrap(),
+                            row[10].parse().unwrap()
+                        ));
+                        assert!(close(
+                            a["angular_velocity"][k].as_f64().unwrap(),
+                            row[12].parse().unwrap()
+                        ));
+                        assert_eq!(
+                            a["projectile"][k].as_u64().unwrap() == 1,
+                            &row[13] == "true"
+                        );
+                    }
+                }
+            }
+            "beams" => {
+                assert_eq!(set["lines"].as_u64().unwrap() as usize, summary.n_beams);
+                let broken: u64 = set["arrays"]["broken"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|v| v.as_u64().unwrap())
+                    .sum();
+                assert_eq!(broken as usize, broken_by_t);
+                assert_eq!(
+                    set["arrays"]["strain"].as_array().unwrap().len(),
+                    summary.n_beams
+                );
+            }
+            "cracks" => {
+                assert_eq!(set["lines"].as_u64().unwrap() as usize, broken_by_t);
+                assert_eq!(set["points"].as_u64().unwrap() as usize, 2 * broken_by_t);
+            }
+            other => panic!("unexpected part {other}"),
+        }
+    }
+    assert!(summary.n_broken > 0, "the test wants cracks");
+}
