@@ -9,7 +9,11 @@ use brittle::sim::Simulation;
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn bench_pictures(c: &mut Criterion) {
-    let cfg = Config { radius: 30.0, energy: 3.6e8, ..Config::default() };
+    let cfg = Config {
+        radius: 30.0,
+        energy: 3.6e8,
+        ..Config::default()
+    };
     let mut sim = Simulation::new(&cfg).unwrap();
     for _ in 0..2000 {
         sim.step();
@@ -18,9 +22,15 @@ fn bench_pictures(c: &mut Criterion) {
     let state = sim.state();
     let mut group = c.benchmark_group("pictures");
     group.sample_size(10);
-    group.bench_function("crack_png/R30", |b| b.iter(|| crack_scene(&sim, &frag_of, frags.len()).to_png()));
-    group.bench_function("crack_svg/R30", |b| b.iter(|| crack_scene(&sim, &frag_of, frags.len()).to_svg()));
-    group.bench_function("snapshot_png/R30", |b| b.iter(|| snapshot_scene(&sim, &state).to_png()));
+    group.bench_function("crack_png/R30", |b| {
+        b.iter(|| crack_scene(&sim, &frag_of, frags.len()).to_png())
+    });
+    group.bench_function("crack_svg/R30", |b| {
+        b.iter(|| crack_scene(&sim, &frag_of, frags.len()).to_svg())
+    });
+    group.bench_function("snapshot_png/R30", |b| {
+        b.iter(|| snapshot_scene(&sim, &state).to_png())
+    });
     group.finish();
 }
 

@@ -1,0 +1,370 @@
+//! `brittle sweep`: radii × energies × seeds, one run per worker, resumable and
+//! crash-safe.
+//!
+//! * A run is finished when its folder `DIR/runs/<name>` exists: [`crate::run`]
+//!   writes it under a temporary name and renames it last, so a killed sweep
+//!   (SIGKILL included) leaves at most temporary folders, which the next start
+//!   removes and runs again.
+//! * `runs.csv` is rebuilt from the finished folders' `summary.json` after
+//!   every sweep, sorted by (radius, energy, seed), so it cannot disagree with them.
+//! * Each run is a pure function of its resolved configuration, so results do
+//!   not depend on the number of workers or on the order they finish in.
+//! * `--shard K/N` takes the runs whose index in the sorted list is ≡ K−1 (mod N):
+//!   the shards of one plan partition it exactly.
+
+use crate::config::{Config, ConfigError};
+use crate::output::OutputOptions;
+use crate::run::{RunError, run};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// One run of a sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Job {
+    /// Disc radius (cm).
+    pub radius: f64,
+    /// Projectile energy (erg).
+    pub energy: f64,
+    /// Seed.
+    pub seed: u64,
+}
+
+impl Job {
+    /// The run folder's name: `R<radius>_E<energy>_seed<seed>`.
+    pub fn name(&self) -> String {
+        format!("R{}_E{:e}_seed{}", self.radius, self.energy, self.seed)
+    }
+
+    /// The run's configuration: `base` with this radius, energy and seed.
+    pub fn config(&self, base: &Config) -> Config {
+        Config { radius: self.radius, energy: self.energy, seed: self.seed, ..base.clone() }
+    }
+}
+
+/// A sweep: what to run, and the configuration every run shares.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Plan {
+    /// Disc radii (cm).
+    pub radii: Vec<f64>,
+    /// Projectile energies (erg). For radii other than the first, each energy
+    /// is scaled by (R/R₀)² when `scale_energy_with_mass` is set.
+    pub energies: Vec<f64>,
+    /// Seeds.
+    pub seeds: Vec<u64>,
+    /// Scale the energies with the disc mass, E₀ × (R/R₀)², so every radius
+    /// sees the same specific energies.
+    #[serde(default)]
+    pub scale_energy_with_mass: bool,
+    /// The configuration shared by all runs (radius, energy and seed are set per run).
+    pub config: Config,
+}
+
+/// An energy range `MIN:MAX:N[:log]` (erg): N values, linear or logarithmic.
+pub fn parse_energy_range(text: &str) -> Result<Vec<f64>, ConfigError> {
+    let bad = || ConfigError {
+        key: "--energy-range".into(),
+        value: text.into(),
+        allowed: "MIN:MAX:N or MIN:MAX:N:log, with 0 < MIN < MAX (erg) and N ≥ 2".into(),
+    };
+    let parts: Vec<&str> = text.split(':').collect();
+    if parts.len() < 3 || parts.len() > 4 || (parts.len() == 4 && parts[3] != "log" && parts[3] != "lin") {
+        return Err(bad());
+    }
+    let lo: f64 = parts[0].trim().parse().map_err(|_| bad())?;
+    let hi: f64 = parts[1].trim().parse().map_err(|_| bad())?;
+    let n: usize = parts[2].trim().parse().map_err(|_| bad())?;
+    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo && n >= 2) {
+        return Err(bad());
+    }
+    let log = parts.get(3) == Some(&"log");
+    Ok((0..n)
+        .map(|k| {
+            let f = k as f64 / (n - 1) as f64;
+            if log { lo * (hi / lo).powf(f) } else { lo + f * (hi - lo) }
+        })
+        .collect())
+}
+
+impl Plan {
+    /// Check the plan; errors name the key.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let bad = |key: &str, value: String, allowed: &str| ConfigError { key: key.into(), value, allowed: allowed.into() };
+        if self.radii.is_empty() {
+            return Err(bad("radii", "[]".into(), "at least one radius (cm)"));
+        }
+        if let Some(r) = self.radii.iter().find(|r| !(r.is_finite() && **r > 0.0)) {
+            return Err(bad("radii", r.to_string(), "finite radii > 0 cm"));
+        }
+        if self.energies.is_empty() {
+            return Err(bad("energies", "[]".into(), "at least one energy (erg)"));
+        }
+        if let Some(e) = self.energies.iter().find(|e| !(e.is_finite() && **e > 0.0)) {
+            return Err(bad("energies", e.to_string(), "finite energies > 0 erg"));
+        }
+        if self.seeds.is_empty() {
+            return Err(bad("seeds", "[]".into(), "at least one seed"));
+        }
+        for job in self.jobs() {
+            job.config(&self.config).validate()?;
+        }
+        Ok(())
+    }
+
+    /// Every run, sorted by (radius, energy, seed), duplicates removed.
+    pub fn jobs(&self) -> Vec<Job> {
+        let r0 = self.radii[0];
+        let mut jobs = Vec::new();
+        for &radius in &self.radii {
+            let scale = if self.scale_energy_with_mass { (radius / r0).powi(2) } else { 1.0 };
+            for &e in &self.energies {
+                for &seed in &self.seeds {
+                    jobs.push(Job { radius, energy: e * scale, seed });
+                }
+            }
+        }
+        jobs.sort_by(|a, b| a.radius.total_cmp(&b.radius).then(a.energy.total_cmp(&b.energy)).then(a.seed.cmp(&b.seed)));
+        jobs.dedup();
+        jobs
+    }
+}
+
+/// A deterministic part `K/N` of a sweep (1 ≤ K ≤ N).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// K, from 1.
+    pub index: usize,
+    /// N.
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Shard, String> {
+        let msg = || format!("invalid shard `{s}`: must be K/N with 1 ≤ K ≤ N");
+        let (k, n) = s.split_once('/').ok_or_else(msg)?;
+        let (index, count): (usize, usize) = (k.trim().parse().map_err(|_| msg())?, n.trim().parse().map_err(|_| msg())?);
+        if index == 0 || index > count {
+            return Err(msg());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+impl Shard {
+    /// The jobs of this shard: every N-th, starting at K−1.
+    pub fn select(&self, jobs: Vec<Job>) -> Vec<Job> {
+        jobs.into_iter().enumerate().filter(|(k, _)| k % self.count == self.index - 1).map(|(_, j)| j).collect()
+    }
+}
+
+/// One row of `runs.csv`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct RunRow {
+    /// Disc radius (cm).
+    pub radius: f64,
+    /// Projectile energy E_0 (erg).
+    pub energy: f64,
+    /// Seed.
+    pub seed: u64,
+    /// m_tot (g).
+    pub total_mass: f64,
+    /// Number of fragments.
+    pub n_fragments: usize,
+    /// Largest fragment (g).
+    pub m_max: f64,
+    /// Second-largest fragment (g).
+    pub m_second: f64,
+    /// M1 (g).
+    #[serde(rename = "M1")]
+    pub m1: f64,
+    /// M2 (g²).
+    #[serde(rename = "M2")]
+    pub m2: f64,
+    /// E_d (erg).
+    pub cracking_energy: f64,
+    /// Run folder, relative to the sweep folder.
+    pub dir: String,
+    /// Broken beams.
+    pub n_broken: u64,
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Energy-ledger error at the end (erg).
+    pub energy_error: f64,
+}
+
+fn row_of(summary_path: &Path, dir: String) -> Option<RunRow> {
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(summary_path).ok()?).ok()?;
+    let f = |k: &str| v.get(k).and_then(|x| x.as_f64());
+    Some(RunRow {
+        radius: f("radius")?,
+        energy: f("energy")?,
+        seed: v.get("seed")?.as_u64()?,
+        total_mass: f("total_mass")?,
+        n_fragments: v.get("n_fragments")?.as_u64()? as usize,
+        m_max: f("m_max")?,
+        m_second: f("m_second")?,
+        m1: f("M1")?,
+        m2: f("M2")?,
+        cracking_energy: f("cracking_energy")?,
+        dir,
+        n_broken: v.get("n_broken")?.as_u64()?,
+        duration: f("duration")?,
+        energy_error: v.get("energy_balance")?.get("error")?.as_f64()?,
+    })
+}
+
+/// Every finished run under `sweep_dir/runs`, sorted by (radius, energy, seed).
+pub fn finished_runs(sweep_dir: &Path) -> std::io::Result<Vec<RunRow>> {
+    let runs = sweep_dir.join("runs");
+    let mut rows = Vec::new();
+    if runs.is_dir() {
+        for entry in std::fs::read_dir(&runs)? {
+            let entry = entry?;
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if name.starts_with('.') || !entry.path().is_dir() {
+                continue;
+            }
+            if let Some(row) = row_of(&entry.path().join("summary.json"), format!("runs/{name}")) {
+                rows.push(row);
+            }
+        }
+    }
+    rows.sort_by(|a, b| a.radius.total_cmp(&b.radius).then(a.energy.total_cmp(&b.energy)).then(a.seed.cmp(&b.seed)));
+    Ok(rows)
+}
+
+/// Rebuild `runs.csv` from the finished folders (written to a temporary name, then renamed).
+pub fn write_runs_csv(sweep_dir: &Path) -> std::io::Result<usize> {
+    let rows = finished_runs(sweep_dir)?;
+    let tmp = sweep_dir.join(".runs.csv.tmp");
+    {
+        let mut w = csv::Writer::from_path(&tmp).map_err(std::io::Error::other)?;
+        for r in &rows {
+            w.serialize(r).map_err(std::io::Error::other)?;
+        }
+        w.flush()?;
+    }
+    std::fs::rename(&tmp, sweep_dir.join("runs.csv"))?;
+    Ok(rows.len())
+}
+
+/// Remove the temporary folders a killed sweep left behind.
+fn clean_temporaries(runs: &Path) -> std::io::Result<()> {
+    if !runs.is_dir() {
+        return Ok(());
+    }
+    for entry in std::fs::read_dir(runs)? {
+        let entry = entry?;
+        if entry.file_name().to_string_lossy().starts_with('.') && entry.file_name().to_string_lossy().contains(".tmp-") {
+            std::fs::remove_dir_all(entry.path())?;
+        }
+    }
+    Ok(())
+}
+
+/// What happened to one job.
+#[derive(Debug)]
+pub enum Outcome {
+    /// Ran now.
+    Ran,
+    /// Its folder already existed.
+    Skipped,
+    /// It failed.
+    Failed(RunError),
+}
+
+/// Run the `jobs` of `plan` into `sweep_dir` with `workers` threads;
+/// `report(job, outcome, done, total)` is called as each finishes. Returns the
+/// outcomes in job order.
+pub fn sweep(
+    plan: &Plan,
+    jobs: &[Job],
+    sweep_dir: &Path,
+    workers: usize,
+    report: &(dyn Fn(&Job, &Outcome, usize, usize) + Sync),
+) -> Result<Vec<Outcome>, RunError> {
+    plan.validate()?;
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| RunError::Io { path, source }
+    };
+    let runs = sweep_dir.join("runs");
+    std::fs::create_dir_all(&runs).map_err(|e| {
+        RunError::Usage(ConfigError { key: "--out".into(), value: sweep_dir.display().to_string(), allowed: format!("a writable folder ({e})") })
+    })?;
+    clean_temporaries(&runs).map_err(io(&runs))?;
+    let plan_path = sweep_dir.join("plan.toml");
+    if !plan_path.exists() {
+        let text = toml::to_string(plan).expect("a plan serialises");
+        std::fs::write(&plan_path, text).map_err(io(&plan_path))?;
+    }
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let outcomes: Mutex<Vec<Option<Outcome>>> = Mutex::new((0..jobs.len()).map(|_| None).collect());
+    std::thread::scope(|s| {
+        for _ in 0..workers.max(1).min(jobs.len().max(1)) {
+            s.spawn(|| {
+                loop {
+                    let k = next.fetch_add(1, Ordering::SeqCst);
+                    if k >= jobs.len() {
+                        break;
+                    }
+                    let job = &jobs[k];
+                    let out: PathBuf = runs.join(job.name());
+                    let outcome = if out.exists() {
+                        Outcome::Skipped
+                    } else {
+                        match run(&job.config(&plan.config), &OutputOptions::default(), &out, false, &mut |_| {}) {
+                            Ok(_) => Outcome::Ran,
+                            Err(e) => Outcome::Failed(e),
+                        }
+                    };
+                    let n = done.fetch_add(1, Ordering::SeqCst) + 1;
+                    report(job, &outcome, n, jobs.len());
+                    outcomes.lock().expect("no worker panicked")[k] = Some(outcome);
+                }
+            });
+        }
+    });
+    write_runs_csv(sweep_dir).map_err(io(sweep_dir))?;
+    Ok(outcomes.into_inner().expect("no worker panicked").into_iter().map(|o| o.expect("every job ran")).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn energy_ranges() {
+        assert_eq!(parse_energy_range("1:3:3").unwrap(), vec![1.0, 2.0, 3.0]);
+        let l = parse_energy_range("1e7:1e9:3:log").unwrap();
+        assert!((l[1] - 1e8).abs() < 1e-6);
+        for bad in ["1:3", "3:1:4", "0:1:3", "1:2:1", "1:2:3:cubic", "a:b:c"] {
+            assert_eq!(parse_energy_range(bad).unwrap_err().key, "--energy-range", "{bad}");
+        }
+    }
+
+    fn plan() -> Plan {
+        Plan { radii: vec![20.0, 10.0], energies: vec![2.0e8, 1.0e8], seeds: vec![2, 1], scale_energy_with_mass: true, config: Config::default() }
+    }
+
+    #[test]
+    fn jobs_are_sorted_and_scaled() {
+        let jobs = plan().jobs();
+        assert_eq!(jobs.len(), 8);
+        assert_eq!(jobs[0], Job { radius: 10.0, energy: 0.25e8, seed: 1 });
+        assert_eq!(jobs[7], Job { radius: 20.0, energy: 2.0e8, seed: 2 });
+    }
+
+    #[test]
+    fn shards_partition_the_plan() {
+        let jobs = plan().jobs();
+        let mut union: Vec<Job> = (1..=3).flat_map(|k| Shard { index: k, count: 3 }.select(jobs.clone())).collect();
+        union.sort_by(|a, b| a.radius.total_cmp(&b.radius).then(a.energy.total_cmp(&b.energy)).then(a.seed.cmp(&b.seed)));
+        assert_eq!(union, jobs);
+        assert!("0/3".parse::<Shard>().is_err() && "4/3".parse::<Shard>().is_err() && "x".parse::<Shard>().is_err());
+    }
+}
