@@ -125,8 +125,12 @@ pub fn find_fragments(
 /// The paper's single-event moments M_k = Σ m_i^k − m_max^k (largest excluded),
 /// for fragment masses sorted largest first. Returns (M1, M2).
 pub fn moments(masses_desc: &[f64]) -> (f64, f64) {
+    // Folds from +0.0: an empty float `sum()` is −0.0.
     let rest = masses_desc.iter().skip(1);
-    (rest.clone().sum(), rest.map(|m| m * m).sum())
+    (
+        rest.clone().fold(0.0, |a, m| a + m),
+        rest.fold(0.0, |a, m| a + m * m),
+    )
 }
 
 #[cfg(test)]
@@ -171,5 +175,7 @@ mod tests {
             .sum();
         assert!((total - split).abs() < 1e-14);
         assert_eq!(moments(&[7.0, 5.0, 3.0]), (8.0, 34.0));
+        let (m1, m2) = moments(&[7.0]);
+        assert!(m1 == 0.0 && m1.is_sign_positive() && m2.is_sign_positive());
     }
 }

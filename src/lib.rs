@@ -36,6 +36,7 @@ pub mod render;
 pub mod rng;
 pub mod run;
 pub mod sim;
+pub mod sweep;
 
 /// The crate version, written into every summary.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

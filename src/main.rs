@@ -6,8 +6,10 @@ use brittle::output::OutputOptions;
 use brittle::render::{RenderOptions, render};
 use brittle::run::{RunError, default_out, run};
 use brittle::sim::Simulation;
+use brittle::sweep::{Outcome, Plan, Shard, parse_energy_range, sweep};
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -28,9 +30,56 @@ enum Command {
     /// One impact simulation. With no flags: the paper's set-up (R = 20 cm,
     /// E_0 = 1.6e8 erg, seed 1).
     Run(RunArgs),
+    /// Many runs (radii × energies × seeds) in parallel, resumable: start the
+    /// same command again to finish what is missing.
+    Sweep(SweepArgs),
     /// Pictures from a finished run's snapshots: numbered PNG frames
     /// (`RUN/frames/`, for ffmpeg) and/or an animated GIF (`RUN/animation.gif`).
     Render(RenderArgs),
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    /// Sweep folder: DIR/runs/<run>/, DIR/runs.csv, DIR/plan.toml.
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// A TOML plan (keys radii, energies, seeds, scale_energy_with_mass, [config]); flags override it.
+    #[arg(long, value_name = "FILE")]
+    plan: Option<PathBuf>,
+    /// A named plan: `paper` (R = 20, 30 cm; 14 energies 0.5–6e8 erg dense near 1.6e8, scaled by (R/20)²; 20 seeds)
+    /// or `quick` (R = 10 cm, 6 energies, 3 seeds, 3 ms: a smoke test).
+    #[arg(long, value_name = "NAME")]
+    preset: Option<String>,
+    /// Disc radii in cm.
+    #[arg(long, value_name = "CM,CM,...", value_delimiter = ',')]
+    radii: Vec<f64>,
+    /// Projectile energies in erg.
+    #[arg(long, value_name = "ERG,ERG,...", value_delimiter = ',')]
+    energies: Vec<f64>,
+    /// Energies as a range MIN:MAX:N (linear) or MIN:MAX:N:log, in erg.
+    #[arg(long, value_name = "RANGE")]
+    energy_range: Option<String>,
+    /// Seeds 1..=N.
+    #[arg(long, value_name = "N")]
+    seeds: Option<u64>,
+    /// Explicit seeds.
+    #[arg(long, value_name = "S,S,...", value_delimiter = ',')]
+    seed_list: Vec<u64>,
+    /// Scale every energy by (R/R₀)² (R₀ the first radius): the same specific energies for every radius.
+    #[arg(long)]
+    scale_energy_with_mass: bool,
+    /// TOML configuration shared by all runs.
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
+    /// Override any configuration key for the whole sweep (TOML value).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Runs at once [default: all cores]. Results do not depend on it.
+    #[arg(long, value_name = "N")]
+    jobs: Option<usize>,
+    /// Run only part K of N of the sweep (e.g. one task of a cluster job array).
+    #[arg(long, value_name = "K/N")]
+    shard: Option<Shard>,
 }
 
 #[derive(Args)]
@@ -101,8 +150,9 @@ struct RunArgs {
 /// A user's mistake: printed, exit status 2.
 struct Usage(String);
 
-fn resolve(args: &RunArgs) -> Result<Config, Usage> {
-    let mut cfg = match &args.config {
+/// The configuration of `--config FILE`, or `default` without one.
+fn load_config(config: Option<&PathBuf>, default: Config) -> Result<Config, Usage> {
+    match config {
         Some(path) => {
             let text = std::fs::read_to_string(path).map_err(|e| {
                 Usage(format!(
@@ -110,11 +160,15 @@ fn resolve(args: &RunArgs) -> Result<Config, Usage> {
                     path.display()
                 ))
             })?;
-            Config::from_toml(&text).map_err(|e| Usage(format!("in {}: {e}", path.display())))?
+            Config::from_toml(&text).map_err(|e| Usage(format!("in {}: {e}", path.display())))
         }
-        None => Config::default(),
-    };
-    for kv in &args.set {
+        None => Ok(default),
+    }
+}
+
+/// `cfg` with every `--set KEY=VALUE` applied in order.
+fn apply_sets(mut cfg: Config, sets: &[String]) -> Result<Config, Usage> {
+    for kv in sets {
         let (k, v) = kv
             .split_once('=')
             .ok_or_else(|| Usage(format!("invalid `--set` = {kv}: must be KEY=VALUE")))?;
@@ -128,6 +182,14 @@ fn resolve(args: &RunArgs) -> Result<Config, Usage> {
         cfg = Config::from_toml(&table.to_string())
             .map_err(|e| Usage(format!("invalid `--set {kv}`: {}", e.message())))?;
     }
+    Ok(cfg)
+}
+
+fn resolve(args: &RunArgs) -> Result<Config, Usage> {
+    let mut cfg = apply_sets(
+        load_config(args.config.as_ref(), Config::default())?,
+        &args.set,
+    )?;
     if let Some(v) = args.radius {
         cfg.radius = v;
     }
@@ -262,11 +324,165 @@ fn cmd_render(args: RenderArgs) -> Result<(), RunError> {
     Ok(())
 }
 
+/// The named plans of `--preset`.
+fn preset(name: &str) -> Result<Plan, Usage> {
+    match name {
+        "paper" => Ok(Plan {
+            radii: vec![20.0, 30.0],
+            energies: [
+                0.5, 0.8, 1.0, 1.2, 1.4, 1.5, 1.6, 1.7, 1.8, 2.0, 2.4, 3.0, 4.0, 6.0,
+            ]
+            .map(|e| e * 1e8)
+            .to_vec(),
+            seeds: (1..=20).collect(),
+            scale_energy_with_mass: true,
+            config: Config::default(),
+        }),
+        "quick" => Ok(Plan {
+            radii: vec![10.0],
+            energies: [0.1, 0.2, 0.4, 0.6, 1.0, 2.0].map(|e| e * 1e8).to_vec(),
+            seeds: (1..=3).collect(),
+            scale_energy_with_mass: false,
+            config: Config {
+                duration: Some(3e-3),
+                ..Config::default()
+            },
+        }),
+        other => Err(Usage(format!(
+            "invalid `--preset` = {other}: must be `paper` or `quick`"
+        ))),
+    }
+}
+
+fn resolve_plan(args: &SweepArgs) -> Result<Plan, Usage> {
+    let mut plan = match (&args.plan, &args.preset) {
+        (Some(_), Some(_)) => {
+            return Err(Usage(
+                "`--plan` and `--preset` exclude each other: give one".into(),
+            ));
+        }
+        (Some(path), None) => {
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                Usage(format!(
+                    "invalid `--plan` = {}: must be a readable TOML file ({e})",
+                    path.display()
+                ))
+            })?;
+            toml::from_str::<Plan>(&text)
+                .map_err(|e| Usage(format!("in {}: {e}", path.display())))?
+        }
+        (None, Some(name)) => preset(name)?,
+        (None, None) => Plan {
+            radii: vec![20.0],
+            energies: vec![],
+            seeds: vec![1],
+            scale_energy_with_mass: false,
+            config: Config::default(),
+        },
+    };
+    plan.config = apply_sets(load_config(args.config.as_ref(), plan.config)?, &args.set)?;
+    if !args.radii.is_empty() {
+        plan.radii = args.radii.clone();
+    }
+    if let Some(r) = &args.energy_range {
+        plan.energies = parse_energy_range(r).map_err(|e| Usage(e.to_string()))?;
+    }
+    if !args.energies.is_empty() {
+        plan.energies.extend(&args.energies);
+    }
+    if let Some(n) = args.seeds {
+        plan.seeds = (1..=n).collect();
+    }
+    if !args.seed_list.is_empty() {
+        plan.seeds = args.seed_list.clone();
+    }
+    if args.scale_energy_with_mass {
+        plan.scale_energy_with_mass = true;
+    }
+    plan.validate().map_err(|e| Usage(e.to_string()))?;
+    Ok(plan)
+}
+
+fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
+    let plan = match resolve_plan(&args) {
+        Ok(p) => p,
+        Err(Usage(m)) => {
+            eprintln!("error: {m}");
+            std::process::exit(2);
+        }
+    };
+    let mut jobs = plan.jobs();
+    if let Some(shard) = args.shard {
+        jobs = shard.select(jobs);
+    }
+    let workers = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if workers == 0 {
+        eprintln!("error: invalid `--jobs` = 0: must be at least 1");
+        std::process::exit(2);
+    }
+    let bar = ProgressBar::new(jobs.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:30}] {pos}/{len} runs (eta {eta}) {msg}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    let terminal = std::io::stderr().is_terminal();
+    let report = |job: &brittle::sweep::Job, outcome: &Outcome, done: usize, total: usize| {
+        let what = match outcome {
+            Outcome::Ran => "done".to_string(),
+            Outcome::Skipped => "already finished".to_string(),
+            Outcome::Failed(e) => format!("FAILED: {e}"),
+        };
+        if terminal {
+            bar.set_position(done as u64);
+            bar.set_message(format!("{} {what}", job.name()));
+        } else {
+            eprintln!("[{done}/{total}] {} {what}", job.name());
+        }
+    };
+    let outcomes = sweep(&plan, &jobs, &args.out, workers, &report)?;
+    bar.finish_and_clear();
+    let failed: Vec<_> = jobs
+        .iter()
+        .zip(&outcomes)
+        .filter(|(_, o)| matches!(o, Outcome::Failed(_)))
+        .collect();
+    let ran = outcomes
+        .iter()
+        .filter(|o| matches!(o, Outcome::Ran))
+        .count();
+    println!("sweep folder    {}", args.out.display());
+    println!(
+        "runs            {} in this sweep: {ran} run now, {} already finished, {} failed",
+        jobs.len(),
+        jobs.len() - ran - failed.len(),
+        failed.len()
+    );
+    println!(
+        "runs.csv        {} finished runs",
+        brittle::sweep::finished_runs(&args.out).map_or(0, |r| r.len())
+    );
+    for (job, o) in &failed {
+        if let Outcome::Failed(e) = o {
+            eprintln!("failed: {}: {e}", job.name());
+        }
+    }
+    if !failed.is_empty() {
+        std::process::exit(1);
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => cmd_run(args),
         Command::Render(args) => cmd_render(args),
+        Command::Sweep(args) => cmd_sweep(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

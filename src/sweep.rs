@@ -39,7 +39,12 @@ impl Job {
 
     /// The run's configuration: `base` with this radius, energy and seed.
     pub fn config(&self, base: &Config) -> Config {
-        Config { radius: self.radius, energy: self.energy, seed: self.seed, ..base.clone() }
+        Config {
+            radius: self.radius,
+            energy: self.energy,
+            seed: self.seed,
+            ..base.clone()
+        }
     }
 }
 
@@ -70,7 +75,10 @@ pub fn parse_energy_range(text: &str) -> Result<Vec<f64>, ConfigError> {
         allowed: "MIN:MAX:N or MIN:MAX:N:log, with 0 < MIN < MAX (erg) and N ≥ 2".into(),
     };
     let parts: Vec<&str> = text.split(':').collect();
-    if parts.len() < 3 || parts.len() > 4 || (parts.len() == 4 && parts[3] != "log" && parts[3] != "lin") {
+    if parts.len() < 3
+        || parts.len() > 4
+        || (parts.len() == 4 && parts[3] != "log" && parts[3] != "lin")
+    {
         return Err(bad());
     }
     let lo: f64 = parts[0].trim().parse().map_err(|_| bad())?;
@@ -83,7 +91,11 @@ pub fn parse_energy_range(text: &str) -> Result<Vec<f64>, ConfigError> {
     Ok((0..n)
         .map(|k| {
             let f = k as f64 / (n - 1) as f64;
-            if log { lo * (hi / lo).powf(f) } else { lo + f * (hi - lo) }
+            if log {
+                lo * (hi / lo).powf(f)
+            } else {
+                lo + f * (hi - lo)
+            }
         })
         .collect())
 }
@@ -91,7 +103,11 @@ pub fn parse_energy_range(text: &str) -> Result<Vec<f64>, ConfigError> {
 impl Plan {
     /// Check the plan; errors name the key.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let bad = |key: &str, value: String, allowed: &str| ConfigError { key: key.into(), value, allowed: allowed.into() };
+        let bad = |key: &str, value: String, allowed: &str| ConfigError {
+            key: key.into(),
+            value,
+            allowed: allowed.into(),
+        };
         if self.radii.is_empty() {
             return Err(bad("radii", "[]".into(), "at least one radius (cm)"));
         }
@@ -118,14 +134,27 @@ impl Plan {
         let r0 = self.radii[0];
         let mut jobs = Vec::new();
         for &radius in &self.radii {
-            let scale = if self.scale_energy_with_mass { (radius / r0).powi(2) } else { 1.0 };
+            let scale = if self.scale_energy_with_mass {
+                (radius / r0).powi(2)
+            } else {
+                1.0
+            };
             for &e in &self.energies {
                 for &seed in &self.seeds {
-                    jobs.push(Job { radius, energy: e * scale, seed });
+                    jobs.push(Job {
+                        radius,
+                        energy: e * scale,
+                        seed,
+                    });
                 }
             }
         }
-        jobs.sort_by(|a, b| a.radius.total_cmp(&b.radius).then(a.energy.total_cmp(&b.energy)).then(a.seed.cmp(&b.seed)));
+        jobs.sort_by(|a, b| {
+            a.radius
+                .total_cmp(&b.radius)
+                .then(a.energy.total_cmp(&b.energy))
+                .then(a.seed.cmp(&b.seed))
+        });
         jobs.dedup();
         jobs
     }
@@ -145,7 +174,10 @@ impl std::str::FromStr for Shard {
     fn from_str(s: &str) -> Result<Shard, String> {
         let msg = || format!("invalid shard `{s}`: must be K/N with 1 ≤ K ≤ N");
         let (k, n) = s.split_once('/').ok_or_else(msg)?;
-        let (index, count): (usize, usize) = (k.trim().parse().map_err(|_| msg())?, n.trim().parse().map_err(|_| msg())?);
+        let (index, count): (usize, usize) = (
+            k.trim().parse().map_err(|_| msg())?,
+            n.trim().parse().map_err(|_| msg())?,
+        );
         if index == 0 || index > count {
             return Err(msg());
         }
@@ -156,7 +188,11 @@ impl std::str::FromStr for Shard {
 impl Shard {
     /// The jobs of this shard: every N-th, starting at K−1.
     pub fn select(&self, jobs: Vec<Job>) -> Vec<Job> {
-        jobs.into_iter().enumerate().filter(|(k, _)| k % self.count == self.index - 1).map(|(_, j)| j).collect()
+        jobs.into_iter()
+            .enumerate()
+            .filter(|(k, _)| k % self.count == self.index - 1)
+            .map(|(_, j)| j)
+            .collect()
     }
 }
 
@@ -196,7 +232,8 @@ pub struct RunRow {
 }
 
 fn row_of(summary_path: &Path, dir: String) -> Option<RunRow> {
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(summary_path).ok()?).ok()?;
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(summary_path).ok()?).ok()?;
     let f = |k: &str| v.get(k).and_then(|x| x.as_f64());
     Some(RunRow {
         radius: f("radius")?,
@@ -232,7 +269,12 @@ pub fn finished_runs(sweep_dir: &Path) -> std::io::Result<Vec<RunRow>> {
             }
         }
     }
-    rows.sort_by(|a, b| a.radius.total_cmp(&b.radius).then(a.energy.total_cmp(&b.energy)).then(a.seed.cmp(&b.seed)));
+    rows.sort_by(|a, b| {
+        a.radius
+            .total_cmp(&b.radius)
+            .then(a.energy.total_cmp(&b.energy))
+            .then(a.seed.cmp(&b.seed))
+    });
     Ok(rows)
 }
 
@@ -258,7 +300,9 @@ fn clean_temporaries(runs: &Path) -> std::io::Result<()> {
     }
     for entry in std::fs::read_dir(runs)? {
         let entry = entry?;
-        if entry.file_name().to_string_lossy().starts_with('.') && entry.file_name().to_string_lossy().contains(".tmp-") {
+        if entry.file_name().to_string_lossy().starts_with('.')
+            && entry.file_name().to_string_lossy().contains(".tmp-")
+        {
             std::fs::remove_dir_all(entry.path())?;
         }
     }
@@ -293,7 +337,11 @@ pub fn sweep(
     };
     let runs = sweep_dir.join("runs");
     std::fs::create_dir_all(&runs).map_err(|e| {
-        RunError::Usage(ConfigError { key: "--out".into(), value: sweep_dir.display().to_string(), allowed: format!("a writable folder ({e})") })
+        RunError::Usage(ConfigError {
+            key: "--out".into(),
+            value: sweep_dir.display().to_string(),
+            allowed: format!("a writable folder ({e})"),
+        })
     })?;
     clean_temporaries(&runs).map_err(io(&runs))?;
     let plan_path = sweep_dir.join("plan.toml");
@@ -317,7 +365,13 @@ pub fn sweep(
                     let outcome = if out.exists() {
                         Outcome::Skipped
                     } else {
-                        match run(&job.config(&plan.config), &OutputOptions::default(), &out, false, &mut |_| {}) {
+                        match run(
+                            &job.config(&plan.config),
+                            &OutputOptions::default(),
+                            &out,
+                            false,
+                            &mut |_| {},
+                        ) {
                             Ok(_) => Outcome::Ran,
                             Err(e) => Outcome::Failed(e),
                         }
@@ -330,7 +384,12 @@ pub fn sweep(
         }
     });
     write_runs_csv(sweep_dir).map_err(io(sweep_dir))?;
-    Ok(outcomes.into_inner().expect("no worker panicked").into_iter().map(|o| o.expect("every job ran")).collect())
+    Ok(outcomes
+        .into_inner()
+        .expect("no worker panicked")
+        .into_iter()
+        .map(|o| o.expect("every job ran"))
+        .collect())
 }
 
 #[cfg(test)]
@@ -343,28 +402,63 @@ mod tests {
         let l = parse_energy_range("1e7:1e9:3:log").unwrap();
         assert!((l[1] - 1e8).abs() < 1e-6);
         for bad in ["1:3", "3:1:4", "0:1:3", "1:2:1", "1:2:3:cubic", "a:b:c"] {
-            assert_eq!(parse_energy_range(bad).unwrap_err().key, "--energy-range", "{bad}");
+            assert_eq!(
+                parse_energy_range(bad).unwrap_err().key,
+                "--energy-range",
+                "{bad}"
+            );
         }
     }
 
     fn plan() -> Plan {
-        Plan { radii: vec![20.0, 10.0], energies: vec![2.0e8, 1.0e8], seeds: vec![2, 1], scale_energy_with_mass: true, config: Config::default() }
+        Plan {
+            radii: vec![20.0, 10.0],
+            energies: vec![2.0e8, 1.0e8],
+            seeds: vec![2, 1],
+            scale_energy_with_mass: true,
+            config: Config::default(),
+        }
     }
 
     #[test]
     fn jobs_are_sorted_and_scaled() {
         let jobs = plan().jobs();
         assert_eq!(jobs.len(), 8);
-        assert_eq!(jobs[0], Job { radius: 10.0, energy: 0.25e8, seed: 1 });
-        assert_eq!(jobs[7], Job { radius: 20.0, energy: 2.0e8, seed: 2 });
+        assert_eq!(
+            jobs[0],
+            Job {
+                radius: 10.0,
+                energy: 0.25e8,
+                seed: 1
+            }
+        );
+        assert_eq!(
+            jobs[7],
+            Job {
+                radius: 20.0,
+                energy: 2.0e8,
+                seed: 2
+            }
+        );
     }
 
     #[test]
     fn shards_partition_the_plan() {
         let jobs = plan().jobs();
-        let mut union: Vec<Job> = (1..=3).flat_map(|k| Shard { index: k, count: 3 }.select(jobs.clone())).collect();
-        union.sort_by(|a, b| a.radius.total_cmp(&b.radius).then(a.energy.total_cmp(&b.energy)).then(a.seed.cmp(&b.seed)));
+        let mut union: Vec<Job> = (1..=3)
+            .flat_map(|k| Shard { index: k, count: 3 }.select(jobs.clone()))
+            .collect();
+        union.sort_by(|a, b| {
+            a.radius
+                .total_cmp(&b.radius)
+                .then(a.energy.total_cmp(&b.energy))
+                .then(a.seed.cmp(&b.seed))
+        });
         assert_eq!(union, jobs);
-        assert!("0/3".parse::<Shard>().is_err() && "4/3".parse::<Shard>().is_err() && "x".parse::<Shard>().is_err());
+        assert!(
+            "0/3".parse::<Shard>().is_err()
+                && "4/3".parse::<Shard>().is_err()
+                && "x".parse::<Shard>().is_err()
+        );
     }
 }

@@ -7,4 +7,5 @@ mod cli;
 mod conservation;
 mod pictures;
 mod run_folder;
+mod sweep;
 mod vtk;

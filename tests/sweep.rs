@@ -1,0 +1,179 @@
+//! Sweeps: resumable after SIGKILL, shards that partition the plan, and results
+//! independent of the number of workers.
+
+use std::path::Path;
+use std::process::Command;
+use std::time::Duration;
+
+fn sweep_cmd(out: &Path, extra: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_brittle"));
+    c.args(["sweep", "--out"]).arg(out);
+    c.args([
+        "--radii",
+        "4",
+        "--energies",
+        "5e6,1e7,2e7",
+        "--seeds",
+        "3",
+        "--set",
+        "duration=1e-3",
+    ]);
+    c.args(extra);
+    c
+}
+
+fn runs_csv(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("runs.csv")).unwrap()
+}
+
+/// Every file of every run folder, as bytes, keyed by relative path, with the
+/// wall-clock fields of summary.json removed.
+fn folder_contents(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    let runs = dir.join("runs");
+    let mut names: Vec<_> = std::fs::read_dir(&runs)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    names.sort();
+    for n in names {
+        let mut files: Vec<_> = std::fs::read_dir(runs.join(&n))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        files.sort();
+        for f in files {
+            let mut bytes = std::fs::read(&f).unwrap();
+            if f.file_name().unwrap() == "summary.json" {
+                let mut v: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+                let o = v.as_object_mut().unwrap();
+                o.remove("wall_seconds");
+                o.remove("polygon_steps_per_second");
+                bytes = serde_json::to_vec(&v).unwrap();
+            }
+            out.push((
+                format!(
+                    "{}/{}",
+                    n.to_string_lossy(),
+                    f.file_name().unwrap().to_string_lossy()
+                ),
+                bytes,
+            ));
+        }
+    }
+    out
+}
+
+#[test]
+fn killed_sweep_resumes_to_the_same_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let (whole, killed) = (dir.path().join("whole"), dir.path().join("killed"));
+    assert!(
+        sweep_cmd(&whole, &["--jobs", "1"])
+            .output()
+            .unwrap()
+            .status
+            .success()
+    );
+    // Kill (SIGKILL) at several moments, then finish.
+    for wait in [150, 400] {
+        let mut child = sweep_cmd(&killed, &["--jobs", "1"])
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(wait));
+        child.kill().unwrap();
+        child.wait().unwrap();
+    }
+    let out = sweep_cmd(&killed, &["--jobs", "1"]).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(runs_csv(&whole), runs_csv(&killed));
+    assert_eq!(runs_csv(&whole).lines().count(), 1 + 9);
+    // No temporary folder survives the restart.
+    let leftovers: Vec<_> = std::fs::read_dir(killed.join("runs"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    // Starting again runs nothing.
+    let again = sweep_cmd(&killed, &["--jobs", "1"]).output().unwrap();
+    assert!(String::from_utf8_lossy(&again.stdout).contains("0 run now"));
+}
+
+#[test]
+fn shards_union_is_the_whole_and_workers_do_not_matter() {
+    let dir = tempfile::tempdir().unwrap();
+    let (one, two, merged) = (
+        dir.path().join("one"),
+        dir.path().join("two"),
+        dir.path().join("merged"),
+    );
+    assert!(
+        sweep_cmd(&one, &["--jobs", "1"])
+            .output()
+            .unwrap()
+            .status
+            .success()
+    );
+    assert!(
+        sweep_cmd(&two, &["--jobs", "2"])
+            .output()
+            .unwrap()
+            .status
+            .success()
+    );
+    assert_eq!(
+        folder_contents(&one),
+        folder_contents(&two),
+        "1 and 2 workers differ"
+    );
+    for k in 1..=3 {
+        let shard = dir.path().join(format!("shard{k}"));
+        let s = format!("{k}/3");
+        assert!(
+            sweep_cmd(&shard, &["--shard", &s])
+                .output()
+                .unwrap()
+                .status
+                .success()
+        );
+        // Merge the shard's run folders into one sweep folder.
+        std::fs::create_dir_all(merged.join("runs")).unwrap();
+        for e in std::fs::read_dir(shard.join("runs")).unwrap() {
+            let e = e.unwrap();
+            std::fs::rename(e.path(), merged.join("runs").join(e.file_name())).unwrap();
+        }
+    }
+    brittle::sweep::write_runs_csv(&merged).unwrap();
+    assert_eq!(runs_csv(&merged), runs_csv(&one));
+}
+
+#[test]
+fn bad_sweep_input_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, name) in [
+        (vec!["--energy-range", "3:1:4"], "--energy-range"),
+        (vec!["--shard", "4/3"], "shard"),
+        (vec!["--set", "strain_max=-1"], "strain_max"),
+        (vec!["--preset", "nope"], "--preset"),
+    ] {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_brittle"));
+        c.args(["sweep", "--out"])
+            .arg(dir.path().join("s"))
+            .args(["--energies", "1e7"])
+            .args(&args);
+        let o = c.output().unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains(name),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    assert!(!dir.path().join("s").exists());
+}
