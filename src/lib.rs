@@ -20,6 +20,7 @@
 // loop says that more plainly than zipped iterators.
 #![allow(clippy::needless_range_loop)]
 
+pub mod analysis;
 pub mod beam;
 pub mod bodies;
 pub mod config;

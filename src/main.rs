@@ -33,6 +33,9 @@ enum Command {
     /// Many runs (radii × energies × seeds) in parallel, resumable: start the
     /// same command again to finish what is missing.
     Sweep(SweepArgs),
+    /// The paper's statistics and figures from a sweep folder: DIR/analysis/
+    /// (summary.json, report.md, Figs. 3–9 as PNG, SVG and CSV).
+    Analyze(AnalyzeArgs),
     /// Pictures from a finished run's snapshots: numbered PNG frames
     /// (`RUN/frames/`, for ffmpeg) and/or an animated GIF (`RUN/animation.gif`).
     Render(RenderArgs),
@@ -80,6 +83,12 @@ struct SweepArgs {
     /// Run only part K of N of the sweep (e.g. one task of a cluster job array).
     #[arg(long, value_name = "K/N")]
     shard: Option<Shard>,
+}
+
+#[derive(Args)]
+struct AnalyzeArgs {
+    /// The sweep folder (runs/ inside it; runs.csv is rebuilt from them).
+    dir: PathBuf,
 }
 
 #[derive(Args)]
@@ -300,6 +309,31 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
     Ok(())
 }
 
+fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
+    let a = brittle::analysis::analyze(&args.dir)?;
+    println!(
+        "analysed        {} runs; {}",
+        a.n_runs,
+        args.dir.join("analysis").display()
+    );
+    for r in &a.radii {
+        let ec = r
+            .ec_m2
+            .map_or("—".to_string(), |e| format!("{:.3e} erg", e.value));
+        let beta = r
+            .beta
+            .map_or("—".to_string(), |b| format!("{:.2}", b.value));
+        let tau = r
+            .tau_mle
+            .map_or("—".to_string(), |t| format!("{:.2}", t.value));
+        println!(
+            "R = {:>5} cm    E_c {ec}, β {beta}, τ (MLE) {tau}",
+            r.radius
+        );
+    }
+    Ok(())
+}
+
 fn cmd_render(args: RenderArgs) -> Result<(), RunError> {
     let opts = RenderOptions {
         gif: args.gif,
@@ -483,6 +517,7 @@ fn main() -> ExitCode {
         Command::Run(args) => cmd_run(args),
         Command::Render(args) => cmd_render(args),
         Command::Sweep(args) => cmd_sweep(args),
+        Command::Analyze(args) => cmd_analyze(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

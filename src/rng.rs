@@ -17,6 +17,8 @@ pub enum Purpose {
     LatticePoints = 1,
     /// The position of the disc centre within one lattice cell (§1.3).
     DiscOffset = 2,
+    /// Bootstrap resampling in the analysis.
+    Bootstrap = 3,
 }
 
 /// SplitMix64 finaliser (Steele, Lea & Flood 2014): a bijective 64-bit mixer.

@@ -151,6 +151,46 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
     }
     brittle::sweep::write_runs_csv(&merged).unwrap();
     assert_eq!(runs_csv(&merged), runs_csv(&one));
+    // The merged folder analyses like the whole one.
+    let out = Command::new(env!("CARGO_BIN_EXE_brittle"))
+        .arg("analyze")
+        .arg(&merged)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let a = merged.join("analysis");
+    for f in [
+        "fig3_largest_fragments",
+        "fig4_average_fragment_mass",
+        "fig5_order_parameter",
+        "fig6_mass_distribution",
+        "fig7_velocity_distributions",
+        "fig8_cracking_efficiency",
+        "fig9_energy_distribution",
+    ] {
+        for ext in ["png", "svg", "csv"] {
+            assert!(a.join(format!("{f}.{ext}")).is_file(), "{f}.{ext}");
+        }
+    }
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
+    let r = &s["radii"][0];
+    assert_eq!(s["n_runs"], 9);
+    assert_eq!(r["points"].as_array().unwrap().len(), 3);
+    assert_eq!(r["points"][0]["n_runs"], 3);
+    // m_max/m_tot is a fraction and falls (weakly) with energy at this size.
+    let m0 = r["points"][0]["m_max_frac"]["mean"].as_f64().unwrap();
+    let m2 = r["points"][2]["m_max_frac"]["mean"].as_f64().unwrap();
+    assert!(m0 <= 1.0 && m2 <= m0, "{m0} {m2}");
+    assert!(
+        std::fs::read_to_string(a.join("report.md"))
+            .unwrap()
+            .contains("| quantity | R (cm) | paper | measured |")
+    );
 }
 
 #[test]

@@ -115,7 +115,7 @@ impl Summary {
             m_second: masses.get(1).copied().unwrap_or(0.0),
             m1,
             m2,
-            cracking_energy: sim.breaks.iter().map(|b| b.energy).sum(),
+            cracking_energy: sim.breaks.iter().fold(0.0, |a, b| a + b.energy),
             duration: sim.time,
             steps: sim.steps,
             last_break_time: sim.last_break_time(),
@@ -487,6 +487,7 @@ pub fn write_run(
             plots::Series {
                 label: label.into(),
                 color,
+                style: plots::Style::Line,
                 points: rows
                     .iter()
                     .flat_map(|r| [(r.0 * 1e3, pick(r) as f64), (r.1 * 1e3, pick(r) as f64)])
@@ -502,6 +503,8 @@ pub fn write_run(
             series("transverse", RGBColor(30, 60, 200), |r| r.3),
             series("oblique", RGBColor(120, 120, 120), |r| r.4),
         ],
+        log_x: false,
+        log_y: false,
     };
     std::fs::write(dir.join("cracks_time.png"), chart.to_png()?)?;
     std::fs::write(dir.join("cracks_time.svg"), chart.to_svg()?)?;

@@ -1,21 +1,48 @@
 //! Charts (plotters): PNG through an RGB buffer encoded with `png`, and SVG.
-//! Each chart is drawn by one function generic over the back end.
+//! One chart type: series of lines and/or markers on linear or logarithmic
+//! axes, with labelled axes (units in the labels) and a legend.
 
 use super::text::register_plot_font;
 use plotters::coord::Shift;
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 
-/// One line series: legend label, colour, points.
+/// How a series is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Style {
+    /// A line through the points.
+    Line,
+    /// Markers only.
+    Points,
+    /// Both.
+    LinePoints,
+}
+
+/// One series: legend label, colour, style, points.
 pub struct Series {
     /// Legend label.
     pub label: String,
     /// Colour.
     pub color: RGBColor,
+    /// Line and/or markers.
+    pub style: Style,
     /// Points (x, y).
     pub points: Vec<(f64, f64)>,
 }
 
-/// A chart of line series with labelled axes (units in the labels).
+impl Series {
+    /// A line series.
+    pub fn line(label: impl Into<String>, color: RGBColor, points: Vec<(f64, f64)>) -> Series {
+        Series {
+            label: label.into(),
+            color,
+            style: Style::Line,
+            points,
+        }
+    }
+}
+
+/// A chart of series with labelled axes.
 pub struct LineChart {
     /// Caption above the plot.
     pub title: String,
@@ -25,63 +52,160 @@ pub struct LineChart {
     pub y_label: String,
     /// The series.
     pub series: Vec<Series>,
+    /// Logarithmic x axis.
+    pub log_x: bool,
+    /// Logarithmic y axis.
+    pub log_y: bool,
 }
 
 const SIZE: (u32, u32) = (900, 600);
 
+/// Colours for series k = 0, 1, … (colour-blind-safe, Okabe–Ito).
+pub fn palette(k: usize) -> RGBColor {
+    const P: [RGBColor; 8] = [
+        RGBColor(0, 114, 178),
+        RGBColor(213, 94, 0),
+        RGBColor(0, 158, 115),
+        RGBColor(204, 121, 167),
+        RGBColor(230, 159, 0),
+        RGBColor(86, 180, 233),
+        RGBColor(0, 0, 0),
+        RGBColor(240, 228, 66),
+    ];
+    P[k % P.len()]
+}
+
+/// Tick label: plain for moderate magnitudes, scientific otherwise, no float noise.
+pub fn tick(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 {
+        "0".into()
+    } else if !(1e-3..1e4).contains(&a) {
+        let e = a.log10().floor();
+        let m = v / 10f64.powf(e);
+        if (m.abs() - 1.0).abs() < 1e-9 {
+            format!("1e{e}")
+        } else {
+            format!("{m:.1}e{e}")
+        }
+    } else {
+        let s = format!("{v:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
 impl LineChart {
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-        root.fill(&WHITE)?;
-        let pts = self.series.iter().flat_map(|s| s.points.iter());
-        let (mut x0, mut x1, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
-        for &(x, y) in pts {
-            x0 = x0.min(x);
-            x1 = x1.max(x);
-            y1 = y1.max(y);
+    /// Data bounds of the points usable on the axes (positive where logarithmic).
+    fn bounds(&self) -> ((f64, f64), (f64, f64)) {
+        let ok = |v: f64, log: bool| v.is_finite() && (!log || v > 0.0);
+        let (mut x0, mut x1, mut y0, mut y1) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for &(x, y) in self.series.iter().flat_map(|s| s.points.iter()) {
+            if ok(x, self.log_x) && ok(y, self.log_y) {
+                (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+            }
         }
-        if !x0.is_finite() || x1 <= x0 {
-            (x0, x1) = (0.0, 1.0);
+        let pad = |lo: f64, hi: f64, log: bool| -> (f64, f64) {
+            if !lo.is_finite() {
+                return if log { (1.0, 10.0) } else { (0.0, 1.0) };
+            }
+            if log {
+                let (lo, hi) = if hi > lo {
+                    (lo, hi)
+                } else {
+                    (lo / 2.0, hi * 2.0)
+                };
+                (lo / 1.3, hi * 1.3)
+            } else {
+                let span = if hi > lo { hi - lo } else { lo.abs().max(1.0) };
+                (lo - 0.05 * span, hi + 0.05 * span)
+            }
+        };
+        (pad(x0, x1, self.log_x), pad(y0, y1, self.log_y))
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let ((x0, x1), (y0, y1)) = self.bounds();
+        match (self.log_x, self.log_y) {
+            (false, false) => self.draw_on(root, x0..x1, y0..y1),
+            (true, false) => self.draw_on(root, (x0..x1).log_scale(), y0..y1),
+            (false, true) => self.draw_on(root, x0..x1, (y0..y1).log_scale()),
+            (true, true) => self.draw_on(root, (x0..x1).log_scale(), (y0..y1).log_scale()),
         }
-        let y1 = if y1 > 0.0 { y1 * 1.08 } else { 1.0 };
+    }
+
+    fn draw_on<DB, X, Y>(&self, root: &DrawingArea<DB, Shift>, x: X, y: Y) -> Result<(), String>
+    where
+        DB: DrawingBackend,
+        X: AsRangedCoord<Value = f64>,
+        Y: AsRangedCoord<Value = f64>,
+        X::CoordDescType: ValueFormatter<f64>,
+        Y::CoordDescType: ValueFormatter<f64>,
+    {
+        let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+        root.fill(&WHITE).map_err(e)?;
         let mut chart = ChartBuilder::on(root)
             .caption(&self.title, ("sans-serif", 24))
             .margin(20)
             .x_label_area_size(55)
-            .y_label_area_size(70)
-            .build_cartesian_2d(x0..x1, 0.0..y1)?;
+            .y_label_area_size(80)
+            .build_cartesian_2d(x, y)
+            .map_err(e)?;
         chart
             .configure_mesh()
             .x_desc(&self.x_label)
             .y_desc(&self.y_label)
             .label_style(("sans-serif", 16))
             .axis_desc_style(("sans-serif", 18))
-            .x_label_formatter(&|v| format!("{v:.3}"))
-            .y_label_formatter(&|v| format!("{v:.0}"))
+            .x_label_formatter(&|v| tick(*v))
+            .y_label_formatter(&|v| tick(*v))
             .light_line_style(WHITE.mix(0.0))
-            .draw()?;
+            .draw()
+            .map_err(e)?;
+        let usable = |p: &&(f64, f64)| {
+            p.0.is_finite()
+                && p.1.is_finite()
+                && (!self.log_x || p.0 > 0.0)
+                && (!self.log_y || p.1 > 0.0)
+        };
         for s in &self.series {
             let color = s.color;
-            chart
-                .draw_series(LineSeries::new(
-                    s.points.iter().copied(),
-                    color.stroke_width(2),
-                ))?
-                .label(&s.label)
-                .legend(move |(x, y)| {
+            let pts: Vec<(f64, f64)> = s.points.iter().filter(usable).copied().collect();
+            let anno = if s.style == Style::Points {
+                chart
+                    .draw_series(pts.iter().map(|p| Circle::new(*p, 4, color.filled())))
+                    .map_err(e)?
+            } else {
+                if s.style == Style::LinePoints {
+                    chart
+                        .draw_series(pts.iter().map(|p| Circle::new(*p, 4, color.filled())))
+                        .map_err(e)?;
+                }
+                chart
+                    .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(2)))
+                    .map_err(e)?
+            };
+            if !s.label.is_empty() {
+                anno.label(&s.label).legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
                 });
+            }
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 16))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()?;
-        root.present()
+        if self.series.iter().any(|s| !s.label.is_empty()) {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.9))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 16))
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(e)?;
+        }
+        root.present().map_err(e)
     }
 
     /// PNG bytes.
@@ -90,8 +214,7 @@ impl LineChart {
         let mut rgb = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
         {
             let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
-            self.draw(&root)
-                .map_err(|e| std::io::Error::other(e.to_string()))?;
+            self.draw(&root).map_err(std::io::Error::other)?;
         }
         let mut out = Vec::new();
         let mut enc = png::Encoder::new(&mut out, SIZE.0, SIZE.1);
@@ -109,9 +232,23 @@ impl LineChart {
         let mut s = String::new();
         {
             let root = SVGBackend::with_string(&mut s, SIZE).into_drawing_area();
-            self.draw(&root)
-                .map_err(|e| std::io::Error::other(e.to_string()))?;
+            self.draw(&root).map_err(std::io::Error::other)?;
         }
         Ok(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_have_no_float_noise() {
+        assert_eq!(tick(0.30000000000000004), "0.3");
+        assert_eq!(tick(1e8), "1e8");
+        assert_eq!(tick(1.6e8), "1.6e8");
+        assert_eq!(tick(0.0), "0");
+        assert_eq!(tick(250.0), "250");
+        assert_eq!(tick(2e-5), "2.0e-5");
     }
 }

@@ -1,0 +1,1012 @@
+//! `brittle analyze DIR`: the paper's statistics and figures from a sweep
+//! folder (MODEL §1.12, §3.1). `runs.csv` is rebuilt from the finished run
+//! folders first, so a folder merged from shards works as it is.
+//!
+//! Per radius and energy, over seeds: means and standard errors of
+//! m_max/m_tot, m_2/m_tot, M2/M1 (per event, then averaged), the number of
+//! fragments, E_d/E_0 and the fraction of fragments moving in +x. Then the
+//! critical energy E_c (peak of m_2, parabola through the top points, bootstrap
+//! interval over seeds; also the peak of M2/M1), the exponent β (E_c varied
+//! until m_max/m_tot against E_0 − E_c is straightest on log-log), and τ at E_c
+//! (least squares on the log-binned density, and the Clauset–Shalizi–Newman
+//! maximum-likelihood estimate with a bootstrap interval).
+
+pub mod stats;
+
+use crate::output::plots::{LineChart, Series, Style, palette};
+use crate::rng::{Purpose, Stream};
+use crate::run::RunError;
+use crate::sweep::{RunRow, finished_runs, write_runs_csv};
+use serde::Serialize;
+use stats::{bootstrap, linear_fit, log_binned_density, mean_stderr, peak, power_law_fit};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Bootstrap resamples for every interval.
+pub const RESAMPLES: usize = 400;
+
+/// One fragment, as read from a run's `fragments.csv`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frag {
+    /// Mass (g).
+    pub mass: f64,
+    /// Centre-of-mass velocity (cm/s).
+    pub vx: f64,
+    /// Centre-of-mass velocity (cm/s).
+    pub vy: f64,
+    /// ½ m V² (erg).
+    pub energy: f64,
+}
+
+/// One run: its row of `runs.csv` and its fragments.
+#[derive(Clone, Debug)]
+pub struct Run {
+    /// The summary row.
+    pub row: RunRow,
+    /// The fragments.
+    pub frags: Vec<Frag>,
+}
+
+impl Run {
+    fn m1_frac(&self) -> f64 {
+        self.row.m_max / self.row.total_mass
+    }
+    fn m2_frac(&self) -> f64 {
+        self.row.m_second / self.row.total_mass
+    }
+    /// M2/M1 (g), 0 for a single fragment.
+    fn mbar(&self) -> f64 {
+        if self.row.m1 > 0.0 {
+            self.row.m2 / self.row.m1
+        } else {
+            0.0
+        }
+    }
+    fn ed_frac(&self) -> f64 {
+        self.row.cracking_energy / self.row.energy
+    }
+    fn vx_pos_frac(&self) -> f64 {
+        self.frags.iter().filter(|f| f.vx > 0.0).count() as f64 / self.frags.len().max(1) as f64
+    }
+}
+
+/// Mean ± standard error.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct Estimate {
+    /// Mean.
+    pub mean: f64,
+    /// Standard error of the mean.
+    pub stderr: f64,
+}
+
+fn estimate(runs: &[&Run], f: impl Fn(&Run) -> f64) -> Estimate {
+    let v: Vec<f64> = runs.iter().map(|r| f(r)).collect();
+    let (mean, stderr) = mean_stderr(&v);
+    Estimate { mean, stderr }
+}
+
+/// The statistics of one (radius, energy).
+#[derive(Clone, Debug, Serialize)]
+pub struct EnergyPoint {
+    /// E_0 (erg).
+    pub energy: f64,
+    /// Mean m_tot (g).
+    pub total_mass: f64,
+    /// Runs.
+    pub n_runs: usize,
+    /// m_max/m_tot.
+    pub m_max_frac: Estimate,
+    /// m_2/m_tot.
+    pub m_second_frac: Estimate,
+    /// M2/M1 per event, averaged (g).
+    pub m2_over_m1: Estimate,
+    /// Number of fragments.
+    pub n_fragments: Estimate,
+    /// E_d/E_0.
+    pub cracking_efficiency: Estimate,
+    /// Fraction of fragments with v_x > 0.
+    pub fraction_vx_positive: Estimate,
+}
+
+/// A value with a confidence interval.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct Interval {
+    /// Point estimate.
+    pub value: f64,
+    /// Lower end of the 95% bootstrap interval (null if it could not be formed).
+    pub lo: Option<f64>,
+    /// Upper end.
+    pub hi: Option<f64>,
+}
+
+/// Everything measured for one radius.
+#[derive(Clone, Debug, Serialize)]
+pub struct RadiusResult {
+    /// R (cm).
+    pub radius: f64,
+    /// Mean m_tot (g).
+    pub total_mass: f64,
+    /// Per energy, ascending.
+    pub points: Vec<EnergyPoint>,
+    /// E_c from the peak of m_2 (erg).
+    pub ec_m2: Option<Interval>,
+    /// E_c from the peak of M2/M1 (erg).
+    pub ec_mbar: Option<Interval>,
+    /// E_c/m_tot (erg/g).
+    pub ec_specific: Option<f64>,
+    /// β and the E_c that makes m_max/m_tot ∼ (E_0 − E_c)^(−β) straightest.
+    pub beta: Option<Interval>,
+    /// That E_c (erg).
+    pub ec_beta: Option<f64>,
+    /// Energy at which τ is measured: the grid energy nearest E_c (erg).
+    pub tau_energy: Option<f64>,
+    /// τ from least squares on the log-binned density over `tau_lsq_range`.
+    pub tau_lsq: Option<f64>,
+    /// The fit range [2 m_cell, 0.05 m_tot] (g), m_cell = ρ h a²: above the
+    /// single-polygon peak, below the finite-size cut-off.
+    pub tau_lsq_range: (f64, f64),
+    /// τ by maximum likelihood (CSN), with its bootstrap interval.
+    pub tau_mle: Option<Interval>,
+    /// x_min of the MLE (g).
+    pub tau_mle_xmin: Option<f64>,
+    /// Maximum of E_d/E_0 over the grid, and where.
+    pub max_cracking_efficiency: Option<(f64, f64)>,
+}
+
+/// Read every finished run of the sweep folder with its fragments.
+pub fn load(dir: &Path) -> Result<Vec<Run>, RunError> {
+    let io = |source| RunError::Io {
+        path: dir.into(),
+        source,
+    };
+    write_runs_csv(dir).map_err(io)?;
+    let rows = finished_runs(dir).map_err(io)?;
+    let mut runs = Vec::with_capacity(rows.len());
+    for row in rows {
+        let path = dir.join(&row.dir).join("fragments.csv");
+        let err = |e: csv::Error| RunError::Io {
+            path: path.clone(),
+            source: std::io::Error::other(e),
+        };
+        let mut rd = csv::Reader::from_path(&path).map_err(err)?;
+        let h = rd.headers().map_err(err)?.clone();
+        let col = |n: &str| {
+            h.iter().position(|c| c == n).ok_or_else(|| RunError::Io {
+                path: path.clone(),
+                source: std::io::Error::other(format!("no column {n}")),
+            })
+        };
+        let (cm, cx, cy, ce) = (col("mass")?, col("vx")?, col("vy")?, col("kinetic_energy")?);
+        let mut frags = Vec::new();
+        for rec in rd.records() {
+            let rec = rec.map_err(err)?;
+            let f = |k: usize| rec[k].parse::<f64>().unwrap_or(f64::NAN);
+            frags.push(Frag {
+                mass: f(cm),
+                vx: f(cx),
+                vy: f(cy),
+                energy: f(ce),
+            });
+        }
+        runs.push(Run { row, frags });
+    }
+    Ok(runs)
+}
+
+/// Group runs by energy (ascending), for one radius.
+fn by_energy<'a>(runs: &[&'a Run]) -> Vec<(f64, Vec<&'a Run>)> {
+    let mut groups: Vec<(f64, Vec<&Run>)> = Vec::new();
+    for r in runs {
+        match groups.iter_mut().find(|g| g.0 == r.row.energy) {
+            Some(g) => g.1.push(r),
+            None => groups.push((r.row.energy, vec![r])),
+        }
+    }
+    groups.sort_by(|a, b| a.0.total_cmp(&b.0));
+    groups
+}
+
+/// Peak location of the mean of `f` over energies, and its bootstrap interval
+/// (runs resampled within each energy).
+fn peak_with_interval(
+    groups: &[(f64, Vec<&Run>)],
+    f: &dyn Fn(&Run) -> f64,
+    seed: u64,
+) -> Option<Interval> {
+    if groups.len() < 3 {
+        return None;
+    }
+    let x: Vec<f64> = groups.iter().map(|g| g.0).collect();
+    let mean = |g: &[&Run]| g.iter().map(|r| f(r)).sum::<f64>() / g.len() as f64;
+    let y: Vec<f64> = groups.iter().map(|g| mean(&g.1)).collect();
+    let value = peak(&x, &y);
+    let mut rng = Stream::new(seed, Purpose::Bootstrap);
+    let mut vals: Vec<f64> = (0..RESAMPLES)
+        .map(|_| {
+            let yb: Vec<f64> = groups
+                .iter()
+                .map(|g| {
+                    let n = g.1.len();
+                    (0..n)
+                        .map(|_| f(g.1[(rng.uniform() * n as f64) as usize]))
+                        .sum::<f64>()
+                        / n as f64
+                })
+                .collect();
+            peak(&x, &yb)
+        })
+        .collect();
+    vals.sort_by(f64::total_cmp);
+    let q = |p: f64| vals[((p * (vals.len() - 1) as f64).round()) as usize];
+    Some(Interval {
+        value,
+        lo: Some(q(0.025)),
+        hi: Some(q(0.975)),
+    })
+}
+
+/// β fit: among E_c' below the smallest energy above `ec`, the one that makes
+/// log(m_max/m_tot) against log(E_0 − E_c') straightest (least residual per
+/// degree of freedom). Returns (β, E_c').
+pub fn beta_fit(energies: &[f64], m_max_frac: &[f64], ec: f64) -> Option<(f64, f64)> {
+    let above: Vec<usize> = (0..energies.len())
+        .filter(|&k| energies[k] > ec && m_max_frac[k] > 0.0)
+        .collect();
+    if above.len() < 3 {
+        return None;
+    }
+    let e_min = energies[above[0]];
+    let mut best: Option<(f64, f64, f64)> = None;
+    for k in 1..400 {
+        let c = e_min * k as f64 / 400.0;
+        let x: Vec<f64> = above.iter().map(|&i| (energies[i] - c).ln()).collect();
+        let y: Vec<f64> = above.iter().map(|&i| m_max_frac[i].ln()).collect();
+        let (_, slope, rss) = linear_fit(&x, &y);
+        let score = rss / (x.len() - 2) as f64;
+        if best.is_none_or(|b| score < b.2) {
+            best = Some((-slope, c, score));
+        }
+    }
+    best.map(|b| (b.0, b.1))
+}
+
+fn analyze_radius(radius: f64, runs: &[&Run], cfg: &crate::config::Config) -> RadiusResult {
+    let groups = by_energy(runs);
+    let points: Vec<EnergyPoint> = groups
+        .iter()
+        .map(|(e, g)| EnergyPoint {
+            energy: *e,
+            total_mass: g.iter().map(|r| r.row.total_mass).sum::<f64>() / g.len() as f64,
+            n_runs: g.len(),
+            m_max_frac: estimate(g, Run::m1_frac),
+            m_second_frac: estimate(g, Run::m2_frac),
+            m2_over_m1: estimate(g, Run::mbar),
+            n_fragments: estimate(g, |r| r.row.n_fragments as f64),
+            cracking_efficiency: estimate(g, Run::ed_frac),
+            fraction_vx_positive: estimate(g, Run::vx_pos_frac),
+        })
+        .collect();
+    let total_mass = runs.iter().map(|r| r.row.total_mass).sum::<f64>() / runs.len() as f64;
+    let ec_m2 = peak_with_interval(&groups, &Run::m2_frac, 1);
+    let ec_mbar = peak_with_interval(&groups, &Run::mbar, 2);
+    let energies: Vec<f64> = points.iter().map(|p| p.energy).collect();
+    let m1: Vec<f64> = points.iter().map(|p| p.m_max_frac.mean).collect();
+    let (mut beta, mut ec_beta) = (None, None);
+    if let Some(ec) = ec_m2
+        && let Some((b, c)) = beta_fit(&energies, &m1, ec.value)
+    {
+        ec_beta = Some(c);
+        // Bootstrap: runs resampled within each energy.
+        let mut rng = Stream::new(3, Purpose::Bootstrap);
+        let mut vals: Vec<f64> = (0..RESAMPLES)
+            .filter_map(|_| {
+                let yb: Vec<f64> = groups
+                    .iter()
+                    .map(|g| {
+                        let n = g.1.len();
+                        (0..n)
+                            .map(|_| g.1[(rng.uniform() * n as f64) as usize].m1_frac())
+                            .sum::<f64>()
+                            / n as f64
+                    })
+                    .collect();
+                beta_fit(&energies, &yb, ec.value).map(|r| r.0)
+            })
+            .collect();
+        vals.sort_by(f64::total_cmp);
+        let q = |p: f64| {
+            vals.get(((p * (vals.len().max(1) - 1) as f64).round()) as usize)
+                .copied()
+        };
+        beta = Some(Interval {
+            value: b,
+            lo: q(0.025),
+            hi: q(0.975),
+        });
+    }
+    // τ at the grid energy nearest E_c.
+    let m_cell = cfg.density * cfg.thickness * cfg.cell_size * cfg.cell_size;
+    let tau_lsq_range = (2.0 * m_cell, 0.05 * total_mass);
+    let (mut tau_energy, mut tau_lsq, mut tau_mle, mut tau_mle_xmin) = (None, None, None, None);
+    if let Some(ec) = ec_m2
+        && let Some((e, g)) = groups
+            .iter()
+            .min_by(|a, b| (a.0 - ec.value).abs().total_cmp(&(b.0 - ec.value).abs()))
+    {
+        tau_energy = Some(*e);
+        let masses: Vec<f64> = g
+            .iter()
+            .flat_map(|r| r.frags.iter().map(|f| f.mass))
+            .collect();
+        let (bins, _) = log_binned_density(&masses, 5);
+        let fit: Vec<(f64, f64)> = bins
+            .iter()
+            .filter(|(m, _)| *m >= tau_lsq_range.0 && *m <= tau_lsq_range.1)
+            .copied()
+            .collect();
+        if fit.len() >= 3 {
+            let x: Vec<f64> = fit.iter().map(|p| p.0.ln()).collect();
+            let y: Vec<f64> = fit.iter().map(|p| p.1.ln()).collect();
+            tau_lsq = Some(-linear_fit(&x, &y).1);
+        }
+        if let Some((t, xmin, _, _)) = power_law_fit(&masses, 20) {
+            tau_mle_xmin = Some(xmin);
+            let ci = bootstrap(&masses, RESAMPLES / 4, 4, 0.025, 0.975, |s| {
+                power_law_fit(s, 20).map(|f| f.0)
+            });
+            tau_mle = Some(Interval {
+                value: t,
+                lo: ci.map(|c| c.0),
+                hi: ci.map(|c| c.1),
+            });
+        }
+    }
+    let max_cracking_efficiency = points
+        .iter()
+        .max_by(|a, b| {
+            a.cracking_efficiency
+                .mean
+                .total_cmp(&b.cracking_efficiency.mean)
+        })
+        .map(|p| (p.cracking_efficiency.mean, p.energy));
+    RadiusResult {
+        radius,
+        total_mass,
+        ec_specific: ec_m2.map(|e| e.value / total_mass),
+        points,
+        ec_m2,
+        ec_mbar,
+        beta,
+        ec_beta,
+        tau_energy,
+        tau_lsq,
+        tau_lsq_range,
+        tau_mle,
+        tau_mle_xmin,
+        max_cracking_efficiency,
+    }
+}
+
+/// The analysis of a whole sweep.
+#[derive(Clone, Debug, Serialize)]
+pub struct Analysis {
+    /// `brittle` version.
+    pub version: String,
+    /// Finished runs analysed.
+    pub n_runs: usize,
+    /// One entry per radius, ascending.
+    pub radii: Vec<RadiusResult>,
+}
+
+fn write_chart(
+    dir: &Path,
+    name: &str,
+    chart: &LineChart,
+    csv_header: &[&str],
+    rows: &[Vec<f64>],
+) -> std::io::Result<()> {
+    std::fs::write(dir.join(format!("{name}.png")), chart.to_png()?)?;
+    std::fs::write(dir.join(format!("{name}.svg")), chart.to_svg()?)?;
+    let mut w =
+        csv::Writer::from_path(dir.join(format!("{name}.csv"))).map_err(std::io::Error::other)?;
+    w.write_record(csv_header).map_err(std::io::Error::other)?;
+    for r in rows {
+        w.write_record(r.iter().map(|v| {
+            if v.is_finite() {
+                v.to_string()
+            } else {
+                String::new()
+            }
+        }))
+        .map_err(std::io::Error::other)?;
+    }
+    w.flush()
+}
+
+fn chart(
+    title: &str,
+    x: &str,
+    y: &str,
+    log_x: bool,
+    log_y: bool,
+    series: Vec<Series>,
+) -> LineChart {
+    LineChart {
+        title: title.into(),
+        x_label: x.into(),
+        y_label: y.into(),
+        series,
+        log_x,
+        log_y,
+    }
+}
+
+/// Up to `n` energies spread over the grid, always including the one nearest `ec`.
+fn some_energies(groups: &[(f64, Vec<&Run>)], ec: Option<f64>, n: usize) -> Vec<usize> {
+    let m = groups.len();
+    let mut pick: Vec<usize> = (0..n.min(m))
+        .map(|k| {
+            if n > 1 {
+                k * (m - 1) / (n - 1).max(1)
+            } else {
+                0
+            }
+        })
+        .collect();
+    if let Some(ec) = ec
+        && let Some(k) = (0..m).min_by(|&a, &b| {
+            (groups[a].0 - ec)
+                .abs()
+                .total_cmp(&(groups[b].0 - ec).abs())
+        })
+    {
+        pick.push(k);
+    }
+    pick.sort_unstable();
+    pick.dedup();
+    pick
+}
+
+/// Run the analysis of `dir` and write `dir/analysis/`.
+pub fn analyze(dir: &Path) -> Result<Analysis, RunError> {
+    let runs = load(dir)?;
+    if runs.is_empty() {
+        return Err(RunError::Usage(crate::config::ConfigError {
+            key: "DIR".into(),
+            value: dir.display().to_string(),
+            allowed: "a sweep folder with finished runs under runs/".into(),
+        }));
+    }
+    let mut radii: Vec<f64> = runs.iter().map(|r| r.row.radius).collect();
+    radii.sort_by(f64::total_cmp);
+    radii.dedup();
+    let cfg_of = |r: &Run| {
+        std::fs::read_to_string(dir.join(&r.row.dir).join("config.toml"))
+            .ok()
+            .and_then(|t| crate::config::Config::from_toml(&t).ok())
+            .unwrap_or_default()
+    };
+    let results: Vec<RadiusResult> = radii
+        .iter()
+        .map(|&radius| {
+            let rs: Vec<&Run> = runs.iter().filter(|r| r.row.radius == radius).collect();
+            analyze_radius(radius, &rs, &cfg_of(rs[0]))
+        })
+        .collect();
+    let analysis = Analysis {
+        version: crate::VERSION.into(),
+        n_runs: runs.len(),
+        radii: results,
+    };
+    let out = dir.join("analysis");
+    let io = |source| RunError::Io {
+        path: out.clone(),
+        source,
+    };
+    std::fs::create_dir_all(&out).map_err(io)?;
+    write_figures(&out, &runs, &analysis).map_err(io)?;
+    let mut json = serde_json::to_string_pretty(&analysis).expect("serialises");
+    json.push('\n');
+    std::fs::write(out.join("summary.json"), json).map_err(io)?;
+    std::fs::write(out.join("report.md"), report(&analysis)).map_err(io)?;
+    Ok(analysis)
+}
+
+fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> {
+    let (mut s3, mut s4, mut s5, mut s6, mut s7, mut s8, mut s9) =
+        (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    let (mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9) =
+        (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    for (k, res) in a.radii.iter().enumerate() {
+        let rs: Vec<&Run> = runs.iter().filter(|r| r.row.radius == res.radius).collect();
+        let groups = by_energy(&rs);
+        let r = res.radius;
+        let pts =
+            |f: &dyn Fn(&EnergyPoint) -> (f64, f64)| res.points.iter().map(f).collect::<Vec<_>>();
+        s3.push(Series {
+            label: format!("m_max/m_tot, R = {r} cm"),
+            color: palette(2 * k),
+            style: Style::LinePoints,
+            points: pts(&|p| (p.energy, p.m_max_frac.mean)),
+        });
+        s3.push(Series {
+            label: format!("m_2/m_tot, R = {r} cm"),
+            color: palette(2 * k + 1),
+            style: Style::LinePoints,
+            points: pts(&|p| (p.energy, p.m_second_frac.mean)),
+        });
+        s4.push(Series {
+            label: format!("R = {r} cm"),
+            color: palette(k),
+            style: Style::LinePoints,
+            points: pts(&|p| (p.energy / p.total_mass, p.m2_over_m1.mean / p.total_mass)),
+        });
+        s8.push(Series {
+            label: format!("R = {r} cm"),
+            color: palette(k),
+            style: Style::LinePoints,
+            points: pts(&|p| (p.energy / p.total_mass, p.cracking_efficiency.mean)),
+        });
+        for p in &res.points {
+            r3.push(vec![
+                r,
+                p.energy,
+                p.m_max_frac.mean,
+                p.m_max_frac.stderr,
+                p.m_second_frac.mean,
+                p.m_second_frac.stderr,
+            ]);
+            r4.push(vec![
+                r,
+                p.energy / p.total_mass,
+                p.m2_over_m1.mean / p.total_mass,
+                p.m2_over_m1.stderr / p.total_mass,
+            ]);
+            r8.push(vec![
+                r,
+                p.energy / p.total_mass,
+                p.cracking_efficiency.mean,
+                p.cracking_efficiency.stderr,
+            ]);
+        }
+        if let (Some(c), Some(beta)) = (res.ec_beta, res.beta) {
+            let above: Vec<&EnergyPoint> = res.points.iter().filter(|p| p.energy > c).collect();
+            s5.push(Series {
+                label: format!("R = {r} cm"),
+                color: palette(k),
+                style: Style::Points,
+                points: above
+                    .iter()
+                    .map(|p| (p.energy - c, p.m_max_frac.mean))
+                    .collect(),
+            });
+            let x: Vec<f64> = above.iter().map(|p| (p.energy - c).ln()).collect();
+            let y: Vec<f64> = above.iter().map(|p| p.m_max_frac.mean.ln()).collect();
+            let (a0, _, _) = linear_fit(&x, &y);
+            let fit: Vec<(f64, f64)> = above
+                .iter()
+                .map(|p| (p.energy - c, (a0 - beta.value * (p.energy - c).ln()).exp()))
+                .collect();
+            s5.push(Series {
+                label: format!("fit β = {:.2}, E_c = {:.3e} erg", beta.value, c),
+                color: palette(k),
+                style: Style::Line,
+                points: fit,
+            });
+            for p in &above {
+                r5.push(vec![
+                    r,
+                    c,
+                    p.energy - c,
+                    p.m_max_frac.mean,
+                    p.m_max_frac.stderr,
+                ]);
+            }
+        }
+        for (n, &g) in some_energies(&groups, res.ec_m2.map(|e| e.value), 4)
+            .iter()
+            .enumerate()
+        {
+            let (e, grs) = &groups[g];
+            let masses: Vec<f64> = grs
+                .iter()
+                .flat_map(|r| r.frags.iter().map(|f| f.mass))
+                .collect();
+            let (bins, _) = log_binned_density(&masses, 5);
+            s6.push(Series {
+                label: format!("R = {r}, E_0 = {e:.2e}"),
+                color: palette(4 * k + n),
+                style: Style::LinePoints,
+                points: bins.clone(),
+            });
+            for (m, f) in &bins {
+                r6.push(vec![r, *e, *m, *f]);
+            }
+            let energies: Vec<f64> = grs
+                .iter()
+                .flat_map(|r| r.frags.iter().map(|f| f.energy))
+                .collect();
+            let (ebins, _) = log_binned_density(&energies, 5);
+            s9.push(Series {
+                label: format!("R = {r}, E_0 = {e:.2e}"),
+                color: palette(4 * k + n),
+                style: Style::LinePoints,
+                points: ebins.clone(),
+            });
+            for (x, f) in &ebins {
+                r9.push(vec![r, *e, *x, *f]);
+            }
+            // Velocity distributions: fragments per bin per run.
+            let vx: Vec<f64> = grs
+                .iter()
+                .flat_map(|r| r.frags.iter().map(|f| f.vx))
+                .collect();
+            let vy: Vec<f64> = grs
+                .iter()
+                .flat_map(|r| r.frags.iter().map(|f| f.vy))
+                .collect();
+            let vmax = vx
+                .iter()
+                .chain(&vy)
+                .map(|v| v.abs())
+                .fold(0.0, f64::max)
+                .max(1e-9);
+            let nb = 30;
+            let w = 2.0 * vmax / nb as f64;
+            let hist = |v: &[f64]| -> Vec<(f64, f64)> {
+                let mut c = vec![0.0; nb];
+                for x in v {
+                    c[(((x + vmax) / w) as usize).min(nb - 1)] += 1.0;
+                }
+                (0..nb)
+                    .map(|b| (-vmax + (b as f64 + 0.5) * w, c[b] / grs.len() as f64))
+                    .collect()
+            };
+            let (hx, hy) = (hist(&vx), hist(&vy));
+            s7.push(Series {
+                label: format!("v_x, R = {r}, E_0 = {e:.2e}"),
+                color: palette(4 * k + n),
+                style: Style::Line,
+                points: hx.clone(),
+            });
+            s7.push(Series {
+                label: String::new(),
+                color: palette(4 * k + n),
+                style: Style::Points,
+                points: hy.clone(),
+            });
+            for b in 0..nb {
+                r7.push(vec![r, *e, hx[b].0, hx[b].1, hy[b].1]);
+            }
+        }
+        if let (Some(t), Some(e)) = (res.tau_lsq, res.tau_energy) {
+            // The least-squares line at E_c over its fit range.
+            let rs_e: Vec<f64> = groups
+                .iter()
+                .find(|g| g.0 == e)
+                .map(|g| {
+                    g.1.iter()
+                        .flat_map(|r| r.frags.iter().map(|f| f.mass))
+                        .collect()
+                })
+                .unwrap_or_default();
+            let (bins, _) = log_binned_density(&rs_e, 5);
+            let (lo, hi) = res.tau_lsq_range;
+            let fit_pts: Vec<(f64, f64)> = bins
+                .iter()
+                .filter(|(m, _)| *m >= lo && *m <= hi)
+                .copied()
+                .collect();
+            if fit_pts.len() >= 2 {
+                let x: Vec<f64> = fit_pts.iter().map(|p| p.0.ln()).collect();
+                let y: Vec<f64> = fit_pts.iter().map(|p| p.1.ln()).collect();
+                let (a0, _, _) = linear_fit(&x, &y);
+                s6.push(Series::line(
+                    format!("fit τ = {t:.2} at E_c, R = {r}"),
+                    palette(6),
+                    fit_pts
+                        .iter()
+                        .map(|p| (p.0, (a0 - t * p.0.ln()).exp()))
+                        .collect(),
+                ));
+            }
+        }
+    }
+    write_chart(
+        out,
+        "fig3_largest_fragments",
+        &chart(
+            "Largest and second-largest fragment",
+            "projectile energy E_0 (erg)",
+            "fragment mass / total mass (1)",
+            false,
+            false,
+            s3,
+        ),
+        &[
+            "radius",
+            "energy",
+            "m_max_frac",
+            "m_max_frac_se",
+            "m_second_frac",
+            "m_second_frac_se",
+        ],
+        &r3,
+    )?;
+    write_chart(
+        out,
+        "fig4_average_fragment_mass",
+        &chart(
+            "Average fragment mass M2/M1",
+            "specific energy E_0/m_tot (erg/g)",
+            "(M2/M1) / m_tot (1)",
+            false,
+            false,
+            s4,
+        ),
+        &["radius", "specific_energy", "mbar_frac", "mbar_frac_se"],
+        &r4,
+    )?;
+    write_chart(
+        out,
+        "fig5_order_parameter",
+        &chart(
+            "m_max/m_tot above E_c",
+            "E_0 − E_c (erg)",
+            "m_max / m_tot (1)",
+            true,
+            true,
+            s5,
+        ),
+        &["radius", "ec", "e_minus_ec", "m_max_frac", "m_max_frac_se"],
+        &r5,
+    )?;
+    write_chart(
+        out,
+        "fig6_mass_distribution",
+        &chart(
+            "Fragment mass distribution",
+            "fragment mass m (g)",
+            "F(m) (1/g)",
+            true,
+            true,
+            s6,
+        ),
+        &["radius", "energy", "mass", "density"],
+        &r6,
+    )?;
+    write_chart(
+        out,
+        "fig7_velocity_distributions",
+        &chart(
+            "Fragment velocities: lines v_x, dots v_y",
+            "velocity (cm/s)",
+            "fragments per bin per run (count)",
+            false,
+            false,
+            s7,
+        ),
+        &["radius", "energy", "velocity", "n_vx", "n_vy"],
+        &r7,
+    )?;
+    write_chart(
+        out,
+        "fig8_cracking_efficiency",
+        &chart(
+            "Energy spent on cracking",
+            "specific energy E_0/m_tot (erg/g)",
+            "E_d / E_0 (1)",
+            false,
+            false,
+            s8,
+        ),
+        &["radius", "specific_energy", "ed_frac", "ed_frac_se"],
+        &r8,
+    )?;
+    write_chart(
+        out,
+        "fig9_energy_distribution",
+        &chart(
+            "Fragment kinetic energy distribution",
+            "fragment energy E (erg)",
+            "F(E) (1/erg)",
+            true,
+            true,
+            s9,
+        ),
+        &["radius", "energy", "fragment_energy", "density"],
+        &r9,
+    )
+}
+
+fn fmt_interval(i: Option<Interval>, digits: usize) -> String {
+    match i {
+        None => "—".into(),
+        Some(Interval {
+            value,
+            lo: Some(lo),
+            hi: Some(hi),
+        }) => format!("{value:.digits$e} [{lo:.digits$e}, {hi:.digits$e}]"),
+        Some(i) => format!("{:.digits$e}", i.value),
+    }
+}
+
+fn fmt_plain(i: Option<Interval>) -> String {
+    match i {
+        None => "—".into(),
+        Some(Interval {
+            value,
+            lo: Some(lo),
+            hi: Some(hi),
+        }) => format!("{value:.2} [{lo:.2}, {hi:.2}]"),
+        Some(i) => format!("{:.2}", i.value),
+    }
+}
+
+/// `analysis/report.md`: the figures and the table quantity | paper | measured.
+pub fn report(a: &Analysis) -> String {
+    let mut s = String::from("# brittle: analysis of a sweep\n\n");
+    let _ = writeln!(
+        s,
+        "{} finished runs, brittle {}. Intervals are 95% bootstrap intervals over seeds (or fragments, for τ).\n",
+        a.n_runs, a.version
+    );
+    s.push_str("| quantity | R (cm) | paper | measured |\n|---|---|---|---|\n");
+    for r in &a.radii {
+        let paper_ec = if r.radius == 20.0 {
+            "1.6e8"
+        } else if r.radius == 30.0 {
+            "3.3e8"
+        } else {
+            "—"
+        };
+        let paper_beta = if r.radius == 20.0 {
+            "0.49"
+        } else if r.radius == 30.0 {
+            "0.45"
+        } else {
+            "—"
+        };
+        let paper_tau = if r.radius == 20.0 {
+            "1.93"
+        } else if r.radius == 30.0 {
+            "1.92"
+        } else {
+            "—"
+        };
+        let _ = writeln!(
+            s,
+            "| E_c from the peak of m_2 (erg) | {} | {paper_ec} | {} |",
+            r.radius,
+            fmt_interval(r.ec_m2, 2)
+        );
+        let _ = writeln!(
+            s,
+            "| E_c from the peak of M2/M1 (erg) | {} | {paper_ec} | {} |",
+            r.radius,
+            fmt_interval(r.ec_mbar, 2)
+        );
+        let _ = writeln!(
+            s,
+            "| E_c/m_tot (erg/g) | {} | {} | {} |",
+            r.radius,
+            if r.radius == 20.0 {
+                "2.55e4"
+            } else if r.radius == 30.0 {
+                "2.33e4"
+            } else {
+                "—"
+            },
+            r.ec_specific.map_or("—".into(), |v| format!("{v:.3e}"))
+        );
+        let _ = writeln!(
+            s,
+            "| β | {} | {paper_beta} | {} (E_c = {}) |",
+            r.radius,
+            fmt_plain(r.beta),
+            r.ec_beta.map_or("—".into(), |v| format!("{v:.3e}"))
+        );
+        let _ = writeln!(
+            s,
+            "| τ, least squares on F(m) | {} | {paper_tau} | {} |",
+            r.radius,
+            r.tau_lsq.map_or("—".into(), |v| format!("{v:.2}"))
+        );
+        let _ = writeln!(
+            s,
+            "| τ, maximum likelihood | {} | {paper_tau} | {} (x_min = {} g) |",
+            r.radius,
+            fmt_plain(r.tau_mle),
+            r.tau_mle_xmin.map_or("—".into(), |v| format!("{v:.3}"))
+        );
+        let _ = writeln!(
+            s,
+            "| max E_d/E_0 (at E_0) | {} | 0.42 (at E_c) | {} |",
+            r.radius,
+            r.max_cracking_efficiency
+                .map_or("—".into(), |(v, e)| format!("{v:.3} (at {e:.2e} erg)"))
+        );
+        let frac = r.points.iter().min_by(|x, y| {
+            (x.energy - r.ec_m2.map_or(0.0, |e| e.value))
+                .abs()
+                .total_cmp(&(y.energy - r.ec_m2.map_or(0.0, |e| e.value)).abs())
+        });
+        let _ = writeln!(
+            s,
+            "| fraction of fragments with v_x > 0 near E_c | {} | most | {} |",
+            r.radius,
+            frac.map_or("—".into(), |p| format!(
+                "{:.2}",
+                p.fraction_vx_positive.mean
+            ))
+        );
+    }
+    s.push_str("\n## Per energy\n\n| R (cm) | E_0 (erg) | runs | m_max/m_tot | m_2/m_tot | (M2/M1)/m_tot | fragments | E_d/E_0 | v_x > 0 |\n|---|---|---|---|---|---|---|---|---|\n");
+    for r in &a.radii {
+        for p in &r.points {
+            let e = |x: Estimate| format!("{:.3} ± {:.3}", x.mean, x.stderr);
+            let _ = writeln!(
+                s,
+                "| {} | {:.3e} | {} | {} | {} | {:.2e} | {:.1} | {} | {} |",
+                r.radius,
+                p.energy,
+                p.n_runs,
+                e(p.m_max_frac),
+                e(p.m_second_frac),
+                p.m2_over_m1.mean / p.total_mass,
+                p.n_fragments.mean,
+                e(p.cracking_efficiency),
+                e(p.fraction_vx_positive)
+            );
+        }
+    }
+    s.push_str(
+        "\n## Figures\n\nEach figure has its numbers beside it in a CSV of the same name.\n\n",
+    );
+    for (f, cap) in [
+        (
+            "fig3_largest_fragments",
+            "Fig. 3: m_max/m_tot and m_2/m_tot against E_0",
+        ),
+        (
+            "fig4_average_fragment_mass",
+            "Fig. 4: M2/M1 against E_0/m_tot",
+        ),
+        (
+            "fig5_order_parameter",
+            "Fig. 5: m_max/m_tot against E_0 − E_c, log-log, with the fit",
+        ),
+        (
+            "fig6_mass_distribution",
+            "Fig. 6: F(m) at several energies, with the fit at E_c",
+        ),
+        ("fig7_velocity_distributions", "Fig. 7: n(v_x) and n(v_y)"),
+        (
+            "fig8_cracking_efficiency",
+            "Fig. 8: E_d/E_0 against E_0/m_tot",
+        ),
+        (
+            "fig9_energy_distribution",
+            "Fig. 9: F(E) of fragment energies",
+        ),
+    ] {
+        let _ = writeln!(s, "### {cap}\n\n![{cap}]({f}.png)\n");
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn beta_fit_recovers_a_synthetic_power_law() {
+        // m_max/m_tot = 0.8 (E − 1.5)^(−0.47) above E_c = 1.5.
+        let e: Vec<f64> = (0..12).map(|k| 1.7 + 0.4 * k as f64).collect();
+        let m: Vec<f64> = e.iter().map(|x| 0.8 * (x - 1.5f64).powf(-0.47)).collect();
+        let (beta, c) = beta_fit(&e, &m, 1.6).unwrap();
+        // The grid of E_c' has steps of e_min/400 ≈ 0.004.
+        assert!((c - 1.5).abs() < 0.01, "E_c {c}");
+        assert!((beta - 0.47).abs() < 0.01, "β {beta}");
+    }
+}

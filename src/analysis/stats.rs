@@ -1,0 +1,285 @@
+//! The statistics of the paper's analysis, each small and tested on cases
+//! computed by hand or on synthetic data: mean and standard error, the peak of
+//! a parabola through the top points, least squares, logarithmic binning,
+//! and the Clauset–Shalizi–Newman maximum-likelihood power law.
+
+use crate::rng::{Purpose, Stream};
+
+/// Mean and standard error of the mean (0 for fewer than two values).
+pub fn mean_stderr(x: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    if x.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let m = x.iter().sum::<f64>() / n;
+    if x.len() < 2 {
+        return (m, 0.0);
+    }
+    let var = x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / (n - 1.0);
+    (m, (var / n).sqrt())
+}
+
+/// Least-squares line y = a + b x; returns (a, b, residual sum of squares).
+pub fn linear_fit(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    let b = sxy / sxx;
+    let a = my - b * mx;
+    let rss = x.iter().zip(y).map(|(u, v)| (v - a - b * u).powi(2)).sum();
+    (a, b, rss)
+}
+
+/// Location of the maximum of `y(x)` (x ascending): the vertex of the parabola
+/// through the largest point and its two neighbours (MODEL §1.12). At an end
+/// of the grid, or if the three points are not concave, the grid maximum.
+pub fn peak(x: &[f64], y: &[f64]) -> f64 {
+    let k = (0..y.len())
+        .max_by(|&a, &b| y[a].total_cmp(&y[b]))
+        .expect("non-empty");
+    if k == 0 || k + 1 == y.len() {
+        return x[k];
+    }
+    let (x0, x1, x2) = (x[k - 1], x[k], x[k + 1]);
+    let (y0, y1, y2) = (y[k - 1], y[k], y[k + 1]);
+    let denom = (x0 - x1) * (x0 - x2) * (x1 - x2);
+    let a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / denom;
+    let b = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / denom;
+    if a >= 0.0 {
+        return x1;
+    }
+    (-b / (2.0 * a)).clamp(x0, x2)
+}
+
+/// Logarithmic bins of `values` (> 0): `per_decade` bins per decade from the
+/// smallest value. Returns (geometric bin centre, density) with density
+/// n_b /(N Δm_b), so that Σ density·Δm = 1 (∫F dm = 1), and the bin edges.
+pub fn log_binned_density(values: &[f64], per_decade: usize) -> (Vec<(f64, f64)>, Vec<f64>) {
+    let pos: Vec<f64> = values.iter().copied().filter(|v| *v > 0.0).collect();
+    if pos.is_empty() {
+        return (vec![], vec![]);
+    }
+    let lo = pos.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = pos.iter().copied().fold(0.0, f64::max);
+    let w = 1.0 / per_decade as f64;
+    // Edges 10^(log lo + k w); the last edge lies just above hi.
+    let n_bins = (((hi / lo).log10() / w).floor() as usize + 1).max(1);
+    let edges: Vec<f64> = (0..=n_bins)
+        .map(|k| lo * 10f64.powf(k as f64 * w))
+        .collect();
+    let mut counts = vec![0usize; n_bins];
+    for v in &pos {
+        let k = (((v / lo).log10() / w).floor() as usize).min(n_bins - 1);
+        counts[k] += 1;
+    }
+    let n = pos.len() as f64;
+    let bins = (0..n_bins)
+        .filter(|&k| counts[k] > 0)
+        .map(|k| {
+            (
+                (edges[k] * edges[k + 1]).sqrt(),
+                counts[k] as f64 / (n * (edges[k + 1] - edges[k])),
+            )
+        })
+        .collect();
+    (bins, edges)
+}
+
+/// Maximum-likelihood exponent of a continuous power law p(x) ∝ x^(−τ), x ≥ x_min:
+/// τ̂ = 1 + n / Σ ln(x_i/x_min) (Clauset, Shalizi & Newman 2009, eq. 3.1).
+pub fn power_law_mle(values: &[f64], x_min: f64) -> f64 {
+    let tail: Vec<f64> = values.iter().copied().filter(|v| *v >= x_min).collect();
+    let s: f64 = tail.iter().map(|v| (v / x_min).ln()).sum();
+    1.0 + tail.len() as f64 / s
+}
+
+/// Kolmogorov–Smirnov distance between the tail x ≥ x_min and the fitted power law.
+pub fn ks_distance(values: &[f64], x_min: f64, tau: f64) -> f64 {
+    let mut tail: Vec<f64> = values.iter().copied().filter(|v| *v >= x_min).collect();
+    tail.sort_by(f64::total_cmp);
+    let n = tail.len() as f64;
+    let mut d: f64 = 0.0;
+    for (k, v) in tail.iter().enumerate() {
+        let model = 1.0 - (v / x_min).powf(1.0 - tau);
+        d = d
+            .max((model - k as f64 / n).abs())
+            .max((model - (k + 1) as f64 / n).abs());
+    }
+    d
+}
+
+/// Most x_min candidates tried by [`power_law_fit`].
+const MAX_XMIN_CANDIDATES: usize = 200;
+
+/// Power-law fit by CSN: x_min chosen among the distinct values (keeping at
+/// least `min_tail` points; at most [`MAX_XMIN_CANDIDATES`] of them, evenly
+/// spaced in rank) to minimise the KS distance. Returns (τ, x_min, KS, n_tail).
+pub fn power_law_fit(values: &[f64], min_tail: usize) -> Option<(f64, f64, f64, usize)> {
+    let mut v: Vec<f64> = values.iter().copied().filter(|x| *x > 0.0).collect();
+    v.sort_by(f64::total_cmp);
+    let mut cands = v.clone();
+    cands.dedup();
+    if cands.len() > MAX_XMIN_CANDIDATES {
+        let n = cands.len();
+        cands = (0..MAX_XMIN_CANDIDATES)
+            .map(|k| cands[k * n / MAX_XMIN_CANDIDATES])
+            .collect();
+    }
+    let mut best: Option<(f64, f64, f64, usize)> = None;
+    for &x_min in &cands {
+        let n_tail = v.len() - v.partition_point(|x| *x < x_min);
+        if n_tail < min_tail.max(2) {
+            break;
+        }
+        let tau = power_law_mle(&v, x_min);
+        if !tau.is_finite() {
+            continue;
+        }
+        let ks = ks_distance(&v, x_min, tau);
+        if best.is_none_or(|b| ks < b.2) {
+            best = Some((tau, x_min, ks, n_tail));
+        }
+    }
+    best
+}
+
+/// A bootstrap interval: the `lo`/`hi` quantiles of `stat` over `resamples`
+/// resamples (with replacement) of `data`, drawn from a fixed random stream.
+pub fn bootstrap<T: Clone>(
+    data: &[T],
+    resamples: usize,
+    seed: u64,
+    lo: f64,
+    hi: f64,
+    stat: impl Fn(&[T]) -> Option<f64>,
+) -> Option<(f64, f64)> {
+    if data.is_empty() {
+        return None;
+    }
+    let mut rng = Stream::new(seed, Purpose::Bootstrap);
+    let mut vals = Vec::with_capacity(resamples);
+    let mut sample = Vec::with_capacity(data.len());
+    for _ in 0..resamples {
+        sample.clear();
+        for _ in 0..data.len() {
+            sample.push(data[(rng.uniform() * data.len() as f64) as usize].clone());
+        }
+        if let Some(v) = stat(&sample)
+            && v.is_finite()
+        {
+            vals.push(v);
+        }
+    }
+    if vals.len() < resamples / 2 {
+        return None;
+    }
+    vals.sort_by(f64::total_cmp);
+    let q = |p: f64| vals[((p * (vals.len() - 1) as f64).round() as usize).min(vals.len() - 1)];
+    Some((q(lo), q(hi)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mean_and_standard_error_by_hand() {
+        // 1, 2, 3, 4: mean 2.5, sample variance 5/3, stderr √(5/12).
+        let (m, e) = mean_stderr(&[1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(m, 2.5);
+        assert!((e - (5.0f64 / 12.0).sqrt()).abs() < 1e-15);
+        assert_eq!(mean_stderr(&[7.0]), (7.0, 0.0));
+    }
+
+    #[test]
+    fn line_through_exact_points() {
+        let x = [0.0, 1.0, 2.0, 3.0];
+        let y: Vec<f64> = x.iter().map(|v| 1.5 - 2.0 * v).collect();
+        let (a, b, rss) = linear_fit(&x, &y);
+        assert!((a - 1.5).abs() < 1e-14 && (b + 2.0).abs() < 1e-14 && rss < 1e-25);
+    }
+
+    #[test]
+    fn peak_of_a_sampled_parabola_is_exact() {
+        // y = −(x − 1.37)² on an uneven grid: the vertex is recovered exactly.
+        let x = [0.5, 0.9, 1.2, 1.6, 2.5];
+        let y: Vec<f64> = x.iter().map(|v| -(v - 1.37f64).powi(2)).collect();
+        assert!((peak(&x, &y) - 1.37).abs() < 1e-12);
+        // A peaked but non-parabolic curve: close to its true maximum.
+        let xs: Vec<f64> = (0..40).map(|k| 0.1 * k as f64).collect();
+        let ys: Vec<f64> = xs
+            .iter()
+            .map(|v| 1.0 / (1.0 + ((v - 1.63) / 0.3f64).powi(2)))
+            .collect();
+        assert!((peak(&xs, &ys) - 1.63).abs() < 0.01);
+        // Maximum at the end of the grid: the grid point.
+        assert_eq!(peak(&[1.0, 2.0, 3.0], &[1.0, 2.0, 3.0]), 3.0);
+    }
+
+    #[test]
+    fn log_binned_density_integrates_to_one() {
+        let mut rng = Stream::new(5, Purpose::Bootstrap);
+        let v: Vec<f64> = (0..5000).map(|_| 10f64.powf(4.0 * rng.uniform())).collect();
+        let (bins, edges) = log_binned_density(&v, 5);
+        let integral: f64 = bins
+            .iter()
+            .map(|(c, f)| {
+                let k = edges
+                    .windows(2)
+                    .position(|e| e[0] <= *c && *c < e[1])
+                    .unwrap();
+                f * (edges[k + 1] - edges[k])
+            })
+            .sum();
+        assert!((integral - 1.0).abs() < 1e-12, "{integral}");
+        // Hand case: values 1, 1, 10 at 1 bin per decade: [1, 10) holds two, [10, 100) one.
+        let (b, e) = log_binned_density(&[1.0, 1.0, 10.0], 1);
+        assert_eq!(e, vec![1.0, 10.0, 100.0]);
+        assert!(
+            (b[0].1 - 2.0 / (3.0 * 9.0)).abs() < 1e-15
+                && (b[1].1 - 1.0 / (3.0 * 90.0)).abs() < 1e-15
+        );
+    }
+
+    /// Samples of p(x) ∝ x^(−τ), x ≥ 1, by inversion, below a small-x bump.
+    fn synthetic(tau: f64, n: usize, seed: u64) -> Vec<f64> {
+        let mut rng = Stream::new(seed, Purpose::Bootstrap);
+        let mut v: Vec<f64> = (0..n)
+            .map(|_| (1.0 - rng.uniform()).powf(-1.0 / (tau - 1.0)))
+            .collect();
+        // Contamination below x_min = 1 that the KS choice of x_min must exclude.
+        v.extend((0..n / 5).map(|_| 0.2 + 0.7 * rng.uniform()));
+        v
+    }
+
+    #[test]
+    fn mle_recovers_tau_within_its_interval() {
+        for (tau, seed) in [(1.9, 11), (2.3, 12)] {
+            let v = synthetic(tau, 10_000, seed);
+            let (t, x_min, _, n_tail) = power_law_fit(&v, 50).unwrap();
+            // The contamination below 1 is excluded; any x_min ≥ 1 is a pure power law.
+            assert!(x_min >= 0.9, "x_min {x_min}");
+            // CSN: standard error (τ − 1)/√n.
+            let se = (t - 1.0) / (n_tail as f64).sqrt();
+            assert!((t - tau).abs() < 3.0 * se, "τ {t} vs {tau} (σ {se})");
+            let (lo, hi) = bootstrap(&v, 100, 3, 0.025, 0.975, |s| {
+                power_law_fit(s, 50).map(|f| f.0)
+            })
+            .unwrap();
+            assert!(lo <= tau && tau <= hi, "τ = {tau} outside [{lo}, {hi}]");
+            assert!(hi - lo < 0.2, "[{lo}, {hi}]");
+        }
+    }
+
+    #[test]
+    fn bootstrap_of_the_mean_matches_the_standard_error() {
+        let mut rng = Stream::new(8, Purpose::Bootstrap);
+        let v: Vec<f64> = (0..400).map(|_| rng.uniform()).collect();
+        let (m, se) = mean_stderr(&v);
+        let (lo, hi) = bootstrap(&v, 2000, 1, 0.025, 0.975, |s| Some(mean_stderr(s).0)).unwrap();
+        // ±1.96 σ, within bootstrap noise.
+        assert!(((hi - lo) / (2.0 * 1.96 * se) - 1.0).abs() < 0.15);
+        assert!(lo < m && m < hi);
+    }
+}
