@@ -6,6 +6,8 @@
 //!   benchmarked from t = 0.5 ms on, while the compressive wave and the first
 //!   cracks run through the disc.
 //!
+//! * `impact-2threads`: the same with two worker threads in the step.
+//!
 //! Run: `cargo bench --bench step`.
 
 use brittle::config::Config;
@@ -36,6 +38,15 @@ fn bench_step(c: &mut Criterion) {
         }
         group.throughput(Throughput::Elements(sim.n_polygons() as u64));
         group.bench_function(format!("impact/R{radius}"), |b| b.iter(|| sim.step()));
+        // The same state stepped with two threads (bit-identical results).
+        let mut sim2 = Simulation::new(&cfg).unwrap();
+        for _ in 0..5000 {
+            sim2.step();
+        }
+        sim2.set_threads(2);
+        group.bench_function(format!("impact-2threads/R{radius}"), |b| {
+            b.iter(|| sim2.step())
+        });
     }
     group.finish();
 }

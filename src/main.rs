@@ -2,7 +2,7 @@
 //! naming the key or flag, the value and what is allowed.
 
 use brittle::config::Config;
-use brittle::output::OutputOptions;
+use brittle::output::RunOptions;
 use brittle::render::{RenderOptions, render};
 use brittle::run::{RunError, default_out, run};
 use brittle::sim::Simulation;
@@ -80,6 +80,9 @@ struct SweepArgs {
     /// Runs at once [default: all cores]. Results do not depend on it.
     #[arg(long, value_name = "N")]
     jobs: Option<usize>,
+    /// Worker threads per run [default: 1; the sweep's parallelism is its runs].
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    threads: usize,
     /// Run only part K of N of the sweep (e.g. one task of a cluster job array).
     #[arg(long, value_name = "K/N")]
     shard: Option<Shard>,
@@ -151,6 +154,9 @@ struct RunArgs {
     /// Write a ParaView time series, vtk/series.pvd, at the snapshot times (every 2.5e-4 s if none are given).
     #[arg(long)]
     vtk: bool,
+    /// Worker threads of the time step [default: all cores]. Results are bit-identical for any number.
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
     /// Crack classes: radial within this angle of the line from the impact point, transverse within it of perpendicular (degrees).
     #[arg(long, default_value_t = 30.0, value_name = "DEG")]
     crack_angle_deg: f64,
@@ -269,7 +275,11 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
             rate
         ));
     };
-    let opts = OutputOptions {
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let opts = RunOptions {
+        threads,
         snapshots: args.snapshots.clone(),
         snapshot_every: args.snapshot_every,
         svg: args.svg,
@@ -478,7 +488,7 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
             eprintln!("[{done}/{total}] {} {what}", job.name());
         }
     };
-    let outcomes = sweep(&plan, &jobs, &args.out, workers, &report)?;
+    let outcomes = sweep(&plan, &jobs, &args.out, workers, args.threads, &report)?;
     bar.finish_and_clear();
     let failed: Vec<_> = jobs
         .iter()

@@ -3,7 +3,7 @@
 //! file is complete, so a run folder that exists is a finished run.
 
 use crate::config::{Config, ConfigError};
-use crate::output::{OutputOptions, Summary, write_run};
+use crate::output::{RunOptions, Summary, write_run};
 use crate::sim::{BlowUp, Simulation};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -51,7 +51,7 @@ fn out_error(out: &Path, allowed: &str) -> RunError {
 /// `progress` is called every [`REPORT_EVERY`] steps.
 pub fn run(
     cfg: &Config,
-    opts: &OutputOptions,
+    opts: &RunOptions,
     out: &Path,
     force: bool,
     progress: &mut dyn FnMut(&Simulation),
@@ -101,11 +101,12 @@ pub fn run(
 /// Simulate `cfg` to its end and write the run's files into the existing `dir`.
 pub fn simulate_into(
     cfg: &Config,
-    opts: &OutputOptions,
+    opts: &RunOptions,
     dir: &Path,
     progress: &mut dyn FnMut(&Simulation),
 ) -> Result<Summary, RunError> {
     let mut sim = Simulation::new(cfg)?;
+    sim.set_threads(opts.threads);
     let mut schedule = opts.schedule(cfg.time_step);
     let mut states = Vec::new();
     if schedule.due(0.0) {

@@ -13,6 +13,8 @@ use crate::integrator::{GEAR_VELOCITY_DEPENDENT, Gear};
 use crate::lattice::Lattice;
 use crate::neighbors::NeighborList;
 use glam::DVec2;
+use rayon::prelude::*;
+use std::sync::Arc;
 
 /// Screening threshold of the breaking test. The rule value
 /// (ε/ε_max)² + max|θ|/θ_max is computed at the predicted state in the force
@@ -137,7 +139,16 @@ pub struct Simulation {
     law: ContactLaw,
     /// Intact-beam pairs (i, j), sorted, for `bonded_contact = "no-friction"`.
     bonded: Vec<(u32, u32)>,
-    scratch: OverlapScratch,
+    /// Worker threads of the step (results do not depend on their number).
+    pool: Arc<rayon::ThreadPool>,
+    /// Per-beam results of the force pass: each beam writes only its slot.
+    beam_slots: Vec<BeamSlot>,
+    /// Per-pair results of the contact pass, in neighbour-list order.
+    pair_slots: Vec<PairSlot>,
+    /// For each polygon, its beams (static).
+    beam_adj: Adjacency,
+    /// For each polygon, its candidate pairs (rebuilt with the neighbour list).
+    pair_adj: Adjacency,
     /// Beams whose rule value at the predicted state exceeds [`SCREEN`]: the
     /// only ones tested at the corrected state.
     near_breaking: Vec<u32>,
@@ -198,10 +209,16 @@ impl Simulation {
             touch_tolerance: TOUCH_FRACTION * cfg.cell_size,
         };
         let bonded = (0..beams.len()).map(|b| (beams.i[b], beams.j[b])).collect();
+        let beams_len = beams.len();
+        let (beam_i, beam_j) = (beams.i.clone(), beams.j.clone());
         let mut sim = Simulation {
             cfg: cfg.clone(),
             lattice,
-            scratch: OverlapScratch::default(),
+            pool: Arc::new(pool(1)),
+            beam_slots: vec![BeamSlot::default(); beams_len],
+            pair_slots: Vec::new(),
+            beam_adj: Adjacency::build(n, (0..beams_len).map(|b| (beam_i[b], beam_j[b]))),
+            pair_adj: Adjacency::default(),
             near_breaking: Vec::new(),
             world: bodies.verts.clone(),
             pos: bodies.x0.clone(),
@@ -230,14 +247,30 @@ impl Simulation {
         self.bodies.len()
     }
 
+    /// Use `threads` worker threads for the step (default 1). Results are
+    /// bit-identical for any number: every beam and pair writes its own slot,
+    /// and each polygon sums its slots in a fixed order.
+    pub fn set_threads(&mut self, threads: usize) {
+        self.pool = Arc::new(pool(threads));
+    }
+
     /// Advance by one time step Δt.
     pub fn step(&mut self) {
+        let pool = Arc::clone(&self.pool);
+        pool.install(|| self.stages());
+    }
+
+    /// The stages of one step, in order.
+    fn stages(&mut self) {
         self.gear.predict();
         self.update_world();
-        self.neighbors.update(&self.pos, &self.bodies.radius_bound);
-        self.force.fill(0.0);
+        if self.neighbors.update(&self.pos, &self.bodies.radius_bound) {
+            self.pair_adj =
+                Adjacency::build(self.bodies.len(), self.neighbors.pairs.iter().copied());
+        }
         self.beam_forces();
         let power = self.contact_forces();
+        self.gather_forces();
         self.gear.correct(&self.force);
         self.time = (self.steps + 1) as f64 * self.cfg.time_step;
         self.steps += 1;
@@ -268,72 +301,129 @@ impl Simulation {
         }
     }
 
-    /// Beam forces and moments at the predicted state, added to `force`.
+    /// Beam forces and moments at the predicted state, one slot per beam.
     #[inline(never)] // a stage of the step: keep it visible in profiles
     fn beam_forces(&mut self) {
-        let r = &self.gear.r[0];
-        let f = &mut self.force;
+        let (r, pos, beams, cfg) = (&self.gear.r[0], &self.pos, &self.beams, &self.cfg);
+        self.beam_slots
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .for_each(|(c, slots)| {
+                for (n, slot) in slots.iter_mut().enumerate() {
+                    let b = c * CHUNK + n;
+                    if !beams.intact[b] {
+                        *slot = BeamSlot::default();
+                        continue;
+                    }
+                    let (i, j) = (beams.i[b] as usize, beams.j[b] as usize);
+                    let k = beams.kinematics(b, pos[i], pos[j], r[3 * i + 2], r[3 * j + 2]);
+                    let resp = beams.response(b, &k);
+                    let (stretch, bend) = rule_terms(&k, cfg);
+                    *slot = BeamSlot {
+                        force_i: k.axis * resp.axial - k.axis.perp() * resp.shear,
+                        moment_i: resp.moment_i,
+                        moment_j: resp.moment_j,
+                        near_breaking: stretch + bend > SCREEN,
+                    };
+                }
+            });
         self.near_breaking.clear();
-        for b in 0..self.beams.len() {
-            if !self.beams.intact[b] {
-                continue;
-            }
-            let (i, j) = (self.beams.i[b] as usize, self.beams.j[b] as usize);
-            let k = self
-                .beams
-                .kinematics(b, self.pos[i], self.pos[j], r[3 * i + 2], r[3 * j + 2]);
-            let resp = self.beams.response(b, &k);
-            let (stretch, bend) = rule_terms(&k, &self.cfg);
-            if stretch + bend > SCREEN {
+        for (b, slot) in self.beam_slots.iter().enumerate() {
+            if slot.near_breaking {
                 self.near_breaking.push(b as u32);
             }
-            let fi = k.axis * resp.axial - k.axis.perp() * resp.shear;
-            f[3 * i] += fi.x;
-            f[3 * i + 1] += fi.y;
-            f[3 * i + 2] -= resp.moment_i;
-            f[3 * j] -= fi.x;
-            f[3 * j + 1] -= fi.y;
-            f[3 * j + 2] -= resp.moment_j;
         }
     }
 
-    /// Contact forces of all overlapping candidate pairs, added to `force`.
-    /// Returns the summed power of the contact forces on their pairs.
+    /// Contact forces of all candidate pairs, one slot per pair. Returns the
+    /// summed power of the contact forces on their pairs, summed in pair order.
     #[inline(never)] // a stage of the step: keep it visible in profiles
     fn contact_forces(&mut self) -> ContactPower {
-        let r1 = &self.gear.r[1];
-        let b = &self.bodies;
+        let (r1, b, world, pos, law) = (
+            &self.gear.r[1],
+            &self.bodies,
+            &self.world,
+            &self.pos,
+            &self.law,
+        );
+        let (pairs, bonded) = (&self.neighbors.pairs, &self.bonded);
         let no_bonded_friction = self.cfg.bonded_contact == BondedContact::NoFriction;
+        self.pair_slots.resize(pairs.len(), PairSlot::default());
+        self.pair_slots
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .for_each_init(OverlapScratch::default, |scratch, (c, slots)| {
+                for (n, slot) in slots.iter_mut().enumerate() {
+                    let (i, j) = pairs[c * CHUNK + n];
+                    let (i, j) = (i as usize, j as usize);
+                    *slot = PairSlot::default();
+                    let reach = b.radius_bound[i] + b.radius_bound[j];
+                    if pos[i].distance_squared(pos[j]) >= reach * reach {
+                        continue;
+                    }
+                    let body = |k: usize| Body {
+                        verts: &world[b.start[k]..b.start[k + 1]],
+                        x: pos[k],
+                        v: DVec2::new(r1[3 * k], r1[3 * k + 1]),
+                        omega: r1[3 * k + 2],
+                        mass: b.mass[k],
+                        radius_eq: b.radius_eq[k],
+                    };
+                    let friction = !(no_bonded_friction
+                        && bonded.binary_search(&(i as u32, j as u32)).is_ok());
+                    if let Some(f) = law.force(scratch, &body(i), &body(j), friction) {
+                        *slot = PairSlot {
+                            force_on_j: f.force_on_j,
+                            torque_i: f.torque_i,
+                            torque_j: f.torque_j,
+                            power: f.power,
+                        };
+                    }
+                }
+            });
         let mut power = ContactPower::default();
-        for &(i, j) in &self.neighbors.pairs {
-            let (i, j) = (i as usize, j as usize);
-            let body = |k: usize| Body {
-                verts: &self.world[b.start[k]..b.start[k + 1]],
-                x: self.pos[k],
-                v: DVec2::new(r1[3 * k], r1[3 * k + 1]),
-                omega: r1[3 * k + 2],
-                mass: b.mass[k],
-                radius_eq: b.radius_eq[k],
-            };
-            let (bi, bj) = (body(i), body(j));
-            let reach = b.radius_bound[i] + b.radius_bound[j];
-            if bi.x.distance_squared(bj.x) >= reach * reach {
-                continue;
-            }
-            let friction =
-                !(no_bonded_friction && self.bonded.binary_search(&(i as u32, j as u32)).is_ok());
-            if let Some(c) = self.law.force(&mut self.scratch, &bi, &bj, friction) {
-                let f = &mut self.force;
-                f[3 * i] -= c.force_on_j.x;
-                f[3 * i + 1] -= c.force_on_j.y;
-                f[3 * i + 2] += c.torque_i;
-                f[3 * j] += c.force_on_j.x;
-                f[3 * j + 1] += c.force_on_j.y;
-                f[3 * j + 2] += c.torque_j;
-                power += c.power;
-            }
+        for slot in &self.pair_slots {
+            power += slot.power;
         }
         power
+    }
+
+    /// Sum every polygon's beam and pair slots into `force`, in a fixed order
+    /// (beams by id, then pairs by list position).
+    #[inline(never)] // a stage of the step: keep it visible in profiles
+    fn gather_forces(&mut self) {
+        let (beam_adj, pair_adj, bs, ps) = (
+            &self.beam_adj,
+            &self.pair_adj,
+            &self.beam_slots,
+            &self.pair_slots,
+        );
+        self.force
+            .par_chunks_mut(3)
+            .enumerate()
+            .with_min_len(64)
+            .for_each(|(k, f)| {
+                let (mut fx, mut fy, mut t) = (0.0, 0.0, 0.0);
+                for (b, is_j) in beam_adj.of(k) {
+                    let s = &bs[b];
+                    if is_j {
+                        (fx, fy, t) = (fx - s.force_i.x, fy - s.force_i.y, t - s.moment_j);
+                    } else {
+                        (fx, fy, t) = (fx + s.force_i.x, fy + s.force_i.y, t - s.moment_i);
+                    }
+                }
+                for (p, is_j) in pair_adj.of(k) {
+                    let s = &ps[p];
+                    if is_j {
+                        (fx, fy, t) = (fx + s.force_on_j.x, fy + s.force_on_j.y, t + s.torque_j);
+                    } else {
+                        (fx, fy, t) = (fx - s.force_on_j.x, fy - s.force_on_j.y, t + s.torque_i);
+                    }
+                }
+                f[0] = fx;
+                f[1] = fy;
+                f[2] = t;
+            });
     }
 
     /// Test the intact beams near breaking at the corrected state; remove those
@@ -539,4 +629,77 @@ fn retain_beams(src: &Beams, keep: &[bool], cfg: &Config) -> Beams {
         );
     }
     out
+}
+
+/// Items per parallel task: fixed, so the split never depends on the pool.
+const CHUNK: usize = 256;
+
+/// A rayon pool of `threads` workers.
+fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .expect("a thread pool")
+}
+
+/// What one beam contributes, at the predicted state.
+#[derive(Clone, Copy, Debug, Default)]
+struct BeamSlot {
+    /// Force on polygon i (dyne); j receives its opposite.
+    force_i: DVec2,
+    /// End moment M_i (dyne cm): torque −M_i on i.
+    moment_i: f64,
+    /// End moment M_j (dyne cm): torque −M_j on j.
+    moment_j: f64,
+    /// Rule value above [`SCREEN`].
+    near_breaking: bool,
+}
+
+/// What one candidate pair contributes (zero without contact).
+#[derive(Clone, Copy, Debug, Default)]
+struct PairSlot {
+    force_on_j: DVec2,
+    torque_i: f64,
+    torque_j: f64,
+    power: ContactPower,
+}
+
+/// For every polygon, the ids of the links (beams or pairs) it takes part in,
+/// ascending, with whether it is their second end: compressed rows.
+#[derive(Clone, Debug, Default)]
+struct Adjacency {
+    start: Vec<u32>,
+    /// `id << 1 | is_j`.
+    items: Vec<u32>,
+}
+
+impl Adjacency {
+    /// Rows for `n` polygons from links given as (i, j) in id order.
+    fn build(n: usize, links: impl Iterator<Item = (u32, u32)> + Clone) -> Adjacency {
+        let mut start = vec![0u32; n + 1];
+        for (i, j) in links.clone() {
+            start[i as usize + 1] += 1;
+            start[j as usize + 1] += 1;
+        }
+        for k in 0..n {
+            start[k + 1] += start[k];
+        }
+        let mut fill = start.clone();
+        let mut items = vec![0u32; start[n] as usize];
+        for (id, (i, j)) in links.enumerate() {
+            for (end, is_j) in [(i, 0), (j, 1)] {
+                items[fill[end as usize] as usize] = (id as u32) << 1 | is_j;
+                fill[end as usize] += 1;
+            }
+        }
+        Adjacency { start, items }
+    }
+
+    /// Links of polygon `k`: (id, is_j).
+    #[inline]
+    fn of(&self, k: usize) -> impl Iterator<Item = (usize, bool)> + '_ {
+        self.items[self.start[k] as usize..self.start[k + 1] as usize]
+            .iter()
+            .map(|&v| ((v >> 1) as usize, v & 1 == 1))
+    }
 }

@@ -13,7 +13,7 @@
 //!   the shards of one plan partition it exactly.
 
 use crate::config::{Config, ConfigError};
-use crate::output::OutputOptions;
+use crate::output::RunOptions;
 use crate::run::{RunError, run};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -320,7 +320,8 @@ pub enum Outcome {
     Failed(RunError),
 }
 
-/// Run the `jobs` of `plan` into `sweep_dir` with `workers` threads;
+/// Run the `jobs` of `plan` into `sweep_dir` with `workers` runs at once,
+/// each stepping with `threads` threads;
 /// `report(job, outcome, done, total)` is called as each finishes. Returns the
 /// outcomes in job order.
 pub fn sweep(
@@ -328,6 +329,7 @@ pub fn sweep(
     jobs: &[Job],
     sweep_dir: &Path,
     workers: usize,
+    threads: usize,
     report: &(dyn Fn(&Job, &Outcome, usize, usize) + Sync),
 ) -> Result<Vec<Outcome>, RunError> {
     plan.validate()?;
@@ -367,7 +369,10 @@ pub fn sweep(
                     } else {
                         match run(
                             &job.config(&plan.config),
-                            &OutputOptions::default(),
+                            &RunOptions {
+                                threads,
+                                ..RunOptions::default()
+                            },
                             &out,
                             false,
                             &mut |_| {},

@@ -4,7 +4,7 @@
 use crate::common::small_impact;
 use brittle::beam::BreakMode;
 use brittle::config::Config;
-use brittle::output::OutputOptions;
+use brittle::output::RunOptions;
 use brittle::output::image::{BAR_PANEL, SIZE, crack_scene, snapshot_scene};
 use brittle::run::run;
 use brittle::sim::{BreakEvent, Simulation};
@@ -113,10 +113,10 @@ fn snapshots_show_strain_and_the_projectile() {
         duration: Some(3e-4),
         ..small_impact()
     };
-    let opts = OutputOptions {
+    let opts = RunOptions {
         snapshots: vec![0.0, 3e-4],
         svg: true,
-        ..OutputOptions::default()
+        ..RunOptions::default()
     };
     let s = run(&cfg, &opts, &out, false, &mut |_| {}).unwrap();
     assert_eq!(s.n_snapshots, 2);
@@ -168,9 +168,9 @@ fn render_makes_frames_and_a_gif() {
         duration: Some(2e-4),
         ..Config::default()
     };
-    let opts = OutputOptions {
+    let opts = RunOptions {
         snapshot_every: Some(1e-4),
-        ..OutputOptions::default()
+        ..RunOptions::default()
     };
     run(&cfg, &opts, &out, false, &mut |_| {}).unwrap();
     let r = brittle::render::RenderOptions {

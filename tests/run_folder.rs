@@ -3,7 +3,7 @@
 
 use crate::common::small_impact;
 use brittle::config::Config;
-use brittle::output::OutputOptions;
+use brittle::output::RunOptions;
 use brittle::run::run;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -44,7 +44,7 @@ fn folder_has_spec_files_that_agree() {
         duration: Some(1e-3),
         ..small_impact()
     };
-    run(&cfg, &OutputOptions::default(), &out, false, &mut |_| {}).unwrap();
+    run(&cfg, &RunOptions::default(), &out, false, &mut |_| {}).unwrap();
     for f in [
         "config.toml",
         "summary.json",
@@ -213,8 +213,8 @@ fn same_seed_gives_byte_identical_folders() {
         ..small_impact()
     };
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
-    run(&cfg, &OutputOptions::default(), &a, false, &mut |_| {}).unwrap();
-    run(&cfg, &OutputOptions::default(), &b, false, &mut |_| {}).unwrap();
+    run(&cfg, &RunOptions::default(), &a, false, &mut |_| {}).unwrap();
+    run(&cfg, &RunOptions::default(), &b, false, &mut |_| {}).unwrap();
     for f in [
         "config.toml",
         "polygons.csv",
@@ -242,7 +242,7 @@ fn same_seed_gives_byte_identical_folders() {
     let c = dir.path().join("c");
     run(
         &Config { seed: 2, ..cfg },
-        &OutputOptions::default(),
+        &RunOptions::default(),
         &c,
         false,
         &mut |_| {},
@@ -252,4 +252,45 @@ fn same_seed_gives_byte_identical_folders() {
         std::fs::read(a.join("vertices.csv")).unwrap()
             != std::fs::read(c.join("vertices.csv")).unwrap()
     );
+}
+
+#[test]
+fn one_and_two_threads_give_byte_identical_folders() {
+    let dir = tempfile::tempdir().unwrap();
+    // R = 10 cm: ~1,300 candidate pairs and ~900 beams, several tasks of 256.
+    let cfg = Config {
+        radius: 10.0,
+        energy: 4e7,
+        duration: Some(5e-4),
+        ..Config::default()
+    };
+    let mut folders = Vec::new();
+    for threads in [1, 2, 3] {
+        let out = dir.path().join(format!("t{threads}"));
+        let opts = RunOptions {
+            threads,
+            snapshots: vec![2.5e-4],
+            vtk: true,
+            ..RunOptions::default()
+        };
+        let s = run(&cfg, &opts, &out, false, &mut |_| {}).unwrap();
+        assert!(s.n_broken > 0);
+        folders.push(out);
+    }
+    for f in [
+        "polygons.csv",
+        "beams.csv",
+        "fragments.csv",
+        "cracks.csv",
+        "snapshots/states.csv",
+        "vtk/polygons_0000.vtp",
+    ] {
+        let a = std::fs::read(folders[0].join(f)).unwrap();
+        for other in &folders[1..] {
+            assert!(
+                a == std::fs::read(other.join(f)).unwrap(),
+                "{f} differs between thread counts"
+            );
+        }
+    }
 }

@@ -3,7 +3,7 @@
 
 use crate::common::small_impact;
 use brittle::config::Config;
-use brittle::output::OutputOptions;
+use brittle::output::RunOptions;
 use brittle::run::run;
 use std::process::Command;
 
@@ -35,10 +35,10 @@ fn series_reads_back_with_vtk() {
         duration: Some(6e-4),
         ..small_impact()
     };
-    let opts = OutputOptions {
+    let opts = RunOptions {
         snapshots: vec![3e-4, 6e-4],
         vtk: true,
-        ..OutputOptions::default()
+        ..RunOptions::default()
     };
     let summary = run(&cfg, &opts, &out, false, &mut |_| {}).unwrap();
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/support/read_vtk.py");

@@ -211,9 +211,12 @@ fn write_csv<T: Serialize>(path: &Path, rows: impl Iterator<Item = T>) -> io::Re
     w.flush()
 }
 
-/// What a run writes beyond the files every run has.
+/// How a run is carried out and what it writes beyond the files every run
+/// has. None of it changes the run's results.
 #[derive(Clone, Debug, PartialEq)]
-pub struct OutputOptions {
+pub struct RunOptions {
+    /// Worker threads of the time step (results are bit-identical for any number).
+    pub threads: usize,
     /// Simulated times (s) of snapshots.
     pub snapshots: Vec<f64>,
     /// A snapshot every this many seconds, from t = 0.
@@ -230,9 +233,10 @@ pub struct OutputOptions {
 /// Snapshot interval (s) of `--vtk` when no snapshot times are given.
 pub const DEFAULT_VTK_EVERY: f64 = 2.5e-4;
 
-impl Default for OutputOptions {
+impl Default for RunOptions {
     fn default() -> Self {
-        OutputOptions {
+        RunOptions {
+            threads: 1,
             snapshots: vec![],
             snapshot_every: None,
             svg: false,
@@ -242,7 +246,7 @@ impl Default for OutputOptions {
     }
 }
 
-impl OutputOptions {
+impl RunOptions {
     /// Check the values; errors name the flag.
     pub fn validate(&self) -> Result<(), ConfigError> {
         let bad = |key: &str, value: String, allowed: &str| ConfigError {
@@ -264,6 +268,13 @@ impl OutputOptions {
                 "--snapshot-every",
                 d.to_string(),
                 "a finite interval > 0 s",
+            ));
+        }
+        if self.threads == 0 || self.threads > 1024 {
+            return Err(bad(
+                "--threads",
+                self.threads.to_string(),
+                "between 1 and 1024",
             ));
         }
         if !(self.crack_angle_deg > 0.0 && self.crack_angle_deg <= 45.0) {
@@ -369,7 +380,7 @@ pub fn write_snapshot_images(
 pub fn write_run(
     dir: &Path,
     sim: &Simulation,
-    opts: &OutputOptions,
+    opts: &RunOptions,
     states: &[State],
     wall_seconds: f64,
 ) -> io::Result<Summary> {
