@@ -336,8 +336,13 @@ fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
         let tau = r
             .tau_mle
             .map_or("—".to_string(), |t| format!("{:.2}", t.value));
+        let edge = if r.ec_at_grid_edge {
+            " (peak at the edge of the energy grid)"
+        } else {
+            ""
+        };
         println!(
-            "R = {:>5} cm    E_c {ec}, β {beta}, τ (MLE) {tau}",
+            "R = {:>5} cm    E_c {ec}{edge}, β {beta}, τ (MLE) {tau}",
             r.radius
         );
     }

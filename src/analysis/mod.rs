@@ -130,6 +130,9 @@ pub struct RadiusResult {
     pub points: Vec<EnergyPoint>,
     /// E_c from the peak of m_2 (erg).
     pub ec_m2: Option<Interval>,
+    /// The peak of m_2 is at the first or last energy of the grid: E_c lies
+    /// at or beyond it, and the grid must be extended.
+    pub ec_at_grid_edge: bool,
     /// E_c from the peak of M2/M1 (erg).
     pub ec_mbar: Option<Interval>,
     /// E_c/m_tot (erg/g).
@@ -288,6 +291,9 @@ fn analyze_radius(radius: f64, runs: &[&Run], cfg: &crate::config::Config) -> Ra
         .collect();
     let total_mass = runs.iter().map(|r| r.row.total_mass).sum::<f64>() / runs.len() as f64;
     let ec_m2 = peak_with_interval(&groups, &Run::m2_frac, 1);
+    let m2_means: Vec<f64> = points.iter().map(|p| p.m_second_frac.mean).collect();
+    let k_max = (0..m2_means.len()).max_by(|&a, &b| m2_means[a].total_cmp(&m2_means[b]));
+    let ec_at_grid_edge = k_max.is_some_and(|k| k == 0 || k + 1 == m2_means.len());
     let ec_mbar = peak_with_interval(&groups, &Run::mbar, 2);
     let energies: Vec<f64> = points.iter().map(|p| p.energy).collect();
     let m1: Vec<f64> = points.iter().map(|p| p.m_max_frac.mean).collect();
@@ -375,6 +381,7 @@ fn analyze_radius(radius: f64, runs: &[&Run], cfg: &crate::config::Config) -> Ra
         ec_specific: ec_m2.map(|e| e.value / total_mass),
         points,
         ec_m2,
+        ec_at_grid_edge,
         ec_mbar,
         beta,
         ec_beta,
@@ -876,9 +883,14 @@ pub fn report(a: &Analysis) -> String {
         };
         let _ = writeln!(
             s,
-            "| E_c from the peak of m_2 (erg) | {} | {paper_ec} | {} |",
+            "| E_c from the peak of m_2 (erg) | {} | {paper_ec} | {}{} |",
             r.radius,
-            fmt_interval(r.ec_m2, 2)
+            fmt_interval(r.ec_m2, 2),
+            if r.ec_at_grid_edge {
+                " — peak at the edge of the energy grid: extend it"
+            } else {
+                ""
+            }
         );
         let _ = writeln!(
             s,
