@@ -54,7 +54,7 @@ pub fn run(
     opts: &RunOptions,
     out: &Path,
     force: bool,
-    progress: &mut dyn FnMut(&Simulation),
+    progress: &mut (dyn FnMut(&Simulation) + Send),
 ) -> Result<Summary, RunError> {
     cfg.validate()?;
     opts.validate()?;
@@ -103,7 +103,7 @@ pub fn simulate_into(
     cfg: &Config,
     opts: &RunOptions,
     dir: &Path,
-    progress: &mut dyn FnMut(&Simulation),
+    progress: &mut (dyn FnMut(&Simulation) + Send),
 ) -> Result<Summary, RunError> {
     let mut sim = Simulation::new(cfg)?;
     sim.set_threads(opts.threads);
@@ -113,16 +113,19 @@ pub fn simulate_into(
         states.push(sim.state());
     }
     let start = Instant::now();
-    while !sim.finished() {
-        sim.step();
-        if schedule.due(sim.time) {
-            states.push(sim.state());
+    sim.in_pool(|sim| -> Result<(), RunError> {
+        while !sim.finished() {
+            sim.step();
+            if schedule.due(sim.time) {
+                states.push(sim.state());
+            }
+            if sim.steps.is_multiple_of(REPORT_EVERY) {
+                sim.check_finite()?;
+                progress(sim);
+            }
         }
-        if sim.steps.is_multiple_of(REPORT_EVERY) {
-            sim.check_finite()?;
-            progress(&sim);
-        }
-    }
+        Ok(())
+    })?;
     sim.check_finite()?;
     let wall = start.elapsed().as_secs_f64();
     write_run(dir, &sim, opts, &states, wall).map_err(|source| RunError::Io {

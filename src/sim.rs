@@ -140,6 +140,8 @@ pub struct Simulation {
     /// Intact-beam pairs (i, j), sorted, for `bonded_contact = "no-friction"`.
     bonded: Vec<(u32, u32)>,
     /// Worker threads of the step (results do not depend on their number).
+    threads: usize,
+    /// Their pool; unused with one thread, which runs the step on the caller.
     pool: Arc<rayon::ThreadPool>,
     /// Per-beam results of the force pass: each beam writes only its slot.
     beam_slots: Vec<BeamSlot>,
@@ -214,6 +216,7 @@ impl Simulation {
         let mut sim = Simulation {
             cfg: cfg.clone(),
             lattice,
+            threads: 1,
             pool: Arc::new(pool(1)),
             beam_slots: vec![BeamSlot::default(); beams_len],
             pair_slots: Vec::new(),
@@ -251,13 +254,28 @@ impl Simulation {
     /// bit-identical for any number: every beam and pair writes its own slot,
     /// and each polygon sums its slots in a fixed order.
     pub fn set_threads(&mut self, threads: usize) {
-        self.pool = Arc::new(pool(threads));
+        self.threads = threads.max(1);
+        self.pool = Arc::new(pool(self.threads));
+    }
+
+    /// Run `f` with the step's thread pool entered once: a loop of steps
+    /// inside it avoids handing every step over to the pool's threads.
+    pub fn in_pool<R: Send>(&mut self, f: impl FnOnce(&mut Simulation) -> R + Send) -> R {
+        if self.threads == 1 {
+            return f(self);
+        }
+        let pool = Arc::clone(&self.pool);
+        pool.install(|| f(self))
     }
 
     /// Advance by one time step Δt.
     pub fn step(&mut self) {
-        let pool = Arc::clone(&self.pool);
-        pool.install(|| self.stages());
+        if self.threads == 1 || self.pool.current_thread_index().is_some() {
+            self.stages();
+        } else {
+            let pool = Arc::clone(&self.pool);
+            pool.install(|| self.stages());
+        }
     }
 
     /// The stages of one step, in order.
@@ -305,10 +323,13 @@ impl Simulation {
     #[inline(never)] // a stage of the step: keep it visible in profiles
     fn beam_forces(&mut self) {
         let (r, pos, beams, cfg) = (&self.gear.r[0], &self.pos, &self.beams, &self.cfg);
-        self.beam_slots
-            .par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(c, slots)| {
+        let parallel = self.threads > 1;
+        for_chunks(
+            &mut self.beam_slots,
+            CHUNK,
+            parallel,
+            || (),
+            |_, c, slots| {
                 for (n, slot) in slots.iter_mut().enumerate() {
                     let b = c * CHUNK + n;
                     if !beams.intact[b] {
@@ -326,7 +347,8 @@ impl Simulation {
                         near_breaking: stretch + bend > SCREEN,
                     };
                 }
-            });
+            },
+        );
         self.near_breaking.clear();
         for (b, slot) in self.beam_slots.iter().enumerate() {
             if slot.near_breaking {
@@ -349,10 +371,13 @@ impl Simulation {
         let (pairs, bonded) = (&self.neighbors.pairs, &self.bonded);
         let no_bonded_friction = self.cfg.bonded_contact == BondedContact::NoFriction;
         self.pair_slots.resize(pairs.len(), PairSlot::default());
-        self.pair_slots
-            .par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each_init(OverlapScratch::default, |scratch, (c, slots)| {
+        let parallel = self.threads > 1;
+        for_chunks(
+            &mut self.pair_slots,
+            CHUNK,
+            parallel,
+            OverlapScratch::default,
+            |scratch, c, slots| {
                 for (n, slot) in slots.iter_mut().enumerate() {
                     let (i, j) = pairs[c * CHUNK + n];
                     let (i, j) = (i as usize, j as usize);
@@ -380,7 +405,8 @@ impl Simulation {
                         };
                     }
                 }
-            });
+            },
+        );
         let mut power = ContactPower::default();
         for slot in &self.pair_slots {
             power += slot.power;
@@ -398,32 +424,40 @@ impl Simulation {
             &self.beam_slots,
             &self.pair_slots,
         );
-        self.force
-            .par_chunks_mut(3)
-            .enumerate()
-            .with_min_len(64)
-            .for_each(|(k, f)| {
-                let (mut fx, mut fy, mut t) = (0.0, 0.0, 0.0);
-                for (b, is_j) in beam_adj.of(k) {
-                    let s = &bs[b];
-                    if is_j {
-                        (fx, fy, t) = (fx - s.force_i.x, fy - s.force_i.y, t - s.moment_j);
-                    } else {
-                        (fx, fy, t) = (fx + s.force_i.x, fy + s.force_i.y, t - s.moment_i);
+        let parallel = self.threads > 1;
+        for_chunks(
+            &mut self.force,
+            3 * CHUNK,
+            parallel,
+            || (),
+            |_, c, forces| {
+                for (n, f) in forces.chunks_mut(3).enumerate() {
+                    let k = c * CHUNK + n;
+                    let (mut fx, mut fy, mut t) = (0.0, 0.0, 0.0);
+                    for (b, is_j) in beam_adj.of(k) {
+                        let s = &bs[b];
+                        if is_j {
+                            (fx, fy, t) = (fx - s.force_i.x, fy - s.force_i.y, t - s.moment_j);
+                        } else {
+                            (fx, fy, t) = (fx + s.force_i.x, fy + s.force_i.y, t - s.moment_i);
+                        }
                     }
-                }
-                for (p, is_j) in pair_adj.of(k) {
-                    let s = &ps[p];
-                    if is_j {
-                        (fx, fy, t) = (fx + s.force_on_j.x, fy + s.force_on_j.y, t + s.torque_j);
-                    } else {
-                        (fx, fy, t) = (fx - s.force_on_j.x, fy - s.force_on_j.y, t + s.torque_i);
+                    for (p, is_j) in pair_adj.of(k) {
+                        let s = &ps[p];
+                        if is_j {
+                            (fx, fy, t) =
+                                (fx + s.force_on_j.x, fy + s.force_on_j.y, t + s.torque_j);
+                        } else {
+                            (fx, fy, t) =
+                                (fx - s.force_on_j.x, fy - s.force_on_j.y, t + s.torque_i);
+                        }
                     }
+                    f[0] = fx;
+                    f[1] = fy;
+                    f[2] = t;
                 }
-                f[0] = fx;
-                f[1] = fy;
-                f[2] = t;
-            });
+            },
+        );
     }
 
     /// Test the intact beams near breaking at the corrected state; remove those
@@ -633,6 +667,29 @@ fn retain_beams(src: &Beams, keep: &[bool], cfg: &Config) -> Beams {
 
 /// Items per parallel task: fixed, so the split never depends on the pool.
 const CHUNK: usize = 256;
+
+/// Run `f(scratch, chunk index, chunk)` over the `chunk`-sized chunks of
+/// `slots`: on the current pool's threads when `parallel`, else in order on
+/// this thread. Each chunk writes only its own slots, so both give the same bits.
+fn for_chunks<T: Send, S>(
+    slots: &mut [T],
+    chunk: usize,
+    parallel: bool,
+    init: impl Fn() -> S + Sync + Send,
+    f: impl Fn(&mut S, usize, &mut [T]) + Sync + Send,
+) {
+    if parallel {
+        slots
+            .par_chunks_mut(chunk)
+            .enumerate()
+            .for_each_init(&init, |s, (c, ch)| f(s, c, ch));
+    } else {
+        let mut s = init();
+        for (c, ch) in slots.chunks_mut(chunk).enumerate() {
+            f(&mut s, c, ch);
+        }
+    }
+}
 
 /// A rayon pool of `threads` workers.
 fn pool(threads: usize) -> rayon::ThreadPool {
