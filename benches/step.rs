@@ -15,6 +15,9 @@ use brittle::sim::Simulation;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::time::Duration;
 
+/// Steps per benchmark iteration.
+const BLOCK: usize = 20;
+
 fn bench_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("step");
     group
@@ -32,21 +35,30 @@ fn bench_step(c: &mut Criterion) {
         rest.gear.r[1].fill(0.0);
         group.throughput(Throughput::Elements(rest.n_polygons() as u64));
         group.bench_function(format!("intact/R{radius}"), |b| b.iter(|| rest.step()));
-        let mut sim = Simulation::new(&cfg).unwrap();
-        for _ in 0..5000 {
-            sim.step();
+        // Impact: blocks of BLOCK steps inside the step's thread pool (one
+        // hand-off per block, as a run does), for 1 and 2 threads.
+        for threads in [1, 2] {
+            let mut sim = Simulation::new(&cfg).unwrap();
+            for _ in 0..5000 {
+                sim.step();
+            }
+            sim.set_threads(threads);
+            group.throughput(Throughput::Elements((BLOCK * sim.n_polygons()) as u64));
+            let name = if threads == 1 {
+                format!("impact/R{radius}")
+            } else {
+                format!("impact-{threads}threads/R{radius}")
+            };
+            group.bench_function(name, |b| {
+                b.iter(|| {
+                    sim.in_pool(|s| {
+                        for _ in 0..BLOCK {
+                            s.step();
+                        }
+                    })
+                })
+            });
         }
-        group.throughput(Throughput::Elements(sim.n_polygons() as u64));
-        group.bench_function(format!("impact/R{radius}"), |b| b.iter(|| sim.step()));
-        // The same state stepped with two threads (bit-identical results).
-        let mut sim2 = Simulation::new(&cfg).unwrap();
-        for _ in 0..5000 {
-            sim2.step();
-        }
-        sim2.set_threads(2);
-        group.bench_function(format!("impact-2threads/R{radius}"), |b| {
-            b.iter(|| sim2.step())
-        });
     }
     group.finish();
 }
