@@ -615,34 +615,22 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
             .enumerate()
         {
             let (e, grs) = &groups[g];
-            let masses: Vec<f64> = grs
-                .iter()
-                .flat_map(|r| r.frags.iter().map(|f| f.mass))
-                .collect();
-            let (bins, _) = log_binned_density(&masses, 5);
-            s6.push(Series {
-                label: format!("R = {r}, E_0 = {e:.2e}"),
-                color: palette(4 * k + n),
-                style: Style::LinePoints,
-                points: bins.clone(),
-            });
-            for (m, f) in &bins {
-                r6.push(vec![r, *e, *m, *f]);
-            }
-            let energies: Vec<f64> = grs
-                .iter()
-                .flat_map(|r| r.frags.iter().map(|f| f.energy))
-                .collect();
-            let (ebins, _) = log_binned_density(&energies, 5);
-            s9.push(Series {
-                label: format!("R = {r}, E_0 = {e:.2e}"),
-                color: palette(4 * k + n),
-                style: Style::LinePoints,
-                points: ebins.clone(),
-            });
-            for (x, f) in &ebins {
-                r9.push(vec![r, *e, *x, *f]);
-            }
+            let label = format!("R = {r}, E_0 = {e:.2e}");
+            let density = |pick: fn(&Frag) -> f64,
+                           series: &mut Vec<Series>,
+                           rows: &mut Vec<Vec<f64>>| {
+                let values: Vec<f64> = grs.iter().flat_map(|r| r.frags.iter().map(pick)).collect();
+                let (bins, _) = log_binned_density(&values, 5);
+                rows.extend(bins.iter().map(|(x, f)| vec![r, *e, *x, *f]));
+                series.push(Series {
+                    label: label.clone(),
+                    color: palette(4 * k + n),
+                    style: Style::LinePoints,
+                    points: bins,
+                });
+            };
+            density(|f| f.mass, &mut s6, &mut r6);
+            density(|f| f.energy, &mut s9, &mut r9);
             // Velocity distributions: fragments per bin per run.
             let vx: Vec<f64> = grs
                 .iter()
