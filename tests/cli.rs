@@ -153,3 +153,41 @@ fn run_prints_summary_and_default_folder() {
     let parsed = brittle::config::Config::from_toml(&String::from_utf8_lossy(&cfg.stdout)).unwrap();
     assert_eq!(parsed.radius, 7.0);
 }
+
+#[test]
+fn bad_snapshot_flags_and_render_input() {
+    refused(
+        &["run", "--snapshots", "1e-4,-1", "--out", "o"],
+        "--snapshots",
+        &[],
+    );
+    refused(
+        &["run", "--snapshot-every", "0", "--out", "o"],
+        "--snapshot-every",
+        &[],
+    );
+    refused(
+        &["run", "--crack-angle-deg", "60", "--out", "o"],
+        "--crack-angle-deg",
+        &[],
+    );
+    refused(&["run", "--threads", "0", "--out", "o"], "--threads", &[]);
+    // render: not a run folder, and a run without snapshots.
+    refused(&["render", "nowhere", "--gif"], "RUN", &[]);
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "run",
+        "--radius",
+        "4",
+        "--energy",
+        "1e6",
+        "--duration",
+        "1e-5",
+        "--out",
+        "r",
+    ];
+    assert!(brittle(&args, dir.path()).status.success());
+    let out = brittle(&["render", "r", "--gif"], dir.path());
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("snapshots"));
+}
