@@ -341,6 +341,16 @@ impl Config {
         Ok(())
     }
 
+    /// Simulated time the run will last at least (s): `duration`, or the stop
+    /// rule's minimum. For progress estimates.
+    pub fn planned_duration(&self) -> f64 {
+        self.duration.unwrap_or(
+            (self.min_duration_per_radius * self.radius)
+                .max(self.quiet_time)
+                .min(self.max_duration),
+        )
+    }
+
     /// Timoshenko shear parameter Φ = 12 E_b I_b /(κ G_b A_b l_0²) for a beam of
     /// width d and length l_0 (1); 0 for Euler–Bernoulli.
     pub fn beam_phi(&self, width: f64, l0: f64) -> f64 {

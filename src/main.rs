@@ -255,11 +255,7 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
         return Ok(());
     }
     let out = args.out.clone().unwrap_or_else(|| default_out(&cfg));
-    let planned = (cfg
-        .duration
-        .unwrap_or(cfg.min_duration_per_radius * cfg.radius)
-        / cfg.time_step)
-        .round() as u64;
+    let planned = (cfg.planned_duration() / cfg.time_step).round() as u64;
     let bar = progress_bar(planned.max(1));
     let start = Instant::now();
     let mut report = |sim: &Simulation| {

@@ -607,16 +607,6 @@ impl Simulation {
         }
     }
 
-    /// Simulated time the run will last at least (s): for progress estimates.
-    pub fn planned_duration(&self) -> f64 {
-        let c = &self.cfg;
-        c.duration.unwrap_or(
-            (c.min_duration_per_radius * c.radius)
-                .max(c.quiet_time)
-                .min(c.max_duration),
-        )
-    }
-
     /// Cheap check for a blow-up: every position finite.
     pub fn check_finite(&self) -> Result<(), BlowUp> {
         match self.gear.r[0].iter().position(|v| !v.is_finite()) {
