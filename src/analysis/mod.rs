@@ -838,6 +838,32 @@ fn fmt_plain(i: Option<Interval>) -> String {
     }
 }
 
+/// The paper's numbers for a radius (MODEL §3.1), as printed in the report.
+struct Paper {
+    radius: f64,
+    ec: &'static str,
+    ec_specific: &'static str,
+    beta: &'static str,
+    tau: &'static str,
+}
+
+const PAPER: [Paper; 2] = [
+    Paper {
+        radius: 20.0,
+        ec: "1.6e8",
+        ec_specific: "2.55e4",
+        beta: "0.49",
+        tau: "1.93",
+    },
+    Paper {
+        radius: 30.0,
+        ec: "3.3e8",
+        ec_specific: "2.33e4",
+        beta: "0.45",
+        tau: "1.92",
+    },
+];
+
 /// `analysis/report.md`: the figures and the table quantity | paper | measured.
 pub fn report(a: &Analysis) -> String {
     let mut s = String::from("# brittle: analysis of a sweep\n\n");
@@ -848,27 +874,9 @@ pub fn report(a: &Analysis) -> String {
     );
     s.push_str("| quantity | R (cm) | paper | measured |\n|---|---|---|---|\n");
     for r in &a.radii {
-        let paper_ec = if r.radius == 20.0 {
-            "1.6e8"
-        } else if r.radius == 30.0 {
-            "3.3e8"
-        } else {
-            "—"
-        };
-        let paper_beta = if r.radius == 20.0 {
-            "0.49"
-        } else if r.radius == 30.0 {
-            "0.45"
-        } else {
-            "—"
-        };
-        let paper_tau = if r.radius == 20.0 {
-            "1.93"
-        } else if r.radius == 30.0 {
-            "1.92"
-        } else {
-            "—"
-        };
+        let paper = PAPER.iter().find(|p| p.radius == r.radius);
+        let pick = |f: fn(&Paper) -> &'static str| paper.map_or("—", f);
+        let (paper_ec, paper_beta, paper_tau) = (pick(|p| p.ec), pick(|p| p.beta), pick(|p| p.tau));
         let _ = writeln!(
             s,
             "| E_c from the peak of m_2 (erg) | {} | {paper_ec} | {}{} |",
@@ -890,13 +898,7 @@ pub fn report(a: &Analysis) -> String {
             s,
             "| E_c/m_tot (erg/g) | {} | {} | {} |",
             r.radius,
-            if r.radius == 20.0 {
-                "2.55e4"
-            } else if r.radius == 30.0 {
-                "2.33e4"
-            } else {
-                "—"
-            },
+            pick(|p| p.ec_specific),
             r.ec_specific.map_or("—".into(), |v| format!("{v:.3e}"))
         );
         let _ = writeln!(
