@@ -369,36 +369,6 @@ fn cmd_render(args: RenderArgs) -> Result<(), RunError> {
     Ok(())
 }
 
-/// The named plans of `--preset`.
-fn preset(name: &str) -> Result<Plan, Usage> {
-    match name {
-        "paper" => Ok(Plan {
-            radii: vec![20.0, 30.0],
-            energies: [
-                0.5, 0.8, 1.0, 1.2, 1.4, 1.5, 1.6, 1.7, 1.8, 2.0, 2.4, 3.0, 4.0, 6.0,
-            ]
-            .map(|e| e * 1e8)
-            .to_vec(),
-            seeds: (1..=20).collect(),
-            scale_energy_with_mass: true,
-            config: Config::default(),
-        }),
-        "quick" => Ok(Plan {
-            radii: vec![10.0],
-            energies: [0.1, 0.2, 0.4, 0.6, 1.0, 2.0].map(|e| e * 1e8).to_vec(),
-            seeds: (1..=3).collect(),
-            scale_energy_with_mass: false,
-            config: Config {
-                duration: Some(3e-3),
-                ..Config::default()
-            },
-        }),
-        other => Err(Usage(format!(
-            "invalid `--preset` = {other}: must be `paper` or `quick`"
-        ))),
-    }
-}
-
 fn resolve_plan(args: &SweepArgs) -> Result<Plan, Usage> {
     let mut plan = match (&args.plan, &args.preset) {
         (Some(_), Some(_)) => {
@@ -416,7 +386,12 @@ fn resolve_plan(args: &SweepArgs) -> Result<Plan, Usage> {
             toml::from_str::<Plan>(&text)
                 .map_err(|e| Usage(format!("in {}: {e}", path.display())))?
         }
-        (None, Some(name)) => preset(name)?,
+        (None, Some(name)) => Plan::preset(name).ok_or_else(|| {
+            Usage(format!(
+                "invalid `--preset` = {name}: must be one of {}",
+                Plan::PRESETS.join(", ")
+            ))
+        })?,
         (None, None) => Plan {
             radii: vec![20.0],
             energies: vec![],

@@ -101,6 +101,40 @@ pub fn parse_energy_range(text: &str) -> Result<Vec<f64>, ConfigError> {
 }
 
 impl Plan {
+    /// Names of the built-in plans.
+    pub const PRESETS: [&'static str; 2] = ["paper", "quick"];
+
+    /// A built-in plan: `paper` (the paper's study: R = 20 and 30 cm, 14
+    /// energies from 0.5 to 6e8 erg dense around E_c = 1.6e8, scaled by
+    /// (R/20)² so both radii see the same specific energies, 20 seeds: 560
+    /// runs) or `quick` (R = 10 cm, 6 energies, 3 seeds, 3 ms: a smoke test).
+    pub fn preset(name: &str) -> Option<Plan> {
+        match name {
+            "paper" => Some(Plan {
+                radii: vec![20.0, 30.0],
+                energies: [
+                    0.5, 0.8, 1.0, 1.2, 1.4, 1.5, 1.6, 1.7, 1.8, 2.0, 2.4, 3.0, 4.0, 6.0,
+                ]
+                .map(|e| e * 1e8)
+                .to_vec(),
+                seeds: (1..=20).collect(),
+                scale_energy_with_mass: true,
+                config: Config::default(),
+            }),
+            "quick" => Some(Plan {
+                radii: vec![10.0],
+                energies: [0.1, 0.2, 0.4, 0.6, 1.0, 2.0].map(|e| e * 1e8).to_vec(),
+                seeds: (1..=3).collect(),
+                scale_energy_with_mass: false,
+                config: Config {
+                    duration: Some(3e-3),
+                    ..Config::default()
+                },
+            }),
+            _ => None,
+        }
+    }
+
     /// Check the plan; errors name the key.
     pub fn validate(&self) -> Result<(), ConfigError> {
         let bad = |key: &str, value: String, allowed: &str| ConfigError {
@@ -445,6 +479,23 @@ mod tests {
                 seed: 2
             }
         );
+    }
+
+    #[test]
+    fn presets() {
+        let paper = Plan::preset("paper").unwrap();
+        paper.validate().unwrap();
+        let jobs = paper.jobs();
+        assert_eq!(jobs.len(), 2 * 14 * 20);
+        // At R = 30 the energies are scaled by (30/20)²: 1.6e8 → 3.6e8 erg.
+        assert!(
+            jobs.iter()
+                .any(|j| j.radius == 30.0 && (j.energy - 3.6e8).abs() < 1.0)
+        );
+        for name in Plan::PRESETS {
+            Plan::preset(name).unwrap().validate().unwrap();
+        }
+        assert!(Plan::preset("nope").is_none());
     }
 
     #[test]
