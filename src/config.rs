@@ -104,7 +104,7 @@ pub struct Config {
     pub cell_size: f64,
     /// Lattice disorder ξ in [0, 1] (1) [DEFAULT 1].
     pub disorder: f64,
-    /// The circle is cut as a regular polygon with edges ≤ this × a (1) [DEFAULT 0.25].
+    /// The circle is cut as a regular polygon with edges ≤ this × a, in [0.1, 1] (1) [DEFAULT 0.25].
     pub cut_edge_fraction: f64,
     /// Cells with area below this × a² are discarded (1) [DEFAULT 0.1].
     pub sliver_fraction: f64,
@@ -297,8 +297,10 @@ impl Config {
         check(
             "cut_edge_fraction",
             self.cut_edge_fraction,
-            self.cut_edge_fraction > 0.0 && self.cut_edge_fraction <= 1.0,
-            "in (0, 1]",
+            // Finer cuts give surface polygons more vertices than the overlap
+            // kernel holds (geometry::MAX_VERTS = 32).
+            self.cut_edge_fraction >= 0.1 && self.cut_edge_fraction <= 1.0,
+            "in [0.1, 1]",
         )?;
         check(
             "sliver_fraction",
@@ -388,6 +390,30 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("radius"), "{e}");
+    }
+
+    #[test]
+    fn finest_cut_still_fits_the_overlap_kernel() {
+        // The finest allowed cut: every surface polygon within MAX_VERTS.
+        let c = Config {
+            radius: 8.0,
+            cut_edge_fraction: 0.1,
+            ..Config::default()
+        };
+        c.validate().unwrap();
+        let lat = crate::lattice::Lattice::generate(&c);
+        let most = lat
+            .cells
+            .iter()
+            .map(|c| c.polygon.verts.len())
+            .max()
+            .unwrap();
+        assert!(most <= crate::geometry::MAX_VERTS, "{most} vertices");
+        let too_fine = Config {
+            cut_edge_fraction: 0.05,
+            ..Config::default()
+        };
+        assert_eq!(too_fine.validate().unwrap_err().key, "cut_edge_fraction");
     }
 
     #[test]
