@@ -4,6 +4,19 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
+/// A run of a few steps on a tiny disc into `r`.
+const SMALL_RUN: [&str; 9] = [
+    "run",
+    "--radius",
+    "4",
+    "--energy",
+    "1e6",
+    "--duration",
+    "1e-5",
+    "--out",
+    "r",
+];
+
 fn brittle(args: &[&str], cwd: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_brittle"))
         .args(args)
@@ -97,17 +110,7 @@ fn unknown_flag() {
 #[test]
 fn existing_out_needs_force() {
     let dir = tempfile::tempdir().unwrap();
-    let args = [
-        "run",
-        "--radius",
-        "4",
-        "--energy",
-        "1e6",
-        "--duration",
-        "1e-5",
-        "--out",
-        "r",
-    ];
+    let args = SMALL_RUN;
     assert!(brittle(&args, dir.path()).status.success());
     let again = brittle(&args, dir.path());
     assert_eq!(again.status.code(), Some(2));
@@ -175,17 +178,7 @@ fn bad_snapshot_flags_and_render_input() {
     // render: not a run folder, and a run without snapshots.
     refused(&["render", "nowhere", "--gif"], "RUN", &[]);
     let dir = tempfile::tempdir().unwrap();
-    let args = [
-        "run",
-        "--radius",
-        "4",
-        "--energy",
-        "1e6",
-        "--duration",
-        "1e-5",
-        "--out",
-        "r",
-    ];
+    let args = SMALL_RUN;
     assert!(brittle(&args, dir.path()).status.success());
     let out = brittle(&["render", "r", "--gif"], dir.path());
     assert_eq!(out.status.code(), Some(2));
