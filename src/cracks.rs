@@ -86,7 +86,7 @@ pub fn cracks(sim: &Simulation, alpha: f64) -> Vec<Crack> {
 }
 
 /// Counts and timing of the cracks, for `summary.json`.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct CrackSummary {
     /// α, the half-width of the radial and transverse classes (degrees).
     pub class_angle_deg: f64,

@@ -57,7 +57,7 @@ pub struct Ledger {
 }
 
 /// The energy balance at one moment (erg).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EnergyBalance {
     /// Translational plus rotational kinetic energy of all polygons.
     pub kinetic: f64,

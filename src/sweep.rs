@@ -13,7 +13,7 @@
 //!   the shards of one plan partition it exactly.
 
 use crate::config::{Config, ConfigError};
-use crate::output::RunOptions;
+use crate::output::{RunOptions, Summary};
 use crate::run::{RunError, run};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -258,32 +258,32 @@ pub struct RunRow {
     /// Run folder, relative to the sweep folder.
     pub dir: String,
     /// Broken beams.
-    pub n_broken: u64,
+    pub n_broken: usize,
     /// Simulated time (s).
     pub duration: f64,
     /// Energy-ledger error at the end (erg).
     pub energy_error: f64,
 }
 
+/// The `runs.csv` row of a finished run folder's `summary.json`; `None` if it
+/// cannot be read as a [`Summary`].
 fn row_of(summary_path: &Path, dir: String) -> Option<RunRow> {
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(summary_path).ok()?).ok()?;
-    let f = |k: &str| v.get(k).and_then(|x| x.as_f64());
+    let s: Summary = serde_json::from_str(&std::fs::read_to_string(summary_path).ok()?).ok()?;
     Some(RunRow {
-        radius: f("radius")?,
-        energy: f("energy")?,
-        seed: v.get("seed")?.as_u64()?,
-        total_mass: f("total_mass")?,
-        n_fragments: v.get("n_fragments")?.as_u64()? as usize,
-        m_max: f("m_max")?,
-        m_second: f("m_second")?,
-        m1: f("M1")?,
-        m2: f("M2")?,
-        cracking_energy: f("cracking_energy")?,
+        radius: s.radius,
+        energy: s.energy,
+        seed: s.seed,
+        total_mass: s.total_mass,
+        n_fragments: s.n_fragments,
+        m_max: s.m_max,
+        m_second: s.m_second,
+        m1: s.m1,
+        m2: s.m2,
+        cracking_energy: s.cracking_energy,
         dir,
-        n_broken: v.get("n_broken")?.as_u64()?,
-        duration: f("duration")?,
-        energy_error: v.get("energy_balance")?.get("error")?.as_f64()?,
+        n_broken: s.n_broken,
+        duration: s.duration,
+        energy_error: s.energy_balance.error,
     })
 }
 

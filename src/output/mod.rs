@@ -19,7 +19,7 @@ use std::io;
 use std::path::Path;
 
 /// The run's scalars, as written to `summary.json`. Units: cgs.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Summary {
     /// `brittle` version.
     pub version: String,
