@@ -69,6 +69,12 @@ fn color(c: Rgb) -> Color {
     Color::from_rgba8(c[0], c[1], c[2], 255)
 }
 
+/// A polygon's outline: its own, or a hairline in the fill colour that closes
+/// the anti-aliasing seams between neighbours.
+fn outline(fill: Rgb, stroke: Option<(Rgb, f32)>) -> (Rgb, f32) {
+    stroke.unwrap_or((fill, 0.6))
+}
+
 fn hex(c: Rgb) -> String {
     format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
 }
@@ -104,8 +110,7 @@ impl Scene {
                     let Some(path) = pb.finish() else { continue };
                     paint.set_color(color(*fill));
                     pm.fill_path(&path, &paint, FillRule::Winding, id, None);
-                    // An outline in the fill colour closes anti-aliasing seams.
-                    let (c, w) = stroke.unwrap_or((*fill, 0.6));
+                    let (c, w) = outline(*fill, *stroke);
                     paint.set_color(color(c));
                     pm.stroke_path(
                         &path,
@@ -183,7 +188,7 @@ impl Scene {
                 Shape::Polygon { pts, fill, stroke } => {
                     let p: Vec<String> =
                         pts.iter().map(|(x, y)| format!("{x:.2},{y:.2}")).collect();
-                    let (sc, sw) = stroke.unwrap_or((*fill, 0.6));
+                    let (sc, sw) = outline(*fill, *stroke);
                     let _ = writeln!(
                         s,
                         r#"<polygon points="{}" fill="{}" stroke="{}" stroke-width="{sw}"/>"#,
