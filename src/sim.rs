@@ -139,6 +139,9 @@ pub struct Simulation {
     law: ContactLaw,
     /// Intact-beam pairs (i, j), sorted, for `bonded_contact = "no-friction"`.
     bonded: Vec<(u32, u32)>,
+    /// For each candidate pair (neighbour-list order), whether an intact beam
+    /// joins it; kept in step with `bonded` and the list.
+    pair_bonded: Vec<bool>,
     /// Worker threads of the step (results do not depend on their number).
     threads: usize,
     /// Their pool; unused with one thread, which runs the step on the caller.
@@ -240,6 +243,7 @@ impl Simulation {
             neighbors: NeighborList::new(cfg.neighbor_skin),
             law,
             bonded,
+            pair_bonded: Vec::new(),
         };
         sim.initial_energy = sim.energy_balance().kinetic;
         Ok(sim)
@@ -285,6 +289,7 @@ impl Simulation {
         if self.neighbors.update(&self.pos, &self.bodies.radius_bound) {
             self.pair_adj =
                 Adjacency::build(self.bodies.len(), self.neighbors.pairs.iter().copied());
+            self.mark_bonded_pairs();
         }
         self.beam_forces();
         let power = self.contact_forces();
@@ -368,7 +373,7 @@ impl Simulation {
             &self.pos,
             &self.law,
         );
-        let (pairs, bonded) = (&self.neighbors.pairs, &self.bonded);
+        let (pairs, pair_bonded) = (&self.neighbors.pairs, &self.pair_bonded);
         let no_bonded_friction = self.cfg.bonded_contact == BondedContact::NoFriction;
         self.pair_slots.resize(pairs.len(), PairSlot::default());
         let parallel = self.threads > 1;
@@ -394,8 +399,7 @@ impl Simulation {
                         mass: b.mass[k],
                         radius_eq: b.radius_eq[k],
                     };
-                    let friction = !(no_bonded_friction
-                        && bonded.binary_search(&(i as u32, j as u32)).is_ok());
+                    let friction = !(no_bonded_friction && pair_bonded[c * CHUNK + n]);
                     if let Some(f) = law.force(scratch, &body(i), &body(j), friction) {
                         *slot = PairSlot {
                             force_on_j: f.force_on_j,
@@ -490,12 +494,27 @@ impl Simulation {
                 any = true;
             }
         }
-        if any && self.cfg.bonded_contact == BondedContact::NoFriction {
+        if any {
             let beams = &self.beams;
             self.bonded = (0..beams.len())
                 .filter(|&b| beams.intact[b])
                 .map(|b| (beams.i[b], beams.j[b]))
                 .collect();
+            self.mark_bonded_pairs();
+        }
+    }
+
+    /// Mark the candidate pairs joined by an intact beam: one merge of the two
+    /// sorted lists, O(pairs + beams), done only when either changes (instead
+    /// of a search per pair per step).
+    fn mark_bonded_pairs(&mut self) {
+        // Beams of a generated disc come sorted; hand-built test lattices may not.
+        self.bonded.sort_unstable();
+        let mut beam = self.bonded.iter().peekable();
+        self.pair_bonded.clear();
+        for p in &self.neighbors.pairs {
+            while beam.next_if(|b| *b < p).is_some() {}
+            self.pair_bonded.push(beam.peek() == Some(&p));
         }
     }
 
