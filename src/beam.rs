@@ -96,7 +96,7 @@ impl Beams {
             k_bend: Vec::with_capacity(n),
             phi: Vec::with_capacity(n),
             side: Vec::with_capacity(n),
-            intact: vec![true; n],
+            intact: Vec::with_capacity(n),
         };
         for s in &lat.sides {
             let d = lat.cells[s.j].centroid - lat.cells[s.i].centroid;
@@ -261,6 +261,30 @@ mod tests {
 
     fn rel(a: f64, b: f64) -> f64 {
         (a - b).abs() / b.abs().max(1e-300)
+    }
+
+    #[test]
+    fn a_disc_has_one_entry_per_beam_in_every_array() {
+        let cfg = Config {
+            radius: 4.0,
+            ..Config::default()
+        };
+        let lat = crate::lattice::Lattice::generate(&cfg);
+        let b = Beams::from_lattice(&lat, &cfg);
+        assert_eq!(b.len(), lat.sides.len());
+        for len in [
+            b.j.len(),
+            b.l0.len(),
+            b.e0.len(),
+            b.width.len(),
+            b.k_axial.len(),
+            b.k_bend.len(),
+            b.phi.len(),
+            b.side.len(),
+            b.intact.len(),
+        ] {
+            assert_eq!(len, b.len());
+        }
     }
 
     #[test]

@@ -112,6 +112,10 @@ fn series_reads_back_with_vtk() {
                     .sum();
                 assert_eq!(broken as usize, broken_by_t);
                 assert_eq!(
+                    set["arrays"]["broken"].as_array().unwrap().len(),
+                    summary.n_beams
+                );
+                assert_eq!(
                     set["arrays"]["strain"].as_array().unwrap().len(),
                     summary.n_beams
                 );
