@@ -226,11 +226,13 @@ pub fn overlap_with(
     debug_assert!(a.len() <= MAX_VERTS && b.len() <= MAX_VERTS);
     let nb = b.len();
     let a_mean = a.iter().copied().sum::<DVec2>() / a.len() as f64;
+    // Nearest edge midpoint ½(b_e + b_{e+1}): compare |b_e + b_{e+1} − 2 ā|²,
+    // exactly 4× the squared distance, so the same edge wins.
+    let a_mean2 = 2.0 * a_mean;
     let mut first = 0;
     let mut best = f64::INFINITY;
     for e in 0..nb {
-        let mid = 0.5 * (b[e] + b[if e + 1 == nb { 0 } else { e + 1 }]);
-        let d = mid.distance_squared(a_mean);
+        let d = (b[e] + b[if e + 1 == nb { 0 } else { e + 1 }]).distance_squared(a_mean2);
         if d < best {
             (best, first) = (d, e);
         }
@@ -238,29 +240,54 @@ pub fn overlap_with(
     let OverlapScratch { front, back, side } = scratch;
     // Clip from `cur` into `next`, then swap the references, not the buffers.
     let (mut cur, mut next) = (front, back);
-    cur.n = a.len();
-    cur.v[..a.len()].copy_from_slice(a);
-    cur.own[..a.len()].fill(false);
-    let mut e = first;
-    for _ in 0..nb {
-        let p = b[e];
-        e = if e + 1 == nb { 0 } else { e + 1 };
-        let t = b[e] - p;
-        // Inside of a CCW edge is on its left: cross(t, x − p) ≥ 0.
-        let m = cur.n;
+    // Which side of the edge line p + s t each vertex of `from` lies on
+    // (cross(t, x − p) ≥ 0 is inside, the left of a CCW edge): whether all are
+    // inside, and the largest side value.
+    let sides = |from: &[DVec2], p: DVec2, t: DVec2, side: &mut [f64; BUF]| {
         let mut all_in = true;
         let mut s_max = f64::NEG_INFINITY;
-        for k in 0..m {
-            let s = cross(t, cur.v[k] - p);
+        for (k, v) in from.iter().enumerate() {
+            let s = cross(t, *v - p);
             side[k] = s;
             all_in &= s >= 0.0;
             s_max = if s > s_max { s } else { s_max };
         }
+        (all_in, s_max)
+    };
+    let separated =
+        |s_max: f64, t: DVec2| s_max <= 0.0 || s_max * s_max <= tol * tol * t.length_squared();
+    // The first edge is tested on `a` itself: most disjoint neighbours stop
+    // here, before anything is copied.
+    let mut e = first;
+    let mut first_pass = {
+        let p = b[e];
+        let t = b[if e + 1 == nb { 0 } else { e + 1 }] - p;
+        let (all_in, s_max) = sides(a, p, t, side);
+        if !all_in && separated(s_max, t) {
+            return None;
+        }
+        Some(all_in)
+    };
+    cur.n = a.len();
+    cur.v[..a.len()].copy_from_slice(a);
+    cur.own[..a.len()].fill(false);
+    for _ in 0..nb {
+        let p = b[e];
+        e = if e + 1 == nb { 0 } else { e + 1 };
+        let t = b[e] - p;
+        let m = cur.n;
+        let all_in = match first_pass.take() {
+            Some(all_in) => all_in,
+            None => {
+                let (all_in, s_max) = sides(&cur.v[..m], p, t, side);
+                if !all_in && separated(s_max, t) {
+                    return None;
+                }
+                all_in
+            }
+        };
         if all_in {
             continue;
-        }
-        if s_max <= 0.0 || s_max * s_max <= tol * tol * t.length_squared() {
-            return None;
         }
         next.n = 0;
         let mut push = |v: DVec2, own: bool| {
