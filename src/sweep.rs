@@ -354,6 +354,30 @@ pub enum Outcome {
     Failed(RunError),
 }
 
+/// A finished run counts for a job only if it was made with the job's resolved
+/// configuration: a folder of the same name from another configuration (an
+/// earlier sweep with other `--set` values into the same `--out`) is refused
+/// before anything runs, rather than silently reused.
+fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Result<(), RunError> {
+    for job in jobs {
+        let folder = runs.join(job.name());
+        if !folder.exists() {
+            continue;
+        }
+        let made_with = std::fs::read_to_string(folder.join("config.toml")).ok();
+        if made_with.as_deref() != Some(job.config(&plan.config).to_toml().as_str()) {
+            return Err(RunError::Usage(ConfigError {
+                key: "--out".into(),
+                value: folder.display().to_string(),
+                allowed: "a sweep folder whose finished runs have this sweep's configuration \
+                          (that run's config.toml differs: use a new --out, or remove the run)"
+                    .into(),
+            }));
+        }
+    }
+    Ok(())
+}
+
 /// Run the `jobs` of `plan` into `sweep_dir` with `workers` runs at once,
 /// each stepping with `threads` threads;
 /// `report(job, outcome, done, total)` is called as each finishes. Returns the
@@ -380,6 +404,7 @@ pub fn sweep(
         })
     })?;
     clean_temporaries(&runs).map_err(io(&runs))?;
+    refuse_foreign_runs(plan, jobs, &runs)?;
     let plan_path = sweep_dir.join("plan.toml");
     if !plan_path.exists() {
         let text = toml::to_string(plan).expect("a plan serialises");

@@ -217,3 +217,33 @@ fn bad_sweep_input_exits_2() {
     }
     assert!(!dir.path().join("s").exists());
 }
+
+#[test]
+fn a_sweep_refuses_runs_made_with_another_configuration() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    let first = sweep_cmd(&out, &[]).output().unwrap();
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let before = runs_csv(&out);
+    let other = sweep_cmd(&out, &["--set", "friction=0.1"])
+        .output()
+        .unwrap();
+    assert_eq!(other.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&other.stderr);
+    assert!(
+        err.contains("--out") && err.contains("config.toml"),
+        "{err}"
+    );
+    assert_eq!(runs_csv(&out), before);
+    // The same command again is a resume, not a conflict.
+    let again = sweep_cmd(&out, &[]).output().unwrap();
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+}
