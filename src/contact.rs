@@ -94,10 +94,33 @@ impl ContactLaw {
         j: &Body,
         with_friction: bool,
     ) -> Option<ContactForce> {
-        let ov = overlap_with(scratch, i.verts, j.verts, self.touch_tolerance)?;
-        if ov.area < self.min_area {
-            return None;
-        }
+        let ov = self.overlap(scratch, i.verts, j.verts)?;
+        self.force_of(ov, i, j, with_friction)
+    }
+
+    /// The overlap of world polygons `a` and `b` if it is large enough to exert
+    /// a force (area ≥ `min_area`): the only part of [`ContactLaw::force`]
+    /// that needs the vertices, so the hot loop can reject a pair before it
+    /// gathers the rest of the two bodies.
+    #[inline]
+    pub fn overlap(
+        &self,
+        scratch: &mut OverlapScratch,
+        a: &[DVec2],
+        b: &[DVec2],
+    ) -> Option<Overlap> {
+        overlap_with(scratch, a, b, self.touch_tolerance).filter(|ov| ov.area >= self.min_area)
+    }
+
+    /// The contact force of the overlap `ov` of `i` and `j` (from
+    /// [`ContactLaw::overlap`]); `None` when its normal is undefined.
+    pub fn force_of(
+        &self,
+        ov: Overlap,
+        i: &Body,
+        j: &Body,
+        with_friction: bool,
+    ) -> Option<ContactForce> {
         let centres = j.x - i.x;
         // Normal ⊥ contact line, pointing from i to j; the line of centres when
         // the contact line is undefined (one polygon inside the other).

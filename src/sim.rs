@@ -391,8 +391,12 @@ impl Simulation {
                     if pos[i].distance_squared(pos[j]) >= reach * reach {
                         continue;
                     }
+                    let verts = |k: usize| &world[b.start[k]..b.start[k + 1]];
+                    let Some(ov) = law.overlap(scratch, verts(i), verts(j)) else {
+                        continue;
+                    };
                     let body = |k: usize| Body {
-                        verts: &world[b.start[k]..b.start[k + 1]],
+                        verts: verts(k),
                         x: pos[k],
                         v: DVec2::new(r1[3 * k], r1[3 * k + 1]),
                         omega: r1[3 * k + 2],
@@ -400,7 +404,7 @@ impl Simulation {
                         radius_eq: b.radius_eq[k],
                     };
                     let friction = !(no_bonded_friction && pair_bonded[c * CHUNK + n]);
-                    if let Some(f) = law.force(scratch, &body(i), &body(j), friction) {
+                    if let Some(f) = law.force_of(ov, &body(i), &body(j), friction) {
                         *slot = PairSlot {
                             force_on_j: f.force_on_j,
                             torque_i: f.torque_i,
