@@ -43,9 +43,9 @@ enum Command {
 
 #[derive(Args)]
 struct SweepArgs {
-    /// Sweep folder: DIR/runs/<run>/, DIR/runs.csv, DIR/plan.toml. Runs already
-    /// finished there are kept (the sweep resumes); one made with a different
-    /// configuration is refused (exit 2).
+    /// Sweep folder: DIR/runs/<run>/, DIR/runs.csv, DIR/plan.toml (the latest
+    /// command's plan). Runs already finished there are kept (the sweep resumes
+    /// or extends); one made with a different configuration is refused (exit 2).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
     /// A TOML plan (keys radii, energies, seeds, scale_energy_with_mass, [config]); flags override it.

@@ -13,7 +13,7 @@
 //!   the shards of one plan partition it exactly.
 
 use crate::config::{Config, ConfigError};
-use crate::output::{RunOptions, Summary};
+use crate::output::{RunOptions, Summary, write_atomic};
 use crate::run::{RunError, run};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -405,11 +405,11 @@ pub fn sweep(
     })?;
     clean_temporaries(&runs).map_err(io(&runs))?;
     refuse_foreign_runs(plan, jobs, &runs)?;
+    // The plan of the latest command: a sweep extended with more energies or
+    // seeds records the extended plan (runs.csv lists every finished run).
     let plan_path = sweep_dir.join("plan.toml");
-    if !plan_path.exists() {
-        let text = toml::to_string(plan).expect("a plan serialises");
-        std::fs::write(&plan_path, text).map_err(io(&plan_path))?;
-    }
+    let text = toml::to_string(plan).expect("a plan serialises");
+    write_atomic(&plan_path, text.as_bytes()).map_err(io(&plan_path))?;
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
     let outcomes: Mutex<Vec<Option<Outcome>>> = Mutex::new((0..jobs.len()).map(|_| None).collect());
