@@ -6,7 +6,9 @@
 //!   benchmarked from t = 0.5 ms on, while the compressive wave and the first
 //!   cracks run through the disc.
 //!
-//! * `impact-2threads`: the same with two worker threads in the step.
+//! * `impact-2threads`: the same with two worker threads in the step;
+//! * `size/intact/R*`: the disc at rest at R = 10, 60 and 180 cm (≈ 330 to
+//!   ≈ 100,000 polygons), for the cost per polygon-step against size.
 //!
 //! Run: `cargo bench --bench step`.
 
@@ -63,5 +65,27 @@ fn bench_step(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_step);
+/// Cost per polygon-step against disc size: the disc at rest from ≈ 330 to
+/// ≈ 100,000 polygons (R = 10, 60, 180 cm). Flat means an O(N) step with
+/// memory that grows linearly.
+fn bench_size(c: &mut Criterion) {
+    let mut group = c.benchmark_group("size");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(10))
+        .warm_up_time(Duration::from_secs(2));
+    for radius in [10.0f64, 60.0, 180.0] {
+        let cfg = Config {
+            radius,
+            ..Config::default()
+        };
+        let mut rest = Simulation::new(&cfg).unwrap();
+        rest.gear.r[1].fill(0.0);
+        group.throughput(Throughput::Elements(rest.n_polygons() as u64));
+        group.bench_function(format!("intact/R{radius}"), |b| b.iter(|| rest.step()));
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_step, bench_size);
 criterion_main!(benches);
