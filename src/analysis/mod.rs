@@ -535,24 +535,36 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
             color: palette(2 * k),
             style: Style::LinePoints,
             points: pts(&|p| (p.energy, p.m_max_frac.mean)),
+            y_err: res.points.iter().map(|p| p.m_max_frac.stderr).collect(),
         });
         s3.push(Series {
             label: format!("m_2/m_tot, R = {r} cm"),
             color: palette(2 * k + 1),
             style: Style::LinePoints,
             points: pts(&|p| (p.energy, p.m_second_frac.mean)),
+            y_err: res.points.iter().map(|p| p.m_second_frac.stderr).collect(),
         });
         s4.push(Series {
             label: format!("R = {r} cm"),
             color: palette(k),
             style: Style::LinePoints,
             points: pts(&|p| (p.energy / p.total_mass, p.m2_over_m1.mean / p.total_mass)),
+            y_err: res
+                .points
+                .iter()
+                .map(|p| p.m2_over_m1.stderr / p.total_mass)
+                .collect(),
         });
         s8.push(Series {
             label: format!("R = {r} cm"),
             color: palette(k),
             style: Style::LinePoints,
             points: pts(&|p| (p.energy / p.total_mass, p.cracking_efficiency.mean)),
+            y_err: res
+                .points
+                .iter()
+                .map(|p| p.cracking_efficiency.stderr)
+                .collect(),
         });
         for p in &res.points {
             r3.push(vec![
@@ -582,6 +594,7 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
                 label: format!("R = {r} cm"),
                 color: palette(k),
                 style: Style::Points,
+                y_err: vec![],
                 points: above
                     .iter()
                     .map(|p| (p.energy - c, p.m_max_frac.mean))
@@ -598,6 +611,7 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
                 label: format!("fit β = {:.2}, E_c = {:.3e} erg", beta.value, c),
                 color: palette(k),
                 style: Style::Line,
+                y_err: vec![],
                 points: fit,
             });
             for p in &above {
@@ -626,6 +640,7 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
                     label: label.clone(),
                     color: palette(4 * k + n),
                     style: Style::LinePoints,
+                    y_err: vec![],
                     points: bins,
                 });
             };
@@ -662,12 +677,14 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
                 label: format!("v_x, R = {r}, E_0 = {e:.2e}"),
                 color: palette(4 * k + n),
                 style: Style::Line,
+                y_err: vec![],
                 points: hx.clone(),
             });
             s7.push(Series {
                 label: String::new(),
                 color: palette(4 * k + n),
                 style: Style::Points,
+                y_err: vec![],
                 points: hy.clone(),
             });
             for b in 0..nb {
@@ -711,7 +728,7 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
         out,
         "fig3_largest_fragments",
         &chart(
-            "Largest and second-largest fragment",
+            "Largest and second-largest fragment (mean ± s.e. over seeds)",
             "projectile energy E_0 (erg)",
             "fragment mass / total mass (1)",
             false,
@@ -732,7 +749,7 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
         out,
         "fig4_average_fragment_mass",
         &chart(
-            "Average fragment mass M2/M1",
+            "Average fragment mass M2/M1 (mean ± s.e. over seeds)",
             "specific energy E_0/m_tot (erg/g)",
             "(M2/M1) / m_tot (1)",
             false,
@@ -788,7 +805,7 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
         out,
         "fig8_cracking_efficiency",
         &chart(
-            "Energy spent on cracking",
+            "Energy spent on cracking (mean ± s.e. over seeds)",
             "specific energy E_0/m_tot (erg/g)",
             "E_d / E_0 (1)",
             false,

@@ -499,6 +499,7 @@ pub fn write_run(
                 label: label.into(),
                 color,
                 style: plots::Style::Line,
+                y_err: vec![],
                 points: rows
                     .iter()
                     .flat_map(|r| [(r.0 * 1e3, pick(r) as f64), (r.1 * 1e3, pick(r) as f64)])

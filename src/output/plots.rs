@@ -28,6 +28,9 @@ pub struct Series {
     pub style: Style,
     /// Points (x, y).
     pub points: Vec<(f64, f64)>,
+    /// Vertical error bars: half-width at each point (y units), drawn as
+    /// y ± err with caps; empty for none.
+    pub y_err: Vec<f64>,
 }
 
 impl Series {
@@ -38,6 +41,7 @@ impl Series {
             color,
             style: Style::Line,
             points,
+            y_err: vec![],
         }
     }
 }
@@ -174,6 +178,12 @@ impl LineChart {
         };
         for s in &self.series {
             let color = s.color;
+            let bars = s.points.iter().zip(&s.y_err).filter_map(|(&(x, y), &err)| {
+                let (lo, hi) = (y - err, y + err);
+                let ok = err > 0.0 && usable(&&(x, hi)) && (!self.log_y || lo > 0.0);
+                ok.then(|| ErrorBar::new_vertical(x, lo, y, hi, color.stroke_width(1), 8))
+            });
+            chart.draw_series(bars).map_err(e)?;
             let pts: Vec<(f64, f64)> = s.points.iter().filter(usable).copied().collect();
             let anno = if s.style == Style::Points {
                 chart
