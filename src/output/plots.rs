@@ -108,7 +108,14 @@ impl LineChart {
             f64::INFINITY,
             f64::NEG_INFINITY,
         );
-        for &(x, y) in self.series.iter().flat_map(|s| s.points.iter()) {
+        // Every point, and the ends of its error bar, should be in view.
+        let ends = self.series.iter().flat_map(|s| {
+            s.points.iter().enumerate().flat_map(|(k, &(x, y))| {
+                let err = s.y_err.get(k).copied().unwrap_or(0.0).max(0.0);
+                [(x, y), (x, y - err), (x, y + err)]
+            })
+        });
+        for (x, y) in ends {
             if ok(x, self.log_x) && ok(y, self.log_y) {
                 (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
             }
@@ -251,6 +258,23 @@ impl LineChart {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_view_holds_every_error_bar() {
+        let mut s = Series::line("", palette(0), vec![(1.0, 0.5), (2.0, 0.6)]);
+        s.y_err = vec![0.3, 0.1];
+        let chart = LineChart {
+            title: String::new(),
+            x_label: String::new(),
+            y_label: String::new(),
+            series: vec![s],
+            log_x: false,
+            log_y: false,
+        };
+        let (_, (y0, y1)) = chart.bounds();
+        assert!(y0 < 0.2 && y1 > 0.8, "{y0} {y1}");
+        assert!(chart.to_svg().unwrap().contains("<svg"));
+    }
 
     #[test]
     fn tick_labels_have_no_float_noise() {
