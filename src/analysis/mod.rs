@@ -141,6 +141,8 @@ pub struct RadiusResult {
     pub beta: Option<Interval>,
     /// That E_c (erg).
     pub ec_beta: Option<f64>,
+    /// Why there is no β, when there is none.
+    pub beta_note: Option<&'static str>,
     /// Energy at which τ is measured: the grid energy nearest E_c (erg).
     pub tau_energy: Option<f64>,
     /// τ from least squares on the log-binned density over `tau_lsq_range`.
@@ -248,29 +250,56 @@ fn peak_with_interval(
     })
 }
 
-/// β fit: among E_c' below the smallest energy above `ec`, the one that makes
-/// log(m_max/m_tot) against log(E_0 − E_c') straightest (least residual per
-/// degree of freedom). Returns (β, E_c').
-pub fn beta_fit(energies: &[f64], m_max_frac: &[f64], ec: f64) -> Option<(f64, f64)> {
+/// Why [`beta_fit`] gives no β.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BetaMiss {
+    /// Fewer than three energies above E_c.
+    TooFewEnergies,
+    /// The straightest line is at an end of the E_c' search range: no E_c'
+    /// makes the plot straight (m_max/m_tot does not follow a power law of
+    /// E_0 − E_c' there), so β is undetermined.
+    AtSearchEdge,
+}
+
+impl BetaMiss {
+    /// The reason, for the report.
+    pub fn reason(self) -> &'static str {
+        match self {
+            BetaMiss::TooFewEnergies => "fewer than three energies above E_c",
+            BetaMiss::AtSearchEdge => {
+                "no E_c makes the log-log plot straight (straightest at the edge of the search range)"
+            }
+        }
+    }
+}
+
+/// β fit: among E_c' = k/400 × (the smallest energy above `ec`), k = 1…399,
+/// the one that makes log(m_max/m_tot) against log(E_0 − E_c') straightest
+/// (least residual per degree of freedom). Returns (β, E_c').
+pub fn beta_fit(energies: &[f64], m_max_frac: &[f64], ec: f64) -> Result<(f64, f64), BetaMiss> {
+    const STEPS: usize = 400;
     let above: Vec<usize> = (0..energies.len())
         .filter(|&k| energies[k] > ec && m_max_frac[k] > 0.0)
         .collect();
     if above.len() < 3 {
-        return None;
+        return Err(BetaMiss::TooFewEnergies);
     }
     let e_min = energies[above[0]];
-    let mut best: Option<(f64, f64, f64)> = None;
-    for k in 1..400 {
-        let c = e_min * k as f64 / 400.0;
+    let mut best: Option<(f64, f64, f64, usize)> = None;
+    for k in 1..STEPS {
+        let c = e_min * k as f64 / STEPS as f64;
         let x: Vec<f64> = above.iter().map(|&i| (energies[i] - c).ln()).collect();
         let y: Vec<f64> = above.iter().map(|&i| m_max_frac[i].ln()).collect();
         let (_, slope, rss) = linear_fit(&x, &y);
         let score = rss / (x.len() - 2) as f64;
         if best.is_none_or(|b| score < b.2) {
-            best = Some((-slope, c, score));
+            best = Some((-slope, c, score, k));
         }
     }
-    best.map(|b| (b.0, b.1))
+    match best {
+        Some((beta, c, _, k)) if k > 1 && k < STEPS - 1 => Ok((beta, c)),
+        _ => Err(BetaMiss::AtSearchEdge),
+    }
 }
 
 fn analyze_radius(radius: f64, runs: &[&Run], cfg: &crate::config::Config) -> RadiusResult {
@@ -297,10 +326,12 @@ fn analyze_radius(radius: f64, runs: &[&Run], cfg: &crate::config::Config) -> Ra
     let ec_mbar = peak_with_interval(&groups, &Run::mbar, 2);
     let energies: Vec<f64> = points.iter().map(|p| p.energy).collect();
     let m1: Vec<f64> = points.iter().map(|p| p.m_max_frac.mean).collect();
-    let (mut beta, mut ec_beta) = (None, None);
-    if let Some(ec) = ec_m2
-        && let Some((b, c)) = beta_fit(&energies, &m1, ec.value)
-    {
+    let (mut beta, mut ec_beta, mut beta_note) = (None, None, None);
+    let fit = ec_m2.map(|ec| (ec, beta_fit(&energies, &m1, ec.value)));
+    if let Some((_, Err(miss))) = fit {
+        beta_note = Some(miss.reason());
+    }
+    if let Some((ec, Ok((b, c)))) = fit {
         ec_beta = Some(c);
         // Bootstrap: runs resampled within each energy.
         let mut rng = Stream::new(3, Purpose::Bootstrap);
@@ -316,7 +347,7 @@ fn analyze_radius(radius: f64, runs: &[&Run], cfg: &crate::config::Config) -> Ra
                             / n as f64
                     })
                     .collect();
-                beta_fit(&energies, &yb, ec.value).map(|r| r.0)
+                beta_fit(&energies, &yb, ec.value).ok().map(|r| r.0)
             })
             .collect();
         vals.sort_by(f64::total_cmp);
@@ -385,6 +416,7 @@ fn analyze_radius(radius: f64, runs: &[&Run], cfg: &crate::config::Config) -> Ra
         ec_mbar,
         beta,
         ec_beta,
+        beta_note,
         tau_energy,
         tau_lsq,
         tau_lsq_range,
@@ -920,10 +952,12 @@ pub fn report(a: &Analysis) -> String {
         );
         let _ = writeln!(
             s,
-            "| β | {} | {paper_beta} | {} (E_c = {}) |",
+            "| β | {} | {paper_beta} | {} |",
             r.radius,
-            fmt_plain(r.beta),
-            r.ec_beta.map_or("—".into(), |v| format!("{v:.3e}"))
+            match (r.beta, r.ec_beta) {
+                (Some(b), Some(c)) => format!("{} (E_c = {c:.3e})", fmt_plain(Some(b))),
+                _ => format!("— ({})", r.beta_note.unwrap_or("E_c not found")),
+            }
         );
         let _ = writeln!(
             s,
@@ -1027,5 +1061,18 @@ mod tests {
         // The grid of E_c' has steps of e_min/400 ≈ 0.004.
         assert!((c - 1.5).abs() < 0.01, "E_c {c}");
         assert!((beta - 0.47).abs() < 0.01, "β {beta}");
+    }
+
+    #[test]
+    fn beta_fit_says_when_no_e_c_straightens_the_plot() {
+        // A pure power law of E_0 itself is straightest at E_c' → 0: the
+        // edge of the search, so β is undetermined.
+        let e: Vec<f64> = (0..6).map(|k| 2.0 + 0.5 * k as f64).collect();
+        let m: Vec<f64> = e.iter().map(|x| x.powf(-1.3)).collect();
+        assert_eq!(beta_fit(&e, &m, 1.9), Err(BetaMiss::AtSearchEdge));
+        assert_eq!(
+            beta_fit(&e[..2], &m[..2], 1.9),
+            Err(BetaMiss::TooFewEnergies)
+        );
     }
 }
