@@ -26,14 +26,21 @@ pub enum CompressionBreaking {
     Bending,
 }
 
+/// Default normal damping ζ_n: the value that puts E_c(R = 20 cm) within 10%
+/// of the paper's 1.6·10⁸ erg with `bonded_contact = "no-friction"` (the
+/// five-seed sweeps of docs/CALIBRATION.md). MODEL.md's [DEFAULT] was 0.1,
+/// which leaves the disc merely damaged at the paper's E_c.
+pub const CALIBRATED_DAMPING_RATIO: f64 = 0.002;
+
 /// Which contact forces act between polygons still joined by an intact beam
 /// (MODEL §5.8).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum BondedContact {
-    /// Overlap force, damping and friction, like any other pair [DEFAULT].
+    /// Overlap force, damping and friction, like any other pair (MODEL's [DEFAULT]).
     Full,
-    /// Overlap force and normal damping, no friction.
+    /// Overlap force and normal damping, no friction (the calibrated default:
+    /// friction between bonded polygons acts like a bulk viscosity).
     NoFriction,
 }
 
@@ -110,13 +117,17 @@ pub struct Config {
     pub sliver_fraction: f64,
     /// Voronoi sides shorter than this × a are dropped, no beam (1) [DEFAULT 1e-6].
     pub min_side_fraction: f64,
-    /// Normal damping ζ_n, fraction of critical (1) [DEFAULT 0.1].
+    /// Normal damping ζ_n, fraction of critical (1). Default: calibrated so
+    /// that E_c(R = 20 cm) matches the paper (docs/CALIBRATION.md); MODEL's
+    /// [DEFAULT] was 0.1.
     pub damping_ratio: f64,
     /// Coulomb friction coefficient μ (1) [DEFAULT 0.3].
     pub friction: f64,
     /// Tangential viscous coefficient γ_t as a multiple of γ_n (1) [DEFAULT 1].
     pub tangential_damping: f64,
-    /// Contact forces between bonded polygons [DEFAULT full].
+    /// Contact forces between bonded polygons. Default `no-friction`, chosen
+    /// with the damping in the calibration (docs/CALIBRATION.md); MODEL's
+    /// [DEFAULT] was `full`.
     pub bonded_contact: BondedContact,
     /// Projectile: the centre polygon plus this many shells of beam neighbours [DEFAULT 1].
     pub projectile_shells: u32,
@@ -156,10 +167,10 @@ impl Default for Config {
             cut_edge_fraction: 0.25,
             sliver_fraction: 0.1,
             min_side_fraction: 1e-6,
-            damping_ratio: 0.1,
+            damping_ratio: CALIBRATED_DAMPING_RATIO,
             friction: 0.3,
             tangential_damping: 1.0,
-            bonded_contact: BondedContact::Full,
+            bonded_contact: BondedContact::NoFriction,
             projectile_shells: 1,
             projectile_velocity: ProjectileVelocity::Parallel,
             projectile_beams: ProjectileBeams::Keep,
