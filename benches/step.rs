@@ -14,8 +14,19 @@
 
 use brittle::config::Config;
 use brittle::sim::Simulation;
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
 use std::time::Duration;
+
+/// `intact/R*`: one step of the disc of `cfg` at rest (no projectile speed).
+fn bench_at_rest(group: &mut BenchmarkGroup<'_, WallTime>, cfg: &Config) {
+    let mut rest = Simulation::new(cfg).unwrap();
+    rest.gear.r[1].fill(0.0);
+    group.throughput(Throughput::Elements(rest.n_polygons() as u64));
+    group.bench_function(format!("intact/R{}", cfg.radius), |b| {
+        b.iter(|| rest.step())
+    });
+}
 
 /// Steps per benchmark iteration.
 const BLOCK: usize = 20;
@@ -33,10 +44,7 @@ fn bench_step(c: &mut Criterion) {
             energy,
             ..Config::default()
         };
-        let mut rest = Simulation::new(&cfg).unwrap();
-        rest.gear.r[1].fill(0.0);
-        group.throughput(Throughput::Elements(rest.n_polygons() as u64));
-        group.bench_function(format!("intact/R{radius}"), |b| b.iter(|| rest.step()));
+        bench_at_rest(&mut group, &cfg);
         // Impact: blocks of BLOCK steps inside the step's thread pool (one
         // hand-off per block, as a run does), for 1 and 2 threads.
         for threads in [1, 2] {
@@ -79,10 +87,7 @@ fn bench_size(c: &mut Criterion) {
             radius,
             ..Config::default()
         };
-        let mut rest = Simulation::new(&cfg).unwrap();
-        rest.gear.r[1].fill(0.0);
-        group.throughput(Throughput::Elements(rest.n_polygons() as u64));
-        group.bench_function(format!("intact/R{radius}"), |b| b.iter(|| rest.step()));
+        bench_at_rest(&mut group, &cfg);
     }
     group.finish();
 }
