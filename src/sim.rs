@@ -347,8 +347,7 @@ impl Simulation {
                     let (stretch, bend) = rule_terms(&k, cfg);
                     *slot = BeamSlot {
                         force_i: k.axis * resp.axial - k.axis.perp() * resp.shear,
-                        moment_i: resp.moment_i,
-                        moment_j: resp.moment_j,
+                        moments: [resp.moment_i, resp.moment_j],
                         near_breaking: stretch + bend > SCREEN,
                     };
                 }
@@ -407,8 +406,7 @@ impl Simulation {
                     if let Some(f) = law.force_of(ov, &body(i), &body(j), friction) {
                         *slot = PairSlot {
                             force_on_j: f.force_on_j,
-                            torque_i: f.torque_i,
-                            torque_j: f.torque_j,
+                            torques: [f.torque_i, f.torque_j],
                             power: f.power,
                         };
                     }
@@ -442,23 +440,26 @@ impl Simulation {
                 for (n, f) in forces.chunks_mut(3).enumerate() {
                     let k = c * CHUNK + n;
                     let (mut fx, mut fy, mut t) = (0.0, 0.0, 0.0);
-                    for (b, is_j) in beam_adj.of(k) {
+                    // Branch-free: the end picks the moment or torque by index
+                    // and the force's sign; x + (−1)·y is exactly x − y, so
+                    // this is the same sum as with a branch per end.
+                    for (b, end) in beam_adj.of(k) {
                         let s = &bs[b];
-                        if is_j {
-                            (fx, fy, t) = (fx - s.force_i.x, fy - s.force_i.y, t - s.moment_j);
-                        } else {
-                            (fx, fy, t) = (fx + s.force_i.x, fy + s.force_i.y, t - s.moment_i);
-                        }
+                        let sign = 1.0 - 2.0 * end as u8 as f64;
+                        (fx, fy, t) = (
+                            fx + sign * s.force_i.x,
+                            fy + sign * s.force_i.y,
+                            t - s.moments[end as usize],
+                        );
                     }
-                    for (p, is_j) in pair_adj.of(k) {
+                    for (p, end) in pair_adj.of(k) {
                         let s = &ps[p];
-                        if is_j {
-                            (fx, fy, t) =
-                                (fx + s.force_on_j.x, fy + s.force_on_j.y, t + s.torque_j);
-                        } else {
-                            (fx, fy, t) =
-                                (fx - s.force_on_j.x, fy - s.force_on_j.y, t + s.torque_i);
-                        }
+                        let sign = 2.0 * end as u8 as f64 - 1.0;
+                        (fx, fy, t) = (
+                            fx + sign * s.force_on_j.x,
+                            fy + sign * s.force_on_j.y,
+                            t + s.torques[end as usize],
+                        );
                     }
                     f[0] = fx;
                     f[1] = fy;
@@ -717,10 +718,8 @@ fn pool(threads: usize) -> rayon::ThreadPool {
 struct BeamSlot {
     /// Force on polygon i (dyne); j receives its opposite.
     force_i: DVec2,
-    /// End moment M_i (dyne cm): torque −M_i on i.
-    moment_i: f64,
-    /// End moment M_j (dyne cm): torque −M_j on j.
-    moment_j: f64,
+    /// End moments [M_i, M_j] (dyne cm): torque −M_i on i, −M_j on j.
+    moments: [f64; 2],
     /// Rule value above [`SCREEN`].
     near_breaking: bool,
 }
@@ -729,8 +728,8 @@ struct BeamSlot {
 #[derive(Clone, Copy, Debug, Default)]
 struct PairSlot {
     force_on_j: DVec2,
-    torque_i: f64,
-    torque_j: f64,
+    /// Torques on i and j (dyne cm).
+    torques: [f64; 2],
     power: ContactPower,
 }
 
