@@ -137,10 +137,9 @@ pub struct Simulation {
     /// Candidate contact pairs.
     pub neighbors: NeighborList,
     law: ContactLaw,
-    /// Intact-beam pairs (i, j), sorted, for `bonded_contact = "no-friction"`.
-    bonded: Vec<(u32, u32)>,
     /// For each candidate pair (neighbour-list order), whether an intact beam
-    /// joins it; kept in step with `bonded` and the list.
+    /// joins it (for `bonded_contact = "no-friction"`); redone when the list is
+    /// rebuilt or a beam breaks.
     pair_bonded: Vec<bool>,
     /// Worker threads of the step (results do not depend on their number).
     threads: usize,
@@ -213,7 +212,6 @@ impl Simulation {
             min_area: MIN_AREA_FRACTION * cfg.cell_size * cfg.cell_size,
             touch_tolerance: TOUCH_FRACTION * cfg.cell_size,
         };
-        let bonded = (0..beams.len()).map(|b| (beams.i[b], beams.j[b])).collect();
         let beams_len = beams.len();
         let (beam_i, beam_j) = (beams.i.clone(), beams.j.clone());
         let mut sim = Simulation {
@@ -242,7 +240,6 @@ impl Simulation {
             initial_energy: 0.0,
             neighbors: NeighborList::new(cfg.neighbor_skin),
             law,
-            bonded,
             pair_bonded: Vec::new(),
         };
         sim.initial_energy = sim.energy_balance().kinetic;
@@ -500,27 +497,23 @@ impl Simulation {
             }
         }
         if any {
-            let beams = &self.beams;
-            self.bonded = (0..beams.len())
-                .filter(|&b| beams.intact[b])
-                .map(|b| (beams.i[b], beams.j[b]))
-                .collect();
             self.mark_bonded_pairs();
         }
     }
 
-    /// Mark the candidate pairs joined by an intact beam: one merge of the two
-    /// sorted lists, O(pairs + beams), done only when either changes (instead
-    /// of a search per pair per step).
+    /// Mark the candidate pairs joined by an intact beam, from the beams of
+    /// their first polygon (a handful each): done only when the list or the
+    /// beams change, not per pair per step.
     fn mark_bonded_pairs(&mut self) {
-        // Beams of a generated disc come sorted; hand-built test lattices may not.
-        self.bonded.sort_unstable();
-        let mut beam = self.bonded.iter().peekable();
+        let (beams, beam_adj) = (&self.beams, &self.beam_adj);
+        let joined = |i: u32, j: u32| {
+            beam_adj
+                .of(i as usize)
+                .any(|(b, _)| beams.intact[b] && (beams.i[b] == j || beams.j[b] == j))
+        };
         self.pair_bonded.clear();
-        for p in &self.neighbors.pairs {
-            while beam.next_if(|b| *b < p).is_some() {}
-            self.pair_bonded.push(beam.peek() == Some(&p));
-        }
+        self.pair_bonded
+            .extend(self.neighbors.pairs.iter().map(|&(i, j)| joined(i, j)));
     }
 
     /// Trapezoidal update of the contact work integrals.

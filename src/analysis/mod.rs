@@ -226,28 +226,44 @@ fn peak_with_interval(
     let y: Vec<f64> = groups.iter().map(|g| mean(&g.1)).collect();
     let value = peak(&x, &y);
     let mut rng = Stream::new(seed, Purpose::Bootstrap);
-    let mut vals: Vec<f64> = (0..RESAMPLES)
-        .map(|_| {
-            let yb: Vec<f64> = groups
-                .iter()
-                .map(|g| {
-                    let n = g.1.len();
-                    (0..n)
-                        .map(|_| f(g.1[(rng.uniform() * n as f64) as usize]))
-                        .sum::<f64>()
-                        / n as f64
-                })
-                .collect();
-            peak(&x, &yb)
-        })
+    let vals = (0..RESAMPLES)
+        .map(|_| peak(&x, &resampled_means(groups, f, &mut rng)))
         .collect();
+    Some(bootstrap_interval(value, vals))
+}
+
+/// One bootstrap resample: at each energy, its runs drawn with replacement,
+/// and the mean of `f` over them.
+fn resampled_means(
+    groups: &[(f64, Vec<&Run>)],
+    f: &dyn Fn(&Run) -> f64,
+    rng: &mut Stream,
+) -> Vec<f64> {
+    groups
+        .iter()
+        .map(|g| {
+            let n = g.1.len();
+            (0..n)
+                .map(|_| f(g.1[(rng.uniform() * n as f64) as usize]))
+                .sum::<f64>()
+                / n as f64
+        })
+        .collect()
+}
+
+/// `value` with the 95% interval (2.5% and 97.5% quantiles) of its bootstrap
+/// replicates `vals`; no ends when there are none.
+fn bootstrap_interval(value: f64, mut vals: Vec<f64>) -> Interval {
     vals.sort_by(f64::total_cmp);
-    let q = |p: f64| vals[((p * (vals.len() - 1) as f64).round()) as usize];
-    Some(Interval {
+    let q = |p: f64| {
+        vals.get(((p * (vals.len().max(1) - 1) as f64).round()) as usize)
+            .copied()
+    };
+    Interval {
         value,
-        lo: Some(q(0.025)),
-        hi: Some(q(0.975)),
-    })
+        lo: q(0.025),
+        hi: q(0.975),
+    }
 }
 
 /// Why [`beta_fit`] gives no β.
@@ -327,39 +343,21 @@ fn analyze_radius(radius: f64, runs: &[&Run], cfg: &crate::config::Config) -> Ra
     let energies: Vec<f64> = points.iter().map(|p| p.energy).collect();
     let m1: Vec<f64> = points.iter().map(|p| p.m_max_frac.mean).collect();
     let (mut beta, mut ec_beta, mut beta_note) = (None, None, None);
-    let fit = ec_m2.map(|ec| (ec, beta_fit(&energies, &m1, ec.value)));
-    if let Some((_, Err(miss))) = fit {
-        beta_note = Some(miss.reason());
-    }
-    if let Some((ec, Ok((b, c)))) = fit {
-        ec_beta = Some(c);
-        // Bootstrap: runs resampled within each energy.
-        let mut rng = Stream::new(3, Purpose::Bootstrap);
-        let mut vals: Vec<f64> = (0..RESAMPLES)
-            .filter_map(|_| {
-                let yb: Vec<f64> = groups
-                    .iter()
-                    .map(|g| {
-                        let n = g.1.len();
-                        (0..n)
-                            .map(|_| g.1[(rng.uniform() * n as f64) as usize].m1_frac())
-                            .sum::<f64>()
-                            / n as f64
-                    })
-                    .collect();
-                beta_fit(&energies, &yb, ec.value).ok().map(|r| r.0)
-            })
-            .collect();
-        vals.sort_by(f64::total_cmp);
-        let q = |p: f64| {
-            vals.get(((p * (vals.len().max(1) - 1) as f64).round()) as usize)
-                .copied()
-        };
-        beta = Some(Interval {
-            value: b,
-            lo: q(0.025),
-            hi: q(0.975),
-        });
+    match ec_m2.map(|ec| (ec, beta_fit(&energies, &m1, ec.value))) {
+        Some((_, Err(miss))) => beta_note = Some(miss.reason()),
+        Some((ec, Ok((b, c)))) => {
+            ec_beta = Some(c);
+            // Bootstrap: runs resampled within each energy.
+            let mut rng = Stream::new(3, Purpose::Bootstrap);
+            let vals = (0..RESAMPLES)
+                .filter_map(|_| {
+                    let yb = resampled_means(&groups, &Run::m1_frac, &mut rng);
+                    beta_fit(&energies, &yb, ec.value).ok().map(|r| r.0)
+                })
+                .collect();
+            beta = Some(bootstrap_interval(b, vals));
+        }
+        None => {}
     }
     // τ at the grid energy nearest E_c.
     let m_cell = cfg.density * cfg.thickness * cfg.cell_size * cfg.cell_size;
