@@ -11,6 +11,10 @@
 //!   not depend on the number of workers or on the order they finish in.
 //! * `--shard K/N` takes the runs whose index in the sorted list is ≡ K−1 (mod N):
 //!   the shards of one plan partition it exactly.
+//! * Runs start seed by seed within each radius (all energies of seed 1, then
+//!   of seed 2, …; see [`execution_order`]), so a sweep stopped part-way has
+//!   every energy at its first seeds: its analysis is a smaller study, not a
+//!   truncated energy axis.
 
 use crate::config::{Config, ConfigError};
 use crate::output::{RunOptions, Summary, write_atomic};
@@ -378,6 +382,21 @@ fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Result<(), Run
     Ok(())
 }
 
+/// The order in which [`sweep`] starts `jobs` (indices into it): by radius,
+/// then seed, then energy. Any prefix of it holds whole seeds' energy scans.
+/// Results do not depend on it; only what a stopped sweep has finished does.
+pub fn execution_order(jobs: &[Job]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..jobs.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (a, b) = (&jobs[a], &jobs[b]);
+        a.radius
+            .total_cmp(&b.radius)
+            .then(a.seed.cmp(&b.seed))
+            .then(a.energy.total_cmp(&b.energy))
+    });
+    order
+}
+
 /// Run the `jobs` of `plan` into `sweep_dir` with `workers` runs at once,
 /// each stepping with `threads` threads;
 /// `report(job, outcome, done, total)` is called as each finishes. Returns the
@@ -410,6 +429,7 @@ pub fn sweep(
     let plan_path = sweep_dir.join("plan.toml");
     let text = toml::to_string(plan).expect("a plan serialises");
     write_atomic(&plan_path, text.as_bytes()).map_err(io(&plan_path))?;
+    let order = execution_order(jobs);
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
     let outcomes: Mutex<Vec<Option<Outcome>>> = Mutex::new((0..jobs.len()).map(|_| None).collect());
@@ -417,10 +437,9 @@ pub fn sweep(
         for _ in 0..workers.max(1).min(jobs.len().max(1)) {
             s.spawn(|| {
                 loop {
-                    let k = next.fetch_add(1, Ordering::SeqCst);
-                    if k >= jobs.len() {
+                    let Some(&k) = order.get(next.fetch_add(1, Ordering::SeqCst)) else {
                         break;
-                    }
+                    };
                     let job = &jobs[k];
                     let out: PathBuf = runs.join(job.name());
                     let outcome = if out.exists() {
@@ -521,6 +540,24 @@ mod tests {
             Plan::preset(name).unwrap().validate().unwrap();
         }
         assert!(Plan::preset("nope").is_none());
+    }
+
+    #[test]
+    fn runs_start_seed_by_seed() {
+        let jobs = plan().jobs();
+        let order: Vec<_> = execution_order(&jobs)
+            .into_iter()
+            .map(|k| &jobs[k])
+            .collect();
+        assert_eq!(order.len(), jobs.len());
+        // Within a radius, seeds never decrease and each seed scans energy upward.
+        for w in order.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            assert!(a.radius <= b.radius);
+            if a.radius == b.radius {
+                assert!(a.seed < b.seed || (a.seed == b.seed && a.energy < b.energy));
+            }
+        }
     }
 
     #[test]
