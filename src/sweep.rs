@@ -436,10 +436,7 @@ pub fn sweep(
     std::thread::scope(|s| {
         for _ in 0..workers.max(1).min(jobs.len().max(1)) {
             s.spawn(|| {
-                loop {
-                    let Some(&k) = order.get(next.fetch_add(1, Ordering::SeqCst)) else {
-                        break;
-                    };
+                while let Some(&k) = order.get(next.fetch_add(1, Ordering::SeqCst)) {
                     let job = &jobs[k];
                     let out: PathBuf = runs.join(job.name());
                     let outcome = if out.exists() {
