@@ -310,15 +310,15 @@ impl Simulation {
     /// World vertices and centres from the (predicted) state.
     #[inline(never)] // a stage of the step: keep it visible in profiles
     fn update_world(&mut self) {
-        let chunk = if self.threads > 1 { CHUNK } else { usize::MAX };
-        world_vertices(
-            &self.bodies,
-            &self.gear.r[0],
-            0,
-            &mut self.pos,
-            &mut self.world,
-            chunk,
-        );
+        let r = &self.gear.r[0];
+        for k in 0..self.bodies.len() {
+            let x = DVec2::new(r[3 * k], r[3 * k + 1]);
+            let (s, c) = r[3 * k + 2].sin_cos();
+            self.pos[k] = x;
+            for v in self.bodies.start[k]..self.bodies.start[k + 1] {
+                self.world[v] = to_world(self.bodies.verts[v], c, s, x);
+            }
+        }
     }
 
     /// Beam forces and moments at the predicted state, one slot per beam.
@@ -694,43 +694,6 @@ fn for_chunks<T: Send, S>(
         let mut s = init();
         for (c, ch) in slots.chunks_mut(chunk).enumerate() {
             f(&mut s, c, ch);
-        }
-    }
-}
-
-/// World vertices `x_k = R(φ) x_k^body + X` and centres of the polygons
-/// `first..first + pos.len()`, whose vertices are `world`; halves the range in
-/// parallel (`rayon::join`) down to blocks of `chunk` polygons. Each polygon's
-/// vertices are computed the same way in any split, so the result does not
-/// depend on it.
-fn world_vertices(
-    bodies: &Bodies,
-    r0: &[f64],
-    first: usize,
-    pos: &mut [DVec2],
-    world: &mut [DVec2],
-    chunk: usize,
-) {
-    let n = pos.len();
-    if n > chunk {
-        let mid = n / 2;
-        let (pos_a, pos_b) = pos.split_at_mut(mid);
-        let split = bodies.start[first + mid] - bodies.start[first];
-        let (world_a, world_b) = world.split_at_mut(split);
-        rayon::join(
-            || world_vertices(bodies, r0, first, pos_a, world_a, chunk),
-            || world_vertices(bodies, r0, first + mid, pos_b, world_b, chunk),
-        );
-        return;
-    }
-    let v0 = bodies.start[first];
-    for (n, p) in pos.iter_mut().enumerate() {
-        let k = first + n;
-        let x = DVec2::new(r0[3 * k], r0[3 * k + 1]);
-        let (s, c) = r0[3 * k + 2].sin_cos();
-        *p = x;
-        for v in bodies.start[k]..bodies.start[k + 1] {
-            world[v - v0] = to_world(bodies.verts[v], c, s, x);
         }
     }
 }
