@@ -81,7 +81,9 @@ pub struct Config {
     /// Stop rule: the run lasts at least this × R (s/cm); 5e-4 gives 10 ms at
     /// R = 20 cm and 15 ms at R = 30 cm [DEFAULT].
     pub min_duration_per_radius: f64,
-    /// Stop rule: and until no beam has broken for this long (s) [DEFAULT 2e-3].
+    /// Stop rule: and until no beam has broken for this long (s). Default 4e-3:
+    /// MODEL's [DEFAULT] 2e-3 ended 1 of 5 paper runs before its last six
+    /// breaks (docs/CALIBRATION.md, "Run length").
     pub quiet_time: f64,
     /// Stop rule: never longer than this (s) [DEFAULT 0.05].
     pub max_duration: f64,
@@ -149,7 +151,7 @@ impl Default for Config {
             energy: 1.6e8,
             duration: None,
             min_duration_per_radius: 5e-4,
-            quiet_time: 2e-3,
+            quiet_time: 4e-3,
             max_duration: 0.05,
             time_step: 1e-7,
             density: 5.0,

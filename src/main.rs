@@ -128,7 +128,7 @@ struct RunArgs {
     /// Random seed of the lattice [default: 1].
     #[arg(long, value_name = "N")]
     seed: Option<u64>,
-    /// Simulated time in s [default: the stop rule: ≥ 5e-4 s/cm × R and 2 ms without a break].
+    /// Simulated time in s [default: the stop rule: ≥ 5e-4 s/cm × R and 4 ms without a break].
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
     duration: Option<f64>,
     /// Run folder [default: runs/R<radius>_E<energy>_seed<seed>].
