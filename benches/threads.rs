@@ -8,6 +8,7 @@
 //! Run: `cargo bench --bench threads` (R = 30 cm; `BRITTLE_BENCH_RADIUS=20`
 //! for the smaller disc).
 
+use brittle::analysis::stats::quantile;
 use brittle::config::Config;
 use brittle::sim::Simulation;
 use std::time::Instant;
@@ -17,8 +18,7 @@ const PAIRS: usize = 300;
 
 fn quartiles(mut x: Vec<f64>) -> [f64; 3] {
     x.sort_by(f64::total_cmp);
-    let q = |p: f64| x[((x.len() - 1) as f64 * p).round() as usize];
-    [q(0.25), q(0.5), q(0.75)]
+    [0.25, 0.5, 0.75].map(|p| quantile(&x, p).expect("samples"))
 }
 
 fn main() {

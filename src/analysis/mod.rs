@@ -255,14 +255,10 @@ fn resampled_means(
 /// replicates `vals`; no ends when there are none.
 fn bootstrap_interval(value: f64, mut vals: Vec<f64>) -> Interval {
     vals.sort_by(f64::total_cmp);
-    let q = |p: f64| {
-        vals.get(((p * (vals.len().max(1) - 1) as f64).round()) as usize)
-            .copied()
-    };
     Interval {
         value,
-        lo: q(0.025),
-        hi: q(0.975),
+        lo: stats::quantile(&vals, 0.025),
+        hi: stats::quantile(&vals, 0.975),
     }
 }
 

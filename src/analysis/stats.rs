@@ -175,13 +175,32 @@ pub fn bootstrap<T: Clone>(
         return None;
     }
     vals.sort_by(f64::total_cmp);
-    let q = |p: f64| vals[((p * (vals.len() - 1) as f64).round() as usize).min(vals.len() - 1)];
-    Some((q(lo), q(hi)))
+    Some((quantile(&vals, lo)?, quantile(&vals, hi)?))
+}
+
+/// The `p`-quantile of `sorted` (ascending) by nearest rank:
+/// `sorted[round(p (n − 1))]`; `None` when it is empty.
+pub fn quantile(sorted: &[f64], p: f64) -> Option<f64> {
+    let last = sorted.len().checked_sub(1)?;
+    sorted
+        .get(((p * last as f64).round() as usize).min(last))
+        .copied()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn quantile_by_nearest_rank() {
+        let x = [1.0, 2.0, 3.0, 4.0, 5.0];
+        assert_eq!(quantile(&x, 0.0), Some(1.0));
+        assert_eq!(quantile(&x, 0.5), Some(3.0));
+        // p (n − 1) = 0.3 · 4 = 1.2 → rank 1.
+        assert_eq!(quantile(&x, 0.3), Some(2.0));
+        assert_eq!(quantile(&x, 1.0), Some(5.0));
+        assert_eq!(quantile(&[], 0.5), None);
+    }
 
     #[test]
     fn mean_and_standard_error_by_hand() {
