@@ -5,7 +5,7 @@
 //! at zero; viscously regularised Coulomb friction
 //! F_t = −sign(v_t) min(γ_t m_eff |v_t|, μ F_n).
 
-use crate::geometry::{Overlap, OverlapScratch, cross, overlap_with};
+use crate::geometry::{NO_HINT, Overlap, OverlapScratch, cross, overlap_with};
 use glam::DVec2;
 
 /// Overlap areas below this × a² exert no force (shared Voronoi sides at t = 0).
@@ -94,22 +94,24 @@ impl ContactLaw {
         j: &Body,
         with_friction: bool,
     ) -> Option<ContactForce> {
-        let ov = self.overlap(scratch, i.verts, j.verts)?;
+        let ov = self.overlap(scratch, i.verts, j.verts, &mut NO_HINT.clone())?;
         self.force_of(ov, i, j, with_friction)
     }
 
     /// The overlap of world polygons `a` and `b` if it is large enough to exert
     /// a force (area ≥ `min_area`): the only part of [`ContactLaw::force`]
     /// that needs the vertices, so the hot loop can reject a pair before it
-    /// gathers the rest of the two bodies.
+    /// gathers the rest of the two bodies. `hint`: see [`overlap_with`].
     #[inline]
     pub fn overlap(
         &self,
         scratch: &mut OverlapScratch,
         a: &[DVec2],
         b: &[DVec2],
+        hint: &mut u8,
     ) -> Option<Overlap> {
-        overlap_with(scratch, a, b, self.touch_tolerance).filter(|ov| ov.area >= self.min_area)
+        overlap_with(scratch, a, b, self.touch_tolerance, hint)
+            .filter(|ov| ov.area >= self.min_area)
     }
 
     /// The contact force of the overlap `ov` of `i` and `j` (from

@@ -198,9 +198,19 @@ impl Default for OverlapScratch {
     }
 }
 
-/// [`overlap_with`] with fresh buffers: for tests and set-up, not the hot loop.
+/// No separating-edge hint for [`overlap_with`].
+pub const NO_HINT: u8 = u8::MAX;
+
+/// [`overlap_with`] with fresh buffers and no hint: for tests and set-up, not
+/// the hot loop.
 pub fn overlap(a: &[DVec2], b: &[DVec2], tol: f64) -> Option<Overlap> {
-    overlap_with(&mut OverlapScratch::default(), a, b, tol)
+    overlap_with(
+        &mut OverlapScratch::default(),
+        a,
+        b,
+        tol,
+        &mut NO_HINT.clone(),
+    )
 }
 
 /// Exact overlap of two convex CCW polygons by Sutherland–Hodgman clipping of
@@ -217,14 +227,38 @@ pub fn overlap(a: &[DVec2], b: &[DVec2], tol: f64) -> Option<Overlap> {
 /// edge line of `b` that `a` crosses by at most `tol` (cm). Clipping starts at
 /// the edge of `b` nearest to `a`, which is the separating one for most
 /// disjoint neighbours, so those cost one pass over `a`.
+///
+/// `hint` is an edge index of `b` that separated the pair before (or
+/// [`NO_HINT`]; any value is allowed). If every vertex of `a` lies on or
+/// outside that edge line, the result is `None` at once; otherwise the
+/// clipping runs as without a hint. When an edge separates the pair, its
+/// index is stored in `hint`. A pair that touches or is apart mostly stays so
+/// from step to step, so the hinted test ends most rejections with one pass
+/// over `a`, without the nearest-edge search.
+///
+/// The hint does not change a result beyond round-off slivers: clipping
+/// keeps every vertex within rounding of the convex hull of `a`, so when all
+/// of `a` lies on or outside an edge line of `b`, the unhinted path either
+/// finds that edge separating (`tol` ≫ rounding) or ends with a sliver of
+/// width at the rounding level, far below any force threshold. The test
+/// `hint_never_changes_the_overlap` checks this on random and touching pairs.
 pub fn overlap_with(
     scratch: &mut OverlapScratch,
     a: &[DVec2],
     b: &[DVec2],
     tol: f64,
+    hint: &mut u8,
 ) -> Option<Overlap> {
     debug_assert!(a.len() <= MAX_VERTS && b.len() <= MAX_VERTS);
     let nb = b.len();
+    let h = *hint as usize;
+    if h < nb {
+        let (p, q) = (b[h], b[if h + 1 == nb { 0 } else { h + 1 }]);
+        let t = q - p;
+        if a.iter().all(|v| cross(t, *v - p) <= 0.0) {
+            return None;
+        }
+    }
     let a_mean = a.iter().copied().sum::<DVec2>() / a.len() as f64;
     // Nearest edge midpoint ½(b_e + b_{e+1}): compare |b_e + b_{e+1} − 2 ā|²,
     // exactly 4× the squared distance, so the same edge wins.
@@ -264,6 +298,7 @@ pub fn overlap_with(
         let t = b[if e + 1 == nb { 0 } else { e + 1 }] - p;
         let (all_in, s_max) = sides(a, p, t, side);
         if !all_in && separated(s_max, t) {
+            *hint = e as u8;
             return None;
         }
         Some(all_in)
@@ -272,7 +307,8 @@ pub fn overlap_with(
     cur.v[..a.len()].copy_from_slice(a);
     cur.own[..a.len()].fill(false);
     for _ in 0..nb {
-        let p = b[e];
+        let edge = e;
+        let p = b[edge];
         e = if e + 1 == nb { 0 } else { e + 1 };
         let t = b[e] - p;
         let m = cur.n;
@@ -281,6 +317,7 @@ pub fn overlap_with(
             None => {
                 let (all_in, s_max) = sides(&cur.v[..m], p, t, side);
                 if !all_in && separated(s_max, t) {
+                    *hint = edge as u8;
                     return None;
                 }
                 all_in
@@ -320,21 +357,23 @@ pub fn overlap_with(
         return None;
     }
     // Boundary intersection points: where the owner of consecutive edges changes.
-    let mut s_pts = [DVec2::ZERO; BUF];
+    // (Indices into `cur.v`, not points: a 64-byte array, not a 1 KB one to zero.)
+    let mut s_at = [0u8; BUF];
     let mut ns = 0;
     for k in 0..cur.n {
         let prev = if k == 0 { cur.n - 1 } else { k - 1 };
         if cur.own[prev] != cur.own[k] {
-            s_pts[ns] = cur.v[k];
+            s_at[ns] = k as u8;
             ns += 1;
         }
     }
+    let s_pt = |i: usize| cur.v[s_at[i] as usize];
     let (mut normal, mut line_length) = (DVec2::ZERO, 0.0);
     if ns >= 2 {
         let (mut best, mut bi, mut bj) = (-1.0, 0, 1);
         for i in 0..ns {
             for j in i + 1..ns {
-                let d = s_pts[i].distance_squared(s_pts[j]);
+                let d = s_pt(i).distance_squared(s_pt(j));
                 if d > best {
                     (best, bi, bj) = (d, i, j);
                 }
@@ -342,7 +381,7 @@ pub fn overlap_with(
         }
         line_length = best.sqrt();
         if line_length > 0.0 {
-            let t = (s_pts[bj] - s_pts[bi]) / line_length;
+            let t = (s_pt(bj) - s_pt(bi)) / line_length;
             normal = DVec2::new(t.y, -t.x);
         }
     }
@@ -538,6 +577,43 @@ mod tests {
                 let expect = to_world(o1.centroid, c, s, t);
                 prop_assert!(expect.distance(o3.centroid) <= 1e-9 * (1.0 + t.length()));
                 prop_assert!((o1.line_length - o3.line_length).abs() <= 1e-9 * (1.0 + t.length()));
+            }
+        }
+
+        /// A separating-edge hint, right or wrong, never changes an overlap
+        /// (after the force threshold), on random pairs and on neighbours
+        /// sharing an edge, moved apart or together from 1e-15 cm to 1e-3 cm
+        /// (the touching pairs of the intact disc, where rounding decides).
+        #[test]
+        fn hint_never_changes_the_overlap(
+            a in arb_convex(), other in arb_convex(), k in 0usize..10,
+            kind in prop::sample::select(vec![0.0, 1e-15, 1e-13, 1e-12, 1e-11, 1e-9, 1e-3]),
+            rot in -1.0f64..1.0, sx in -1.0f64..1.0, sy in -1.0f64..1.0,
+        ) {
+            let (tol, min_area) = (1e-12, 1e-12);
+            // `kind` 1e-3 also uses an independent random polygon.
+            let b = if kind == 1e-3 && k % 2 == 0 {
+                other
+            } else {
+                let (p, q) = (a[k % a.len()], a[(k + 1) % a.len()]);
+                let t = (q - p).normalize();
+                let n = DVec2::new(t.y, -t.x);
+                let m = 0.5 * (p + q);
+                let (c, s) = ((rot * kind).cos(), (rot * kind).sin());
+                let shift = DVec2::new(sx, sy) * kind;
+                [q, p, p + 0.7 * n, q + 0.7 * n]
+                    .iter()
+                    .map(|v| to_world(*v - m, c, s, m + shift))
+                    .collect()
+            };
+            let mut scratch = OverlapScratch::default();
+            let mut run = |hint: u8| {
+                let mut h = hint;
+                overlap_with(&mut scratch, &a, &b, tol, &mut h).filter(|o| o.area >= min_area)
+            };
+            let reference = run(NO_HINT);
+            for hint in 0..=b.len() as u8 {
+                prop_assert_eq!(run(hint), reference, "hint {}", hint);
             }
         }
     }

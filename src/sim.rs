@@ -7,7 +7,7 @@ use crate::bodies::Bodies;
 use crate::config::{BondedContact, Config, ConfigError, ProjectileBeams};
 use crate::contact::{Body, ContactLaw, ContactPower, MIN_AREA_FRACTION, TOUCH_FRACTION};
 use crate::fragments::{Fragment, find_fragments};
-use crate::geometry::{OverlapScratch, cross, to_world};
+use crate::geometry::{NO_HINT, OverlapScratch, cross, to_world};
 use crate::impact::{initial_velocities, projectile_polygons};
 use crate::integrator::{GEAR_VELOCITY_DEPENDENT, Gear};
 use crate::lattice::Lattice;
@@ -371,7 +371,11 @@ impl Simulation {
         );
         let (pairs, pair_bonded) = (&self.neighbors.pairs, &self.pair_bonded);
         let no_bonded_friction = self.cfg.bonded_contact == BondedContact::NoFriction;
-        self.pair_slots.resize(pairs.len(), PairSlot::default());
+        let fresh = PairSlot {
+            hint: NO_HINT,
+            ..PairSlot::default()
+        };
+        self.pair_slots.resize(pairs.len(), fresh);
         let parallel = self.threads > 1;
         for_chunks(
             &mut self.pair_slots,
@@ -382,13 +386,20 @@ impl Simulation {
                 for (n, slot) in slots.iter_mut().enumerate() {
                     let (i, j) = pairs[c * CHUNK + n];
                     let (i, j) = (i as usize, j as usize);
-                    *slot = PairSlot::default();
+                    // The separating-edge hint outlives the step; the rest is new.
+                    let mut hint = slot.hint;
+                    *slot = PairSlot {
+                        hint,
+                        ..PairSlot::default()
+                    };
                     let reach = b.radius_bound[i] + b.radius_bound[j];
                     if pos[i].distance_squared(pos[j]) >= reach * reach {
                         continue;
                     }
                     let verts = |k: usize| &world[b.start[k]..b.start[k + 1]];
-                    let Some(ov) = law.overlap(scratch, verts(i), verts(j)) else {
+                    let ov = law.overlap(scratch, verts(i), verts(j), &mut hint);
+                    slot.hint = hint;
+                    let Some(ov) = ov else {
                         continue;
                     };
                     let body = |k: usize| Body {
@@ -405,6 +416,7 @@ impl Simulation {
                             force_on_j: f.force_on_j,
                             torques: [f.torque_i, f.torque_j],
                             power: f.power,
+                            hint,
                         };
                     }
                 }
@@ -724,6 +736,10 @@ struct PairSlot {
     /// Torques on i and j (dyne cm).
     torques: [f64; 2],
     power: ContactPower,
+    /// An edge of j's polygon that last separated the pair (see
+    /// [`crate::geometry::overlap_with`]); it only saves time, never changes a
+    /// result, so it may survive a neighbour-list rebuild that reorders pairs.
+    hint: u8,
 }
 
 /// For every polygon, the ids of the links (beams or pairs) it takes part in,
