@@ -86,16 +86,76 @@ pub fn tick(v: f64) -> String {
         "0".into()
     } else if !(1e-3..1e4).contains(&a) {
         let e = a.log10().floor();
-        let m = v / 10f64.powf(e);
-        if (m.abs() - 1.0).abs() < 1e-9 {
-            format!("1e{e}")
-        } else {
-            format!("{m:.1}e{e}")
-        }
+        let m = format!("{:.1}", v / 10f64.powf(e));
+        format!("{}e{e}", m.trim_end_matches(".0"))
     } else {
         let s = format!("{v:.4}");
         s.trim_end_matches('0').trim_end_matches('.').to_string()
     }
+}
+
+/// Tick values of a logarithmic axis over `lo..hi` (> 0): the densest of
+/// 1…9, {1, 2, 5}, {1, 3}, 1 × 10^k (then every 2nd, 5th, 10th decade) whose
+/// closest pair is at least `min_gap` decades apart, so that the labels do not
+/// run together; at least two ticks whenever the range holds two.
+pub fn log_ticks(lo: f64, hi: f64, min_gap: f64) -> Vec<f64> {
+    const SETS: [&[f64]; 4] = [
+        &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0],
+        &[1.0, 2.0, 5.0],
+        &[1.0, 3.0],
+        &[1.0],
+    ];
+    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+        return vec![];
+    }
+    let (k0, k1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    let in_range = |v: &f64| *v >= lo * (1.0 - 1e-12) && *v <= hi * (1.0 + 1e-12);
+    let of_set = |set: &[f64], every: i32| -> Vec<f64> {
+        (k0..=k1)
+            .filter(|k| k.rem_euclid(every) == 0)
+            .flat_map(|k| set.iter().map(move |m| m * 10f64.powi(k)))
+            .filter(in_range)
+            .collect()
+    };
+    // Closest pair of each set, in decades: log10(10/9), log10 2, log10 3.
+    let gaps = [(10.0f64 / 9.0).log10(), 2f64.log10(), 3f64.log10()];
+    let mut best = of_set(SETS[0], 1);
+    if best.len() < 2 {
+        // Less than one step of 1…9 × 10^k: evenly spaced round values.
+        let raw = (hi - lo) / 4.0;
+        let p = 10f64.powf(raw.log10().floor());
+        let step = [1.0, 2.0, 5.0, 10.0]
+            .iter()
+            .map(|m| m * p)
+            .find(|st| *st >= raw)
+            .unwrap_or(10.0 * p);
+        let first = (lo / step).ceil() as i64;
+        return (first..)
+            .map(|n| n as f64 * step)
+            .take_while(|v| *v <= hi)
+            .collect();
+    }
+    for (set, gap) in SETS[..3].iter().zip(gaps) {
+        let ticks = of_set(set, 1);
+        if ticks.len() < 2 {
+            return best;
+        }
+        best = ticks;
+        if gap >= min_gap {
+            return best;
+        }
+    }
+    for every in [1, 2, 5, 10, 20, 50] {
+        let ticks = of_set(SETS[3], every);
+        if ticks.len() < 2 {
+            return best;
+        }
+        best = ticks;
+        if every as f64 >= min_gap {
+            return best;
+        }
+    }
+    best
 }
 
 impl LineChart {
@@ -141,11 +201,22 @@ impl LineChart {
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let ((x0, x1), (y0, y1)) = self.bounds();
+        // Room per label, as a fraction of the plot area: ~60 px of ~780 for
+        // an x label such as "2.5e7", ~25 px of ~450 for a y label.
+        let decades = |lo: f64, hi: f64| (hi / lo).log10();
+        let log_x = || {
+            let ticks = log_ticks(x0, x1, decades(x0, x1) * 60.0 / 780.0);
+            (x0..x1).log_scale().with_key_points(ticks)
+        };
+        let log_y = || {
+            let ticks = log_ticks(y0, y1, decades(y0, y1) * 25.0 / 450.0);
+            (y0..y1).log_scale().with_key_points(ticks)
+        };
         match (self.log_x, self.log_y) {
             (false, false) => self.draw_on(root, x0..x1, y0..y1),
-            (true, false) => self.draw_on(root, (x0..x1).log_scale(), y0..y1),
-            (false, true) => self.draw_on(root, x0..x1, (y0..y1).log_scale()),
-            (true, true) => self.draw_on(root, (x0..x1).log_scale(), (y0..y1).log_scale()),
+            (true, false) => self.draw_on(root, log_x(), y0..y1),
+            (false, true) => self.draw_on(root, x0..x1, log_y()),
+            (true, true) => self.draw_on(root, log_x(), log_y()),
         }
     }
 
@@ -192,24 +263,26 @@ impl LineChart {
             });
             chart.draw_series(bars).map_err(e)?;
             let pts: Vec<(f64, f64)> = s.points.iter().filter(usable).copied().collect();
-            let anno = if s.style == Style::Points {
-                chart
-                    .draw_series(pts.iter().map(|p| Circle::new(*p, 4, color.filled())))
-                    .map_err(e)?
+            let markers = || pts.iter().map(|p| Circle::new(*p, 4, color.filled()));
+            // The legend shows what the series draws: a dot, or a line.
+            if s.style == Style::Points {
+                let anno = chart.draw_series(markers()).map_err(e)?;
+                if !s.label.is_empty() {
+                    anno.label(&s.label)
+                        .legend(move |(x, y)| Circle::new((x + 12, y), 4, color.filled()));
+                }
             } else {
                 if s.style == Style::LinePoints {
-                    chart
-                        .draw_series(pts.iter().map(|p| Circle::new(*p, 4, color.filled())))
-                        .map_err(e)?;
+                    chart.draw_series(markers()).map_err(e)?;
                 }
-                chart
+                let anno = chart
                     .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(2)))
-                    .map_err(e)?
-            };
-            if !s.label.is_empty() {
-                anno.label(&s.label).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
-                });
+                    .map_err(e)?;
+                if !s.label.is_empty() {
+                    anno.label(&s.label).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
+                    });
+                }
             }
         }
         if self.series.iter().any(|s| !s.label.is_empty()) {
@@ -283,6 +356,33 @@ mod tests {
         assert_eq!(tick(1.6e8), "1.6e8");
         assert_eq!(tick(0.0), "0");
         assert_eq!(tick(250.0), "250");
-        assert_eq!(tick(2e-5), "2.0e-5");
+        assert_eq!(tick(2e-5), "2e-5");
+        assert_eq!(tick(-3e-4), "-3e-4");
+        assert_eq!(tick(2.5e7), "2.5e7");
+    }
+
+    #[test]
+    fn log_ticks_thin_out_with_the_range() {
+        let close = |a: &[f64], b: &[f64]| {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x / y - 1.0).abs() < 1e-12)
+        };
+        // Two decades, room for a label every 0.15 decade: 1, 2, 5.
+        let t = log_ticks(6e6, 6e8, 0.15);
+        assert!(close(&t, &[1e7, 2e7, 5e7, 1e8, 2e8, 5e8]), "{t:?}");
+        // Half a decade, plenty of room: every mantissa.
+        let t = log_ticks(2.5e7, 8.5e7, 0.04);
+        assert!(close(&t, &[3e7, 4e7, 5e7, 6e7, 7e7, 8e7]), "{t:?}");
+        // Twelve decades and little room: every second decade.
+        let t = log_ticks(1e-10, 1e2, 1.5);
+        assert!(
+            close(&t, &[1e-10, 1e-8, 1e-6, 1e-4, 1e-2, 1.0, 1e2]),
+            "{t:?}"
+        );
+        // Never fewer than two when the range holds two of 1…9 × 10^k.
+        let t = log_ticks(3.5e7, 1.8e8, 0.5);
+        assert!(close(&t, &[5e7, 1e8]), "{t:?}");
+        // Within one step of 1…9 × 10^k: round values, evenly spaced.
+        let t = log_ticks(3.1, 3.9, 0.01);
+        assert!(close(&t, &[3.2, 3.4, 3.6, 3.8]), "{t:?}");
     }
 }
