@@ -141,6 +141,8 @@ pub struct RadiusResult {
     pub beta: Option<Interval>,
     /// That E_c (erg).
     pub ec_beta: Option<f64>,
+    /// The fitted line (the one drawn in Fig. 5).
+    pub beta_line: Option<BetaLine>,
     /// Why there is no β, when there is none.
     pub beta_note: Option<&'static str>,
     /// Energy at which τ is measured: the grid energy nearest E_c (erg).
@@ -262,6 +264,52 @@ fn bootstrap_interval(value: f64, mut vals: Vec<f64>) -> Interval {
     }
 }
 
+/// Points (x, y) of a curve, x ascending.
+type Curve = Vec<(f64, f64)>;
+
+/// Bins of [`velocity_densities`].
+const VELOCITY_BINS: usize = 40;
+
+/// Probability densities n(v_x), n(v_y) of fragment velocities (s/cm):
+/// `nb` equal bins over ±v_99, where v_99 is the 99th percentile of
+/// max(|v_x|, |v_y|), so that a few fast fragments from the impact site do
+/// not squeeze the bulk into a bin or two. Normalised by all fragments, so
+/// ∫ n dv over the bins is the fraction inside ±v_99 (≥ 0.99). Bin centres
+/// (cm/s) with the densities; both empty without fragments.
+fn velocity_densities(vx: &[f64], vy: &[f64], nb: usize) -> (Curve, Curve) {
+    let mut speeds: Vec<f64> = vx
+        .iter()
+        .zip(vy)
+        .map(|(x, y)| x.abs().max(y.abs()))
+        .collect();
+    if speeds.is_empty() {
+        return (vec![], vec![]);
+    }
+    speeds.sort_by(f64::total_cmp);
+    let vmax = stats::quantile(&speeds, 0.99).unwrap_or(0.0).max(1e-9);
+    let w = 2.0 * vmax / nb as f64;
+    let density = |v: &[f64]| -> Curve {
+        let mut c = vec![0usize; nb];
+        for x in v {
+            let b = ((x + vmax) / w).floor();
+            if b >= 0.0 && (b as usize) < nb {
+                c[b as usize] += 1;
+            } else if *x == vmax {
+                c[nb - 1] += 1;
+            }
+        }
+        (0..nb)
+            .map(|b| {
+                (
+                    -vmax + (b as f64 + 0.5) * w,
+                    c[b] as f64 / (v.len() as f64 * w),
+                )
+            })
+            .collect()
+    };
+    (density(vx), density(vy))
+}
+
 /// Why [`beta_fit`] gives no β.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BetaMiss {
@@ -285,10 +333,24 @@ impl BetaMiss {
     }
 }
 
+/// The straight line of the β fit:
+/// ln(m_max/m_tot) = `intercept` − β ln(E_0 − `ec`), E_0 in erg.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BetaLine {
+    /// β (1).
+    pub beta: f64,
+    /// The E_c that makes the plot straightest (erg).
+    pub ec: f64,
+    /// ln of the line's m_max/m_tot at E_0 − E_c = 1 erg.
+    pub intercept: f64,
+    /// The energies fitted (E_0 above the m_2 peak, erg), ascending.
+    pub energies: Vec<f64>,
+}
+
 /// β fit: among E_c' = k/400 × (the smallest energy above `ec`), k = 1…399,
 /// the one that makes log(m_max/m_tot) against log(E_0 − E_c') straightest
-/// (least residual per degree of freedom). Returns (β, E_c').
-pub fn beta_fit(energies: &[f64], m_max_frac: &[f64], ec: f64) -> Result<(f64, f64), BetaMiss> {
+/// (least residual per degree of freedom), over the energies above `ec`.
+pub fn beta_fit(energies: &[f64], m_max_frac: &[f64], ec: f64) -> Result<BetaLine, BetaMiss> {
     const STEPS: usize = 400;
     let above: Vec<usize> = (0..energies.len())
         .filter(|&k| energies[k] > ec && m_max_frac[k] > 0.0)
@@ -297,19 +359,28 @@ pub fn beta_fit(energies: &[f64], m_max_frac: &[f64], ec: f64) -> Result<(f64, f
         return Err(BetaMiss::TooFewEnergies);
     }
     let e_min = energies[above[0]];
-    let mut best: Option<(f64, f64, f64, usize)> = None;
+    let y: Vec<f64> = above.iter().map(|&i| m_max_frac[i].ln()).collect();
+    let mut best: Option<(BetaLine, f64, usize)> = None;
     for k in 1..STEPS {
         let c = e_min * k as f64 / STEPS as f64;
         let x: Vec<f64> = above.iter().map(|&i| (energies[i] - c).ln()).collect();
-        let y: Vec<f64> = above.iter().map(|&i| m_max_frac[i].ln()).collect();
-        let (_, slope, rss) = linear_fit(&x, &y);
+        let (intercept, slope, rss) = linear_fit(&x, &y);
         let score = rss / (x.len() - 2) as f64;
-        if best.is_none_or(|b| score < b.2) {
-            best = Some((-slope, c, score, k));
+        if best.as_ref().is_none_or(|b| score < b.1) {
+            let line = BetaLine {
+                beta: -slope,
+                ec: c,
+                intercept,
+                energies: vec![],
+            };
+            best = Some((line, score, k));
         }
     }
     match best {
-        Some((beta, c, _, k)) if k > 1 && k < STEPS - 1 => Ok((beta, c)),
+        Some((mut line, _, k)) if k > 1 && k < STEPS - 1 => {
+            line.energies = above.iter().map(|&i| energies[i]).collect();
+            Ok(line)
+        }
         _ => Err(BetaMiss::AtSearchEdge),
     }
 }
@@ -338,17 +409,19 @@ fn analyze_radius(radius: f64, runs: &[&Run], cfg: &crate::config::Config) -> Ra
     let ec_mbar = peak_with_interval(&groups, &Run::mbar, 2);
     let energies: Vec<f64> = points.iter().map(|p| p.energy).collect();
     let m1: Vec<f64> = points.iter().map(|p| p.m_max_frac.mean).collect();
-    let (mut beta, mut ec_beta, mut beta_note) = (None, None, None);
+    let (mut beta, mut ec_beta, mut beta_line, mut beta_note) = (None, None, None, None);
     match ec_m2.map(|ec| (ec, beta_fit(&energies, &m1, ec.value))) {
         Some((_, Err(miss))) => beta_note = Some(miss.reason()),
-        Some((ec, Ok((b, c)))) => {
-            ec_beta = Some(c);
+        Some((ec, Ok(line))) => {
+            ec_beta = Some(line.ec);
+            let b = line.beta;
+            beta_line = Some(line);
             // Bootstrap: runs resampled within each energy.
             let mut rng = Stream::new(3, Purpose::Bootstrap);
             let vals = (0..RESAMPLES)
                 .filter_map(|_| {
                     let yb = resampled_means(&groups, &Run::m1_frac, &mut rng);
-                    beta_fit(&energies, &yb, ec.value).ok().map(|r| r.0)
+                    beta_fit(&energies, &yb, ec.value).ok().map(|r| r.beta)
                 })
                 .collect();
             beta = Some(bootstrap_interval(b, vals));
@@ -410,6 +483,7 @@ fn analyze_radius(radius: f64, runs: &[&Run], cfg: &crate::config::Config) -> Ra
         ec_mbar,
         beta,
         ec_beta,
+        beta_line,
         beta_note,
         tau_energy,
         tau_lsq,
@@ -614,39 +688,43 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
                 p.cracking_efficiency.stderr,
             ]);
         }
-        if let (Some(c), Some(beta)) = (res.ec_beta, res.beta) {
-            let above: Vec<&EnergyPoint> = res.points.iter().filter(|p| p.energy > c).collect();
+        if let Some(line) = &res.beta_line {
+            // The fitted energies and the fit itself, the same line as β.
+            let c = line.ec;
+            let fitted: Vec<&EnergyPoint> = res
+                .points
+                .iter()
+                .filter(|p| line.energies.contains(&p.energy))
+                .collect();
             s5.push(Series {
                 label: format!("R = {r} cm"),
                 color: palette(k),
                 style: Style::Points,
-                y_err: vec![],
-                points: above
+                y_err: fitted.iter().map(|p| p.m_max_frac.stderr).collect(),
+                points: fitted
                     .iter()
                     .map(|p| (p.energy - c, p.m_max_frac.mean))
                     .collect(),
             });
-            let x: Vec<f64> = above.iter().map(|p| (p.energy - c).ln()).collect();
-            let y: Vec<f64> = above.iter().map(|p| p.m_max_frac.mean.ln()).collect();
-            let (a0, _, _) = linear_fit(&x, &y);
-            let fit: Vec<(f64, f64)> = above
-                .iter()
-                .map(|p| (p.energy - c, (a0 - beta.value * (p.energy - c).ln()).exp()))
-                .collect();
             s5.push(Series {
-                label: format!("fit β = {:.2}, E_c = {:.3e} erg", beta.value, c),
+                label: format!("fit β = {:.2}, E_c = {:.3e} erg", line.beta, c),
                 color: palette(k),
                 style: Style::Line,
                 y_err: vec![],
-                points: fit,
+                points: line
+                    .energies
+                    .iter()
+                    .map(|e| (e - c, (line.intercept - line.beta * (e - c).ln()).exp()))
+                    .collect(),
             });
-            for p in &above {
+            for p in &fitted {
                 r5.push(vec![
                     r,
                     c,
                     p.energy - c,
                     p.m_max_frac.mean,
                     p.m_max_frac.stderr,
+                    (line.intercept - line.beta * (p.energy - c).ln()).exp(),
                 ]);
             }
         }
@@ -672,7 +750,7 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
             };
             density(|f| f.mass, &mut s6, &mut r6);
             density(|f| f.energy, &mut s9, &mut r9);
-            // Velocity distributions: fragments per bin per run.
+            // Velocity distributions: probability densities n(v_x), n(v_y).
             let vx: Vec<f64> = grs
                 .iter()
                 .flat_map(|r| r.frags.iter().map(|f| f.vx))
@@ -681,24 +759,8 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
                 .iter()
                 .flat_map(|r| r.frags.iter().map(|f| f.vy))
                 .collect();
-            let vmax = vx
-                .iter()
-                .chain(&vy)
-                .map(|v| v.abs())
-                .fold(0.0, f64::max)
-                .max(1e-9);
-            let nb = 30;
-            let w = 2.0 * vmax / nb as f64;
-            let hist = |v: &[f64]| -> Vec<(f64, f64)> {
-                let mut c = vec![0.0; nb];
-                for x in v {
-                    c[(((x + vmax) / w) as usize).min(nb - 1)] += 1.0;
-                }
-                (0..nb)
-                    .map(|b| (-vmax + (b as f64 + 0.5) * w, c[b] / grs.len() as f64))
-                    .collect()
-            };
-            let (hx, hy) = (hist(&vx), hist(&vy));
+            let (hx, hy) = velocity_densities(&vx, &vy, VELOCITY_BINS);
+            let nb = hx.len();
             s7.push(Series {
                 label: format!("v_x, R = {r}, E_0 = {e:.2e}"),
                 color: palette(4 * k + n),
@@ -796,7 +858,14 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
             true,
             s5,
         ),
-        &["radius", "ec", "e_minus_ec", "m_max_frac", "m_max_frac_se"],
+        &[
+            "radius",
+            "ec",
+            "e_minus_ec",
+            "m_max_frac",
+            "m_max_frac_se",
+            "m_max_frac_fit",
+        ],
         &r5,
     )?;
     write_chart(
@@ -817,9 +886,9 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
         out,
         "fig7_velocity_distributions",
         &chart(
-            "Fragment velocities: lines v_x, dots v_y",
+            "Fragment velocities: lines n(v_x), dots n(v_y)",
             "velocity (cm/s)",
-            "fragments per bin per run (count)",
+            "probability density n(v) (s/cm)",
             false,
             false,
             s7,
@@ -1048,13 +1117,57 @@ mod tests {
 
     #[test]
     fn beta_fit_recovers_a_synthetic_power_law() {
-        // m_max/m_tot = 0.8 (E − 1.5)^(−0.47) above E_c = 1.5.
+        // m_max/m_tot = 0.8 (E − 1.5)^(−0.47) above E_c = 1.5, which is on the
+        // search grid (1.6 × 375/400): the fit is exact up to rounding.
+        let e: Vec<f64> = (0..12).map(|k| 1.6 + 0.4 * k as f64).collect();
+        let m: Vec<f64> = e.iter().map(|x| 0.8 * (x - 1.5f64).powf(-0.47)).collect();
+        let line = beta_fit(&e, &m, 1.55).unwrap();
+        assert!((line.ec - 1.5).abs() < 1e-12, "E_c {}", line.ec);
+        assert!((line.beta - 0.47).abs() < 1e-9, "β {}", line.beta);
+        assert!((line.intercept - 0.8f64.ln()).abs() < 1e-9);
+        // The line drawn in Fig. 5 goes through the points it fits.
+        assert_eq!(line.energies, e);
+        for (x, y) in e.iter().zip(&m) {
+            let fit = (line.intercept - line.beta * (x - line.ec).ln()).exp();
+            assert!((fit / y - 1.0).abs() < 1e-9, "fit {fit} at {x}, data {y}");
+        }
+        // Off the grid (E_c = 1.5, e_min = 1.7: grid step 0.004) β is still
+        // within 0.01.
         let e: Vec<f64> = (0..12).map(|k| 1.7 + 0.4 * k as f64).collect();
         let m: Vec<f64> = e.iter().map(|x| 0.8 * (x - 1.5f64).powf(-0.47)).collect();
-        let (beta, c) = beta_fit(&e, &m, 1.6).unwrap();
-        // The grid of E_c' has steps of e_min/400 ≈ 0.004.
-        assert!((c - 1.5).abs() < 0.01, "E_c {c}");
-        assert!((beta - 0.47).abs() < 0.01, "β {beta}");
+        let line = beta_fit(&e, &m, 1.6).unwrap();
+        assert!((line.ec - 1.5).abs() < 0.01, "E_c {}", line.ec);
+        assert!((line.beta - 0.47).abs() < 0.01, "β {}", line.beta);
+    }
+
+    #[test]
+    fn velocity_densities_integrate_to_the_fraction_inside() {
+        // 1000 fragments, v_x uniform on (−100, 100) cm/s, v_y = 0, and ten
+        // fast ones at v_x = 5000: the range is the 99th percentile (≈ 100),
+        // not 5000, and ∫ n(v_x) dv = 1000/1010.
+        let mut vx: Vec<f64> = (0..1000).map(|k| -100.0 + 0.2 * (k as f64 + 0.5)).collect();
+        vx.extend([5000.0; 10]);
+        let vy = vec![0.0; vx.len()];
+        let (nx, ny) = velocity_densities(&vx, &vy, 20);
+        let w = nx[1].0 - nx[0].0;
+        assert!(
+            (nx[19].0 + 0.5 * w - 100.0).abs() < 1.0,
+            "range {}",
+            nx[19].0
+        );
+        let integral = |n: &[(f64, f64)]| n.iter().map(|b| b.1 * w).sum::<f64>();
+        assert!(
+            (integral(&nx) - 1000.0 / 1010.0).abs() < 2e-3,
+            "{}",
+            integral(&nx)
+        );
+        // All v_y = 0: one bin holds everything, and the integral is 1.
+        assert!((integral(&ny) - 1.0).abs() < 1e-12);
+        // Uniform: every bin near (1000/1010)/200 s/cm, the density inside.
+        for b in &nx {
+            assert!((b.1 * 1010.0 * 200.0 / 1000.0 - 1.0).abs() < 0.05, "{b:?}");
+        }
+        assert_eq!(velocity_densities(&[], &[], 5), (vec![], vec![]));
     }
 
     #[test]
