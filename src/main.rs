@@ -319,8 +319,12 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
 
 fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
     let a = brittle::analysis::analyze(&args.dir)?;
+    let planned = match a.n_planned {
+        Some(n) if n > a.n_runs => format!(" of {n} planned (unfinished sweep: interim figures)"),
+        _ => String::new(),
+    };
     println!(
-        "analysed        {} runs; {}",
+        "analysed        {} runs{planned}; {}",
         a.n_runs,
         args.dir.join("analysis").display()
     );

@@ -151,17 +151,22 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
     }
     brittle::sweep::write_runs_csv(&merged).unwrap();
     assert_eq!(runs_csv(&merged), runs_csv(&one));
+    std::fs::copy(one.join("plan.toml"), merged.join("plan.toml")).unwrap();
     // The merged folder analyses like the whole one.
-    let out = Command::new(env!("CARGO_BIN_EXE_brittle"))
-        .arg("analyze")
-        .arg(&merged)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let analyze = |dir: &Path| {
+        let out = Command::new(env!("CARGO_BIN_EXE_brittle"))
+            .arg("analyze")
+            .arg(dir)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    assert!(!analyze(&merged).contains("unfinished"));
     let a = merged.join("analysis");
     for f in [
         "fig3_largest_fragments",
@@ -186,10 +191,21 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
     let m0 = r["points"][0]["m_max_frac"]["mean"].as_f64().unwrap();
     let m2 = r["points"][2]["m_max_frac"]["mean"].as_f64().unwrap();
     assert!(m0 <= 1.0 && m2 <= m0, "{m0} {m2}");
+    assert_eq!(s["n_planned"], 9);
+    let report = std::fs::read_to_string(a.join("report.md")).unwrap();
+    assert!(report.contains("| quantity | R (cm) | paper | measured |"));
+    assert!(report.contains("9 finished runs of the 9 the plan lists"));
+    // With a run missing the analysis says the sweep is unfinished.
+    let first = std::fs::read_dir(merged.join("runs"))
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap();
+    std::fs::remove_dir_all(first.path()).unwrap();
+    assert!(analyze(&merged).contains("8 runs of 9 planned (unfinished sweep"));
+    let report = std::fs::read_to_string(a.join("report.md")).unwrap();
     assert!(
-        std::fs::read_to_string(a.join("report.md"))
-            .unwrap()
-            .contains("| quantity | R (cm) | paper | measured |")
+        report.contains("8 finished runs of the 9 the plan lists: **the sweep is unfinished**")
     );
 }
 

@@ -501,6 +501,9 @@ pub struct Analysis {
     pub version: String,
     /// Finished runs analysed.
     pub n_runs: usize,
+    /// Runs the folder's `plan.toml` lists, when it has one: more than
+    /// `n_runs` while the sweep is unfinished.
+    pub n_planned: Option<usize>,
     /// One entry per radius, ascending.
     pub radii: Vec<RadiusResult>,
 }
@@ -600,9 +603,15 @@ pub fn analyze(dir: &Path) -> Result<Analysis, RunError> {
             analyze_radius(radius, &rs, &cfg_of(rs[0]))
         })
         .collect();
+    // The whole plan, not a shard of it: shards write the same plan.toml.
+    let n_planned = std::fs::read_to_string(dir.join("plan.toml"))
+        .ok()
+        .and_then(|t| toml::from_str::<crate::sweep::Plan>(&t).ok())
+        .map(|p| p.jobs().len());
     let analysis = Analysis {
         version: crate::VERSION.into(),
         n_runs: runs.len(),
+        n_planned,
         radii: results,
     };
     let out = dir.join("analysis");
@@ -979,9 +988,17 @@ const PAPER: [Paper; 2] = [
 /// `analysis/report.md`: the figures and the table quantity | paper | measured.
 pub fn report(a: &Analysis) -> String {
     let mut s = String::from("# brittle: analysis of a sweep\n\n");
+    let planned = match a.n_planned {
+        Some(n) if n > a.n_runs => format!(
+            " of the {n} the plan lists: **the sweep is unfinished**, and these are interim \
+             figures (see the runs column per energy)"
+        ),
+        Some(n) => format!(" of the {n} the plan lists"),
+        None => String::new(),
+    };
     let _ = writeln!(
         s,
-        "{} finished runs, brittle {}. Intervals are 95% bootstrap intervals over seeds (or fragments, for τ).\n",
+        "{} finished runs{planned}, brittle {}. Intervals are 95% bootstrap intervals over seeds (or fragments, for τ).\n",
         a.n_runs, a.version
     );
     s.push_str("| quantity | R (cm) | paper | measured |\n|---|---|---|---|\n");
