@@ -151,8 +151,6 @@ pub struct Simulation {
     pair_slots: Vec<PairSlot>,
     /// For each polygon, its beams (static).
     beam_adj: Adjacency,
-    /// For each polygon, its candidate pairs (rebuilt with the neighbour list).
-    pair_adj: Adjacency,
     /// Beams whose rule value at the predicted state exceeds [`SCREEN`]: the
     /// only ones tested at the corrected state.
     near_breaking: Vec<u32>,
@@ -222,7 +220,6 @@ impl Simulation {
             beam_slots: vec![BeamSlot::default(); beams_len],
             pair_slots: Vec::new(),
             beam_adj: Adjacency::build(n, (0..beams_len).map(|b| (beam_i[b], beam_j[b]))),
-            pair_adj: Adjacency::default(),
             near_breaking: Vec::new(),
             world: bodies.verts.clone(),
             pos: bodies.x0.clone(),
@@ -284,8 +281,6 @@ impl Simulation {
         self.gear.predict();
         self.update_world();
         if self.neighbors.update(&self.pos, &self.bodies.radius_bound) {
-            self.pair_adj =
-                Adjacency::build(self.bodies.len(), self.neighbors.pairs.iter().copied());
             self.mark_bonded_pairs();
         }
         self.beam_forces();
@@ -417,6 +412,7 @@ impl Simulation {
                             torques: [f.torque_i, f.torque_j],
                             power: f.power,
                             hint,
+                            in_contact: true,
                         };
                     }
                 }
@@ -429,16 +425,19 @@ impl Simulation {
         power
     }
 
-    /// Sum every polygon's beam and pair slots into `force`, in a fixed order
-    /// (beams by id, then pairs by list position).
+    /// Sum every polygon's beam slots (by beam id), then its pair slots (by
+    /// list position) into `force`, in that fixed order.
+    ///
+    /// The beams are gathered per polygon. The pairs are added by one pass
+    /// over the pairs in list order, skipping those without contact: each
+    /// polygon still receives its pairs in ascending position, after its
+    /// beams, so the sums are the same as a per-polygon gather of every pair
+    /// slot. Skipping is exact because a slot without contact holds ±0 and a
+    /// running sum that starts at +0 is never −0 (x + ±0 = x for x ≠ −0).
+    /// About 1 pair in 5 touches, so this reads a fifth of the pair slots.
     #[inline(never)] // a stage of the step: keep it visible in profiles
     fn gather_forces(&mut self) {
-        let (beam_adj, pair_adj, bs, ps) = (
-            &self.beam_adj,
-            &self.pair_adj,
-            &self.beam_slots,
-            &self.pair_slots,
-        );
+        let (beam_adj, bs) = (&self.beam_adj, &self.beam_slots);
         let parallel = self.threads > 1;
         for_chunks(
             &mut self.force,
@@ -449,9 +448,9 @@ impl Simulation {
                 for (n, f) in forces.chunks_mut(3).enumerate() {
                     let k = c * CHUNK + n;
                     let (mut fx, mut fy, mut t) = (0.0, 0.0, 0.0);
-                    // Branch-free: the end picks the moment or torque by index
-                    // and the force's sign; x + (−1)·y is exactly x − y, so
-                    // this is the same sum as with a branch per end.
+                    // Branch-free: the end picks the moment by index and the
+                    // force's sign; x + (−1)·y is exactly x − y, so this is
+                    // the same sum as with a branch per end.
                     for (b, end) in beam_adj.of(k) {
                         let s = &bs[b];
                         let sign = 1.0 - 2.0 * end as u8 as f64;
@@ -461,21 +460,24 @@ impl Simulation {
                             t - s.moments[end as usize],
                         );
                     }
-                    for (p, end) in pair_adj.of(k) {
-                        let s = &ps[p];
-                        let sign = 2.0 * end as u8 as f64 - 1.0;
-                        (fx, fy, t) = (
-                            fx + sign * s.force_on_j.x,
-                            fy + sign * s.force_on_j.y,
-                            t + s.torques[end as usize],
-                        );
-                    }
                     f[0] = fx;
                     f[1] = fy;
                     f[2] = t;
                 }
             },
         );
+        let force = &mut self.force;
+        for (s, &(i, j)) in self.pair_slots.iter().zip(&self.neighbors.pairs) {
+            if s.in_contact {
+                let (i, j) = (3 * i as usize, 3 * j as usize);
+                force[i] -= s.force_on_j.x;
+                force[i + 1] -= s.force_on_j.y;
+                force[i + 2] += s.torques[0];
+                force[j] += s.force_on_j.x;
+                force[j + 1] += s.force_on_j.y;
+                force[j + 2] += s.torques[1];
+            }
+        }
     }
 
     /// Test the intact beams near breaking at the corrected state; remove those
@@ -740,6 +742,8 @@ struct PairSlot {
     /// [`crate::geometry::overlap_with`]); it only saves time, never changes a
     /// result, so it may survive a neighbour-list rebuild that reorders pairs.
     hint: u8,
+    /// Whether the pair exerts a force this step (the rest is zero if not).
+    in_contact: bool,
 }
 
 /// For every polygon, the ids of the links (beams or pairs) it takes part in,
