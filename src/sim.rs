@@ -305,13 +305,16 @@ impl Simulation {
     /// World vertices and centres from the (predicted) state.
     #[inline(never)] // a stage of the step: keep it visible in profiles
     fn update_world(&mut self) {
-        let r = &self.gear.r[0];
-        for k in 0..self.bodies.len() {
-            let x = DVec2::new(r[3 * k], r[3 * k + 1]);
-            let (s, c) = r[3 * k + 2].sin_cos();
-            self.pos[k] = x;
-            for v in self.bodies.start[k]..self.bodies.start[k + 1] {
-                self.world[v] = to_world(self.bodies.verts[v], c, s, x);
+        let (r, b) = (&self.gear.r[0], &self.bodies);
+        // Slices and zips rather than indices: no bounds check per vertex.
+        let ends = b.start.windows(2);
+        for ((pos, q), se) in self.pos.iter_mut().zip(r.chunks_exact(3)).zip(ends) {
+            let x = DVec2::new(q[0], q[1]);
+            let (s, c) = q[2].sin_cos();
+            *pos = x;
+            let (lo, hi) = (se[0], se[1]);
+            for (w, v) in self.world[lo..hi].iter_mut().zip(&b.verts[lo..hi]) {
+                *w = to_world(*v, c, s, x);
             }
         }
     }
@@ -382,31 +385,34 @@ impl Simulation {
                     let (i, j) = pairs[c * CHUNK + n];
                     let (i, j) = (i as usize, j as usize);
                     // The separating-edge hint outlives the step; the rest is new.
+                    // Only the slots in contact are read (gather, power), so
+                    // the rest need not be cleared.
+                    slot.in_contact = false;
                     let mut hint = slot.hint;
-                    *slot = PairSlot {
-                        hint,
-                        ..PairSlot::default()
-                    };
                     let reach = b.radius_bound[i] + b.radius_bound[j];
                     if pos[i].distance_squared(pos[j]) >= reach * reach {
                         continue;
                     }
                     let verts = |k: usize| &world[b.start[k]..b.start[k + 1]];
-                    let ov = law.overlap(scratch, verts(i), verts(j), &mut hint);
+                    let (vi, vj) = (verts(i), verts(j));
+                    let ov = law.overlap(scratch, vi, vj, &mut hint);
                     slot.hint = hint;
                     let Some(ov) = ov else {
                         continue;
                     };
-                    let body = |k: usize| Body {
-                        verts: verts(k),
-                        x: pos[k],
-                        v: DVec2::new(r1[3 * k], r1[3 * k + 1]),
-                        omega: r1[3 * k + 2],
-                        mass: b.mass[k],
-                        radius_eq: b.radius_eq[k],
+                    let body = |k: usize, verts| {
+                        let q = &r1[3 * k..3 * k + 3];
+                        Body {
+                            verts,
+                            x: pos[k],
+                            v: DVec2::new(q[0], q[1]),
+                            omega: q[2],
+                            mass: b.mass[k],
+                            radius_eq: b.radius_eq[k],
+                        }
                     };
                     let friction = !(no_bonded_friction && pair_bonded[c * CHUNK + n]);
-                    if let Some(f) = law.force_of(ov, &body(i), &body(j), friction) {
+                    if let Some(f) = law.force_of(ov, &body(i, vi), &body(j, vj), friction) {
                         *slot = PairSlot {
                             force_on_j: f.force_on_j,
                             torques: [f.torque_i, f.torque_j],
@@ -418,8 +424,9 @@ impl Simulation {
                 }
             },
         );
+        // In pair order; the slots without contact would add ±0, no change.
         let mut power = ContactPower::default();
-        for slot in &self.pair_slots {
+        for slot in self.pair_slots.iter().filter(|s| s.in_contact) {
             power += slot.power;
         }
         power
