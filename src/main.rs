@@ -450,24 +450,36 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
     }
     let bar = ProgressBar::new(jobs.len() as u64);
     bar.set_style(
-        ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:30}] {pos}/{len} runs (eta {eta}) {msg}",
-        )
-        .expect("valid template")
-        .progress_chars("=> "),
+        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} runs {msg}")
+            .expect("valid template")
+            .progress_chars("=> "),
     );
     let terminal = std::io::stderr().is_terminal();
+    // Our own estimate, not indicatif's: runs found finished are not speed.
+    let eta = std::sync::Mutex::new(brittle::sweep::Eta::new(&jobs));
+    let start = std::time::Instant::now();
     let report = |job: &brittle::sweep::Job, outcome: &Outcome, done: usize, total: usize| {
         let what = match outcome {
             Outcome::Ran => "done".to_string(),
             Outcome::Skipped => "already finished".to_string(),
             Outcome::Failed(e) => format!("FAILED: {e}"),
         };
+        let left = {
+            let mut eta = eta.lock().expect("no reporter panicked");
+            eta.finished(job, outcome);
+            eta.seconds_left(start.elapsed().as_secs_f64())
+        };
+        let left = match left {
+            Some(t) if done < total => {
+                format!(" (about {} left)", brittle::sweep::human_duration(t))
+            }
+            _ => String::new(),
+        };
         if terminal {
             bar.set_position(done as u64);
-            bar.set_message(format!("{} {what}", job.name()));
+            bar.set_message(format!("{} {what}{left}", job.name()));
         } else {
-            eprintln!("[{done}/{total}] {} {what}", job.name());
+            eprintln!("[{done}/{total}] {} {what}{left}", job.name());
         }
     };
     let outcomes = sweep(&plan, &jobs, &args.out, workers, args.threads, &report)?;

@@ -472,6 +472,53 @@ pub fn sweep(
         .collect())
 }
 
+/// Time left in a sweep, estimated from the runs this command has finished.
+/// A run's cost is taken ∝ R² (its polygon count; runs of every radius last
+/// about as long in simulated time), so an R = 30 cm run counts 2.25 R = 20
+/// runs. Runs found already finished shorten what is left but say nothing
+/// about the speed, so a resumed sweep's estimate is not thrown off by them.
+#[derive(Clone, Debug)]
+pub struct Eta {
+    left: f64,
+    ran: f64,
+}
+
+impl Eta {
+    /// For these jobs, none finished yet.
+    pub fn new(jobs: &[Job]) -> Eta {
+        Eta {
+            left: jobs.iter().map(|j| j.radius * j.radius).sum(),
+            ran: 0.0,
+        }
+    }
+
+    /// Record a job's outcome (each job once).
+    pub fn finished(&mut self, job: &Job, outcome: &Outcome) {
+        let w = job.radius * job.radius;
+        self.left -= w;
+        if matches!(outcome, Outcome::Ran) {
+            self.ran += w;
+        }
+    }
+
+    /// Seconds left, `elapsed` seconds after the command started; `None`
+    /// until a run has finished here.
+    pub fn seconds_left(&self, elapsed: f64) -> Option<f64> {
+        (self.ran > 0.0).then(|| elapsed * self.left.max(0.0) / self.ran)
+    }
+}
+
+/// A duration for people: "45 s", "12 min", "3.4 h".
+pub fn human_duration(seconds: f64) -> String {
+    if seconds < 90.0 {
+        format!("{seconds:.0} s")
+    } else if seconds < 5400.0 {
+        format!("{:.0} min", seconds / 60.0)
+    } else {
+        format!("{:.1} h", seconds / 3600.0)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -575,5 +622,29 @@ mod tests {
                 && "4/3".parse::<Shard>().is_err()
                 && "x".parse::<Shard>().is_err()
         );
+    }
+
+    #[test]
+    fn eta_weighs_runs_by_polygon_count_and_ignores_finished_ones() {
+        let job = |radius, seed| Job {
+            radius,
+            energy: 1e8,
+            seed,
+        };
+        let jobs = [job(20.0, 1), job(20.0, 2), job(20.0, 3), job(30.0, 1)];
+        let mut eta = Eta::new(&jobs);
+        assert_eq!(eta.seconds_left(10.0), None);
+        // Found finished: less left, but no speed yet.
+        eta.finished(&jobs[0], &Outcome::Skipped);
+        assert_eq!(eta.seconds_left(10.0), None);
+        // One R = 20 run in 100 s: one more R = 20 and one R = 30 (2.25×) left.
+        eta.finished(&jobs[1], &Outcome::Ran);
+        assert_eq!(eta.seconds_left(100.0), Some(100.0 * 3.25));
+        eta.finished(&jobs[2], &Outcome::Ran);
+        eta.finished(&jobs[3], &Outcome::Ran);
+        assert_eq!(eta.seconds_left(500.0), Some(0.0));
+        assert_eq!(human_duration(45.0), "45 s");
+        assert_eq!(human_duration(720.0), "12 min");
+        assert_eq!(human_duration(3.4 * 3600.0), "3.4 h");
     }
 }
