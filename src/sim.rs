@@ -384,9 +384,9 @@ impl Simulation {
                 for (n, slot) in slots.iter_mut().enumerate() {
                     let (i, j) = pairs[c * CHUNK + n];
                     let (i, j) = (i as usize, j as usize);
-                    // The separating-edge hint outlives the step; the rest is new.
-                    // Only the slots in contact are read (gather, power), so
-                    // the rest need not be cleared.
+                    // The slot keeps its separating-edge hint. Only slots in
+                    // contact are read (gather, power): clearing the flag is
+                    // enough.
                     slot.in_contact = false;
                     let mut hint = slot.hint;
                     let reach = b.radius_bound[i] + b.radius_bound[j];
