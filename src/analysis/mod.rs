@@ -267,6 +267,22 @@ fn bootstrap_interval(value: f64, mut vals: Vec<f64>) -> Interval {
 /// Points (x, y) of a curve, x ascending.
 type Curve = Vec<(f64, f64)>;
 
+/// Bins per decade of the log-binned densities (Figs. 6 and 9, the τ fit).
+const DENSITY_BINS_PER_DECADE: usize = 5;
+
+/// `points` cut where x jumps by more than the factor `max_ratio` (an empty
+/// bin), so that a line is not drawn across bins that hold nothing.
+fn split_at_gaps(points: &[(f64, f64)], max_ratio: f64) -> Vec<Curve> {
+    let mut parts: Vec<Curve> = Vec::new();
+    for (k, p) in points.iter().enumerate() {
+        if k == 0 || p.0 > points[k - 1].0 * max_ratio {
+            parts.push(vec![]);
+        }
+        parts.last_mut().expect("pushed above").push(*p);
+    }
+    parts
+}
+
 /// Bins of [`velocity_densities`].
 const VELOCITY_BINS: usize = 40;
 
@@ -442,7 +458,7 @@ fn analyze_radius(radius: f64, runs: &[&Run], cfg: &crate::config::Config) -> Ra
             .iter()
             .flat_map(|r| r.frags.iter().map(|f| f.mass))
             .collect();
-        let (bins, _) = log_binned_density(&masses, 5);
+        let (bins, _) = log_binned_density(&masses, DENSITY_BINS_PER_DECADE);
         let fit: Vec<(f64, f64)> = bins
             .iter()
             .filter(|(m, _)| *m >= tau_lsq_range.0 && *m <= tau_lsq_range.1)
@@ -747,15 +763,19 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
                            series: &mut Vec<Series>,
                            rows: &mut Vec<Vec<f64>>| {
                 let values: Vec<f64> = grs.iter().flat_map(|r| r.frags.iter().map(pick)).collect();
-                let (bins, _) = log_binned_density(&values, 5);
+                let (bins, _) = log_binned_density(&values, DENSITY_BINS_PER_DECADE);
                 rows.extend(bins.iter().map(|(x, f)| vec![r, *e, *x, *f]));
-                series.push(Series {
-                    label: label.clone(),
-                    color: palette(4 * k + n),
-                    style: Style::LinePoints,
-                    y_err: vec![],
-                    points: bins,
-                });
+                // No line across empty bins: one series per run of filled ones.
+                let step = 10f64.powf(1.0 / DENSITY_BINS_PER_DECADE as f64);
+                for (m, part) in split_at_gaps(&bins, 1.01 * step).into_iter().enumerate() {
+                    series.push(Series {
+                        label: if m == 0 { label.clone() } else { String::new() },
+                        color: palette(4 * k + n),
+                        style: Style::LinePoints,
+                        y_err: vec![],
+                        points: part,
+                    });
+                }
             };
             density(|f| f.mass, &mut s6, &mut r6);
             density(|f| f.energy, &mut s9, &mut r9);
@@ -799,7 +819,7 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
                         .collect()
                 })
                 .unwrap_or_default();
-            let (bins, _) = log_binned_density(&rs_e, 5);
+            let (bins, _) = log_binned_density(&rs_e, DENSITY_BINS_PER_DECADE);
             let (lo, hi) = res.tau_lsq_range;
             let fit_pts: Vec<(f64, f64)> = bins
                 .iter()
@@ -1155,6 +1175,14 @@ mod tests {
         let line = beta_fit(&e, &m, 1.6).unwrap();
         assert!((line.ec - 1.5).abs() < 0.01, "E_c {}", line.ec);
         assert!((line.beta - 0.47).abs() < 0.01, "β {}", line.beta);
+    }
+
+    #[test]
+    fn curves_split_at_empty_bins() {
+        let pts = [(1.0, 5.0), (2.0, 4.0), (4.0, 3.0), (32.0, 1.0), (64.0, 0.5)];
+        let parts = split_at_gaps(&pts, 2.01);
+        assert_eq!(parts, vec![pts[..3].to_vec(), pts[3..].to_vec()]);
+        assert!(split_at_gaps(&[], 2.0).is_empty());
     }
 
     #[test]
