@@ -82,7 +82,7 @@ struct SweepArgs {
     /// Runs at once [default: all cores]. Results do not depend on it.
     #[arg(long, value_name = "N")]
     jobs: Option<usize>,
-    /// Worker threads per run [default: 1; the sweep's parallelism is its runs].
+    /// Worker threads per run (the sweep's parallelism is its runs; results do not depend on it).
     #[arg(long, value_name = "N", default_value_t = 1)]
     threads: usize,
     /// Run only part K of N of the sweep (e.g. one task of a cluster job array).
