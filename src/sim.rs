@@ -441,7 +441,8 @@ impl Simulation {
     /// beams, so the sums are the same as a per-polygon gather of every pair
     /// slot. Skipping is exact because a slot without contact holds ±0 and a
     /// running sum that starts at +0 is never −0 (x + ±0 = x for x ≠ −0).
-    /// About 1 pair in 5 touches, so this reads a fifth of the pair slots.
+    /// A fifth or fewer of the listed pairs touch (1 in 8 early in the paper
+    /// run), so this reads that share of the pair slots.
     #[inline(never)] // a stage of the step: keep it visible in profiles
     fn gather_forces(&mut self) {
         let (beam_adj, bs) = (&self.beam_adj, &self.beam_slots);
