@@ -438,9 +438,10 @@ impl Simulation {
     /// The beams are gathered per polygon. The pairs are added by one pass
     /// over the pairs in list order, skipping those without contact: each
     /// polygon still receives its pairs in ascending position, after its
-    /// beams, so the sums are the same as a per-polygon gather of every pair
-    /// slot. Skipping is exact because a slot without contact holds ±0 and a
-    /// running sum that starts at +0 is never −0 (x + ±0 = x for x ≠ −0).
+    /// beams, so the sums are those a per-polygon gather of every pair
+    /// slot would give. Skipping is exact: a pair without contact exerts ±0,
+    /// and a running sum that starts at +0 is never −0 (x + ±0 = x for
+    /// x ≠ −0). So such slots are only flagged (`in_contact`), not cleared.
     /// A fifth or fewer of the listed pairs touch (1 in 8 early in the paper
     /// run), so this reads that share of the pair slots.
     #[inline(never)] // a stage of the step: keep it visible in profiles
