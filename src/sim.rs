@@ -740,7 +740,7 @@ struct BeamSlot {
     near_breaking: bool,
 }
 
-/// What one candidate pair contributes (zero without contact).
+/// What one candidate pair contributes; only read when `in_contact`.
 #[derive(Clone, Copy, Debug, Default)]
 struct PairSlot {
     force_on_j: DVec2,
