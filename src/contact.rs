@@ -94,7 +94,8 @@ impl ContactLaw {
         j: &Body,
         with_friction: bool,
     ) -> Option<ContactForce> {
-        let ov = self.overlap(scratch, i.verts, j.verts, &mut NO_HINT.clone())?;
+        let mut no_hint = NO_HINT;
+        let ov = self.overlap(scratch, i.verts, j.verts, &mut no_hint)?;
         self.force_of(ov, i, j, with_friction)
     }
 

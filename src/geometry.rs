@@ -204,13 +204,8 @@ pub const NO_HINT: u8 = u8::MAX;
 /// [`overlap_with`] with fresh buffers and no hint: for tests and set-up, not
 /// the hot loop.
 pub fn overlap(a: &[DVec2], b: &[DVec2], tol: f64) -> Option<Overlap> {
-    overlap_with(
-        &mut OverlapScratch::default(),
-        a,
-        b,
-        tol,
-        &mut NO_HINT.clone(),
-    )
+    let mut no_hint = NO_HINT;
+    overlap_with(&mut OverlapScratch::default(), a, b, tol, &mut no_hint)
 }
 
 /// Exact overlap of two convex CCW polygons by Sutherland–Hodgman clipping of

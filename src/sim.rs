@@ -369,11 +369,7 @@ impl Simulation {
         );
         let (pairs, pair_bonded) = (&self.neighbors.pairs, &self.pair_bonded);
         let no_bonded_friction = self.cfg.bonded_contact == BondedContact::NoFriction;
-        let fresh = PairSlot {
-            hint: NO_HINT,
-            ..PairSlot::default()
-        };
-        self.pair_slots.resize(pairs.len(), fresh);
+        self.pair_slots.resize(pairs.len(), PairSlot::default());
         let parallel = self.threads > 1;
         for_chunks(
             &mut self.pair_slots,
@@ -741,7 +737,7 @@ struct BeamSlot {
 }
 
 /// What one candidate pair contributes; only read when `in_contact`.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug)]
 struct PairSlot {
     force_on_j: DVec2,
     /// Torques on i and j (dyne cm).
@@ -751,8 +747,21 @@ struct PairSlot {
     /// [`crate::geometry::overlap_with`]); it only saves time, never changes a
     /// result, so it may survive a neighbour-list rebuild that reorders pairs.
     hint: u8,
-    /// Whether the pair exerts a force this step (the rest is zero if not).
+    /// Whether the pair exerts a force this step (the rest is stale if not).
     in_contact: bool,
+}
+
+impl Default for PairSlot {
+    /// No contact, no hint yet.
+    fn default() -> Self {
+        PairSlot {
+            force_on_j: DVec2::ZERO,
+            torques: [0.0; 2],
+            power: ContactPower::default(),
+            hint: NO_HINT,
+            in_contact: false,
+        }
+    }
 }
 
 /// For every polygon, the ids of the links (beams or pairs) it takes part in,

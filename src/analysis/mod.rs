@@ -363,6 +363,13 @@ pub struct BetaLine {
     pub energies: Vec<f64>,
 }
 
+impl BetaLine {
+    /// The line's m_max/m_tot at `energy` (erg).
+    pub fn at(&self, energy: f64) -> f64 {
+        (self.intercept - self.beta * (energy - self.ec).ln()).exp()
+    }
+}
+
 /// β fit: among E_c' = k/400 × (the smallest energy above `ec`), k = 1…399,
 /// the one that makes log(m_max/m_tot) against log(E_0 − E_c') straightest
 /// (least residual per degree of freedom), over the energies above `ec`.
@@ -736,11 +743,7 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
                 color: palette(k),
                 style: Style::Line,
                 y_err: vec![],
-                points: line
-                    .energies
-                    .iter()
-                    .map(|e| (e - c, (line.intercept - line.beta * (e - c).ln()).exp()))
-                    .collect(),
+                points: line.energies.iter().map(|&e| (e - c, line.at(e))).collect(),
             });
             for p in &fitted {
                 r5.push(vec![
@@ -749,7 +752,7 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
                     p.energy - c,
                     p.m_max_frac.mean,
                     p.m_max_frac.stderr,
-                    (line.intercept - line.beta * (p.energy - c).ln()).exp(),
+                    line.at(p.energy),
                 ]);
             }
         }
@@ -1165,7 +1168,7 @@ mod tests {
         // The line drawn in Fig. 5 goes through the points it fits.
         assert_eq!(line.energies, e);
         for (x, y) in e.iter().zip(&m) {
-            let fit = (line.intercept - line.beta * (x - line.ec).ln()).exp();
+            let fit = line.at(*x);
             assert!((fit / y - 1.0).abs() < 1e-9, "fit {fit} at {x}, data {y}");
         }
         // Off the grid (E_c = 1.5, e_min = 1.7: grid step 0.004) β is still
