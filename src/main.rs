@@ -1,13 +1,14 @@
 //! The `brittle` command line. User mistakes exit with status 2 and a message
 //! naming the key or flag, the value and what is allowed.
 
+use brittle::analysis::EcEstimator;
 use brittle::config::Config;
 use brittle::output::RunOptions;
 use brittle::render::{RenderOptions, render};
 use brittle::run::{RunError, default_out, run};
 use brittle::sim::Simulation;
 use brittle::sweep::{Outcome, Plan, Shard, parse_energy_range, sweep};
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -94,6 +95,19 @@ struct SweepArgs {
 struct AnalyzeArgs {
     /// The sweep folder (runs/ inside it; runs.csv is rebuilt from them).
     dir: PathBuf,
+    /// How E_c is located on m_2(E_0) for β, τ and the figures at E_c: the
+    /// parabola through the top three points (the paper's reading), or the
+    /// centre of the top of the curve (above 3/4 of its maximum), which a flat
+    /// top does not throw about. Both are always reported.
+    #[arg(long, value_enum, default_value_t = EcArg::Parabola)]
+    ec: EcArg,
+}
+
+/// `--ec` values.
+#[derive(Clone, Copy, ValueEnum)]
+enum EcArg {
+    Parabola,
+    TopCentre,
 }
 
 #[derive(Args)]
@@ -318,7 +332,11 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
 }
 
 fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
-    let a = brittle::analysis::analyze(&args.dir)?;
+    let ec_from = match args.ec {
+        EcArg::Parabola => EcEstimator::Parabola,
+        EcArg::TopCentre => EcEstimator::TopCentre,
+    };
+    let a = brittle::analysis::analyze(&args.dir, ec_from)?;
     let planned = match a.n_planned {
         Some(n) if n > a.n_runs => format!(" of {n} planned (unfinished sweep: interim figures)"),
         _ => String::new(),
@@ -329,9 +347,14 @@ fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
         args.dir.join("analysis").display()
     );
     for r in &a.radii {
-        let ec = r
-            .ec_m2
-            .map_or("—".to_string(), |e| format!("{:.3e} erg", e.value));
+        let erg = |i: Option<brittle::analysis::Interval>| {
+            i.map_or("—".to_string(), |e| format!("{:.3e} erg", e.value))
+        };
+        let ec = format!(
+            "{} (parabola), {} (centre of the top)",
+            erg(r.ec_m2.parabola),
+            erg(r.ec_m2.top_centre)
+        );
         let beta = r
             .beta
             .map_or("—".to_string(), |b| format!("{:.2}", b.value));
@@ -339,7 +362,7 @@ fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
             .tau_mle
             .map_or("—".to_string(), |t| format!("{:.2}", t.value));
         let edge = if r.ec_at_grid_edge {
-            " (peak at the edge of the energy grid)"
+            " (grid maximum at the edge of the energy grid)"
         } else {
             ""
         };

@@ -5,8 +5,9 @@
 //! Per radius and energy, over seeds: means and standard errors of
 //! m_max/m_tot, m_2/m_tot, M2/M1 (per event, then averaged), the number of
 //! fragments, E_d/E_0 and the fraction of fragments moving in +x. Then the
-//! critical energy E_c (peak of m_2, parabola through the top points, bootstrap
-//! interval over seeds; also the peak of M2/M1), the exponent β (E_c varied
+//! critical energy E_c (peak of m_2 by two estimators, the parabola through
+//! the top three points and the centre of the curve's top, each with a
+//! bootstrap interval over seeds; also the peak of M2/M1), the exponent β (E_c varied
 //! until m_max/m_tot against E_0 − E_c is straightest on log-log), and τ at E_c
 //! (least squares on the log-binned density, and the Clauset–Shalizi–Newman
 //! maximum-likelihood estimate with a bootstrap interval).
@@ -18,12 +19,57 @@ use crate::rng::{Purpose, Stream};
 use crate::run::RunError;
 use crate::sweep::{RunRow, finished_runs, write_runs_csv};
 use serde::Serialize;
-use stats::{bootstrap, linear_fit, log_binned_density, mean_stderr, peak, power_law_fit};
+use stats::{
+    bootstrap, linear_fit, log_binned_density, mean_stderr, peak, power_law_fit, top_centre,
+};
 use std::fmt::Write as _;
 use std::path::Path;
 
 /// Bootstrap resamples for every interval.
 pub const RESAMPLES: usize = 400;
+
+/// The level, as a fraction of the maximum, above which [`top_centre`] takes
+/// the centre of m_2(E_0) and M2/M1(E_0). High enough to leave out the flanks,
+/// whose different steepness (a fast rise, a slow fall) would pull the centre
+/// off the peak; low enough to average over a flat top. Chosen in the fifth
+/// session on the 12-seed R = 20 data (docs/CALIBRATION.md, with the
+/// estimates at other levels).
+pub const TOP_LEVEL: f64 = 0.75;
+
+/// How E_c is located on m_2(E_0) (and M2/M1(E_0)) for the quantities that
+/// depend on it: β's energies above E_c, τ and the fractions "at E_c", the
+/// energies of Figs. 6, 7 and 9. Both estimates are always reported.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EcEstimator {
+    /// The vertex of the parabola through the grid maximum and its two
+    /// neighbours (MODEL §1.12 [DEFAULT]).
+    #[default]
+    Parabola,
+    /// The centroid of the curve above [`TOP_LEVEL`] × its maximum
+    /// ([`stats::top_centre`]): the centre of a flat top, where noise moves
+    /// the grid maximum from point to point.
+    TopCentre,
+}
+
+/// A peak located by both estimators, each with its bootstrap interval (erg).
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct PeakEstimates {
+    /// The three-point parabola.
+    pub parabola: Option<Interval>,
+    /// The centre of the top.
+    pub top_centre: Option<Interval>,
+}
+
+impl PeakEstimates {
+    /// The estimate of `how`.
+    pub fn by(&self, how: EcEstimator) -> Option<Interval> {
+        match how {
+            EcEstimator::Parabola => self.parabola,
+            EcEstimator::TopCentre => self.top_centre,
+        }
+    }
+}
 
 /// One fragment, as read from a run's `fragments.csv`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -128,13 +174,16 @@ pub struct RadiusResult {
     pub total_mass: f64,
     /// Per energy, ascending.
     pub points: Vec<EnergyPoint>,
-    /// E_c from the peak of m_2 (erg).
-    pub ec_m2: Option<Interval>,
-    /// The peak of m_2 is at the first or last energy of the grid: E_c lies
-    /// at or beyond it, and the grid must be extended.
+    /// E_c (erg): the peak of m_2 by the chosen estimator
+    /// ([`Analysis::ec_estimator`]), used by everything measured at or above E_c.
+    pub ec: Option<Interval>,
+    /// E_c from the peak of m_2, both estimators (erg).
+    pub ec_m2: PeakEstimates,
+    /// The grid maximum of m_2 is the first or last energy of the grid: E_c
+    /// lies at or beyond it, and the grid must be extended.
     pub ec_at_grid_edge: bool,
-    /// E_c from the peak of M2/M1 (erg).
-    pub ec_mbar: Option<Interval>,
+    /// E_c from the peak of M2/M1, both estimators (erg).
+    pub ec_mbar: PeakEstimates,
     /// E_c/m_tot (erg/g).
     pub ec_specific: Option<f64>,
     /// β and the E_c that makes m_max/m_tot ∼ (E_0 − E_c)^(−β) straightest.
@@ -213,25 +262,35 @@ fn by_energy<'a>(runs: &[&'a Run]) -> Vec<(f64, Vec<&'a Run>)> {
     groups
 }
 
-/// Peak location of the mean of `f` over energies, and its bootstrap interval
-/// (runs resampled within each energy).
+/// Peak location of the mean of `f` over energies by both estimators, each
+/// with its bootstrap interval (runs resampled within each energy; the same
+/// resamples for both).
 fn peak_with_interval(
     groups: &[(f64, Vec<&Run>)],
     f: &dyn Fn(&Run) -> f64,
     seed: u64,
-) -> Option<Interval> {
+) -> PeakEstimates {
     if groups.len() < 3 {
-        return None;
+        return PeakEstimates {
+            parabola: None,
+            top_centre: None,
+        };
     }
     let x: Vec<f64> = groups.iter().map(|g| g.0).collect();
     let mean = |g: &[&Run]| g.iter().map(|r| f(r)).sum::<f64>() / g.len() as f64;
     let y: Vec<f64> = groups.iter().map(|g| mean(&g.1)).collect();
-    let value = peak(&x, &y);
+    let centre = |y: &[f64]| top_centre(&x, y, TOP_LEVEL);
     let mut rng = Stream::new(seed, Purpose::Bootstrap);
-    let vals = (0..RESAMPLES)
-        .map(|_| peak(&x, &resampled_means(groups, f, &mut rng)))
-        .collect();
-    Some(bootstrap_interval(value, vals))
+    let (vals_p, vals_c): (Vec<f64>, Vec<f64>) = (0..RESAMPLES)
+        .map(|_| {
+            let yb = resampled_means(groups, f, &mut rng);
+            (peak(&x, &yb), centre(&yb))
+        })
+        .unzip();
+    PeakEstimates {
+        parabola: Some(bootstrap_interval(peak(&x, &y), vals_p)),
+        top_centre: Some(bootstrap_interval(centre(&y), vals_c)),
+    }
 }
 
 /// One bootstrap resample: at each energy, its runs drawn with replacement,
@@ -408,7 +467,12 @@ pub fn beta_fit(energies: &[f64], m_max_frac: &[f64], ec: f64) -> Result<BetaLin
     }
 }
 
-fn analyze_radius(radius: f64, runs: &[&Run], cfg: &crate::config::Config) -> RadiusResult {
+fn analyze_radius(
+    radius: f64,
+    runs: &[&Run],
+    cfg: &crate::config::Config,
+    ec_from: EcEstimator,
+) -> RadiusResult {
     let groups = by_energy(runs);
     let points: Vec<EnergyPoint> = groups
         .iter()
@@ -426,6 +490,7 @@ fn analyze_radius(radius: f64, runs: &[&Run], cfg: &crate::config::Config) -> Ra
         .collect();
     let total_mass = runs.iter().map(|r| r.row.total_mass).sum::<f64>() / runs.len() as f64;
     let ec_m2 = peak_with_interval(&groups, &Run::m2_frac, 1);
+    let ec = ec_m2.by(ec_from);
     let m2_means: Vec<f64> = points.iter().map(|p| p.m_second_frac.mean).collect();
     let k_max = (0..m2_means.len()).max_by(|&a, &b| m2_means[a].total_cmp(&m2_means[b]));
     let ec_at_grid_edge = k_max.is_some_and(|k| k == 0 || k + 1 == m2_means.len());
@@ -433,7 +498,7 @@ fn analyze_radius(radius: f64, runs: &[&Run], cfg: &crate::config::Config) -> Ra
     let energies: Vec<f64> = points.iter().map(|p| p.energy).collect();
     let m1: Vec<f64> = points.iter().map(|p| p.m_max_frac.mean).collect();
     let (mut beta, mut ec_beta, mut beta_line, mut beta_note) = (None, None, None, None);
-    match ec_m2.map(|ec| (ec, beta_fit(&energies, &m1, ec.value))) {
+    match ec.map(|ec| (ec, beta_fit(&energies, &m1, ec.value))) {
         Some((_, Err(miss))) => beta_note = Some(miss.reason()),
         Some((ec, Ok(line))) => {
             ec_beta = Some(line.ec);
@@ -455,7 +520,7 @@ fn analyze_radius(radius: f64, runs: &[&Run], cfg: &crate::config::Config) -> Ra
     let m_cell = cfg.density * cfg.thickness * cfg.cell_size * cfg.cell_size;
     let tau_lsq_range = (2.0 * m_cell, 0.05 * total_mass);
     let (mut tau_energy, mut tau_lsq, mut tau_mle, mut tau_mle_xmin) = (None, None, None, None);
-    if let Some(ec) = ec_m2
+    if let Some(ec) = ec
         && let Some((e, g)) = groups
             .iter()
             .min_by(|a, b| (a.0 - ec.value).abs().total_cmp(&(b.0 - ec.value).abs()))
@@ -499,8 +564,9 @@ fn analyze_radius(radius: f64, runs: &[&Run], cfg: &crate::config::Config) -> Ra
     RadiusResult {
         radius,
         total_mass,
-        ec_specific: ec_m2.map(|e| e.value / total_mass),
+        ec_specific: ec.map(|e| e.value / total_mass),
         points,
+        ec,
         ec_m2,
         ec_at_grid_edge,
         ec_mbar,
@@ -527,6 +593,8 @@ pub struct Analysis {
     /// Runs the folder's `plan.toml` lists, when it has one: more than
     /// `n_runs` while the sweep is unfinished.
     pub n_planned: Option<usize>,
+    /// The E_c estimator that β, τ and the figures at E_c use.
+    pub ec_estimator: EcEstimator,
     /// One entry per radius, ascending.
     pub radii: Vec<RadiusResult>,
 }
@@ -600,8 +668,9 @@ fn some_energies(groups: &[(f64, Vec<&Run>)], ec: Option<f64>, n: usize) -> Vec<
     pick
 }
 
-/// Run the analysis of `dir` and write `dir/analysis/`.
-pub fn analyze(dir: &Path) -> Result<Analysis, RunError> {
+/// Run the analysis of `dir` and write `dir/analysis/`, with E_c located by
+/// `ec_from` for everything measured at or above it.
+pub fn analyze(dir: &Path, ec_from: EcEstimator) -> Result<Analysis, RunError> {
     let runs = load(dir)?;
     if runs.is_empty() {
         return Err(RunError::Usage(crate::config::ConfigError {
@@ -623,7 +692,7 @@ pub fn analyze(dir: &Path) -> Result<Analysis, RunError> {
         .iter()
         .map(|&radius| {
             let rs: Vec<&Run> = runs.iter().filter(|r| r.row.radius == radius).collect();
-            analyze_radius(radius, &rs, &cfg_of(rs[0]))
+            analyze_radius(radius, &rs, &cfg_of(rs[0]), ec_from)
         })
         .collect();
     // The whole plan, not a shard of it: shards write the same plan.toml.
@@ -635,6 +704,7 @@ pub fn analyze(dir: &Path) -> Result<Analysis, RunError> {
         version: crate::VERSION.into(),
         n_runs: runs.len(),
         n_planned,
+        ec_estimator: ec_from,
         radii: results,
     };
     let out = dir.join("analysis");
@@ -756,7 +826,7 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
                 ]);
             }
         }
-        for (n, &g) in some_energies(&groups, res.ec_m2.map(|e| e.value), 4)
+        for (n, &g) in some_energies(&groups, res.ec.map(|e| e.value), 4)
             .iter()
             .enumerate()
         {
@@ -1024,28 +1094,45 @@ pub fn report(a: &Analysis) -> String {
         "{} finished runs{planned}, brittle {}. Intervals are 95% bootstrap intervals over seeds (or fragments, for τ).\n",
         a.n_runs, a.version
     );
+    let _ = writeln!(
+        s,
+        "E_c is located two ways: the vertex of the parabola through the grid maximum and its two \
+         neighbours, and the centre of the top (the centroid of the curve above {} of its maximum), \
+         which a flat top cannot throw from end to end. β, τ and the fractions near E_c use the \
+         one marked \"used below\" (chosen by `brittle analyze --ec`).\n",
+        TOP_LEVEL
+    );
     s.push_str("| quantity | R (cm) | paper | measured |\n|---|---|---|---|\n");
     for r in &a.radii {
         let paper = PAPER.iter().find(|p| p.radius == r.radius);
         let pick = |f: fn(&Paper) -> &'static str| paper.map_or("—", f);
         let (paper_ec, paper_beta, paper_tau) = (pick(|p| p.ec), pick(|p| p.beta), pick(|p| p.tau));
-        let _ = writeln!(
-            s,
-            "| E_c from the peak of m_2 (erg) | {} | {paper_ec} | {}{} |",
-            r.radius,
-            fmt_interval(r.ec_m2, 2),
-            if r.ec_at_grid_edge {
-                " — peak at the edge of the energy grid: extend it"
+        let chosen = |how: EcEstimator| {
+            if how == a.ec_estimator {
+                ", used below"
             } else {
                 ""
             }
-        );
-        let _ = writeln!(
-            s,
-            "| E_c from the peak of M2/M1 (erg) | {} | {paper_ec} | {} |",
-            r.radius,
-            fmt_interval(r.ec_mbar, 2)
-        );
+        };
+        let edge = if r.ec_at_grid_edge {
+            " — grid maximum at the edge of the energy grid: extend it"
+        } else {
+            ""
+        };
+        for (name, est) in [("m_2", r.ec_m2), ("M2/M1", r.ec_mbar)] {
+            for (how, label) in [
+                (EcEstimator::Parabola, "3-point parabola"),
+                (EcEstimator::TopCentre, "centre of the top"),
+            ] {
+                let _ = writeln!(
+                    s,
+                    "| E_c (erg), peak of {name}, {label}{} | {} | {paper_ec} | {}{edge} |",
+                    if name == "m_2" { chosen(how) } else { "" },
+                    r.radius,
+                    fmt_interval(est.by(how), 2),
+                );
+            }
+        }
         let _ = writeln!(
             s,
             "| E_c/m_tot (erg/g) | {} | {} | {} |",
@@ -1083,9 +1170,9 @@ pub fn report(a: &Analysis) -> String {
                 .map_or("—".into(), |(v, e)| format!("{v:.3} (at {e:.2e} erg)"))
         );
         let frac = r.points.iter().min_by(|x, y| {
-            (x.energy - r.ec_m2.map_or(0.0, |e| e.value))
+            (x.energy - r.ec.map_or(0.0, |e| e.value))
                 .abs()
-                .total_cmp(&(y.energy - r.ec_m2.map_or(0.0, |e| e.value)).abs())
+                .total_cmp(&(y.energy - r.ec.map_or(0.0, |e| e.value)).abs())
         });
         let _ = writeln!(
             s,

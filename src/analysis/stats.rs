@@ -52,6 +52,52 @@ pub fn peak(x: &[f64], y: &[f64]) -> f64 {
     (-b / (2.0 * a)).clamp(x0, x2)
 }
 
+/// Location of the maximum of `y(x)` (x ascending) that a plateau cannot
+/// throw about: the centroid ∫x (y − h)₊ dx / ∫(y − h)₊ dx of the part of the
+/// curve above h = `level` × max y, over the stretch around the grid maximum
+/// where the curve stays above h. The curve is linear between the points.
+///
+/// On a sharp peak it is close to the maximum (exactly it on a symmetric
+/// one). On a plateau, where noise moves the grid maximum among points equal
+/// within their errors, it is the plateau's centre and moves little. A lower
+/// `level` takes in more of the flanks: on a skewed peak it moves towards the
+/// slow side. A stretch that reaches an end of the grid is cut there.
+pub fn top_centre(x: &[f64], y: &[f64], level: f64) -> f64 {
+    let k = (0..y.len())
+        .max_by(|&a, &b| y[a].total_cmp(&y[b]))
+        .expect("non-empty");
+    let h = level * y[k];
+    let (mut lo, mut hi) = (k, k);
+    while lo > 0 && y[lo - 1] > h {
+        lo -= 1;
+    }
+    while hi + 1 < y.len() && y[hi + 1] > h {
+        hi += 1;
+    }
+    // Segments from the last point below h on each side (if any).
+    let (first, last) = (lo.saturating_sub(1), (hi + 1).min(y.len() - 1));
+    let (mut area, mut moment) = (0.0, 0.0);
+    for i in first..last {
+        let (a, b, fa, fb) = (x[i], x[i + 1], y[i] - h, y[i + 1] - h);
+        // The part of the segment where y > h: f is linear, cut at its zero.
+        let (a, fa) = if fa < 0.0 {
+            (a + fa / (fa - fb) * (b - a), 0.0)
+        } else {
+            (a, fa)
+        };
+        let (b, fb) = if fb < 0.0 {
+            (b - fb / (fb - fa) * (b - a), 0.0)
+        } else {
+            (b, fb)
+        };
+        if b > a && fa + fb > 0.0 {
+            area += 0.5 * (fa + fb) * (b - a);
+            moment += (b - a) / 6.0 * (a * (2.0 * fa + fb) + b * (fa + 2.0 * fb));
+        }
+    }
+    if area > 0.0 { moment / area } else { x[k] }
+}
+
 /// Logarithmic bins of `values` (> 0): `per_decade` bins per decade from the
 /// smallest value. Returns (geometric bin centre, density) with density
 /// n_b /(N Δm_b), so that Σ density·Δm = 1 (∫F dm = 1), and the bin edges.
@@ -234,6 +280,50 @@ mod tests {
         assert!((peak(&xs, &ys) - 1.63).abs() < 0.01);
         // Maximum at the end of the grid: the grid point.
         assert_eq!(peak(&[1.0, 2.0, 3.0], &[1.0, 2.0, 3.0]), 3.0);
+    }
+
+    #[test]
+    fn top_centre_is_the_centroid_of_the_top() {
+        // The triangle (0, 0), (1, 2), (3, 0): centroid x = (0 + 1 + 3)/3.
+        let c = top_centre(&[0.0, 1.0, 3.0], &[0.0, 2.0, 0.0], 0.0);
+        assert!((c - 4.0 / 3.0).abs() < 1e-12);
+        // Cut at half maximum: the triangle (0.5, 0), (1, 1), (2.5, 0) above
+        // y = 1, centroid (0.5 + 1 + 2.5)/3.
+        let c = top_centre(&[0.0, 1.0, 4.0], &[0.0, 2.0, 0.0], 0.5);
+        assert!((c - 4.0 / 3.0).abs() < 1e-12);
+        // Only the stretch around the maximum counts: a second, lower bump
+        // above h at x = 8 is left out.
+        let c = top_centre(
+            &[0.0, 1.0, 4.0, 7.0, 8.0, 9.0],
+            &[0.0, 2.0, 0.0, 0.0, 1.8, 0.0],
+            0.5,
+        );
+        assert!((c - 4.0 / 3.0).abs() < 1e-12);
+        // A maximum at the end of the grid: the stretch is cut there. Above
+        // h = 1, y − h is the triangle (0, 0), (0, 1), (1, 0): centroid 1/3.
+        let c = top_centre(&[0.0, 1.0, 2.0], &[2.0, 1.0, 0.0], 0.5);
+        assert!((c - 1.0 / 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn top_centre_stays_on_a_plateau_where_the_parabola_jumps() {
+        // A flat top on [3, 7] with steep sides; noise of 0.01 lifts one
+        // plateau point. The three-point parabola follows the lifted point
+        // to within one grid step of it; the centre stays near 5.
+        let x: Vec<f64> = (0..=10).map(f64::from).collect();
+        for lifted in 3..=7 {
+            let y: Vec<f64> = x
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| {
+                    let base = (1.0 - (v - 5.0).abs().max(2.0) + 2.0).max(0.0);
+                    base + if i == lifted { 0.01 } else { 0.0 }
+                })
+                .collect();
+            let c = top_centre(&x, &y, 0.75);
+            assert!((c - 5.0).abs() < 0.1, "lifted {lifted}: centre {c}");
+            assert!((peak(&x, &y) - lifted as f64).abs() < 0.5);
+        }
     }
 
     #[test]
