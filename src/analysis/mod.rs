@@ -746,6 +746,24 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
             points: pts(&|p| (p.energy, p.m_second_frac.mean)),
             y_err: res.points.iter().map(|p| p.m_second_frac.stderr).collect(),
         });
+        // E_c by both estimators, as vertical lines across the fractions.
+        for (j, (how, name)) in [
+            (EcEstimator::Parabola, "3-point parabola"),
+            (EcEstimator::TopCentre, "centre of the top"),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            if let Some(ec) = res.ec_m2.by(how) {
+                s3.push(Series {
+                    label: format!("E_c = {:.3e} erg, {name}, R = {r} cm", ec.value),
+                    color: palette(4 + 2 * k + j),
+                    style: Style::Line,
+                    points: vec![(ec.value, 0.0), (ec.value, 1.0)],
+                    y_err: vec![],
+                });
+            }
+        }
         s4.push(Series {
             label: format!("R = {r} cm"),
             color: palette(k),
