@@ -8,11 +8,14 @@
 //!
 //! * `impact-2threads`: the same with two worker threads in the step;
 //! * `size/intact/R*`: the disc at rest at R = 10, 60 and 180 cm (≈ 330 to
-//!   ≈ 100,000 polygons), for the cost per polygon-step against size.
+//!   ≈ 100,000 polygons), for the cost per polygon-step against size;
+//! * `gear/*`: predictor + corrector alone, with and without the subnormal
+//!   derivatives that free fragments carry.
 //!
 //! Run: `cargo bench --bench step`.
 
 use brittle::config::Config;
+use brittle::integrator::{GEAR_VELOCITY_DEPENDENT, Gear};
 use brittle::sim::Simulation;
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
@@ -92,5 +95,48 @@ fn bench_size(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_step, bench_size);
+/// Predictor + corrector alone on the R = 20 disc's 3,942 degrees of
+/// freedom, all free (no force): `plain`, and `free-fragments` with 5.6% of
+/// them carrying the tiny r3…r5 that free polygons had in the paper run
+/// (subnormal floats). The two should cost the same: the corrector sets such
+/// values to 0 (`integrator::DERIVATIVE_FLOOR`); without that cut the second
+/// is ~9× slower.
+fn bench_gear(c: &mut Criterion) {
+    let mut group = c.benchmark_group("gear");
+    group
+        .sample_size(20)
+        .measurement_time(Duration::from_secs(3))
+        .warm_up_time(Duration::from_secs(1));
+    let n = 3942;
+    for tiny in [false, true] {
+        let mut g = Gear::new(
+            vec![1.0; n],
+            vec![100.0; n],
+            vec![1.0; n],
+            1e-7,
+            GEAR_VELOCITY_DEPENDENT,
+        );
+        if tiny {
+            for d in (0..n).step_by(18) {
+                (g.r[3][d], g.r[4][d], g.r[5][d]) = (3.8e-317, 6.8e-310, 3.4e-303);
+            }
+        }
+        let free = vec![0.0; n];
+        group.throughput(Throughput::Elements(n as u64 / 3));
+        let name = if tiny {
+            "free-fragments/R20"
+        } else {
+            "plain/R20"
+        };
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                g.predict();
+                g.correct(&free);
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_step, bench_size, bench_gear);
 criterion_main!(benches);

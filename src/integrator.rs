@@ -22,6 +22,29 @@ pub const GEAR_POSITION_ONLY: [f64; 6] = [
     1.0 / 60.0,
 ];
 
+/// Magnitude below which the corrector sets the derivatives r2…r5 to zero
+/// (cm/s^k for translations, rad/s^k for rotations, k = 2…5).
+///
+/// A polygon that flies free (no beam, no contact) keeps r2 = 0 exactly, while
+/// its r3…r5 decay through the Gear corrector's spurious modes into the
+/// subnormal floats (below 2.2e-308) and stall there: in the paper run, 3–6%
+/// of the degrees of freedom from 1 ms on. Every operation on a subnormal
+/// takes a microcode assist on x86, ~100× a normal one: 220 such degrees of
+/// freedom make predictor + corrector 9× slower (170 µs against 18 µs per
+/// step at R = 20). Values this small add nothing to r0 and r1, which are
+/// 200+ orders of magnitude larger, and only r0 and r1 enter the forces; so
+/// the cut leaves the motion bit for bit as it was
+/// (`tiny_derivatives_do_not_move_a_free_body`), and with values ≥ 1e-250
+/// every product of the predictor and corrector stays a normal float for
+/// Δt ≥ 1e-11 s.
+pub const DERIVATIVE_FLOOR: f64 = 1e-250;
+
+/// `x`, or 0 if |x| < [`DERIVATIVE_FLOOR`].
+#[inline(always)]
+fn floor_tiny(x: f64) -> f64 {
+    if x.abs() < DERIVATIVE_FLOOR { 0.0 } else { x }
+}
+
 /// Gear state: `r[k][d]` is the k-th time derivative (unscaled) of DOF d.
 #[derive(Clone, Debug)]
 pub struct Gear {
@@ -89,7 +112,8 @@ impl Gear {
     }
 
     /// Corrector with the forces (dyne) and torques (dyne cm) evaluated at the
-    /// predicted state: Δa = F/m − r2p, r_k += c_k (Δt²/2) k!/Δt^k Δa.
+    /// predicted state: Δa = F/m − r2p, r_k += c_k (Δt²/2) k!/Δt^k Δa; then
+    /// r2…r5 below [`DERIVATIVE_FLOOR`] are set to 0.
     #[inline(never)]
     pub fn correct(&mut self, force: &[f64]) {
         let dt = self.dt;
@@ -105,10 +129,10 @@ impl Gear {
             let da = force[d] * self.inv_mass[d] - r2[d];
             r0[d] += k0 * da;
             r1[d] += k1 * da;
-            r2[d] += k2 * da;
-            r3[d] += k3 * da;
-            r4[d] += k4 * da;
-            r5[d] += k5 * da;
+            r2[d] = floor_tiny(r2[d] + k2 * da);
+            r3[d] = floor_tiny(r3[d] + k3 * da);
+            r4[d] = floor_tiny(r4[d] + k4 * da);
+            r5[d] = floor_tiny(r5[d] + k5 * da);
         }
     }
 }
@@ -137,6 +161,64 @@ mod tests {
             err = err.max((g.r[0][0] - (omega * t).cos()).abs());
         }
         err
+    }
+
+    #[test]
+    fn tiny_derivatives_do_not_move_a_free_body() {
+        // x, y, φ of a free polygon from the paper run at 20,000 steps, with
+        // the subnormal r3, r4 and tiny r5 it had, against the same body with
+        // r3…r5 = 0. The tiny ones are set to 0 by the first corrector, and
+        // positions and velocities stay bit-identical over 10,000 steps.
+        let x = vec![
+            -6.1081567241679595,
+            -2.5902102888153746,
+            5.281743728579376e-3,
+        ];
+        let v = vec![
+            -4.1587835168890386e1,
+            -5.987520811414579e1,
+            4.990498305820703,
+        ];
+        let new = || {
+            Gear::new(
+                x.clone(),
+                v.clone(),
+                vec![1.0; 3],
+                1e-7,
+                GEAR_VELOCITY_DEPENDENT,
+            )
+        };
+        let (mut tiny, mut zero) = (new(), new());
+        tiny.r[3] = vec![-1.018889e-317, 3.5611397e-317, 7.336777e-317];
+        tiny.r[4] = vec![
+            1.7606487944783e-310,
+            5.6647280180863e-310,
+            7.71949819366124e-310,
+        ];
+        tiny.r[5] = vec![
+            1.81487659682268e-303,
+            2.955797241917926e-303,
+            2.982589461369306e-303,
+        ];
+        let free = [0.0; 3];
+        for step in 0..10_000 {
+            for g in [&mut tiny, &mut zero] {
+                g.predict();
+                g.correct(&free);
+            }
+            assert!(
+                tiny.r[2..].iter().flatten().all(|&r| r == 0.0),
+                "step {step}"
+            );
+            assert_eq!(tiny.r[0], zero.r[0]);
+            assert_eq!(tiny.r[1], zero.r[1]);
+        }
+        // Above the floor nothing is cut: a 1e-200 cm/s³ jerk survives.
+        let mut g = new();
+        g.r[3][0] = 1e-200;
+        g.predict();
+        g.correct(&free);
+        assert!(g.r[3][0] != 0.0);
     }
 
     #[test]
