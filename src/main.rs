@@ -89,6 +89,10 @@ struct SweepArgs {
     /// Run only part K of N of the sweep (e.g. one task of a cluster job array).
     #[arg(long, value_name = "K/N")]
     shard: Option<Shard>,
+    /// Lean run folders: only config.toml, summary.json and fragments.csv
+    /// (what `brittle analyze` reads; ~10–150 kB a run instead of ~2 MB).
+    #[arg(long)]
+    lean: bool,
 }
 
 #[derive(Args)]
@@ -297,6 +301,7 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
         svg: args.svg,
         vtk: args.vtk,
         crack_angle_deg: args.crack_angle_deg,
+        lean: false,
     };
     let summary = run(&cfg, &opts, &out, args.force, &mut report);
     bar.finish_and_clear();
@@ -505,7 +510,12 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
             eprintln!("[{done}/{total}] {} {what}{left}", job.name());
         }
     };
-    let outcomes = sweep(&plan, &jobs, &args.out, workers, args.threads, &report)?;
+    let run_opts = RunOptions {
+        threads: args.threads,
+        lean: args.lean,
+        ..RunOptions::default()
+    };
+    let outcomes = sweep(&plan, &jobs, &args.out, workers, &run_opts, &report)?;
     bar.finish_and_clear();
     let failed: Vec<_> = jobs
         .iter()

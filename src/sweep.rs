@@ -398,7 +398,7 @@ pub fn execution_order(jobs: &[Job]) -> Vec<usize> {
 }
 
 /// Run the `jobs` of `plan` into `sweep_dir` with `workers` runs at once,
-/// each stepping with `threads` threads;
+/// each with `run_opts` (its threads; `lean` folders or full ones);
 /// `report(job, outcome, done, total)` is called as each finishes. Returns the
 /// outcomes in job order.
 pub fn sweep(
@@ -406,7 +406,7 @@ pub fn sweep(
     jobs: &[Job],
     sweep_dir: &Path,
     workers: usize,
-    threads: usize,
+    run_opts: &RunOptions,
     report: &(dyn Fn(&Job, &Outcome, usize, usize) + Sync),
 ) -> Result<Vec<Outcome>, RunError> {
     plan.validate()?;
@@ -444,10 +444,7 @@ pub fn sweep(
                     } else {
                         match run(
                             &job.config(&plan.config),
-                            &RunOptions {
-                                threads,
-                                ..RunOptions::default()
-                            },
+                            run_opts,
                             &out,
                             false,
                             &mut |_| {},

@@ -206,6 +206,30 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
     let report = std::fs::read_to_string(a.join("report.md")).unwrap();
     assert!(report.contains("| quantity | R (cm) | paper | measured |"));
     assert!(report.contains("9 finished runs of the 9 the plan lists"));
+    // Lean run folders hold the same config, summary and fragments, and
+    // analyse to the same numbers.
+    let lean = dir.path().join("lean");
+    assert!(
+        sweep_cmd(&lean, &["--jobs", "2", "--lean"])
+            .output()
+            .unwrap()
+            .status
+            .success()
+    );
+    let full: Vec<_> = folder_contents(&one)
+        .into_iter()
+        .filter(|(name, _)| {
+            brittle::output::LEAN_FILES
+                .iter()
+                .any(|f| name.ends_with(&format!("/{f}")))
+        })
+        .collect();
+    assert_eq!(folder_contents(&lean), full, "lean folders differ");
+    analyze(&lean);
+    assert_eq!(
+        std::fs::read_to_string(lean.join("analysis/summary.json")).unwrap(),
+        std::fs::read_to_string(a.join("summary.json")).unwrap()
+    );
     // With a run missing the analysis says the sweep is unfinished.
     let first = std::fs::read_dir(merged.join("runs"))
         .unwrap()

@@ -211,8 +211,8 @@ fn write_csv<T: Serialize>(path: &Path, rows: impl Iterator<Item = T>) -> io::Re
     w.flush()
 }
 
-/// How a run is carried out and what it writes beyond the files every run
-/// has. None of it changes the run's results.
+/// How a run is carried out and which files it writes. None of it changes
+/// the run's results.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunOptions {
     /// Worker threads of the time step (results are bit-identical for any number).
@@ -228,7 +228,13 @@ pub struct RunOptions {
     pub vtk: bool,
     /// α, half-width of the radial and transverse crack classes (degrees).
     pub crack_angle_deg: f64,
+    /// Write only [`LEAN_FILES`], what `brittle analyze` reads (a study's
+    /// runs: ~10–150 kB each instead of ~2 MB).
+    pub lean: bool,
 }
+
+/// The files of a lean run folder: all that `brittle analyze` reads.
+pub const LEAN_FILES: [&str; 3] = ["config.toml", "summary.json", "fragments.csv"];
 
 /// Snapshot interval (s) of `--vtk` when no snapshot times are given.
 pub const DEFAULT_VTK_EVERY: f64 = 2.5e-4;
@@ -242,6 +248,7 @@ impl Default for RunOptions {
             svg: false,
             vtk: false,
             crack_angle_deg: 30.0,
+            lean: false,
         }
     }
 }
@@ -275,6 +282,13 @@ impl RunOptions {
                 "--threads",
                 self.threads.to_string(),
                 "between 1 and 1024",
+            ));
+        }
+        if self.lean && (!self.snapshots.is_empty() || self.snapshot_every.is_some() || self.vtk) {
+            return Err(bad(
+                "--lean",
+                "with snapshots or --vtk".into(),
+                "a run without snapshots (a lean folder keeps only config.toml, summary.json and fragments.csv)",
             ));
         }
         if !(self.crack_angle_deg > 0.0 && self.crack_angle_deg <= 45.0) {
@@ -399,6 +413,24 @@ pub fn write_run(
     json.push('\n');
     std::fs::write(dir.join("summary.json"), json)?;
 
+    write_csv(
+        &dir.join("fragments.csv"),
+        frags.iter().enumerate().map(|(id, f)| FragmentRow {
+            id,
+            n_polygons: f.polygons.len(),
+            mass: f.mass,
+            x: f.x.x,
+            y: f.x.y,
+            vx: f.v.x,
+            vy: f.v.y,
+            kinetic_energy: f.kinetic_energy,
+            internal_kinetic_energy: f.internal_kinetic_energy,
+        }),
+    )?;
+    if opts.lean {
+        return Ok(summary);
+    }
+
     let b = &sim.bodies;
     let mut is_p = vec![false; b.len()];
     sim.projectile.iter().for_each(|&k| is_p[k] = true);
@@ -461,20 +493,6 @@ pub fn write_run(
                 side_x1: bm.side[k][1].x,
                 side_y1: bm.side[k][1].y,
             }
-        }),
-    )?;
-    write_csv(
-        &dir.join("fragments.csv"),
-        frags.iter().enumerate().map(|(id, f)| FragmentRow {
-            id,
-            n_polygons: f.polygons.len(),
-            mass: f.mass,
-            x: f.x.x,
-            y: f.x.y,
-            vx: f.v.x,
-            vy: f.v.y,
-            kinetic_energy: f.kinetic_energy,
-            internal_kinetic_energy: f.internal_kinetic_energy,
         }),
     )?;
     let crack_scene = image::crack_scene(sim, &frag_of, frags.len());
@@ -548,4 +566,34 @@ pub fn write_run(
         vtk::write_series(&v, sim, states)?;
     }
     Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lean_folders_take_no_snapshots() {
+        let lean = RunOptions {
+            lean: true,
+            ..RunOptions::default()
+        };
+        assert!(lean.validate().is_ok());
+        for opts in [
+            RunOptions {
+                vtk: true,
+                ..lean.clone()
+            },
+            RunOptions {
+                snapshots: vec![1e-3],
+                ..lean.clone()
+            },
+            RunOptions {
+                snapshot_every: Some(1e-3),
+                ..lean.clone()
+            },
+        ] {
+            assert_eq!(opts.validate().unwrap_err().key, "--lean");
+        }
+    }
 }
