@@ -5,6 +5,7 @@ mod common;
 mod breaking;
 mod cli;
 mod conservation;
+mod golden;
 mod pictures;
 mod run_folder;
 mod sweep;

@@ -1,0 +1,65 @@
+//! The arithmetic of a whole run is unchanged, bit for bit.
+//!
+//! The committed paper study (`docs/study/paper`) is run across several
+//! sessions, so by several builds; its runs are comparable only if every
+//! build gives the same numbers. This test runs a whole R = 10 cm impact at
+//! the default configuration (every phase: intact, cracking, fragments flying
+//! free, the stop rule) and compares its `fragments.csv` and `summary.json`
+//! (without the wall-clock fields and the version) with the files committed
+//! in `tests/golden/`. The fracture is chaotic, so any change of a rounding
+//! anywhere in the step shows in them.
+//!
+//! A change that fails this on purpose (new physics, a different rounding)
+//! makes the committed study stale: start it again with the new build (see
+//! `docs/study/README.md`), and write new golden files with
+//! `BRITTLE_BLESS=1 cargo test --release golden`.
+
+use brittle::config::Config;
+use brittle::output::RunOptions;
+use brittle::run::run;
+use std::path::Path;
+
+/// `summary.json` without what differs between identical runs.
+fn summary_without_clock(path: &Path) -> serde_json::Value {
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let o = v.as_object_mut().unwrap();
+    for key in ["wall_seconds", "polygon_steps_per_second", "version"] {
+        o.remove(key);
+    }
+    v
+}
+
+#[test]
+fn golden_whole_run_is_bit_identical() {
+    let cfg = Config {
+        radius: 10.0,
+        energy: 4e7,
+        seed: 1,
+        ..Config::default()
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let opts = RunOptions {
+        lean: true,
+        ..RunOptions::default()
+    };
+    run(&cfg, &opts, &out, false, &mut |_| {}).unwrap();
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/R10_E4e7_seed1");
+    if std::env::var_os("BRITTLE_BLESS").is_some() {
+        std::fs::create_dir_all(&golden).unwrap();
+        for f in ["fragments.csv", "summary.json"] {
+            std::fs::copy(out.join(f), golden.join(f)).unwrap();
+        }
+    }
+    assert_eq!(
+        summary_without_clock(&out.join("summary.json")),
+        summary_without_clock(&golden.join("summary.json")),
+        "summary.json differs from tests/golden (see this test's doc comment)"
+    );
+    assert!(
+        std::fs::read(out.join("fragments.csv")).unwrap()
+            == std::fs::read(golden.join("fragments.csv")).unwrap(),
+        "fragments.csv differs from tests/golden (see this test's doc comment)"
+    );
+}
