@@ -45,3 +45,21 @@ pub fn small_impact() -> Config {
         ..Config::default()
     }
 }
+
+/// Whether `python3` can import `module`. When it cannot: a panic if the
+/// environment variable `require` is set (CI sets it: a missing install must
+/// fail there, not skip), else a SKIPPED line and `false`.
+pub fn python_has(module: &str, require: &str) -> bool {
+    let ok = std::process::Command::new("python3")
+        .args(["-c", &format!("import {module}")])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !ok {
+        assert!(
+            std::env::var_os(require).is_none(),
+            "{require} is set but `python3 -c 'import {module}'` fails: pip install {module}"
+        );
+        eprintln!("SKIPPED: needs the Python package {module} (CI sets {require}=1)");
+    }
+    ok
+}

@@ -9,4 +9,5 @@ mod golden;
 mod pictures;
 mod run_folder;
 mod sweep;
+mod voronoi;
 mod vtk;

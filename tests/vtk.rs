@@ -1,32 +1,15 @@
 //! The ParaView series read back by VTK's own reader (Python `vtk`, installed
 //! by `.ci/run`): counts and values must match the run folder.
 
-use crate::common::small_impact;
+use crate::common::{python_has, small_impact};
 use brittle::config::Config;
 use brittle::output::RunOptions;
 use brittle::run::run;
 use std::process::Command;
 
-fn vtk_available() -> bool {
-    let ok = Command::new("python3")
-        .args(["-c", "import vtk"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !ok {
-        assert!(
-            std::env::var_os("BRITTLE_REQUIRE_VTK").is_none(),
-            "BRITTLE_REQUIRE_VTK is set but `python3 -c 'import vtk'` fails: pip install vtk"
-        );
-        eprintln!(
-            "SKIPPED: the VTK round trip needs `pip install vtk` (CI sets BRITTLE_REQUIRE_VTK=1)"
-        );
-    }
-    ok
-}
-
 #[test]
 fn series_reads_back_with_vtk() {
-    if !vtk_available() {
+    if !python_has("vtk", "BRITTLE_REQUIRE_VTK") {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
