@@ -63,3 +63,31 @@ pub fn python_has(module: &str, require: &str) -> bool {
     }
     ok
 }
+
+/// Run `tests/support/<script>` with `input` as JSON on stdin; its stdout,
+/// parsed as JSON. Panics with the script's stderr if it fails.
+pub fn python_json<T: serde::de::DeserializeOwned>(script: &str, input: &serde_json::Value) -> T {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let path = format!("{}/tests/support/{script}", env!("CARGO_MANIFEST_DIR"));
+    let mut child = Command::new("python3")
+        .arg(path)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.to_string().as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        out.status.success(),
+        "{script}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}

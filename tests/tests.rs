@@ -6,6 +6,7 @@ mod breaking;
 mod cli;
 mod conservation;
 mod golden;
+mod overlap;
 mod pictures;
 mod run_folder;
 mod sweep;

@@ -2,11 +2,9 @@
 //! installed by `.ci/run`), an independent construction from the same
 //! generator points: areas, centroids and neighbours of the interior cells.
 
-use crate::common::python_has;
+use crate::common::{python_has, python_json};
 use brittle::config::Config;
 use brittle::lattice::{Lattice, SURFACE};
-use std::io::Write;
-use std::process::{Command, Stdio};
 
 #[test]
 fn voronoi_cells_match_qhull() {
@@ -36,30 +34,7 @@ fn voronoi_cells_match_qhull() {
         "interior": interior,
         "min_side": cfg.min_side_fraction * a,
     });
-    let script = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/support/voronoi_check.py"
-    );
-    let mut child = Command::new("python3")
-        .arg(script)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.to_string().as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let r: serde_json::Value = python_json("voronoi_check.py", &input);
     eprintln!("{r}");
     assert_eq!(r["n_interior"], interior.len());
     assert_eq!(r["neighbour_mismatches"], 0);
