@@ -168,7 +168,8 @@ impl Beams {
         let length = d.length();
         let axis = d / length;
         let e0 = self.e0[b];
-        let chord_turn = cross(e0, axis).atan2(e0.dot(axis));
+        // libm, not the platform's atan2: the same bits on every machine.
+        let chord_turn = libm::atan2(cross(e0, axis), e0.dot(axis));
         Kinematics {
             length,
             axis,

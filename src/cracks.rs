@@ -30,7 +30,7 @@ pub enum CrackClass {
 pub fn classify(a: DVec2, b: DVec2, impact: DVec2, alpha: f64) -> (f64, CrackClass) {
     let along = (b - a).normalize_or_zero();
     let radial = (0.5 * (a + b) - impact).normalize_or_zero();
-    let psi = along.dot(radial).abs().min(1.0).acos();
+    let psi = libm::acos(along.dot(radial).abs().min(1.0));
     let class = if psi <= alpha {
         CrackClass::Radial
     } else if psi >= std::f64::consts::FRAC_PI_2 - alpha {

@@ -84,7 +84,7 @@ pub fn surface_polygon(cfg: &Config) -> Vec<DVec2> {
     (0..nc)
         .map(|k| {
             let t = std::f64::consts::TAU * k as f64 / nc as f64;
-            DVec2::new(cfg.radius * t.cos(), cfg.radius * t.sin())
+            DVec2::new(cfg.radius * libm::cos(t), cfg.radius * libm::sin(t))
         })
         .collect()
 }
@@ -139,7 +139,7 @@ impl Lattice {
         let surface = surface_polygon(cfg);
         let nc = surface.len();
         // Cells wholly inside the inscribed circle of the N_c-gon need no cut.
-        let r_in = cfg.radius * (std::f64::consts::PI / nc as f64).cos();
+        let r_in = cfg.radius * libm::cos(std::f64::consts::PI / nc as f64);
         let tol = cfg.min_side_fraction * a;
         // Pass 1: the cut cell of every square whose 5×5 block meets the disc.
         let mut by_site: Vec<Option<LabeledPolygon>> = vec![None; (n * n) as usize];

@@ -310,7 +310,8 @@ impl Simulation {
         let ends = b.start.windows(2);
         for ((pos, q), se) in self.pos.iter_mut().zip(r.chunks_exact(3)).zip(ends) {
             let x = DVec2::new(q[0], q[1]);
-            let (s, c) = q[2].sin_cos();
+            // libm, not the platform's sin/cos: the same bits on every machine.
+            let (s, c) = libm::sincos(q[2]);
             *pos = x;
             let (lo, hi) = (se[0], se[1]);
             for (w, v) in self.world[lo..hi].iter_mut().zip(&b.verts[lo..hi]) {

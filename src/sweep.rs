@@ -96,7 +96,7 @@ pub fn parse_energy_range(text: &str) -> Result<Vec<f64>, ConfigError> {
         .map(|k| {
             let f = k as f64 / (n - 1) as f64;
             if log {
-                lo * (hi / lo).powf(f)
+                lo * libm::pow(hi / lo, f)
             } else {
                 lo + f * (hi - lo)
             }
