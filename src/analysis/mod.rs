@@ -1046,28 +1046,28 @@ fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> 
     )
 }
 
-fn fmt_interval(i: Option<Interval>, digits: usize) -> String {
+/// "value [lo, hi]", or "value" without an interval, or "—", each number
+/// written by `num`.
+fn fmt_interval_with(i: Option<Interval>, num: impl Fn(f64) -> String) -> String {
     match i {
         None => "—".into(),
         Some(Interval {
             value,
             lo: Some(lo),
             hi: Some(hi),
-        }) => format!("{value:.digits$e} [{lo:.digits$e}, {hi:.digits$e}]"),
-        Some(i) => format!("{:.digits$e}", i.value),
+        }) => format!("{} [{}, {}]", num(value), num(lo), num(hi)),
+        Some(i) => num(i.value),
     }
 }
 
+/// [`fmt_interval_with`] in scientific notation with `digits` decimals.
+fn fmt_interval(i: Option<Interval>, digits: usize) -> String {
+    fmt_interval_with(i, |x| format!("{x:.digits$e}"))
+}
+
+/// [`fmt_interval_with`] with two decimals.
 fn fmt_plain(i: Option<Interval>) -> String {
-    match i {
-        None => "—".into(),
-        Some(Interval {
-            value,
-            lo: Some(lo),
-            hi: Some(hi),
-        }) => format!("{value:.2} [{lo:.2}, {hi:.2}]"),
-        Some(i) => format!("{:.2}", i.value),
-    }
+    fmt_interval_with(i, |x| format!("{x:.2}"))
 }
 
 /// The paper's numbers for a radius (MODEL §3.1), as printed in the report.
