@@ -120,7 +120,8 @@ impl Beams {
         let h = cfg.thickness;
         let phi = cfg.beam_phi(width, l0);
         let area = width * h;
-        let second_moment = h * width.powi(3) / 12.0;
+        // Products, not `powi` (unspecified precision): the same bits everywhere.
+        let second_moment = h * (width * width * width) / 12.0;
         self.i.push(i as u32);
         self.j.push(j as u32);
         self.l0.push(l0);
@@ -222,7 +223,8 @@ pub enum BreakMode {
 /// max(|θ_i|, |θ_j|)/θ_max.
 #[inline]
 pub fn rule_terms(k: &Kinematics, cfg: &Config) -> (f64, f64) {
-    let stretch = (k.strain.max(0.0) / cfg.strain_max).powi(2);
+    let s = k.strain.max(0.0) / cfg.strain_max;
+    let stretch = s * s;
     let bend = k.theta_i.abs().max(k.theta_j.abs()) / cfg.theta_max;
     (stretch, bend)
 }

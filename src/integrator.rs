@@ -94,12 +94,11 @@ impl Gear {
     #[inline(never)]
     pub fn predict(&mut self) {
         let dt = self.dt;
-        let (c2, c3, c4, c5) = (
-            dt * dt / 2.0,
-            dt.powi(3) / 6.0,
-            dt.powi(4) / 24.0,
-            dt.powi(5) / 120.0,
-        );
+        // Powers by explicit products, not `powi` (whose precision Rust leaves
+        // unspecified): the same bits on every platform.
+        let dt2 = dt * dt;
+        let dt4 = dt2 * dt2;
+        let (c2, c3, c4, c5) = (dt2 / 2.0, dt * dt2 / 6.0, dt4 / 24.0, dt * dt4 / 120.0);
         let [r0, r1, r2, r3, r4, r5] = &mut self.r;
         for d in 0..r0.len() {
             let (a1, a2, a3, a4, a5) = (r1[d], r2[d], r3[d], r4[d], r5[d]);
