@@ -7,7 +7,11 @@
 # afterwards merge the run folders and analyse:
 #
 #   mkdir -p study/runs && mv study-shard-*/runs/* study/runs/
+#   cp study-shard-1/plan.toml study/   # every shard writes the whole plan
 #   brittle analyze study        # rebuilds runs.csv from the run folders
+#
+# --lean keeps only what the analysis reads (~50 kB a run instead of ~2 MB);
+# drop it to keep every run's CSVs and pictures.
 #
 # A task that dies can simply be resubmitted: finished runs are kept, half-
 # written ones are discarded and run again.
@@ -20,5 +24,5 @@ set -euo pipefail
 N="${SLURM_ARRAY_TASK_COUNT:-32}"
 BRITTLE="${BRITTLE:-./target/release/brittle}"
 "$BRITTLE" sweep --preset paper --jobs 1 \
-    --shard "${SLURM_ARRAY_TASK_ID}/${N}" \
+    --shard "${SLURM_ARRAY_TASK_ID}/${N}" --lean \
     --out "study-shard-${SLURM_ARRAY_TASK_ID}"
