@@ -11,7 +11,7 @@ use brittle::sweep::{Outcome, Plan, Shard, parse_energy_range, sweep};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -93,6 +93,11 @@ struct SweepArgs {
     /// (what `brittle analyze` reads; ~10–150 kB a run instead of ~2 MB).
     #[arg(long)]
     lean: bool,
+    /// Run nothing: print how many of the sweep's runs are finished in --out,
+    /// per radius, and estimate the time the rest takes (from the finished
+    /// runs' wall times; by R² for a radius with none yet). Writes nothing.
+    #[arg(long)]
+    status: bool,
 }
 
 #[derive(Args)]
@@ -457,6 +462,50 @@ fn resolve_plan(args: &SweepArgs) -> Result<Plan, Usage> {
     Ok(plan)
 }
 
+/// The `sweep --status` report.
+fn print_status(status: &[brittle::sweep::RadiusStatus], out: &Path, workers: usize) {
+    use brittle::sweep::human_duration;
+    println!("sweep folder    {}", out.display());
+    let (mut planned, mut finished, mut left) = (0, 0, Some(0.0));
+    for s in status {
+        let ran = if s.finished > 0 {
+            format!(" ({} of run time)", human_duration(s.wall_seconds))
+        } else {
+            String::new()
+        };
+        let rest = match s.seconds_left {
+            _ if s.finished == s.planned => String::new(),
+            Some(t) => format!(
+                "; {} left, ≈ {} of run time{}",
+                s.planned - s.finished,
+                human_duration(t),
+                if s.finished == 0 {
+                    " (scaled by R²)"
+                } else {
+                    ""
+                }
+            ),
+            None => format!("; {} left", s.planned - s.finished),
+        };
+        let label = format!("R = {} cm", s.radius);
+        println!(
+            "{label:<16}{} of {} runs finished{ran}{rest}",
+            s.finished, s.planned
+        );
+        planned += s.planned;
+        finished += s.finished;
+        left = left.zip(s.seconds_left).map(|(a, b)| a + b);
+    }
+    match left {
+        Some(t) if finished < planned => println!(
+            "all             {finished} of {planned}; ≈ {} of run time, ≈ {} with {workers} at once (--jobs)",
+            human_duration(t),
+            human_duration(t / workers as f64)
+        ),
+        _ => println!("all             {finished} of {planned}"),
+    }
+}
+
 fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
     let plan = match resolve_plan(&args) {
         Ok(p) => p,
@@ -475,6 +524,15 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
     if workers == 0 {
         eprintln!("error: invalid `--jobs` = 0: must be at least 1");
         std::process::exit(2);
+    }
+    if args.status {
+        plan.validate()?;
+        print_status(
+            &brittle::sweep::status(&jobs, &args.out),
+            &args.out,
+            workers,
+        );
+        return Ok(());
     }
     let bar = ProgressBar::new(jobs.len() as u64);
     bar.set_style(

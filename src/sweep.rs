@@ -505,6 +505,77 @@ impl Eta {
     }
 }
 
+/// How far a sweep folder is with the jobs of one radius.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RadiusStatus {
+    /// Disc radius (cm).
+    pub radius: f64,
+    /// Jobs of this radius in the plan (or shard).
+    pub planned: usize,
+    /// Of those, runs whose folder is finished.
+    pub finished: usize,
+    /// Sum of their `wall_seconds` (s), as measured by whatever ran them.
+    pub wall_seconds: f64,
+    /// Estimated run time of the missing runs (s, summed over runs): their
+    /// number times the mean `wall_seconds` of this radius's finished runs,
+    /// or, with none finished yet, of the finished runs of all radii per
+    /// cm² of R² scaled by R² (the polygon count). `None` with nothing
+    /// finished anywhere.
+    pub seconds_left: Option<f64>,
+}
+
+/// What `sweep_dir` holds of `jobs`, per radius (ascending). A job counts
+/// as finished when its folder exists, as for [`sweep`]; reads only.
+pub fn status(jobs: &[Job], sweep_dir: &Path) -> Vec<RadiusStatus> {
+    let mut radii: Vec<f64> = jobs.iter().map(|j| j.radius).collect();
+    radii.sort_by(f64::total_cmp);
+    radii.dedup();
+    let wall_of = |job: &Job| -> Option<f64> {
+        let dir = sweep_dir.join("runs").join(job.name());
+        if !dir.is_dir() {
+            return None;
+        }
+        let text = std::fs::read_to_string(dir.join("summary.json")).ok();
+        let summary = text.and_then(|t| serde_json::from_str::<Summary>(&t).ok());
+        Some(summary.map_or(0.0, |s| s.wall_seconds))
+    };
+    let mut out: Vec<RadiusStatus> = radii
+        .iter()
+        .map(|&radius| {
+            let walls: Vec<Option<f64>> = jobs
+                .iter()
+                .filter(|j| j.radius == radius)
+                .map(wall_of)
+                .collect();
+            let done: Vec<f64> = walls.iter().flatten().copied().collect();
+            RadiusStatus {
+                radius,
+                planned: walls.len(),
+                finished: done.len(),
+                wall_seconds: done.iter().sum(),
+                seconds_left: None,
+            }
+        })
+        .collect();
+    let (runs_r2, wall): (f64, f64) = out.iter().fold((0.0, 0.0), |(n, w), s| {
+        (
+            n + s.finished as f64 * s.radius * s.radius,
+            w + s.wall_seconds,
+        )
+    });
+    for s in &mut out {
+        let missing = (s.planned - s.finished) as f64;
+        s.seconds_left = if s.finished > 0 {
+            Some(missing * s.wall_seconds / s.finished as f64)
+        } else if runs_r2 > 0.0 {
+            Some(missing * s.radius * s.radius * wall / runs_r2)
+        } else {
+            None
+        };
+    }
+    out
+}
+
 /// A duration for people: "45 s", "12 min", "3.4 h".
 pub fn human_duration(seconds: f64) -> String {
     if seconds < 90.0 {
@@ -519,6 +590,46 @@ pub fn human_duration(seconds: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn status_counts_finished_folders_and_scales_the_rest_by_r_squared() {
+        let dir = tempfile::tempdir().unwrap();
+        let job = |radius, seed| Job {
+            radius,
+            energy: 4e7,
+            seed,
+        };
+        let jobs = [job(10.0, 1), job(10.0, 2), job(20.0, 1)];
+        let summary = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/golden/R10_E4e7_seed1/summary.json"
+        );
+        let text = std::fs::read_to_string(summary).unwrap();
+        let wall = serde_json::from_str::<Summary>(&text).unwrap().wall_seconds;
+        let before = status(&jobs, dir.path());
+        assert!(
+            before
+                .iter()
+                .all(|s| s.finished == 0 && s.seconds_left.is_none())
+        );
+        let run = dir.path().join("runs").join(jobs[0].name());
+        std::fs::create_dir_all(&run).unwrap();
+        std::fs::write(run.join("summary.json"), text).unwrap();
+        let s = status(&jobs, dir.path());
+        assert_eq!(
+            s[0],
+            RadiusStatus {
+                radius: 10.0,
+                planned: 2,
+                finished: 1,
+                wall_seconds: wall,
+                seconds_left: Some(wall),
+            }
+        );
+        // No R = 20 run yet: 4× the R = 10 run's time (R² = 400 against 100).
+        assert_eq!((s[1].planned, s[1].finished), (1, 0));
+        assert!((s[1].seconds_left.unwrap() - 4.0 * wall).abs() < 1e-9 * wall);
+    }
 
     #[test]
     fn energy_ranges() {

@@ -132,6 +132,16 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
         folder_contents(&two),
         "1 and 2 workers differ"
     );
+    // --status counts what is there and writes nothing.
+    let status = |dir: &Path| {
+        let out = sweep_cmd(dir, &["--status"]).output().unwrap();
+        assert!(out.status.success());
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    assert!(status(&one).contains("R = 4 cm        9 of 9 runs finished"));
+    let nothing = dir.path().join("nothing");
+    assert!(status(&nothing).contains("0 of 9 runs finished; 9 left\n"));
+    assert!(!nothing.exists());
     for k in 1..=3 {
         let shard = dir.path().join(format!("shard{k}"));
         let s = format!("{k}/3");
