@@ -52,6 +52,12 @@ impl Job {
     }
 }
 
+/// The relative cost of a run of radius `radius` (cm): R², its polygon
+/// count up to a constant. The time-left estimates weigh runs by it.
+pub fn cost_weight(radius: f64) -> f64 {
+    radius * radius
+}
+
 /// A sweep: what to run, and the configuration every run shares.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -484,14 +490,14 @@ impl Eta {
     /// For these jobs, none finished yet.
     pub fn new(jobs: &[Job]) -> Eta {
         Eta {
-            left: jobs.iter().map(|j| j.radius * j.radius).sum(),
+            left: jobs.iter().map(|j| cost_weight(j.radius)).sum(),
             ran: 0.0,
         }
     }
 
     /// Record a job's outcome (each job once).
     pub fn finished(&mut self, job: &Job, outcome: &Outcome) {
-        let w = job.radius * job.radius;
+        let w = cost_weight(job.radius);
         self.left -= w;
         if matches!(outcome, Outcome::Ran) {
             self.ran += w;
@@ -530,50 +536,54 @@ pub fn status(jobs: &[Job], sweep_dir: &Path) -> Vec<RadiusStatus> {
     let mut radii: Vec<f64> = jobs.iter().map(|j| j.radius).collect();
     radii.sort_by(f64::total_cmp);
     radii.dedup();
-    let wall_of = |job: &Job| -> Option<f64> {
+    // Per job: whether its folder is finished, and its wall time if its
+    // summary reads (a finished folder always has one; without it the run
+    // counts as finished but not in the time estimate).
+    let state = |job: &Job| -> (bool, Option<f64>) {
         let dir = sweep_dir.join("runs").join(job.name());
-        if !dir.is_dir() {
-            return None;
-        }
-        let text = std::fs::read_to_string(dir.join("summary.json")).ok();
-        let summary = text.and_then(|t| serde_json::from_str::<Summary>(&t).ok());
-        Some(summary.map_or(0.0, |s| s.wall_seconds))
+        let wall = std::fs::read_to_string(dir.join("summary.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<Summary>(&t).ok())
+            .map(|s| s.wall_seconds);
+        (dir.is_dir(), wall)
     };
-    let mut out: Vec<RadiusStatus> = radii
+    let per_radius: Vec<(RadiusStatus, usize)> = radii
         .iter()
         .map(|&radius| {
-            let walls: Vec<Option<f64>> = jobs
+            let states: Vec<(bool, Option<f64>)> = jobs
                 .iter()
                 .filter(|j| j.radius == radius)
-                .map(wall_of)
+                .map(state)
                 .collect();
-            let done: Vec<f64> = walls.iter().flatten().copied().collect();
-            RadiusStatus {
+            let walls: Vec<f64> = states.iter().filter_map(|s| s.1).collect();
+            let status = RadiusStatus {
                 radius,
-                planned: walls.len(),
-                finished: done.len(),
-                wall_seconds: done.iter().sum(),
+                planned: states.len(),
+                finished: states.iter().filter(|s| s.0).count(),
+                wall_seconds: walls.iter().sum(),
                 seconds_left: None,
-            }
+            };
+            (status, walls.len())
         })
         .collect();
-    let (runs_r2, wall): (f64, f64) = out.iter().fold((0.0, 0.0), |(n, w), s| {
-        (
-            n + s.finished as f64 * s.radius * s.radius,
-            w + s.wall_seconds,
-        )
+    // Wall time per unit of cost over every timed run, for radii without any.
+    let (timed_cost, timed_wall) = per_radius.iter().fold((0.0, 0.0), |(c, w), (s, n)| {
+        (c + *n as f64 * cost_weight(s.radius), w + s.wall_seconds)
     });
-    for s in &mut out {
-        let missing = (s.planned - s.finished) as f64;
-        s.seconds_left = if s.finished > 0 {
-            Some(missing * s.wall_seconds / s.finished as f64)
-        } else if runs_r2 > 0.0 {
-            Some(missing * s.radius * s.radius * wall / runs_r2)
-        } else {
-            None
-        };
-    }
-    out
+    per_radius
+        .into_iter()
+        .map(|(mut s, timed)| {
+            let missing = (s.planned - s.finished) as f64;
+            s.seconds_left = if timed > 0 {
+                Some(missing * s.wall_seconds / timed as f64)
+            } else if timed_cost > 0.0 {
+                Some(missing * cost_weight(s.radius) * timed_wall / timed_cost)
+            } else {
+                None
+            };
+            s
+        })
+        .collect()
 }
 
 /// A duration for people: "45 s", "12 min", "3.4 h".
@@ -629,6 +639,13 @@ mod tests {
         // No R = 20 run yet: 4× the R = 10 run's time (R² = 400 against 100).
         assert_eq!((s[1].planned, s[1].finished), (1, 0));
         assert!((s[1].seconds_left.unwrap() - 4.0 * wall).abs() < 1e-9 * wall);
+        // A finished folder whose summary does not read counts as finished,
+        // and not as a run of zero seconds.
+        std::fs::create_dir_all(dir.path().join("runs").join(jobs[2].name())).unwrap();
+        let s = status(&jobs, dir.path());
+        assert_eq!((s[1].finished, s[1].wall_seconds), (1, 0.0));
+        assert_eq!(s[1].seconds_left, Some(0.0));
+        assert_eq!(s[0].seconds_left, Some(wall));
     }
 
     #[test]

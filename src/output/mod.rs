@@ -390,7 +390,8 @@ pub fn write_snapshot_images(
 }
 
 /// Write every file of the run folder into `dir` (which must exist), with
-/// the snapshots `states` taken during the run.
+/// the snapshots `states` taken during the run; with `opts.lean` only
+/// [`LEAN_FILES`], which come first.
 pub fn write_run(
     dir: &Path,
     sim: &Simulation,
