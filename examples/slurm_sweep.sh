@@ -8,6 +8,8 @@
 #
 #   mkdir -p study/runs && mv study-shard-*/runs/* study/runs/
 #   cp study-shard-1/plan.toml study/   # every shard writes the whole plan
+#   cat study-shard-*/fingerprint.toml | sort -u   # one arithmetic: one build
+#   cp study-shard-1/fingerprint.toml study/
 #   brittle analyze study        # rebuilds runs.csv from the run folders
 #
 # --lean keeps only what the analysis reads (~50 kB a run instead of ~2 MB);

@@ -26,6 +26,7 @@ pub mod bodies;
 pub mod config;
 pub mod contact;
 pub mod cracks;
+pub mod fingerprint;
 pub mod fragments;
 pub mod geometry;
 pub mod impact;

@@ -98,6 +98,12 @@ struct SweepArgs {
     /// runs' wall times; by R² for a radius with none yet). Writes nothing.
     #[arg(long)]
     status: bool,
+    /// Add runs to a sweep folder even though this build's arithmetic
+    /// differs from that of the runs already there (DIR/fingerprint.toml
+    /// records both). Without it such a sweep is refused (exit 2): its runs
+    /// would not be comparable bit for bit with the folder's.
+    #[arg(long)]
+    allow_mixed_builds: bool,
 }
 
 #[derive(Args)]
@@ -506,6 +512,24 @@ fn print_status(status: &[brittle::sweep::RadiusStatus], out: &Path, workers: us
     }
 }
 
+/// The `sweep --status` line on the folder's arithmetic.
+fn print_fingerprint(check: &brittle::sweep::FingerprintCheck) {
+    use brittle::sweep::FingerprintCheck::*;
+    match check {
+        Same(mine) => {
+            println!("arithmetic      {mine}: this build's, the same as the folder's runs")
+        }
+        Differs(mine, rec) => println!(
+            "arithmetic      this build's {mine} DIFFERS from the folder's {} (brittle {}): \
+             a sweep here is refused without --allow-mixed-builds",
+            rec.arithmetic, rec.version
+        ),
+        Unrecorded(mine) => {
+            println!("arithmetic      {mine} (this build's); the folder records none yet")
+        }
+    }
+}
+
 fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
     let plan = match resolve_plan(&args) {
         Ok(p) => p,
@@ -532,6 +556,7 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
             &args.out,
             workers,
         );
+        print_fingerprint(&brittle::sweep::fingerprint_check(&plan, &args.out)?);
         return Ok(());
     }
     let bar = ProgressBar::new(jobs.len() as u64);
@@ -573,7 +598,15 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
         lean: args.lean,
         ..RunOptions::default()
     };
-    let outcomes = sweep(&plan, &jobs, &args.out, workers, &run_opts, &report)?;
+    let outcomes = sweep(
+        &plan,
+        &jobs,
+        &args.out,
+        workers,
+        &run_opts,
+        args.allow_mixed_builds,
+        &report,
+    )?;
     bar.finish_and_clear();
     let failed: Vec<_> = jobs
         .iter()

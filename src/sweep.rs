@@ -15,8 +15,13 @@
 //!   of seed 2, …; see [`execution_order`]), so a sweep stopped part-way has
 //!   every energy at its first seeds: its analysis is a smaller study, not a
 //!   truncated energy axis.
+//! * `DIR/fingerprint.toml` records the arithmetic fingerprint
+//!   ([`crate::fingerprint`]) of the build that made the runs. A build whose
+//!   fingerprint differs is refused before it adds a run (exit 2), unless the
+//!   mix is allowed on purpose; see [`check_fingerprint`].
 
 use crate::config::{Config, ConfigError};
+use crate::fingerprint;
 use crate::output::{RunOptions, Summary, write_atomic};
 use crate::run::{RunError, run};
 use serde::{Deserialize, Serialize};
@@ -388,6 +393,140 @@ fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Result<(), Run
     Ok(())
 }
 
+/// The file of a sweep folder that names the arithmetic of its runs.
+pub const FINGERPRINT_FILE: &str = "fingerprint.toml";
+
+/// `DIR/fingerprint.toml`: the arithmetic fingerprint of the build that
+/// started the sweep, and of any other build allowed to add runs to it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FolderFingerprint {
+    /// [`fingerprint::arithmetic`] of the sweep's base configuration, computed
+    /// by the build that made the first runs (16 hex digits).
+    pub arithmetic: String,
+    /// That build's version (for people; the fingerprint is what is compared).
+    pub version: String,
+    /// Fingerprints of other builds that added runs with `--allow-mixed-builds`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub mixed: Vec<String>,
+}
+
+/// How this build's arithmetic compares with a sweep folder's.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FingerprintCheck {
+    /// The folder records this build's fingerprint.
+    Same(String),
+    /// The folder records another one (this build's, the folder's record).
+    Differs(String, FolderFingerprint),
+    /// No record yet (a new folder, or one from a build before the record).
+    Unrecorded(String),
+}
+
+fn read_fingerprint(sweep_dir: &Path) -> Result<Option<FolderFingerprint>, RunError> {
+    let path = sweep_dir.join(FINGERPRINT_FILE);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(source) => return Err(RunError::Io { path, source }),
+    };
+    toml::from_str(&text).map(Some).map_err(|e| {
+        RunError::Usage(ConfigError {
+            key: FINGERPRINT_FILE.into(),
+            value: path.display().to_string(),
+            allowed: format!(
+                "a file with arithmetic = \"<16 hex digits>\" and version = \"...\" ({e}); \
+                 remove it to record this build's"
+            ),
+        })
+    })
+}
+
+/// Compare this build's arithmetic for `plan` with the record in `sweep_dir`.
+/// Runs the reference impact (~0.2 s); writes nothing.
+pub fn fingerprint_check(plan: &Plan, sweep_dir: &Path) -> Result<FingerprintCheck, RunError> {
+    let mine = fingerprint::arithmetic(&plan.config)?;
+    Ok(match read_fingerprint(sweep_dir)? {
+        None => FingerprintCheck::Unrecorded(mine),
+        Some(rec) if rec.arithmetic == mine || rec.mixed.contains(&mine) => {
+            FingerprintCheck::Same(mine)
+        }
+        Some(rec) => FingerprintCheck::Differs(mine, rec),
+    })
+}
+
+/// Whether `runs` holds any finished run folder.
+fn has_finished_runs(runs: &Path) -> bool {
+    std::fs::read_dir(runs).is_ok_and(|entries| {
+        entries
+            .flatten()
+            .any(|e| !e.file_name().to_string_lossy().starts_with('.') && e.path().is_dir())
+    })
+}
+
+/// Make sure the runs this build adds to `sweep_dir` compute like those
+/// already there, and record its fingerprint.
+///
+/// * No record: this build's is written. If finished runs are already there
+///   (a folder from a build before the record), they cannot be checked; a
+///   note on stderr says so.
+/// * The same: nothing to do.
+/// * Another, and finished runs are there: refused (exit 2, key `--out`) —
+///   unless `allow_mixed`, which adds this build's fingerprint to `mixed`
+///   so the record shows that the folder holds two arithmetics. Without
+///   finished runs the record is simply replaced.
+pub fn check_fingerprint(plan: &Plan, sweep_dir: &Path, allow_mixed: bool) -> Result<(), RunError> {
+    let path = sweep_dir.join(FINGERPRINT_FILE);
+    let finished = has_finished_runs(&sweep_dir.join("runs"));
+    let record = match fingerprint_check(plan, sweep_dir)? {
+        FingerprintCheck::Same(_) => return Ok(()),
+        FingerprintCheck::Unrecorded(mine) => {
+            if finished {
+                eprintln!(
+                    "note: {} had no {FINGERPRINT_FILE}; recording this build's arithmetic \
+                     ({mine}); the runs already there were not checked against it",
+                    sweep_dir.display()
+                );
+            }
+            FolderFingerprint {
+                arithmetic: mine,
+                version: crate::VERSION.into(),
+                mixed: Vec::new(),
+            }
+        }
+        FingerprintCheck::Differs(mine, mut rec) => {
+            if !finished {
+                FolderFingerprint {
+                    arithmetic: mine,
+                    version: crate::VERSION.into(),
+                    mixed: Vec::new(),
+                }
+            } else if allow_mixed {
+                eprintln!(
+                    "warning: this build's arithmetic ({mine}) differs from that of the runs \
+                     in {} ({}); adding runs anyway (--allow-mixed-builds), recorded in {FINGERPRINT_FILE}",
+                    sweep_dir.display(),
+                    rec.arithmetic
+                );
+                rec.mixed.push(mine);
+                rec
+            } else {
+                return Err(RunError::Usage(ConfigError {
+                    key: "--out".into(),
+                    value: sweep_dir.display().to_string(),
+                    allowed: format!(
+                        "a sweep folder whose runs this build would repeat bit for bit: its \
+                         runs were made by a build with arithmetic fingerprint {} (brittle {}), \
+                         this build's is {mine}, so its runs would not be comparable with them \
+                         (use a new --out, the build that made them, or --allow-mixed-builds)",
+                        rec.arithmetic, rec.version
+                    ),
+                }));
+            }
+        }
+    };
+    let text = toml::to_string(&record).expect("a fingerprint record serialises");
+    write_atomic(&path, text.as_bytes()).map_err(|source| RunError::Io { path, source })
+}
+
 /// The order in which [`sweep`] starts `jobs` (indices into it): by radius,
 /// then seed, then energy. Any prefix of it holds whole seeds' energy scans.
 /// Results do not depend on it; only what a stopped sweep has finished does.
@@ -405,14 +544,16 @@ pub fn execution_order(jobs: &[Job]) -> Vec<usize> {
 
 /// Run the `jobs` of `plan` into `sweep_dir` with `workers` runs at once,
 /// each with `run_opts` (its threads; `lean` folders or full ones);
-/// `report(job, outcome, done, total)` is called as each finishes. Returns the
-/// outcomes in job order.
+/// `report(job, outcome, done, total)` is called as each finishes. A build
+/// whose arithmetic differs from the folder's runs is refused unless
+/// `allow_mixed` ([`check_fingerprint`]). Returns the outcomes in job order.
 pub fn sweep(
     plan: &Plan,
     jobs: &[Job],
     sweep_dir: &Path,
     workers: usize,
     run_opts: &RunOptions,
+    allow_mixed: bool,
     report: &(dyn Fn(&Job, &Outcome, usize, usize) + Sync),
 ) -> Result<Vec<Outcome>, RunError> {
     plan.validate()?;
@@ -430,6 +571,7 @@ pub fn sweep(
     })?;
     clean_temporaries(&runs).map_err(io(&runs))?;
     refuse_foreign_runs(plan, jobs, &runs)?;
+    check_fingerprint(plan, sweep_dir, allow_mixed)?;
     // The plan of the latest command: a sweep extended with more energies or
     // seeds records the extended plan (runs.csv lists every finished run).
     let plan_path = sweep_dir.join("plan.toml");

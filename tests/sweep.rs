@@ -308,3 +308,59 @@ fn a_sweep_refuses_runs_made_with_another_configuration() {
         String::from_utf8_lossy(&again.stderr)
     );
 }
+
+#[test]
+fn a_sweep_refuses_to_mix_in_runs_of_other_arithmetic() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    let ok = |o: std::process::Output| {
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    ok(sweep_cmd(&out, &[]).output().unwrap());
+    let record_path = out.join("fingerprint.toml");
+    let record = std::fs::read_to_string(&record_path).unwrap();
+    let mine = record
+        .lines()
+        .find_map(|l| l.strip_prefix("arithmetic = \""))
+        .and_then(|l| l.strip_suffix('"'))
+        .unwrap()
+        .to_string();
+    assert_eq!(mine.len(), 16, "{record}");
+    let status = ok(sweep_cmd(&out, &["--status"]).output().unwrap());
+    assert!(
+        status.contains(&mine) && status.contains("the same"),
+        "{status}"
+    );
+
+    // A folder whose runs another build made, two of them still to do:
+    // refused before any run.
+    let other = record.replace(&mine, "0123456789abcdef");
+    std::fs::write(&record_path, &other).unwrap();
+    for run in ["R4_E5e6_seed2", "R4_E2e7_seed3"] {
+        std::fs::remove_dir_all(out.join("runs").join(run)).unwrap();
+    }
+    let before = runs_csv(&out);
+    let refused = sweep_cmd(&out, &[]).output().unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        err.contains("--out") && err.contains(&mine) && err.contains("0123456789abcdef"),
+        "{err}"
+    );
+    assert_eq!(runs_csv(&out), before);
+    assert_eq!(std::fs::read_dir(out.join("runs")).unwrap().count(), 7);
+    let status = ok(sweep_cmd(&out, &["--status"]).output().unwrap());
+    assert!(status.contains("DIFFERS"), "{status}");
+
+    // Allowed on purpose: the runs are added and the record names both builds.
+    ok(sweep_cmd(&out, &["--allow-mixed-builds"]).output().unwrap());
+    assert_eq!(std::fs::read_dir(out.join("runs")).unwrap().count(), 9);
+    let mixed = std::fs::read_to_string(&record_path).unwrap();
+    assert!(
+        mixed.contains("arithmetic = \"0123456789abcdef\"") && mixed.contains(&mine),
+        "{mixed}"
+    );
+    // And from then on this build is one of the folder's.
+    ok(sweep_cmd(&out, &[]).output().unwrap());
+}
