@@ -24,9 +24,12 @@ polys=$(python3 -c "import json;print(json.load(open('$tmp/run/summary.json'))['
 callgrind_annotate --inclusive=yes "$tmp/cg.out" 2>/dev/null | python3 -c '
 import re, sys
 steps, polys = int(sys.argv[1]), int(sys.argv[2])
-parts = ["Simulation::stages", "Simulation::contact_forces", "geometry::overlap_with",
-         "Simulation::beam_forces", "Simulation::gather_forces", "Simulation::update_world",
-         "Gear::predict", "Gear::correct", "Simulation::break_beams"]
+# Stage names of this build and of builds before the domain decomposition
+# (seventh session), so that old binaries can be counted too.
+parts = ["Simulation::stages", "contact_forces", "geometry::overlap_with",
+         "beam_forces", "gather_forces", "update_world",
+         "predict_dofs", "Gear::predict", "correct_dofs", "Gear::correct",
+         "Simulation::break_beams"]
 best = {}
 for line in sys.stdin:
     m = re.match(r"\s*([\d,]+) \(.*?\)\s+(\S+)", line)

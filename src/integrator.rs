@@ -93,46 +93,79 @@ impl Gear {
     /// Predictor: Taylor series of every derivative to 5th order.
     #[inline(never)]
     pub fn predict(&mut self) {
-        let dt = self.dt;
-        // Powers by explicit products, not `powi` (whose precision Rust leaves
-        // unspecified): the same bits on every platform.
-        let dt2 = dt * dt;
-        let dt4 = dt2 * dt2;
-        let (c2, c3, c4, c5) = (dt2 / 2.0, dt * dt2 / 6.0, dt4 / 24.0, dt * dt4 / 120.0);
-        let [r0, r1, r2, r3, r4, r5] = &mut self.r;
-        for d in 0..r0.len() {
-            let (a1, a2, a3, a4, a5) = (r1[d], r2[d], r3[d], r4[d], r5[d]);
-            r0[d] += dt * a1 + c2 * a2 + c3 * a3 + c4 * a4 + c5 * a5;
-            r1[d] = a1 + dt * a2 + c2 * a3 + c3 * a4 + c4 * a5;
-            r2[d] = a2 + dt * a3 + c2 * a4 + c3 * a5;
-            r3[d] = a3 + dt * a4 + c2 * a5;
-            r4[d] = a4 + dt * a5;
-        }
+        predict_dofs(self.dt, &mut self.r.each_mut().map(|v| v.as_mut_slice()));
     }
 
     /// Corrector with the forces (dyne) and torques (dyne cm) evaluated at the
-    /// predicted state: Δa = F/m − r2p, r_k += c_k (Δt²/2) k!/Δt^k Δa; then
-    /// r2…r5 below [`DERIVATIVE_FLOOR`] are set to 0.
+    /// predicted state (see [`correct_dofs`]).
     #[inline(never)]
     pub fn correct(&mut self, force: &[f64]) {
-        let dt = self.dt;
-        let c = self.c;
-        let k0 = c[0] * dt * dt / 2.0;
-        let k1 = c[1] * dt / 2.0;
-        let k2 = c[2];
-        let k3 = c[3] * 3.0 / dt;
-        let k4 = c[4] * 12.0 / (dt * dt);
-        let k5 = c[5] * 60.0 / (dt * dt * dt);
-        let [r0, r1, r2, r3, r4, r5] = &mut self.r;
-        for d in 0..r0.len() {
-            let da = force[d] * self.inv_mass[d] - r2[d];
-            r0[d] += k0 * da;
-            r1[d] += k1 * da;
-            r2[d] = floor_tiny(r2[d] + k2 * da);
-            r3[d] = floor_tiny(r3[d] + k3 * da);
-            r4[d] = floor_tiny(r4[d] + k4 * da);
-            r5[d] = floor_tiny(r5[d] + k5 * da);
-        }
+        let mut r = self.r.each_mut().map(|v| v.as_mut_slice());
+        correct_dofs(self.dt, &self.c, &mut r, &self.inv_mass, force);
+    }
+}
+
+/// The derivatives 0..=5 of a range of degrees of freedom (one slice each,
+/// all of the same length): what one thread predicts and corrects.
+pub type Derivatives<'a> = [&'a mut [f64]; 6];
+
+/// Split `r` at DOF `at`: the first `at` of each derivative, and the rest.
+pub fn split_derivatives(r: Derivatives<'_>, at: usize) -> (Derivatives<'_>, Derivatives<'_>) {
+    let [a, b, c, d, e, f] = r.map(|s| s.split_at_mut(at));
+    (
+        [a.0, b.0, c.0, d.0, e.0, f.0],
+        [a.1, b.1, c.1, d.1, e.1, f.1],
+    )
+}
+
+/// Predictor on the DOFs of `r`: Taylor series of every derivative to 5th
+/// order over Δt = `dt` (s). Each DOF on its own, so any split of the DOFs
+/// gives the same bits.
+#[inline(never)] // a stage of the step: keep it visible in profiles
+pub fn predict_dofs(dt: f64, r: &mut Derivatives<'_>) {
+    // Powers by explicit products, not `powi` (whose precision Rust leaves
+    // unspecified): the same bits on every platform.
+    let dt2 = dt * dt;
+    let dt4 = dt2 * dt2;
+    let (c2, c3, c4, c5) = (dt2 / 2.0, dt * dt2 / 6.0, dt4 / 24.0, dt * dt4 / 120.0);
+    let [r0, r1, r2, r3, r4, r5] = r;
+    for d in 0..r0.len() {
+        let (a1, a2, a3, a4, a5) = (r1[d], r2[d], r3[d], r4[d], r5[d]);
+        r0[d] += dt * a1 + c2 * a2 + c3 * a3 + c4 * a4 + c5 * a5;
+        r1[d] = a1 + dt * a2 + c2 * a3 + c3 * a4 + c4 * a5;
+        r2[d] = a2 + dt * a3 + c2 * a4 + c3 * a5;
+        r3[d] = a3 + dt * a4 + c2 * a5;
+        r4[d] = a4 + dt * a5;
+    }
+}
+
+/// Corrector on the DOFs of `r`, with coefficients `c` and the forces
+/// (dyne) and torques (dyne cm) `force` at the predicted state, `inv_mass`
+/// 1/m or 1/J of each DOF: Δa = F/m − r2p, r_k += c_k (Δt²/2) k!/Δt^k Δa;
+/// then r2…r5 below [`DERIVATIVE_FLOOR`] are set to 0. Each DOF on its own.
+#[inline(never)] // a stage of the step: keep it visible in profiles
+pub fn correct_dofs(
+    dt: f64,
+    c: &[f64; 6],
+    r: &mut Derivatives<'_>,
+    inv_mass: &[f64],
+    force: &[f64],
+) {
+    let k0 = c[0] * dt * dt / 2.0;
+    let k1 = c[1] * dt / 2.0;
+    let k2 = c[2];
+    let k3 = c[3] * 3.0 / dt;
+    let k4 = c[4] * 12.0 / (dt * dt);
+    let k5 = c[5] * 60.0 / (dt * dt * dt);
+    let [r0, r1, r2, r3, r4, r5] = r;
+    for d in 0..r0.len() {
+        let da = force[d] * inv_mass[d] - r2[d];
+        r0[d] += k0 * da;
+        r1[d] += k1 * da;
+        r2[d] = floor_tiny(r2[d] + k2 * da);
+        r3[d] = floor_tiny(r3[d] + k3 * da);
+        r4[d] = floor_tiny(r4[d] + k4 * da);
+        r5[d] = floor_tiny(r5[d] + k5 * da);
     }
 }
 

@@ -1,20 +1,25 @@
 //! The simulation state and the time step, read top to bottom as its stages:
 //! predict → world vertices → neighbours (rebuilt past the skin) → beam forces →
-//! contact forces → correct → breaking → energy ledger.
+//! contact forces → correct → breaking → energy ledger. With several threads
+//! each runs these stages on its own range of polygons ([`domain`]).
 
 use crate::beam::{Beams, BreakMode, breaks, rule_terms};
 use crate::bodies::Bodies;
 use crate::config::{BondedContact, Config, ConfigError, ProjectileBeams};
 use crate::contact::{Body, ContactLaw, ContactPower, MIN_AREA_FRACTION, TOUCH_FRACTION};
 use crate::fragments::{Fragment, find_fragments};
-use crate::geometry::{NO_HINT, OverlapScratch, cross, to_world};
+use crate::geometry::{NO_HINT, cross, to_world};
 use crate::impact::{initial_velocities, projectile_polygons};
-use crate::integrator::{GEAR_VELOCITY_DEPENDENT, Gear};
+use crate::integrator::{
+    Derivatives, GEAR_VELOCITY_DEPENDENT, Gear, correct_dofs, predict_dofs, split_derivatives,
+};
 use crate::lattice::Lattice;
 use crate::neighbors::NeighborList;
+use domain::{Adjacency, Domain, balanced_bounds, for_each_work};
 use glam::DVec2;
-use rayon::prelude::*;
 use std::sync::Arc;
+
+mod domain;
 
 /// Screening threshold of the breaking test. The rule value
 /// (ε/ε_max)² + max|θ|/θ_max is computed at the predicted state in the force
@@ -145,18 +150,22 @@ pub struct Simulation {
     threads: usize,
     /// Their pool; unused with one thread, which runs the step on the caller.
     pool: Arc<rayon::ThreadPool>,
-    /// Per-beam results of the force pass: each beam writes only its slot.
-    beam_slots: Vec<BeamSlot>,
-    /// Per-pair results of the contact pass, in neighbour-list order.
-    pair_slots: Vec<PairSlot>,
+    /// One domain per thread: its polygons, the beams and pairs that touch
+    /// them, their slots and forces (see [`domain`]).
+    domains: Vec<Domain>,
     /// For each polygon, its beams (static).
     beam_adj: Adjacency,
     /// Beams whose rule value at the predicted state exceeds [`SCREEN`]: the
-    /// only ones tested at the corrected state.
+    /// only ones tested at the corrected state, ascending.
     near_breaking: Vec<u32>,
+    /// World vertices at the predicted state (cm), polygon by polygon.
     world: Vec<DVec2>,
+    /// Centres at the predicted state (cm).
     pos: Vec<DVec2>,
-    force: Vec<f64>,
+    /// Angles at the predicted state (rad).
+    pred_phi: Vec<f64>,
+    /// r1 at the predicted state: v_x, v_y (cm/s), ω (rad/s) per polygon.
+    pred_rate: Vec<f64>,
 }
 
 impl Simulation {
@@ -217,13 +226,13 @@ impl Simulation {
             lattice,
             threads: 1,
             pool: Arc::new(pool(1)),
-            beam_slots: vec![BeamSlot::default(); beams_len],
-            pair_slots: Vec::new(),
-            beam_adj: Adjacency::build(n, (0..beams_len).map(|b| (beam_i[b], beam_j[b]))),
+            domains: Vec::new(),
+            beam_adj: Adjacency::build(0, n, (0..beams_len).map(|b| (beam_i[b], beam_j[b]))),
             near_breaking: Vec::new(),
             world: bodies.verts.clone(),
             pos: bodies.x0.clone(),
-            force: vec![0.0; 3 * n],
+            pred_phi: vec![0.0; n],
+            pred_rate: vec![0.0; 3 * n],
             bodies,
             beams,
             gear,
@@ -239,6 +248,7 @@ impl Simulation {
             law,
             pair_bonded: Vec::new(),
         };
+        sim.domains = sim.new_domains(&[0, n]);
         sim.initial_energy = sim.energy_balance().kinetic;
         Ok(sim)
     }
@@ -254,6 +264,14 @@ impl Simulation {
     pub fn set_threads(&mut self, threads: usize) {
         self.threads = threads.max(1);
         self.pool = Arc::new(pool(self.threads));
+        let n = self.bodies.len();
+        let bounds = balanced_bounds(&vec![1.0; n], self.threads);
+        self.domains = self.new_domains(&bounds);
+        // Balanced by work at the next neighbour-list build (the first step's,
+        // if there was none yet).
+        if !self.neighbors.pairs.is_empty() {
+            self.share_pairs();
+        }
     }
 
     /// Run `f` with the step's thread pool entered once: a loop of steps
@@ -278,15 +296,13 @@ impl Simulation {
 
     /// The stages of one step, in order.
     fn stages(&mut self) {
-        self.gear.predict();
-        self.update_world();
+        self.predict_world();
         if self.neighbors.update(&self.pos, &self.bodies.radius_bound) {
             self.mark_bonded_pairs();
+            self.share_pairs();
         }
-        self.beam_forces();
-        let power = self.contact_forces();
-        self.gather_forces();
-        self.gear.correct(&self.force);
+        self.forces_and_correct();
+        let power = self.contact_power();
         self.time = (self.steps + 1) as f64 * self.cfg.time_step;
         self.steps += 1;
         if self.cfg.breaking {
@@ -302,188 +318,138 @@ impl Simulation {
         (DVec2::new(r[3 * k], r[3 * k + 1]), r[3 * k + 2])
     }
 
-    /// World vertices and centres from the (predicted) state.
-    #[inline(never)] // a stage of the step: keep it visible in profiles
-    fn update_world(&mut self) {
-        let (r, b) = (&self.gear.r[0], &self.bodies);
-        // Slices and zips rather than indices: no bounds check per vertex.
-        let ends = b.start.windows(2);
-        for ((pos, q), se) in self.pos.iter_mut().zip(r.chunks_exact(3)).zip(ends) {
-            let x = DVec2::new(q[0], q[1]);
-            // libm, not the platform's sin/cos: the same bits on every machine.
-            let (s, c) = libm::sincos(q[2]);
-            *pos = x;
-            let (lo, hi) = (se[0], se[1]);
-            for (w, v) in self.world[lo..hi].iter_mut().zip(&b.verts[lo..hi]) {
-                *w = to_world(*v, c, s, x);
-            }
-        }
-    }
-
-    /// Beam forces and moments at the predicted state, one slot per beam.
-    #[inline(never)] // a stage of the step: keep it visible in profiles
-    fn beam_forces(&mut self) {
-        let (r, pos, beams, cfg) = (&self.gear.r[0], &self.pos, &self.beams, &self.cfg);
-        let parallel = self.threads > 1;
-        for_chunks(
-            &mut self.beam_slots,
-            CHUNK,
-            parallel,
-            || (),
-            |_, c, slots| {
-                for (n, slot) in slots.iter_mut().enumerate() {
-                    let b = c * CHUNK + n;
-                    if !beams.intact[b] {
-                        *slot = BeamSlot::default();
-                        continue;
-                    }
-                    let (i, j) = (beams.i[b] as usize, beams.j[b] as usize);
-                    let k = beams.kinematics(b, pos[i], pos[j], r[3 * i + 2], r[3 * j + 2]);
-                    let resp = beams.response(b, &k);
-                    let (stretch, bend) = rule_terms(&k, cfg);
-                    *slot = BeamSlot {
-                        force_i: k.axis * resp.axial - k.axis.perp() * resp.shear,
-                        moments: [resp.moment_i, resp.moment_j],
-                        near_breaking: stretch + bend > SCREEN,
-                    };
+    /// First parallel region: every domain predicts its polygons and places
+    /// them (world vertices, centres, and copies of the predicted angles and
+    /// rates that the force pass reads while the corrector changes the state).
+    fn predict_world(&mut self) {
+        let (dt, b) = (self.gear.dt, &self.bodies);
+        let mut rest = (
+            self.gear.r.each_mut().map(|v| v.as_mut_slice()),
+            &mut self.pos[..],
+            &mut self.world[..],
+            &mut self.pred_phi[..],
+            &mut self.pred_rate[..],
+        );
+        let work = self.domains.iter().map(|d| {
+            let n = d.hi - d.lo;
+            let nv = b.start[d.hi] - b.start[d.lo];
+            let (r, r_rest) = split_derivatives(std::mem::take(&mut rest.0), 3 * n);
+            let (pos, pos_rest) = std::mem::take(&mut rest.1).split_at_mut(n);
+            let (world, world_rest) = std::mem::take(&mut rest.2).split_at_mut(nv);
+            let (phi, phi_rest) = std::mem::take(&mut rest.3).split_at_mut(n);
+            let (rate, rate_rest) = std::mem::take(&mut rest.4).split_at_mut(3 * n);
+            rest = (r_rest, pos_rest, world_rest, phi_rest, rate_rest);
+            (d.lo, r, pos, world, phi, rate)
+        });
+        for_each_work(
+            self.domains.len() > 1,
+            work,
+            |(lo, mut r, pos, world, phi, rate)| {
+                predict_dofs(dt, &mut r);
+                update_world(b, lo, &r, pos, world);
+                rate.copy_from_slice(r[1]);
+                for (phi, q) in phi.iter_mut().zip(r[0].chunks_exact(3)) {
+                    *phi = q[2];
                 }
             },
         );
+    }
+
+    /// Second parallel region: every domain computes the beams and pairs
+    /// that touch it at the predicted state, sums its polygons' forces and
+    /// corrects them.
+    fn forces_and_correct(&mut self) {
+        let inputs = ForceInputs {
+            cfg: &self.cfg,
+            law: &self.law,
+            bodies: &self.bodies,
+            beams: &self.beams,
+            pos: &self.pos,
+            phi: &self.pred_phi,
+            rate: &self.pred_rate,
+            world: &self.world,
+            pairs: &self.neighbors.pairs,
+            pair_bonded: &self.pair_bonded,
+        };
+        let (dt, c, inv_mass) = (self.gear.dt, &self.gear.c, &self.gear.inv_mass[..]);
+        let mut rest = self.gear.r.each_mut().map(|v| v.as_mut_slice());
+        let parallel = self.domains.len() > 1;
+        let work = self.domains.iter_mut().map(|d| {
+            let (r, r_rest) = split_derivatives(std::mem::take(&mut rest), 3 * (d.hi - d.lo));
+            rest = r_rest;
+            (d, r)
+        });
+        for_each_work(parallel, work, |(d, mut r)| {
+            inputs.beam_forces(d);
+            inputs.contact_forces(d);
+            inputs.gather_forces(d);
+            correct_dofs(dt, c, &mut r, &inv_mass[3 * d.lo..3 * d.hi], &d.force);
+        });
         self.near_breaking.clear();
-        for (b, slot) in self.beam_slots.iter().enumerate() {
-            if slot.near_breaking {
-                self.near_breaking.push(b as u32);
-            }
+        for d in &self.domains {
+            self.near_breaking.extend_from_slice(&d.near_breaking);
+        }
+        if parallel {
+            // Each domain's list is ascending; the break test takes them in id order.
+            self.near_breaking.sort_unstable();
         }
     }
 
-    /// Contact forces of all candidate pairs, one slot per pair. Returns the
-    /// summed power of the contact forces on their pairs, summed in pair order.
-    #[inline(never)] // a stage of the step: keep it visible in profiles
-    fn contact_forces(&mut self) -> ContactPower {
-        let (r1, b, world, pos, law) = (
-            &self.gear.r[1],
-            &self.bodies,
-            &self.world,
-            &self.pos,
-            &self.law,
-        );
-        let (pairs, pair_bonded) = (&self.neighbors.pairs, &self.pair_bonded);
-        let no_bonded_friction = self.cfg.bonded_contact == BondedContact::NoFriction;
-        self.pair_slots.resize(pairs.len(), PairSlot::default());
-        let parallel = self.threads > 1;
-        for_chunks(
-            &mut self.pair_slots,
-            CHUNK,
-            parallel,
-            OverlapScratch::default,
-            |scratch, c, slots| {
-                for (n, slot) in slots.iter_mut().enumerate() {
-                    let (i, j) = pairs[c * CHUNK + n];
-                    let (i, j) = (i as usize, j as usize);
-                    // The slot keeps its separating-edge hint. Only slots in
-                    // contact are read (gather, power): clearing the flag is
-                    // enough.
-                    slot.in_contact = false;
-                    let mut hint = slot.hint;
-                    let reach = b.radius_bound[i] + b.radius_bound[j];
-                    if pos[i].distance_squared(pos[j]) >= reach * reach {
-                        continue;
-                    }
-                    let verts = |k: usize| &world[b.start[k]..b.start[k + 1]];
-                    let (vi, vj) = (verts(i), verts(j));
-                    let ov = law.overlap(scratch, vi, vj, &mut hint);
-                    slot.hint = hint;
-                    let Some(ov) = ov else {
-                        continue;
-                    };
-                    let body = |k: usize, verts| {
-                        let q = &r1[3 * k..3 * k + 3];
-                        Body {
-                            verts,
-                            x: pos[k],
-                            v: DVec2::new(q[0], q[1]),
-                            omega: q[2],
-                            mass: b.mass[k],
-                            radius_eq: b.radius_eq[k],
-                        }
-                    };
-                    let friction = !(no_bonded_friction && pair_bonded[c * CHUNK + n]);
-                    if let Some(f) = law.force_of(ov, &body(i, vi), &body(j, vj), friction) {
-                        *slot = PairSlot {
-                            force_on_j: f.force_on_j,
-                            torques: [f.torque_i, f.torque_j],
-                            power: f.power,
-                            hint,
-                            in_contact: true,
-                        };
-                    }
-                }
-            },
-        );
-        // In pair order; the slots without contact would add ±0, no change.
+    /// The summed power of the contact forces on their pairs, in pair order
+    /// (each pair from the domain that owns it: the owned pairs of the
+    /// domains, in domain order, are the list in order).
+    fn contact_power(&self) -> ContactPower {
+        // The slots without contact would add ±0, no change.
         let mut power = ContactPower::default();
-        for slot in self.pair_slots.iter().filter(|s| s.in_contact) {
-            power += slot.power;
+        for d in &self.domains {
+            for slot in d.pair_slots[d.owned_from..].iter().filter(|s| s.in_contact) {
+                power += slot.power;
+            }
         }
         power
     }
 
-    /// Sum every polygon's beam slots (by beam id), then its pair slots (by
-    /// list position) into `force`, in that fixed order.
-    ///
-    /// The beams are gathered per polygon. The pairs are added by one pass
-    /// over the pairs in list order, skipping those without contact: each
-    /// polygon still receives its pairs in ascending position, after its
-    /// beams, so the sums are those a per-polygon gather of every pair
-    /// slot would give. Skipping is exact: a pair without contact exerts ±0,
-    /// and a running sum that starts at +0 is never −0 (x + ±0 = x for
-    /// x ≠ −0). So such slots are only flagged (`in_contact`), not cleared.
-    /// A fifth or fewer of the listed pairs touch (1 in 8 early in the paper
-    /// run), so this reads that share of the pair slots.
-    #[inline(never)] // a stage of the step: keep it visible in profiles
-    fn gather_forces(&mut self) {
-        let (beam_adj, bs) = (&self.beam_adj, &self.beam_slots);
-        let parallel = self.threads > 1;
-        for_chunks(
-            &mut self.force,
-            3 * CHUNK,
-            parallel,
-            || (),
-            |_, c, forces| {
-                for (n, f) in forces.chunks_mut(3).enumerate() {
-                    let k = c * CHUNK + n;
-                    let (mut fx, mut fy, mut t) = (0.0, 0.0, 0.0);
-                    // Branch-free: the end picks the moment by index and the
-                    // force's sign; x + (−1)·y is exactly x − y, so this is
-                    // the same sum as with a branch per end.
-                    for (b, end) in beam_adj.of(k) {
-                        let s = &bs[b];
-                        let sign = 1.0 - 2.0 * end as u8 as f64;
-                        (fx, fy, t) = (
-                            fx + sign * s.force_i.x,
-                            fy + sign * s.force_i.y,
-                            t - s.moments[end as usize],
-                        );
-                    }
-                    f[0] = fx;
-                    f[1] = fy;
-                    f[2] = t;
+    /// Give each domain the pairs of the rebuilt neighbour list that touch
+    /// it; with several, first move the bounds so that each domain has about
+    /// the same number of beams and pairs to compute.
+    fn share_pairs(&mut self) {
+        if self.domains.len() > 1 {
+            let n = self.bodies.len();
+            let mut weight = vec![1.0; n];
+            for (b, &intact) in self.beams.intact.iter().enumerate() {
+                if intact {
+                    weight[self.beams.i[b] as usize] += 1.0;
+                    weight[self.beams.j[b] as usize] += 1.0;
                 }
-            },
-        );
-        let force = &mut self.force;
-        for (s, &(i, j)) in self.pair_slots.iter().zip(&self.neighbors.pairs) {
-            if s.in_contact {
-                let (i, j) = (3 * i as usize, 3 * j as usize);
-                force[i] -= s.force_on_j.x;
-                force[i + 1] -= s.force_on_j.y;
-                force[i + 2] += s.torques[0];
-                force[j] += s.force_on_j.x;
-                force[j + 1] += s.force_on_j.y;
-                force[j + 2] += s.torques[1];
+            }
+            for &(i, j) in &self.neighbors.pairs {
+                weight[i as usize] += 1.0;
+                weight[j as usize] += 1.0;
+            }
+            let bounds = balanced_bounds(&weight, self.domains.len());
+            let same = self
+                .domains
+                .iter()
+                .zip(bounds.windows(2))
+                .all(|(d, w)| d.lo == w[0] && d.hi == w[1]);
+            if !same {
+                self.domains = self.new_domains(&bounds);
             }
         }
+        for d in &mut self.domains {
+            d.set_pairs(&self.neighbors.pairs);
+        }
+    }
+
+    /// Domains with these bounds (see [`balanced_bounds`]), without pairs.
+    fn new_domains(&self, bounds: &[usize]) -> Vec<Domain> {
+        let links: Vec<(u32, u32)> = (0..self.beams.len())
+            .map(|b| (self.beams.i[b], self.beams.j[b]))
+            .collect();
+        bounds
+            .windows(2)
+            .map(|w| Domain::new(w[0], w[1], &links))
+            .collect()
     }
 
     /// Test the intact beams near breaking at the corrected state; remove those
@@ -676,6 +642,180 @@ impl Simulation {
     }
 }
 
+/// World vertices and centres of polygons `lo..` from their (predicted)
+/// state `r`; `world` starts at the first vertex of polygon `lo`.
+#[inline(never)] // a stage of the step: keep it visible in profiles
+fn update_world(
+    b: &Bodies,
+    lo: usize,
+    r: &Derivatives<'_>,
+    pos: &mut [DVec2],
+    world: &mut [DVec2],
+) {
+    let base = b.start[lo];
+    // Slices and zips rather than indices: no bounds check per vertex.
+    let ends = b.start[lo..].windows(2);
+    for ((pos, q), se) in pos.iter_mut().zip(r[0].chunks_exact(3)).zip(ends) {
+        let x = DVec2::new(q[0], q[1]);
+        // libm, not the platform's sin/cos: the same bits on every machine.
+        let (s, c) = libm::sincos(q[2]);
+        *pos = x;
+        let (lo, hi) = (se[0], se[1]);
+        for (w, v) in world[lo - base..hi - base].iter_mut().zip(&b.verts[lo..hi]) {
+            *w = to_world(*v, c, s, x);
+        }
+    }
+}
+
+/// What every domain reads in the force pass: the predicted state (centres,
+/// angles, rates, world vertices) and the topology.
+struct ForceInputs<'a> {
+    cfg: &'a Config,
+    law: &'a ContactLaw,
+    bodies: &'a Bodies,
+    beams: &'a Beams,
+    pos: &'a [DVec2],
+    phi: &'a [f64],
+    /// Predicted r1: v_x, v_y, ω of every polygon.
+    rate: &'a [f64],
+    world: &'a [DVec2],
+    pairs: &'a [(u32, u32)],
+    pair_bonded: &'a [bool],
+}
+
+impl ForceInputs<'_> {
+    /// Beam forces and moments of the domain's beams, one slot each; the
+    /// beams it owns that are near breaking.
+    #[inline(never)] // a stage of the step: keep it visible in profiles
+    fn beam_forces(&self, d: &mut Domain) {
+        let (beams, pos, phi) = (self.beams, self.pos, self.phi);
+        d.near_breaking.clear();
+        for (slot, &b) in d.beam_slots.iter_mut().zip(&d.beams) {
+            let b = b as usize;
+            if !beams.intact[b] {
+                *slot = BeamSlot::default();
+                continue;
+            }
+            let (i, j) = (beams.i[b] as usize, beams.j[b] as usize);
+            let k = beams.kinematics(b, pos[i], pos[j], phi[i], phi[j]);
+            let resp = beams.response(b, &k);
+            let (stretch, bend) = rule_terms(&k, self.cfg);
+            let near_breaking = stretch + bend > SCREEN;
+            *slot = BeamSlot {
+                force_i: k.axis * resp.axial - k.axis.perp() * resp.shear,
+                moments: [resp.moment_i, resp.moment_j],
+            };
+            if near_breaking && (d.lo..d.hi).contains(&i) {
+                d.near_breaking.push(b as u32);
+            }
+        }
+    }
+
+    /// Contact forces of the domain's candidate pairs, one slot each.
+    #[inline(never)] // a stage of the step: keep it visible in profiles
+    fn contact_forces(&self, d: &mut Domain) {
+        let (b, world, pos, law, r1) = (self.bodies, self.world, self.pos, self.law, self.rate);
+        let no_bonded_friction = self.cfg.bonded_contact == BondedContact::NoFriction;
+        let scratch = &mut d.scratch;
+        for (slot, &p) in d.pair_slots.iter_mut().zip(&d.pairs) {
+            let p = p as usize;
+            let (i, j) = self.pairs[p];
+            let (i, j) = (i as usize, j as usize);
+            // The slot keeps its separating-edge hint. Only slots in
+            // contact are read (gather, power): clearing the flag is
+            // enough.
+            slot.in_contact = false;
+            let mut hint = slot.hint;
+            let reach = b.radius_bound[i] + b.radius_bound[j];
+            if pos[i].distance_squared(pos[j]) >= reach * reach {
+                continue;
+            }
+            let verts = |k: usize| &world[b.start[k]..b.start[k + 1]];
+            let (vi, vj) = (verts(i), verts(j));
+            let ov = law.overlap(scratch, vi, vj, &mut hint);
+            slot.hint = hint;
+            let Some(ov) = ov else {
+                continue;
+            };
+            let body = |k: usize, verts| {
+                let q = &r1[3 * k..3 * k + 3];
+                Body {
+                    verts,
+                    x: pos[k],
+                    v: DVec2::new(q[0], q[1]),
+                    omega: q[2],
+                    mass: b.mass[k],
+                    radius_eq: b.radius_eq[k],
+                }
+            };
+            let friction = !(no_bonded_friction && self.pair_bonded[p]);
+            if let Some(f) = law.force_of(ov, &body(i, vi), &body(j, vj), friction) {
+                *slot = PairSlot {
+                    force_on_j: f.force_on_j,
+                    torques: [f.torque_i, f.torque_j],
+                    power: f.power,
+                    hint,
+                    in_contact: true,
+                };
+            }
+        }
+    }
+
+    /// Sum each of the domain's polygons' beam slots (by beam id), then its
+    /// pair slots (by list position) into its `force`, in that fixed order.
+    ///
+    /// The beams are gathered per polygon. The pairs are added by one pass
+    /// over the domain's pairs in list order, skipping those without
+    /// contact: each polygon still receives its pairs in ascending position,
+    /// after its beams, so the sums are those a per-polygon gather of every
+    /// pair slot would give. Skipping is exact: a pair without contact
+    /// exerts ±0, and a running sum that starts at +0 is never −0 (x + ±0 =
+    /// x for x ≠ −0). So such slots are only flagged (`in_contact`), not
+    /// cleared. A fifth or fewer of the listed pairs touch (1 in 8 early in
+    /// the paper run), so this reads that share of the pair slots.
+    #[inline(never)] // a stage of the step: keep it visible in profiles
+    fn gather_forces(&self, d: &mut Domain) {
+        let (lo, bs) = (d.lo, &d.beam_slots);
+        for (n, f) in d.force.chunks_exact_mut(3).enumerate() {
+            let (mut fx, mut fy, mut t) = (0.0, 0.0, 0.0);
+            // Branch-free: the end picks the moment by index and the
+            // force's sign; x + (−1)·y is exactly x − y, so this is
+            // the same sum as with a branch per end.
+            for (b, end) in d.beam_adj.of(lo + n) {
+                let s = &bs[b];
+                let sign = 1.0 - 2.0 * end as u8 as f64;
+                (fx, fy, t) = (
+                    fx + sign * s.force_i.x,
+                    fy + sign * s.force_i.y,
+                    t - s.moments[end as usize],
+                );
+            }
+            f[0] = fx;
+            f[1] = fy;
+            f[2] = t;
+        }
+        let (force, hi) = (&mut d.force, d.hi);
+        for (s, &p) in d.pair_slots.iter().zip(&d.pairs) {
+            if s.in_contact {
+                let (i, j) = self.pairs[p as usize];
+                let (i, j) = (i as usize, j as usize);
+                if (lo..hi).contains(&i) {
+                    let i = 3 * (i - lo);
+                    force[i] -= s.force_on_j.x;
+                    force[i + 1] -= s.force_on_j.y;
+                    force[i + 2] += s.torques[0];
+                }
+                if (lo..hi).contains(&j) {
+                    let j = 3 * (j - lo);
+                    force[j] += s.force_on_j.x;
+                    force[j + 1] += s.force_on_j.y;
+                    force[j + 2] += s.torques[1];
+                }
+            }
+        }
+    }
+}
+
 /// The beams of `src` whose `keep` flag is set.
 fn retain_beams(src: &Beams, keep: &[bool], cfg: &Config) -> Beams {
     let mut out = Beams::empty();
@@ -690,32 +830,6 @@ fn retain_beams(src: &Beams, keep: &[bool], cfg: &Config) -> Beams {
         );
     }
     out
-}
-
-/// Items per parallel task: fixed, so the split never depends on the pool.
-const CHUNK: usize = 256;
-
-/// Run `f(scratch, chunk index, chunk)` over the `chunk`-sized chunks of
-/// `slots`: on the current pool's threads when `parallel`, else in order on
-/// this thread. Each chunk writes only its own slots, so both give the same bits.
-fn for_chunks<T: Send, S>(
-    slots: &mut [T],
-    chunk: usize,
-    parallel: bool,
-    init: impl Fn() -> S + Sync + Send,
-    f: impl Fn(&mut S, usize, &mut [T]) + Sync + Send,
-) {
-    if parallel {
-        slots
-            .par_chunks_mut(chunk)
-            .enumerate()
-            .for_each_init(&init, |s, (c, ch)| f(s, c, ch));
-    } else {
-        let mut s = init();
-        for (c, ch) in slots.chunks_mut(chunk).enumerate() {
-            f(&mut s, c, ch);
-        }
-    }
 }
 
 /// A rayon pool of `threads` workers.
@@ -733,8 +847,6 @@ struct BeamSlot {
     force_i: DVec2,
     /// End moments [M_i, M_j] (dyne cm): torque −M_i on i, −M_j on j.
     moments: [f64; 2],
-    /// Rule value above [`SCREEN`].
-    near_breaking: bool,
 }
 
 /// What one candidate pair contributes; only read when `in_contact`.
@@ -762,45 +874,5 @@ impl Default for PairSlot {
             hint: NO_HINT,
             in_contact: false,
         }
-    }
-}
-
-/// For every polygon, the ids of the links (beams or pairs) it takes part in,
-/// ascending, with whether it is their second end: compressed rows.
-#[derive(Clone, Debug, Default)]
-struct Adjacency {
-    start: Vec<u32>,
-    /// `id << 1 | is_j`.
-    items: Vec<u32>,
-}
-
-impl Adjacency {
-    /// Rows for `n` polygons from links given as (i, j) in id order.
-    fn build(n: usize, links: impl Iterator<Item = (u32, u32)> + Clone) -> Adjacency {
-        let mut start = vec![0u32; n + 1];
-        for (i, j) in links.clone() {
-            start[i as usize + 1] += 1;
-            start[j as usize + 1] += 1;
-        }
-        for k in 0..n {
-            start[k + 1] += start[k];
-        }
-        let mut fill = start.clone();
-        let mut items = vec![0u32; start[n] as usize];
-        for (id, (i, j)) in links.enumerate() {
-            for (end, is_j) in [(i, 0), (j, 1)] {
-                items[fill[end as usize] as usize] = (id as u32) << 1 | is_j;
-                fill[end as usize] += 1;
-            }
-        }
-        Adjacency { start, items }
-    }
-
-    /// Links of polygon `k`: (id, is_j).
-    #[inline]
-    fn of(&self, k: usize) -> impl Iterator<Item = (usize, bool)> + '_ {
-        self.items[self.start[k] as usize..self.start[k + 1] as usize]
-            .iter()
-            .map(|&v| ((v >> 1) as usize, v & 1 == 1))
     }
 }

@@ -9,6 +9,9 @@
 //! in `tests/golden/`. The fracture is chaotic, so any change of a rounding
 //! anywhere in the step shows in them.
 //!
+//! It runs on one thread and on two (the domain decomposition of the step
+//! must not change a bit either).
+//!
 //! A change that fails this on purpose (new physics, a different rounding)
 //! makes the committed study stale: start it again with the new build (see
 //! `docs/study/README.md`), and write new golden files with
@@ -30,8 +33,8 @@ fn summary_without_clock(path: &Path) -> serde_json::Value {
     v
 }
 
-#[test]
-fn golden_whole_run_is_bit_identical() {
+/// Run the golden case with `threads` and compare it with the committed files.
+fn check_golden(threads: usize) {
     let cfg = Config {
         radius: 10.0,
         energy: 4e7,
@@ -42,11 +45,12 @@ fn golden_whole_run_is_bit_identical() {
     let out = dir.path().join("run");
     let opts = RunOptions {
         lean: true,
+        threads,
         ..RunOptions::default()
     };
     run(&cfg, &opts, &out, false, &mut |_| {}).unwrap();
     let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/R10_E4e7_seed1");
-    if std::env::var_os("BRITTLE_BLESS").is_some() {
+    if threads == 1 && std::env::var_os("BRITTLE_BLESS").is_some() {
         std::fs::create_dir_all(&golden).unwrap();
         for f in ["fragments.csv", "summary.json"] {
             std::fs::copy(out.join(f), golden.join(f)).unwrap();
@@ -55,11 +59,24 @@ fn golden_whole_run_is_bit_identical() {
     assert_eq!(
         summary_without_clock(&out.join("summary.json")),
         summary_without_clock(&golden.join("summary.json")),
-        "summary.json differs from tests/golden (see this test's doc comment)"
+        "summary.json with {threads} threads differs from tests/golden (see this file's doc comment)"
     );
     assert!(
         std::fs::read(out.join("fragments.csv")).unwrap()
             == std::fs::read(golden.join("fragments.csv")).unwrap(),
-        "fragments.csv differs from tests/golden (see this test's doc comment)"
+        "fragments.csv with {threads} threads differs from tests/golden (see this file's doc comment)"
     );
+}
+
+#[test]
+fn golden_whole_run_is_bit_identical() {
+    check_golden(1);
+}
+
+/// The same whole run split into two domains (neighbour-list rebuilds,
+/// rebalanced bounds, pairs and beams across the boundary, breaking on both
+/// sides): the same bits.
+#[test]
+fn golden_whole_run_is_bit_identical_on_two_threads() {
+    check_golden(2);
 }
