@@ -18,6 +18,7 @@ use crate::neighbors::NeighborList;
 use domain::{Adjacency, Domain, balanced_bounds, for_each_work};
 use glam::DVec2;
 use std::sync::Arc;
+use std::time::Instant;
 
 mod domain;
 
@@ -267,10 +268,11 @@ impl Simulation {
         let n = self.bodies.len();
         let bounds = balanced_bounds(&vec![1.0; n], self.threads);
         self.domains = self.new_domains(&bounds);
-        // Balanced by work at the next neighbour-list build (the first step's,
-        // if there was none yet).
-        if !self.neighbors.pairs.is_empty() {
+        // Balanced by the work estimate now, or at the first neighbour-list
+        // build if there was none yet; then by time.
+        if self.neighbors.builds > 0 {
             self.share_pairs();
+            self.move_bounds(&self.work_estimate());
         }
     }
 
@@ -305,6 +307,9 @@ impl Simulation {
         let power = self.contact_power();
         self.time = (self.steps + 1) as f64 * self.cfg.time_step;
         self.steps += 1;
+        if self.domains.len() > 1 && self.steps.is_multiple_of(BALANCE_EVERY) {
+            self.balance_by_time();
+        }
         if self.cfg.breaking {
             self.break_beams();
         }
@@ -380,10 +385,14 @@ impl Simulation {
             (d, r)
         });
         for_each_work(parallel, work, |(d, mut r)| {
+            let start = parallel.then(Instant::now);
             inputs.beam_forces(d);
             inputs.contact_forces(d);
             inputs.gather_forces(d);
             correct_dofs(dt, c, &mut r, &inv_mass[3 * d.lo..3 * d.hi], &d.force);
+            if let Some(start) = start {
+                d.busy += start.elapsed().as_secs_f64();
+            }
         });
         self.near_breaking.clear();
         for d in &self.domains {
@@ -399,45 +408,93 @@ impl Simulation {
     /// (each pair from the domain that owns it: the owned pairs of the
     /// domains, in domain order, are the list in order).
     fn contact_power(&self) -> ContactPower {
-        // The slots without contact would add ±0, no change.
+        // The pairs without contact would add ±0, no change.
         let mut power = ContactPower::default();
         for d in &self.domains {
-            for slot in d.pair_slots[d.owned_from..].iter().filter(|s| s.in_contact) {
-                power += slot.power;
+            for &p in &d.owned_power {
+                power += p;
             }
         }
         power
+    }
+
+    /// Move the domain bounds so that each domain's force pass takes about
+    /// the same time: each polygon's work estimate (see [`Self::share_pairs`])
+    /// is scaled by its domain's measured time per unit of estimate. Only the
+    /// split moves, never a result; the split then depends on the machine's
+    /// timing, the bits do not.
+    fn balance_by_time(&mut self) {
+        let (fast, slow) = self
+            .domains
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), d| {
+                (a.min(d.busy), b.max(d.busy))
+            });
+        if slow <= BALANCE_TOLERANCE * fast {
+            for d in &mut self.domains {
+                d.busy = 0.0;
+            }
+            return;
+        }
+        let weight = self.work_estimate();
+        let mut scaled = weight.clone();
+        for d in &self.domains {
+            let estimate: f64 = weight[d.lo..d.hi].iter().sum();
+            let per_unit = d.busy / estimate.max(1.0);
+            scaled[d.lo..d.hi].iter_mut().for_each(|w| *w *= per_unit);
+        }
+        if scaled.iter().all(|&w| w > 0.0) {
+            self.move_bounds(&scaled);
+        }
+        for d in &mut self.domains {
+            d.busy = 0.0;
+        }
+    }
+
+    /// Per polygon, an estimate of its share of the force pass: 1 + its
+    /// intact beams + its candidate pairs.
+    fn work_estimate(&self) -> Vec<f64> {
+        let mut weight = vec![1.0; self.bodies.len()];
+        for (b, &intact) in self.beams.intact.iter().enumerate() {
+            if intact {
+                weight[self.beams.i[b] as usize] += 1.0;
+                weight[self.beams.j[b] as usize] += 1.0;
+            }
+        }
+        for &(i, j) in &self.neighbors.pairs {
+            weight[i as usize] += 1.0;
+            weight[j as usize] += 1.0;
+        }
+        weight
+    }
+
+    /// New domains with bounds that split `weight` evenly, if they differ
+    /// from the present ones, with their pairs.
+    fn move_bounds(&mut self, weight: &[f64]) {
+        let bounds = balanced_bounds(weight, self.domains.len());
+        let same = self
+            .domains
+            .iter()
+            .zip(bounds.windows(2))
+            .all(|(d, w)| d.lo == w[0] && d.hi == w[1]);
+        if !same {
+            self.domains = self.new_domains(&bounds);
+            for d in &mut self.domains {
+                d.set_pairs(&self.neighbors.pairs);
+            }
+        }
     }
 
     /// Give each domain the pairs of the rebuilt neighbour list that touch
     /// it; with several, first move the bounds so that each domain has about
     /// the same number of beams and pairs to compute.
     fn share_pairs(&mut self) {
-        if self.domains.len() > 1 {
-            let n = self.bodies.len();
-            let mut weight = vec![1.0; n];
-            for (b, &intact) in self.beams.intact.iter().enumerate() {
-                if intact {
-                    weight[self.beams.i[b] as usize] += 1.0;
-                    weight[self.beams.j[b] as usize] += 1.0;
-                }
-            }
-            for &(i, j) in &self.neighbors.pairs {
-                weight[i as usize] += 1.0;
-                weight[j as usize] += 1.0;
-            }
-            let bounds = balanced_bounds(&weight, self.domains.len());
-            let same = self
-                .domains
-                .iter()
-                .zip(bounds.windows(2))
-                .all(|(d, w)| d.lo == w[0] && d.hi == w[1]);
-            if !same {
-                self.domains = self.new_domains(&bounds);
-            }
-        }
         for d in &mut self.domains {
             d.set_pairs(&self.neighbors.pairs);
+        }
+        if self.domains.len() > 1 && self.neighbors.builds == 1 {
+            // No timing yet: balance by the estimate.
+            self.move_bounds(&self.work_estimate());
         }
     }
 
@@ -716,8 +773,9 @@ impl ForceInputs<'_> {
     fn contact_forces(&self, d: &mut Domain) {
         let (b, world, pos, law, r1) = (self.bodies, self.world, self.pos, self.law, self.rate);
         let no_bonded_friction = self.cfg.bonded_contact == BondedContact::NoFriction;
-        let scratch = &mut d.scratch;
-        for (slot, &p) in d.pair_slots.iter_mut().zip(&d.pairs) {
+        let (scratch, owned_from) = (&mut d.scratch, d.owned_from);
+        d.owned_power.clear();
+        for (n, (slot, &p)) in d.pair_slots.iter_mut().zip(&d.pairs).enumerate() {
             let p = p as usize;
             let (i, j) = self.pairs[p];
             let (i, j) = (i as usize, j as usize);
@@ -753,10 +811,12 @@ impl ForceInputs<'_> {
                 *slot = PairSlot {
                     force_on_j: f.force_on_j,
                     torques: [f.torque_i, f.torque_j],
-                    power: f.power,
                     hint,
                     in_contact: true,
                 };
+                if n >= owned_from {
+                    d.owned_power.push(f.power);
+                }
             }
         }
     }
@@ -832,6 +892,14 @@ fn retain_beams(src: &Beams, keep: &[bool], cfg: &Config) -> Beams {
     out
 }
 
+/// Steps between moves of the domain bounds by measured time (with several
+/// threads).
+const BALANCE_EVERY: u64 = 500;
+
+/// The bounds move only if the slowest domain took longer than this times
+/// the fastest since the last move.
+const BALANCE_TOLERANCE: f64 = 1.03;
+
 /// A rayon pool of `threads` workers.
 fn pool(threads: usize) -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new()
@@ -855,7 +923,6 @@ struct PairSlot {
     force_on_j: DVec2,
     /// Torques on i and j (dyne cm).
     torques: [f64; 2],
-    power: ContactPower,
     /// An edge of j's polygon that last separated the pair (see
     /// [`crate::geometry::overlap_with`]); it only saves time, never changes a
     /// result, so it may survive a neighbour-list rebuild that reorders pairs.
@@ -870,9 +937,52 @@ impl Default for PairSlot {
         PairSlot {
             force_on_j: DVec2::ZERO,
             torques: [0.0; 2],
-            power: ContactPower::default(),
             hint: NO_HINT,
             in_contact: false,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Moving the domain bounds at any moment, to any split, changes no bit:
+    /// a three-domain run whose bounds are moved every 100 steps to a
+    /// pseudo-random split stays identical to a one-domain run through the
+    /// impact, the first breaks and neighbour-list rebuilds.
+    #[test]
+    fn moving_domain_bounds_changes_no_bit() {
+        let cfg = Config {
+            radius: 6.0,
+            energy: 1.6e8 * (6.0f64 / 20.0).powi(2),
+            ..Config::default()
+        };
+        let mut one = Simulation::new(&cfg).unwrap();
+        let mut three = Simulation::new(&cfg).unwrap();
+        three.set_threads(3);
+        let mut state = 12345u64;
+        for step in 1..=3000 {
+            one.step();
+            three.step();
+            if step % 100 == 0 {
+                let weight: Vec<f64> = (0..three.n_polygons())
+                    .map(|_| {
+                        state = state.wrapping_mul(6364136223846793005).wrapping_add(1);
+                        1.0 + (state >> 33) as f64 / (1u64 << 31) as f64 * 20.0
+                    })
+                    .collect();
+                let before: Vec<usize> = three.domains.iter().map(|d| d.hi).collect();
+                three.move_bounds(&weight);
+                let after: Vec<usize> = three.domains.iter().map(|d| d.hi).collect();
+                assert_eq!(after.len(), 3);
+                assert!(step > 100 || before != after, "the bounds should move");
+            }
+        }
+        assert!(!one.breaks.is_empty() && one.neighbors.builds > 1);
+        assert_eq!(one.state(), three.state());
+        assert_eq!(one.gear.r, three.gear.r);
+        assert_eq!(one.breaks, three.breaks);
+        assert_eq!(one.ledger, three.ledger);
     }
 }

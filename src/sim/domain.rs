@@ -15,6 +15,7 @@
 //! the domain that owns each (its first polygon in the range), in global order.
 
 use super::{BeamSlot, PairSlot};
+use crate::contact::ContactPower;
 use crate::geometry::OverlapScratch;
 use rayon::prelude::*;
 
@@ -47,6 +48,11 @@ pub(super) struct Domain {
     pub force: Vec<f64>,
     /// Beams it owns (first end in the range) near breaking, ascending.
     pub near_breaking: Vec<u32>,
+    /// Contact power of the pairs it owns that are in contact, in list order.
+    pub owned_power: Vec<ContactPower>,
+    /// Time spent on its force pass since the bounds last moved (s): for
+    /// balancing only, never in a result.
+    pub busy: f64,
 }
 
 impl Domain {
@@ -72,6 +78,8 @@ impl Domain {
             scratch: OverlapScratch::default(),
             force: vec![0.0; 3 * (hi - lo)],
             near_breaking: Vec::new(),
+            owned_power: Vec::new(),
+            busy: 0.0,
         }
     }
 
