@@ -13,6 +13,10 @@
 //! list position) exactly as one domain would; and what is summed over all
 //! pairs or beams (the contact power, the beams near breaking) is taken from
 //! the domain that owns each (its first polygon in the range), in global order.
+//! So the bounds may move at any step, by any rule: they start from an
+//! estimate of the work and then follow each domain's measured time
+//! (`Simulation::balance_by_time`), which is the one thing here that depends
+//! on the machine.
 
 use super::{BeamSlot, PairSlot};
 use crate::contact::ContactPower;
