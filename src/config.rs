@@ -1,5 +1,5 @@
 //! The run configuration: every parameter of MODEL.md with its unit and default
-//! (the paper's table, then MODEL's [DEFAULT]s), read from TOML with unknown
+//! (the paper's table, then MODEL's \[DEFAULT\]s), read from TOML with unknown
 //! keys refused, and validated with messages that name the key, the value and
 //! what is allowed.
 
@@ -10,7 +10,7 @@ use std::fmt;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum BeamModel {
-    /// Φ = 0 [DEFAULT].
+    /// Φ = 0 \[DEFAULT\].
     EulerBernoulli,
     /// Φ = 12 E_b I_b /(κ G_b A_b l_0²), G_b = E_b/(2(1+ν)).
     Timoshenko,
@@ -20,7 +20,7 @@ pub enum BeamModel {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum CompressionBreaking {
-    /// (a) literal: a compressed beam (ε < 0) never breaks [DEFAULT].
+    /// (a) literal: a compressed beam (ε < 0) never breaks \[DEFAULT\].
     Never,
     /// (b) the ε-term becomes max(ε, 0)²: compressed beams can fail by bending.
     Bending,
@@ -28,7 +28,7 @@ pub enum CompressionBreaking {
 
 /// Default normal damping ζ_n: the value that puts E_c(R = 20 cm) within 10%
 /// of the paper's 1.6·10⁸ erg with `bonded_contact = "no-friction"` (the
-/// five-seed sweeps of docs/CALIBRATION.md). MODEL.md's [DEFAULT] was 0.1,
+/// five-seed sweeps of docs/CALIBRATION.md). MODEL.md's \[DEFAULT\] was 0.1,
 /// which leaves the disc merely damaged at the paper's E_c.
 pub const CALIBRATED_DAMPING_RATIO: f64 = 0.002;
 
@@ -37,7 +37,7 @@ pub const CALIBRATED_DAMPING_RATIO: f64 = 0.002;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum BondedContact {
-    /// Overlap force, damping and friction, like any other pair (MODEL's [DEFAULT]).
+    /// Overlap force, damping and friction, like any other pair (MODEL's \[DEFAULT\]).
     Full,
     /// Overlap force and normal damping, no friction (the calibrated default:
     /// friction between bonded polygons acts like a bulk viscosity).
@@ -48,7 +48,7 @@ pub enum BondedContact {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ProjectileVelocity {
-    /// All along −x [DEFAULT].
+    /// All along −x \[DEFAULT\].
     Parallel,
     /// Each aimed at the disc centre.
     Radial,
@@ -58,7 +58,7 @@ pub enum ProjectileVelocity {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ProjectileBeams {
-    /// They stay part of the disc [DEFAULT].
+    /// They stay part of the disc \[DEFAULT\].
     Keep,
     /// Beams between projectile and target are removed at t = 0.
     Cut,
@@ -79,10 +79,10 @@ pub struct Config {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub duration: Option<f64>,
     /// Stop rule: the run lasts at least this × R (s/cm); 5e-4 gives 10 ms at
-    /// R = 20 cm and 15 ms at R = 30 cm [DEFAULT].
+    /// R = 20 cm and 15 ms at R = 30 cm \[DEFAULT\].
     pub min_duration_per_radius: f64,
     /// Stop rule: and until no beam has broken for this long (s). Default 4e-3:
-    /// MODEL's [DEFAULT] 2e-3 ended 1 of 5 paper runs before its last six
+    /// MODEL's \[DEFAULT\] 2e-3 ended 1 of 5 paper runs before its last six
     /// breaks (docs/CALIBRATION.md, "Run length").
     pub quiet_time: f64,
     /// Stop rule: never longer than this (s) [DEFAULT 0.05].
@@ -121,7 +121,7 @@ pub struct Config {
     pub min_side_fraction: f64,
     /// Normal damping ζ_n, fraction of critical (1). Default: calibrated so
     /// that E_c(R = 20 cm) matches the paper (docs/CALIBRATION.md); MODEL's
-    /// [DEFAULT] was 0.1.
+    /// \[DEFAULT\] was 0.1.
     pub damping_ratio: f64,
     /// Coulomb friction coefficient μ (1) [DEFAULT 0.3].
     pub friction: f64,
@@ -129,7 +129,7 @@ pub struct Config {
     pub tangential_damping: f64,
     /// Contact forces between bonded polygons. Default `no-friction`, chosen
     /// with the damping in the calibration (docs/CALIBRATION.md); MODEL's
-    /// [DEFAULT] was `full`.
+    /// \[DEFAULT\] was `full`.
     pub bonded_contact: BondedContact,
     /// Projectile: the centre polygon plus this many shells of beam neighbours [DEFAULT 1].
     pub projectile_shells: u32,

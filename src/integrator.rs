@@ -3,7 +3,7 @@
 //! (cm) and φ (rad). The predictor and corrector are plain loops over arrays.
 
 /// Corrector coefficients for forces that depend on velocity (damping,
-/// friction): c0 = 3/16, then 251/360, 1, 11/18, 1/6, 1/60 [SRC:6,7].
+/// friction): c0 = 3/16, then 251/360, 1, 11/18, 1/6, 1/60 \[SRC:6,7\].
 pub const GEAR_VELOCITY_DEPENDENT: [f64; 6] = [
     3.0 / 16.0,
     251.0 / 360.0,

@@ -3,7 +3,7 @@
 //!
 //! Voronoi cells are built by local half-plane clipping: each cell starts as
 //! the 5×5 block of squares around its own and is clipped by the bisectors of
-//! the 36 stencil sites (|di|, |dj| ≤ 3, |di| + |dj| ≤ 4), which [SRC:5] proves
+//! the 36 stencil sites (|di|, |dj| ≤ 3, |di| + |dj| ≤ 4), which \[SRC:5\] proves
 //! sufficient. Chosen over a Delaunay crate because it is O(1) per cell, needs
 //! no exact-predicate machinery (every site is confined to its own square), and
 //! labels every edge with the site that made it, which gives the beams directly.
@@ -68,7 +68,7 @@ pub struct Lattice {
     pub discarded: usize,
 }
 
-/// Stencil of [SRC:5]: offsets with |di|, |dj| ≤ 3 and |di| + |dj| ≤ 4, without (0, 0).
+/// Stencil of \[SRC:5\]: offsets with |di|, |dj| ≤ 3 and |di| + |dj| ≤ 4, without (0, 0).
 fn stencil() -> impl Iterator<Item = (i64, i64)> {
     (-3i64..=3)
         .flat_map(|di| (-3i64..=3).map(move |dj| (di, dj)))

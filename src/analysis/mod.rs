@@ -43,7 +43,7 @@ pub const TOP_LEVEL: f64 = 0.75;
 #[serde(rename_all = "kebab-case")]
 pub enum EcEstimator {
     /// The vertex of the parabola through the grid maximum and its two
-    /// neighbours (MODEL §1.12 [DEFAULT]).
+    /// neighbours (MODEL §1.12 \[DEFAULT\]).
     #[default]
     Parabola,
     /// The centroid of the curve above [`TOP_LEVEL`] × its maximum

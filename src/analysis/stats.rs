@@ -159,7 +159,7 @@ pub fn ks_distance(values: &[f64], x_min: f64, tau: f64) -> f64 {
 const MAX_XMIN_CANDIDATES: usize = 200;
 
 /// Power-law fit by CSN: x_min chosen among the distinct values (keeping at
-/// least `min_tail` points; at most [`MAX_XMIN_CANDIDATES`] of them, evenly
+/// least `min_tail` points; at most `MAX_XMIN_CANDIDATES` of them, evenly
 /// spaced in rank) to minimise the KS distance. Returns (τ, x_min, KS, n_tail).
 pub fn power_law_fit(values: &[f64], min_tail: usize) -> Option<(f64, f64, f64, usize)> {
     let mut v: Vec<f64> = values.iter().copied().filter(|x| *x > 0.0).collect();
