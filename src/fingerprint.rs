@@ -16,8 +16,9 @@
 //! neighbours touch with damping and friction: every stage of the step runs.
 //! The hash covers the whole Gear state (all six derivatives of every degree
 //! of freedom), the intact flags, the break events, the energy ledger and the
-//! fragments, bit for bit. A build that passes `tests/golden.rs` has the same
-//! fingerprint as the one that wrote the golden files.
+//! fragments, bit for bit. `tests/golden.rs` checks the same thing at build
+//! time on a whole run of the default configuration; the fingerprint checks
+//! it at run time, on the configuration of the sweep at hand.
 //!
 //! It cannot see a change confined to a code path that the reference run does
 //! not reach (a beam model or a rule the configuration does not select is not
