@@ -440,6 +440,11 @@ fn read_fingerprint(sweep_dir: &Path) -> Result<Option<FolderFingerprint>, RunEr
     })
 }
 
+/// The arithmetic record of `sweep_dir`, if it has a readable one.
+pub fn recorded_fingerprint(sweep_dir: &Path) -> Option<FolderFingerprint> {
+    read_fingerprint(sweep_dir).ok().flatten()
+}
+
 /// Compare this build's arithmetic for `plan` with the record in `sweep_dir`.
 /// Runs the reference impact (~0.2 s); writes nothing.
 pub fn fingerprint_check(plan: &Plan, sweep_dir: &Path) -> Result<FingerprintCheck, RunError> {

@@ -162,6 +162,16 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
     brittle::sweep::write_runs_csv(&merged).unwrap();
     assert_eq!(runs_csv(&merged), runs_csv(&one));
     std::fs::copy(one.join("plan.toml"), merged.join("plan.toml")).unwrap();
+    // Every shard and the whole sweep record the same arithmetic (one build).
+    let record = std::fs::read_to_string(one.join("fingerprint.toml")).unwrap();
+    for k in 1..=3 {
+        let shard = dir.path().join(format!("shard{k}"));
+        assert_eq!(
+            std::fs::read_to_string(shard.join("fingerprint.toml")).unwrap(),
+            record
+        );
+    }
+    std::fs::write(merged.join("fingerprint.toml"), &record).unwrap();
     // The merged folder analyses like the whole one.
     let analyze = |dir: &Path| {
         let out = Command::new(env!("CARGO_BIN_EXE_brittle"))
@@ -216,6 +226,12 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
     let report = std::fs::read_to_string(a.join("report.md")).unwrap();
     assert!(report.contains("| quantity | R (cm) | paper | measured |"));
     assert!(report.contains("9 finished runs of the 9 the plan lists"));
+    // The arithmetic the runs were made with, from the folder's record.
+    let fp = s["arithmetic"].as_array().unwrap();
+    assert_eq!(fp.len(), 1);
+    let fp = fp[0].as_str().unwrap();
+    assert_eq!(fp.len(), 16);
+    assert!(report.contains(&format!("made by one arithmetic (fingerprint `{fp}`)")));
     // Lean run folders hold the same config, summary and fragments, and
     // analyse to the same numbers.
     let lean = dir.path().join("lean");
@@ -363,4 +379,17 @@ fn a_sweep_refuses_to_mix_in_runs_of_other_arithmetic() {
     );
     // And from then on this build is one of the folder's.
     ok(sweep_cmd(&out, &[]).output().unwrap());
+    // The analysis says that its runs come from two arithmetics.
+    ok(Command::new(env!("CARGO_BIN_EXE_brittle"))
+        .arg("analyze")
+        .arg(&out)
+        .output()
+        .unwrap());
+    let report = std::fs::read_to_string(out.join("analysis/report.md")).unwrap();
+    assert!(
+        report.contains("2 different arithmetics")
+            && report.contains("`0123456789abcdef`")
+            && report.contains(&mine),
+        "{report}"
+    );
 }

@@ -593,6 +593,10 @@ pub struct Analysis {
     /// Runs the folder's `plan.toml` lists, when it has one: more than
     /// `n_runs` while the sweep is unfinished.
     pub n_planned: Option<usize>,
+    /// The arithmetic fingerprints of the builds that made the runs, from the
+    /// folder's `fingerprint.toml` (the first build's, then any mixed in
+    /// with `--allow-mixed-builds`); empty if it has none.
+    pub arithmetic: Vec<String>,
     /// The E_c estimator that β, τ and the figures at E_c use.
     pub ec_estimator: EcEstimator,
     /// One entry per radius, ascending.
@@ -700,10 +704,14 @@ pub fn analyze(dir: &Path, ec_from: EcEstimator) -> Result<Analysis, RunError> {
         .ok()
         .and_then(|t| toml::from_str::<crate::sweep::Plan>(&t).ok())
         .map(|p| p.jobs().len());
+    let arithmetic = crate::sweep::recorded_fingerprint(dir)
+        .map(|f| std::iter::once(f.arithmetic).chain(f.mixed).collect())
+        .unwrap_or_default();
     let analysis = Analysis {
         version: crate::VERSION.into(),
         n_runs: runs.len(),
         n_planned,
+        arithmetic,
         ec_estimator: ec_from,
         radii: results,
     };
@@ -1107,9 +1115,21 @@ pub fn report(a: &Analysis) -> String {
         Some(n) => format!(" of the {n} the plan lists"),
         None => String::new(),
     };
+    let made_by = match a.arithmetic.as_slice() {
+        [] => String::new(),
+        [one] => format!(", made by one arithmetic (fingerprint `{one}`)"),
+        many => format!(
+            ", made by builds of {} different arithmetics (fingerprints {}: runs not comparable bit for bit)",
+            many.len(),
+            many.iter()
+                .map(|f| format!("`{f}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
     let _ = writeln!(
         s,
-        "{} finished runs{planned}, brittle {}. Intervals are 95% bootstrap intervals over seeds (or fragments, for τ).\n",
+        "{} finished runs{planned}{made_by}; analysed by brittle {}. Intervals are 95% bootstrap intervals over seeds (or fragments, for τ).\n",
         a.n_runs, a.version
     );
     let _ = writeln!(
