@@ -93,10 +93,18 @@ pub fn arithmetic(base: &Config) -> Result<String, ConfigError> {
     h.bytes(format!("{:?}", sim.energy_balance()).as_bytes());
     for f in sim.fragments().0 {
         h.u64(f.polygons.len() as u64);
-        for x in [f.mass, f.x.x, f.x.y, f.v.x, f.v.y, f.kinetic_energy] {
-            h.f64(x);
+        let (m, x, v) = (f.mass, f.x, f.v);
+        for q in [
+            m,
+            x.x,
+            x.y,
+            v.x,
+            v.y,
+            f.kinetic_energy,
+            f.internal_kinetic_energy,
+        ] {
+            h.f64(q);
         }
-        h.f64(f.internal_kinetic_energy);
     }
     Ok(format!("{:016x}", h.0))
 }

@@ -249,7 +249,7 @@ impl Simulation {
             law,
             pair_bonded: Vec::new(),
         };
-        sim.domains = sim.new_domains(&[0, n]);
+        sim.set_domains(&[0, n]);
         sim.initial_energy = sim.energy_balance().kinetic;
         Ok(sim)
     }
@@ -265,14 +265,15 @@ impl Simulation {
     pub fn set_threads(&mut self, threads: usize) {
         self.threads = threads.max(1);
         self.pool = Arc::new(pool(self.threads));
-        let n = self.bodies.len();
-        let bounds = balanced_bounds(&vec![1.0; n], self.threads);
-        self.domains = self.new_domains(&bounds);
         // Balanced by the work estimate now, or at the first neighbour-list
         // build if there was none yet; then by time.
         if self.neighbors.builds > 0 {
-            self.share_pairs();
             self.move_bounds(&self.work_estimate());
+        } else {
+            self.set_domains(&balanced_bounds(
+                &vec![1.0; self.bodies.len()],
+                self.threads,
+            ));
         }
     }
 
@@ -419,7 +420,7 @@ impl Simulation {
     }
 
     /// Move the domain bounds so that each domain's force pass takes about
-    /// the same time: each polygon's work estimate (see [`Self::share_pairs`])
+    /// the same time: each polygon's work estimate (see [`Self::work_estimate`])
     /// is scaled by its domain's measured time per unit of estimate. Only the
     /// split moves, never a result; the split then depends on the machine's
     /// timing, the bits do not.
@@ -468,20 +469,18 @@ impl Simulation {
         weight
     }
 
-    /// New domains with bounds that split `weight` evenly, if they differ
-    /// from the present ones, with their pairs.
+    /// One domain per thread, with bounds that split `weight` evenly; the
+    /// present ones are kept if they already do.
     fn move_bounds(&mut self, weight: &[f64]) {
-        let bounds = balanced_bounds(weight, self.domains.len());
-        let same = self
-            .domains
-            .iter()
-            .zip(bounds.windows(2))
-            .all(|(d, w)| d.lo == w[0] && d.hi == w[1]);
+        let bounds = balanced_bounds(weight, self.threads);
+        let same = self.domains.len() + 1 == bounds.len()
+            && self
+                .domains
+                .iter()
+                .zip(bounds.windows(2))
+                .all(|(d, w)| d.lo == w[0] && d.hi == w[1]);
         if !same {
-            self.domains = self.new_domains(&bounds);
-            for d in &mut self.domains {
-                d.set_pairs(&self.neighbors.pairs);
-            }
+            self.set_domains(&bounds);
         }
     }
 
@@ -498,15 +497,19 @@ impl Simulation {
         }
     }
 
-    /// Domains with these bounds (see [`balanced_bounds`]), without pairs.
-    fn new_domains(&self, bounds: &[usize]) -> Vec<Domain> {
+    /// Domains with these bounds (see [`balanced_bounds`]), with the pairs
+    /// of the present neighbour list.
+    fn set_domains(&mut self, bounds: &[usize]) {
         let links: Vec<(u32, u32)> = (0..self.beams.len())
             .map(|b| (self.beams.i[b], self.beams.j[b]))
             .collect();
-        bounds
+        self.domains = bounds
             .windows(2)
             .map(|w| Domain::new(w[0], w[1], &links))
-            .collect()
+            .collect();
+        for d in &mut self.domains {
+            d.set_pairs(&self.neighbors.pairs);
+        }
     }
 
     /// Test the intact beams near breaking at the corrected state; remove those

@@ -481,6 +481,11 @@ fn has_finished_runs(runs: &Path) -> bool {
 pub fn check_fingerprint(plan: &Plan, sweep_dir: &Path, allow_mixed: bool) -> Result<(), RunError> {
     let path = sweep_dir.join(FINGERPRINT_FILE);
     let finished = has_finished_runs(&sweep_dir.join("runs"));
+    let fresh = |mine| FolderFingerprint {
+        arithmetic: mine,
+        version: crate::VERSION.into(),
+        mixed: Vec::new(),
+    };
     let record = match fingerprint_check(plan, sweep_dir)? {
         FingerprintCheck::Same(_) => return Ok(()),
         FingerprintCheck::Unrecorded(mine) => {
@@ -491,19 +496,11 @@ pub fn check_fingerprint(plan: &Plan, sweep_dir: &Path, allow_mixed: bool) -> Re
                     sweep_dir.display()
                 );
             }
-            FolderFingerprint {
-                arithmetic: mine,
-                version: crate::VERSION.into(),
-                mixed: Vec::new(),
-            }
+            fresh(mine)
         }
         FingerprintCheck::Differs(mine, mut rec) => {
             if !finished {
-                FolderFingerprint {
-                    arithmetic: mine,
-                    version: crate::VERSION.into(),
-                    mixed: Vec::new(),
-                }
+                fresh(mine)
             } else if allow_mixed {
                 eprintln!(
                     "warning: this build's arithmetic ({mine}) differs from that of the runs \
