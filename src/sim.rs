@@ -156,9 +156,9 @@ pub struct Simulation {
     domains: Vec<Domain>,
     /// For each polygon, its beams (static).
     beam_adj: Adjacency,
-    /// Beams whose rule value at the predicted state exceeds [`SCREEN`]: the
-    /// only ones tested at the corrected state, ascending.
-    near_breaking: Vec<u32>,
+    /// The beams that break in this step (tested at the corrected state),
+    /// ascending, until [`Self::break_beams`] removes them.
+    new_breaks: Vec<BreakEvent>,
     /// World vertices at the predicted state (cm), polygon by polygon.
     world: Vec<DVec2>,
     /// Centres at the predicted state (cm).
@@ -229,7 +229,7 @@ impl Simulation {
             pool: Arc::new(pool(1)),
             domains: Vec::new(),
             beam_adj: Adjacency::build(0, n, (0..beams_len).map(|b| (beam_i[b], beam_j[b]))),
-            near_breaking: Vec::new(),
+            new_breaks: Vec::new(),
             world: bodies.verts.clone(),
             pos: bodies.x0.clone(),
             pred_phi: vec![0.0; n],
@@ -311,9 +311,7 @@ impl Simulation {
         if self.domains.len() > 1 && self.steps.is_multiple_of(BALANCE_EVERY) {
             self.balance_by_time();
         }
-        if self.cfg.breaking {
-            self.break_beams();
-        }
+        self.break_beams();
         self.account(power);
     }
 
@@ -362,8 +360,10 @@ impl Simulation {
     }
 
     /// Second parallel region: every domain computes the beams and pairs
-    /// that touch it at the predicted state, sums its polygons' forces and
-    /// corrects them.
+    /// that touch it at the predicted state, sums its polygons' forces,
+    /// corrects them and tests its beams near breaking at the corrected
+    /// state; then the few near breaking across a domain boundary are tested
+    /// here, once every domain is corrected.
     fn forces_and_correct(&mut self) {
         let inputs = ForceInputs {
             cfg: &self.cfg,
@@ -378,6 +378,9 @@ impl Simulation {
             pair_bonded: &self.pair_bonded,
         };
         let (dt, c, inv_mass) = (self.gear.dt, &self.gear.c, &self.gear.inv_mass[..]);
+        // The time at the end of this step, when the breaks happen.
+        let time = (self.steps + 1) as f64 * self.cfg.time_step;
+        let breaking = self.cfg.breaking;
         let mut rest = self.gear.r.each_mut().map(|v| v.as_mut_slice());
         let parallel = self.domains.len() > 1;
         let work = self.domains.iter_mut().map(|d| {
@@ -391,17 +394,57 @@ impl Simulation {
             inputs.contact_forces(d);
             inputs.gather_forces(d);
             correct_dofs(dt, c, &mut r, &inv_mass[3 * d.lo..3 * d.hi], &d.force);
+            d.breaks.clear();
+            d.across.clear();
+            if breaking {
+                let centre = |k: usize| {
+                    let q = &r[0][3 * (k - d.lo)..3 * (k - d.lo) + 3];
+                    (DVec2::new(q[0], q[1]), q[2])
+                };
+                for &b in &d.near_breaking {
+                    let j = inputs.beams.j[b as usize] as usize;
+                    if !(d.lo..d.hi).contains(&j) {
+                        d.across.push(b);
+                        continue;
+                    }
+                    let i = inputs.beams.i[b as usize] as usize;
+                    let event = break_test(
+                        inputs.beams,
+                        inputs.cfg,
+                        b as usize,
+                        centre(i),
+                        centre(j),
+                        time,
+                    );
+                    d.breaks.extend(event);
+                }
+            }
             if let Some(start) = start {
                 d.busy += start.elapsed().as_secs_f64();
             }
         });
-        self.near_breaking.clear();
+        self.new_breaks.clear();
         for d in &self.domains {
-            self.near_breaking.extend_from_slice(&d.near_breaking);
+            self.new_breaks.extend_from_slice(&d.breaks);
+        }
+        for d in &self.domains {
+            for &b in &d.across {
+                let b = b as usize;
+                let (i, j) = (self.beams.i[b] as usize, self.beams.j[b] as usize);
+                let event = break_test(
+                    &self.beams,
+                    &self.cfg,
+                    b,
+                    self.centre(i),
+                    self.centre(j),
+                    time,
+                );
+                self.new_breaks.extend(event);
+            }
         }
         if parallel {
-            // Each domain's list is ascending; the break test takes them in id order.
-            self.near_breaking.sort_unstable();
+            // Each domain's are ascending; the ledger takes them in id order.
+            self.new_breaks.sort_unstable_by_key(|e| e.beam);
         }
     }
 
@@ -512,37 +555,16 @@ impl Simulation {
         }
     }
 
-    /// Test the intact beams near breaking at the corrected state; remove those
-    /// that break.
+    /// Remove the beams that broke in this step (found by
+    /// [`Self::forces_and_correct`]), in id order, and book their energy.
     #[inline(never)] // a stage of the step: keep it visible in profiles
     fn break_beams(&mut self) {
-        let mut any = false;
-        for n in 0..self.near_breaking.len() {
-            let b = self.near_breaking[n] as usize;
-            let (i, j) = (self.beams.i[b] as usize, self.beams.j[b] as usize);
-            let ((xi, pi), (xj, pj)) = (self.centre(i), self.centre(j));
-            let k = self.beams.kinematics(b, xi, xj, pi, pj);
-            if let Some(mode) = breaks(&k, &self.cfg) {
-                let energy = self.beams.energy(b, &k);
-                let theta = if k.theta_i.abs() >= k.theta_j.abs() {
-                    k.theta_i
-                } else {
-                    k.theta_j
-                };
-                self.beams.intact[b] = false;
-                self.ledger.cracking += energy;
-                self.breaks.push(BreakEvent {
-                    beam: b,
-                    time: self.time,
-                    strain: k.strain,
-                    theta,
-                    mode,
-                    energy,
-                });
-                any = true;
-            }
+        for e in &self.new_breaks {
+            self.beams.intact[e.beam] = false;
+            self.ledger.cracking += e.energy;
         }
-        if any {
+        self.breaks.extend_from_slice(&self.new_breaks);
+        if !self.new_breaks.is_empty() {
             self.mark_bonded_pairs();
         }
     }
@@ -895,6 +917,34 @@ fn retain_beams(src: &Beams, keep: &[bool], cfg: &Config) -> Beams {
     out
 }
 
+/// The breaking rule (MODEL §1.6) applied to beam `b` with ends at
+/// `(centre, angle)` `i` and `j` of the corrected state (cm, rad): the break
+/// at `time` (s) if it breaks.
+fn break_test(
+    beams: &Beams,
+    cfg: &Config,
+    b: usize,
+    (xi, pi): (DVec2, f64),
+    (xj, pj): (DVec2, f64),
+    time: f64,
+) -> Option<BreakEvent> {
+    let k = beams.kinematics(b, xi, xj, pi, pj);
+    let mode = breaks(&k, cfg)?;
+    let theta = if k.theta_i.abs() >= k.theta_j.abs() {
+        k.theta_i
+    } else {
+        k.theta_j
+    };
+    Some(BreakEvent {
+        beam: b,
+        time,
+        strain: k.strain,
+        theta,
+        mode,
+        energy: beams.energy(b, &k),
+    })
+}
+
 /// Steps between moves of the domain bounds by measured time (with several
 /// threads).
 const BALANCE_EVERY: u64 = 500;
@@ -951,9 +1001,12 @@ mod tests {
     use super::*;
 
     /// Moving the domain bounds at any moment, to any split, changes no bit:
-    /// a three-domain run whose bounds are moved every 100 steps to a
+    /// a seven-domain run whose bounds are moved every 100 steps to a
     /// pseudo-random split stays identical to a one-domain run through the
-    /// impact, the first breaks and neighbour-list rebuilds.
+    /// impact, the first breaks and neighbour-list rebuilds. With seven
+    /// domains on ~110 polygons, 4 of the 27 breaks are of beams across a
+    /// domain boundary (tested after the parallel region), so dropping or
+    /// misordering those fails here too.
     #[test]
     fn moving_domain_bounds_changes_no_bit() {
         let cfg = Config {
@@ -962,30 +1015,30 @@ mod tests {
             ..Config::default()
         };
         let mut one = Simulation::new(&cfg).unwrap();
-        let mut three = Simulation::new(&cfg).unwrap();
-        three.set_threads(3);
+        let mut seven = Simulation::new(&cfg).unwrap();
+        seven.set_threads(7);
         let mut state = 12345u64;
         for step in 1..=3000 {
             one.step();
-            three.step();
+            seven.step();
             if step % 100 == 0 {
-                let weight: Vec<f64> = (0..three.n_polygons())
+                let weight: Vec<f64> = (0..seven.n_polygons())
                     .map(|_| {
                         state = state.wrapping_mul(6364136223846793005).wrapping_add(1);
                         1.0 + (state >> 33) as f64 / (1u64 << 31) as f64 * 20.0
                     })
                     .collect();
-                let before: Vec<usize> = three.domains.iter().map(|d| d.hi).collect();
-                three.move_bounds(&weight);
-                let after: Vec<usize> = three.domains.iter().map(|d| d.hi).collect();
-                assert_eq!(after.len(), 3);
+                let before: Vec<usize> = seven.domains.iter().map(|d| d.hi).collect();
+                seven.move_bounds(&weight);
+                let after: Vec<usize> = seven.domains.iter().map(|d| d.hi).collect();
+                assert_eq!(after.len(), 7);
                 assert!(step > 100 || before != after, "the bounds should move");
             }
         }
         assert!(!one.breaks.is_empty() && one.neighbors.builds > 1);
-        assert_eq!(one.state(), three.state());
-        assert_eq!(one.gear.r, three.gear.r);
-        assert_eq!(one.breaks, three.breaks);
-        assert_eq!(one.ledger, three.ledger);
+        assert_eq!(one.state(), seven.state());
+        assert_eq!(one.gear.r, seven.gear.r);
+        assert_eq!(one.breaks, seven.breaks);
+        assert_eq!(one.ledger, seven.ledger);
     }
 }

@@ -5,7 +5,8 @@
 //! on both sides. It writes the results into its own slots, sums its own
 //! polygons' forces from them and corrects its own polygons: the force data
 //! never leaves the core that made it, and a step is two parallel regions
-//! (predict and world vertices; forces, gather and correct).
+//! (predict and world vertices; forces, gather, correct and the break test
+//! of the beams inside the range).
 //!
 //! Results are bit-identical for any number of domains: a slot is a pure
 //! function of the predicted state, whichever domain computes it; each
@@ -18,7 +19,7 @@
 //! (`Simulation::balance_by_time`), which is the one thing here that depends
 //! on the machine.
 
-use super::{BeamSlot, PairSlot};
+use super::{BeamSlot, BreakEvent, PairSlot};
 use crate::contact::ContactPower;
 use crate::geometry::OverlapScratch;
 use rayon::prelude::*;
@@ -52,6 +53,11 @@ pub(super) struct Domain {
     pub force: Vec<f64>,
     /// Beams it owns (first end in the range) near breaking, ascending.
     pub near_breaking: Vec<u32>,
+    /// Those of them that break in this step (both ends in the range), ascending.
+    pub breaks: Vec<BreakEvent>,
+    /// Those of them whose second end is in another domain: tested once
+    /// every domain is corrected.
+    pub across: Vec<u32>,
     /// Contact power of the pairs it owns that are in contact, in list order.
     pub owned_power: Vec<ContactPower>,
     /// Time spent on its force pass since the bounds last moved (s): for
@@ -82,6 +88,8 @@ impl Domain {
             scratch: OverlapScratch::default(),
             force: vec![0.0; 3 * (hi - lo)],
             near_breaking: Vec::new(),
+            breaks: Vec::new(),
+            across: Vec::new(),
             owned_power: Vec::new(),
             busy: 0.0,
         }
