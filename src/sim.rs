@@ -297,14 +297,28 @@ impl Simulation {
         }
     }
 
-    /// The stages of one step, in order.
+    /// The stages of one step, in order: two parallel regions, each followed
+    /// by a short serial part.
     fn stages(&mut self) {
         self.predict_world();
+        self.update_neighbors();
+        self.forces_and_correct();
+        self.finish_step();
+    }
+
+    /// Rebuild the neighbour list if a polygon moved past the skin; then
+    /// mark the bonded pairs and share the pairs among the domains.
+    fn update_neighbors(&mut self) {
         if self.neighbors.update(&self.pos, &self.bodies.radius_bound) {
             self.mark_bonded_pairs();
             self.share_pairs();
         }
-        self.forces_and_correct();
+    }
+
+    /// The serial end of a step: the breaks across domain boundaries, the
+    /// contact power, the clock, the domain balance, the breaks, the ledger.
+    fn finish_step(&mut self) {
+        self.collect_breaks();
         let power = self.contact_power();
         self.time = (self.steps + 1) as f64 * self.cfg.time_step;
         self.steps += 1;
@@ -362,8 +376,7 @@ impl Simulation {
     /// Second parallel region: every domain computes the beams and pairs
     /// that touch it at the predicted state, sums its polygons' forces,
     /// corrects them and tests its beams near breaking at the corrected
-    /// state; then the few near breaking across a domain boundary are tested
-    /// here, once every domain is corrected.
+    /// state (those across a domain boundary: [`Self::collect_breaks`]).
     fn forces_and_correct(&mut self) {
         let inputs = ForceInputs {
             cfg: &self.cfg,
@@ -423,6 +436,13 @@ impl Simulation {
                 d.busy += start.elapsed().as_secs_f64();
             }
         });
+    }
+
+    /// The breaks of this step in id order: those the domains found, and
+    /// those of the beams across a domain boundary, tested now that every
+    /// domain is corrected.
+    fn collect_breaks(&mut self) {
+        let time = (self.steps + 1) as f64 * self.cfg.time_step;
         self.new_breaks.clear();
         for d in &self.domains {
             self.new_breaks.extend_from_slice(&d.breaks);
@@ -442,7 +462,7 @@ impl Simulation {
                 self.new_breaks.extend(event);
             }
         }
-        if parallel {
+        if self.domains.len() > 1 {
             // Each domain's are ascending; the ledger takes them in id order.
             self.new_breaks.sort_unstable_by_key(|e| e.beam);
         }
