@@ -320,13 +320,19 @@ impl Simulation {
     fn finish_step(&mut self) {
         self.collect_breaks();
         let power = self.contact_power();
-        self.time = (self.steps + 1) as f64 * self.cfg.time_step;
+        self.time = self.end_of_step();
         self.steps += 1;
         if self.domains.len() > 1 && self.steps.is_multiple_of(BALANCE_EVERY) {
             self.balance_by_time();
         }
         self.break_beams();
         self.account(power);
+    }
+
+    /// The simulated time at the end of the step being taken (s): when its
+    /// breaks happen.
+    fn end_of_step(&self) -> f64 {
+        (self.steps + 1) as f64 * self.cfg.time_step
     }
 
     /// Centre of mass (cm) and angle (rad) of polygon `k` in the current Gear state.
@@ -391,8 +397,7 @@ impl Simulation {
             pair_bonded: &self.pair_bonded,
         };
         let (dt, c, inv_mass) = (self.gear.dt, &self.gear.c, &self.gear.inv_mass[..]);
-        // The time at the end of this step, when the breaks happen.
-        let time = (self.steps + 1) as f64 * self.cfg.time_step;
+        let time = self.end_of_step();
         let breaking = self.cfg.breaking;
         let mut rest = self.gear.r.each_mut().map(|v| v.as_mut_slice());
         let parallel = self.domains.len() > 1;
@@ -442,7 +447,7 @@ impl Simulation {
     /// those of the beams across a domain boundary, tested now that every
     /// domain is corrected.
     fn collect_breaks(&mut self) {
-        let time = (self.steps + 1) as f64 * self.cfg.time_step;
+        let time = self.end_of_step();
         self.new_breaks.clear();
         for d in &self.domains {
             self.new_breaks.extend_from_slice(&d.breaks);
