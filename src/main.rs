@@ -377,11 +377,9 @@ fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
         let tau = r
             .tau_mle
             .map_or("—".to_string(), |t| format!("{:.2}", t.value));
-        let edge = if r.ec_at_grid_edge {
-            " (grid maximum at the edge of the energy grid)"
-        } else {
-            ""
-        };
+        let edge = r
+            .ec_caveat()
+            .map_or(String::new(), |why| format!(" ({why})"));
         println!(
             "R = {:>5} cm    E_c {ec}{edge}, β {beta}, τ (MLE) {tau}",
             r.radius

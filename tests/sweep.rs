@@ -268,6 +268,28 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
     assert!(
         report.contains("8 finished runs of the 9 the plan lists: **the sweep is unfinished**")
     );
+    // With runs at one energy only, the report says why there is no E_c
+    // yet rather than blaming the grid.
+    let energy_of = |p: &Path| {
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        name.split('_').nth(1).unwrap().to_string()
+    };
+    let runs: Vec<_> = std::fs::read_dir(merged.join("runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    let kept = energy_of(&runs[0]);
+    for r in runs.iter().filter(|r| energy_of(r) != kept) {
+        std::fs::remove_dir_all(r).unwrap();
+    }
+    let out = analyze(&merged);
+    assert!(
+        out.contains("(runs at 1 energy so far: a peak needs 3)"),
+        "{out}"
+    );
+    let report = std::fs::read_to_string(a.join("report.md")).unwrap();
+    assert!(report.contains("— runs at 1 energy so far: a peak needs 3 |"));
+    assert!(!report.contains("edge of the energy grid"));
 }
 
 #[test]

@@ -209,6 +209,24 @@ pub struct RadiusResult {
     pub max_cracking_efficiency: Option<(f64, f64)>,
 }
 
+impl RadiusResult {
+    /// Why E_c is not (or not reliably) located, for the report and the
+    /// command line: too few energies with runs for a peak, or a grid
+    /// maximum at the end of the grid.
+    pub fn ec_caveat(&self) -> Option<String> {
+        match self.points.len() {
+            n @ 0..3 => Some(format!(
+                "runs at {n} energ{} so far: a peak needs 3",
+                if n == 1 { "y" } else { "ies" }
+            )),
+            _ if self.ec_at_grid_edge => {
+                Some("grid maximum at the edge of the energy grid: extend it".into())
+            }
+            _ => None,
+        }
+    }
+}
+
 /// Read every finished run of the sweep folder with its fragments.
 pub fn load(dir: &Path) -> Result<Vec<Run>, RunError> {
     let io = |source| RunError::Io {
@@ -1152,11 +1170,9 @@ pub fn report(a: &Analysis) -> String {
                 ""
             }
         };
-        let edge = if r.ec_at_grid_edge {
-            " — grid maximum at the edge of the energy grid: extend it"
-        } else {
-            ""
-        };
+        let edge = r
+            .ec_caveat()
+            .map_or(String::new(), |why| format!(" — {why}"));
         for (name, est) in [("m_2", r.ec_m2), ("M2/M1", r.ec_mbar)] {
             for (how, label) in [
                 (EcEstimator::Parabola, "3-point parabola"),
