@@ -159,6 +159,9 @@ pub struct Simulation {
     /// The beams that break in this step (tested at the corrected state),
     /// ascending, until [`Self::break_beams`] removes them.
     new_breaks: Vec<BreakEvent>,
+    /// The polygon ranges of the predictor's parallel region, one per
+    /// thread (see [`predict_bounds`]).
+    predict_bounds: Vec<usize>,
     /// World vertices at the predicted state (cm), polygon by polygon.
     world: Vec<DVec2>,
     /// Centres at the predicted state (cm).
@@ -230,6 +233,7 @@ impl Simulation {
             domains: Vec::new(),
             beam_adj: Adjacency::build(0, n, (0..beams_len).map(|b| (beam_i[b], beam_j[b]))),
             new_breaks: Vec::new(),
+            predict_bounds: vec![0, n],
             world: bodies.verts.clone(),
             pos: bodies.x0.clone(),
             pred_phi: vec![0.0; n],
@@ -265,6 +269,7 @@ impl Simulation {
     pub fn set_threads(&mut self, threads: usize) {
         self.threads = threads.max(1);
         self.pool = Arc::new(pool(self.threads));
+        self.predict_bounds = predict_bounds(&self.bodies, self.threads);
         // Balanced by the work estimate now, or at the first neighbour-list
         // build if there was none yet; then by time.
         if self.neighbors.builds > 0 {
@@ -342,9 +347,12 @@ impl Simulation {
         (DVec2::new(r[3 * k], r[3 * k + 1]), r[3 * k + 2])
     }
 
-    /// First parallel region: every domain predicts its polygons and places
-    /// them (world vertices, centres, and copies of the predicted angles and
-    /// rates that the force pass reads while the corrector changes the state).
+    /// First parallel region: each thread predicts a range of polygons and
+    /// places them (world vertices, centres, and copies of the predicted
+    /// angles and rates that the force pass reads while the corrector changes
+    /// the state). The ranges are not the domains: this work is the same for
+    /// every polygon, so they split the vertices evenly ([`predict_bounds`]),
+    /// while the domains split the force pass's time.
     fn predict_world(&mut self) {
         let (dt, b) = (self.gear.dt, &self.bodies);
         let mut rest = (
@@ -354,19 +362,20 @@ impl Simulation {
             &mut self.pred_phi[..],
             &mut self.pred_rate[..],
         );
-        let work = self.domains.iter().map(|d| {
-            let n = d.hi - d.lo;
-            let nv = b.start[d.hi] - b.start[d.lo];
+        let work = self.predict_bounds.windows(2).map(|w| {
+            let (lo, hi) = (w[0], w[1]);
+            let n = hi - lo;
+            let nv = b.start[hi] - b.start[lo];
             let (r, r_rest) = split_derivatives(std::mem::take(&mut rest.0), 3 * n);
             let (pos, pos_rest) = std::mem::take(&mut rest.1).split_at_mut(n);
             let (world, world_rest) = std::mem::take(&mut rest.2).split_at_mut(nv);
             let (phi, phi_rest) = std::mem::take(&mut rest.3).split_at_mut(n);
             let (rate, rate_rest) = std::mem::take(&mut rest.4).split_at_mut(3 * n);
             rest = (r_rest, pos_rest, world_rest, phi_rest, rate_rest);
-            (d.lo, r, pos, world, phi, rate)
+            (lo, r, pos, world, phi, rate)
         });
         for_each_work(
-            self.domains.len() > 1,
+            self.predict_bounds.len() > 2,
             work,
             |(lo, mut r, pos, world, phi, rate)| {
                 predict_dofs(dt, &mut r);
@@ -940,6 +949,18 @@ fn retain_beams(src: &Beams, keep: &[bool], cfg: &Config) -> Beams {
         );
     }
     out
+}
+
+/// Polygon ranges for the predictor, one per thread, with about the same
+/// number of vertices plus two per polygon (its degrees of freedom and its
+/// sin/cos) in each: a split of work that is the same at every step.
+fn predict_bounds(bodies: &Bodies, threads: usize) -> Vec<usize> {
+    let weight: Vec<f64> = bodies
+        .start
+        .windows(2)
+        .map(|w| (w[1] - w[0] + 2) as f64)
+        .collect();
+    balanced_bounds(&weight, threads)
 }
 
 /// The breaking rule (MODEL §1.6) applied to beam `b` with ends at

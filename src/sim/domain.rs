@@ -5,8 +5,9 @@
 //! on both sides. It writes the results into its own slots, sums its own
 //! polygons' forces from them and corrects its own polygons: the force data
 //! never leaves the core that made it, and a step is two parallel regions
-//! (predict and world vertices; forces, gather, correct and the break test
-//! of the beams inside the range).
+//! (predict and world vertices, on ranges of their own with the same number
+//! of vertices each; forces, gather, correct and the break test of the beams
+//! inside the range, on the domains).
 //!
 //! Results are bit-identical for any number of domains: a slot is a pure
 //! function of the predicted state, whichever domain computes it; each
