@@ -343,8 +343,7 @@ impl Simulation {
     /// Centre of mass (cm) and angle (rad) of polygon `k` in the current Gear state.
     #[inline]
     fn centre(&self, k: usize) -> (DVec2, f64) {
-        let r = &self.gear.r[0];
-        (DVec2::new(r[3 * k], r[3 * k + 1]), r[3 * k + 2])
+        centre_in(&self.gear.r[0], k)
     }
 
     /// First parallel region: each thread predicts a range of polygons and
@@ -424,10 +423,7 @@ impl Simulation {
             d.breaks.clear();
             d.across.clear();
             if breaking {
-                let centre = |k: usize| {
-                    let q = &r[0][3 * (k - d.lo)..3 * (k - d.lo) + 3];
-                    (DVec2::new(q[0], q[1]), q[2])
-                };
+                let centre = |k: usize| centre_in(r[0], k - d.lo);
                 for &b in &d.near_breaking {
                     let j = inputs.beams.j[b as usize] as usize;
                     if !(d.lo..d.hi).contains(&j) {
@@ -949,6 +945,13 @@ fn retain_beams(src: &Beams, keep: &[bool], cfg: &Config) -> Beams {
         );
     }
     out
+}
+
+/// Centre of mass (cm) and angle (rad) of the `k`-th polygon of `r0`, the
+/// positions (x, y, φ per polygon) of the Gear state or of a part of it.
+#[inline]
+fn centre_in(r0: &[f64], k: usize) -> (DVec2, f64) {
+    (DVec2::new(r0[3 * k], r0[3 * k + 1]), r0[3 * k + 2])
 }
 
 /// Polygon ranges for the predictor, one per thread, with about the same
