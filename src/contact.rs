@@ -181,16 +181,7 @@ impl ContactLaw {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn square(c: DVec2, s: f64) -> Vec<DVec2> {
-        let h = 0.5 * s;
-        vec![
-            c + DVec2::new(-h, -h),
-            c + DVec2::new(h, -h),
-            c + DVec2::new(h, h),
-            c + DVec2::new(-h, h),
-        ]
-    }
+    use crate::geometry::tests::square;
 
     fn law() -> ContactLaw {
         ContactLaw {

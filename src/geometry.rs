@@ -399,11 +399,12 @@ pub fn to_world(body: DVec2, cos: f64, sin: f64, x: DVec2) -> DVec2 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    fn square(c: DVec2, s: f64) -> Vec<DVec2> {
+    /// The axis-aligned square of side `s` (cm) centred on `c`, CCW.
+    pub(crate) fn square(c: DVec2, s: f64) -> Vec<DVec2> {
         let h = 0.5 * s;
         vec![
             c + DVec2::new(-h, -h),
