@@ -58,7 +58,11 @@ impl Job {
 }
 
 /// The relative cost of a run of radius `radius` (cm): R², its polygon
-/// count up to a constant. The time-left estimates weigh runs by it.
+/// count up to a constant. The time-left estimates weigh runs by it. Runs
+/// of larger discs also last longer (the paper study: 183,600 steps on
+/// average at R = 20 cm, 223,500 at R = 30), so an estimate for a radius
+/// with no timed run yet is low by that ratio; [`status`] uses each
+/// radius's own runs once it has some.
 pub fn cost_weight(radius: f64) -> f64 {
     radius * radius
 }
@@ -620,9 +624,9 @@ pub fn sweep(
 }
 
 /// Time left in a sweep, estimated from the runs this command has finished.
-/// A run's cost is taken ∝ R² (its polygon count; runs of every radius last
-/// about as long in simulated time), so an R = 30 cm run counts 2.25 R = 20
-/// runs. Runs found already finished shorten what is left but say nothing
+/// A run's cost is taken ∝ R² ([`cost_weight`]), so an R = 30 cm run counts
+/// 2.25 R = 20 runs (measured in the paper study: 2.7, as larger discs
+/// also run longer). Runs found already finished shorten what is left but say nothing
 /// about the speed, so a resumed sweep's estimate is not thrown off by them.
 #[derive(Clone, Debug)]
 pub struct Eta {
