@@ -671,10 +671,12 @@ pub struct RadiusStatus {
     /// Sum of their `wall_seconds` (s), as measured by whatever ran them.
     pub wall_seconds: f64,
     /// Estimated run time of the missing runs (s, summed over runs): their
-    /// number times the mean `wall_seconds` of this radius's finished runs,
-    /// or, with none finished yet, of the finished runs of all radii per
-    /// cm² of R² scaled by R² (the polygon count). `None` with nothing
-    /// finished anywhere.
+    /// number times the median `wall_seconds` of this radius's finished
+    /// runs, or, with none finished yet, the median over the finished runs
+    /// of all radii of `wall_seconds` / R², times R² (the polygon count).
+    /// The median, not the mean: a run whose process was stopped for a
+    /// while (a suspended machine, a paused job) has a wall time that says
+    /// nothing about the others. `None` with nothing finished anywhere.
     pub seconds_left: Option<f64>,
 }
 
@@ -695,7 +697,7 @@ pub fn status(jobs: &[Job], sweep_dir: &Path) -> Vec<RadiusStatus> {
             .map(|s| s.wall_seconds);
         (dir.is_dir(), wall)
     };
-    let per_radius: Vec<(RadiusStatus, usize)> = radii
+    let per_radius: Vec<(RadiusStatus, Vec<f64>)> = radii
         .iter()
         .map(|&radius| {
             let states: Vec<(bool, Option<f64>)> = jobs
@@ -711,27 +713,37 @@ pub fn status(jobs: &[Job], sweep_dir: &Path) -> Vec<RadiusStatus> {
                 wall_seconds: walls.iter().sum(),
                 seconds_left: None,
             };
-            (status, walls.len())
+            (status, walls)
         })
         .collect();
     // Wall time per unit of cost over every timed run, for radii without any.
-    let (timed_cost, timed_wall) = per_radius.iter().fold((0.0, 0.0), |(c, w), (s, n)| {
-        (c + *n as f64 * cost_weight(s.radius), w + s.wall_seconds)
-    });
+    let per_cost: Vec<f64> = per_radius
+        .iter()
+        .flat_map(|(s, walls)| walls.iter().map(|w| w / cost_weight(s.radius)))
+        .collect();
+    let per_cost = median(per_cost);
     per_radius
         .into_iter()
-        .map(|(mut s, timed)| {
+        .map(|(mut s, walls)| {
             let missing = (s.planned - s.finished) as f64;
-            s.seconds_left = if timed > 0 {
-                Some(missing * s.wall_seconds / timed as f64)
-            } else if timed_cost > 0.0 {
-                Some(missing * cost_weight(s.radius) * timed_wall / timed_cost)
-            } else {
-                None
-            };
+            s.seconds_left = median(walls)
+                .or(per_cost.map(|c| c * cost_weight(s.radius)))
+                .map(|per_run| missing * per_run);
             s
         })
         .collect()
+}
+
+/// The median of `values` (the mean of the middle two for an even count);
+/// `None` when empty.
+fn median(mut values: Vec<f64>) -> Option<f64> {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    match n {
+        0 => None,
+        _ if n % 2 == 1 => Some(values[n / 2]),
+        _ => Some(0.5 * (values[n / 2 - 1] + values[n / 2])),
+    }
 }
 
 /// A duration for people: "45 s", "12 min", "3.4 h".
@@ -794,6 +806,41 @@ mod tests {
         assert_eq!((s[1].finished, s[1].wall_seconds), (1, 0.0));
         assert_eq!(s[1].seconds_left, Some(0.0));
         assert_eq!(s[0].seconds_left, Some(wall));
+    }
+
+    #[test]
+    fn status_estimate_ignores_a_run_that_was_stopped_for_a_while() {
+        let dir = tempfile::tempdir().unwrap();
+        let job = |seed| Job {
+            radius: 10.0,
+            energy: 4e7,
+            seed,
+        };
+        let jobs: Vec<Job> = (1..=5).map(job).collect();
+        let golden = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/golden/R10_E4e7_seed1/summary.json"
+        );
+        let text = std::fs::read_to_string(golden).unwrap();
+        // Three finished runs of 100, 120 and 900 s (the last one paused).
+        for (job, wall) in jobs.iter().zip([100.0, 120.0, 900.0]) {
+            let mut summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+            summary["wall_seconds"] = wall.into();
+            let run = dir.path().join("runs").join(job.name());
+            std::fs::create_dir_all(&run).unwrap();
+            std::fs::write(run.join("summary.json"), summary.to_string()).unwrap();
+        }
+        let s = status(&jobs, dir.path());
+        assert_eq!((s[0].finished, s[0].wall_seconds), (3, 1120.0));
+        // Two left at the median, 120 s each (the mean would say 373 s).
+        assert_eq!(s[0].seconds_left, Some(240.0));
+    }
+
+    #[test]
+    fn median_of_odd_even_and_no_values() {
+        assert_eq!(median(vec![3.0, 1.0, 2.0]), Some(2.0));
+        assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), Some(2.5));
+        assert_eq!(median(vec![]), None);
     }
 
     #[test]
