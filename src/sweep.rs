@@ -625,9 +625,10 @@ pub fn sweep(
 
 /// Time left in a sweep, estimated from the runs this command has finished.
 /// A run's cost is taken ∝ R² ([`cost_weight`]), so an R = 30 cm run counts
-/// 2.25 R = 20 runs (measured in the paper study: 2.7, as larger discs
-/// also run longer). Runs found already finished shorten what is left but say nothing
-/// about the speed, so a resumed sweep's estimate is not thrown off by them.
+/// 2.25 R = 20 runs (measured in the paper study: 2.7, as larger discs also
+/// run longer). Runs found already finished shorten what is left but say
+/// nothing about the speed, so a resumed sweep's estimate is not thrown off
+/// by them.
 #[derive(Clone, Debug)]
 pub struct Eta {
     left: f64,
