@@ -1,0 +1,501 @@
+//! The figures of `brittle analyze` (the paper's Figs. 3–9), each as PNG and
+//! SVG with the CSV of the numbers it shows beside it.
+
+use super::*;
+use crate::output::plots::{LineChart, Series, Style, palette};
+
+/// Points (x, y) of a curve, x ascending.
+type Curve = Vec<(f64, f64)>;
+
+/// `points` cut where x jumps by more than the factor `max_ratio` (an empty
+/// bin), so that a line is not drawn across bins that hold nothing.
+fn split_at_gaps(points: &[(f64, f64)], max_ratio: f64) -> Vec<Curve> {
+    let mut parts: Vec<Curve> = Vec::new();
+    for (k, p) in points.iter().enumerate() {
+        if k == 0 || p.0 > points[k - 1].0 * max_ratio {
+            parts.push(vec![]);
+        }
+        parts.last_mut().expect("pushed above").push(*p);
+    }
+    parts
+}
+
+/// Bins of [`velocity_densities`].
+const VELOCITY_BINS: usize = 40;
+
+/// Probability densities n(v_x), n(v_y) of fragment velocities (s/cm):
+/// `nb` equal bins over ±v_99, where v_99 is the 99th percentile of
+/// max(|v_x|, |v_y|), so that a few fast fragments from the impact site do
+/// not squeeze the bulk into a bin or two. Normalised by all fragments, so
+/// ∫ n dv over the bins is the fraction inside ±v_99 (≥ 0.99). Bin centres
+/// (cm/s) with the densities; both empty without fragments.
+fn velocity_densities(vx: &[f64], vy: &[f64], nb: usize) -> (Curve, Curve) {
+    let mut speeds: Vec<f64> = vx
+        .iter()
+        .zip(vy)
+        .map(|(x, y)| x.abs().max(y.abs()))
+        .collect();
+    if speeds.is_empty() {
+        return (vec![], vec![]);
+    }
+    speeds.sort_by(f64::total_cmp);
+    let vmax = stats::quantile(&speeds, 0.99).unwrap_or(0.0).max(1e-9);
+    let w = 2.0 * vmax / nb as f64;
+    let density = |v: &[f64]| -> Curve {
+        let mut c = vec![0usize; nb];
+        for x in v {
+            let b = ((x + vmax) / w).floor();
+            if b >= 0.0 && (b as usize) < nb {
+                c[b as usize] += 1;
+            } else if *x == vmax {
+                c[nb - 1] += 1;
+            }
+        }
+        (0..nb)
+            .map(|b| {
+                (
+                    -vmax + (b as f64 + 0.5) * w,
+                    c[b] as f64 / (v.len() as f64 * w),
+                )
+            })
+            .collect()
+    };
+    (density(vx), density(vy))
+}
+
+fn write_chart(
+    dir: &Path,
+    name: &str,
+    chart: &LineChart,
+    csv_header: &[&str],
+    rows: &[Vec<f64>],
+) -> std::io::Result<()> {
+    std::fs::write(dir.join(format!("{name}.png")), chart.to_png()?)?;
+    std::fs::write(dir.join(format!("{name}.svg")), chart.to_svg()?)?;
+    let mut w =
+        csv::Writer::from_path(dir.join(format!("{name}.csv"))).map_err(std::io::Error::other)?;
+    w.write_record(csv_header).map_err(std::io::Error::other)?;
+    for r in rows {
+        w.write_record(r.iter().map(|v| {
+            if v.is_finite() {
+                v.to_string()
+            } else {
+                String::new()
+            }
+        }))
+        .map_err(std::io::Error::other)?;
+    }
+    w.flush()
+}
+
+fn chart(
+    title: &str,
+    x: &str,
+    y: &str,
+    log_x: bool,
+    log_y: bool,
+    series: Vec<Series>,
+) -> LineChart {
+    LineChart {
+        title: title.into(),
+        x_label: x.into(),
+        y_label: y.into(),
+        series,
+        log_x,
+        log_y,
+    }
+}
+
+/// Up to `n` energies spread over the grid, always including the one nearest `ec`.
+fn some_energies(groups: &[(f64, Vec<&Run>)], ec: Option<f64>, n: usize) -> Vec<usize> {
+    let m = groups.len();
+    let mut pick: Vec<usize> = (0..n.min(m))
+        .map(|k| {
+            if n > 1 {
+                k * (m - 1) / (n - 1).max(1)
+            } else {
+                0
+            }
+        })
+        .collect();
+    if let Some(ec) = ec
+        && let Some(k) = (0..m).min_by(|&a, &b| {
+            (groups[a].0 - ec)
+                .abs()
+                .total_cmp(&(groups[b].0 - ec).abs())
+        })
+    {
+        pick.push(k);
+    }
+    pick.sort_unstable();
+    pick.dedup();
+    pick
+}
+
+pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> {
+    let (mut s3, mut s4, mut s5, mut s6, mut s7, mut s8, mut s9) =
+        (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    let (mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9) =
+        (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    for (k, res) in a.radii.iter().enumerate() {
+        let rs: Vec<&Run> = runs.iter().filter(|r| r.row.radius == res.radius).collect();
+        let groups = by_energy(&rs);
+        let r = res.radius;
+        let pts =
+            |f: &dyn Fn(&EnergyPoint) -> (f64, f64)| res.points.iter().map(f).collect::<Vec<_>>();
+        s3.push(Series {
+            label: format!("m_max/m_tot, R = {r} cm"),
+            color: palette(2 * k),
+            style: Style::LinePoints,
+            points: pts(&|p| (p.energy, p.m_max_frac.mean)),
+            y_err: res.points.iter().map(|p| p.m_max_frac.stderr).collect(),
+        });
+        s3.push(Series {
+            label: format!("m_2/m_tot, R = {r} cm"),
+            color: palette(2 * k + 1),
+            style: Style::LinePoints,
+            points: pts(&|p| (p.energy, p.m_second_frac.mean)),
+            y_err: res.points.iter().map(|p| p.m_second_frac.stderr).collect(),
+        });
+        // E_c by both estimators, as vertical lines across the fractions.
+        for (j, (how, name)) in [
+            (EcEstimator::Parabola, "3-point parabola"),
+            (EcEstimator::TopCentre, "centre of the top"),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            if let Some(ec) = res.ec_m2.by(how) {
+                s3.push(Series {
+                    label: format!("E_c = {:.3e} erg, {name}, R = {r} cm", ec.value),
+                    color: palette(4 + 2 * k + j),
+                    style: Style::Line,
+                    points: vec![(ec.value, 0.0), (ec.value, 1.0)],
+                    y_err: vec![],
+                });
+            }
+        }
+        s4.push(Series {
+            label: format!("R = {r} cm"),
+            color: palette(k),
+            style: Style::LinePoints,
+            points: pts(&|p| (p.energy / p.total_mass, p.m2_over_m1.mean / p.total_mass)),
+            y_err: res
+                .points
+                .iter()
+                .map(|p| p.m2_over_m1.stderr / p.total_mass)
+                .collect(),
+        });
+        s8.push(Series {
+            label: format!("R = {r} cm"),
+            color: palette(k),
+            style: Style::LinePoints,
+            points: pts(&|p| (p.energy / p.total_mass, p.cracking_efficiency.mean)),
+            y_err: res
+                .points
+                .iter()
+                .map(|p| p.cracking_efficiency.stderr)
+                .collect(),
+        });
+        for p in &res.points {
+            r3.push(vec![
+                r,
+                p.energy,
+                p.m_max_frac.mean,
+                p.m_max_frac.stderr,
+                p.m_second_frac.mean,
+                p.m_second_frac.stderr,
+            ]);
+            r4.push(vec![
+                r,
+                p.energy / p.total_mass,
+                p.m2_over_m1.mean / p.total_mass,
+                p.m2_over_m1.stderr / p.total_mass,
+            ]);
+            r8.push(vec![
+                r,
+                p.energy / p.total_mass,
+                p.cracking_efficiency.mean,
+                p.cracking_efficiency.stderr,
+            ]);
+        }
+        if let Some(line) = &res.beta_line {
+            // The fitted energies and the fit itself, the same line as β.
+            let c = line.ec;
+            let fitted: Vec<&EnergyPoint> = res
+                .points
+                .iter()
+                .filter(|p| line.energies.contains(&p.energy))
+                .collect();
+            s5.push(Series {
+                label: format!("R = {r} cm"),
+                color: palette(k),
+                style: Style::Points,
+                y_err: fitted.iter().map(|p| p.m_max_frac.stderr).collect(),
+                points: fitted
+                    .iter()
+                    .map(|p| (p.energy - c, p.m_max_frac.mean))
+                    .collect(),
+            });
+            s5.push(Series {
+                label: format!("fit β = {:.2}, E_c = {:.3e} erg", line.beta, c),
+                color: palette(k),
+                style: Style::Line,
+                y_err: vec![],
+                points: line.energies.iter().map(|&e| (e - c, line.at(e))).collect(),
+            });
+            for p in &fitted {
+                r5.push(vec![
+                    r,
+                    c,
+                    p.energy - c,
+                    p.m_max_frac.mean,
+                    p.m_max_frac.stderr,
+                    line.at(p.energy),
+                ]);
+            }
+        }
+        for (n, &g) in some_energies(&groups, res.ec.map(|e| e.value), 4)
+            .iter()
+            .enumerate()
+        {
+            let (e, grs) = &groups[g];
+            let label = format!("R = {r}, E_0 = {e:.2e}");
+            let density = |pick: fn(&Frag) -> f64,
+                           series: &mut Vec<Series>,
+                           rows: &mut Vec<Vec<f64>>| {
+                let values: Vec<f64> = grs.iter().flat_map(|r| r.frags.iter().map(pick)).collect();
+                let (bins, _) = log_binned_density(&values, DENSITY_BINS_PER_DECADE);
+                rows.extend(bins.iter().map(|(x, f)| vec![r, *e, *x, *f]));
+                // No line across empty bins: one series per run of filled ones.
+                let step = 10f64.powf(1.0 / DENSITY_BINS_PER_DECADE as f64);
+                for (m, part) in split_at_gaps(&bins, 1.01 * step).into_iter().enumerate() {
+                    series.push(Series {
+                        label: if m == 0 { label.clone() } else { String::new() },
+                        color: palette(4 * k + n),
+                        style: Style::LinePoints,
+                        y_err: vec![],
+                        points: part,
+                    });
+                }
+            };
+            density(|f| f.mass, &mut s6, &mut r6);
+            density(|f| f.energy, &mut s9, &mut r9);
+            // Velocity distributions: probability densities n(v_x), n(v_y).
+            let vx: Vec<f64> = grs
+                .iter()
+                .flat_map(|r| r.frags.iter().map(|f| f.vx))
+                .collect();
+            let vy: Vec<f64> = grs
+                .iter()
+                .flat_map(|r| r.frags.iter().map(|f| f.vy))
+                .collect();
+            let (hx, hy) = velocity_densities(&vx, &vy, VELOCITY_BINS);
+            let nb = hx.len();
+            s7.push(Series {
+                label: format!("v_x, R = {r}, E_0 = {e:.2e}"),
+                color: palette(4 * k + n),
+                style: Style::Line,
+                y_err: vec![],
+                points: hx.clone(),
+            });
+            s7.push(Series {
+                label: String::new(),
+                color: palette(4 * k + n),
+                style: Style::Points,
+                y_err: vec![],
+                points: hy.clone(),
+            });
+            for b in 0..nb {
+                r7.push(vec![r, *e, hx[b].0, hx[b].1, hy[b].1]);
+            }
+        }
+        if let (Some(t), Some(e)) = (res.tau_lsq, res.tau_energy) {
+            // The least-squares line at E_c over its fit range.
+            let rs_e: Vec<f64> = groups
+                .iter()
+                .find(|g| g.0 == e)
+                .map(|g| {
+                    g.1.iter()
+                        .flat_map(|r| r.frags.iter().map(|f| f.mass))
+                        .collect()
+                })
+                .unwrap_or_default();
+            let (bins, _) = log_binned_density(&rs_e, DENSITY_BINS_PER_DECADE);
+            let (lo, hi) = res.tau_lsq_range;
+            let fit_pts: Vec<(f64, f64)> = bins
+                .iter()
+                .filter(|(m, _)| *m >= lo && *m <= hi)
+                .copied()
+                .collect();
+            if fit_pts.len() >= 2 {
+                let x: Vec<f64> = fit_pts.iter().map(|p| p.0.ln()).collect();
+                let y: Vec<f64> = fit_pts.iter().map(|p| p.1.ln()).collect();
+                let (a0, _, _) = linear_fit(&x, &y);
+                s6.push(Series::line(
+                    format!("fit τ = {t:.2} at E_c, R = {r}"),
+                    palette(6),
+                    fit_pts
+                        .iter()
+                        .map(|p| (p.0, (a0 - t * p.0.ln()).exp()))
+                        .collect(),
+                ));
+            }
+        }
+    }
+    write_chart(
+        out,
+        "fig3_largest_fragments",
+        &chart(
+            "Largest and second-largest fragment (mean ± s.e. over seeds)",
+            "projectile energy E_0 (erg)",
+            "fragment mass / total mass (1)",
+            false,
+            false,
+            s3,
+        ),
+        &[
+            "radius",
+            "energy",
+            "m_max_frac",
+            "m_max_frac_se",
+            "m_second_frac",
+            "m_second_frac_se",
+        ],
+        &r3,
+    )?;
+    write_chart(
+        out,
+        "fig4_average_fragment_mass",
+        &chart(
+            "Average fragment mass M2/M1 (mean ± s.e. over seeds)",
+            "specific energy E_0/m_tot (erg/g)",
+            "(M2/M1) / m_tot (1)",
+            false,
+            false,
+            s4,
+        ),
+        &["radius", "specific_energy", "mbar_frac", "mbar_frac_se"],
+        &r4,
+    )?;
+    write_chart(
+        out,
+        "fig5_order_parameter",
+        &chart(
+            "m_max/m_tot above E_c",
+            "E_0 − E_c (erg)",
+            "m_max / m_tot (1)",
+            true,
+            true,
+            s5,
+        ),
+        &[
+            "radius",
+            "ec",
+            "e_minus_ec",
+            "m_max_frac",
+            "m_max_frac_se",
+            "m_max_frac_fit",
+        ],
+        &r5,
+    )?;
+    write_chart(
+        out,
+        "fig6_mass_distribution",
+        &chart(
+            "Fragment mass distribution",
+            "fragment mass m (g)",
+            "F(m) (1/g)",
+            true,
+            true,
+            s6,
+        ),
+        &["radius", "energy", "mass", "density"],
+        &r6,
+    )?;
+    write_chart(
+        out,
+        "fig7_velocity_distributions",
+        &chart(
+            "Fragment velocities: lines n(v_x), dots n(v_y)",
+            "velocity (cm/s)",
+            "probability density n(v) (s/cm)",
+            false,
+            false,
+            s7,
+        ),
+        &["radius", "energy", "velocity", "n_vx", "n_vy"],
+        &r7,
+    )?;
+    write_chart(
+        out,
+        "fig8_cracking_efficiency",
+        &chart(
+            "Energy spent on cracking (mean ± s.e. over seeds)",
+            "specific energy E_0/m_tot (erg/g)",
+            "E_d / E_0 (1)",
+            false,
+            false,
+            s8,
+        ),
+        &["radius", "specific_energy", "ed_frac", "ed_frac_se"],
+        &r8,
+    )?;
+    write_chart(
+        out,
+        "fig9_energy_distribution",
+        &chart(
+            "Fragment kinetic energy distribution",
+            "fragment energy E (erg)",
+            "F(E) (1/erg)",
+            true,
+            true,
+            s9,
+        ),
+        &["radius", "energy", "fragment_energy", "density"],
+        &r9,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn curves_split_at_empty_bins() {
+        let pts = [(1.0, 5.0), (2.0, 4.0), (4.0, 3.0), (32.0, 1.0), (64.0, 0.5)];
+        let parts = split_at_gaps(&pts, 2.01);
+        assert_eq!(parts, vec![pts[..3].to_vec(), pts[3..].to_vec()]);
+        assert!(split_at_gaps(&[], 2.0).is_empty());
+    }
+
+    #[test]
+    fn velocity_densities_integrate_to_the_fraction_inside() {
+        // 1000 fragments, v_x uniform on (−100, 100) cm/s, v_y = 0, and ten
+        // fast ones at v_x = 5000: the range is the 99th percentile (≈ 100),
+        // not 5000, and ∫ n(v_x) dv = 1000/1010.
+        let mut vx: Vec<f64> = (0..1000).map(|k| -100.0 + 0.2 * (k as f64 + 0.5)).collect();
+        vx.extend([5000.0; 10]);
+        let vy = vec![0.0; vx.len()];
+        let (nx, ny) = velocity_densities(&vx, &vy, 20);
+        let w = nx[1].0 - nx[0].0;
+        assert!(
+            (nx[19].0 + 0.5 * w - 100.0).abs() < 1.0,
+            "range {}",
+            nx[19].0
+        );
+        let integral = |n: &[(f64, f64)]| n.iter().map(|b| b.1 * w).sum::<f64>();
+        assert!(
+            (integral(&nx) - 1000.0 / 1010.0).abs() < 2e-3,
+            "{}",
+            integral(&nx)
+        );
+        // All v_y = 0: one bin holds everything, and the integral is 1.
+        assert!((integral(&ny) - 1.0).abs() < 1e-12);
+        // Uniform: every bin near (1000/1010)/200 s/cm, the density inside.
+        for b in &nx {
+            assert!((b.1 * 1010.0 * 200.0 / 1000.0 - 1.0).abs() < 0.05, "{b:?}");
+        }
+        assert_eq!(velocity_densities(&[], &[], 5), (vec![], vec![]));
+    }
+}

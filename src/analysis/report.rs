@@ -1,0 +1,224 @@
+//! `analysis/report.md`: the figures and the table quantity | paper | measured.
+
+use super::*;
+use std::fmt::Write as _;
+
+/// "value [lo, hi]", or "value" without an interval, or "—", each number
+/// written by `num`.
+fn fmt_interval_with(i: Option<Interval>, num: impl Fn(f64) -> String) -> String {
+    match i {
+        None => "—".into(),
+        Some(Interval {
+            value,
+            lo: Some(lo),
+            hi: Some(hi),
+        }) => format!("{} [{}, {}]", num(value), num(lo), num(hi)),
+        Some(i) => num(i.value),
+    }
+}
+
+/// [`fmt_interval_with`] in scientific notation with `digits` decimals.
+fn fmt_interval(i: Option<Interval>, digits: usize) -> String {
+    fmt_interval_with(i, |x| format!("{x:.digits$e}"))
+}
+
+/// [`fmt_interval_with`] with two decimals.
+fn fmt_plain(i: Option<Interval>) -> String {
+    fmt_interval_with(i, |x| format!("{x:.2}"))
+}
+
+/// The paper's numbers for a radius (MODEL §3.1), as printed in the report.
+struct Paper {
+    radius: f64,
+    ec: &'static str,
+    ec_specific: &'static str,
+    beta: &'static str,
+    tau: &'static str,
+}
+
+const PAPER: [Paper; 2] = [
+    Paper {
+        radius: 20.0,
+        ec: "1.6e8",
+        ec_specific: "2.55e4",
+        beta: "0.49",
+        tau: "1.93",
+    },
+    Paper {
+        radius: 30.0,
+        ec: "3.3e8",
+        ec_specific: "2.33e4",
+        beta: "0.45",
+        tau: "1.92",
+    },
+];
+
+/// `analysis/report.md`: the figures and the table quantity | paper | measured.
+pub fn report(a: &Analysis) -> String {
+    let mut s = String::from("# brittle: analysis of a sweep\n\n");
+    let planned = match a.n_planned {
+        Some(n) if n > a.n_runs => format!(
+            " of the {n} the plan lists: **the sweep is unfinished**, and these are interim \
+             figures (see the runs column per energy)"
+        ),
+        Some(n) => format!(" of the {n} the plan lists"),
+        None => String::new(),
+    };
+    let made_by = match a.arithmetic.as_slice() {
+        [] => String::new(),
+        [one] => format!(", made by one arithmetic (fingerprint `{one}`)"),
+        many => format!(
+            ", made by builds of {} different arithmetics (fingerprints {}: runs not comparable bit for bit)",
+            many.len(),
+            many.iter()
+                .map(|f| format!("`{f}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
+    let _ = writeln!(
+        s,
+        "{} finished runs{planned}{made_by}; analysed by brittle {}. Intervals are 95% bootstrap intervals over seeds (or fragments, for τ).\n",
+        a.n_runs, a.version
+    );
+    let _ = writeln!(
+        s,
+        "E_c is located two ways: the vertex of the parabola through the grid maximum and its two \
+         neighbours, and the centre of the top (the centroid of the curve above {} of its maximum), \
+         which a flat top cannot throw from end to end. β, τ and the fractions near E_c use the \
+         one marked \"used below\" (chosen by `brittle analyze --ec`).\n",
+        TOP_LEVEL
+    );
+    s.push_str("| quantity | R (cm) | paper | measured |\n|---|---|---|---|\n");
+    for r in &a.radii {
+        let paper = PAPER.iter().find(|p| p.radius == r.radius);
+        let pick = |f: fn(&Paper) -> &'static str| paper.map_or("—", f);
+        let (paper_ec, paper_beta, paper_tau) = (pick(|p| p.ec), pick(|p| p.beta), pick(|p| p.tau));
+        let chosen = |how: EcEstimator| {
+            if how == a.ec_estimator {
+                ", used below"
+            } else {
+                ""
+            }
+        };
+        let edge = r
+            .ec_caveat()
+            .map_or(String::new(), |why| format!(" — {why}"));
+        for (name, est) in [("m_2", r.ec_m2), ("M2/M1", r.ec_mbar)] {
+            for (how, label) in [
+                (EcEstimator::Parabola, "3-point parabola"),
+                (EcEstimator::TopCentre, "centre of the top"),
+            ] {
+                let _ = writeln!(
+                    s,
+                    "| E_c (erg), peak of {name}, {label}{} | {} | {paper_ec} | {}{edge} |",
+                    if name == "m_2" { chosen(how) } else { "" },
+                    r.radius,
+                    fmt_interval(est.by(how), 2),
+                );
+            }
+        }
+        let _ = writeln!(
+            s,
+            "| E_c/m_tot (erg/g) | {} | {} | {} |",
+            r.radius,
+            pick(|p| p.ec_specific),
+            r.ec_specific.map_or("—".into(), |v| format!("{v:.3e}"))
+        );
+        let _ = writeln!(
+            s,
+            "| β | {} | {paper_beta} | {} |",
+            r.radius,
+            match (r.beta, r.ec_beta) {
+                (Some(b), Some(c)) => format!("{} (E_c = {c:.3e})", fmt_plain(Some(b))),
+                _ => format!("— ({})", r.beta_note.unwrap_or("E_c not found")),
+            }
+        );
+        let _ = writeln!(
+            s,
+            "| τ, least squares on F(m) | {} | {paper_tau} | {} |",
+            r.radius,
+            r.tau_lsq.map_or("—".into(), |v| format!("{v:.2}"))
+        );
+        let _ = writeln!(
+            s,
+            "| τ, maximum likelihood | {} | {paper_tau} | {} (x_min = {} g) |",
+            r.radius,
+            fmt_plain(r.tau_mle),
+            r.tau_mle_xmin.map_or("—".into(), |v| format!("{v:.3}"))
+        );
+        let _ = writeln!(
+            s,
+            "| max E_d/E_0 (at E_0) | {} | 0.42 (at E_c) | {} |",
+            r.radius,
+            r.max_cracking_efficiency
+                .map_or("—".into(), |(v, e)| format!("{v:.3} (at {e:.2e} erg)"))
+        );
+        let frac = r.points.iter().min_by(|x, y| {
+            (x.energy - r.ec.map_or(0.0, |e| e.value))
+                .abs()
+                .total_cmp(&(y.energy - r.ec.map_or(0.0, |e| e.value)).abs())
+        });
+        let _ = writeln!(
+            s,
+            "| fraction of fragments with v_x > 0 near E_c | {} | most | {} |",
+            r.radius,
+            frac.map_or("—".into(), |p| format!(
+                "{:.2}",
+                p.fraction_vx_positive.mean
+            ))
+        );
+    }
+    s.push_str("\n## Per energy\n\n| R (cm) | E_0 (erg) | runs | m_max/m_tot | m_2/m_tot | (M2/M1)/m_tot | fragments | E_d/E_0 | v_x > 0 |\n|---|---|---|---|---|---|---|---|---|\n");
+    for r in &a.radii {
+        for p in &r.points {
+            let e = |x: Estimate| format!("{:.3} ± {:.3}", x.mean, x.stderr);
+            let _ = writeln!(
+                s,
+                "| {} | {:.3e} | {} | {} | {} | {:.2e} | {:.1} | {} | {} |",
+                r.radius,
+                p.energy,
+                p.n_runs,
+                e(p.m_max_frac),
+                e(p.m_second_frac),
+                p.m2_over_m1.mean / p.total_mass,
+                p.n_fragments.mean,
+                e(p.cracking_efficiency),
+                e(p.fraction_vx_positive)
+            );
+        }
+    }
+    s.push_str(
+        "\n## Figures\n\nEach figure has its numbers beside it in a CSV of the same name.\n\n",
+    );
+    for (f, cap) in [
+        (
+            "fig3_largest_fragments",
+            "Fig. 3: m_max/m_tot and m_2/m_tot against E_0",
+        ),
+        (
+            "fig4_average_fragment_mass",
+            "Fig. 4: M2/M1 against E_0/m_tot",
+        ),
+        (
+            "fig5_order_parameter",
+            "Fig. 5: m_max/m_tot against E_0 − E_c, log-log, with the fit",
+        ),
+        (
+            "fig6_mass_distribution",
+            "Fig. 6: F(m) at several energies, with the fit at E_c",
+        ),
+        ("fig7_velocity_distributions", "Fig. 7: n(v_x) and n(v_y)"),
+        (
+            "fig8_cracking_efficiency",
+            "Fig. 8: E_d/E_0 against E_0/m_tot",
+        ),
+        (
+            "fig9_energy_distribution",
+            "Fig. 9: F(E) of fragment energies",
+        ),
+    ] {
+        let _ = writeln!(s, "### {cap}\n\n![{cap}]({f}.png)\n");
+    }
+    s
+}
