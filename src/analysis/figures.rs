@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::output::plots::{LineChart, Series, Style, palette};
+use crate::output::write_atomic;
 
 /// Points (x, y) of a curve, x ascending.
 type Curve = Vec<(f64, f64)>;
@@ -63,6 +64,9 @@ fn velocity_densities(vx: &[f64], vy: &[f64], nb: usize) -> (Curve, Curve) {
     (density(vx), density(vy))
 }
 
+/// `name.png`, `name.svg` and `name.csv` (the numbers the chart shows; a
+/// non-finite value is an empty field) in `dir`, each written through a
+/// temporary name.
 fn write_chart(
     dir: &Path,
     name: &str,
@@ -70,10 +74,9 @@ fn write_chart(
     csv_header: &[&str],
     rows: &[Vec<f64>],
 ) -> std::io::Result<()> {
-    std::fs::write(dir.join(format!("{name}.png")), chart.to_png()?)?;
-    std::fs::write(dir.join(format!("{name}.svg")), chart.to_svg()?)?;
-    let mut w =
-        csv::Writer::from_path(dir.join(format!("{name}.csv"))).map_err(std::io::Error::other)?;
+    write_atomic(&dir.join(format!("{name}.png")), &chart.to_png()?)?;
+    write_atomic(&dir.join(format!("{name}.svg")), chart.to_svg()?.as_bytes())?;
+    let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(csv_header).map_err(std::io::Error::other)?;
     for r in rows {
         w.write_record(r.iter().map(|v| {
@@ -85,7 +88,8 @@ fn write_chart(
         }))
         .map_err(std::io::Error::other)?;
     }
-    w.flush()
+    let csv = w.into_inner().map_err(|e| e.into_error())?;
+    write_atomic(&dir.join(format!("{name}.csv")), &csv)
 }
 
 fn chart(

@@ -19,6 +19,7 @@ pub mod stats;
 use figures::write_figures;
 pub use report::report;
 
+use crate::output::write_atomic;
 use crate::rng::{Purpose, Stream};
 use crate::run::RunError;
 use crate::sweep::{RunRow, finished_runs, write_runs_csv};
@@ -566,7 +567,9 @@ pub struct Analysis {
 }
 
 /// Run the analysis of `dir` and write `dir/analysis/`, with E_c located by
-/// `ec_from` for everything measured at or above it.
+/// `ec_from` for everything measured at or above it. Every file is written
+/// through a temporary name and renamed, so a reader (or an analysis that is
+/// killed) never leaves half a file.
 pub fn analyze(dir: &Path, ec_from: EcEstimator) -> Result<Analysis, RunError> {
     let runs = load(dir)?;
     if runs.is_empty() {
@@ -617,8 +620,8 @@ pub fn analyze(dir: &Path, ec_from: EcEstimator) -> Result<Analysis, RunError> {
     write_figures(&out, &runs, &analysis).map_err(io)?;
     let mut json = serde_json::to_string_pretty(&analysis).expect("serialises");
     json.push('\n');
-    std::fs::write(out.join("summary.json"), json).map_err(io)?;
-    std::fs::write(out.join("report.md"), report(&analysis)).map_err(io)?;
+    write_atomic(&out.join("summary.json"), json.as_bytes()).map_err(io)?;
+    write_atomic(&out.join("report.md"), report(&analysis).as_bytes()).map_err(io)?;
     Ok(analysis)
 }
 
