@@ -223,8 +223,25 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
         let e = r["ec_m2"][how]["value"].as_f64().unwrap();
         assert!((e_lo..=e_hi).contains(&e), "{how}: {e}");
     }
+    // The largest ledger error is that of the worst run's summary.json.
+    let worst = std::fs::read_dir(merged.join("runs"))
+        .unwrap()
+        .map(|e| {
+            let run: serde_json::Value = serde_json::from_str(
+                &std::fs::read_to_string(e.unwrap().path().join("summary.json")).unwrap(),
+            )
+            .unwrap();
+            let error = run["energy_balance"]["error"].as_f64().unwrap();
+            (error / run["energy"].as_f64().unwrap()).abs()
+        })
+        .fold(0.0, f64::max);
+    assert!(worst > 0.0);
+    assert_eq!(r["max_ledger_error"].as_f64().unwrap(), worst);
     let report = std::fs::read_to_string(a.join("report.md")).unwrap();
     assert!(report.contains("| quantity | R (cm) | paper | measured |"));
+    assert!(report.contains(&format!(
+        "| energy ledger, largest \\|error\\|/E_0 of a run | 4 | — | {worst:.1e} |"
+    )));
     assert!(report.contains("9 finished runs of the 9 the plan lists"));
     // The arithmetic the runs were made with, from the folder's record.
     let fp = s["arithmetic"].as_array().unwrap();

@@ -214,6 +214,9 @@ pub struct RadiusResult {
     pub tau_mle_xmin: Option<f64>,
     /// Maximum of E_d/E_0 over the grid, and where.
     pub max_cracking_efficiency: Option<(f64, f64)>,
+    /// The largest |energy-ledger error|/E_0 of any run at this radius (1):
+    /// how well each run's energy balance closes (MODEL §1.6).
+    pub max_ledger_error: f64,
 }
 
 impl RadiusResult {
@@ -524,6 +527,10 @@ fn analyze_radius(
                 .total_cmp(&b.cracking_efficiency.mean)
         })
         .map(|p| (p.cracking_efficiency.mean, p.energy));
+    let max_ledger_error = runs
+        .iter()
+        .map(|r| (r.row.energy_error / r.row.energy).abs())
+        .fold(0.0, f64::max);
     RadiusResult {
         radius,
         total_mass,
@@ -543,6 +550,7 @@ fn analyze_radius(
         tau_mle,
         tau_mle_xmin,
         max_cracking_efficiency,
+        max_ledger_error,
     }
 }
 

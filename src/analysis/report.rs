@@ -154,6 +154,11 @@ pub fn report(a: &Analysis) -> String {
             r.max_cracking_efficiency
                 .map_or("—".into(), |(v, e)| format!("{v:.3} (at {e:.2e} erg)"))
         );
+        let _ = writeln!(
+            s,
+            "| energy ledger, largest \\|error\\|/E_0 of a run | {} | — | {:.1e} |",
+            r.radius, r.max_ledger_error
+        );
         let frac = r.points.iter().min_by(|x, y| {
             (x.energy - r.ec.map_or(0.0, |e| e.value))
                 .abs()
