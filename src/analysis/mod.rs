@@ -576,8 +576,8 @@ pub struct Analysis {
 
 /// Run the analysis of `dir` and write `dir/analysis/`, with E_c located by
 /// `ec_from` for everything measured at or above it. Every file is written
-/// through a temporary name and renamed, so a reader (or an analysis that is
-/// killed) never leaves half a file.
+/// through a temporary name and renamed, so no file of `analysis/` is ever
+/// half written under its own name, even if the analysis is killed.
 pub fn analyze(dir: &Path, ec_from: EcEstimator) -> Result<Analysis, RunError> {
     let runs = load(dir)?;
     if runs.is_empty() {
