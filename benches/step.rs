@@ -10,11 +10,16 @@
 //! * `size/intact/R*`: the disc at rest at R = 10, 60 and 180 cm (≈ 330 to
 //!   ≈ 100,000 polygons), for the cost per polygon-step against size;
 //! * `gear/*`: predictor + corrector alone, with and without the subnormal
-//!   derivatives that free fragments carry.
+//!   derivatives that free fragments carry;
+//! * `overlap/*`: `geometry::overlap_with` alone on the candidate pairs of
+//!   the R = 20 impact at t = 0.5 ms, split into the pairs that overlap (a
+//!   full clip) and those that do not (mostly one hinted pass), per pair.
 //!
 //! Run: `cargo bench --bench step`.
 
 use brittle::config::Config;
+use brittle::contact::TOUCH_FRACTION;
+use brittle::geometry::{NO_HINT, OverlapScratch, overlap_with, to_world};
 use brittle::integrator::{GEAR_VELOCITY_DEPENDENT, Gear};
 use brittle::sim::Simulation;
 use criterion::measurement::WallTime;
@@ -138,5 +143,72 @@ fn bench_gear(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_step, bench_size, bench_gear);
+/// `overlap_with` on the world polygons of every candidate pair of the
+/// R = 20 paper impact after 5,000 steps (t = 0.5 ms), whose bounding
+/// circles meet (the pairs the step clips): `overlapping` pairs, each a
+/// full clip with area, centroid and contact line, and `apart` ones, with
+/// the separating-edge hints that a first pass leaves (as in the step).
+/// Elements are pairs.
+fn bench_overlap(c: &mut Criterion) {
+    let mut group = c.benchmark_group("overlap");
+    group
+        .sample_size(20)
+        .measurement_time(Duration::from_secs(5))
+        .warm_up_time(Duration::from_secs(1));
+    let cfg = Config::default();
+    let mut sim = Simulation::new(&cfg).unwrap();
+    for _ in 0..5000 {
+        sim.step();
+    }
+    let b = &sim.bodies;
+    let world: Vec<Vec<_>> = (0..b.len())
+        .map(|k| {
+            let (x, phi) = sim.position(k);
+            let (sin, cos) = libm::sincos(phi);
+            b.body_verts(k)
+                .iter()
+                .map(|&v| to_world(v, cos, sin, x))
+                .collect()
+        })
+        .collect();
+    let tol = TOUCH_FRACTION * cfg.cell_size;
+    let mut scratch = OverlapScratch::default();
+    let (mut overlapping, mut apart) = (vec![], vec![]);
+    for &(i, j) in &sim.neighbors.pairs {
+        let (i, j) = (i as usize, j as usize);
+        let reach = b.radius_bound[i] + b.radius_bound[j];
+        if sim.position(i).0.distance_squared(sim.position(j).0) >= reach * reach {
+            continue;
+        }
+        let mut hint = NO_HINT;
+        match overlap_with(&mut scratch, &world[i], &world[j], tol, &mut hint) {
+            Some(_) => overlapping.push((i, j, hint)),
+            None => apart.push((i, j, hint)),
+        }
+    }
+    eprintln!(
+        "overlap/R20: {} candidate pairs, {} overlapping, {} apart, the rest beyond reach",
+        sim.neighbors.pairs.len(),
+        overlapping.len(),
+        apart.len()
+    );
+    for (name, pairs) in [("overlapping", &mut overlapping), ("apart", &mut apart)] {
+        group.throughput(Throughput::Elements(pairs.len() as u64));
+        group.bench_function(format!("{name}/R20"), |bench| {
+            bench.iter(|| {
+                let mut area = 0.0;
+                for (i, j, hint) in pairs.iter_mut() {
+                    if let Some(ov) = overlap_with(&mut scratch, &world[*i], &world[*j], tol, hint)
+                    {
+                        area += ov.area;
+                    }
+                }
+                area
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_step, bench_size, bench_gear, bench_overlap);
 criterion_main!(benches);
