@@ -470,7 +470,7 @@ fn resolve_plan(args: &SweepArgs) -> Result<Plan, Usage> {
 fn print_status(status: &[brittle::sweep::RadiusStatus], out: &Path, workers: usize) {
     use brittle::sweep::human_duration;
     println!("sweep folder    {}", out.display());
-    let (mut planned, mut finished, mut left) = (0, 0, Some(0.0));
+    let (mut planned, mut finished) = (0, 0);
     for s in status {
         let ran = if s.finished > 0 {
             format!(" ({} of run time)", human_duration(s.wall_seconds))
@@ -498,13 +498,13 @@ fn print_status(status: &[brittle::sweep::RadiusStatus], out: &Path, workers: us
         );
         planned += s.planned;
         finished += s.finished;
-        left = left.zip(s.seconds_left).map(|(a, b)| a + b);
     }
+    let left = brittle::sweep::time_left(status, 1).zip(brittle::sweep::time_left(status, workers));
     match left {
-        Some(t) if finished < planned => println!(
+        Some((run_time, wall)) if finished < planned => println!(
             "all             {finished} of {planned}; ≈ {} of run time, ≈ {} with {workers} at once (--jobs)",
-            human_duration(t),
-            human_duration(t / workers as f64)
+            human_duration(run_time),
+            human_duration(wall)
         ),
         _ => println!("all             {finished} of {planned}"),
     }
@@ -564,25 +564,24 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
             .progress_chars("=> "),
     );
     let terminal = std::io::stderr().is_terminal();
-    // Our own estimate, not indicatif's: runs found finished are not speed.
-    let eta = std::sync::Mutex::new(brittle::sweep::Eta::new(&jobs));
-    let start = std::time::Instant::now();
+    // Our own estimate, not indicatif's (runs found finished are not speed):
+    // `--status`'s, from the median run time of the folder's runs, renewed
+    // as each run finishes.
     let report = |job: &brittle::sweep::Job, outcome: &Outcome, done: usize, total: usize| {
         let what = match outcome {
             Outcome::Ran => "done".to_string(),
             Outcome::Skipped => "already finished".to_string(),
             Outcome::Failed(e) => format!("FAILED: {e}"),
         };
-        let left = {
-            let mut eta = eta.lock().expect("no reporter panicked");
-            eta.finished(job, outcome);
-            eta.seconds_left(start.elapsed().as_secs_f64())
+        let left = match outcome {
+            Outcome::Ran if done < total => {
+                brittle::sweep::time_left(&brittle::sweep::status(&jobs, &args.out), workers)
+            }
+            _ => None,
         };
         let left = match left {
-            Some(t) if done < total => {
-                format!(" (about {} left)", brittle::sweep::human_duration(t))
-            }
-            _ => String::new(),
+            Some(t) => format!(" (about {} left)", brittle::sweep::human_duration(t)),
+            None => String::new(),
         };
         if terminal {
             bar.set_position(done as u64);

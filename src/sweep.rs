@@ -623,43 +623,6 @@ pub fn sweep(
         .collect())
 }
 
-/// Time left in a sweep, estimated from the runs this command has finished.
-/// A run's cost is taken ∝ R² ([`cost_weight`]), so an R = 30 cm run counts
-/// 2.25 R = 20 runs (measured in the paper study: 2.7, as larger discs also
-/// run longer). Runs found already finished shorten what is left but say
-/// nothing about the speed, so a resumed sweep's estimate is not thrown off
-/// by them.
-#[derive(Clone, Debug)]
-pub struct Eta {
-    left: f64,
-    ran: f64,
-}
-
-impl Eta {
-    /// For these jobs, none finished yet.
-    pub fn new(jobs: &[Job]) -> Eta {
-        Eta {
-            left: jobs.iter().map(|j| cost_weight(j.radius)).sum(),
-            ran: 0.0,
-        }
-    }
-
-    /// Record a job's outcome (each job once).
-    pub fn finished(&mut self, job: &Job, outcome: &Outcome) {
-        let w = cost_weight(job.radius);
-        self.left -= w;
-        if matches!(outcome, Outcome::Ran) {
-            self.ran += w;
-        }
-    }
-
-    /// Seconds left, `elapsed` seconds after the command started; `None`
-    /// until a run has finished here.
-    pub fn seconds_left(&self, elapsed: f64) -> Option<f64> {
-        (self.ran > 0.0).then(|| elapsed * self.left.max(0.0) / self.ran)
-    }
-}
-
 /// How far a sweep folder is with the jobs of one radius.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RadiusStatus {
@@ -733,6 +696,18 @@ pub fn status(jobs: &[Job], sweep_dir: &Path) -> Vec<RadiusStatus> {
             s
         })
         .collect()
+}
+
+/// Wall time left (s) with `workers` runs at once: the missing runs'
+/// estimated run time ([`RadiusStatus::seconds_left`]) summed over the radii
+/// and shared among the workers. Runs under way count as missing, so near
+/// the end of a sweep this is high by up to one run. `None` while a radius
+/// has no estimate (nothing finished anywhere).
+pub fn time_left(status: &[RadiusStatus], workers: usize) -> Option<f64> {
+    let run_time = status
+        .iter()
+        .try_fold(0.0, |t, s| Some(t + s.seconds_left?))?;
+    Some(run_time / workers.max(1) as f64)
 }
 
 /// The median of `values` (the mean of the middle two for an even count);
@@ -835,6 +810,24 @@ mod tests {
         assert_eq!((s[0].finished, s[0].wall_seconds), (3, 1120.0));
         // Two left at the median, 120 s each (the mean would say 373 s).
         assert_eq!(s[0].seconds_left, Some(240.0));
+        assert_eq!(time_left(&s, 1), Some(240.0));
+        assert_eq!(time_left(&s, 2), Some(120.0));
+        // A radius with no finished run is scaled from the others by R²:
+        // R = 20 is 4× R = 10, so 4 × 120 s for its one run.
+        let more: Vec<Job> = jobs
+            .iter()
+            .cloned()
+            .chain([Job {
+                radius: 20.0,
+                ..jobs[0]
+            }])
+            .collect();
+        let s = status(&more, dir.path());
+        assert_eq!(s[1].seconds_left, Some(480.0));
+        assert_eq!(time_left(&s, 2), Some(360.0));
+        // With nothing finished anywhere there is no estimate.
+        let empty = tempfile::tempdir().unwrap();
+        assert_eq!(time_left(&status(&jobs, empty.path()), 2), None);
     }
 
     #[test]
@@ -946,24 +939,7 @@ mod tests {
     }
 
     #[test]
-    fn eta_weighs_runs_by_polygon_count_and_ignores_finished_ones() {
-        let job = |radius, seed| Job {
-            radius,
-            energy: 1e8,
-            seed,
-        };
-        let jobs = [job(20.0, 1), job(20.0, 2), job(20.0, 3), job(30.0, 1)];
-        let mut eta = Eta::new(&jobs);
-        assert_eq!(eta.seconds_left(10.0), None);
-        // Found finished: less left, but no speed yet.
-        eta.finished(&jobs[0], &Outcome::Skipped);
-        assert_eq!(eta.seconds_left(10.0), None);
-        // One R = 20 run in 100 s: one more R = 20 and one R = 30 (2.25×) left.
-        eta.finished(&jobs[1], &Outcome::Ran);
-        assert_eq!(eta.seconds_left(100.0), Some(100.0 * 3.25));
-        eta.finished(&jobs[2], &Outcome::Ran);
-        eta.finished(&jobs[3], &Outcome::Ran);
-        assert_eq!(eta.seconds_left(500.0), Some(0.0));
+    fn human_durations() {
         assert_eq!(human_duration(45.0), "45 s");
         assert_eq!(human_duration(720.0), "12 min");
         assert_eq!(human_duration(3.4 * 3600.0), "3.4 h");
