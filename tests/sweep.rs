@@ -68,13 +68,16 @@ fn folder_contents(dir: &Path) -> Vec<(String, Vec<u8>)> {
 fn killed_sweep_resumes_to_the_same_result() {
     let dir = tempfile::tempdir().unwrap();
     let (whole, killed) = (dir.path().join("whole"), dir.path().join("killed"));
-    assert!(
-        sweep_cmd(&whole, &["--jobs", "1"])
-            .output()
-            .unwrap()
-            .status
-            .success()
-    );
+    let out = sweep_cmd(&whole, &["--jobs", "1"]).output().unwrap();
+    assert!(out.status.success());
+    // Not a terminal: a line per run, each but the last with the time left.
+    let err = String::from_utf8_lossy(&out.stderr);
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with('[')).collect();
+    assert_eq!(lines.len(), 9, "{err}");
+    for l in &lines[..8] {
+        assert!(l.contains(" done (about ") && l.ends_with(" left)"), "{l}");
+    }
+    assert!(lines[8].starts_with("[9/9]") && lines[8].ends_with(" done"));
     // Kill (SIGKILL) at several moments, then finish.
     for wait in [150, 400] {
         let mut child = sweep_cmd(&killed, &["--jobs", "1"])
