@@ -564,9 +564,9 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
             .progress_chars("=> "),
     );
     let terminal = std::io::stderr().is_terminal();
-    // Our own estimate, not indicatif's (runs found finished are not speed):
-    // `--status`'s, from the median run time of the folder's runs, renewed
-    // as each run finishes.
+    // Our own estimate, not indicatif's (which would take the runs found
+    // finished at the start for speed): `--status`'s, from the median run
+    // time of the folder's runs, renewed as each run finishes.
     let report = |job: &brittle::sweep::Job, outcome: &Outcome, done: usize, total: usize| {
         let what = match outcome {
             Outcome::Ran => "done".to_string(),
