@@ -133,6 +133,13 @@ pub struct Config {
     pub bonded_contact: BondedContact,
     /// Projectile: the centre polygon plus this many shells of beam neighbours [DEFAULT 1].
     pub projectile_shells: u32,
+    /// Projectile by mass M_p (g), instead of by shells: the centre polygon
+    /// and the polygons nearest it (by distance between centres of mass at
+    /// t = 0), added while each brings the mass closer to this value. Absent:
+    /// `projectile_shells` decides. The shells' M_p follows the lattice (at
+    /// R = 20 cm, 6–20 g over seeds); a mass holds it within half a polygon.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub projectile_mass: Option<f64>,
     /// Projectile velocity direction [DEFAULT parallel].
     pub projectile_velocity: ProjectileVelocity,
     /// Projectile polygons keep or cut their beams to the disc [DEFAULT keep].
@@ -174,6 +181,7 @@ impl Default for Config {
             tangential_damping: 1.0,
             bonded_contact: BondedContact::NoFriction,
             projectile_shells: 1,
+            projectile_mass: None,
             projectile_velocity: ProjectileVelocity::Parallel,
             projectile_beams: ProjectileBeams::Keep,
             neighbor_skin: 0.1,
@@ -346,6 +354,9 @@ impl Config {
             self.neighbor_skin > 0.0 && self.neighbor_skin <= self.cell_size,
             "in (0, cell_size] cm",
         )?;
+        if let Some(m) = self.projectile_mass {
+            check("projectile_mass", m, m > 0.0, "a finite mass in g > 0")?;
+        }
         if self.projectile_shells > 10 {
             return Err(ConfigError {
                 key: "projectile_shells".into(),

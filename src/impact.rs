@@ -1,23 +1,52 @@
 //! The projectile (MODEL §1.9): the surface polygon with the largest x, plus
-//! `projectile_shells` shells of its beam neighbours, all given the speed
-//! v₀ = √(2E_0/M_p) so that their kinetic energy is exactly E_0.
+//! `projectile_shells` shells of its beam neighbours (or, with
+//! `projectile_mass`, its nearest polygons up to that mass), all given the
+//! speed v₀ = √(2E_0/M_p) so that their kinetic energy is exactly E_0.
 
 use crate::beam::Beams;
 use crate::bodies::Bodies;
-use crate::config::{Config, ProjectileVelocity};
+use crate::config::{Config, ConfigError, ProjectileVelocity};
 use glam::DVec2;
 
 /// Which polygons form the projectile: the centre polygon first, then the
-/// shells in ascending id order.
-pub fn projectile_polygons(bodies: &Bodies, beams: &Beams, cfg: &Config) -> Vec<usize> {
+/// others in ascending id order. An error if `projectile_mass` is half the
+/// disc's mass or more (the projectile would be most of the target).
+pub fn projectile_polygons(
+    bodies: &Bodies,
+    beams: &Beams,
+    cfg: &Config,
+) -> Result<Vec<usize>, ConfigError> {
     let centre = (0..bodies.len())
         .filter(|&k| bodies.on_surface[k])
         .max_by(|&a, &b| bodies.x0[a].x.total_cmp(&bodies.x0[b].x).then(b.cmp(&a)))
         .expect("a disc has surface polygons");
-    let mut member = vec![false; bodies.len()];
+    let member = match cfg.projectile_mass {
+        None => by_shells(centre, beams, bodies.len(), cfg.projectile_shells),
+        Some(target) => {
+            let total = bodies.total_mass();
+            if target >= 0.5 * total {
+                return Err(ConfigError {
+                    key: "projectile_mass".into(),
+                    value: target.to_string(),
+                    allowed: format!("below half the disc's mass, {:.6e} g", 0.5 * total),
+                });
+            }
+            by_mass(centre, bodies, target)
+        }
+    };
+    let mut all: Vec<usize> = (0..bodies.len())
+        .filter(|&k| member[k] && k != centre)
+        .collect();
+    all.insert(0, centre);
+    Ok(all)
+}
+
+/// Membership of the centre polygon and `shells` shells of beam neighbours.
+fn by_shells(centre: usize, beams: &Beams, n: usize, shells: u32) -> Vec<bool> {
+    let mut member = vec![false; n];
     member[centre] = true;
     let mut shell = vec![centre];
-    for _ in 0..cfg.projectile_shells {
+    for _ in 0..shells {
         let mut next = Vec::new();
         for b in 0..beams.len() {
             let (i, j) = (beams.i[b] as usize, beams.j[b] as usize);
@@ -31,11 +60,35 @@ pub fn projectile_polygons(bodies: &Bodies, beams: &Beams, cfg: &Config) -> Vec<
         next.sort_unstable();
         shell = next;
     }
-    let mut all: Vec<usize> = (0..bodies.len())
-        .filter(|&k| member[k] && k != centre)
-        .collect();
-    all.insert(0, centre);
-    all
+    member
+}
+
+/// Membership of the centre polygon and the polygons nearest it (distance
+/// between centres of mass at t = 0, ties by id), taken in that order while
+/// each brings the mass closer to `target` (g): while M + m_next/2 < target.
+/// M_p is then within half a polygon's mass of `target`, unless the centre
+/// polygon alone is heavier.
+fn by_mass(centre: usize, bodies: &Bodies, target: f64) -> Vec<bool> {
+    let c = bodies.x0[centre];
+    let mut nearest: Vec<usize> = (0..bodies.len()).filter(|&k| k != centre).collect();
+    nearest.sort_by(|&a, &b| {
+        let (da, db) = (
+            bodies.x0[a].distance_squared(c),
+            bodies.x0[b].distance_squared(c),
+        );
+        da.total_cmp(&db).then(a.cmp(&b))
+    });
+    let mut member = vec![false; bodies.len()];
+    member[centre] = true;
+    let mut mass = bodies.mass[centre];
+    for k in nearest {
+        if mass + 0.5 * bodies.mass[k] >= target {
+            break;
+        }
+        member[k] = true;
+        mass += bodies.mass[k];
+    }
+    member
 }
 
 /// Initial velocities (cm/s) of all polygons: v₀ along −x (or towards the disc
@@ -55,4 +108,75 @@ pub fn initial_velocities(
         };
     }
     (v, v0, mass)
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::config::Config;
+    use crate::sim::Simulation;
+
+    fn disc(
+        projectile_mass: Option<f64>,
+        seed: u64,
+    ) -> Result<Simulation, crate::config::ConfigError> {
+        Simulation::new(&Config {
+            radius: 10.0,
+            seed,
+            projectile_mass,
+            ..Config::default()
+        })
+    }
+
+    #[test]
+    fn projectile_by_mass_is_the_nearest_polygons_up_to_the_target() {
+        for seed in 1..=4 {
+            let sim = disc(Some(25.0), seed).unwrap();
+            let (b, p) = (&sim.bodies, &sim.projectile);
+            let c = b.x0[p[0]];
+            let mut member = vec![false; b.len()];
+            p.iter().for_each(|&k| member[k] = true);
+            // Nearest first: no polygon left out is nearer than one taken.
+            let dist = |k: usize| b.x0[k].distance(c);
+            let far_in = p.iter().map(|&k| dist(k)).fold(0.0, f64::max);
+            let near_out = (0..b.len())
+                .filter(|&k| !member[k])
+                .map(dist)
+                .fold(f64::INFINITY, f64::min);
+            assert!(far_in <= near_out, "seed {seed}: {far_in} > {near_out}");
+            // The mass: within half a polygon of 25 g, and what v₀ used.
+            let m: f64 = p.iter().map(|&k| b.mass[k]).sum();
+            let half_largest = 0.5 * b.mass.iter().copied().fold(0.0, f64::max);
+            assert!((m - 25.0).abs() <= half_largest, "seed {seed}: M_p = {m}");
+            assert_eq!(sim.projectile_mass, m);
+            // The centre first, the rest ascending.
+            assert!(p[1..].windows(2).all(|w| w[0] < w[1]));
+        }
+    }
+
+    #[test]
+    fn projectile_by_shells_without_a_mass_and_no_heavier_than_half_the_disc() {
+        // Without a mass: the centre and exactly the polygons it shares a
+        // beam with (one shell, the default).
+        let sim = disc(None, 1).unwrap();
+        let (beams, centre) = (&sim.beams, sim.projectile[0]);
+        let mut first_shell: Vec<usize> = (0..beams.len())
+            .filter_map(|b| {
+                let (i, j) = (beams.i[b] as usize, beams.j[b] as usize);
+                (i == centre).then_some(j).or((j == centre).then_some(i))
+            })
+            .collect();
+        first_shell.sort_unstable();
+        assert_eq!(sim.projectile[1..], first_shell[..]);
+        let half = 0.5 * sim.bodies.total_mass();
+        let err = disc(Some(half), 1).err().expect("refused");
+        assert_eq!(err.key, "projectile_mass");
+        assert!(disc(Some(0.99 * half), 1).is_ok());
+        for bad in [0.0, -3.0, f64::NAN, f64::INFINITY] {
+            let cfg = Config {
+                projectile_mass: Some(bad),
+                ..Config::default()
+            };
+            assert_eq!(cfg.validate().unwrap_err().key, "projectile_mass");
+        }
+    }
 }

@@ -191,7 +191,7 @@ impl Simulation {
         }
         let bodies = Bodies::from_lattice(&lattice, cfg);
         let mut beams = Beams::from_lattice(&lattice, cfg);
-        let projectile = projectile_polygons(&bodies, &beams, cfg);
+        let projectile = projectile_polygons(&bodies, &beams, cfg)?;
         if cfg.projectile_beams == ProjectileBeams::Cut {
             let mut is_p = vec![false; bodies.len()];
             projectile.iter().for_each(|&k| is_p[k] = true);
