@@ -282,6 +282,8 @@ pub struct RunRow {
     pub duration: f64,
     /// Energy-ledger error at the end (erg).
     pub energy_error: f64,
+    /// Projectile mass M_p (g).
+    pub projectile_mass: f64,
 }
 
 /// The `runs.csv` row of a finished run folder's `summary.json`; `None` if it
@@ -303,6 +305,7 @@ fn row_of(summary_path: &Path, dir: String) -> Option<RunRow> {
         n_broken: s.n_broken,
         duration: s.duration,
         energy_error: s.energy_balance.error,
+        projectile_mass: s.projectile_mass,
     })
 }
 

@@ -226,20 +226,40 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
         let e = r["ec_m2"][how]["value"].as_f64().unwrap();
         assert!((e_lo..=e_hi).contains(&e), "{how}: {e}");
     }
-    // The largest ledger error is that of the worst run's summary.json.
-    let worst = std::fs::read_dir(merged.join("runs"))
+    // The largest ledger error is that of the worst run's summary.json, and
+    // the projectile masses span those of the runs.
+    let runs: Vec<serde_json::Value> = std::fs::read_dir(merged.join("runs"))
         .unwrap()
         .map(|e| {
-            let run: serde_json::Value = serde_json::from_str(
-                &std::fs::read_to_string(e.unwrap().path().join("summary.json")).unwrap(),
-            )
-            .unwrap();
+            let path = e.unwrap().path().join("summary.json");
+            serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+        })
+        .collect();
+    let worst = runs
+        .iter()
+        .map(|run| {
             let error = run["energy_balance"]["error"].as_f64().unwrap();
             (error / run["energy"].as_f64().unwrap()).abs()
         })
         .fold(0.0, f64::max);
     assert!(worst > 0.0);
     assert_eq!(r["max_ledger_error"].as_f64().unwrap(), worst);
+    let mut masses: Vec<f64> = runs
+        .iter()
+        .map(|run| run["projectile_mass"].as_f64().unwrap())
+        .collect();
+    masses.sort_by(f64::total_cmp);
+    let spread = r["projectile_mass"].as_array().unwrap();
+    assert_eq!(spread[0].as_f64().unwrap(), masses[0]);
+    assert_eq!(spread[2].as_f64().unwrap(), masses[masses.len() - 1]);
+    assert!(masses.contains(&spread[1].as_f64().unwrap()));
+    assert!(
+        runs_csv(&merged)
+            .lines()
+            .next()
+            .unwrap()
+            .ends_with(",projectile_mass")
+    );
     let report = std::fs::read_to_string(a.join("report.md")).unwrap();
     assert!(report.contains("| quantity | R (cm) | paper | measured |"));
     assert!(report.contains(&format!(

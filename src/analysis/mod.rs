@@ -217,6 +217,10 @@ pub struct RadiusResult {
     /// The largest |energy-ledger error|/E_0 of any run at this radius (1):
     /// how well each run's energy balance closes (MODEL §1.6).
     pub max_ledger_error: f64,
+    /// The projectile mass M_p over the runs (g): smallest, median, largest.
+    /// With `projectile_shells` it follows each seed's lattice, a source of
+    /// scatter between seeds (docs/CALIBRATION.md).
+    pub projectile_mass: (f64, f64, f64),
 }
 
 impl RadiusResult {
@@ -531,6 +535,13 @@ fn analyze_radius(
         .iter()
         .map(|r| (r.row.energy_error / r.row.energy).abs())
         .fold(0.0, f64::max);
+    let mut masses: Vec<f64> = runs.iter().map(|r| r.row.projectile_mass).collect();
+    masses.sort_by(f64::total_cmp);
+    let projectile_mass = (
+        masses[0],
+        stats::quantile(&masses, 0.5).expect("a radius has runs"),
+        masses[masses.len() - 1],
+    );
     RadiusResult {
         radius,
         total_mass,
@@ -551,6 +562,7 @@ fn analyze_radius(
         tau_mle_xmin,
         max_cracking_efficiency,
         max_ledger_error,
+        projectile_mass,
     }
 }
 

@@ -159,6 +159,12 @@ pub fn report(a: &Analysis) -> String {
             "| energy ledger, largest \\|error\\|/E_0 of a run | {} | — | {:.1e} |",
             r.radius, r.max_ledger_error
         );
+        let (lo, mid, hi) = r.projectile_mass;
+        let _ = writeln!(
+            s,
+            "| projectile mass M_p (g), smallest / median / largest of the runs | {} | — | {lo:.1} / {mid:.1} / {hi:.1} |",
+            r.radius
+        );
         let frac = r.points.iter().min_by(|x, y| {
             (x.energy - r.ec.map_or(0.0, |e| e.value))
                 .abs()
