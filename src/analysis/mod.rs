@@ -217,7 +217,8 @@ pub struct RadiusResult {
     /// The largest |energy-ledger error|/E_0 of any run at this radius (1):
     /// how well each run's energy balance closes (MODEL §1.6).
     pub max_ledger_error: f64,
-    /// The projectile mass M_p over the runs (g): smallest, median, largest.
+    /// The projectile mass M_p over the runs (g): smallest, median (nearest
+    /// rank), largest.
     /// With `projectile_shells` it follows each seed's lattice, a source of
     /// scatter between seeds (docs/CALIBRATION.md).
     pub projectile_mass: (f64, f64, f64),
