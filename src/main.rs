@@ -323,6 +323,10 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
         "polygons        {} ({} beams, {} broken)",
         s.n_polygons, s.n_beams, s.n_broken
     );
+    println!(
+        "projectile      {} polygons, M_p = {:.2} g, v_0 = {:.4e} cm/s",
+        s.n_projectile, s.projectile_mass, s.projectile_speed
+    );
     println!("fragments       {}", s.n_fragments);
     println!("m_max/m_tot     {:.4}", s.m_max / mt);
     println!("m_2/m_tot       {:.4}", s.m_second / mt);
