@@ -150,7 +150,19 @@ fn run_prints_summary_and_default_folder() {
     ] {
         assert!(text.contains(key), "{text}");
     }
-    assert!(dir.path().join("runs/R4_E1e6_seed1/summary.json").exists());
+    // The projectile line agrees with the summary's M_p.
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("runs/R4_E1e6_seed1/summary.json")).unwrap(),
+    )
+    .unwrap();
+    let m_p = summary["projectile_mass"].as_f64().unwrap();
+    assert!(
+        text.contains(&format!(
+            "projectile      {} polygons, M_p = {m_p:.2} g",
+            summary["n_projectile"]
+        )),
+        "{text}"
+    );
     // --print-config gives a config that parses back.
     let cfg = brittle(&["run", "--print-config", "--radius", "7"], dir.path());
     let parsed = brittle::config::Config::from_toml(&String::from_utf8_lossy(&cfg.stdout)).unwrap();
