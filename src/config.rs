@@ -403,6 +403,21 @@ mod tests {
     }
 
     #[test]
+    fn optional_keys_are_left_out_when_absent_and_round_trip_when_set() {
+        // A default config.toml has no `projectile_mass` or `duration`: runs
+        // made before they existed have the same file, so a sweep folder's
+        // runs still match its configuration (sweep::refuse_foreign_runs).
+        let text = Config::default().to_toml();
+        assert!(!text.contains("projectile_mass") && !text.contains("\nduration"));
+        let c = Config {
+            projectile_mass: Some(30.0),
+            duration: Some(1e-3),
+            ..Config::default()
+        };
+        assert_eq!(Config::from_toml(&c.to_toml()).unwrap(), c);
+    }
+
+    #[test]
     fn unknown_key_is_named() {
         let e = Config::from_toml("radus = 3.0").unwrap_err().to_string();
         assert!(e.contains("radus"), "{e}");
