@@ -26,6 +26,23 @@ use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
 use std::time::Duration;
 
+/// A benchmark group of `samples` samples, measured for `measure` s after
+/// `warm_up` s.
+fn group<'a>(
+    c: &'a mut Criterion,
+    name: &str,
+    samples: usize,
+    measure: u64,
+    warm_up: u64,
+) -> BenchmarkGroup<'a, WallTime> {
+    let mut group = c.benchmark_group(name);
+    group
+        .sample_size(samples)
+        .measurement_time(Duration::from_secs(measure))
+        .warm_up_time(Duration::from_secs(warm_up));
+    group
+}
+
 /// `intact/R*`: one step of the disc of `cfg` at rest (no projectile speed).
 fn bench_at_rest(group: &mut BenchmarkGroup<'_, WallTime>, cfg: &Config) {
     let mut rest = Simulation::new(cfg).unwrap();
@@ -40,11 +57,7 @@ fn bench_at_rest(group: &mut BenchmarkGroup<'_, WallTime>, cfg: &Config) {
 const BLOCK: usize = 20;
 
 fn bench_step(c: &mut Criterion) {
-    let mut group = c.benchmark_group("step");
-    group
-        .sample_size(20)
-        .measurement_time(Duration::from_secs(10))
-        .warm_up_time(Duration::from_secs(2));
+    let mut group = group(c, "step", 20, 10, 2);
     for radius in [20.0f64, 30.0] {
         let energy = 1.6e8 * (radius / 20.0).powi(2);
         let cfg = Config {
@@ -85,11 +98,7 @@ fn bench_step(c: &mut Criterion) {
 /// ≈ 100,000 polygons (R = 10, 60, 180 cm). Flat means an O(N) step with
 /// memory that grows linearly.
 fn bench_size(c: &mut Criterion) {
-    let mut group = c.benchmark_group("size");
-    group
-        .sample_size(10)
-        .measurement_time(Duration::from_secs(10))
-        .warm_up_time(Duration::from_secs(2));
+    let mut group = group(c, "size", 10, 10, 2);
     for radius in [10.0f64, 60.0, 180.0] {
         let cfg = Config {
             radius,
@@ -107,11 +116,7 @@ fn bench_size(c: &mut Criterion) {
 /// values to 0 (`integrator::DERIVATIVE_FLOOR`); without that cut the second
 /// is ~9× slower.
 fn bench_gear(c: &mut Criterion) {
-    let mut group = c.benchmark_group("gear");
-    group
-        .sample_size(20)
-        .measurement_time(Duration::from_secs(3))
-        .warm_up_time(Duration::from_secs(1));
+    let mut group = group(c, "gear", 20, 3, 1);
     let n = 3942;
     for tiny in [false, true] {
         let mut g = Gear::new(
@@ -150,11 +155,7 @@ fn bench_gear(c: &mut Criterion) {
 /// the separating-edge hints that a first pass leaves (as in the step).
 /// Elements are pairs.
 fn bench_overlap(c: &mut Criterion) {
-    let mut group = c.benchmark_group("overlap");
-    group
-        .sample_size(20)
-        .measurement_time(Duration::from_secs(5))
-        .warm_up_time(Duration::from_secs(1));
+    let mut group = group(c, "overlap", 20, 5, 1);
     let cfg = Config::default();
     let mut sim = Simulation::new(&cfg).unwrap();
     for _ in 0..5000 {

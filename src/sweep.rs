@@ -58,11 +58,11 @@ impl Job {
 }
 
 /// The relative cost of a run of radius `radius` (cm): R², its polygon
-/// count up to a constant. The time-left estimates weigh runs by it. Runs
-/// of larger discs also last longer (the paper study: 183,600 steps on
-/// average at R = 20 cm, 223,500 at R = 30), so an estimate for a radius
-/// with no timed run yet is low by that ratio; [`status`] uses each
-/// radius's own runs once it has some.
+/// count up to a constant. [`status`] scales by it, from the other radii,
+/// the run time of a radius with no timed run yet. Runs of larger discs
+/// also last longer (the paper study: 183,600 steps on average at
+/// R = 20 cm, 223,500 at R = 30), so that estimate is low by that ratio;
+/// [`status`] uses each radius's own runs once it has some.
 pub fn cost_weight(radius: f64) -> f64 {
     radius * radius
 }
