@@ -20,7 +20,8 @@
 //! (`Simulation::balance_by_time`), which is the one thing here that depends
 //! on the machine.
 
-use super::{BeamSlot, BreakEvent, PairSlot};
+use super::BreakEvent;
+use super::forces::{BeamSlot, PairSlot};
 use crate::contact::ContactPower;
 use crate::geometry::OverlapScratch;
 use rayon::prelude::*;
