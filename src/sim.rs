@@ -1,7 +1,8 @@
 //! The simulation state and the time step, read top to bottom as its stages:
 //! predict → world vertices → neighbours (rebuilt past the skin) → beam forces →
 //! contact forces → correct → breaking → energy ledger. With several threads
-//! each runs these stages on its own range of polygons (`sim/domain.rs`).
+//! each runs these stages on its own range of polygons (`sim/domain.rs`); the
+//! force pass is `sim/forces.rs`.
 
 use crate::beam::{Beams, BreakMode, breaks};
 use crate::bodies::Bodies;
