@@ -20,8 +20,8 @@
 //! (`Simulation::balance_by_time`), which is the one thing here that depends
 //! on the machine.
 
-use super::BreakEvent;
 use super::forces::{BeamSlot, PairSlot};
+use super::{BreakEvent, Simulation};
 use crate::contact::ContactPower;
 use crate::geometry::OverlapScratch;
 use rayon::prelude::*;
@@ -205,6 +205,106 @@ impl Adjacency {
             .map(|&v| ((v >> 1) as usize, v & 1 == 1))
     }
 }
+
+/// Where the domain bounds lie, and when they move.
+impl Simulation {
+    /// Move the domain bounds so that each domain's force pass takes about
+    /// the same time: each polygon's work estimate (see [`Self::work_estimate`])
+    /// is scaled by its domain's measured time per unit of estimate. Only the
+    /// split moves, never a result; the split then depends on the machine's
+    /// timing, the bits do not.
+    pub(super) fn balance_by_time(&mut self) {
+        let (fast, slow) = self
+            .domains
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), d| {
+                (a.min(d.busy), b.max(d.busy))
+            });
+        if slow <= BALANCE_TOLERANCE * fast {
+            for d in &mut self.domains {
+                d.busy = 0.0;
+            }
+            return;
+        }
+        let weight = self.work_estimate();
+        let mut scaled = weight.clone();
+        for d in &self.domains {
+            let estimate: f64 = weight[d.lo..d.hi].iter().sum();
+            let per_unit = d.busy / estimate.max(1.0);
+            scaled[d.lo..d.hi].iter_mut().for_each(|w| *w *= per_unit);
+        }
+        if scaled.iter().all(|&w| w > 0.0) {
+            self.move_bounds(&scaled);
+        }
+        for d in &mut self.domains {
+            d.busy = 0.0;
+        }
+    }
+
+    /// Per polygon, an estimate of its share of the force pass: 1 + its
+    /// intact beams + its candidate pairs.
+    pub(super) fn work_estimate(&self) -> Vec<f64> {
+        let mut weight = vec![1.0; self.bodies.len()];
+        for (b, &intact) in self.beams.intact.iter().enumerate() {
+            if intact {
+                weight[self.beams.i[b] as usize] += 1.0;
+                weight[self.beams.j[b] as usize] += 1.0;
+            }
+        }
+        for &(i, j) in &self.neighbors.pairs {
+            weight[i as usize] += 1.0;
+            weight[j as usize] += 1.0;
+        }
+        weight
+    }
+
+    /// One domain per thread, with bounds that split `weight` evenly; the
+    /// present ones are kept if they already do.
+    pub(super) fn move_bounds(&mut self, weight: &[f64]) {
+        let bounds = balanced_bounds(weight, self.threads);
+        let same = self.domains.len() + 1 == bounds.len()
+            && self
+                .domains
+                .iter()
+                .zip(bounds.windows(2))
+                .all(|(d, w)| d.lo == w[0] && d.hi == w[1]);
+        if !same {
+            self.set_domains(&bounds);
+        }
+    }
+
+    /// Give each domain the pairs of the rebuilt neighbour list that touch
+    /// it; with several, first move the bounds so that each domain has about
+    /// the same number of beams and pairs to compute.
+    pub(super) fn share_pairs(&mut self) {
+        for d in &mut self.domains {
+            d.set_pairs(&self.neighbors.pairs);
+        }
+        if self.domains.len() > 1 && self.neighbors.builds == 1 {
+            // No timing yet: balance by the estimate.
+            self.move_bounds(&self.work_estimate());
+        }
+    }
+
+    /// Domains with these bounds (see [`balanced_bounds`]), with the pairs
+    /// of the present neighbour list.
+    pub(super) fn set_domains(&mut self, bounds: &[usize]) {
+        let links: Vec<(u32, u32)> = (0..self.beams.len())
+            .map(|b| (self.beams.i[b], self.beams.j[b]))
+            .collect();
+        self.domains = bounds
+            .windows(2)
+            .map(|w| Domain::new(w[0], w[1], &links))
+            .collect();
+        for d in &mut self.domains {
+            d.set_pairs(&self.neighbors.pairs);
+        }
+    }
+}
+
+/// The bounds move only if the slowest domain took longer than this times
+/// the fastest since the last move.
+const BALANCE_TOLERANCE: f64 = 1.03;
 
 #[cfg(test)]
 mod tests {
