@@ -103,6 +103,14 @@ fn unwritable_out() {
 }
 
 #[test]
+fn analyze_of_a_folder_that_is_not_a_sweep() {
+    // Missing, and present but empty: refused before anything is written
+    // (no runs.csv, no analysis/).
+    refused(&["analyze", "nosuch"], "DIR", &[]);
+    refused(&["analyze", "."], "DIR", &[]);
+}
+
+#[test]
 fn unknown_flag() {
     refused(&["run", "--radios", "4"], "--radios", &[]);
 }

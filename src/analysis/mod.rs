@@ -242,12 +242,25 @@ impl RadiusResult {
     }
 }
 
+/// The user's mistake of pointing `brittle analyze` at a folder that is not
+/// a sweep (exit status 2, nothing written).
+fn not_a_sweep(dir: &Path) -> RunError {
+    RunError::Usage(crate::config::ConfigError {
+        key: "DIR".into(),
+        value: dir.display().to_string(),
+        allowed: "a sweep folder with finished runs under runs/".into(),
+    })
+}
+
 /// Read every finished run of the sweep folder with its fragments.
 pub fn load(dir: &Path) -> Result<Vec<Run>, RunError> {
     let io = |source| RunError::Io {
         path: dir.into(),
         source,
     };
+    if !dir.join("runs").is_dir() {
+        return Err(not_a_sweep(dir));
+    }
     write_runs_csv(dir).map_err(io)?;
     let rows = finished_runs(dir).map_err(io)?;
     let mut runs = Vec::with_capacity(rows.len());
@@ -594,11 +607,7 @@ pub struct Analysis {
 pub fn analyze(dir: &Path, ec_from: EcEstimator) -> Result<Analysis, RunError> {
     let runs = load(dir)?;
     if runs.is_empty() {
-        return Err(RunError::Usage(crate::config::ConfigError {
-            key: "DIR".into(),
-            value: dir.display().to_string(),
-            allowed: "a sweep folder with finished runs under runs/".into(),
-        }));
+        return Err(not_a_sweep(dir));
     }
     let mut radii: Vec<f64> = runs.iter().map(|r| r.row.radius).collect();
     radii.sort_by(f64::total_cmp);
