@@ -45,7 +45,9 @@ pub struct BreakEvent {
 /// Energy bookkeeping (erg), MODEL §1.6.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Ledger {
-    /// Stored contact energy: minus the accumulated work of the elastic contact forces.
+    /// Minus the accumulated work of the elastic contact forces, by the
+    /// trapezoid rule. The area law is not the gradient of a potential, so
+    /// this is not a stored energy: it can end negative (docs/CALIBRATION.md).
     pub contact_elastic: f64,
     /// Energy taken by normal damping: minus its accumulated work.
     pub damping: f64,
@@ -66,7 +68,8 @@ pub struct EnergyBalance {
     pub kinetic_rotational: f64,
     /// Σ U_b over intact beams.
     pub beam_elastic: f64,
-    /// Stored contact energy.
+    /// Minus the accumulated work of the elastic contact forces
+    /// ([`Ledger::contact_elastic`]; can be negative).
     pub contact_elastic: f64,
     /// E_d.
     pub cracking: f64,
