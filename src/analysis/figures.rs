@@ -2,7 +2,9 @@
 //! SVG with the CSV of the numbers it shows beside it.
 
 use super::*;
-use crate::output::plots::{LineChart, Series, Style, palette};
+use crate::output::plots::{
+    LineChart, RGBColor, Series, Style, palette, panels_to_png, panels_to_svg,
+};
 use crate::output::write_atomic;
 
 /// Points (x, y) of a curve, x ascending.
@@ -64,18 +66,23 @@ fn velocity_densities(vx: &[f64], vy: &[f64], nb: usize) -> (Curve, Curve) {
     (density(vx), density(vy))
 }
 
-/// `name.png`, `name.svg` and `name.csv` (the numbers the chart shows; a
-/// non-finite value is an empty field) in `dir`, each written through a
-/// temporary name.
+/// `name.png`, `name.svg` (the panels, `columns` to a row) and `name.csv`
+/// (the numbers they show; a non-finite value is an empty field) in `dir`,
+/// each written through a temporary name.
 fn write_chart(
     dir: &Path,
     name: &str,
-    chart: &LineChart,
+    panels: &[LineChart],
+    columns: usize,
     csv_header: &[&str],
     rows: &[Vec<f64>],
 ) -> std::io::Result<()> {
-    write_atomic(&dir.join(format!("{name}.png")), &chart.to_png()?)?;
-    write_atomic(&dir.join(format!("{name}.svg")), chart.to_svg()?.as_bytes())?;
+    let svg = panels_to_svg(panels, columns)?;
+    write_atomic(
+        &dir.join(format!("{name}.png")),
+        &panels_to_png(panels, columns)?,
+    )?;
+    write_atomic(&dir.join(format!("{name}.svg")), svg.as_bytes())?;
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(csv_header).map_err(std::io::Error::other)?;
     for r in rows {
@@ -136,9 +143,21 @@ fn some_energies(groups: &[(f64, Vec<&Run>)], ec: Option<f64>, n: usize) -> Vec<
     pick
 }
 
+/// The colour of the fits drawn over data (black; the data take the others).
+const FIT_COLOR: RGBColor = RGBColor(0, 0, 0);
+
+/// The colour of the `n`-th energy of a panel: the palette without its black,
+/// which is [`FIT_COLOR`].
+fn energy_color(n: usize) -> RGBColor {
+    const NOT_BLACK: [usize; 7] = [0, 1, 2, 3, 4, 5, 7];
+    palette(NOT_BLACK[n % NOT_BLACK.len()])
+}
+
 pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> {
-    let (mut s3, mut s4, mut s5, mut s6, mut s7, mut s8, mut s9) =
-        (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    let (mut s3, mut s4, mut s5, mut s8) = (vec![], vec![], vec![], vec![]);
+    // Figs. 6, 7 and 9 have one panel per radius (Fig. 7 two: n(v_x), n(v_y)),
+    // as the paper shows them for one disc at a time.
+    let (mut p6, mut p7, mut p9) = (vec![], vec![], vec![]);
     let (mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9) =
         (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
     for (k, res) in a.radii.iter().enumerate() {
@@ -259,12 +278,14 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
                 ]);
             }
         }
+        let (mut s6, mut s7x, mut s7y, mut s9) = (vec![], vec![], vec![], vec![]);
         for (n, &g) in some_energies(&groups, res.ec.map(|e| e.value), 4)
             .iter()
             .enumerate()
         {
             let (e, grs) = &groups[g];
-            let label = format!("R = {r}, E_0 = {e:.2e}");
+            let label = format!("E_0 = {e:.2e} erg");
+            let color = energy_color(n);
             let density = |pick: fn(&Frag) -> f64,
                            series: &mut Vec<Series>,
                            rows: &mut Vec<Vec<f64>>| {
@@ -276,7 +297,7 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
                 for (m, part) in split_at_gaps(&bins, 1.01 * step).into_iter().enumerate() {
                     series.push(Series {
                         label: if m == 0 { label.clone() } else { String::new() },
-                        color: palette(4 * k + n),
+                        color,
                         style: Style::LinePoints,
                         y_err: vec![],
                         points: part,
@@ -296,17 +317,17 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
                 .collect();
             let (hx, hy) = velocity_densities(&vx, &vy, VELOCITY_BINS);
             let nb = hx.len();
-            s7.push(Series {
-                label: format!("v_x, R = {r}, E_0 = {e:.2e}"),
-                color: palette(4 * k + n),
-                style: Style::Line,
+            s7x.push(Series {
+                label: label.clone(),
+                color,
+                style: Style::LinePoints,
                 y_err: vec![],
                 points: hx.clone(),
             });
-            s7.push(Series {
-                label: String::new(),
-                color: palette(4 * k + n),
-                style: Style::Points,
+            s7y.push(Series {
+                label,
+                color,
+                style: Style::LinePoints,
                 y_err: vec![],
                 points: hy.clone(),
             });
@@ -337,8 +358,8 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
                 let y: Vec<f64> = fit_pts.iter().map(|p| p.1.ln()).collect();
                 let (a0, _, _) = linear_fit(&x, &y);
                 s6.push(Series::line(
-                    format!("fit τ = {t:.2} at E_c, R = {r}"),
-                    palette(6),
+                    format!("fit τ = {t:.2} at E_c"),
+                    FIT_COLOR,
                     fit_pts
                         .iter()
                         .map(|p| (p.0, (a0 - t * p.0.ln()).exp()))
@@ -346,18 +367,46 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
                 ));
             }
         }
+        let title = |what: &str| format!("{what}, R = {r} cm");
+        p6.push(chart(
+            &title("Fragment mass distribution"),
+            "fragment mass m (g)",
+            "F(m) (1/g)",
+            true,
+            true,
+            s6,
+        ));
+        for (v, series) in [("v_x", s7x), ("v_y", s7y)] {
+            p7.push(chart(
+                &title(&format!("Fragment velocities n({v})")),
+                &format!("{v} (cm/s)"),
+                &format!("probability density n({v}) (s/cm)"),
+                false,
+                false,
+                series,
+            ));
+        }
+        p9.push(chart(
+            &title("Fragment kinetic energy distribution"),
+            "fragment energy E (erg)",
+            "F(E) (1/erg)",
+            true,
+            true,
+            s9,
+        ));
     }
     write_chart(
         out,
         "fig3_largest_fragments",
-        &chart(
+        &[chart(
             "Largest and second-largest fragment (mean ± s.e. over seeds)",
             "projectile energy E_0 (erg)",
             "fragment mass / total mass (1)",
             false,
             false,
             s3,
-        ),
+        )],
+        1,
         &[
             "radius",
             "energy",
@@ -371,28 +420,30 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
     write_chart(
         out,
         "fig4_average_fragment_mass",
-        &chart(
+        &[chart(
             "Average fragment mass M2/M1 (mean ± s.e. over seeds)",
             "specific energy E_0/m_tot (erg/g)",
             "(M2/M1) / m_tot (1)",
             false,
             false,
             s4,
-        ),
+        )],
+        1,
         &["radius", "specific_energy", "mbar_frac", "mbar_frac_se"],
         &r4,
     )?;
     write_chart(
         out,
         "fig5_order_parameter",
-        &chart(
+        &[chart(
             "m_max/m_tot above E_c",
             "E_0 − E_c (erg)",
             "m_max / m_tot (1)",
             true,
             true,
             s5,
-        ),
+        )],
+        1,
         &[
             "radius",
             "ec",
@@ -406,56 +457,39 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
     write_chart(
         out,
         "fig6_mass_distribution",
-        &chart(
-            "Fragment mass distribution",
-            "fragment mass m (g)",
-            "F(m) (1/g)",
-            true,
-            true,
-            s6,
-        ),
+        &p6,
+        p6.len(),
         &["radius", "energy", "mass", "density"],
         &r6,
     )?;
     write_chart(
         out,
         "fig7_velocity_distributions",
-        &chart(
-            "Fragment velocities: lines n(v_x), dots n(v_y)",
-            "velocity (cm/s)",
-            "probability density n(v) (s/cm)",
-            false,
-            false,
-            s7,
-        ),
+        &p7,
+        2,
         &["radius", "energy", "velocity", "n_vx", "n_vy"],
         &r7,
     )?;
     write_chart(
         out,
         "fig8_cracking_efficiency",
-        &chart(
+        &[chart(
             "Energy spent on cracking (mean ± s.e. over seeds)",
             "specific energy E_0/m_tot (erg/g)",
             "E_d / E_0 (1)",
             false,
             false,
             s8,
-        ),
+        )],
+        1,
         &["radius", "specific_energy", "ed_frac", "ed_frac_se"],
         &r8,
     )?;
     write_chart(
         out,
         "fig9_energy_distribution",
-        &chart(
-            "Fragment kinetic energy distribution",
-            "fragment energy E (erg)",
-            "F(E) (1/erg)",
-            true,
-            true,
-            s9,
-        ),
+        &p9,
+        p9.len(),
         &["radius", "energy", "fragment_energy", "density"],
         &r9,
     )

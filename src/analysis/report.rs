@@ -217,16 +217,19 @@ pub fn report(a: &Analysis) -> String {
         ),
         (
             "fig6_mass_distribution",
-            "Fig. 6: F(m) at several energies, with the fit at E_c",
+            "Fig. 6: F(m) at several energies, with the fit at E_c, a panel per radius",
         ),
-        ("fig7_velocity_distributions", "Fig. 7: n(v_x) and n(v_y)"),
+        (
+            "fig7_velocity_distributions",
+            "Fig. 7: n(v_x) and n(v_y), a row per radius",
+        ),
         (
             "fig8_cracking_efficiency",
             "Fig. 8: E_d/E_0 against E_0/m_tot",
         ),
         (
             "fig9_energy_distribution",
-            "Fig. 9: F(E) of fragment energies",
+            "Fig. 9: F(E) of fragment energies, a panel per radius",
         ),
     ] {
         let _ = writeln!(s, "### {cap}\n\n![{cap}]({f}.png)\n");

@@ -6,6 +6,7 @@ use super::text::register_plot_font;
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
+pub use plotters::style::RGBColor;
 
 /// How a series is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -229,7 +230,6 @@ impl LineChart {
         Y::CoordDescType: ValueFormatter<f64>,
     {
         let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-        root.fill(&WHITE).map_err(e)?;
         let mut chart = ChartBuilder::on(root)
             .caption(&self.title, ("sans-serif", 24))
             .margin(20)
@@ -295,37 +295,73 @@ impl LineChart {
                 .draw()
                 .map_err(e)?;
         }
-        root.present().map_err(e)
+        Ok(())
     }
 
     /// PNG bytes.
     pub fn to_png(&self) -> std::io::Result<Vec<u8>> {
-        register_plot_font();
-        let mut rgb = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
-        {
-            let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
-            self.draw(&root).map_err(std::io::Error::other)?;
-        }
-        let mut out = Vec::new();
-        let mut enc = png::Encoder::new(&mut out, SIZE.0, SIZE.1);
-        enc.set_color(png::ColorType::Rgb);
-        enc.set_depth(png::BitDepth::Eight);
-        let mut w = enc.write_header().map_err(std::io::Error::other)?;
-        w.write_image_data(&rgb).map_err(std::io::Error::other)?;
-        w.finish().map_err(std::io::Error::other)?;
-        Ok(out)
+        panels_to_png(std::slice::from_ref(self), 1)
     }
 
     /// SVG text.
     pub fn to_svg(&self) -> std::io::Result<String> {
-        register_plot_font();
-        let mut s = String::new();
-        {
-            let root = SVGBackend::with_string(&mut s, SIZE).into_drawing_area();
-            self.draw(&root).map_err(std::io::Error::other)?;
-        }
-        Ok(s)
+        panels_to_svg(std::slice::from_ref(self), 1)
     }
+}
+
+/// Pixel size of `n` panels laid out `columns` to a row (each of one
+/// chart's size), with the number of rows and columns.
+fn grid(n: usize, columns: usize) -> ((u32, u32), (usize, usize)) {
+    let cols = columns.clamp(1, n.max(1));
+    let rows = n.div_ceil(cols).max(1);
+    ((SIZE.0 * cols as u32, SIZE.1 * rows as u32), (rows, cols))
+}
+
+/// Draw `panels` row by row, `columns` to a row, on a white ground.
+fn draw_panels<DB: DrawingBackend>(
+    panels: &[LineChart],
+    columns: usize,
+    root: &DrawingArea<DB, Shift>,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let (_, shape) = grid(panels.len(), columns);
+    for (chart, area) in panels.iter().zip(root.split_evenly(shape)) {
+        chart.draw(&area)?;
+    }
+    root.present().map_err(e)
+}
+
+/// PNG bytes of charts side by side, `columns` to a row (one figure with
+/// several panels, e.g. one per disc radius).
+pub fn panels_to_png(panels: &[LineChart], columns: usize) -> std::io::Result<Vec<u8>> {
+    register_plot_font();
+    let (size, _) = grid(panels.len(), columns);
+    let mut rgb = vec![0u8; (size.0 * size.1 * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+        draw_panels(panels, columns, &root).map_err(std::io::Error::other)?;
+    }
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, size.0, size.1);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut w = enc.write_header().map_err(std::io::Error::other)?;
+    w.write_image_data(&rgb).map_err(std::io::Error::other)?;
+    w.finish().map_err(std::io::Error::other)?;
+    Ok(out)
+}
+
+/// SVG text of charts side by side, as [`panels_to_png`].
+pub fn panels_to_svg(panels: &[LineChart], columns: usize) -> std::io::Result<String> {
+    register_plot_font();
+    let (size, _) = grid(panels.len(), columns);
+    let mut s = String::new();
+    {
+        let root = SVGBackend::with_string(&mut s, size).into_drawing_area();
+        draw_panels(panels, columns, &root).map_err(std::io::Error::other)?;
+    }
+    Ok(s)
 }
 
 #[cfg(test)]
@@ -347,6 +383,37 @@ mod tests {
         let (_, (y0, y1)) = chart.bounds();
         assert!(y0 < 0.2 && y1 > 0.8, "{y0} {y1}");
         assert!(chart.to_svg().unwrap().contains("<svg"));
+    }
+
+    #[test]
+    fn panels_fill_rows_of_the_given_width() {
+        let panel = |title: &str| LineChart {
+            title: title.into(),
+            x_label: "x (cm)".into(),
+            y_label: "y (1)".into(),
+            series: vec![Series::line("a", palette(0), vec![(1.0, 1.0), (2.0, 3.0)])],
+            log_x: false,
+            log_y: false,
+        };
+        let three = [panel("first"), panel("second"), panel("third")];
+        // Three panels, two to a row: two rows of two chart widths.
+        let png = panels_to_png(&three, 2).unwrap();
+        let header = png::Decoder::new(std::io::Cursor::new(png))
+            .read_info()
+            .unwrap()
+            .info()
+            .clone();
+        assert_eq!((header.width, header.height), (2 * SIZE.0, 2 * SIZE.1));
+        let svg = panels_to_svg(&three, 2).unwrap();
+        assert!(["first", "second", "third"].iter().all(|t| svg.contains(t)));
+        assert!(
+            svg.contains(&format!("width=\"{}\"", 2 * SIZE.0)),
+            "{}",
+            &svg[..200]
+        );
+        // More columns than panels: one row, as wide as the panels.
+        assert_eq!(grid(3, 5), ((3 * SIZE.0, SIZE.1), (1, 3)));
+        assert_eq!(grid(1, 1), (SIZE, (1, 1)));
     }
 
     #[test]
