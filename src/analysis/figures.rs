@@ -154,10 +154,11 @@ fn energy_color(n: usize) -> RGBColor {
 }
 
 pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> {
-    let (mut s3, mut s4, mut s5, mut s8) = (vec![], vec![], vec![], vec![]);
-    // Figs. 6, 7 and 9 have one panel per radius (Fig. 7 two: n(v_x), n(v_y)),
-    // as the paper shows them for one disc at a time.
-    let (mut p6, mut p7, mut p9) = (vec![], vec![], vec![]);
+    let (mut s4, mut s5, mut s8) = (vec![], vec![], vec![]);
+    // Figs. 3, 6, 7 and 9 have one panel per radius (Fig. 7 two: n(v_x),
+    // n(v_y)), as the paper shows them for one disc at a time; Figs. 4, 5 and
+    // 8 compare the radii on one plot.
+    let (mut p3, mut p6, mut p7, mut p9) = (vec![], vec![], vec![], vec![]);
     let (mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9) =
         (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
     for (k, res) in a.radii.iter().enumerate() {
@@ -166,32 +167,29 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
         let r = res.radius;
         let pts =
             |f: &dyn Fn(&EnergyPoint) -> (f64, f64)| res.points.iter().map(f).collect::<Vec<_>>();
-        s3.push(Series {
-            label: format!("m_max/m_tot, R = {r} cm"),
-            color: palette(2 * k),
+        let mut s3 = vec![Series {
+            label: "m_max/m_tot".into(),
+            color: palette(0),
             style: Style::LinePoints,
             points: pts(&|p| (p.energy, p.m_max_frac.mean)),
             y_err: res.points.iter().map(|p| p.m_max_frac.stderr).collect(),
-        });
+        }];
         s3.push(Series {
-            label: format!("m_2/m_tot, R = {r} cm"),
-            color: palette(2 * k + 1),
+            label: "m_2/m_tot".into(),
+            color: palette(1),
             style: Style::LinePoints,
             points: pts(&|p| (p.energy, p.m_second_frac.mean)),
             y_err: res.points.iter().map(|p| p.m_second_frac.stderr).collect(),
         });
         // E_c by both estimators, as vertical lines across the fractions.
-        for (j, (how, name)) in [
-            (EcEstimator::Parabola, "3-point parabola"),
-            (EcEstimator::TopCentre, "centre of the top"),
-        ]
-        .into_iter()
-        .enumerate()
-        {
+        for (how, name, color) in [
+            (EcEstimator::Parabola, "3-point parabola", FIT_COLOR),
+            (EcEstimator::TopCentre, "centre of the top", palette(2)),
+        ] {
             if let Some(ec) = res.ec_m2.by(how) {
                 s3.push(Series {
-                    label: format!("E_c = {:.3e} erg, {name}, R = {r} cm", ec.value),
-                    color: palette(4 + 2 * k + j),
+                    label: format!("E_c = {:.3e} erg, {name}", ec.value),
+                    color,
                     style: Style::Line,
                     points: vec![(ec.value, 0.0), (ec.value, 1.0)],
                     y_err: vec![],
@@ -368,6 +366,14 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
             }
         }
         let title = |what: &str| format!("{what}, R = {r} cm");
+        p3.push(chart(
+            &title("m_max and m_2 (mean ± s.e. over seeds)"),
+            "projectile energy E_0 (erg)",
+            "fragment mass / total mass (1)",
+            false,
+            false,
+            s3,
+        ));
         p6.push(chart(
             &title("Fragment mass distribution"),
             "fragment mass m (g)",
@@ -398,15 +404,8 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
     write_chart(
         out,
         "fig3_largest_fragments",
-        &[chart(
-            "Largest and second-largest fragment (mean ± s.e. over seeds)",
-            "projectile energy E_0 (erg)",
-            "fragment mass / total mass (1)",
-            false,
-            false,
-            s3,
-        )],
-        1,
+        &p3,
+        p3.len(),
         &[
             "radius",
             "energy",

@@ -205,7 +205,7 @@ pub fn report(a: &Analysis) -> String {
     for (f, cap) in [
         (
             "fig3_largest_fragments",
-            "Fig. 3: m_max/m_tot and m_2/m_tot against E_0",
+            "Fig. 3: m_max/m_tot and m_2/m_tot against E_0, a panel per radius",
         ),
         (
             "fig4_average_fragment_mass",
