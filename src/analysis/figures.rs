@@ -143,6 +143,10 @@ fn some_energies(groups: &[(f64, Vec<&Run>)], ec: Option<f64>, n: usize) -> Vec<
     pick
 }
 
+/// Panels to a row in the figures with one panel per radius (Fig. 7: its
+/// n(v_x), n(v_y) pair); more radii wrap to further rows.
+const PANEL_COLUMNS: usize = 2;
+
 /// The colour of the fits drawn over data (black; the data take the others).
 const FIT_COLOR: RGBColor = RGBColor(0, 0, 0);
 
@@ -405,7 +409,7 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
         out,
         "fig3_largest_fragments",
         &p3,
-        p3.len(),
+        PANEL_COLUMNS,
         &[
             "radius",
             "energy",
@@ -457,7 +461,7 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
         out,
         "fig6_mass_distribution",
         &p6,
-        p6.len(),
+        PANEL_COLUMNS,
         &["radius", "energy", "mass", "density"],
         &r6,
     )?;
@@ -465,7 +469,7 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
         out,
         "fig7_velocity_distributions",
         &p7,
-        2,
+        PANEL_COLUMNS,
         &["radius", "energy", "velocity", "n_vx", "n_vy"],
         &r7,
     )?;
@@ -488,7 +492,7 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
         out,
         "fig9_energy_distribution",
         &p9,
-        p9.len(),
+        PANEL_COLUMNS,
         &["radius", "energy", "fragment_energy", "density"],
         &r9,
     )
