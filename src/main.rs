@@ -10,10 +10,24 @@ use brittle::sim::Simulation;
 use brittle::sweep::{Outcome, Plan, Shard, parse_energy_range, sweep};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
+
+/// `println!` for the summaries printed once the work is written: if stdout
+/// has been closed (`brittle analyze DIR | head -1`), end quietly with
+/// status 0 instead of panicking, as the outputs are complete.
+macro_rules! say {
+    ($($arg:tt)*) => {
+        if let Err(e) = writeln!(std::io::stdout(), $($arg)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+            panic!("writing to stdout: {e}");
+        }
+    };
+}
 
 #[derive(Parser)]
 #[command(
@@ -318,35 +332,43 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
     bar.finish_and_clear();
     let s = summary?;
     let mt = s.total_mass;
-    println!("run folder      {}", out.display());
-    println!(
+    say!("run folder      {}", out.display());
+    say!(
         "polygons        {} ({} beams, {} broken)",
-        s.n_polygons, s.n_beams, s.n_broken
+        s.n_polygons,
+        s.n_beams,
+        s.n_broken
     );
-    println!(
+    say!(
         "projectile      {} polygons, M_p = {:.2} g, v_0 = {:.4e} cm/s",
-        s.n_projectile, s.projectile_mass, s.projectile_speed
+        s.n_projectile,
+        s.projectile_mass,
+        s.projectile_speed
     );
-    println!("fragments       {}", s.n_fragments);
-    println!("m_max/m_tot     {:.4}", s.m_max / mt);
-    println!("m_2/m_tot       {:.4}", s.m_second / mt);
-    println!("E_d/E_0         {:.4}", s.cracking_energy / s.energy);
-    println!(
+    say!("fragments       {}", s.n_fragments);
+    say!("m_max/m_tot     {:.4}", s.m_max / mt);
+    say!("m_2/m_tot       {:.4}", s.m_second / mt);
+    say!("E_d/E_0         {:.4}", s.cracking_energy / s.energy);
+    say!(
         "energy error    {:.2e} of E_0",
         s.energy_balance.error / s.energy
     );
-    println!(
+    say!(
         "simulated       {:.2} ms in {} steps",
         s.duration * 1e3,
         s.steps
     );
-    println!(
+    say!(
         "cracks          {} radial, {} transverse, {} oblique (α = {}°)",
-        s.cracks.radial, s.cracks.transverse, s.cracks.oblique, s.cracks.class_angle_deg
+        s.cracks.radial,
+        s.cracks.transverse,
+        s.cracks.oblique,
+        s.cracks.class_angle_deg
     );
-    println!(
+    say!(
         "wall time       {:.1} s ({:.2e} polygon-steps/s)",
-        s.wall_seconds, s.polygon_steps_per_second
+        s.wall_seconds,
+        s.polygon_steps_per_second
     );
     Ok(())
 }
@@ -361,7 +383,7 @@ fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
         Some(n) if n > a.n_runs => format!(" of {n} planned (unfinished sweep: interim figures)"),
         _ => String::new(),
     };
-    println!(
+    say!(
         "analysed        {} runs{planned}; {}",
         a.n_runs,
         args.dir.join("analysis").display()
@@ -384,7 +406,7 @@ fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
         let edge = r
             .ec_caveat()
             .map_or(String::new(), |why| format!(" ({why})"));
-        println!(
+        say!(
             "R = {:>5} cm    E_c {ec}{edge}, β {beta}, τ (MLE) {tau}",
             r.radius
         );
@@ -405,13 +427,13 @@ fn cmd_render(args: RenderArgs) -> Result<(), RunError> {
         .filter(|p| p.extension().is_some_and(|e| e == "png"))
         .count();
     if frames > 0 {
-        println!("{frames} frames in {}", args.run.join("frames").display());
+        say!("{frames} frames in {}", args.run.join("frames").display());
     }
     for gif in written
         .iter()
         .filter(|p| p.extension().is_some_and(|e| e == "gif"))
     {
-        println!("{}", gif.display());
+        say!("{}", gif.display());
     }
     Ok(())
 }
@@ -473,7 +495,7 @@ fn resolve_plan(args: &SweepArgs) -> Result<Plan, Usage> {
 /// The `sweep --status` report.
 fn print_status(status: &[brittle::sweep::RadiusStatus], out: &Path, workers: usize) {
     use brittle::sweep::human_duration;
-    println!("sweep folder    {}", out.display());
+    say!("sweep folder    {}", out.display());
     let (mut planned, mut finished) = (0, 0);
     for s in status {
         let ran = if s.finished > 0 {
@@ -496,21 +518,22 @@ fn print_status(status: &[brittle::sweep::RadiusStatus], out: &Path, workers: us
             None => format!("; {} left", s.planned - s.finished),
         };
         let label = format!("R = {} cm", s.radius);
-        println!(
+        say!(
             "{label:<16}{} of {} runs finished{ran}{rest}",
-            s.finished, s.planned
+            s.finished,
+            s.planned
         );
         planned += s.planned;
         finished += s.finished;
     }
     let left = brittle::sweep::time_left(status, 1).zip(brittle::sweep::time_left(status, workers));
     match left {
-        Some((run_time, wall)) if finished < planned => println!(
+        Some((run_time, wall)) if finished < planned => say!(
             "all             {finished} of {planned}; ≈ {} of run time, ≈ {} with {workers} at once (--jobs)",
             human_duration(run_time),
             human_duration(wall)
         ),
-        _ => println!("all             {finished} of {planned}"),
+        _ => say!("all             {finished} of {planned}"),
     }
 }
 
@@ -519,15 +542,16 @@ fn print_fingerprint(check: &brittle::sweep::FingerprintCheck) {
     use brittle::sweep::FingerprintCheck::*;
     match check {
         Same(mine) => {
-            println!("arithmetic      {mine}: this build's, the same as the folder's runs")
+            say!("arithmetic      {mine}: this build's, the same as the folder's runs")
         }
-        Differs(mine, rec) => println!(
+        Differs(mine, rec) => say!(
             "arithmetic      this build's {mine} DIFFERS from the folder's {} (brittle {}): \
              a sweep here is refused without --allow-mixed-builds",
-            rec.arithmetic, rec.version
+            rec.arithmetic,
+            rec.version
         ),
         Unrecorded(mine) => {
-            println!("arithmetic      {mine} (this build's); the folder records none yet")
+            say!("arithmetic      {mine} (this build's); the folder records none yet")
         }
     }
 }
@@ -591,7 +615,12 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
             bar.set_position(done as u64);
             bar.set_message(format!("{} {what}{left}", job.name()));
         } else {
-            eprintln!("[{done}/{total}] {} {what}{left}", job.name());
+            // A closed stderr (its reader gone) must not stop the sweep.
+            let _ = writeln!(
+                std::io::stderr(),
+                "[{done}/{total}] {} {what}{left}",
+                job.name()
+            );
         }
     };
     let run_opts = RunOptions {
@@ -618,14 +647,14 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
         .iter()
         .filter(|o| matches!(o, Outcome::Ran))
         .count();
-    println!("sweep folder    {}", args.out.display());
-    println!(
+    say!("sweep folder    {}", args.out.display());
+    say!(
         "runs            {} in this sweep: {ran} run now, {} already finished, {} failed",
         jobs.len(),
         jobs.len() - ran - failed.len(),
         failed.len()
     );
-    println!(
+    say!(
         "runs.csv        {} finished runs",
         brittle::sweep::finished_runs(&args.out).map_or(0, |r| r.len())
     );

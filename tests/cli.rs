@@ -129,6 +129,34 @@ fn existing_out_needs_force() {
 }
 
 #[test]
+fn closed_stdout_ends_quietly_after_the_outputs() {
+    // `brittle run | head -1`: the reader is gone before the summary is
+    // printed. The run folder is complete and the exit is quiet, not a panic.
+    let dir = tempfile::tempdir().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_brittle"))
+        .args([
+            "run",
+            "--radius",
+            "4",
+            "--energy",
+            "1e6",
+            "--duration",
+            "1e-5",
+        ])
+        .args(["--out", "o"])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && !err.contains("panicked"), "{err}");
+    assert!(dir.path().join("o/summary.json").exists());
+}
+
+#[test]
 fn run_prints_summary_and_default_folder() {
     let dir = tempfile::tempdir().unwrap();
     let out = brittle(
