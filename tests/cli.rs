@@ -134,16 +134,7 @@ fn closed_stdout_ends_quietly_after_the_outputs() {
     // printed. The run folder is complete and the exit is quiet, not a panic.
     let dir = tempfile::tempdir().unwrap();
     let mut child = Command::new(env!("CARGO_BIN_EXE_brittle"))
-        .args([
-            "run",
-            "--radius",
-            "4",
-            "--energy",
-            "1e6",
-            "--duration",
-            "1e-5",
-        ])
-        .args(["--out", "o"])
+        .args(SMALL_RUN)
         .current_dir(dir.path())
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
@@ -153,7 +144,7 @@ fn closed_stdout_ends_quietly_after_the_outputs() {
     let out = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success() && !err.contains("panicked"), "{err}");
-    assert!(dir.path().join("o/summary.json").exists());
+    assert!(dir.path().join("r/summary.json").exists());
 }
 
 #[test]
