@@ -77,11 +77,9 @@ fn write_chart(
     csv_header: &[&str],
     rows: &[Vec<f64>],
 ) -> std::io::Result<()> {
+    let png = panels_to_png(panels, columns)?;
+    write_atomic(&dir.join(format!("{name}.png")), &png)?;
     let svg = panels_to_svg(panels, columns)?;
-    write_atomic(
-        &dir.join(format!("{name}.png")),
-        &panels_to_png(panels, columns)?,
-    )?;
     write_atomic(&dir.join(format!("{name}.svg")), svg.as_bytes())?;
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(csv_header).map_err(std::io::Error::other)?;
@@ -143,8 +141,8 @@ fn some_energies(groups: &[(f64, Vec<&Run>)], ec: Option<f64>, n: usize) -> Vec<
     pick
 }
 
-/// Panels to a row in the figures with one panel per radius (Fig. 7: its
-/// n(v_x), n(v_y) pair); more radii wrap to further rows.
+/// Panels to a row in the figures with one panel per radius; more radii
+/// wrap to further rows. (Fig. 7 has a row per radius: its n(v_x), n(v_y).)
 const PANEL_COLUMNS: usize = 2;
 
 /// The colour of the fits drawn over data (black; the data take the others).
@@ -469,7 +467,7 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
         out,
         "fig7_velocity_distributions",
         &p7,
-        PANEL_COLUMNS,
+        2, // n(v_x), n(v_y): a row per radius
         &["radius", "energy", "velocity", "n_vx", "n_vy"],
         &r7,
     )?;
