@@ -29,6 +29,14 @@ macro_rules! say {
     };
 }
 
+/// `eprintln!` that cannot panic: a message to a closed stderr
+/// (`brittle run 2>&-`) is dropped, and the exit status still tells.
+macro_rules! complain {
+    ($($arg:tt)*) => {
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    };
+}
+
 #[derive(Parser)]
 #[command(
     name = "brittle",
@@ -291,12 +299,12 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
     let cfg = match resolve(&args) {
         Ok(c) => c,
         Err(Usage(m)) => {
-            eprintln!("error: {m}");
+            complain!("error: {m}");
             std::process::exit(2);
         }
     };
     if args.print_config {
-        print!("{}", cfg.to_toml());
+        say!("{}", cfg.to_toml().trim_end());
         return Ok(());
     }
     let out = args.out.clone().unwrap_or_else(|| default_out(&cfg));
@@ -560,7 +568,7 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
     let plan = match resolve_plan(&args) {
         Ok(p) => p,
         Err(Usage(m)) => {
-            eprintln!("error: {m}");
+            complain!("error: {m}");
             std::process::exit(2);
         }
     };
@@ -572,7 +580,7 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if workers == 0 {
-        eprintln!("error: invalid `--jobs` = 0: must be at least 1");
+        complain!("error: invalid `--jobs` = 0: must be at least 1");
         std::process::exit(2);
     }
     if args.status {
@@ -660,7 +668,7 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
     );
     for (job, o) in &failed {
         if let Outcome::Failed(e) = o {
-            eprintln!("failed: {}: {e}", job.name());
+            complain!("failed: {}: {e}", job.name());
         }
     }
     if !failed.is_empty() {
@@ -680,7 +688,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            complain!("error: {e}");
             ExitCode::from(match e {
                 RunError::Usage(_) => 2,
                 _ => 1,

@@ -25,6 +25,7 @@ use crate::fingerprint;
 use crate::output::{RunOptions, Summary, write_atomic};
 use crate::run::{RunError, run};
 use serde::{Deserialize, Serialize};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -497,7 +498,9 @@ pub fn check_fingerprint(plan: &Plan, sweep_dir: &Path, allow_mixed: bool) -> Re
         FingerprintCheck::Same(_) => return Ok(()),
         FingerprintCheck::Unrecorded(mine) => {
             if finished {
-                eprintln!(
+                // A note to a closed stderr is dropped, not a panic.
+                let _ = writeln!(
+                    std::io::stderr(),
                     "note: {} had no {FINGERPRINT_FILE}; recording this build's arithmetic \
                      ({mine}); the runs already there were not checked against it",
                     sweep_dir.display()
@@ -509,7 +512,8 @@ pub fn check_fingerprint(plan: &Plan, sweep_dir: &Path, allow_mixed: bool) -> Re
             if !finished {
                 fresh(mine)
             } else if allow_mixed {
-                eprintln!(
+                let _ = writeln!(
+                    std::io::stderr(),
                     "warning: this build's arithmetic ({mine}) differs from that of the runs \
                      in {} ({}); adding runs anyway (--allow-mixed-builds), recorded in {FINGERPRINT_FILE}",
                     sweep_dir.display(),

@@ -128,23 +128,53 @@ fn existing_out_needs_force() {
     assert!(brittle(&forced, dir.path()).status.success());
 }
 
+/// The write end of a pipe whose reader is already gone, as `| head -1`
+/// leaves it once `head` has exited: every write to it fails (EPIPE).
+fn closed_pipe() -> std::process::Stdio {
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    writer.into()
+}
+
 #[test]
 fn closed_stdout_ends_quietly_after_the_outputs() {
     // `brittle run | head -1`: the reader is gone before the summary is
     // printed. The run folder is complete and the exit is quiet, not a panic.
     let dir = tempfile::tempdir().unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_brittle"))
+    let out = Command::new(env!("CARGO_BIN_EXE_brittle"))
         .args(SMALL_RUN)
         .current_dir(dir.path())
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
+        .stdout(closed_pipe())
+        .output()
         .unwrap();
-    drop(child.stdout.take());
-    let out = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success() && !err.contains("panicked"), "{err}");
     assert!(dir.path().join("r/summary.json").exists());
+    // The same for the configuration `--print-config` prints.
+    let out = Command::new(env!("CARGO_BIN_EXE_brittle"))
+        .args(["run", "--print-config"])
+        .stdout(closed_pipe())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && !err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn usage_error_to_a_closed_stderr_still_exits_2() {
+    // `brittle run --radius -3 2>&-`-like: the message cannot be written, the
+    // exit status still says "usage error" (a panic would be 101).
+    for args in [
+        &["run", "--radius", "-3"][..],
+        &["sweep", "--jobs", "0"][..],
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_brittle"))
+            .args(args)
+            .stderr(closed_pipe())
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+    }
 }
 
 #[test]
