@@ -189,6 +189,11 @@ pub struct RadiusResult {
     /// The grid maximum of m_2 is the first or last energy of the grid: E_c
     /// lies at or beyond it, and the grid must be extended.
     pub ec_at_grid_edge: bool,
+    /// The lowest and highest grid energy (erg) of the top of m_2/m_tot that
+    /// its maximum does not stand out from by one combined standard error
+    /// ([`stats::top_within_errors`]): a flat top, if they differ, over which
+    /// the m_2 points do not pin E_c.
+    pub m2_top_span: (f64, f64),
     /// E_c from the peak of M2/M1, both estimators (erg).
     pub ec_mbar: PeakEstimates,
     /// E_c/m_tot (erg/g).
@@ -478,6 +483,9 @@ fn analyze_radius(
     let m2_means: Vec<f64> = points.iter().map(|p| p.m_second_frac.mean).collect();
     let k_max = (0..m2_means.len()).max_by(|&a, &b| m2_means[a].total_cmp(&m2_means[b]));
     let ec_at_grid_edge = k_max.is_some_and(|k| k == 0 || k + 1 == m2_means.len());
+    let m2_se: Vec<f64> = points.iter().map(|p| p.m_second_frac.stderr).collect();
+    let (top_lo, top_hi) = stats::top_within_errors(&m2_means, &m2_se);
+    let m2_top_span = (points[top_lo].energy, points[top_hi].energy);
     let ec_mbar = peak_with_interval(&groups, &Run::mbar, 2);
     let energies: Vec<f64> = points.iter().map(|p| p.energy).collect();
     let m1: Vec<f64> = points.iter().map(|p| p.m_max_frac.mean).collect();
@@ -564,6 +572,7 @@ fn analyze_radius(
         ec,
         ec_m2,
         ec_at_grid_edge,
+        m2_top_span,
         ec_mbar,
         beta,
         ec_beta,

@@ -118,6 +118,17 @@ pub fn report(a: &Analysis) -> String {
                 );
             }
         }
+        let (top_lo, top_hi) = r.m2_top_span;
+        let _ = writeln!(
+            s,
+            "| grid energies where m_2 is within one s.e. of its maximum (erg) | {} | — | {} |",
+            r.radius,
+            if top_lo < top_hi {
+                format!("{top_lo:.3e} – {top_hi:.3e}: a flat top, E_c not pinned closer by m_2")
+            } else {
+                format!("{top_lo:.3e} alone")
+            }
+        );
         let _ = writeln!(
             s,
             "| E_c/m_tot (erg/g) | {} | {} | {} |",

@@ -98,6 +98,27 @@ pub fn top_centre(x: &[f64], y: &[f64], level: f64) -> f64 {
     if area > 0.0 { moment / area } else { x[k] }
 }
 
+/// The stretch of grid points around the maximum of `y` that the maximum
+/// does not stand out from: the contiguous indices `lo..=hi` around the
+/// grid maximum k with y_k − y_i ≤ √(se_i² + se_k²) (one combined standard
+/// error). On a sharp peak it is k alone; on a flat top, where the grid
+/// maximum is a tie decided by noise, it is the whole top, so the peak's
+/// position is not pinned closer than x_lo … x_hi by these points.
+pub fn top_within_errors(y: &[f64], se: &[f64]) -> (usize, usize) {
+    let k = (0..y.len())
+        .max_by(|&a, &b| y[a].total_cmp(&y[b]))
+        .expect("non-empty");
+    let tied = |i: usize| y[k] - y[i] <= (se[i] * se[i] + se[k] * se[k]).sqrt();
+    let (mut lo, mut hi) = (k, k);
+    while lo > 0 && tied(lo - 1) {
+        lo -= 1;
+    }
+    while hi + 1 < y.len() && tied(hi + 1) {
+        hi += 1;
+    }
+    (lo, hi)
+}
+
 /// Logarithmic bins of `values` (> 0): `per_decade` bins per decade from the
 /// smallest value. Returns (geometric bin centre, density) with density
 /// n_b /(N Δm_b), so that Σ density·Δm = 1 (∫F dm = 1), and the bin edges.
@@ -324,6 +345,21 @@ mod tests {
             assert!((c - 5.0).abs() < 0.1, "lifted {lifted}: centre {c}");
             assert!((peak(&x, &y) - lifted as f64).abs() < 0.5);
         }
+    }
+
+    #[test]
+    fn top_within_errors_by_hand() {
+        // Maximum 0.20 (se 0.01) at index 2. Index 1: 0.20 − 0.18 = 0.02 >
+        // √(0.015² + 0.01²) = 0.018: outside. Index 3: 0.20 − 0.19 =
+        // 0.01 ≤ √(0.01² + 0.01²) = 0.0141: inside. Index 4: 0.20 − 0.17 =
+        // 0.03 ≤ √(0.03² + 0.01²) = 0.0316: inside. Index 5: 0.15 > 0.051,
+        // outside; so index 6, tied with the maximum, is beyond the stretch.
+        let y = [0.0, 0.18, 0.20, 0.19, 0.17, 0.05, 0.19];
+        let se = [0.0, 0.015, 0.01, 0.01, 0.03, 0.05, 0.05];
+        assert_eq!(top_within_errors(&y, &se), (2, 4));
+        // Without errors only the maximum itself; equal values are ties.
+        assert_eq!(top_within_errors(&[1.0, 3.0, 2.0], &[0.0; 3]), (1, 1));
+        assert_eq!(top_within_errors(&[3.0, 3.0, 2.0], &[0.0; 3]), (0, 1));
     }
 
     #[test]
