@@ -414,8 +414,14 @@ fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
         let edge = r
             .ec_caveat()
             .map_or(String::new(), |why| format!(" ({why})"));
+        let (top_lo, top_hi) = r.m2_top_span;
+        let flat = if top_lo < top_hi {
+            format!("; m_2 flat within its errors over {top_lo:.3e}–{top_hi:.3e} erg")
+        } else {
+            String::new()
+        };
         say!(
-            "R = {:>5} cm    E_c {ec}{edge}, β {beta}, τ (MLE) {tau}",
+            "R = {:>5} cm    E_c {ec}{edge}, β {beta}, τ (MLE) {tau}{flat}",
             r.radius
         );
     }
