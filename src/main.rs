@@ -414,12 +414,9 @@ fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
         let edge = r
             .ec_caveat()
             .map_or(String::new(), |why| format!(" ({why})"));
-        let (top_lo, top_hi) = r.m2_top_span;
-        let flat = if top_lo < top_hi {
-            format!("; m_2 flat within its errors over {top_lo:.3e}–{top_hi:.3e} erg")
-        } else {
-            String::new()
-        };
+        let flat = r.m2_flat_top().map_or(String::new(), |(lo, hi)| {
+            format!("; m_2 flat within its errors over {lo:.3e}–{hi:.3e} erg")
+        });
         say!(
             "R = {:>5} cm    E_c {ec}{edge}, β {beta}, τ (MLE) {tau}{flat}",
             r.radius
@@ -630,11 +627,7 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
             bar.set_message(format!("{} {what}{left}", job.name()));
         } else {
             // A closed stderr (its reader gone) must not stop the sweep.
-            let _ = writeln!(
-                std::io::stderr(),
-                "[{done}/{total}] {} {what}{left}",
-                job.name()
-            );
+            complain!("[{done}/{total}] {} {what}{left}", job.name());
         }
     };
     let run_opts = RunOptions {

@@ -230,6 +230,13 @@ pub struct RadiusResult {
 }
 
 impl RadiusResult {
+    /// The span of m_2's top (erg) if it is more than the maximum alone: a
+    /// flat top over which the m_2 points do not pin E_c.
+    pub fn m2_flat_top(&self) -> Option<(f64, f64)> {
+        let (lo, hi) = self.m2_top_span;
+        (lo < hi).then_some((lo, hi))
+    }
+
     /// Why E_c is not (or not reliably) located, for the report and the
     /// command line: too few energies with runs for a peak, or a grid
     /// maximum at the end of the grid.

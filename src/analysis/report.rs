@@ -118,15 +118,14 @@ pub fn report(a: &Analysis) -> String {
                 );
             }
         }
-        let (top_lo, top_hi) = r.m2_top_span;
         let _ = writeln!(
             s,
             "| grid energies where m_2 is within one s.e. of its maximum (erg) | {} | — | {} |",
             r.radius,
-            if top_lo < top_hi {
-                format!("{top_lo:.3e} – {top_hi:.3e}: a flat top, E_c not pinned closer by m_2")
-            } else {
-                format!("{top_lo:.3e} alone")
+            match r.m2_flat_top() {
+                Some((lo, hi)) =>
+                    format!("{lo:.3e} – {hi:.3e}: a flat top, E_c not pinned closer by m_2"),
+                None => format!("{:.3e} alone", r.m2_top_span.0),
             }
         );
         let _ = writeln!(
