@@ -67,6 +67,16 @@ pub struct Response {
     pub moment_j: f64,
 }
 
+impl Response {
+    /// The beam's force on its end i (dyne) along the current unit axis
+    /// `axis` (i → j): N x̂ − T x̂⊥; end j receives the opposite. The torques
+    /// are −M_i on i and −M_j on j.
+    #[inline]
+    pub fn force_on_i(&self, axis: DVec2) -> DVec2 {
+        axis * self.axial - axis.perp() * self.shear
+    }
+}
+
 /// Wrap an angle into (−π, π].
 #[inline]
 pub fn wrap(a: f64) -> f64 {

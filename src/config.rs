@@ -32,6 +32,10 @@ pub enum CompressionBreaking {
 /// which leaves the disc merely damaged at the paper's E_c.
 pub const CALIBRATED_DAMPING_RATIO: f64 = 0.002;
 
+/// Default `time_step_safety`: the fraction of Δt_crit that `time_step =
+/// "auto"` takes (docs/TIMESTEP.md).
+pub const DEFAULT_TIME_STEP_SAFETY: f64 = 0.5;
+
 /// Which contact forces act between polygons still joined by an intact beam
 /// (MODEL §5.8).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -64,6 +68,56 @@ pub enum ProjectileBeams {
     Cut,
 }
 
+/// The time step Δt: a fixed value, or `"auto"`, `time_step_safety` × the
+/// critical step Δt_crit of the built disc ([`crate::timestep`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "TimeStepToml", into = "TimeStepToml")]
+pub enum TimeStep {
+    /// `time_step_safety` × Δt_crit of the disc as built.
+    Auto,
+    /// This many seconds.
+    Fixed(f64),
+}
+
+/// How a [`TimeStep`] is written in TOML: a number (s) or the word `"auto"`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(untagged)]
+enum TimeStepToml {
+    Seconds(f64),
+    Word(String),
+}
+
+impl TryFrom<TimeStepToml> for TimeStep {
+    type Error = String;
+    fn try_from(t: TimeStepToml) -> Result<TimeStep, String> {
+        match t {
+            TimeStepToml::Seconds(s) => Ok(TimeStep::Fixed(s)),
+            TimeStepToml::Word(w) if w == "auto" => Ok(TimeStep::Auto),
+            TimeStepToml::Word(w) => Err(format!(
+                "time_step = \"{w}\": must be a number of seconds or \"auto\""
+            )),
+        }
+    }
+}
+
+impl From<TimeStep> for TimeStepToml {
+    fn from(t: TimeStep) -> TimeStepToml {
+        match t {
+            TimeStep::Auto => TimeStepToml::Word("auto".into()),
+            TimeStep::Fixed(s) => TimeStepToml::Seconds(s),
+        }
+    }
+}
+
+impl fmt::Display for TimeStep {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TimeStep::Auto => write!(f, "\"auto\""),
+            TimeStep::Fixed(s) => write!(f, "{s:e}"),
+        }
+    }
+}
+
 /// Every parameter of one run. Units are cgs; angles in radians.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -87,8 +141,18 @@ pub struct Config {
     pub quiet_time: f64,
     /// Stop rule: never longer than this (s) [DEFAULT 0.05].
     pub max_duration: f64,
-    /// Time step Δt (s). Paper: 1e-7.
-    pub time_step: f64,
+    /// Time step Δt (s), or `"auto"`: `time_step_safety` × Δt_crit, the
+    /// Gear corrector's stability bound over the disc's highest natural
+    /// frequency ([`crate::timestep`]). Paper: 1e-7.
+    pub time_step: TimeStep,
+    /// With `time_step = "auto"`: Δt as a multiple of Δt_crit (1), in (0, 4].
+    /// Above 1 the step exceeds the linear stability bound of the lattice
+    /// with every side pressed (a warning says so); contacts press only
+    /// where a compressive wave passes, so such steps can still run.
+    pub time_step_safety: f64,
+    /// A run stops as blown up (exit status 3) when |energy ledger error|
+    /// exceeds this × E_0 (1), checked every few hundred steps.
+    pub max_energy_error: f64,
     /// Density ρ (g/cm³). Paper: 5.
     pub density: f64,
     /// Slab thickness h (cm) [DEFAULT 1].
@@ -160,7 +224,9 @@ impl Default for Config {
             min_duration_per_radius: 5e-4,
             quiet_time: 4e-3,
             max_duration: 0.05,
-            time_step: 1e-7,
+            time_step: TimeStep::Fixed(1e-7),
+            time_step_safety: DEFAULT_TIME_STEP_SAFETY,
+            max_energy_error: 0.02,
             density: 5.0,
             thickness: 1.0,
             grain_modulus: 1e10,
@@ -263,11 +329,25 @@ impl Config {
             self.max_duration > 0.0,
             pos,
         )?;
+        if let TimeStep::Fixed(dt) = self.time_step {
+            check(
+                "time_step",
+                dt,
+                dt > 0.0 && dt < 1e-3,
+                "a finite number of seconds in (0, 1e-3), or \"auto\"",
+            )?;
+        }
         check(
-            "time_step",
-            self.time_step,
-            self.time_step > 0.0 && self.time_step < 1e-3,
-            "a finite number of seconds in (0, 1e-3)",
+            "time_step_safety",
+            self.time_step_safety,
+            self.time_step_safety > 0.0 && self.time_step_safety <= 4.0,
+            "in (0, 4]",
+        )?;
+        check(
+            "max_energy_error",
+            self.max_energy_error,
+            self.max_energy_error > 0.0,
+            pos,
         )?;
         check("density", self.density, self.density > 0.0, pos)?;
         check("thickness", self.thickness, self.thickness > 0.0, pos)?;

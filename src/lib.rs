@@ -39,6 +39,7 @@ pub mod rng;
 pub mod run;
 pub mod sim;
 pub mod sweep;
+pub mod timestep;
 
 /// The crate version, written into every summary.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

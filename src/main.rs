@@ -59,6 +59,12 @@ enum Command {
     /// The paper's statistics and figures from a sweep folder: DIR/analysis/
     /// (summary.json, report.md, Figs. 3–9 as PNG, SVG and CSV).
     Analyze(AnalyzeArgs),
+    /// Whether sweeps made with another setting (a time step, a build, an
+    /// option) agree with a reference sweep of the same plan: per energy,
+    /// paired Wilcoxon tests by seed and a KS test of the fragment masses,
+    /// Holm-corrected; E_c, β and τ side by side with their intervals.
+    /// Writes compare.md, tests.csv and fig_mmax_m2.{png,svg,csv}.
+    Compare(CompareArgs),
     /// Pictures from a finished run's snapshots: numbered PNG frames
     /// (`RUN/frames/`, for ffmpeg) and/or an animated GIF (`RUN/animation.gif`).
     Render(RenderArgs),
@@ -138,6 +144,22 @@ struct AnalyzeArgs {
     /// top does not throw about. Both are always reported.
     #[arg(long, value_enum, default_value_t = EcArg::Parabola)]
     ec: EcArg,
+}
+
+#[derive(Args)]
+struct CompareArgs {
+    /// The reference sweep folder.
+    reference: PathBuf,
+    /// The sweep folders to compare with it; runs are paired by radius,
+    /// energy and seed (those in both).
+    #[arg(required = true)]
+    others: Vec<PathBuf>,
+    /// Output folder [default: FIRST_OTHER/compare].
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Family-wise significance level α of the Holm-corrected tests, in (0, 1).
+    #[arg(long, default_value_t = 0.05)]
+    alpha: f64,
 }
 
 /// `--ec` values.
@@ -308,10 +330,18 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
         return Ok(());
     }
     let out = args.out.clone().unwrap_or_else(|| default_out(&cfg));
-    let planned = (cfg.planned_duration() / cfg.time_step).round() as u64;
-    let bar = progress_bar(planned.max(1));
+    let bar = progress_bar(1);
     let start = Instant::now();
     let mut report = |sim: &Simulation| {
+        if sim.steps == 0 {
+            for w in sim.warnings() {
+                bar.suspend(|| {
+                    complain!("warning: {w}");
+                });
+            }
+            let planned = (cfg.planned_duration() / sim.time_step()).round() as u64;
+            bar.set_length(planned.max(1));
+        }
         if sim.steps > bar.length().unwrap_or(0) {
             bar.set_length(sim.steps + brittle::run::REPORT_EVERY * 20);
         }
@@ -378,6 +408,56 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
         s.wall_seconds,
         s.polygon_steps_per_second
     );
+    Ok(())
+}
+
+fn cmd_compare(args: CompareArgs) -> Result<(), RunError> {
+    if !(args.alpha > 0.0 && args.alpha < 1.0) {
+        return Err(RunError::Usage(brittle::config::ConfigError {
+            key: "--alpha".into(),
+            value: args.alpha.to_string(),
+            allowed: "a level in (0, 1)".into(),
+        }));
+    }
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| args.others[0].join("compare"));
+    let comparisons =
+        brittle::analysis::compare::compare(&args.reference, &args.others, &out, args.alpha)?;
+    for c in &comparisons {
+        say!(
+            "{} against {}: {} of {} tests reject at a family-wise {} (Holm)",
+            c.other,
+            c.reference,
+            c.rejected,
+            c.tests.len(),
+            c.alpha
+        );
+        for r in &c.radii {
+            let overlaps: Vec<String> = r
+                .quantities
+                .iter()
+                .map(|q| {
+                    let o = match q.overlap() {
+                        Some(true) => "overlap",
+                        Some(false) => "DISJOINT",
+                        None => "n/a",
+                    };
+                    format!("{} {o}", q.name)
+                })
+                .collect();
+            say!(
+                "  R = {} cm, {} pairs: {}; run time {:.2} h vs {:.2} h",
+                r.radius,
+                r.pairs,
+                overlaps.join(", "),
+                r.wall_seconds.0 / 3600.0,
+                r.wall_seconds.1 / 3600.0
+            );
+        }
+    }
+    say!("report          {}", out.join("compare.md").display());
     Ok(())
 }
 
@@ -671,7 +751,11 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
         }
     }
     if !failed.is_empty() {
-        std::process::exit(1);
+        // 3 when every failure was a numerical blow-up (recorded in runs.csv).
+        let blow_ups = failed
+            .iter()
+            .all(|(_, o)| matches!(o, Outcome::Failed(RunError::BlowUp(_))));
+        std::process::exit(if blow_ups { 3 } else { 1 });
     }
     Ok(())
 }
@@ -683,6 +767,7 @@ fn main() -> ExitCode {
         Command::Render(args) => cmd_render(args),
         Command::Sweep(args) => cmd_sweep(args),
         Command::Analyze(args) => cmd_analyze(args),
+        Command::Compare(args) => cmd_compare(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -690,7 +775,8 @@ fn main() -> ExitCode {
             complain!("error: {e}");
             ExitCode::from(match e {
                 RunError::Usage(_) => 2,
-                _ => 1,
+                RunError::BlowUp(_) => 3,
+                RunError::Io { .. } => 1,
             })
         }
     }

@@ -48,7 +48,8 @@ fn out_error(out: &Path, allowed: &str) -> RunError {
 
 /// Run `cfg` and write its folder to `out`. An existing `out` is refused
 /// unless `force`. `opts` says what is written beyond the standard files.
-/// `progress` is called every [`REPORT_EVERY`] steps.
+/// `progress` is called before the first step and every [`REPORT_EVERY`]
+/// steps, after the blow-up check ([`Simulation::check_health`]).
 pub fn run(
     cfg: &Config,
     opts: &RunOptions,
@@ -107,11 +108,20 @@ pub fn simulate_into(
 ) -> Result<Summary, RunError> {
     let mut sim = Simulation::new(cfg)?;
     sim.set_threads(opts.threads);
-    let mut schedule = opts.schedule(cfg.time_step);
+    let dt = sim.time_step();
+    if let Some(every) = opts.snapshot_every.filter(|&e| e < dt) {
+        return Err(RunError::Usage(ConfigError {
+            key: "--snapshot-every".into(),
+            value: format!("{every:e}"),
+            allowed: format!("at least the time step, {dt:e} s"),
+        }));
+    }
+    let mut schedule = opts.schedule(dt);
     let mut states = Vec::new();
     if schedule.due(0.0) {
         states.push(sim.state());
     }
+    progress(&sim);
     let start = Instant::now();
     sim.in_pool(|sim| -> Result<(), RunError> {
         while !sim.finished() {
@@ -120,13 +130,13 @@ pub fn simulate_into(
                 states.push(sim.state());
             }
             if sim.steps.is_multiple_of(REPORT_EVERY) {
-                sim.check_finite()?;
+                sim.check_health()?;
                 progress(sim);
             }
         }
         Ok(())
     })?;
-    sim.check_finite()?;
+    sim.check_health()?;
     let wall = start.elapsed().as_secs_f64();
     write_run(dir, &sim, opts, &states, wall).map_err(|source| RunError::Io {
         path: dir.into(),

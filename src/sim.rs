@@ -6,7 +6,7 @@
 
 use crate::beam::{Beams, BreakMode, breaks};
 use crate::bodies::Bodies;
-use crate::config::{Config, ConfigError, ProjectileBeams};
+use crate::config::{Config, ConfigError, DEFAULT_TIME_STEP_SAFETY, ProjectileBeams, TimeStep};
 use crate::contact::{ContactLaw, ContactPower, MIN_AREA_FRACTION, TOUCH_FRACTION};
 use crate::fragments::{Fragment, find_fragments};
 use crate::geometry::{cross, to_world};
@@ -16,6 +16,7 @@ use crate::integrator::{
 };
 use crate::lattice::Lattice;
 use crate::neighbors::NeighborList;
+use crate::timestep::{CriticalStep, critical_step};
 use domain::{Adjacency, Domain, balanced_bounds, for_each_work};
 use forces::ForceInputs;
 use glam::DVec2;
@@ -98,16 +99,29 @@ pub struct State {
     pub intact: Vec<bool>,
 }
 
-/// A run that went numerically wrong.
+/// A run that went numerically wrong ([`Simulation::check_health`]).
 #[derive(Debug, thiserror::Error)]
 #[error(
-    "the state became non-finite at t = {time:e} s (polygon {polygon}); try a smaller time_step"
+    "numerical blow-up at t = {time:e} s: {what} (worst polygon {polygon}); \
+     time_step = {time_step:e} s is too large here; a step that would be safe: \
+     time_step = {safe_time_step:.2e} (or \"auto\", {DEFAULT_TIME_STEP_SAFETY} × the critical \
+     step {critical_time_step:.2e} s of this disc)"
 )]
 pub struct BlowUp {
     /// Simulated time (s).
     pub time: f64,
-    /// First polygon found non-finite.
+    /// The polygon where it shows: the first non-finite, or the one with
+    /// the most kinetic energy.
     pub polygon: usize,
+    /// What went wrong, with its numbers.
+    pub what: String,
+    /// The run's Δt (s).
+    pub time_step: f64,
+    /// Δt_crit of the disc (s).
+    pub critical_time_step: f64,
+    /// A step that would be safe (s): `DEFAULT_TIME_STEP_SAFETY` × Δt_crit if
+    /// the run's step is larger, else a quarter of the run's step.
+    pub safe_time_step: f64,
 }
 
 /// A whole simulation.
@@ -140,6 +154,9 @@ pub struct Simulation {
     pub initial_energy: f64,
     /// Candidate contact pairs.
     pub neighbors: NeighborList,
+    /// The disc's critical time step ([`crate::timestep`]); the step taken
+    /// is `gear.dt`.
+    pub critical: CriticalStep,
     law: ContactLaw,
     /// For each candidate pair (neighbour-list order), whether an intact beam
     /// joins it (for `bonded_contact = "no-friction"`); redone when the list is
@@ -212,7 +229,12 @@ impl Simulation {
                 1.0 / bodies.inertia[k],
             ]);
         }
-        let gear = Gear::new(x, vel, inv, cfg.time_step, GEAR_VELOCITY_DEPENDENT);
+        let critical = critical_step(&bodies, &beams, cfg);
+        let dt = match cfg.time_step {
+            TimeStep::Fixed(dt) => dt,
+            TimeStep::Auto => cfg.time_step_safety * critical.time_step,
+        };
+        let gear = Gear::new(x, vel, inv, dt, GEAR_VELOCITY_DEPENDENT);
         let law = ContactLaw {
             modulus_thickness: cfg.grain_modulus * cfg.thickness,
             damping_ratio: cfg.damping_ratio,
@@ -248,6 +270,7 @@ impl Simulation {
             ledger: Ledger::default(),
             initial_energy: 0.0,
             neighbors: NeighborList::new(cfg.neighbor_skin),
+            critical,
             law,
             pair_bonded: Vec::new(),
         };
@@ -259,6 +282,37 @@ impl Simulation {
     /// Number of polygons.
     pub fn n_polygons(&self) -> usize {
         self.bodies.len()
+    }
+
+    /// The time step Δt taken (s): `time_step`, or its `"auto"` value.
+    pub fn time_step(&self) -> f64 {
+        self.gear.dt
+    }
+
+    /// What a user should know before the run: a fixed step above the
+    /// critical one, or a projectile that strains its beams past ε_max in
+    /// one step (v₀ Δt > ε_max a: the impact is not resolved in time).
+    pub fn warnings(&self) -> Vec<String> {
+        let (dt, c) = (self.time_step(), &self.cfg);
+        let mut w = Vec::new();
+        if dt > self.critical.time_step {
+            w.push(format!(
+                "time_step = {dt:e} s exceeds this disc's critical step {:.3e} s \
+                 (ω_max = {:.3e} rad/s at polygon {}): expect the run to blow up",
+                self.critical.time_step, self.critical.omega_max, self.critical.polygon
+            ));
+        }
+        let per_step = self.projectile_speed * dt;
+        if per_step > c.strain_max * c.cell_size {
+            w.push(format!(
+                "the projectile moves {per_step:.3e} cm per step (v_0 = {:.3e} cm/s, \
+                 time_step = {dt:e} s), more than strain_max × cell_size = {:.3e} cm: \
+                 its beams break within one step, unresolved; lower energy or time_step",
+                self.projectile_speed,
+                c.strain_max * c.cell_size
+            ));
+        }
+        w
     }
 
     /// Use `threads` worker threads for the step (default 1). Results are
@@ -335,7 +389,7 @@ impl Simulation {
     /// The simulated time at the end of the step being taken (s): when its
     /// breaks happen.
     fn end_of_step(&self) -> f64 {
-        (self.steps + 1) as f64 * self.cfg.time_step
+        (self.steps + 1) as f64 * self.gear.dt
     }
 
     /// Centre of mass (cm) and angle (rad) of polygon `k` in the current Gear state.
@@ -494,13 +548,58 @@ impl Simulation {
     /// [`Self::forces_and_correct`]), in id order, and book their energy.
     #[inline(never)] // a stage of the step: keep it visible in profiles
     fn break_beams(&mut self) {
-        for e in &self.new_breaks {
+        for n in 0..self.new_breaks.len() {
+            let e = self.new_breaks[n];
             self.beams.intact[e.beam] = false;
             self.ledger.cracking += e.energy;
+            self.release_load(e.beam);
         }
         self.breaks.extend_from_slice(&self.new_breaks);
         if !self.new_breaks.is_empty() {
             self.mark_bonded_pairs();
+        }
+    }
+
+    /// Take the load of beam `b`, which breaks at the end of this step, out
+    /// of its two polygons' Gear state: its force and moments from r2, and
+    /// their rate of change from r3.
+    ///
+    /// The corrector set r2 = F/m with the beam's load among F. Left there,
+    /// the next predictor would carry it into the next step, and its
+    /// corrector would remove it only by the fraction c1/2 of Δa: the beam
+    /// would act for about ⅔ Δt after its break, an impulse whose work
+    /// (negative, as the beam's ends separate) made the ledger error grow
+    /// linearly with Δt (docs/TIMESTEP.md). The load is taken at the
+    /// corrected state, where the break is found and r2 stands for the
+    /// acceleration; there its forces and moments have no net torque
+    /// (T = (M_i + M_j)/l). Its rate, by a central difference along the
+    /// velocities over ±Δt, leaves r3 as well: the predictor's Δt²/2 r3 term
+    /// is what balances the Δt²/2 F × v term of the angular momentum, so
+    /// without it L would drift by ~1e-13 per break. With both, the ledger
+    /// error of a break is second order in Δt (`tests/timestep.rs`) and L is
+    /// kept to round-off (`tests/conservation.rs`).
+    fn release_load(&mut self, b: usize) {
+        let (i, j) = (self.beams.i[b] as usize, self.beams.j[b] as usize);
+        let load = |t: f64| {
+            let ((xi, pi), (xj, pj)) = (self.centre(i), self.centre(j));
+            let ((vi, wi), (vj, wj)) = (self.velocity(i), self.velocity(j));
+            let k = self
+                .beams
+                .kinematics(b, xi + vi * t, xj + vj * t, pi + wi * t, pj + wj * t);
+            let resp = self.beams.response(b, &k);
+            let f = resp.force_on_i(k.axis);
+            [f.x, f.y, -resp.moment_i, -f.x, -f.y, -resp.moment_j]
+        };
+        let dt = self.gear.dt;
+        let now = load(0.0);
+        let (later, earlier) = (load(dt), load(-dt));
+        let inv = &self.gear.inv_mass;
+        for (n, d) in [3 * i, 3 * i + 1, 3 * i + 2, 3 * j, 3 * j + 1, 3 * j + 2]
+            .into_iter()
+            .enumerate()
+        {
+            self.gear.r[2][d] -= now[n] * inv[d];
+            self.gear.r[3][d] -= (later[n] - earlier[n]) / (2.0 * dt) * inv[d];
         }
     }
 
@@ -521,7 +620,7 @@ impl Simulation {
 
     /// Trapezoidal update of the contact work integrals.
     fn account(&mut self, p: ContactPower) {
-        let half_dt = 0.5 * self.cfg.time_step;
+        let half_dt = 0.5 * self.gear.dt;
         let l = &mut self.ledger;
         l.contact_elastic -= half_dt * (l.last_power.elastic + p.elastic);
         l.damping -= half_dt * (l.last_power.damping + p.damping);
@@ -614,7 +713,7 @@ impl Simulation {
     /// Whether the run is over: a fixed `duration`, or the stop rule of MODEL §1.10.
     pub fn finished(&self) -> bool {
         let c = &self.cfg;
-        let eps = 0.5 * c.time_step;
+        let eps = 0.5 * self.gear.dt;
         match c.duration {
             Some(d) => self.time >= d - eps,
             None => {
@@ -627,15 +726,65 @@ impl Simulation {
         }
     }
 
-    /// Cheap check for a blow-up: every position finite.
-    pub fn check_finite(&self) -> Result<(), BlowUp> {
-        match self.gear.r[0].iter().position(|v| !v.is_finite()) {
-            None => Ok(()),
-            Some(d) => Err(BlowUp {
+    /// Check for a numerical blow-up (a pass over the polygons and beams,
+    /// meant for every few hundred steps; the same verdict for any thread
+    /// count, as the state is): the state is finite, the energy ledger's
+    /// error is within `max_energy_error` × E_0, and no polygon has more
+    /// kinetic energy than E_0 (1 + `max_energy_error`), all the energy there
+    /// is (its speed bound √(2 E_0 (1 + max_energy_error) / m)).
+    pub fn check_health(&self) -> Result<(), BlowUp> {
+        let blow_up = |polygon: usize, what: String| {
+            let dt = self.gear.dt;
+            let crit = self.critical.time_step;
+            let auto = DEFAULT_TIME_STEP_SAFETY * crit;
+            Err(BlowUp {
                 time: self.time,
-                polygon: d / 3,
-            }),
+                polygon,
+                what,
+                time_step: dt,
+                critical_time_step: crit,
+                safe_time_step: if dt > auto { auto } else { 0.25 * dt },
+            })
+        };
+        let per_dof = [&self.gear.r[0], &self.gear.r[1], &self.gear.r[2]];
+        if let Some(d) = per_dof
+            .iter()
+            .find_map(|r| r.iter().position(|v| !v.is_finite()))
+        {
+            return blow_up(d / 3, "the state became non-finite".into());
         }
+        let (mut worst, mut worst_kinetic) = (0, 0.0);
+        for k in 0..self.bodies.len() {
+            let (v, w) = self.velocity(k);
+            let kinetic = 0.5 * self.bodies.mass[k] * v.length_squared()
+                + 0.5 * self.bodies.inertia[k] * w * w;
+            if kinetic > worst_kinetic {
+                (worst, worst_kinetic) = (k, kinetic);
+            }
+        }
+        let (e0, tol) = (self.initial_energy, self.cfg.max_energy_error);
+        let error = self.energy_balance().error;
+        if !error.is_finite() || error.abs() > tol * e0 {
+            return blow_up(
+                worst,
+                format!(
+                    "the energy ledger's error reached {:.3e} E_0 (max_energy_error = {tol})",
+                    error / e0
+                ),
+            );
+        }
+        if worst_kinetic > (1.0 + tol) * e0 {
+            let speed = self.velocity(worst).0.length();
+            return blow_up(
+                worst,
+                format!(
+                    "polygon {worst} has kinetic energy {:.3e} E_0 (speed {speed:.3e} cm/s), \
+                     more than the E_0 (1 + max_energy_error) there is",
+                    worst_kinetic / e0
+                ),
+            );
+        }
+        Ok(())
     }
 
     /// Fragments now, and the fragment id of every polygon.

@@ -7,6 +7,11 @@
 //!   removes and runs again.
 //! * `runs.csv` is rebuilt from the finished folders' `summary.json` after
 //!   every sweep, sorted by (radius, energy, seed), so it cannot disagree with them.
+//! * A run that fails (a numerical blow-up, exit status 3 for `brittle run`)
+//!   leaves no folder but a record `DIR/runs/<name>.failed.json` (its
+//!   radius, energy, seed and reason), which `runs.csv` lists with
+//!   `status = failed`; the sweep goes on with the rest. The next sweep runs
+//!   it again (and removes the record if it then finishes).
 //! * Each run is a pure function of its resolved configuration, so results do
 //!   not depend on the number of workers or on the order they finish in.
 //! * `--shard K/N` takes the runs whose index in the sorted list is ≡ K−1 (mod N):
@@ -285,6 +290,66 @@ pub struct RunRow {
     pub energy_error: f64,
     /// Projectile mass M_p (g).
     pub projectile_mass: f64,
+    /// The time step Δt taken (s); 0 for runs older than the field.
+    #[serde(default)]
+    pub time_step: f64,
+    /// Wall-clock time of the run (s), from its summary.json; not a column
+    /// of runs.csv, which stays the same for the same runs.
+    #[serde(skip_serializing, default)]
+    pub wall_seconds: f64,
+    /// `finished` (a run folder), or `failed` (a failure record, the
+    /// observables empty).
+    #[serde(default = "finished")]
+    pub status: String,
+    /// Why it failed; empty when finished.
+    #[serde(default)]
+    pub failure: String,
+}
+
+fn finished() -> String {
+    "finished".into()
+}
+
+/// A failed run's record, `DIR/runs/<name>.failed.json`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct FailureRecord {
+    /// Disc radius (cm).
+    pub radius: f64,
+    /// Projectile energy E_0 (erg).
+    pub energy: f64,
+    /// Seed.
+    pub seed: u64,
+    /// The error, as `brittle run` prints it.
+    pub failure: String,
+}
+
+/// Where a job's failure record lives.
+fn failure_path(runs: &Path, job: &Job) -> PathBuf {
+    runs.join(format!("{}{FAILED_SUFFIX}", job.name()))
+}
+
+const FAILED_SUFFIX: &str = ".failed.json";
+
+/// The failure records under `sweep_dir/runs`.
+pub fn failed_runs(sweep_dir: &Path) -> std::io::Result<Vec<FailureRecord>> {
+    let runs = sweep_dir.join("runs");
+    let mut out = Vec::new();
+    if runs.is_dir() {
+        for entry in std::fs::read_dir(&runs)? {
+            let path = entry?.path();
+            let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
+            if !name.is_some_and(|n| n.ends_with(FAILED_SUFFIX) && !n.starts_with('.')) {
+                continue;
+            }
+            if let Some(r) = std::fs::read_to_string(&path)
+                .ok()
+                .and_then(|t| serde_json::from_str::<FailureRecord>(&t).ok())
+            {
+                out.push(r);
+            }
+        }
+    }
+    Ok(out)
 }
 
 /// The `runs.csv` row of a finished run folder's `summary.json`; `None` if it
@@ -307,6 +372,10 @@ fn row_of(summary_path: &Path, dir: String) -> Option<RunRow> {
         duration: s.duration,
         energy_error: s.energy_balance.error,
         projectile_mass: s.projectile_mass,
+        time_step: s.time_step,
+        wall_seconds: s.wall_seconds,
+        status: finished(),
+        failure: String::new(),
     })
 }
 
@@ -335,19 +404,85 @@ pub fn finished_runs(sweep_dir: &Path) -> std::io::Result<Vec<RunRow>> {
     Ok(rows)
 }
 
-/// Rebuild `runs.csv` from the finished folders (written to a temporary name, then renamed).
+/// Rebuild `runs.csv` from the finished folders, then the failure records
+/// (`status = failed`, only radius, energy, seed, dir and failure filled),
+/// each part sorted by (radius, energy, seed); written to a temporary name,
+/// then renamed. Returns the number of finished runs.
 pub fn write_runs_csv(sweep_dir: &Path) -> std::io::Result<usize> {
     let rows = finished_runs(sweep_dir)?;
+    let mut failed = failed_runs(sweep_dir)?;
+    failed.sort_by(|a, b| {
+        (a.radius, a.energy)
+            .partial_cmp(&(b.radius, b.energy))
+            .unwrap_or(std::cmp::Ordering::Equal)
+            .then(a.seed.cmp(&b.seed))
+    });
     let tmp = sweep_dir.join(".runs.csv.tmp");
     {
-        let mut w = csv::Writer::from_path(&tmp).map_err(std::io::Error::other)?;
+        let mut w = csv::WriterBuilder::new()
+            .has_headers(false)
+            .from_path(&tmp)
+            .map_err(std::io::Error::other)?;
+        let header = run_columns();
+        w.write_record(&header).map_err(std::io::Error::other)?;
         for r in &rows {
             w.serialize(r).map_err(std::io::Error::other)?;
+        }
+        for f in &failed {
+            let job = Job {
+                radius: f.radius,
+                energy: f.energy,
+                seed: f.seed,
+            };
+            let record = header.iter().map(|c| match c.as_str() {
+                "radius" => format!("{:?}", f.radius),
+                "energy" => format!("{:?}", f.energy),
+                "seed" => f.seed.to_string(),
+                "dir" => format!("runs/{}", job.name()),
+                "status" => "failed".into(),
+                "failure" => f.failure.clone(),
+                _ => String::new(),
+            });
+            w.write_record(record).map_err(std::io::Error::other)?;
         }
         w.flush()?;
     }
     std::fs::rename(&tmp, sweep_dir.join("runs.csv"))?;
     Ok(rows.len())
+}
+
+/// The column names of `runs.csv`: [`RunRow`]'s fields, as csv writes them.
+fn run_columns() -> Vec<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.serialize(RunRow {
+        radius: 0.0,
+        energy: 0.0,
+        seed: 0,
+        total_mass: 0.0,
+        n_fragments: 0,
+        m_max: 0.0,
+        m_second: 0.0,
+        m1: 0.0,
+        m2: 0.0,
+        cracking_energy: 0.0,
+        dir: String::new(),
+        n_broken: 0,
+        duration: 0.0,
+        energy_error: 0.0,
+        projectile_mass: 0.0,
+        time_step: 0.0,
+        wall_seconds: 0.0,
+        status: finished(),
+        failure: String::new(),
+    })
+    .expect("a row serialises");
+    let text = String::from_utf8(w.into_inner().expect("in memory")).expect("UTF-8");
+    text.lines()
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .map(String::from)
+        .collect()
 }
 
 /// Remove the temporary folders a killed sweep left behind.
@@ -603,15 +738,35 @@ pub fn sweep(
                     let outcome = if out.exists() {
                         Outcome::Skipped
                     } else {
-                        match run(
+                        let record = failure_path(&runs, job);
+                        let result = run(
                             &job.config(&plan.config),
                             run_opts,
                             &out,
                             false,
                             &mut |_| {},
-                        ) {
-                            Ok(_) => Outcome::Ran,
-                            Err(e) => Outcome::Failed(e),
+                        );
+                        // A record of an earlier failure goes when the run
+                        // finishes; a blow-up (not an I/O or usage error,
+                        // which says nothing about the run) writes one.
+                        match result {
+                            Ok(_) => {
+                                let _ = std::fs::remove_file(&record);
+                                Outcome::Ran
+                            }
+                            Err(e) => {
+                                if matches!(e, RunError::BlowUp(_)) {
+                                    let text = serde_json::to_string_pretty(&FailureRecord {
+                                        radius: job.radius,
+                                        energy: job.energy,
+                                        seed: job.seed,
+                                        failure: e.to_string(),
+                                    })
+                                    .expect("a record serialises");
+                                    let _ = write_atomic(&record, text.as_bytes());
+                                }
+                                Outcome::Failed(e)
+                            }
                         }
                     };
                     let n = done.fetch_add(1, Ordering::SeqCst) + 1;

@@ -27,7 +27,7 @@ fn pulled_past_strain_max_breaks_in_that_step() {
     assert_eq!(sim.breaks.len(), 1);
     let e = sim.breaks[0];
     assert_eq!(e.mode, BreakMode::Stretching);
-    assert_eq!(e.time, cfg.time_step);
+    assert_eq!(e.time, sim.time_step());
     // U_b = ½ (E_b d h / l0) (ε l0)², to the step's tiny motion.
     let expect = 0.5 * cfg.beam_modulus * (1.02 * cfg.strain_max).powi(2);
     assert!(

@@ -1,8 +1,8 @@
 //! The command line: bad input exits with status 2, names the key or flag, and
 //! leaves no folder; good input writes the run folder.
 
-use std::path::Path;
-use std::process::{Command, Output};
+use crate::common::brittle;
+use std::process::Command;
 
 /// A run of a few steps on a tiny disc into `r`.
 const SMALL_RUN: [&str; 9] = [
@@ -16,14 +16,6 @@ const SMALL_RUN: [&str; 9] = [
     "--out",
     "r",
 ];
-
-fn brittle(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_brittle"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("runs")
-}
 
 /// Run with `args`, expect exit status 2, a message containing `name`, and
 /// nothing written in the working folder except `keep`.

@@ -46,6 +46,15 @@ pub fn small_impact() -> Config {
     }
 }
 
+/// Run the `brittle` binary with `args` in `cwd`.
+pub fn brittle(args: &[&str], cwd: &std::path::Path) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_brittle"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("runs")
+}
+
 /// Whether `python3` can import `module`. When it cannot: a panic if the
 /// environment variable `require` is set (CI sets it: a missing install must
 /// fail there, not skip), else a SKIPPED line and `false`.

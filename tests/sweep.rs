@@ -258,7 +258,7 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
             .lines()
             .next()
             .unwrap()
-            .ends_with(",projectile_mass")
+            .ends_with(",projectile_mass,time_step,status,failure")
     );
     let report = std::fs::read_to_string(a.join("report.md")).unwrap();
     assert!(report.contains("| quantity | R (cm) | paper | measured |"));

@@ -10,5 +10,6 @@ mod overlap;
 mod pictures;
 mod run_folder;
 mod sweep;
+mod timestep;
 mod voronoi;
 mod vtk;

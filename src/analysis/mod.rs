@@ -12,6 +12,7 @@
 //! (least squares on the log-binned density, and the Clauset–Shalizi–Newman
 //! maximum-likelihood estimate with a bootstrap interval).
 
+pub mod compare;
 mod figures;
 mod report;
 pub mod stats;
@@ -264,8 +265,21 @@ fn not_a_sweep(dir: &Path) -> RunError {
     })
 }
 
-/// Read every finished run of the sweep folder with its fragments.
+/// Rebuild the sweep folder's `runs.csv`, then read every finished run
+/// with its fragments ([`read_runs`]).
 pub fn load(dir: &Path) -> Result<Vec<Run>, RunError> {
+    if !dir.join("runs").is_dir() {
+        return Err(not_a_sweep(dir));
+    }
+    write_runs_csv(dir).map_err(|source| RunError::Io {
+        path: dir.into(),
+        source,
+    })?;
+    read_runs(dir)
+}
+
+/// Every finished run of the sweep folder with its fragments, writing nothing.
+pub fn read_runs(dir: &Path) -> Result<Vec<Run>, RunError> {
     let io = |source| RunError::Io {
         path: dir.into(),
         source,
@@ -273,7 +287,6 @@ pub fn load(dir: &Path) -> Result<Vec<Run>, RunError> {
     if !dir.join("runs").is_dir() {
         return Err(not_a_sweep(dir));
     }
-    write_runs_csv(dir).map_err(io)?;
     let rows = finished_runs(dir).map_err(io)?;
     let mut runs = Vec::with_capacity(rows.len());
     for row in rows {
@@ -622,6 +635,24 @@ pub struct Analysis {
 /// half written under its own name, even if the analysis is killed.
 pub fn analyze(dir: &Path, ec_from: EcEstimator) -> Result<Analysis, RunError> {
     let runs = load(dir)?;
+    let analysis = analysis_of(dir, &runs, ec_from)?;
+    let out = dir.join("analysis");
+    let io = |source| RunError::Io {
+        path: out.clone(),
+        source,
+    };
+    std::fs::create_dir_all(&out).map_err(io)?;
+    write_figures(&out, &runs, &analysis).map_err(io)?;
+    let mut json = serde_json::to_string_pretty(&analysis).expect("serialises");
+    json.push('\n');
+    write_atomic(&out.join("summary.json"), json.as_bytes()).map_err(io)?;
+    write_atomic(&out.join("report.md"), report(&analysis).as_bytes()).map_err(io)?;
+    Ok(analysis)
+}
+
+/// The analysis of the runs `runs` loaded from the sweep folder `dir`
+/// ([`load`]), written nowhere.
+pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Analysis, RunError> {
     if runs.is_empty() {
         return Err(not_a_sweep(dir));
     }
@@ -657,17 +688,6 @@ pub fn analyze(dir: &Path, ec_from: EcEstimator) -> Result<Analysis, RunError> {
         ec_estimator: ec_from,
         radii: results,
     };
-    let out = dir.join("analysis");
-    let io = |source| RunError::Io {
-        path: out.clone(),
-        source,
-    };
-    std::fs::create_dir_all(&out).map_err(io)?;
-    write_figures(&out, &runs, &analysis).map_err(io)?;
-    let mut json = serde_json::to_string_pretty(&analysis).expect("serialises");
-    json.push('\n');
-    write_atomic(&out.join("summary.json"), json.as_bytes()).map_err(io)?;
-    write_atomic(&out.join("report.md"), report(&analysis).as_bytes()).map_err(io)?;
     Ok(analysis)
 }
 

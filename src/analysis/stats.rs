@@ -254,9 +254,182 @@ pub fn quantile(sorted: &[f64], p: f64) -> Option<f64> {
         .copied()
 }
 
+/// Wilcoxon's signed-rank test of paired differences `d` (two-sided): zeros
+/// dropped, ties given their average rank, and the p-value the exact
+/// permutation probability, over the 2ⁿ equally likely sign patterns, of a
+/// signed-rank sum W⁺ at least as far from its mean n(n+1)/4 as observed
+/// (exact with ties too: ranks ×2 are integers, counted by dynamic
+/// programming). Returns (W⁺, p, number of non-zero pairs); p = 1 without any.
+pub fn wilcoxon_signed_rank(d: &[f64]) -> (f64, f64, usize) {
+    let mut a: Vec<(f64, bool)> = d
+        .iter()
+        .filter(|x| **x != 0.0)
+        .map(|x| (x.abs(), *x > 0.0))
+        .collect();
+    let n = a.len();
+    if n == 0 {
+        return (0.0, 1.0, 0);
+    }
+    a.sort_by(|x, y| x.0.total_cmp(&y.0));
+    // Doubled average ranks: a tie group over positions i..j (1-based i+1..j)
+    // has average rank (i + 1 + j)/2, doubled i + 1 + j.
+    let mut rank2 = vec![0usize; n];
+    let mut i = 0;
+    while i < n {
+        let mut j = i + 1;
+        while j < n && a[j].0 == a[i].0 {
+            j += 1;
+        }
+        rank2[i..j].iter_mut().for_each(|r| *r = i + 1 + j);
+        i = j;
+    }
+    let w2: usize = (0..n).filter(|&k| a[k].1).map(|k| rank2[k]).sum();
+    let total: usize = rank2.iter().sum();
+    // counts[s]: number of sign patterns with doubled W⁺ = s (as f64: up to 2ⁿ).
+    let mut counts = vec![0.0f64; total + 1];
+    counts[0] = 1.0;
+    let mut reach = 0;
+    for &r in &rank2 {
+        for s in (0..=reach).rev() {
+            if counts[s] > 0.0 {
+                counts[s + r] += counts[s];
+            }
+        }
+        reach += r;
+    }
+    // Twice the distance from the mean, in doubled units: |2 w2 − total|.
+    let far = (2 * w2).abs_diff(total);
+    let all: f64 = counts.iter().sum();
+    let tail: f64 = counts
+        .iter()
+        .enumerate()
+        .filter(|(s, _)| (2 * s).abs_diff(total) >= far)
+        .map(|(_, c)| c)
+        .sum();
+    (w2 as f64 / 2.0, (tail / all).min(1.0), n)
+}
+
+/// Kolmogorov's limiting distribution, Q(λ) = P(√n_e D > λ) =
+/// 2 Σ_{k≥1} (−1)^{k−1} exp(−2 k² λ²).
+pub fn kolmogorov_q(lambda: f64) -> f64 {
+    if lambda < 0.2 {
+        return 1.0;
+    }
+    let mut sum = 0.0;
+    for k in 1..=100 {
+        let k = k as f64;
+        let term = (-2.0 * k * k * lambda * lambda).exp();
+        sum += if k as u64 % 2 == 1 { term } else { -term };
+        if term < 1e-16 {
+            break;
+        }
+    }
+    (2.0 * sum).clamp(0.0, 1.0)
+}
+
+/// Two-sample Kolmogorov–Smirnov test: D = sup |F_a − F_b| of the empirical
+/// distribution functions, p = Q((√n_e + 0.12 + 0.11/√n_e) D) with
+/// n_e = n_a n_b/(n_a + n_b) (Stephens' approximation, as in Numerical
+/// Recipes' `kstwo`; conservative with ties). Returns (D, p); (0, 1) if a
+/// sample is empty.
+pub fn ks_two_sample(a: &[f64], b: &[f64]) -> (f64, f64) {
+    if a.is_empty() || b.is_empty() {
+        return (0.0, 1.0);
+    }
+    let mut a = a.to_vec();
+    let mut b = b.to_vec();
+    a.sort_by(f64::total_cmp);
+    b.sort_by(f64::total_cmp);
+    let (na, nb) = (a.len() as f64, b.len() as f64);
+    let (mut i, mut j, mut d) = (0, 0, 0.0f64);
+    while i < a.len() && j < b.len() {
+        let x = a[i].min(b[j]);
+        while i < a.len() && a[i] <= x {
+            i += 1;
+        }
+        while j < b.len() && b[j] <= x {
+            j += 1;
+        }
+        d = d.max((i as f64 / na - j as f64 / nb).abs());
+    }
+    let ne = (na * nb / (na + nb)).sqrt();
+    (d, kolmogorov_q((ne + 0.12 + 0.11 / ne) * d))
+}
+
+/// Holm's step-down adjustment of p-values (family-wise error): the k-th
+/// smallest p (k from 0) becomes max over the first k+1 of (m − k) p, capped
+/// at 1, in the input order. Reject where the adjusted p ≤ α.
+pub fn holm(p: &[f64]) -> Vec<f64> {
+    let m = p.len();
+    let mut order: Vec<usize> = (0..m).collect();
+    order.sort_by(|&a, &b| p[a].total_cmp(&p[b]));
+    let mut adjusted = vec![0.0; m];
+    let mut running: f64 = 0.0;
+    for (k, &i) in order.iter().enumerate() {
+        running = running.max(((m - k) as f64 * p[i]).min(1.0));
+        adjusted[i] = running;
+    }
+    adjusted
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    #[allow(clippy::approx_constant)] // 3.14 is a datum of scipy's example, not π
+    fn wilcoxon_by_hand() {
+        // Five positive differences: W⁺ = 15, the most extreme of 32 sign
+        // patterns on either side: p = 2/32.
+        let (w, p, n) = wilcoxon_signed_rank(&[1.0, 2.0, 3.0, 4.0, 5.0]);
+        assert_eq!((w, n), (15.0, 5));
+        assert!((p - 2.0 / 32.0).abs() < 1e-15);
+        // Zeros dropped; signs +,−,+ on ranks 1, 2, 3: W⁺ = 4 = the mean 3 + 1:
+        // |W⁺ − 3| ≥ 1 for W⁺ ∈ {0,1,2,4,5,6}: 6 of the 8 patterns
+        // (W⁺ = 3 twice: {3} and {1,2}).
+        let (w, p, n) = wilcoxon_signed_rank(&[0.0, 0.1, -0.2, 0.3]);
+        assert_eq!((w, n), (4.0, 3));
+        assert!((p - 6.0 / 8.0).abs() < 1e-15, "{p}");
+        // Ties: |d| = 1, 1 (ranks 1.5 each) and 2 (rank 3), all positive:
+        // W⁺ = 6, its extreme 6 or 0 in 2 of the 8 patterns.
+        let (w, p, _) = wilcoxon_signed_rank(&[1.0, 1.0, 2.0]);
+        assert_eq!(w, 6.0);
+        assert!((p - 0.25).abs() < 1e-15);
+        // Balanced: p = 1; nothing: p = 1.
+        assert_eq!(wilcoxon_signed_rank(&[1.0, -1.0]).1, 1.0);
+        assert_eq!(wilcoxon_signed_rank(&[0.0, 0.0]), (0.0, 1.0, 0));
+        // scipy.stats.wilcoxon([1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55,
+        // 3.06, 1.30] − [0.878, 0.647, 0.598, 2.05, 1.06, 1.29, 1.06, 3.14,
+        // 1.29]) gives p = 0.0390625 (exact: 20 of 512 patterns).
+        let x = [1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55, 3.06, 1.30];
+        let y = [0.878, 0.647, 0.598, 2.05, 1.06, 1.29, 1.06, 3.14, 1.29];
+        let d: Vec<f64> = x.iter().zip(&y).map(|(a, b)| a - b).collect();
+        let (_, p, _) = wilcoxon_signed_rank(&d);
+        assert!((p - 0.0390625).abs() < 1e-12, "{p}");
+    }
+
+    #[test]
+    fn kolmogorov_smirnov_and_holm_by_hand() {
+        // The 5% critical value of Kolmogorov's distribution is 1.3581.
+        assert!((kolmogorov_q(1.3581) - 0.05).abs() < 1e-4);
+        assert!((kolmogorov_q(1.2238) - 0.10).abs() < 1e-4);
+        let a: Vec<f64> = (0..200).map(|k| k as f64).collect();
+        assert_eq!(ks_two_sample(&a, &a), (0.0, 1.0));
+        // Shifted by half the range: D = 0.5, far beyond chance.
+        let b: Vec<f64> = a.iter().map(|x| x + 100.0).collect();
+        let (d, p) = ks_two_sample(&a, &b);
+        assert!((d - 0.5).abs() < 1e-12 && p < 1e-10, "{d} {p}");
+        // Interleaved samples: D = 1/200 (one step), p = 1.
+        let c: Vec<f64> = a.iter().map(|x| x + 0.5).collect();
+        let (d, p) = ks_two_sample(&a, &c);
+        assert!((d - 0.005).abs() < 1e-12 && p > 0.99);
+        // Holm: sorted 0.005·4, 0.01·3, 0.03·2, 0.04·1 → 0.02, 0.03, 0.06, 0.06.
+        let adj = holm(&[0.01, 0.04, 0.03, 0.005]);
+        let want = [0.03, 0.06, 0.06, 0.02];
+        for (a, w) in adj.iter().zip(want) {
+            assert!((a - w).abs() < 1e-15, "{adj:?}");
+        }
+    }
 
     #[test]
     fn quantile_by_nearest_rank() {

@@ -63,6 +63,16 @@ pub struct Summary {
     pub duration: f64,
     /// Time steps.
     pub steps: u64,
+    /// The time step Δt taken (s): `time_step`, or its `"auto"` value.
+    #[serde(default)]
+    pub time_step: f64,
+    /// The disc's critical step Δt_crit (s): the Gear corrector's stability
+    /// bound over the disc's highest natural frequency ([`crate::timestep`]).
+    #[serde(default)]
+    pub time_step_critical: f64,
+    /// Δt/Δt_crit (1): `time_step_safety` when `time_step = "auto"`.
+    #[serde(default)]
+    pub time_step_safety: f64,
     /// Time of the last break (s); null without breaks.
     pub last_break_time: Option<f64>,
     /// Mass discarded as slivers when cutting the disc (g).
@@ -118,6 +128,9 @@ impl Summary {
             cracking_energy: sim.breaks.iter().fold(0.0, |a, b| a + b.energy),
             duration: sim.time,
             steps: sim.steps,
+            time_step: sim.time_step(),
+            time_step_critical: sim.critical.time_step,
+            time_step_safety: sim.time_step() / sim.critical.time_step,
             last_break_time: sim.last_break_time(),
             discarded_mass,
             energy_balance: sim.energy_balance(),
@@ -501,7 +514,7 @@ pub fn write_run(
     std::fs::write(dir.join("crack.svg"), crack_scene.to_svg())?;
 
     write_csv(&dir.join("cracks.csv"), crack_list.iter())?;
-    let rows = histogram(&crack_list, sim.time.max(sim.cfg.time_step), 50);
+    let rows = histogram(&crack_list, sim.time.max(sim.time_step()), 50);
     write_csv(
         &dir.join("cracks_time.csv"),
         rows.iter().map(|r| CrackBinRow {

@@ -54,7 +54,7 @@ impl ForceInputs<'_> {
             let (stretch, bend) = rule_terms(&k, self.cfg);
             let near_breaking = stretch + bend > SCREEN;
             *slot = BeamSlot {
-                force_i: k.axis * resp.axial - k.axis.perp() * resp.shear,
+                force_i: resp.force_on_i(k.axis),
                 moments: [resp.moment_i, resp.moment_j],
             };
             if near_breaking && (d.lo..d.hi).contains(&i) {

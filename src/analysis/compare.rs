@@ -1,0 +1,521 @@
+//! `brittle compare REF OTHER...`: do sweeps of the same plan, made with
+//! another setting (a time step, a build, an option), give the same results
+//! as a reference sweep? Same seed, same lattice, so runs are compared in
+//! pairs:
+//!
+//! * per (radius, energy), Wilcoxon's signed-rank test, paired by seed, of
+//!   m_max/m_tot, m_2/m_tot, the number of fragments and E_d/E_0;
+//! * per (radius, energy), the two-sample Kolmogorov–Smirnov test of the
+//!   pooled fragment masses;
+//! * per radius, the same Wilcoxon tests pooled over every energy (all
+//!   pairs of the radius), which see a small systematic shift that 20
+//!   pairs at one energy cannot;
+//! * Holm's correction over every test of one comparison, so that "no test
+//!   rejects" holds at a family-wise level α;
+//! * per radius, E_c, β and τ with their bootstrap intervals, and whether
+//!   the intervals overlap; the largest ledger error and the run time.
+//!
+//! It writes `compare.md`, `tests.csv` (one row per test) and
+//! `fig_mmax_m2.{png,svg,csv}` (m_max/m_tot and m_2/m_tot against E_0, a
+//! panel per radius, a colour per sweep) into the output folder.
+
+use super::stats::{holm, ks_two_sample, wilcoxon_signed_rank};
+use super::{Analysis, EcEstimator, Interval, Run, analysis_of, read_runs};
+use crate::output::plots::{LineChart, Series, Style, palette, panels_to_png, panels_to_svg};
+use crate::output::write_atomic;
+use crate::run::RunError;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// One test of one comparison.
+#[derive(Clone, Debug, Serialize)]
+pub struct Test {
+    /// The sweep compared with the reference.
+    pub sweep: String,
+    /// Disc radius (cm).
+    pub radius: f64,
+    /// Projectile energy E_0 (erg); empty for a test pooled over the
+    /// radius's energies.
+    pub energy: Option<f64>,
+    /// What is compared: `m_max_frac`, `m_second_frac`, `n_fragments`,
+    /// `cracking_efficiency` (paired) or `fragment_mass` (pooled).
+    pub observable: &'static str,
+    /// `wilcoxon-paired` or `ks-two-sample`.
+    pub test: &'static str,
+    /// Pairs with a non-zero difference (Wilcoxon) or fragments in the
+    /// smaller sample (KS).
+    pub n: usize,
+    /// Mean of the observable in the reference and in the other sweep
+    /// (for fragment_mass: the mean fragment mass, g).
+    pub mean_reference: f64,
+    /// See `mean_reference`.
+    pub mean_other: f64,
+    /// W⁺ (Wilcoxon) or D (KS).
+    pub statistic: f64,
+    /// Unadjusted two-sided p-value.
+    pub p: f64,
+    /// Holm-adjusted p-value within the comparison.
+    pub p_holm: f64,
+}
+
+/// A quantity with its interval in both sweeps.
+#[derive(Clone, Debug, Serialize)]
+pub struct Pair {
+    /// Name, e.g. `E_c (erg)`.
+    pub name: &'static str,
+    /// The reference sweep's.
+    pub reference: Option<Interval>,
+    /// The other sweep's.
+    pub other: Option<Interval>,
+}
+
+impl Pair {
+    /// Whether both intervals exist and overlap.
+    pub fn overlap(&self) -> Option<bool> {
+        let (a, b) = (self.reference?, self.other?);
+        let (alo, ahi, blo, bhi) = (a.lo?, a.hi?, b.lo?, b.hi?);
+        Some(alo <= bhi && blo <= ahi)
+    }
+}
+
+/// One radius's side-by-side numbers.
+#[derive(Clone, Debug, Serialize)]
+pub struct RadiusComparison {
+    /// Disc radius (cm).
+    pub radius: f64,
+    /// Runs paired (same energy and seed in both).
+    pub pairs: usize,
+    /// E_c, β, τ_MLE.
+    pub quantities: Vec<Pair>,
+    /// Largest |ledger error|/E_0 of the reference and the other sweep.
+    pub max_ledger_error: (f64, f64),
+    /// Σ wall_seconds of the paired runs (s), reference and other.
+    pub wall_seconds: (f64, f64),
+}
+
+/// One sweep against the reference.
+#[derive(Clone, Debug, Serialize)]
+pub struct Comparison {
+    /// The reference sweep folder.
+    pub reference: String,
+    /// The other sweep folder.
+    pub other: String,
+    /// The family-wise level.
+    pub alpha: f64,
+    /// Every test, by radius, energy, observable.
+    pub tests: Vec<Test>,
+    /// Tests whose Holm-adjusted p ≤ α.
+    pub rejected: usize,
+    /// Per radius.
+    pub radii: Vec<RadiusComparison>,
+}
+
+/// Compare each of `others` with `reference` at family-wise level `alpha`,
+/// and write the report into `out` (created; files replaced atomically).
+/// The sweep folders are only read.
+pub fn compare(
+    reference: &Path,
+    others: &[PathBuf],
+    out: &Path,
+    alpha: f64,
+) -> Result<Vec<Comparison>, RunError> {
+    let ec_from = EcEstimator::Parabola;
+    let ref_runs = read_runs(reference)?;
+    let ref_analysis = analysis_of(reference, &ref_runs, ec_from)?;
+    let mut sweeps = vec![(reference.to_path_buf(), ref_runs, ref_analysis)];
+    for o in others {
+        let runs = read_runs(o)?;
+        let analysis = analysis_of(o, &runs, ec_from)?;
+        sweeps.push((o.clone(), runs, analysis));
+    }
+    let (r_dir, r_runs, r_analysis) = &sweeps[0];
+    let comparisons: Vec<Comparison> = sweeps[1..]
+        .iter()
+        .map(|(dir, runs, analysis)| {
+            compare_two(r_dir, r_runs, r_analysis, dir, runs, analysis, alpha)
+        })
+        .collect();
+    let io = |source| RunError::Io {
+        path: out.to_path_buf(),
+        source,
+    };
+    std::fs::create_dir_all(out).map_err(io)?;
+    write_atomic(&out.join("compare.md"), report(&comparisons).as_bytes()).map_err(io)?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for c in &comparisons {
+        for t in &c.tests {
+            w.serialize(t).map_err(|e| io(std::io::Error::other(e)))?;
+        }
+    }
+    let csv = w.into_inner().map_err(|e| io(e.into_error()))?;
+    write_atomic(&out.join("tests.csv"), &csv).map_err(io)?;
+    let all: Vec<(&Path, &[Run])> = sweeps
+        .iter()
+        .map(|(d, r, _)| (d.as_path(), &r[..]))
+        .collect();
+    write_figure(out, &all).map_err(io)?;
+    Ok(comparisons)
+}
+
+/// The runs of `runs` by (radius, energy) bits, then seed.
+type Grid<'a> = BTreeMap<(u64, u64), BTreeMap<u64, &'a Run>>;
+
+fn grid(runs: &[Run]) -> Grid<'_> {
+    let mut g: Grid = BTreeMap::new();
+    for r in runs {
+        g.entry((r.row.radius.to_bits(), r.row.energy.to_bits()))
+            .or_default()
+            .insert(r.row.seed, r);
+    }
+    g
+}
+
+/// A paired observable: its name and its value in a run.
+type Observable = (&'static str, fn(&Run) -> f64);
+
+/// The paired observables.
+const PAIRED: [Observable; 4] = [
+    ("m_max_frac", Run::m1_frac),
+    ("m_second_frac", Run::m2_frac),
+    ("n_fragments", |r| r.row.n_fragments as f64),
+    ("cracking_efficiency", Run::ed_frac),
+];
+
+fn mean(x: &[f64]) -> f64 {
+    x.iter().sum::<f64>() / x.len().max(1) as f64
+}
+
+/// The Wilcoxon tests of [`PAIRED`] on `pairs` (reference, other).
+fn paired_tests(
+    o_dir: &Path,
+    radius: f64,
+    energy: Option<f64>,
+    pairs: &[(&Run, &Run)],
+) -> Vec<Test> {
+    PAIRED
+        .iter()
+        .map(|&(name, f)| {
+            let a: Vec<f64> = pairs.iter().map(|p| f(p.0)).collect();
+            let b: Vec<f64> = pairs.iter().map(|p| f(p.1)).collect();
+            let d: Vec<f64> = a.iter().zip(&b).map(|(x, y)| y - x).collect();
+            let (w, p, n) = wilcoxon_signed_rank(&d);
+            Test {
+                sweep: o_dir.display().to_string(),
+                radius,
+                energy,
+                observable: name,
+                test: "wilcoxon-paired",
+                n,
+                mean_reference: mean(&a),
+                mean_other: mean(&b),
+                statistic: w,
+                p,
+                p_holm: f64::NAN,
+            }
+        })
+        .collect()
+}
+
+fn compare_two(
+    r_dir: &Path,
+    r_runs: &[Run],
+    r_analysis: &Analysis,
+    o_dir: &Path,
+    o_runs: &[Run],
+    o_analysis: &Analysis,
+    alpha: f64,
+) -> Comparison {
+    let (rg, og) = (grid(r_runs), grid(o_runs));
+    let mut tests = Vec::new();
+    let mut per_radius: BTreeMap<u64, (usize, f64, f64)> = BTreeMap::new();
+    for (key, r_seeds) in &rg {
+        let Some(o_seeds) = og.get(key) else {
+            continue;
+        };
+        let pairs: Vec<(&Run, &Run)> = r_seeds
+            .iter()
+            .filter_map(|(s, r)| o_seeds.get(s).map(|o| (*r, *o)))
+            .collect();
+        if pairs.is_empty() {
+            continue;
+        }
+        let (radius, energy) = (f64::from_bits(key.0), f64::from_bits(key.1));
+        let e = per_radius.entry(key.0).or_default();
+        e.0 += pairs.len();
+        e.1 += pairs.iter().map(|p| p.0.row.wall_seconds).sum::<f64>();
+        e.2 += pairs.iter().map(|p| p.1.row.wall_seconds).sum::<f64>();
+        tests.extend(paired_tests(o_dir, radius, Some(energy), &pairs));
+        let masses = |side: usize| -> Vec<f64> {
+            pairs
+                .iter()
+                .flat_map(|p| {
+                    if side == 0 { p.0 } else { p.1 }
+                        .frags
+                        .iter()
+                        .map(|f| f.mass)
+                })
+                .collect()
+        };
+        let (a, b) = (masses(0), masses(1));
+        let (d, p) = ks_two_sample(&a, &b);
+        tests.push(Test {
+            sweep: o_dir.display().to_string(),
+            radius,
+            energy: Some(energy),
+            observable: "fragment_mass",
+            test: "ks-two-sample",
+            n: a.len().min(b.len()),
+            mean_reference: mean(&a),
+            mean_other: mean(&b),
+            statistic: d,
+            p,
+            p_holm: f64::NAN,
+        });
+    }
+    // Pooled over the energies of each radius.
+    for &bits in per_radius.keys() {
+        let pairs: Vec<(&Run, &Run)> = rg
+            .iter()
+            .filter(|(k, _)| k.0 == bits)
+            .filter_map(|(k, r_seeds)| og.get(k).map(|o| (r_seeds, o)))
+            .flat_map(|(r_seeds, o_seeds)| {
+                r_seeds
+                    .iter()
+                    .filter_map(|(s, r)| o_seeds.get(s).map(|o| (*r, *o)))
+            })
+            .collect();
+        tests.extend(paired_tests(o_dir, f64::from_bits(bits), None, &pairs));
+    }
+    let adjusted = holm(&tests.iter().map(|t| t.p).collect::<Vec<_>>());
+    for (t, a) in tests.iter_mut().zip(adjusted) {
+        t.p_holm = a;
+    }
+    let rejected = tests.iter().filter(|t| t.p_holm <= alpha).count();
+    let radii = per_radius
+        .iter()
+        .map(|(&bits, &(pairs, r_wall, o_wall))| {
+            let radius = f64::from_bits(bits);
+            let find = |a: &Analysis| a.radii.iter().find(|x| x.radius == radius).cloned();
+            let (ra, oa) = (find(r_analysis), find(o_analysis));
+            let q = |name, f: fn(&super::RadiusResult) -> Option<Interval>| Pair {
+                name,
+                reference: ra.as_ref().and_then(f),
+                other: oa.as_ref().and_then(f),
+            };
+            RadiusComparison {
+                radius,
+                pairs,
+                quantities: vec![
+                    q("E_c, peak of m_2 (erg)", |r| r.ec),
+                    q("E_c, peak of M2/M1 (erg)", |r| r.ec_mbar.parabola),
+                    q("β", |r| r.beta),
+                    q("τ (maximum likelihood)", |r| r.tau_mle),
+                ],
+                max_ledger_error: (
+                    ra.map_or(f64::NAN, |r| r.max_ledger_error),
+                    oa.map_or(f64::NAN, |r| r.max_ledger_error),
+                ),
+                wall_seconds: (r_wall, o_wall),
+            }
+        })
+        .collect();
+    Comparison {
+        reference: r_dir.display().to_string(),
+        other: o_dir.display().to_string(),
+        alpha,
+        tests,
+        rejected,
+        radii,
+    }
+}
+
+fn interval(i: &Option<Interval>) -> String {
+    match i {
+        None => "–".into(),
+        Some(i) => match (i.lo, i.hi) {
+            (Some(lo), Some(hi)) => format!("{:.3e} [{lo:.3e}, {hi:.3e}]", i.value),
+            _ => format!("{:.3e}", i.value),
+        },
+    }
+}
+
+/// `compare.md`.
+fn report(comparisons: &[Comparison]) -> String {
+    let mut s = String::from("# brittle compare\n\n");
+    for c in comparisons {
+        let _ = writeln!(s, "## `{}` against `{}`\n", c.other, c.reference);
+        let _ = writeln!(
+            s,
+            "{} tests (Wilcoxon signed-rank paired by seed for m_max/m_tot, m_2/m_tot, \
+             the number of fragments and E_d/E_0, per energy and pooled over the \
+             energies (`all`); two-sample KS of the pooled fragment masses per energy), \
+             Holm-corrected: **{} reject at a family-wise \
+             {}**. Smallest adjusted p: {:.3}.\n",
+            c.tests.len(),
+            c.rejected,
+            c.alpha,
+            c.tests.iter().map(|t| t.p_holm).fold(1.0, f64::min)
+        );
+        for r in &c.radii {
+            let _ = writeln!(s, "### R = {} cm ({} pairs)\n", r.radius, r.pairs);
+            let _ = writeln!(
+                s,
+                "| quantity | reference | other | intervals overlap |\n|---|---|---|---|"
+            );
+            for q in &r.quantities {
+                let overlap = match q.overlap() {
+                    Some(true) => "yes",
+                    Some(false) => "**no**",
+                    None => "–",
+                };
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | {} | {overlap} |",
+                    q.name,
+                    interval(&q.reference),
+                    interval(&q.other)
+                );
+            }
+            let _ = writeln!(
+                s,
+                "| max \\|ledger error\\|/E_0 | {:.2e} | {:.2e} | |",
+                r.max_ledger_error.0, r.max_ledger_error.1
+            );
+            let _ = writeln!(
+                s,
+                "| Σ wall time of the pairs (h) | {:.2} | {:.2} | ratio {:.2} |\n",
+                r.wall_seconds.0 / 3600.0,
+                r.wall_seconds.1 / 3600.0,
+                r.wall_seconds.0 / r.wall_seconds.1
+            );
+            let _ = writeln!(
+                s,
+                "| E_0 (erg) | observable | mean ref. | mean other | n | p | p (Holm) |\n|---|---|---|---|---|---|---|"
+            );
+            for t in c.tests.iter().filter(|t| t.radius == r.radius) {
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | {:.4} | {:.4} | {} | {:.3} | {}{:.3}{} |",
+                    t.energy.map_or("all".to_string(), |e| format!("{e:e}")),
+                    t.observable,
+                    t.mean_reference,
+                    t.mean_other,
+                    t.n,
+                    t.p,
+                    if t.p_holm <= c.alpha { "**" } else { "" },
+                    t.p_holm,
+                    if t.p_holm <= c.alpha { "**" } else { "" },
+                );
+            }
+            s.push('\n');
+        }
+    }
+    s.push_str(
+        "![m_max/m_tot and m_2/m_tot against E_0](fig_mmax_m2.png)\n\n\
+         Mean ± standard error over seeds; numbers in `fig_mmax_m2.csv`, every test in `tests.csv`.\n",
+    );
+    s
+}
+
+/// m_max/m_tot and m_2/m_tot against E_0, a panel per radius, a colour per
+/// sweep (solid m_max, dots m_2).
+fn write_figure(out: &Path, sweeps: &[(&Path, &[Run])]) -> std::io::Result<()> {
+    let mut radii: Vec<f64> = sweeps
+        .iter()
+        .flat_map(|(_, runs)| runs.iter().map(|r| r.row.radius))
+        .collect();
+    radii.sort_by(f64::total_cmp);
+    radii.dedup();
+    let mut rows = Vec::new();
+    let mut panels = Vec::new();
+    for &radius in &radii {
+        let mut series = Vec::new();
+        for (k, (dir, runs)) in sweeps.iter().enumerate() {
+            let g = grid(runs);
+            let label = dir.file_name().map_or_else(
+                || dir.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            let mut m1 = Vec::new();
+            let mut m2 = Vec::new();
+            let (mut e1, mut e2) = (Vec::new(), Vec::new());
+            for ((rb, eb), seeds) in &g {
+                if f64::from_bits(*rb) != radius {
+                    continue;
+                }
+                let energy = f64::from_bits(*eb);
+                let a: Vec<f64> = seeds.values().map(|r| r.m1_frac()).collect();
+                let b: Vec<f64> = seeds.values().map(|r| r.m2_frac()).collect();
+                let (ma, sa) = super::stats::mean_stderr(&a);
+                let (mb, sb) = super::stats::mean_stderr(&b);
+                m1.push((energy, ma));
+                e1.push(sa);
+                m2.push((energy, mb));
+                e2.push(sb);
+                rows.push(vec![
+                    k as f64,
+                    radius,
+                    energy,
+                    ma,
+                    sa,
+                    mb,
+                    sb,
+                    a.len() as f64,
+                ]);
+            }
+            series.push(Series {
+                label: format!("{label}: m_max/m_tot"),
+                color: palette(k),
+                style: Style::LinePoints,
+                points: m1,
+                y_err: e1,
+            });
+            series.push(Series {
+                label: format!("{label}: m_2/m_tot"),
+                color: palette(k),
+                style: Style::Points,
+                points: m2,
+                y_err: e2,
+            });
+        }
+        panels.push(LineChart {
+            title: format!("R = {radius} cm"),
+            x_label: "E_0 (erg)".into(),
+            y_label: "fragment mass / m_tot".into(),
+            series,
+            log_x: true,
+            log_y: false,
+        });
+    }
+    let columns = panels.len().min(2);
+    write_atomic(
+        &out.join("fig_mmax_m2.png"),
+        &panels_to_png(&panels, columns)?,
+    )?;
+    write_atomic(
+        &out.join("fig_mmax_m2.svg"),
+        panels_to_svg(&panels, columns)?.as_bytes(),
+    )?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "sweep",
+        "radius",
+        "energy",
+        "m_max_frac",
+        "m_max_frac_stderr",
+        "m_second_frac",
+        "m_second_frac_stderr",
+        "n_runs",
+    ])
+    .map_err(std::io::Error::other)?;
+    for r in rows {
+        w.write_record(r.iter().map(|v| v.to_string()))
+            .map_err(std::io::Error::other)?;
+    }
+    write_atomic(
+        &out.join("fig_mmax_m2.csv"),
+        &w.into_inner().map_err(|e| e.into_error())?,
+    )
+}

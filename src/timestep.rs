@@ -1,0 +1,390 @@
+//! The largest time step the model allows (MODEL §1.14): the stability bound
+//! of the 6-value Gear corrector on a harmonic oscillator, and the highest
+//! natural frequency ω_max of a built disc, so that
+//! Δt_crit = [`GEAR6_STABLE_OMEGA_DT`] / ω_max.
+//!
+//! ω_max² is the largest eigenvalue of the mass-normalised stiffness matrix
+//! M^{-1/2} K M^{-1/2} of the disc at t = 0, linearised about the rest state,
+//! with M = m for x and y and M = J for φ. K is the sum, over every shared
+//! side, of
+//!
+//! * the beam's 2D frame element (axial E_b A_b/l_0; bending and shear from
+//!   k_b = E_b I_b/(l_0(1+Φ)), the same stiffness as [`crate::beam`]), and
+//! * the contact of the two polygons pressed together along that side: the
+//!   area law F = E_p h A_ov/L_c is, for a flat side, a bed of normal springs
+//!   of stiffness E_p h/L_c per unit length (a Winkler foundation), whose
+//!   stiffness matrix is ∫ g gᵀ ds over the side with g the side's normal
+//!   approach per unit of each degree of freedom (exact by 2-point Gauss).
+//!
+//! The contact is counted as if every side were pressed at once, the
+//! stiffest state the lattice reaches; contacts between polygons that were
+//! not neighbours (fragments hitting each other) have contact lines no
+//! longer than a side and are not counted. The eigenvalue comes from power
+//! iteration (a sparse product per element, ~0.1 s at R = 30 cm), capped by
+//! Gershgorin's bound max_a Σ_b |K_ab|/√(M_a M_b); for two equal squares
+//! both give the axial mode 2(k_a + k_c)/m found by hand (`tests/timestep.rs`).
+
+use crate::beam::Beams;
+use crate::bodies::Bodies;
+use crate::config::Config;
+use glam::DVec2;
+
+/// The 6-value Gear predictor–corrector with the velocity-dependent
+/// coefficients c = (3/16, 251/360, 1, 11/18, 1/6, 1/60) is stable on
+/// ẍ = −ω² x for ω Δt ≤ this (the spectral radius of one step's 6 × 6
+/// amplification matrix is ≤ 1 below it, > 1 above). Found numerically for
+/// our integrator by `gear6_stability_bound_is_found_numerically` (0.31297);
+/// rounded down. Above it the growth is slow at first (an e-fold in ≈ 5·10⁴
+/// steps at ω Δt = 0.4, 5·10³ at 0.5, 130 at 0.8), which is why a too-large
+/// step can drift for a whole run before it blows up.
+pub const GEAR6_STABLE_OMEGA_DT: f64 = 0.3129;
+
+/// The critical time step of a built disc.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CriticalStep {
+    /// Gershgorin bound on the highest natural frequency ω_max (rad/s).
+    pub omega_max: f64,
+    /// The polygon whose degree of freedom attains it.
+    pub polygon: usize,
+    /// Δt_crit = [`GEAR6_STABLE_OMEGA_DT`] / ω_max (s).
+    pub time_step: f64,
+}
+
+/// Δt_crit of the polygons `bodies` joined by `beams` (all sides at t = 0,
+/// intact or not), with the contact modulus of `cfg`: ω_max is the largest
+/// eigenvalue of M^{-1/2} K M^{-1/2} by [`POWER_ITERATIONS`] power
+/// iterations (its Rayleigh quotient, which approaches it from below),
+/// never above the Gershgorin bound.
+pub fn critical_step(bodies: &Bodies, beams: &Beams, cfg: &Config) -> CriticalStep {
+    let disc = MassStiffness::assemble(bodies, beams, cfg);
+    let (_, polygon) = disc.gershgorin();
+    let omega_max = disc.largest_eigenvalue().sqrt();
+    CriticalStep {
+        omega_max,
+        polygon,
+        time_step: GEAR6_STABLE_OMEGA_DT / omega_max,
+    }
+}
+
+/// Power iterations for ω_max²: enough for the Rayleigh quotient to settle
+/// to ~1e-3 on the paper's discs (a test compares 2× as many).
+pub const POWER_ITERATIONS: usize = 300;
+
+/// The linearised disc: one 6 × 6 element per shared side (beam plus
+/// pressed contact) and M^{-1/2} per degree of freedom.
+struct MassStiffness {
+    /// 1/√M per DOF (M = m for x, y; J for φ).
+    inv_sqrt_mass: Vec<f64>,
+    /// Per element: its two polygons and K.
+    elements: Vec<(usize, usize, Stiffness)>,
+}
+
+impl MassStiffness {
+    fn assemble(bodies: &Bodies, beams: &Beams, cfg: &Config) -> MassStiffness {
+        let inv_sqrt_mass = (0..3 * bodies.len())
+            .map(|d| {
+                let m = if d % 3 == 2 {
+                    bodies.inertia[d / 3]
+                } else {
+                    bodies.mass[d / 3]
+                };
+                1.0 / m.sqrt()
+            })
+            .collect();
+        let elements = (0..beams.len())
+            .map(|b| {
+                let mut k = beam_stiffness(beams, b);
+                let contact = side_contact_stiffness(bodies, beams, b, cfg);
+                for (row, add) in k.iter_mut().zip(&contact) {
+                    for (x, y) in row.iter_mut().zip(add) {
+                        *x += y;
+                    }
+                }
+                (beams.i[b] as usize, beams.j[b] as usize, k)
+            })
+            .collect();
+        MassStiffness {
+            inv_sqrt_mass,
+            elements,
+        }
+    }
+
+    fn dofs(i: usize, j: usize) -> [usize; 6] {
+        [3 * i, 3 * i + 1, 3 * i + 2, 3 * j, 3 * j + 1, 3 * j + 2]
+    }
+
+    /// Gershgorin's upper bound on the largest eigenvalue (rad²/s²), the
+    /// largest absolute row sum, and the polygon of that row.
+    fn gershgorin(&self) -> (f64, usize) {
+        let s = &self.inv_sqrt_mass;
+        let mut rows = vec![0.0; s.len()];
+        for &(i, j, ref k) in &self.elements {
+            let dofs = Self::dofs(i, j);
+            for (p, &dp) in dofs.iter().enumerate() {
+                for (q, &dq) in dofs.iter().enumerate() {
+                    rows[dp] += k[p][q].abs() * s[dp] * s[dq];
+                }
+            }
+        }
+        let (worst, bound) =
+            rows.iter().enumerate().fold(
+                (0, 0.0),
+                |best, (d, &r)| if r > best.1 { (d, r) } else { best },
+            );
+        (bound, worst / 3)
+    }
+
+    /// y = M^{-1/2} K M^{-1/2} x, element by element in id order.
+    fn apply(&self, x: &[f64], y: &mut [f64]) {
+        let s = &self.inv_sqrt_mass;
+        y.iter_mut().for_each(|v| *v = 0.0);
+        for &(i, j, ref k) in &self.elements {
+            let dofs = Self::dofs(i, j);
+            let u: [f64; 6] = dofs.map(|d| s[d] * x[d]);
+            for (p, &dp) in dofs.iter().enumerate() {
+                y[dp] += s[dp] * (0..6).map(|q| k[p][q] * u[q]).sum::<f64>();
+            }
+        }
+    }
+
+    /// The largest eigenvalue (rad²/s²): the best Rayleigh quotient of
+    /// [`POWER_ITERATIONS`] power iterations from a fixed start vector with
+    /// a component along every mode, capped by [`Self::gershgorin`].
+    fn largest_eigenvalue(&self) -> f64 {
+        self.largest_eigenvalue_after(POWER_ITERATIONS)
+    }
+
+    fn largest_eigenvalue_after(&self, iterations: usize) -> f64 {
+        let n = self.inv_sqrt_mass.len();
+        // Deterministic, irregular start: fractional parts of d·φ (golden ratio).
+        let mut x: Vec<f64> = (0..n)
+            .map(|d| (d as f64 * 0.618_033_988_749_895).fract() - 0.5)
+            .collect();
+        let mut y = vec![0.0; n];
+        let norm = |v: &[f64]| v.iter().map(|a| a * a).sum::<f64>().sqrt();
+        let scale = norm(&x);
+        x.iter_mut().for_each(|a| *a /= scale);
+        let mut best: f64 = 0.0;
+        for _ in 0..iterations {
+            self.apply(&x, &mut y);
+            let rayleigh: f64 = x.iter().zip(&y).map(|(a, b)| a * b).sum();
+            best = best.max(rayleigh);
+            let scale = norm(&y);
+            if scale == 0.0 {
+                break;
+            }
+            for (a, b) in x.iter_mut().zip(&y) {
+                *a = b / scale;
+            }
+        }
+        best.min(self.gershgorin().0)
+    }
+}
+
+/// A 6 × 6 stiffness matrix over (x_i, y_i, φ_i, x_j, y_j, φ_j).
+type Stiffness = [[f64; 6]; 6];
+
+/// The beam's frame element in world axes (dyne/cm, dyne, dyne cm): in its
+/// own axes (u along e_0, v across, θ) the axial block k_a[1 −1; −1 1] on u
+/// and k_b [12/l², 6/l, −12/l², 6/l; 6/l, 4+Φ, −6/l, 2−Φ; …] on (v_i, θ_i,
+/// v_j, θ_j), the second derivatives of U_b of [`Beams::energy`].
+fn beam_stiffness(beams: &Beams, b: usize) -> Stiffness {
+    let (l, ka, kb, phi) = (beams.l0[b], beams.k_axial[b], beams.k_bend[b], beams.phi[b]);
+    let (e, n) = (beams.e0[b], beams.e0[b].perp());
+    // Local (u_i, v_i, θ_i, u_j, v_j, θ_j).
+    let kv = 12.0 * kb / (l * l);
+    let kvt = 6.0 * kb / l;
+    let local: Stiffness = [
+        [ka, 0.0, 0.0, -ka, 0.0, 0.0],
+        [0.0, kv, kvt, 0.0, -kv, kvt],
+        [0.0, kvt, (4.0 + phi) * kb, 0.0, -kvt, (2.0 - phi) * kb],
+        [-ka, 0.0, 0.0, ka, 0.0, 0.0],
+        [0.0, -kv, -kvt, 0.0, kv, -kvt],
+        [0.0, kvt, (2.0 - phi) * kb, 0.0, -kvt, (4.0 + phi) * kb],
+    ];
+    // Local coordinate p = Σ_a T[p][a] · global a: u = e·(x, y), v = n·(x, y).
+    let mut t = [[0.0; 6]; 6];
+    for node in [0, 3] {
+        t[node][node] = e.x;
+        t[node][node + 1] = e.y;
+        t[node + 1][node] = n.x;
+        t[node + 1][node + 1] = n.y;
+        t[node + 2][node + 2] = 1.0;
+    }
+    let mut k = [[0.0; 6]; 6];
+    for a in 0..6 {
+        for c in 0..6 {
+            let mut s = 0.0;
+            for p in 0..6 {
+                for q in 0..6 {
+                    s += t[p][a] * local[p][q] * t[q][c];
+                }
+            }
+            k[a][c] = s;
+        }
+    }
+    k
+}
+
+/// The contact of the beam's two polygons pressed along their shared side,
+/// linearised: normal springs of E_p h/L_c per unit length over the side,
+/// L_c = 2 r_i r_j/(r_i + r_j) (MODEL §1.7). K = (E_p h/L_c) ∫ g gᵀ ds, where
+/// g·(dofs) is the normal approach of the two faces at the side's point s.
+fn side_contact_stiffness(bodies: &Bodies, beams: &Beams, b: usize, cfg: &Config) -> Stiffness {
+    let (i, j) = (beams.i[b] as usize, beams.j[b] as usize);
+    let [a, c] = beams.side[b];
+    let (ri, rj) = (bodies.radius_eq[i], bodies.radius_eq[j]);
+    let l_c = 2.0 * ri * rj / (ri + rj);
+    let per_length = cfg.grain_modulus * cfg.thickness / l_c;
+    let along = c - a;
+    let width = along.length();
+    let mut normal = along.perp() / width;
+    if normal.dot(bodies.x0[j] - bodies.x0[i]) < 0.0 {
+        normal = -normal;
+    }
+    let mut k = [[0.0; 6]; 6];
+    // 2-point Gauss on [0, 1]: exact for the quadratic g gᵀ.
+    let offset = 0.5 / 3f64.sqrt();
+    for s in [0.5 - offset, 0.5 + offset] {
+        let p = a + along * s;
+        // A rotation φ moves the point at r from the centre by φ r⊥.
+        let turn = |x: DVec2| normal.dot((p - x).perp());
+        let g = [
+            -normal.x,
+            -normal.y,
+            -turn(bodies.x0[i]),
+            normal.x,
+            normal.y,
+            turn(bodies.x0[j]),
+        ];
+        for (row, gp) in k.iter_mut().zip(&g) {
+            for (x, gq) in row.iter_mut().zip(&g) {
+                *x += 0.5 * width * per_length * gp * gq;
+            }
+        }
+    }
+    k
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrator::{GEAR_POSITION_ONLY, GEAR_VELOCITY_DEPENDENT, Gear};
+
+    /// One Gear step of ẍ = −ω² x with Δt = 1 (so ω = h = ω Δt), through the
+    /// integrator's own predictor and corrector.
+    fn step(g: &mut Gear, h: f64) {
+        g.predict();
+        let f = -h * h * g.r[0][0];
+        g.correct(&[f]);
+    }
+
+    /// The 6 × 6 matrix of one step on the unscaled (r0 … r5), column by
+    /// column: the step applied to each unit vector (the step is linear).
+    fn amplification(h: f64, c: [f64; 6]) -> [[f64; 6]; 6] {
+        let mut a = [[0.0; 6]; 6];
+        for col in 0..6 {
+            let mut g = Gear::new(vec![0.0], vec![0.0], vec![1.0], 1.0, c);
+            g.r[col][0] = 1.0;
+            step(&mut g, h);
+            for row in 0..6 {
+                a[row][col] = g.r[row][0];
+            }
+        }
+        a
+    }
+
+    fn product(a: &[[f64; 6]; 6], b: &[[f64; 6]; 6]) -> [[f64; 6]; 6] {
+        let mut p = [[0.0; 6]; 6];
+        for i in 0..6 {
+            for j in 0..6 {
+                p[i][j] = (0..6).map(|k| a[i][k] * b[k][j]).sum();
+            }
+        }
+        p
+    }
+
+    /// ln of the spectral radius by Gelfand's formula, ρ = lim ‖Aⁿ‖^{1/n}:
+    /// 48 squarings (n = 2⁴⁸), each renormalised, resolve ln ρ to ~1e-13.
+    fn log_spectral_radius(a: [[f64; 6]; 6]) -> f64 {
+        let norm = |m: &[[f64; 6]; 6]| m.iter().flatten().map(|x| x.abs()).fold(0.0, f64::max);
+        let (mut m, mut log_norm, mut power) = (a, 0.0, 1.0);
+        for _ in 0..48 {
+            let s = norm(&m);
+            m.iter_mut().flatten().for_each(|x| *x /= s);
+            log_norm += s.ln() / power;
+            m = product(&m, &m);
+            power *= 2.0;
+        }
+        log_norm + norm(&m).ln() / power
+    }
+
+    /// The largest ω Δt in [0.2, 1] with spectral radius ≤ 1, by bisection.
+    fn stability_bound(c: [f64; 6]) -> f64 {
+        let (mut lo, mut hi) = (0.2, 1.0);
+        assert!(log_spectral_radius(amplification(lo, c)) <= 0.0);
+        assert!(log_spectral_radius(amplification(hi, c)) > 0.0);
+        while hi - lo > 1e-6 {
+            let mid = 0.5 * (lo + hi);
+            if log_spectral_radius(amplification(mid, c)) <= 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+
+    #[test]
+    fn gear6_stability_bound_is_found_numerically() {
+        let bound = stability_bound(GEAR_VELOCITY_DEPENDENT);
+        assert!(
+            (bound - 0.31297).abs() < 1e-4,
+            "ω Δt bound of our corrector: {bound}"
+        );
+        assert!(GEAR6_STABLE_OMEGA_DT <= bound && bound - GEAR6_STABLE_OMEGA_DT < 1e-3);
+        // Stable on the whole of (0, bound]: a scan finds no unstable island.
+        for k in 1..=60 {
+            let h = bound * k as f64 / 60.0;
+            assert!(log_spectral_radius(amplification(h, GEAR_VELOCITY_DEPENDENT)) <= 1e-13);
+        }
+        // The position-only coefficients (c0 = 3/20) are a different scheme,
+        // already (slowly) growing at ω Δt = 0.25: the bound belongs to ours.
+        assert!(log_spectral_radius(amplification(0.25, GEAR_POSITION_ONLY)) > 1e-9);
+    }
+
+    /// The bound, checked by direct integration: below it an oscillation
+    /// keeps its amplitude over 2·10⁵ steps; at 0.5 it grows as the spectral
+    /// radius says (an e-fold in ≈ 5,400 steps).
+    #[test]
+    fn oscillator_amplitude_obeys_the_bound() {
+        let amplitude = |h: f64, steps: usize| {
+            let mut g = Gear::new(
+                vec![1.0],
+                vec![0.0],
+                vec![1.0],
+                1.0,
+                GEAR_VELOCITY_DEPENDENT,
+            );
+            g.r[2][0] = -h * h;
+            let mut peak: f64 = 0.0;
+            for s in 0..steps {
+                step(&mut g, h);
+                if s >= steps - 100 {
+                    let energy = g.r[0][0] * g.r[0][0] * h * h + g.r[1][0] * g.r[1][0];
+                    peak = peak.max(energy.sqrt() / h);
+                }
+            }
+            peak
+        };
+        assert!(amplitude(0.95 * GEAR6_STABLE_OMEGA_DT, 200_000) < 1.01);
+        let grown = amplitude(0.5, 20_000);
+        let predicted =
+            (20_000.0 * log_spectral_radius(amplification(0.5, GEAR_VELOCITY_DEPENDENT))).exp();
+        assert!(grown > 10.0, "amplitude {grown}");
+        assert!(
+            (grown / predicted).ln().abs() < 1.0,
+            "{grown} vs {predicted}"
+        );
+    }
+}

@@ -1,0 +1,221 @@
+//! The time step (issue 19): Δt_crit against a case solved by hand, the
+//! `"auto"` step, a broken beam's load leaving with its break (the ledger
+//! error no longer linear in Δt), and blow-ups caught with exit status 3.
+
+use crate::common::{bonded_squares, brittle};
+use brittle::config::{Config, TimeStep};
+use brittle::sim::Simulation;
+use brittle::timestep::GEAR6_STABLE_OMEGA_DT;
+
+/// Two unit squares side by side, bonded across their common unit side:
+/// m = ρ h, J = m/6, beam k_a = E_b h (d = l_0 = 1), contact along the side
+/// k_c = E_p h d / L_c with L_c = r_eq = 1/√π. By hand, the modes are the
+/// axial ω² = 2(k_a + k_c)/m (the highest), the counter-rotation
+/// (k_a + k_c)/m and the bending 5 E_b h/m.
+#[test]
+fn critical_step_of_two_bonded_squares_is_their_axial_mode() {
+    let cfg = Config {
+        projectile_shells: 0,
+        ..Config::default()
+    };
+    let sim = Simulation::with_lattice(&cfg, bonded_squares()).unwrap();
+    let h = cfg.thickness;
+    let m = cfg.density * h;
+    let k_a = cfg.beam_modulus * h;
+    let k_c = cfg.grain_modulus * h * std::f64::consts::PI.sqrt();
+    let omega = (2.0 * (k_a + k_c) / m).sqrt();
+    let c = sim.critical;
+    assert!(
+        (c.omega_max - omega).abs() < 1e-9 * omega,
+        "ω_max {} vs {omega} by hand",
+        c.omega_max
+    );
+    assert!((c.time_step - GEAR6_STABLE_OMEGA_DT / omega).abs() < 1e-9 * c.time_step);
+    // A fixed step stays what it was; "auto" takes time_step_safety × Δt_crit.
+    assert_eq!(sim.time_step(), 1e-7);
+    let auto = Config {
+        time_step: TimeStep::Auto,
+        time_step_safety: 0.7,
+        ..cfg
+    };
+    let sim = Simulation::with_lattice(&auto, bonded_squares()).unwrap();
+    assert_eq!(sim.time_step(), 0.7 * c.time_step);
+    // A stiffer contact raises ω as √E_p (the contact dominates here).
+    let stiff = Config {
+        grain_modulus: 4.0 * cfg.grain_modulus,
+        ..cfg
+    };
+    let sim = Simulation::with_lattice(&stiff, bonded_squares()).unwrap();
+    let omega4 = (2.0 * (k_a + 4.0 * k_c) / m).sqrt();
+    assert!((sim.critical.omega_max - omega4).abs() < 1e-9 * omega4);
+}
+
+/// Two bonded squares flying apart at ±v along the beam, no damping: the
+/// beam stretches, breaks, and its energy is booked as cracking. Before the
+/// fix the broken beam's force stayed in r2 for one more predictor step,
+/// an impulse ≈ ⅔ Δt F_break whose work made the ledger error linear in Δt;
+/// now halving Δt divides the error by 4 (second order) and it is far
+/// below that impulse's work.
+#[test]
+fn a_broken_beam_stops_acting_at_its_break() {
+    let error_at = |dt: f64| {
+        let cfg = Config {
+            projectile_shells: 0,
+            damping_ratio: 0.0,
+            friction: 0.0,
+            time_step: TimeStep::Fixed(dt),
+            ..Config::default()
+        };
+        let mut sim = Simulation::with_lattice(&cfg, bonded_squares()).unwrap();
+        let v = 500.0;
+        sim.gear.r[1].fill(0.0);
+        sim.gear.r[1][0] = -v;
+        sim.gear.r[1][3] = v;
+        let e0 = sim.energy_balance().kinetic;
+        let steps = (2e-4 / dt).round() as usize;
+        for _ in 0..steps {
+            sim.step();
+        }
+        assert_eq!(sim.breaks.len(), 1, "the beam breaks once");
+        let b = sim.energy_balance();
+        // The impulse's work scale: F_break × relative speed × Δt.
+        let f_break = cfg.beam_modulus * cfg.thickness * cfg.strain_max;
+        let v_rel = (2.0 * (e0 - sim.breaks[0].energy) / (0.5 * 5.0)).sqrt();
+        (
+            b.kinetic + b.cracking + b.beam_elastic - e0,
+            f_break * v_rel * dt,
+        )
+    };
+    let (e1, scale1) = error_at(4e-7);
+    let (e2, _) = error_at(2e-7);
+    eprintln!("ledger error {e1} erg at 4e-7 s, {e2} at 2e-7 s; impulse work {scale1}");
+    // Before: −0.50 of the impulse work, halved with Δt. Now 1.4e-3 of
+    // it, divided by 4 with Δt: second order.
+    assert!(
+        e1.abs() < 1e-2 * scale1,
+        "error {e1} erg vs impulse work {scale1}"
+    );
+    assert!(e2.abs() < e1.abs() / 3.5, "{e1} at 4e-7 s, {e2} at 2e-7 s");
+}
+
+/// Every blow-up of issue 19 stops with exit status 3, a message with the
+/// time, the worst polygon, the error and a safe step, and no folder.
+#[test]
+fn blow_ups_exit_3_and_leave_no_folder() {
+    let cases: [&[&str]; 4] = [
+        &["--set", "time_step=6.4e-6", "--duration", "4e-3"],
+        &["--radius", "6", "--set", "grain_modulus=1e30"],
+        &["--radius", "6", "--set", "time_step=1e-5"],
+        &["--radius", "6", "--set", "time_step=9.99e-4"],
+    ];
+    for case in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let mut args = vec!["run", "--threads", "1", "--out", "o"];
+        args.extend_from_slice(case);
+        let out = brittle(&args, dir.path());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(3), "{case:?}: {err}");
+        for word in [
+            "numerical blow-up at t = ",
+            "worst polygon",
+            "E_0",
+            "a step that would be safe: time_step = ",
+        ] {
+            assert!(err.contains(word), "{case:?}: `{word}` missing in {err}");
+        }
+        assert!(
+            err.contains("warning: time_step = "),
+            "{case:?}: no warning before: {err}"
+        );
+        let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+        assert!(left.is_empty(), "{case:?} left {left:?}");
+    }
+}
+
+/// A sweep records a blown-up run as failed in runs.csv, with its reason,
+/// goes on with the others, and exits 3; no run folder looks finished.
+#[test]
+fn sweep_records_a_blow_up_and_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = brittle(
+        &[
+            "sweep",
+            "--out",
+            "s",
+            "--radii",
+            "4",
+            "--energies",
+            "1e6,2e6",
+            "--seeds",
+            "1",
+            "--set",
+            "time_step=2e-4",
+            "--set",
+            "duration=4e-3",
+            "--jobs",
+            "1",
+        ],
+        dir.path(),
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "{err}");
+    let csv = std::fs::read_to_string(dir.path().join("s/runs.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 3, "{csv}");
+    assert!(lines[0].ends_with(",status,failure"), "{}", lines[0]);
+    for l in &lines[1..] {
+        assert!(
+            l.contains(",failed,") && l.contains("numerical blow-up"),
+            "{l}"
+        );
+    }
+    let runs: Vec<_> = std::fs::read_dir(dir.path().join("s/runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert!(runs.iter().all(|p| p.is_file()), "{runs:?}");
+}
+
+/// A snapshot interval below the step is refused (exit 2), not a picture
+/// per step; a projectile too fast for the step is warned about.
+#[test]
+fn snapshot_interval_below_the_step_and_a_too_fast_projectile() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = brittle(
+        &[
+            "run",
+            "--radius",
+            "4",
+            "--duration",
+            "1e-5",
+            "--snapshot-every",
+            "1e-12",
+            "--out",
+            "o",
+        ],
+        dir.path(),
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--snapshot-every") && err.contains("1e-7"),
+        "{err}"
+    );
+    assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
+    let out = brittle(
+        &[
+            "run",
+            "--radius",
+            "4",
+            "--energy",
+            "1e30",
+            "--duration",
+            "1e-6",
+            "--out",
+            "o",
+        ],
+        dir.path(),
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("warning: the projectile moves"), "{err}");
+}
