@@ -455,3 +455,56 @@ fn a_sweep_refuses_to_mix_in_runs_of_other_arithmetic() {
         "{report}"
     );
 }
+
+/// `brittle compare` of a sweep with a rerun of itself at another step:
+/// the report, the table of tests and the figure are written, the sweep
+/// folders are left as they were, and a bad level is refused (exit 2).
+#[test]
+fn compare_writes_its_report_and_refuses_a_bad_level() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    for (out, step) in [(&a, "time_step=1e-7"), (&b, "time_step=2e-7")] {
+        let s = sweep_cmd(out, &["--set", step]).output().unwrap();
+        assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+    }
+    let before = folder_contents(&a);
+    let bin = env!("CARGO_BIN_EXE_brittle");
+    let out = Command::new(bin)
+        .arg("compare")
+        .args([&a, &b])
+        .arg("--out")
+        .arg(dir.path().join("cmp"))
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("tests reject at a family-wise 0.05"),
+        "{text}"
+    );
+    for f in [
+        "compare.md",
+        "tests.csv",
+        "fig_mmax_m2.png",
+        "fig_mmax_m2.svg",
+        "fig_mmax_m2.csv",
+    ] {
+        assert!(dir.path().join("cmp").join(f).is_file(), "{f}");
+    }
+    // 3 energies × 5 tests + 4 pooled, a header.
+    let tests = std::fs::read_to_string(dir.path().join("cmp/tests.csv")).unwrap();
+    assert_eq!(tests.lines().count(), 1 + 19, "{tests}");
+    assert_eq!(folder_contents(&a), before);
+    let bad = Command::new(bin)
+        .arg("compare")
+        .args([&a, &b])
+        .args(["--alpha", "2"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--alpha"));
+}

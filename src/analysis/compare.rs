@@ -519,3 +519,124 @@ fn write_figure(out: &Path, sweeps: &[(&Path, &[Run])]) -> std::io::Result<()> {
         &w.into_inner().map_err(|e| e.into_error())?,
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::Frag;
+    use crate::sweep::RunRow;
+
+    /// A synthetic run: m_max/m_tot = `m1`, one fragment per 10 g of the rest.
+    fn run(energy: f64, seed: u64, m1: f64) -> Run {
+        let total = 1000.0;
+        let frags: Vec<Frag> = (0..((1.0 - m1) * 100.0) as usize)
+            .map(|k| Frag {
+                mass: 5.0 + (k as f64 * 0.37 + seed as f64).fract() * 10.0,
+                vx: 0.0,
+                vy: 0.0,
+                energy: 0.0,
+            })
+            .collect();
+        Run {
+            row: RunRow {
+                radius: 20.0,
+                energy,
+                seed,
+                total_mass: total,
+                n_fragments: frags.len() + 1,
+                m_max: m1 * total,
+                m_second: 0.1 * total * (1.0 - m1),
+                m1: 0.0,
+                m2: 0.0,
+                cracking_energy: 0.3 * energy,
+                dir: String::new(),
+                n_broken: 0,
+                duration: 0.01,
+                energy_error: 0.0,
+                projectile_mass: 10.0,
+                time_step: 1e-7,
+                wall_seconds: 1.0,
+                status: "finished".into(),
+                failure: String::new(),
+            },
+            frags,
+        }
+    }
+
+    fn runs(shift: f64) -> Vec<Run> {
+        let mut v = Vec::new();
+        for (k, e) in [1e8, 2e8, 4e8].into_iter().enumerate() {
+            for seed in 1..=20 {
+                // Seed-to-seed scatter larger than the shift, the same in both.
+                let scatter = ((seed * 7919) % 101) as f64 / 101.0 * 0.2;
+                v.push(run(
+                    e,
+                    seed,
+                    0.5 + 0.1 * k as f64 + scatter + shift * seed as f64 / 20.0,
+                ));
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn paired_tests_see_a_shift_that_scatter_hides_and_nothing_in_a_copy() {
+        let a = runs(0.0);
+        let same = compare_two(
+            Path::new("a"),
+            &a,
+            &empty(),
+            Path::new("b"),
+            &runs(0.0),
+            &empty(),
+            0.05,
+        );
+        // 3 energies × (4 Wilcoxon + 1 KS) + 4 pooled.
+        assert_eq!(same.tests.len(), 19);
+        assert_eq!(same.rejected, 0);
+        assert!(same.tests.iter().all(|t| t.p == 1.0 && t.p_holm == 1.0));
+        // m_max/m_tot raised by 0.0025–0.05 (a tenth of the scatter on
+        // average) in every run: every pair's sign is +, so the paired tests
+        // reject (p = 2/2²⁰ per energy) while the means barely differ.
+        let shifted = compare_two(
+            Path::new("a"),
+            &a,
+            &empty(),
+            Path::new("b"),
+            &runs(0.05),
+            &empty(),
+            0.05,
+        );
+        let rejected: Vec<&Test> = shifted.tests.iter().filter(|t| t.p_holm <= 0.05).collect();
+        assert!(
+            rejected
+                .iter()
+                .any(|t| t.observable == "m_max_frac" && t.energy.is_none())
+        );
+        assert!(
+            rejected
+                .iter()
+                .filter(|t| t.observable == "m_max_frac")
+                .count()
+                == 4
+        );
+        let first = &shifted.tests[0];
+        assert!((first.p - 2.0 / 1048576.0).abs() < 1e-15, "{}", first.p);
+        assert!(
+            !rejected
+                .iter()
+                .any(|t| t.observable == "cracking_efficiency")
+        );
+    }
+
+    fn empty() -> Analysis {
+        Analysis {
+            version: String::new(),
+            n_runs: 0,
+            n_planned: None,
+            arithmetic: vec![],
+            ec_estimator: EcEstimator::Parabola,
+            radii: vec![],
+        }
+    }
+}
