@@ -81,22 +81,48 @@ pub fn run(
         .and_then(|_| std::fs::create_dir(&tmp))
         .map_err(|e| out_error(out, &format!("a writable location ({e})")))?;
     let result = simulate_into(cfg, opts, &tmp, progress).and_then(|summary| {
-        if out.exists() {
-            std::fs::remove_dir_all(out).map_err(|source| RunError::Io {
-                path: out.into(),
-                source,
-            })?;
-        }
-        std::fs::rename(&tmp, out).map_err(|source| RunError::Io {
-            path: out.into(),
-            source,
-        })?;
+        put_in_place(&tmp, out, force)?;
         Ok(summary)
     });
     if result.is_err() {
         let _ = std::fs::remove_dir_all(&tmp);
     }
     result
+}
+
+/// Rename the finished folder `tmp` to `out`. Without `force`, an `out`
+/// that appeared during the run (another process's result) is kept and this
+/// run is refused (exit status 2) rather than replacing it. With `force`, an
+/// existing `out` is renamed aside first, the new folder renamed in, then
+/// the old one deleted: at every moment `out` is one whole run.
+fn put_in_place(tmp: &Path, out: &Path, force: bool) -> Result<(), RunError> {
+    let io = |source| RunError::Io {
+        path: out.into(),
+        source,
+    };
+    let aside = out.with_file_name(format!(
+        ".{}.old-{}",
+        out.file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+        std::process::id()
+    ));
+    let replacing = force && out.exists();
+    if replacing {
+        std::fs::rename(out, &aside).map_err(io)?;
+    } else if out.exists() {
+        return Err(out_error(
+            out,
+            "a path that does not exist yet: another process wrote it while this run \
+             ran (pass --force to replace it)",
+        ));
+    }
+    // rename(2) onto a directory that appeared since the check replaces it
+    // only if it is empty; a finished run is never empty, so it fails.
+    std::fs::rename(tmp, out).map_err(io)?;
+    if replacing {
+        std::fs::remove_dir_all(&aside).map_err(io)?;
+    }
+    Ok(())
 }
 
 /// Simulate `cfg` to its end and write the run's files into the existing `dir`.
@@ -142,4 +168,36 @@ pub fn simulate_into(
         path: dir.into(),
         source,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A folder made by another process during the run is kept (the run is
+    /// refused, exit status 2); `--force` swaps it for the new one.
+    #[test]
+    fn the_final_rename_never_replaces_without_force() {
+        let dir = tempfile::tempdir().unwrap();
+        let (tmp, out) = (dir.path().join(".o.tmp-1"), dir.path().join("o"));
+        let folder = |p: &Path, text: &str| {
+            std::fs::create_dir(p).unwrap();
+            std::fs::write(p.join("config.toml"), text).unwrap();
+        };
+        folder(&tmp, "mine");
+        folder(&out, "theirs");
+        let err = put_in_place(&tmp, &out, false).unwrap_err();
+        assert!(matches!(err, RunError::Usage(_)), "{err}");
+        assert_eq!(
+            std::fs::read_to_string(out.join("config.toml")).unwrap(),
+            "theirs"
+        );
+        put_in_place(&tmp, &out, true).unwrap();
+        assert_eq!(
+            std::fs::read_to_string(out.join("config.toml")).unwrap(),
+            "mine"
+        );
+        let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+        assert_eq!(left.len(), 1, "only o remains: {left:?}");
+    }
 }
