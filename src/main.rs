@@ -690,6 +690,7 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
         let what = match outcome {
             Outcome::Ran => "done".to_string(),
             Outcome::Skipped => "already finished".to_string(),
+            Outcome::Busy => "running in another process, left to it".to_string(),
             Outcome::Failed(e) => format!("FAILED: {e}"),
         };
         let left = match outcome {
@@ -730,15 +731,15 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
         .zip(&outcomes)
         .filter(|(_, o)| matches!(o, Outcome::Failed(_)))
         .collect();
-    let ran = outcomes
-        .iter()
-        .filter(|o| matches!(o, Outcome::Ran))
-        .count();
+    let count = |f: fn(&Outcome) -> bool| outcomes.iter().filter(|o| f(o)).count();
+    let ran = count(|o| matches!(o, Outcome::Ran));
+    let busy = count(|o| matches!(o, Outcome::Busy));
     say!("sweep folder    {}", args.out.display());
     say!(
-        "runs            {} in this sweep: {ran} run now, {} already finished, {} failed",
+        "runs            {} in this sweep: {ran} run now, {} already finished, {busy} running in \
+         another process, {} failed",
         jobs.len(),
-        jobs.len() - ran - failed.len(),
+        jobs.len() - ran - busy - failed.len(),
         failed.len()
     );
     say!(
@@ -774,7 +775,7 @@ fn main() -> ExitCode {
         Err(e) => {
             complain!("error: {e}");
             ExitCode::from(match e {
-                RunError::Usage(_) => 2,
+                RunError::Usage(_) | RunError::Busy(_) => 2,
                 RunError::BlowUp(_) => 3,
                 RunError::Io { .. } => 1,
             })

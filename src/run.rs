@@ -1,6 +1,13 @@
 //! One impact simulation into a run folder, crash-safe: the folder is written
 //! under a temporary name beside its destination and renamed only when every
 //! file is complete, so a run folder that exists is a finished run.
+//!
+//! While it runs, the process holds an exclusive lock on `.NAME.lock` beside
+//! the folder NAME (an OS file lock, released by the kernel when the process
+//! dies, however it dies). A second process asked for the same NAME is
+//! refused (exit status 2, or skipped by a sweep: [`RunError::Busy`]), and a
+//! temporary folder `.NAME.tmp-PID` whose lock is free belongs to a dead
+//! process: the next run or sweep of NAME removes it.
 
 use crate::config::{Config, ConfigError};
 use crate::output::{RunOptions, Summary, write_run};
@@ -17,6 +24,12 @@ pub enum RunError {
     /// The simulation blew up.
     #[error(transparent)]
     BlowUp(#[from] BlowUp),
+    /// Another process is writing the same run folder (its lock is held).
+    #[error(
+        "invalid `--out` = {0}: another process is writing it now (its lock file is held); \
+         wait for it, or choose another folder"
+    )]
+    Busy(PathBuf),
     /// Writing the outputs failed.
     #[error("writing {path}: {source}")]
     Io {
@@ -72,14 +85,27 @@ pub fn run(
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    let tmp = parent.join(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
+    let name = name.to_string_lossy();
+    let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
     std::fs::create_dir_all(parent)
-        .and_then(|_| std::fs::create_dir(&tmp))
         .map_err(|e| out_error(out, &format!("a writable location ({e})")))?;
+    let Some(_lock) = OutLock::try_new(parent, &name)
+        .map_err(|e| out_error(out, &format!("a writable location ({e})")))?
+    else {
+        return Err(RunError::Busy(out.into()));
+    };
+    // Another process may have finished it between the check above and the lock.
+    if out.exists() && !force {
+        return Err(out_error(
+            out,
+            "a path that does not exist yet (or pass --force to replace it)",
+        ));
+    }
+    remove_dead_temporaries(parent, &name).map_err(|source| RunError::Io {
+        path: parent.into(),
+        source,
+    })?;
+    std::fs::create_dir(&tmp).map_err(|e| out_error(out, &format!("a writable location ({e})")))?;
     let result = simulate_into(cfg, opts, &tmp, progress).and_then(|summary| {
         put_in_place(&tmp, out, force)?;
         Ok(summary)
@@ -88,6 +114,83 @@ pub fn run(
         let _ = std::fs::remove_dir_all(&tmp);
     }
     result
+}
+
+/// The exclusive lock on `parent/.NAME.lock` of a run folder being written.
+pub struct OutLock {
+    file: std::fs::File,
+    path: PathBuf,
+}
+
+impl OutLock {
+    /// Take the lock of run folder `name` in `parent`; `None` if another
+    /// process holds it.
+    pub fn try_new(parent: &Path, name: &str) -> std::io::Result<Option<OutLock>> {
+        let path = parent.join(format!(".{name}.lock"));
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&path)?;
+        match file.try_lock() {
+            Ok(()) => Ok(Some(OutLock { file, path })),
+            Err(std::fs::TryLockError::WouldBlock) => Ok(None),
+            Err(std::fs::TryLockError::Error(e)) => Err(e),
+        }
+    }
+}
+
+impl Drop for OutLock {
+    /// Remove the lock file, then release it. A process that opened the file
+    /// before its removal may then lock the removed file, but it finds the
+    /// run folder finished (or its own check refuses it), so no two
+    /// processes write one folder.
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.path);
+        let _ = self.file.unlock();
+    }
+}
+
+/// Remove the temporary folders `.NAME.tmp-*` of run folder `name` in
+/// `parent`: the caller holds NAME's lock, so their writers are dead.
+fn remove_dead_temporaries(parent: &Path, name: &str) -> std::io::Result<()> {
+    let prefix = format!(".{name}.tmp-");
+    for entry in std::fs::read_dir(parent)? {
+        let entry = entry?;
+        if entry.file_name().to_string_lossy().starts_with(&prefix) {
+            std::fs::remove_dir_all(entry.path())?;
+        }
+    }
+    Ok(())
+}
+
+/// The run folder name of a temporary folder `.NAME.tmp-PID`.
+pub fn temporary_of(file_name: &str) -> Option<&str> {
+    let rest = file_name.strip_prefix('.')?;
+    let at = rest.rfind(".tmp-")?;
+    let pid = &rest[at + 5..];
+    (!pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit())).then(|| &rest[..at])
+}
+
+/// Remove every dead temporary run folder in `parent` (`.NAME.tmp-PID`
+/// whose NAME's lock is free); live ones, of runs in progress in any
+/// process, are kept.
+pub fn clean_dead_temporaries(parent: &Path) -> std::io::Result<()> {
+    if !parent.is_dir() {
+        return Ok(());
+    }
+    let mut names: Vec<String> = std::fs::read_dir(parent)?
+        .filter_map(|e| e.ok())
+        .filter_map(|e| temporary_of(&e.file_name().to_string_lossy()).map(String::from))
+        .collect();
+    names.sort();
+    names.dedup();
+    for name in names {
+        if let Some(_lock) = OutLock::try_new(parent, &name)? {
+            remove_dead_temporaries(parent, &name)?;
+        }
+    }
+    Ok(())
 }
 
 /// Rename the finished folder `tmp` to `out`. Without `force`, an `out`

@@ -485,22 +485,6 @@ fn run_columns() -> Vec<String> {
         .collect()
 }
 
-/// Remove the temporary folders a killed sweep left behind.
-fn clean_temporaries(runs: &Path) -> std::io::Result<()> {
-    if !runs.is_dir() {
-        return Ok(());
-    }
-    for entry in std::fs::read_dir(runs)? {
-        let entry = entry?;
-        if entry.file_name().to_string_lossy().starts_with('.')
-            && entry.file_name().to_string_lossy().contains(".tmp-")
-        {
-            std::fs::remove_dir_all(entry.path())?;
-        }
-    }
-    Ok(())
-}
-
 /// What happened to one job.
 #[derive(Debug)]
 pub enum Outcome {
@@ -508,6 +492,8 @@ pub enum Outcome {
     Ran,
     /// Its folder already existed.
     Skipped,
+    /// Another process (a second sweep, a shard) is running it now.
+    Busy,
     /// It failed.
     Failed(RunError),
 }
@@ -717,7 +703,7 @@ pub fn sweep(
             allowed: format!("a writable folder ({e})"),
         })
     })?;
-    clean_temporaries(&runs).map_err(io(&runs))?;
+    crate::run::clean_dead_temporaries(&runs).map_err(io(&runs))?;
     refuse_foreign_runs(plan, jobs, &runs)?;
     check_fingerprint(plan, sweep_dir, allow_mixed)?;
     // The plan of the latest command: a sweep extended with more energies or
@@ -754,6 +740,9 @@ pub fn sweep(
                                 let _ = std::fs::remove_file(&record);
                                 Outcome::Ran
                             }
+                            Err(RunError::Busy(_)) => Outcome::Busy,
+                            // Finished by another process since the check above.
+                            Err(RunError::Usage(_)) if out.exists() => Outcome::Skipped,
                             Err(e) => {
                                 if matches!(e, RunError::BlowUp(_)) {
                                     let text = serde_json::to_string_pretty(&FailureRecord {

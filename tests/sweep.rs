@@ -508,3 +508,141 @@ fn compare_writes_its_report_and_refuses_a_bad_level() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--alpha"));
 }
+
+/// The "N run now" count of a sweep's summary.
+fn run_now(out: &std::process::Output) -> usize {
+    let text = String::from_utf8_lossy(&out.stdout);
+    let line = text
+        .lines()
+        .find(|l| l.contains(" run now"))
+        .unwrap_or_else(|| panic!("no summary in {text}"));
+    let before = line.split(" run now").next().unwrap();
+    before.rsplit(' ').next().unwrap().parse().unwrap()
+}
+
+/// Two sweeps of one plan on one folder share it (issue 22): each claims
+/// runs through their lock files, neither removes the other's live
+/// temporaries, no run is made twice, and the folder ends as one sweep's
+/// would. Before, the second sweep's start-up deleted the first one's
+/// running folders and the first failed. The same with two concurrent
+/// shards of the plan on one shared folder.
+#[test]
+fn concurrent_sweeps_and_shards_on_one_folder_share_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let whole = dir.path().join("whole");
+    assert!(
+        sweep_cmd(&whole, &["--jobs", "1"])
+            .output()
+            .unwrap()
+            .status
+            .success()
+    );
+    for (name, a_args, b_args) in [
+        ("twice", ["--jobs", "1", "", ""], ["--jobs", "1", "", ""]),
+        (
+            "shards",
+            ["--jobs", "1", "--shard", "1/2"],
+            ["--jobs", "1", "--shard", "2/2"],
+        ),
+    ] {
+        let shared = dir.path().join(name);
+        let args =
+            |a: [&'static str; 4]| a.into_iter().filter(|s| !s.is_empty()).collect::<Vec<_>>();
+        let first = sweep_cmd(&shared, &args(a_args))
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(300));
+        let second = sweep_cmd(&shared, &args(b_args)).output().unwrap();
+        let first = first.wait_with_output().unwrap();
+        for out in [&first, &second] {
+            assert!(
+                out.status.success(),
+                "{name}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+        assert_eq!(
+            run_now(&first) + run_now(&second),
+            9,
+            "{name}: a run made twice or not at all"
+        );
+        assert_eq!(runs_csv(&shared), runs_csv(&whole), "{name}");
+        let hidden: Vec<_> = std::fs::read_dir(shared.join("runs"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with('.'))
+            .collect();
+        assert!(hidden.is_empty(), "{name}: {hidden:?}");
+    }
+}
+
+/// A run in progress holds its folder: a second `brittle run --out` of it
+/// is refused (exit 2). SIGKILLed, it leaves its temporary folder, which the
+/// next run of that folder removes (before, it stayed for ever).
+#[test]
+fn a_live_run_is_refused_and_a_killed_runs_temporary_goes() {
+    let dir = tempfile::tempdir().unwrap();
+    let bin = env!("CARGO_BIN_EXE_brittle");
+    let long = [
+        "run",
+        "--radius",
+        "6",
+        "--duration",
+        "0.05",
+        "--threads",
+        "1",
+        "--out",
+        "o",
+    ];
+    let mut first = Command::new(bin)
+        .args(long)
+        .current_dir(dir.path())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let temporary = || {
+        std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .find(|n| n.starts_with(".o.tmp-"))
+    };
+    let start = std::time::Instant::now();
+    while temporary().is_none() {
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "the run never started"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let second = Command::new(bin)
+        .args(["run", "--radius", "4", "--duration", "1e-5", "--out", "o"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(second.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&second.stderr).contains("another process is writing it"));
+    first.kill().unwrap();
+    first.wait().unwrap();
+    assert!(temporary().is_some(), "SIGKILL leaves the temporary folder");
+    let third = Command::new(bin)
+        .args(["run", "--radius", "4", "--duration", "1e-5", "--out", "o"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        third.status.success(),
+        "{}",
+        String::from_utf8_lossy(&third.stderr)
+    );
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(
+        names,
+        ["o"],
+        "the dead temporary and the lock file are gone"
+    );
+}
