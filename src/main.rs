@@ -102,6 +102,10 @@ struct SweepArgs {
     /// Scale every energy by (R/R₀)² (R₀ the first radius): the same specific energies for every radius.
     #[arg(long)]
     scale_energy_with_mass: bool,
+    /// With energy scaling: the radius R₀ in cm the energies are given for
+    /// [default: the first radius; 20 for `--preset paper`].
+    #[arg(long, value_name = "CM")]
+    reference_radius: Option<f64>,
     /// TOML configuration shared by all runs.
     #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
@@ -557,6 +561,7 @@ fn resolve_plan(args: &SweepArgs) -> Result<Plan, Usage> {
             energies: vec![],
             seeds: vec![1],
             scale_energy_with_mass: false,
+            reference_radius: None,
             config: Config::default(),
         },
     };
@@ -578,6 +583,9 @@ fn resolve_plan(args: &SweepArgs) -> Result<Plan, Usage> {
     }
     if args.scale_energy_with_mass {
         plan.scale_energy_with_mass = true;
+    }
+    if args.reference_radius.is_some() {
+        plan.reference_radius = args.reference_radius;
     }
     plan.validate().map_err(|e| Usage(e.to_string()))?;
     Ok(plan)

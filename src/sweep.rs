@@ -88,6 +88,11 @@ pub struct Plan {
     /// sees the same specific energies.
     #[serde(default)]
     pub scale_energy_with_mass: bool,
+    /// R₀ (cm), the radius the energies are given for when they are scaled;
+    /// absent: the first radius. The `paper` preset's is 20, so
+    /// `--preset paper --radii 30` gives R = 30's energies of the study.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference_radius: Option<f64>,
     /// The configuration shared by all runs (radius, energy and seed are set per run).
     pub config: Config,
 }
@@ -144,6 +149,7 @@ impl Plan {
                 .to_vec(),
                 seeds: (1..=20).collect(),
                 scale_energy_with_mass: true,
+                reference_radius: Some(20.0),
                 config: Config::default(),
             }),
             "quick" => Some(Plan {
@@ -151,6 +157,7 @@ impl Plan {
                 energies: [0.1, 0.2, 0.4, 0.6, 1.0, 2.0].map(|e| e * 1e8).to_vec(),
                 seeds: (1..=3).collect(),
                 scale_energy_with_mass: false,
+                reference_radius: None,
                 config: Config {
                     duration: Some(3e-3),
                     ..Config::default()
@@ -173,6 +180,16 @@ impl Plan {
         if let Some(r) = self.radii.iter().find(|r| !(r.is_finite() && **r > 0.0)) {
             return Err(bad("radii", r.to_string(), "finite radii > 0 cm"));
         }
+        if let Some(r) = self
+            .reference_radius
+            .filter(|r| !(r.is_finite() && *r > 0.0))
+        {
+            return Err(bad(
+                "reference_radius",
+                r.to_string(),
+                "a finite radius > 0 cm",
+            ));
+        }
         if self.energies.is_empty() {
             return Err(bad("energies", "[]".into(), "at least one energy (erg)"));
         }
@@ -190,7 +207,7 @@ impl Plan {
 
     /// Every run, sorted by (radius, energy, seed), duplicates removed.
     pub fn jobs(&self) -> Vec<Job> {
-        let r0 = self.radii[0];
+        let r0 = self.reference_radius.unwrap_or(self.radii[0]);
         let mut jobs = Vec::new();
         for &radius in &self.radii {
             let scale = if self.scale_energy_with_mass {
@@ -1008,6 +1025,7 @@ mod tests {
             energies: vec![2.0e8, 1.0e8],
             seeds: vec![2, 1],
             scale_energy_with_mass: true,
+            reference_radius: None,
             config: Config::default(),
         }
     }
@@ -1045,6 +1063,19 @@ mod tests {
             jobs.iter()
                 .any(|j| j.radius == 30.0 && (j.energy - 3.6e8).abs() < 1.0)
         );
+        // R = 30 alone keeps R₀ = 20: the study's own R = 30 energies, to the
+        // bit (its run names), not R = 20's.
+        let r30 = Plan {
+            radii: vec![30.0],
+            ..paper.clone()
+        };
+        let names: Vec<String> = r30.jobs().iter().map(|j| j.name()).collect();
+        assert!(
+            names.contains(&"R30_E1.125e8_seed1".to_string()),
+            "{names:?}"
+        );
+        assert!(names.contains(&"R30_E3.375e8_seed20".to_string()));
+        assert_eq!(names.len(), 14 * 20);
         for name in Plan::PRESETS {
             Plan::preset(name).unwrap().validate().unwrap();
         }
