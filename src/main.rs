@@ -71,6 +71,7 @@ enum Command {
 }
 
 #[derive(Args)]
+#[command(allow_negative_numbers = true)]
 struct SweepArgs {
     /// Sweep folder: DIR/runs/<run>/, DIR/runs.csv, DIR/plan.toml (the latest
     /// command's plan). Runs already finished there are kept (the sweep resumes
@@ -139,6 +140,7 @@ struct SweepArgs {
 }
 
 #[derive(Args)]
+#[command(allow_negative_numbers = true)]
 struct AnalyzeArgs {
     /// The sweep folder (runs/ inside it; runs.csv is rebuilt from them).
     dir: PathBuf,
@@ -151,6 +153,7 @@ struct AnalyzeArgs {
 }
 
 #[derive(Args)]
+#[command(allow_negative_numbers = true)]
 struct CompareArgs {
     /// The reference sweep folder.
     reference: PathBuf,
@@ -174,6 +177,7 @@ enum EcArg {
 }
 
 #[derive(Args)]
+#[command(allow_negative_numbers = true)]
 struct RenderArgs {
     /// The run folder (made with --snapshots or --snapshot-every).
     run: PathBuf,
@@ -192,6 +196,7 @@ struct RenderArgs {
 }
 
 #[derive(Args)]
+#[command(allow_negative_numbers = true)]
 struct RunArgs {
     /// TOML configuration; every key of `brittle run --print-config` may appear; flags override it.
     #[arg(long, value_name = "FILE")]
@@ -222,10 +227,15 @@ struct RunArgs {
     print_config: bool,
     /// Snapshots at these simulated times in s, e.g. 0.25e-3,1.5e-3,2.25e-3,5.4e-3 (the paper's Fig. 1a–d):
     /// snapshots/snapshot_NNNN.png (strain of every intact beam) and snapshots/states.csv.
-    #[arg(long, value_name = "S,S,...", value_delimiter = ',')]
+    #[arg(
+        long,
+        value_name = "S,S,...",
+        value_delimiter = ',',
+        allow_hyphen_values = true
+    )]
     snapshots: Vec<f64>,
     /// A snapshot every DT seconds from t = 0.
-    #[arg(long, value_name = "DT")]
+    #[arg(long, value_name = "DT", allow_hyphen_values = true)]
     snapshot_every: Option<f64>,
     /// Also write SVG snapshots.
     #[arg(long)]
@@ -237,7 +247,12 @@ struct RunArgs {
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
     /// Crack classes: radial within this angle of the line from the impact point, transverse within it of perpendicular (degrees).
-    #[arg(long, default_value_t = 30.0, value_name = "DEG")]
+    #[arg(
+        long,
+        default_value_t = 30.0,
+        value_name = "DEG",
+        allow_hyphen_values = true
+    )]
     crack_angle_deg: f64,
 }
 
@@ -569,13 +584,24 @@ fn resolve_plan(args: &SweepArgs) -> Result<Plan, Usage> {
     if !args.radii.is_empty() {
         plan.radii = args.radii.clone();
     }
+    if args.energy_range.is_some() && !args.energies.is_empty() {
+        return Err(Usage(
+            "invalid `--energies` together with `--energy-range`: give one of them".into(),
+        ));
+    }
     if let Some(r) = &args.energy_range {
         plan.energies = parse_energy_range(r).map_err(|e| Usage(e.to_string()))?;
     }
     if !args.energies.is_empty() {
-        plan.energies.extend(&args.energies);
+        plan.energies = args.energies.clone();
     }
     if let Some(n) = args.seeds {
+        if n == 0 || n > brittle::sweep::MAX_RUNS as u64 {
+            return Err(Usage(format!(
+                "invalid `--seeds` = {n}: must be from 1 to {} (a larger plan is a mistake)",
+                brittle::sweep::MAX_RUNS
+            )));
+        }
         plan.seeds = (1..=n).collect();
     }
     if !args.seed_list.is_empty() {
@@ -672,6 +698,10 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if workers == 0 {
         complain!("error: invalid `--jobs` = 0: must be at least 1");
+        std::process::exit(2);
+    }
+    if args.threads == 0 {
+        complain!("error: invalid `--threads` = 0: must be at least 1");
         std::process::exit(2);
     }
     if args.status {

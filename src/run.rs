@@ -78,6 +78,12 @@ pub fn run(
             "a path that does not exist yet (or pass --force to replace it)",
         ));
     }
+    if out.exists() && !out.is_dir() {
+        return Err(out_error(
+            out,
+            "a folder: --force replaces a run folder, never a file",
+        ));
+    }
     let name = out
         .file_name()
         .ok_or_else(|| out_error(out, "a folder path with a final name"))?;

@@ -35,6 +35,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+/// The most runs a plan may have: more is a mistake (a typo in `--seeds`),
+/// refused before anything is allocated or written.
+pub const MAX_RUNS: usize = 1_000_000;
+
 /// One run of a sweep.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Job {
@@ -102,7 +106,9 @@ pub fn parse_energy_range(text: &str) -> Result<Vec<f64>, ConfigError> {
     let bad = || ConfigError {
         key: "--energy-range".into(),
         value: text.into(),
-        allowed: "MIN:MAX:N or MIN:MAX:N:log, with 0 < MIN < MAX (erg) and N ≥ 2".into(),
+        allowed: format!(
+            "MIN:MAX:N or MIN:MAX:N:log, with 0 < MIN < MAX (erg) and 2 ≤ N ≤ {MAX_RUNS}"
+        ),
     };
     let parts: Vec<&str> = text.split(':').collect();
     if parts.len() < 3
@@ -114,7 +120,7 @@ pub fn parse_energy_range(text: &str) -> Result<Vec<f64>, ConfigError> {
     let lo: f64 = parts[0].trim().parse().map_err(|_| bad())?;
     let hi: f64 = parts[1].trim().parse().map_err(|_| bad())?;
     let n: usize = parts[2].trim().parse().map_err(|_| bad())?;
-    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo && n >= 2) {
+    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo && (2..=MAX_RUNS).contains(&n)) {
         return Err(bad());
     }
     let log = parts.get(3) == Some(&"log");
@@ -195,6 +201,19 @@ impl Plan {
         }
         if let Some(e) = self.energies.iter().find(|e| !(e.is_finite() && **e > 0.0)) {
             return Err(bad("energies", e.to_string(), "finite energies > 0 erg"));
+        }
+        let runs = self.radii.len() * self.energies.len() * self.seeds.len();
+        if runs > MAX_RUNS {
+            return Err(bad(
+                "seeds",
+                format!(
+                    "{} radii × {} energies × {} seeds",
+                    self.radii.len(),
+                    self.energies.len(),
+                    self.seeds.len()
+                ),
+                &format!("a plan of at most {MAX_RUNS} runs"),
+            ));
         }
         if self.seeds.is_empty() {
             return Err(bad("seeds", "[]".into(), "at least one seed"));
@@ -713,6 +732,13 @@ pub fn sweep(
         move |source| RunError::Io { path, source }
     };
     let runs = sweep_dir.join("runs");
+    if sweep_dir.join("summary.json").is_file() {
+        return Err(RunError::Usage(ConfigError {
+            key: "--out".into(),
+            value: sweep_dir.display().to_string(),
+            allowed: "a sweep folder, not a run folder (it has a summary.json)".into(),
+        }));
+    }
     std::fs::create_dir_all(&runs).map_err(|e| {
         RunError::Usage(ConfigError {
             key: "--out".into(),

@@ -218,6 +218,26 @@ fn run_prints_summary_and_default_folder() {
     assert_eq!(parsed.radius, 7.0);
 }
 
+/// Issue 22: mistakes caught before the run, with the usual message.
+#[test]
+fn late_errors_come_first() {
+    // Negative numbers after a space reach the check, not clap's bare error.
+    refused(&["run", "--seed", "-1", "--out", "o"], "--seed", &[]);
+    refused(&["run", "--threads", "-1", "--out", "o"], "--threads", &[]);
+    refused(
+        &["run", "--snapshot-every", "-1e-4", "--out", "o"],
+        "--snapshot-every",
+        &[],
+    );
+    refused(&["run", "--radius", "-3", "--out", "o"], "radius", &[]);
+    // --force replaces a run folder, never a file, and says so before running.
+    refused(
+        &["run", "--radius", "4", "--out", "o", "--force"],
+        "--out",
+        &["o"],
+    );
+}
+
 #[test]
 fn bad_snapshot_flags_and_render_input() {
     refused(

@@ -340,6 +340,23 @@ fn bad_sweep_input_exits_2() {
         (vec!["--shard", "4/3"], "shard"),
         (vec!["--set", "strain_max=-1"], "strain_max"),
         (vec!["--preset", "nope"], "--preset"),
+        // Issue 22: absurd sizes refused before any allocation.
+        (vec!["--seeds", "100000000000"], "--seeds"),
+        (
+            vec!["--energy-range", "1e7:2e7:100000000"],
+            "--energy-range",
+        ),
+        (vec!["--seeds", "0"], "--seeds"),
+        (vec!["--threads", "0"], "--threads"),
+        (vec!["--jobs", "0"], "--jobs"),
+        (vec!["--energy-range", "1e7:2e7:3"], "--energy-range"),
+        // Negative numbers reach our check, not clap's bare "unexpected argument".
+        (vec!["--seed-list", "-1"], "seed"),
+        (vec!["--radii", "-3"], "radii"),
+        (
+            vec!["--reference-radius", "-20", "--scale-energy-with-mass"],
+            "reference_radius",
+        ),
     ] {
         let mut c = Command::new(env!("CARGO_BIN_EXE_brittle"));
         c.args(["sweep", "--out"])
@@ -355,6 +372,32 @@ fn bad_sweep_input_exits_2() {
         );
     }
     assert!(!dir.path().join("s").exists());
+    // A run folder is not a sweep folder: nothing written into it.
+    let run = dir.path().join("run");
+    std::fs::create_dir(&run).unwrap();
+    std::fs::write(run.join("summary.json"), "{}").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_brittle"))
+        .args(["sweep", "--energies", "1e7", "--out"])
+        .arg(&run)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not a run folder"));
+    assert_eq!(std::fs::read_dir(&run).unwrap().count(), 1);
+    // analyze of a sweep folder without finished runs leaves runs.csv alone.
+    let empty = dir.path().join("empty");
+    std::fs::create_dir_all(empty.join("runs")).unwrap();
+    std::fs::write(empty.join("runs.csv"), "kept").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_brittle"))
+        .arg("analyze")
+        .arg(&empty)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        std::fs::read_to_string(empty.join("runs.csv")).unwrap(),
+        "kept"
+    );
 }
 
 #[test]

@@ -271,6 +271,11 @@ pub fn load(dir: &Path) -> Result<Vec<Run>, RunError> {
     if !dir.join("runs").is_dir() {
         return Err(not_a_sweep(dir));
     }
+    // A refused command changes nothing: no runs.csv rewritten for a folder
+    // without finished runs.
+    if finished_runs(dir).map_or(true, |r| r.is_empty()) {
+        return Err(not_a_sweep(dir));
+    }
     write_runs_csv(dir).map_err(|source| RunError::Io {
         path: dir.into(),
         source,
