@@ -103,9 +103,8 @@ pub struct State {
 #[derive(Debug, thiserror::Error)]
 #[error(
     "numerical blow-up at t = {time:e} s: {what} (worst polygon {polygon}); \
-     time_step = {time_step:e} s is too large here; a step that would be safe: \
-     time_step = {safe_time_step:.2e} (or \"auto\", {DEFAULT_TIME_STEP_SAFETY} × the critical \
-     step {critical_time_step:.2e} s of this disc)"
+     time_step = {time_step:e} s is too large here (the disc's critical step is \
+     {critical_time_step:.3e} s); a step that would be safe: time_step = {safe_time_step:.2e}"
 )]
 pub struct BlowUp {
     /// Simulated time (s).
@@ -119,8 +118,10 @@ pub struct BlowUp {
     pub time_step: f64,
     /// Δt_crit of the disc (s).
     pub critical_time_step: f64,
-    /// A step that would be safe (s): `DEFAULT_TIME_STEP_SAFETY` × Δt_crit if
-    /// the run's step is larger, else a quarter of the run's step.
+    /// A step that would be safe (s): `DEFAULT_TIME_STEP_SAFETY` × Δt_crit
+    /// (the default `"auto"` step) if the run's step is larger, else a
+    /// quarter of the run's step (a blow-up below the critical step comes
+    /// from elsewhere: round-off at absurd moduli, an absurd energy).
     pub safe_time_step: f64,
 }
 
@@ -475,7 +476,7 @@ impl Simulation {
             d.breaks.clear();
             d.across.clear();
             if breaking {
-                let centre = |k: usize| centre_in(r[0], k - d.lo);
+                let end = |k: usize| End::of(r[0], r[1], k - d.lo);
                 for &b in &d.near_breaking {
                     let j = inputs.beams.j[b as usize] as usize;
                     if !(d.lo..d.hi).contains(&j) {
@@ -487,8 +488,9 @@ impl Simulation {
                         inputs.beams,
                         inputs.cfg,
                         b as usize,
-                        centre(i),
-                        centre(j),
+                        end(i),
+                        end(j),
+                        dt,
                         time,
                     );
                     d.breaks.extend(event);
@@ -513,12 +515,14 @@ impl Simulation {
             for &b in &d.across {
                 let b = b as usize;
                 let (i, j) = (self.beams.i[b] as usize, self.beams.j[b] as usize);
+                let (r0, r1) = (&self.gear.r[0][..], &self.gear.r[1][..]);
                 let event = break_test(
                     &self.beams,
                     &self.cfg,
                     b,
-                    self.centre(i),
-                    self.centre(j),
+                    End::of(r0, r1, i),
+                    End::of(r0, r1, j),
+                    self.gear.dt,
                     time,
                 );
                 self.new_breaks.extend(event);
@@ -868,19 +872,61 @@ fn predict_bounds(bodies: &Bodies, threads: usize) -> Vec<usize> {
     balanced_bounds(&weight, threads)
 }
 
-/// The breaking rule (MODEL §1.6) applied to beam `b` with ends at
-/// `(centre, angle)` `i` and `j` of the corrected state (cm, rad): the break
-/// at `time` (s) if it breaks.
+/// A beam's end in the corrected state: centre (cm), angle (rad), velocity
+/// (cm/s), angular velocity (rad/s).
+#[derive(Clone, Copy)]
+struct End {
+    x: DVec2,
+    phi: f64,
+    v: DVec2,
+    omega: f64,
+}
+
+impl End {
+    /// Polygon `k` of the positions `r0` and rates `r1` (x, y, φ per polygon).
+    #[inline]
+    fn of(r0: &[f64], r1: &[f64], k: usize) -> End {
+        let (x, phi) = centre_in(r0, k);
+        let (v, omega) = centre_in(r1, k);
+        End { x, phi, v, omega }
+    }
+
+    /// Moved on by `t` (s) at its rates.
+    #[inline]
+    fn ahead(self, t: f64) -> (DVec2, f64) {
+        (self.x + self.v * t, self.phi + self.omega * t)
+    }
+}
+
+/// The breaking rule (MODEL §1.6) applied to beam `b` with ends `i` and `j`
+/// of the corrected state at `time` (s), the end of a step of `dt` (s): the
+/// break at `time` if the rule holds now or half a step on.
+///
+/// The rule is a threshold crossed at some moment t_c inside a step. Testing
+/// it only at the step's end breaks the beam at the first step end after
+/// t_c: on average Δt/2 late, with the beam further loaded than the rule
+/// allows, an excess of energy E_d linear in Δt (+0.6% in E_d/E_0 at
+/// 7.5e-7 s, the one difference between steps that the paired tests of
+/// docs/TIMESTEP.md found). Testing also the state extrapolated by Δt/2 at
+/// the ends' rates breaks it at the step end nearest t_c: the error of the
+/// break's moment is then within ±Δt/2 with zero mean, and the energy's bias
+/// second order. The energy booked is the beam's at its removal, the
+/// corrected state, so the ledger balances either way.
+#[allow(clippy::too_many_arguments)]
 fn break_test(
     beams: &Beams,
     cfg: &Config,
     b: usize,
-    (xi, pi): (DVec2, f64),
-    (xj, pj): (DVec2, f64),
+    i: End,
+    j: End,
+    dt: f64,
     time: f64,
 ) -> Option<BreakEvent> {
-    let k = beams.kinematics(b, xi, xj, pi, pj);
-    let mode = breaks(&k, cfg)?;
+    let k = beams.kinematics(b, i.x, j.x, i.phi, j.phi);
+    let mode = breaks(&k, cfg).or_else(|| {
+        let ((xi, pi), (xj, pj)) = (i.ahead(0.5 * dt), j.ahead(0.5 * dt));
+        breaks(&beams.kinematics(b, xi, xj, pi, pj), cfg)
+    })?;
     let theta = if k.theta_i.abs() >= k.theta_j.abs() {
         k.theta_i
     } else {

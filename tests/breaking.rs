@@ -97,3 +97,38 @@ fn breaking_off_keeps_every_beam() {
     sim.step();
     assert!(sim.breaks.is_empty() && sim.beams.intact[0]);
 }
+
+/// A beam whose rule crosses 1 inside a step breaks at the step end nearest
+/// the crossing: at the end of the step if it crosses within half a step
+/// after it, else at the next one. Testing step ends alone broke it on
+/// average Δt/2 late, loaded past the rule, which made E_d's bias linear in
+/// Δt (docs/TIMESTEP.md).
+#[test]
+fn a_beam_breaks_at_the_step_end_nearest_its_crossing() {
+    let dt = 1e-6;
+    let cfg = Config {
+        damping_ratio: 0.0,
+        time_step: brittle::config::TimeStep::Fixed(dt),
+        ..Config::default()
+    };
+    // The ends part at 1000 cm/s: the strain grows by 1e-3 a step (l_0 = 1 cm),
+    // slowed by the beam's pull by ≈ 2% over two steps.
+    let per_step = 1000.0 * dt;
+    for (fraction, breaks_at) in [(0.3, 1), (0.7, 2)] {
+        let strain0 = cfg.strain_max - (1.0 + fraction) * per_step;
+        let mut sim = pair(&cfg, strain0, 0.0);
+        sim.gear.r[1][0] = -500.0;
+        sim.gear.r[1][3] = 500.0;
+        let mut step = 0;
+        while sim.breaks.is_empty() {
+            sim.step();
+            step += 1;
+            assert!(step < 5, "no break");
+        }
+        assert_eq!(
+            step, breaks_at,
+            "crossing {fraction} of a step after step 1"
+        );
+        assert_eq!(sim.breaks[0].time, breaks_at as f64 * dt);
+    }
+}

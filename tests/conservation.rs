@@ -1,12 +1,21 @@
 //! Conservation laws in impact runs.
 
 use crate::common::small_impact;
-use brittle::config::Config;
+use brittle::config::{Config, TimeStep};
 use brittle::sim::Simulation;
+
+/// At the paper's Δt = 1e-7 s, where Gear's truncation error is below
+/// round-off (the tolerances below are derived for it).
+fn paper_step() -> Config {
+    Config {
+        time_step: TimeStep::Fixed(1e-7),
+        ..small_impact()
+    }
+}
 
 #[test]
 fn momentum_is_conserved_in_an_impact() {
-    let cfg = small_impact();
+    let cfg = paper_step();
     let mut sim = Simulation::new(&cfg).unwrap();
     let (p0, l0) = sim.momentum();
     let scale_p = p0.length();
@@ -39,7 +48,7 @@ fn energy_is_conserved_without_damping_friction_and_breaking() {
         friction: 0.0,
         breaking: false,
         duration: Some(2e-3),
-        ..small_impact()
+        ..paper_step()
     };
     let mut sim = Simulation::new(&cfg).unwrap();
     let e0 = sim.initial_energy;

@@ -16,6 +16,7 @@ use brittle::timestep::GEAR6_STABLE_OMEGA_DT;
 fn critical_step_of_two_bonded_squares_is_their_axial_mode() {
     let cfg = Config {
         projectile_shells: 0,
+        time_step: TimeStep::Fixed(1e-7),
         ..Config::default()
     };
     let sim = Simulation::with_lattice(&cfg, bonded_squares()).unwrap();
@@ -104,7 +105,14 @@ fn a_broken_beam_stops_acting_at_its_break() {
 fn blow_ups_exit_3_and_leave_no_folder() {
     let cases: [&[&str]; 4] = [
         &["--set", "time_step=6.4e-6", "--duration", "4e-3"],
-        &["--radius", "6", "--set", "grain_modulus=1e30"],
+        &[
+            "--radius",
+            "6",
+            "--set",
+            "grain_modulus=1e30",
+            "--set",
+            "time_step=1e-7",
+        ],
         &["--radius", "6", "--set", "time_step=1e-5"],
         &["--radius", "6", "--set", "time_step=9.99e-4"],
     ];
@@ -198,7 +206,7 @@ fn snapshot_interval_below_the_step_and_a_too_fast_projectile() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
-        err.contains("--snapshot-every") && err.contains("1e-7"),
+        err.contains("--snapshot-every") && err.contains("at least the time step"),
         "{err}"
     );
     assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
