@@ -12,8 +12,10 @@
 //!   pairs at one energy cannot;
 //! * Holm's correction over every test of one comparison, so that "no test
 //!   rejects" holds at a family-wise level α;
-//! * per radius, E_c, β and τ with their bootstrap intervals, and whether
-//!   the intervals overlap; the largest ledger error and the run time.
+//! * per radius, E_c, β and τ with their bootstrap intervals, each side
+//!   analysed on the paired runs only (a sweep of 10 seeds against the
+//!   reference's same 10), and whether the intervals overlap; the largest
+//!   ledger error and the run time.
 //!
 //! It writes `compare.md`, `tests.csv` (one row per test) and
 //! `fig_mmax_m2.{png,svg,csv}` (m_max/m_tot and m_2/m_tot against E_0, a
@@ -123,20 +125,42 @@ pub fn compare(
 ) -> Result<Vec<Comparison>, RunError> {
     let ec_from = EcEstimator::Parabola;
     let ref_runs = read_runs(reference)?;
-    let ref_analysis = analysis_of(reference, &ref_runs, ec_from)?;
-    let mut sweeps = vec![(reference.to_path_buf(), ref_runs, ref_analysis)];
+    let mut sweeps = vec![(reference.to_path_buf(), ref_runs)];
     for o in others {
-        let runs = read_runs(o)?;
-        let analysis = analysis_of(o, &runs, ec_from)?;
-        sweeps.push((o.clone(), runs, analysis));
+        sweeps.push((o.clone(), read_runs(o)?));
     }
-    let (r_dir, r_runs, r_analysis) = &sweeps[0];
-    let comparisons: Vec<Comparison> = sweeps[1..]
+    let key = |r: &Run| (r.row.radius.to_bits(), r.row.energy.to_bits(), r.row.seed);
+    let (r_dir, r_runs) = &sweeps[0];
+    let comparisons = sweeps[1..]
         .iter()
-        .map(|(dir, runs, analysis)| {
-            compare_two(r_dir, r_runs, r_analysis, dir, runs, analysis, alpha)
+        .map(|(dir, runs)| {
+            // E_c, β and τ of the paired runs only, on both sides: a sweep
+            // with fewer seeds is set against the same seeds of the reference.
+            let theirs: std::collections::BTreeSet<_> = runs.iter().map(key).collect();
+            let ours: std::collections::BTreeSet<_> = r_runs.iter().map(key).collect();
+            let mine: Vec<Run> = r_runs
+                .iter()
+                .filter(|r| theirs.contains(&key(r)))
+                .cloned()
+                .collect();
+            let other: Vec<Run> = runs
+                .iter()
+                .filter(|r| ours.contains(&key(r)))
+                .cloned()
+                .collect();
+            let r_analysis = analysis_of(r_dir, &mine, ec_from)?;
+            let o_analysis = analysis_of(dir, &other, ec_from)?;
+            Ok(compare_two(
+                r_dir,
+                &mine,
+                &r_analysis,
+                dir,
+                &other,
+                &o_analysis,
+                alpha,
+            ))
         })
-        .collect();
+        .collect::<Result<Vec<Comparison>, RunError>>()?;
     let io = |source| RunError::Io {
         path: out.to_path_buf(),
         source,
@@ -151,10 +175,7 @@ pub fn compare(
     }
     let csv = w.into_inner().map_err(|e| io(e.into_error()))?;
     write_atomic(&out.join("tests.csv"), &csv).map_err(io)?;
-    let all: Vec<(&Path, &[Run])> = sweeps
-        .iter()
-        .map(|(d, r, _)| (d.as_path(), &r[..]))
-        .collect();
+    let all: Vec<(&Path, &[Run])> = sweeps.iter().map(|(d, r)| (d.as_path(), &r[..])).collect();
     write_figure(out, &all).map_err(io)?;
     Ok(comparisons)
 }
