@@ -32,9 +32,11 @@ pub enum CompressionBreaking {
 /// which leaves the disc merely damaged at the paper's E_c.
 pub const CALIBRATED_DAMPING_RATIO: f64 = 0.002;
 
-/// Default `time_step_safety`: the fraction of Δt_crit that `time_step =
-/// "auto"` takes (docs/TIMESTEP.md).
-pub const DEFAULT_TIME_STEP_SAFETY: f64 = 0.5;
+/// Default `time_step_safety`: `time_step = "auto"` takes Δt_crit itself,
+/// the linear stability bound of the lattice with every side pressed. At it
+/// the paper's study gives the same results as at 1e-7 s, run by run
+/// (docs/TIMESTEP.md), in a twelfth of the time.
+pub const DEFAULT_TIME_STEP_SAFETY: f64 = 1.0;
 
 /// Which contact forces act between polygons still joined by an intact beam
 /// (MODEL §5.8).
@@ -143,7 +145,9 @@ pub struct Config {
     pub max_duration: f64,
     /// Time step Δt (s), or `"auto"`: `time_step_safety` × Δt_crit, the
     /// Gear corrector's stability bound over the disc's highest natural
-    /// frequency ([`crate::timestep`]). Paper: 1e-7.
+    /// frequency ([`crate::timestep`]). Default `"auto"`, shown to change no
+    /// result of the paper's study at R = 20 and 30 cm (docs/TIMESTEP.md);
+    /// the paper's 1e-7 s is `time_step = 1e-7`.
     pub time_step: TimeStep,
     /// With `time_step = "auto"`: Δt as a multiple of Δt_crit (1), in (0, 4].
     /// Above 1 the step exceeds the linear stability bound of the lattice
@@ -224,7 +228,7 @@ impl Default for Config {
             min_duration_per_radius: 5e-4,
             quiet_time: 4e-3,
             max_duration: 0.05,
-            time_step: TimeStep::Fixed(1e-7),
+            time_step: TimeStep::Auto,
             time_step_safety: DEFAULT_TIME_STEP_SAFETY,
             max_energy_error: 0.02,
             density: 5.0,

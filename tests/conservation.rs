@@ -71,3 +71,34 @@ fn energy_is_conserved_without_damping_friction_and_breaking() {
     );
     assert!(worst < 1e-4, "energy ledger error {worst:e} of E_0 ({b:?})");
 }
+
+/// The default run (R = 20 cm, E_0 = 1.6e8 erg, seed 1, the default step
+/// `"auto"`, to its stop rule) closes its energy ledger within 5e-3 E_0,
+/// the bound of issue 19 for a default step (measured: 7.7e-5). At the
+/// default step Gear's truncation error is no longer below round-off, so
+/// linear momentum is still conserved to round-off (forces come in pairs)
+/// while angular momentum keeps to ~1e-9 (measured 1.5e-10 on the small
+/// impact above).
+#[test]
+fn default_run_closes_its_ledger() {
+    let cfg = Config::default();
+    let mut sim = Simulation::new(&cfg).unwrap();
+    assert_eq!(
+        sim.time_step(),
+        sim.critical.time_step * cfg.time_step_safety
+    );
+    let (p0, l0) = sim.momentum();
+    sim.in_pool(|sim| {
+        while !sim.finished() {
+            sim.step();
+        }
+    });
+    let error = sim.energy_balance().error / sim.initial_energy;
+    assert!(error.abs() < 5e-3, "ledger error {error:e} E_0");
+    let (p, l) = sim.momentum();
+    assert!((p - p0).length() < 1e-12 * p0.length(), "P {p} vs {p0}");
+    assert!(
+        (l - l0).abs() < 1e-9 * p0.length() * cfg.radius,
+        "L {l} vs {l0}"
+    );
+}
