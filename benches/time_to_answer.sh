@@ -4,19 +4,22 @@
 # pair run one right after the other on this machine. Not run by CI
 # (≈ 10 minutes on 2 cores at 1e-7, most of it the R = 30 run).
 #
-#   benches/time_to_answer.sh [THREADS]     # prints a Markdown table
+#   benches/time_to_answer.sh [THREADS] [CASE...]   # prints a Markdown table
+#
+# CASE is default, r30 or r60 (all three without any).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 threads="${1:-2}"
+shift || true
+want="${*:-default r30 r60}"
 (cd "$root" && cargo build --release --quiet)
 bin="$root/target/release/brittle"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-cases=(
-    "default run (R = 20, 1.6e8 erg)|"
-    "whole R = 30 run (3.6e8 erg)|--radius 30 --energy 3.6e8"
-    "R = 60, first 5 ms (1.44e9 erg)|--radius 60 --energy 1.44e9 --duration 5e-3"
-)
+cases=()
+[[ " $want " == *" default "* ]] && cases+=("default run (R = 20, 1.6e8 erg)|")
+[[ " $want " == *" r30 "* ]] && cases+=("whole R = 30 run (3.6e8 erg)|--radius 30 --energy 3.6e8")
+[[ " $want " == *" r60 "* ]] && cases+=("R = 60, first 5 ms (1.44e9 erg)|--radius 60 --energy 1.44e9 --duration 5e-3")
 echo "| case | Δt (s) | steps | simulated (ms) | wall (s) | simulated ms per wall s | polygon-steps/s | speed-up |"
 echo "|---|---|---|---|---|---|---|---|"
 for c in "${cases[@]}"; do
