@@ -72,11 +72,14 @@ pub fn run(
 ) -> Result<Summary, RunError> {
     cfg.validate()?;
     opts.validate()?;
-    if out.exists() && !force {
-        return Err(out_error(
+    let exists = || {
+        out_error(
             out,
             "a path that does not exist yet (or pass --force to replace it)",
-        ));
+        )
+    };
+    if out.exists() && !force {
+        return Err(exists());
     }
     if out.exists() && !out.is_dir() {
         return Err(out_error(
@@ -102,10 +105,7 @@ pub fn run(
     };
     // Another process may have finished it between the check above and the lock.
     if out.exists() && !force {
-        return Err(out_error(
-            out,
-            "a path that does not exist yet (or pass --force to replace it)",
-        ));
+        return Err(exists());
     }
     remove_dead_temporaries(parent, &name).map_err(|source| RunError::Io {
         path: parent.into(),

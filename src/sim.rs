@@ -912,7 +912,6 @@ impl End {
 /// break's moment is then within ±Δt/2 with zero mean, and the energy's bias
 /// second order. The energy booked is the beam's at its removal, the
 /// corrected state, so the ledger balances either way.
-#[allow(clippy::too_many_arguments)]
 fn break_test(
     beams: &Beams,
     cfg: &Config,
