@@ -78,11 +78,12 @@ struct SweepArgs {
     /// or extends); one made with a different configuration is refused (exit 2).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
-    /// A TOML plan (keys radii, energies, seeds, scale_energy_with_mass, [config]); flags override it.
+    /// A TOML plan (keys radii, energies, seeds, scale_energy_with_mass, reference_radius, [[limits]], [config]); flags override it.
     #[arg(long, value_name = "FILE")]
     plan: Option<PathBuf>,
-    /// A named plan: `paper` (R = 20, 30 cm; 14 energies 0.5–6e8 erg dense near 1.6e8, scaled by (R/20)²; 20 seeds)
-    /// or `quick` (R = 10 cm, 6 energies, 3 seeds, 3 ms: a smoke test).
+    /// A named plan: `paper` (R = 20, 30 cm; 14 energies 0.5–6e8 erg dense near 1.6e8, scaled by (R/20)²; 20 seeds),
+    /// `scaling` (the same specific energies at R = 10, 15, 20, 30, 40, 60 cm; 20 seeds, 10 at R = 40,
+    /// 6 at R = 60 and there only 1.2–2.4e8 erg × (R/20)²) or `quick` (R = 10 cm, 6 energies, 3 seeds, 3 ms: a smoke test).
     #[arg(long, value_name = "NAME")]
     preset: Option<String>,
     /// Disc radii in cm.
@@ -577,6 +578,7 @@ fn resolve_plan(args: &SweepArgs) -> Result<Plan, Usage> {
             seeds: vec![1],
             scale_energy_with_mass: false,
             reference_radius: None,
+            limits: vec![],
             config: Config::default(),
         },
     };

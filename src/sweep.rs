@@ -97,8 +97,38 @@ pub struct Plan {
     /// `--preset paper --radii 30` gives R = 30's energies of the study.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference_radius: Option<f64>,
+    /// Fewer runs at some radii than the product radii × energies × seeds:
+    /// a large disc's seeds capped, or its energies kept to a window around
+    /// the peak, where its cost buys most (the `scaling` preset). A limit
+    /// for a radius the plan does not have is ignored.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub limits: Vec<RadiusLimit>,
     /// The configuration shared by all runs (radius, energy and seed are set per run).
     pub config: Config,
+}
+
+/// What one radius of a [`Plan`] leaves out.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RadiusLimit {
+    /// The radius it applies to (cm).
+    pub radius: f64,
+    /// At most this many seeds there: the first of the plan's seeds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_seeds: Option<usize>,
+    /// Only the plan's energies E with lo ≤ E ≤ hi there (erg, as the plan
+    /// lists them, before any scaling with the disc's mass).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub energy_window: Option<[f64; 2]>,
+}
+
+impl RadiusLimit {
+    /// Whether the plan's energy `e` (before scaling, erg) and its `k`-th
+    /// seed (0-based) run at this radius.
+    fn keeps(&self, e: f64, k: usize) -> bool {
+        self.max_seeds.is_none_or(|n| k < n)
+            && self.energy_window.is_none_or(|[lo, hi]| lo <= e && e <= hi)
+    }
 }
 
 /// An energy range `MIN:MAX:N[:log]` (erg): N values, linear or logarithmic.
@@ -138,24 +168,51 @@ pub fn parse_energy_range(text: &str) -> Result<Vec<f64>, ConfigError> {
 
 impl Plan {
     /// Names of the built-in plans.
-    pub const PRESETS: [&'static str; 2] = ["paper", "quick"];
+    pub const PRESETS: [&'static str; 3] = ["paper", "quick", "scaling"];
 
     /// A built-in plan: `paper` (the paper's study: R = 20 and 30 cm, 14
     /// energies from 0.5 to 6e8 erg dense around E_c = 1.6e8, scaled by
     /// (R/20)² so both radii see the same specific energies, 20 seeds: 560
-    /// runs) or `quick` (R = 10 cm, 6 energies, 3 seeds, 3 ms: a smoke test).
+    /// runs), `quick` (R = 10 cm, 6 energies, 3 seeds, 3 ms: a smoke test)
+    /// or `scaling` (finite-size scaling: the paper's grid of specific
+    /// energies at R = 10, 15, 20, 30, 40 and 60 cm, 20 seeds, 10 at R = 40,
+    /// and at R = 60 6 seeds and only the 8 energies around the peak,
+    /// 1.2–2.4e8 erg at R = 20: 1,308 runs; its R = 20 and 30 runs are the
+    /// paper preset's, so a copy of those is reused).
     pub fn preset(name: &str) -> Option<Plan> {
+        let paper_energies = [
+            0.5, 0.8, 1.0, 1.2, 1.4, 1.5, 1.6, 1.7, 1.8, 2.0, 2.4, 3.0, 4.0, 6.0,
+        ]
+        .map(|e| e * 1e8)
+        .to_vec();
         match name {
             "paper" => Some(Plan {
                 radii: vec![20.0, 30.0],
-                energies: [
-                    0.5, 0.8, 1.0, 1.2, 1.4, 1.5, 1.6, 1.7, 1.8, 2.0, 2.4, 3.0, 4.0, 6.0,
-                ]
-                .map(|e| e * 1e8)
-                .to_vec(),
+                energies: paper_energies,
                 seeds: (1..=20).collect(),
                 scale_energy_with_mass: true,
                 reference_radius: Some(20.0),
+                limits: vec![],
+                config: Config::default(),
+            }),
+            "scaling" => Some(Plan {
+                radii: vec![10.0, 15.0, 20.0, 30.0, 40.0, 60.0],
+                energies: paper_energies,
+                seeds: (1..=20).collect(),
+                scale_energy_with_mass: true,
+                reference_radius: Some(20.0),
+                limits: vec![
+                    RadiusLimit {
+                        radius: 40.0,
+                        max_seeds: Some(10),
+                        energy_window: None,
+                    },
+                    RadiusLimit {
+                        radius: 60.0,
+                        max_seeds: Some(6),
+                        energy_window: Some([1.2e8, 2.4e8]),
+                    },
+                ],
                 config: Config::default(),
             }),
             "quick" => Some(Plan {
@@ -164,6 +221,7 @@ impl Plan {
                 seeds: (1..=3).collect(),
                 scale_energy_with_mass: false,
                 reference_radius: None,
+                limits: vec![],
                 config: Config {
                     duration: Some(3e-3),
                     ..Config::default()
@@ -195,6 +253,27 @@ impl Plan {
                 r.to_string(),
                 "a finite radius > 0 cm",
             ));
+        }
+        for l in &self.limits {
+            if !(l.radius.is_finite() && l.radius > 0.0) {
+                return Err(bad(
+                    "limits.radius",
+                    l.radius.to_string(),
+                    "finite radii > 0 cm",
+                ));
+            }
+            if l.max_seeds == Some(0) {
+                return Err(bad("limits.max_seeds", "0".into(), "at least 1 seed"));
+            }
+            if let Some([lo, hi]) = l.energy_window
+                && !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi)
+            {
+                return Err(bad(
+                    "limits.energy_window",
+                    format!("[{lo}, {hi}]"),
+                    "[lo, hi] with 0 ≤ lo ≤ hi (erg)",
+                ));
+            }
         }
         if self.energies.is_empty() {
             return Err(bad("energies", "[]".into(), "at least one energy (erg)"));
@@ -234,13 +313,16 @@ impl Plan {
             } else {
                 1.0
             };
+            let limit = self.limits.iter().find(|l| l.radius == radius);
             for &e in &self.energies {
-                for &seed in &self.seeds {
-                    jobs.push(Job {
-                        radius,
-                        energy: e * scale,
-                        seed,
-                    });
+                for (k, &seed) in self.seeds.iter().enumerate() {
+                    if limit.is_none_or(|l| l.keeps(e, k)) {
+                        jobs.push(Job {
+                            radius,
+                            energy: e * scale,
+                            seed,
+                        });
+                    }
                 }
             }
         }
@@ -1052,6 +1134,7 @@ mod tests {
             seeds: vec![2, 1],
             scale_energy_with_mass: true,
             reference_radius: None,
+            limits: vec![],
             config: Config::default(),
         }
     }
@@ -1106,6 +1189,65 @@ mod tests {
             Plan::preset(name).unwrap().validate().unwrap();
         }
         assert!(Plan::preset("nope").is_none());
+        // Scaling: 4 radii × 14 × 20, R = 40 at 10 seeds, R = 60 at 6 seeds
+        // and the 8 energies 1.2–2.4e8 (scaled by 9: 1.08e9–2.16e9 erg).
+        let scaling = Plan::preset("scaling").unwrap();
+        let jobs = scaling.jobs();
+        let at = |r: f64| jobs.iter().filter(|j| j.radius == r).collect::<Vec<_>>();
+        assert_eq!(jobs.len(), 4 * 14 * 20 + 14 * 10 + 8 * 6);
+        assert!(at(40.0).iter().all(|j| j.seed <= 10));
+        let r60 = at(60.0);
+        assert!(r60.iter().all(|j| j.seed <= 6));
+        let (lo, hi) = r60.iter().fold((f64::MAX, 0.0_f64), |(a, b), j| {
+            (a.min(j.energy), b.max(j.energy))
+        });
+        assert!(
+            (lo - 1.08e9).abs() < 1.0 && (hi - 2.16e9).abs() < 1.0,
+            "{lo} {hi}"
+        );
+        // Its R = 20 and 30 runs are the paper preset's, to the name.
+        let paper_names: Vec<String> = paper.jobs().iter().map(|j| j.name()).collect();
+        let shared = jobs
+            .iter()
+            .filter(|j| j.radius == 20.0 || j.radius == 30.0)
+            .map(|j| j.name())
+            .collect::<Vec<_>>();
+        assert_eq!(shared, paper_names);
+        // A limit survives the plan file's round trip, and bad ones are refused.
+        let text = toml::to_string(&scaling).unwrap();
+        assert_eq!(toml::from_str::<Plan>(&text).unwrap(), scaling);
+        for (limit, key) in [
+            (
+                RadiusLimit {
+                    radius: 40.0,
+                    max_seeds: Some(0),
+                    energy_window: None,
+                },
+                "limits.max_seeds",
+            ),
+            (
+                RadiusLimit {
+                    radius: 40.0,
+                    max_seeds: None,
+                    energy_window: Some([2.0, 1.0]),
+                },
+                "limits.energy_window",
+            ),
+            (
+                RadiusLimit {
+                    radius: -1.0,
+                    max_seeds: None,
+                    energy_window: None,
+                },
+                "limits.radius",
+            ),
+        ] {
+            let bad = Plan {
+                limits: vec![limit],
+                ..scaling.clone()
+            };
+            assert_eq!(bad.validate().unwrap_err().key, key);
+        }
     }
 
     #[test]
