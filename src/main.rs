@@ -522,6 +522,32 @@ fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
             r.radius
         );
     }
+    if let Some(fs) = &a.finite_size {
+        for (o, name) in [(&fs.m2_frac, "m_2/m_tot"), (&fs.m2_over_m1, "M2/M1")] {
+            let exp = |l: &Option<brittle::analysis::scaling::PowerLaw>| {
+                l.map_or("—".to_string(), |l| format!("R^{:.2}", l.exponent.value))
+            };
+            let collapse = o.collapse.map_or("no collapse".to_string(), |c| {
+                format!(
+                    "collapse a {:.2}, b {:.2}, e_c^∞ {:.3e} erg/g, spread {:.2}{}",
+                    c.a.value,
+                    c.b.value,
+                    c.e_c_inf.value,
+                    c.spread,
+                    if c.at_search_edge {
+                        " (at the search edge)"
+                    } else {
+                        ""
+                    }
+                )
+            });
+            say!(
+                "finite size     {name}: height {}, width {}, {collapse}",
+                exp(&o.height_law),
+                exp(&o.width_law)
+            );
+        }
+    }
     Ok(())
 }
 

@@ -689,3 +689,58 @@ fn a_live_run_is_refused_and_a_killed_runs_temporary_goes() {
         "the dead temporary and the lock file are gone"
     );
 }
+
+#[test]
+fn three_radii_get_finite_size_scaling() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fss");
+    let ok = Command::new(env!("CARGO_BIN_EXE_brittle"))
+        .args(["sweep", "--out"])
+        .arg(&out)
+        .args([
+            "--radii",
+            "3,4,5",
+            "--energies",
+            "2e6,5e6,1e7,2e7",
+            "--seeds",
+            "2",
+            "--scale-energy-with-mass",
+            "--set",
+            "duration=1e-3",
+            "--lean",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let an = Command::new(env!("CARGO_BIN_EXE_brittle"))
+        .arg("analyze")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        an.status.success(),
+        "{}",
+        String::from_utf8_lossy(&an.stderr)
+    );
+    assert!(String::from_utf8_lossy(&an.stdout).contains("finite size     m_2/m_tot: height"));
+    let a = out.join("analysis");
+    for f in ["fig10_finite_size", "fig11_collapse"] {
+        for ext in ["png", "svg", "csv"] {
+            assert!(a.join(format!("{f}.{ext}")).is_file(), "{f}.{ext}");
+        }
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
+    let fs = &json["finite_size"];
+    assert_eq!(fs["radii"].as_array().unwrap().len(), 3);
+    assert_eq!(fs["m2_frac"]["per_radius"].as_array().unwrap().len(), 3);
+    let report = std::fs::read_to_string(a.join("report.md")).unwrap();
+    assert!(report.contains("## Finite-size scaling"));
+    // A row per (radius, energy) in Fig. 11's numbers.
+    let csv = std::fs::read_to_string(a.join("fig11_collapse.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 3 * 4);
+}

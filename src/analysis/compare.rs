@@ -658,6 +658,7 @@ mod tests {
             arithmetic: vec![],
             ec_estimator: EcEstimator::Parabola,
             radii: vec![],
+            finite_size: None,
         }
     }
 }

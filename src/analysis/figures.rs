@@ -1,6 +1,7 @@
 //! The figures of `brittle analyze` (the paper's Figs. 3–9), each as PNG and
 //! SVG with the CSV of the numbers it shows beside it.
 
+use super::report::fmt_plain;
 use super::*;
 use crate::output::plots::{
     LineChart, RGBColor, Series, Style, palette, panels_to_png, panels_to_svg,
@@ -493,6 +494,271 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
         PANEL_COLUMNS,
         &["radius", "energy", "fragment_energy", "density"],
         &r9,
+    )?;
+    match &a.finite_size {
+        Some(fs) => write_finite_size_figures(out, runs, a, fs),
+        None => Ok(()),
+    }
+}
+
+/// The half-width of the error bar drawn for an interval: its larger side,
+/// so that the bar covers the whole 95% interval.
+fn bar(i: &Interval) -> f64 {
+    let lo = i.lo.map_or(0.0, |lo| i.value - lo);
+    let hi = i.hi.map_or(0.0, |hi| hi - i.value);
+    lo.max(hi).max(0.0)
+}
+
+/// The line c R^s over the radii `rs` (cm).
+fn power_law_points(law: &scaling::PowerLaw, rs: &[f64]) -> Curve {
+    rs.iter()
+        .map(|&r| (r, law.prefactor * r.powf(law.exponent.value)))
+        .collect()
+}
+
+/// Fig. 10 (peak heights, widths and positions against R, log–log, with
+/// the power-law fits) and Fig. 11 (the raw curves and the collapsed ones).
+fn write_finite_size_figures(
+    out: &Path,
+    runs: &[Run],
+    a: &Analysis,
+    fs: &scaling::FiniteSize,
+) -> std::io::Result<()> {
+    let obs = [(&fs.m2_frac, "m_2/m_tot"), (&fs.m2_over_m1, "M2/M1")];
+    let law_label = |what: &str, l: &scaling::PowerLaw| {
+        format!("{what} ∝ R^s, s = {}", fmt_plain(Some(l.exponent)))
+    };
+    let peaks = |o: &scaling::ObservableScaling,
+                 color: RGBColor,
+                 label: &str,
+                 f: fn(&scaling::RadiusPeak) -> Option<Interval>| {
+        let pts: Vec<(Interval, f64)> = o
+            .per_radius
+            .iter()
+            .filter_map(|p| f(p).map(|i| (i, p.radius)))
+            .collect();
+        Series {
+            label: label.into(),
+            color,
+            style: Style::Points,
+            points: pts.iter().map(|(i, r)| (*r, i.value)).collect(),
+            y_err: pts.iter().map(|(i, _)| bar(i)).collect(),
+        }
+    };
+    let rs: Vec<f64> = fs.radii.clone();
+    let mut panels = vec![];
+    for (k, (o, name)) in obs.iter().enumerate() {
+        let mut s = vec![peaks(o, palette(k), &format!("{name} at the peak"), |p| {
+            Some(p.height)
+        })];
+        if let Some(l) = &o.height_law {
+            s.push(Series::line(
+                law_label("height", l),
+                FIT_COLOR,
+                power_law_points(l, &rs),
+            ));
+        }
+        let unit = if k == 0 { "(1)" } else { "(g)" };
+        panels.push(chart(
+            &format!("Peak height of {name} (bars: 95% bootstrap interval)"),
+            "disc radius R (cm)",
+            &format!("peak of {name} {unit}"),
+            true,
+            true,
+            s,
+        ));
+    }
+    let mut widths = vec![];
+    let mut positions = vec![];
+    for (k, (o, name)) in obs.iter().enumerate() {
+        widths.push(peaks(o, palette(k), &format!("FWHM of {name}"), |p| p.fwhm));
+        if let Some(l) = &o.width_law {
+            widths.push(Series::line(
+                law_label(&format!("{name}: width"), l),
+                palette(k),
+                power_law_points(l, &rs),
+            ));
+        }
+        positions.push(peaks(o, palette(k), &format!("peak of {name}"), |p| {
+            Some(p.position)
+        }));
+        if let Some(c) = &o.collapse {
+            positions.push(Series::line(
+                format!("{name}: e_c^∞ of the collapse"),
+                palette(k),
+                vec![
+                    (rs[0], c.e_c_inf.value),
+                    (rs[rs.len() - 1], c.e_c_inf.value),
+                ],
+            ));
+        }
+    }
+    panels.push(chart(
+        "Full width at half maximum",
+        "disc radius R (cm)",
+        "FWHM in E_0/m_tot (erg/g)",
+        true,
+        true,
+        widths,
+    ));
+    panels.push(chart(
+        "Peak position e_c(R)",
+        "disc radius R (cm)",
+        "e_c = E_0/m_tot at the peak (erg/g)",
+        true,
+        false,
+        positions,
+    ));
+    let row = |p: &scaling::RadiusPeak| {
+        let i = |v: Option<Interval>| {
+            [
+                v.map_or(f64::NAN, |v| v.value),
+                v.and_then(|v| v.lo).unwrap_or(f64::NAN),
+                v.and_then(|v| v.hi).unwrap_or(f64::NAN),
+            ]
+        };
+        [i(Some(p.position)), i(Some(p.height)), i(p.fwhm)].concat()
+    };
+    let rows10: Vec<Vec<f64>> = fs
+        .m2_frac
+        .per_radius
+        .iter()
+        .zip(&fs.m2_over_m1.per_radius)
+        .map(|(m, b)| [vec![m.radius], row(m), row(b)].concat())
+        .collect();
+    let mut head10 = vec!["radius".to_string()];
+    for o in ["m2_frac", "mbar"] {
+        for q in ["position", "height", "fwhm"] {
+            for e in ["", "_lo", "_hi"] {
+                head10.push(format!("{o}_{q}{e}"));
+            }
+        }
+    }
+    let head10: Vec<&str> = head10.iter().map(String::as_str).collect();
+    write_chart(out, "fig10_finite_size", &panels, 2, &head10, &rows10)?;
+
+    // Fig. 11: raw and collapsed, a row per observable.
+    let mut panels = vec![];
+    let mut rows11: Vec<Vec<f64>> = vec![];
+    let curves = [
+        size_curves(runs, &a.radii, Run::m2_frac),
+        size_curves(runs, &a.radii, Run::mbar),
+    ];
+    let fs_curves: Vec<Vec<scaling::SizeCurve>> = curves
+        .iter()
+        .map(|cs| {
+            cs.iter()
+                .filter(|c| fs.radii.contains(&c.radius))
+                .cloned()
+                .collect()
+        })
+        .collect();
+    for (k, (o, name)) in obs.iter().enumerate() {
+        let cs = &fs_curves[k];
+        let raw: Vec<Series> = cs
+            .iter()
+            .enumerate()
+            .map(|(j, c)| {
+                let (m, se) = c.means();
+                Series {
+                    label: format!("R = {} cm", c.radius),
+                    color: energy_color(j),
+                    style: Style::LinePoints,
+                    points: c.e.iter().copied().zip(m).collect(),
+                    y_err: se,
+                }
+            })
+            .collect();
+        let unit = if k == 0 { "(1)" } else { "(g)" };
+        panels.push(chart(
+            &format!("{name} against specific energy (mean ± s.e.)"),
+            "e = E_0/m_tot (erg/g)",
+            &format!("{name} {unit}"),
+            true,
+            false,
+            raw,
+        ));
+        let collapsed = o
+            .collapse
+            .map(|c| scaling::collapsed(cs, c.a.value, c.b.value, c.e_c_inf.value));
+        let title = match &o.collapse {
+            Some(c) => format!(
+                "Collapse: a = {:.2}, b = {:.2}, e_c^∞ = {:.3e} erg/g, spread {:.2}",
+                c.a.value, c.b.value, c.e_c_inf.value, c.spread
+            ),
+            None => "No collapse found".into(),
+        };
+        let series = collapsed
+            .iter()
+            .flatten()
+            .enumerate()
+            .map(|(j, (r, pts))| Series {
+                label: format!("R = {r} cm"),
+                color: energy_color(j),
+                style: Style::LinePoints,
+                points: pts.clone(),
+                y_err: vec![],
+            })
+            .collect();
+        panels.push(chart(
+            &title,
+            "(e − e_c^∞) R^b",
+            &format!("{name} · R^a"),
+            false,
+            false,
+            series,
+        ));
+    }
+    // The CSV: a row per (radius, energy), both observables (the same runs).
+    for (j, c) in fs_curves[0].iter().enumerate() {
+        let cols: Vec<[Vec<f64>; 4]> = obs
+            .iter()
+            .enumerate()
+            .map(|(k, (o, _))| {
+                let c = &fs_curves[k][j];
+                let (m, se) = c.means();
+                let window = scaling::collapse_window(c).0;
+                let (x, y) =
+                    c.e.iter()
+                        .zip(&m)
+                        .enumerate()
+                        .map(|(i, (e, m))| match &o.collapse {
+                            Some(cl) if window.contains(&i) => (
+                                (e - cl.e_c_inf.value) * c.radius.powf(cl.b.value),
+                                m * c.radius.powf(cl.a.value),
+                            ),
+                            _ => (f64::NAN, f64::NAN),
+                        })
+                        .unzip();
+                [m, se, x, y]
+            })
+            .collect();
+        for (i, e) in c.e.iter().enumerate() {
+            let mut row = vec![c.radius, *e];
+            for col in &cols {
+                row.extend(col.iter().map(|v| v[i]));
+            }
+            rows11.push(row);
+        }
+    }
+    write_chart(
+        out,
+        "fig11_collapse",
+        &panels,
+        2,
+        &[
+            "radius",
+            "specific_energy",
+            "m2_frac",
+            "m2_frac_se",
+            "m2_frac_collapsed_x",
+            "m2_frac_collapsed_y",
+            "mbar",
+            "mbar_se",
+            "mbar_collapsed_x",
+            "mbar_collapsed_y",
+        ],
+        &rows11,
     )
 }
 

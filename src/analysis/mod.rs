@@ -15,6 +15,7 @@
 pub mod compare;
 mod figures;
 mod report;
+pub mod scaling;
 pub mod stats;
 
 use figures::write_figures;
@@ -632,6 +633,9 @@ pub struct Analysis {
     pub ec_estimator: EcEstimator,
     /// One entry per radius, ascending.
     pub radii: Vec<RadiusResult>,
+    /// Finite-size scaling of the transition, for three or more radii
+    /// ([`scaling::MIN_RADII`]) with at least three energies each.
+    pub finite_size: Option<scaling::FiniteSize>,
 }
 
 /// Run the analysis of `dir` and write `dir/analysis/`, with E_c located by
@@ -691,9 +695,71 @@ pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Ana
         n_planned,
         arithmetic,
         ec_estimator: ec_from,
+        finite_size: finite_size(runs, &results),
         radii: results,
     };
     Ok(analysis)
+}
+
+/// The curves of `f` against specific energy, one per radius of `results`.
+fn size_curves(
+    runs: &[Run],
+    results: &[RadiusResult],
+    f: fn(&Run) -> f64,
+) -> Vec<scaling::SizeCurve> {
+    results
+        .iter()
+        .map(|res| {
+            let rs: Vec<&Run> = runs.iter().filter(|r| r.row.radius == res.radius).collect();
+            let groups = by_energy(&rs);
+            scaling::SizeCurve {
+                radius: res.radius,
+                e: groups.iter().map(|g| g.0 / res.total_mass).collect(),
+                samples: groups
+                    .iter()
+                    .map(|g| g.1.iter().map(|r| f(r)).collect())
+                    .collect(),
+            }
+        })
+        .collect()
+}
+
+/// Finite-size scaling over the radii with at least three energies, if
+/// there are [`scaling::MIN_RADII`] of them.
+fn finite_size(runs: &[Run], results: &[RadiusResult]) -> Option<scaling::FiniteSize> {
+    let results: Vec<RadiusResult> = results
+        .iter()
+        .filter(|r| r.points.len() >= 3)
+        .cloned()
+        .collect();
+    let m2_frac = scaling::observable_scaling(
+        "m2_frac",
+        &size_curves(runs, &results, Run::m2_frac),
+        RESAMPLES / 2,
+        5,
+    )?;
+    let m2_over_m1 = scaling::observable_scaling(
+        "m2_over_m1",
+        &size_curves(runs, &results, Run::mbar),
+        RESAMPLES / 2,
+        6,
+    )?;
+    let tau = results
+        .iter()
+        .filter_map(|r| {
+            Some(scaling::TauAtSize {
+                radius: r.radius,
+                specific_energy: r.tau_energy? / r.total_mass,
+                tau: r.tau_mle?,
+            })
+        })
+        .collect();
+    Some(scaling::FiniteSize {
+        radii: results.iter().map(|r| r.radius).collect(),
+        m2_frac,
+        m2_over_m1,
+        tau,
+    })
 }
 
 #[cfg(test)]

@@ -23,7 +23,7 @@ fn fmt_interval(i: Option<Interval>, digits: usize) -> String {
 }
 
 /// [`fmt_interval_with`] with two decimals.
-fn fmt_plain(i: Option<Interval>) -> String {
+pub(super) fn fmt_plain(i: Option<Interval>) -> String {
     fmt_interval_with(i, |x| format!("{x:.2}"))
 }
 
@@ -240,6 +240,99 @@ pub fn report(a: &Analysis) -> String {
         (
             "fig9_energy_distribution",
             "Fig. 9: F(E) of fragment energies, a panel per radius",
+        ),
+    ] {
+        let _ = writeln!(s, "### {cap}\n\n![{cap}]({f}.png)\n");
+    }
+    if let Some(fs) = &a.finite_size {
+        s.push_str(&finite_size_section(fs));
+    }
+    s
+}
+
+/// The report's section on finite-size scaling: the peaks per radius, the
+/// power laws, the collapse, τ(R), Figs. 10 and 11.
+fn finite_size_section(fs: &scaling::FiniteSize) -> String {
+    let mut s = String::from(
+        "\n## Finite-size scaling\n\n\
+         Each curve against the specific energy e = E_0/m_tot (erg/g); the peak's \
+         position (the three-point parabola), height (its value there) and full width \
+         at half maximum, each with its 95% bootstrap interval over seeds \
+         (docs/SCALING.md says how each is measured).\n\n\
+         | R (cm) | e_c by m_2 (erg/g) | peak of m_2/m_tot | FWHM of m_2 (erg/g) \
+         | e_c by M2/M1 (erg/g) | peak of M2/M1 (g) | FWHM of M2/M1 (erg/g) | τ_MLE at E_c |\n\
+         |---|---|---|---|---|---|---|---|\n",
+    );
+    for (m, b) in fs.m2_frac.per_radius.iter().zip(&fs.m2_over_m1.per_radius) {
+        let tau = fs.tau.iter().find(|t| t.radius == m.radius).map(|t| t.tau);
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            m.radius,
+            fmt_interval(Some(m.position), 2),
+            fmt_interval(Some(m.height), 2),
+            fmt_interval(m.fwhm, 2),
+            fmt_interval(Some(b.position), 2),
+            fmt_interval(Some(b.height), 2),
+            fmt_interval(b.fwhm, 2),
+            fmt_plain(tau),
+        );
+    }
+    s.push_str(
+        "\nPower laws in R (least squares in log–log; intervals from the same \
+         bootstrap replicates):\n\n\
+         | observable | height ∝ R^s | FWHM ∝ R^s | collapse a | collapse b | e_c^∞ (erg/g) | spread |\n\
+         |---|---|---|---|---|---|---|\n",
+    );
+    for o in [&fs.m2_frac, &fs.m2_over_m1] {
+        let law = |l: &Option<scaling::PowerLaw>| match l {
+            Some(l) => format!("{} ({} radii)", fmt_plain(Some(l.exponent)), l.n_radii),
+            None => "—".into(),
+        };
+        let (a, b, ec, spread) = match &o.collapse {
+            Some(c) => (
+                fmt_plain(Some(c.a)),
+                fmt_plain(Some(c.b)),
+                fmt_interval(Some(c.e_c_inf), 3),
+                format!(
+                    "{:.2} ({} terms{})",
+                    c.spread,
+                    c.n_terms,
+                    if c.at_search_edge {
+                        "; at the edge of the search box: not determined"
+                    } else {
+                        ""
+                    }
+                ),
+            ),
+            None => ("—".into(), "—".into(), "—".into(), "—".into()),
+        };
+        let name = if o.name == "m2_frac" {
+            "m_2/m_tot"
+        } else {
+            "M2/M1"
+        };
+        let _ = writeln!(
+            s,
+            "| {name} | {} | {} | {a} | {b} | {ec} | {spread} |",
+            law(&o.height_law),
+            law(&o.width_law),
+        );
+    }
+    s.push_str(
+        "\nThe collapse plots y · R^a against (e − e_c^∞) R^b over each curve's points \
+         above a quarter of its maximum; its spread is the mean squared distance of a \
+         point from the other curves in units of their combined standard error \
+         (about 1: one curve within the errors).\n\n",
+    );
+    for (f, cap) in [
+        (
+            "fig10_finite_size",
+            "Fig. 10: peak heights, widths and positions against R, log-log, with the fits",
+        ),
+        (
+            "fig11_collapse",
+            "Fig. 11: the curves against e, and collapsed, a row per observable",
         ),
     ] {
         let _ = writeln!(s, "### {cap}\n\n![{cap}]({f}.png)\n");

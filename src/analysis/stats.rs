@@ -35,11 +35,17 @@ pub fn linear_fit(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
 /// through the largest point and its two neighbours (MODEL §1.12). At an end
 /// of the grid, or if the three points are not concave, the grid maximum.
 pub fn peak(x: &[f64], y: &[f64]) -> f64 {
+    peak_point(x, y).0
+}
+
+/// The top of `y(x)` as [`peak`] locates it, (x, y): the parabola's vertex
+/// and its value there, or the grid maximum where [`peak`] takes it.
+pub fn peak_point(x: &[f64], y: &[f64]) -> (f64, f64) {
     let k = (0..y.len())
         .max_by(|&a, &b| y[a].total_cmp(&y[b]))
         .expect("non-empty");
     if k == 0 || k + 1 == y.len() {
-        return x[k];
+        return (x[k], y[k]);
     }
     let (x0, x1, x2) = (x[k - 1], x[k], x[k + 1]);
     let (y0, y1, y2) = (y[k - 1], y[k], y[k + 1]);
@@ -47,9 +53,11 @@ pub fn peak(x: &[f64], y: &[f64]) -> f64 {
     let a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / denom;
     let b = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / denom;
     if a >= 0.0 {
-        return x1;
+        return (x1, y1);
     }
-    (-b / (2.0 * a)).clamp(x0, x2)
+    let c = y1 - a * x1 * x1 - b * x1;
+    let xv = (-b / (2.0 * a)).clamp(x0, x2);
+    (xv, (a * xv * xv + b * xv + c).max(y1))
 }
 
 /// Location of the maximum of `y(x)` (x ascending) that a plateau cannot
@@ -465,6 +473,13 @@ mod tests {
         let x = [0.5, 0.9, 1.2, 1.6, 2.5];
         let y: Vec<f64> = x.iter().map(|v| -(v - 1.37f64).powi(2)).collect();
         assert!((peak(&x, &y) - 1.37).abs() < 1e-12);
+        // And its height: y = 3 − 2 (x − 1.37)² tops at 3.
+        let y3: Vec<f64> = y.iter().map(|v| 3.0 + 2.0 * v).collect();
+        let (xv, yv) = peak_point(&x, &y3);
+        assert!(
+            (xv - 1.37).abs() < 1e-12 && (yv - 3.0).abs() < 1e-12,
+            "{xv} {yv}"
+        );
         // A peaked but non-parabolic curve: close to its true maximum.
         let xs: Vec<f64> = (0..40).map(|k| 0.1 * k as f64).collect();
         let ys: Vec<f64> = xs

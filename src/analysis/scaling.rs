@@ -1,0 +1,698 @@
+//! Finite-size scaling of the damage–fragmentation transition, for a sweep
+//! of three or more radii on one grid of specific energy e = E_0/m_tot.
+//!
+//! At each radius R, the curves y_R(e) of m_2/m_tot and of M2/M1 have a
+//! peak; its position e_c(R), height h(R) and full width at half maximum
+//! w(R) are measured ([`peak_shape`]), and power laws h ∝ R^{s_h} and
+//! w ∝ R^{s_w} fitted in log–log (the γ/ν-like and −1/ν-like exponents of
+//! a continuous transition). The data collapse finds a, b and e_c^∞ that
+//! make the curves y_R(e) R^a against (e − e_c^∞) R^b one curve
+//! ([`collapse`]), by minimising their spread ([`spread`]).
+//!
+//! Every interval is a bootstrap over seeds: at each radius and energy the
+//! runs are drawn with replacement, and every quantity (shapes, both power
+//! laws, the collapse) is measured again on the same replicate, so the
+//! intervals of exponents carry the scatter of all radii at once.
+
+use super::Interval;
+use super::stats::{self, linear_fit, mean_stderr, peak_point};
+use crate::rng::{Purpose, Stream};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// The fewest radii for which finite-size scaling is analysed.
+pub const MIN_RADII: usize = 3;
+
+/// The points of a curve that enter the collapse: the contiguous stretch
+/// around its grid maximum where its mean is at least this fraction of the
+/// maximum. Far below the peak (damage: m_2 → 0 at every size) and far above
+/// it (shattering) the curves carry no information on the transition and
+/// would only dilute the spread; this level keeps the peak and its flanks
+/// down to a quarter of its height.
+pub const COLLAPSE_LEVEL: f64 = 0.25;
+
+/// Where the collapse searches: a in [−`A_MAX`, `A_MAX`], b in
+/// [`B_MIN`, `B_MAX`], e_c^∞ over the specific energies of the collapsed
+/// points. An optimum at an edge is reported as such ([`Collapse::at_search_edge`]).
+pub const A_MAX: f64 = 3.0;
+/// See [`A_MAX`].
+pub const B_MIN: f64 = -1.0;
+/// See [`A_MAX`].
+pub const B_MAX: f64 = 3.0;
+
+/// Grid points per parameter of the collapse's first search ([`best_collapse`]).
+const GRID: usize = 13;
+
+/// Nelder–Mead's steps before it gives up, and its tolerance on the spread.
+const NM_STEPS: usize = 500;
+const NM_TOL: f64 = 1e-9;
+
+/// One observable against specific energy at one radius.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SizeCurve {
+    /// R (cm).
+    pub radius: f64,
+    /// Specific energies e = E_0/m̄_tot (erg/g), ascending.
+    pub e: Vec<f64>,
+    /// The runs' values at each energy (one per seed).
+    pub samples: Vec<Vec<f64>>,
+}
+
+impl SizeCurve {
+    /// The mean and standard error at each energy.
+    pub fn means(&self) -> (Vec<f64>, Vec<f64>) {
+        self.samples.iter().map(|s| mean_stderr(s)).unzip()
+    }
+
+    /// A bootstrap replicate: at each energy its runs drawn with replacement.
+    fn resample(&self, rng: &mut Stream) -> SizeCurve {
+        let samples = self
+            .samples
+            .iter()
+            .map(|s| {
+                (0..s.len())
+                    .map(|_| s[(rng.uniform() * s.len() as f64) as usize])
+                    .collect()
+            })
+            .collect();
+        SizeCurve {
+            samples,
+            ..self.clone()
+        }
+    }
+}
+
+/// The peak of a curve.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PeakShape {
+    /// Its position: the vertex of the parabola through the grid maximum and
+    /// its neighbours ([`stats::peak_point`]) (erg/g).
+    pub position: f64,
+    /// Its height: the parabola's value there (the observable's unit).
+    pub height: f64,
+    /// Full width at half `height` (erg/g): between the crossings of the
+    /// curve, linear between grid points, nearest the maximum on each side;
+    /// `None` if the curve does not fall to half its height on both sides
+    /// within the grid.
+    pub fwhm: Option<f64>,
+}
+
+/// The peak of `y(x)` (x ascending, at least one point).
+pub fn peak_shape(x: &[f64], y: &[f64]) -> PeakShape {
+    let (position, height) = peak_point(x, y);
+    let k = (0..y.len())
+        .max_by(|&a, &b| y[a].total_cmp(&y[b]))
+        .expect("non-empty");
+    let half = 0.5 * height;
+    let cross = |i: usize, j: usize| x[i] + (half - y[i]) / (y[j] - y[i]) * (x[j] - x[i]);
+    let left = (1..=k)
+        .rev()
+        .find(|&i| y[i - 1] < half)
+        .map(|i| cross(i - 1, i));
+    let right = (k..y.len() - 1)
+        .find(|&i| y[i + 1] < half)
+        .map(|i| cross(i, i + 1));
+    PeakShape {
+        position,
+        height,
+        fwhm: left.zip(right).map(|(l, r)| r - l),
+    }
+}
+
+/// A power law y = c R^s fitted by least squares on ln y against ln R.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PowerLaw {
+    /// The exponent s (1), with its bootstrap interval.
+    pub exponent: Interval,
+    /// The prefactor c (the observable's unit, R in cm).
+    pub prefactor: f64,
+    /// Radii fitted.
+    pub n_radii: usize,
+}
+
+/// (ln c, s) of y = c R^s through the points (R, y), y > 0; `None` for
+/// fewer than [`MIN_RADII`] points.
+fn power_law_line(points: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let pts: Vec<&(f64, f64)> = points.iter().filter(|p| p.1 > 0.0).collect();
+    if pts.len() < MIN_RADII {
+        return None;
+    }
+    let x: Vec<f64> = pts.iter().map(|p| p.0.ln()).collect();
+    let y: Vec<f64> = pts.iter().map(|p| p.1.ln()).collect();
+    let (a, b, _) = linear_fit(&x, &y);
+    Some((a, b))
+}
+
+/// The collapse of the curves y_R(e): y R^a against (e − e_c^∞) R^b.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Collapse {
+    /// a (1): y R^a is the collapsed ordinate.
+    pub a: Interval,
+    /// b (1): (e − e_c^∞) R^b is the collapsed abscissa (1/ν-like).
+    pub b: Interval,
+    /// e_c^∞ (erg/g), the transition of the infinite disc.
+    pub e_c_inf: Interval,
+    /// The spread at the optimum ([`spread`]): the mean squared distance of
+    /// a curve's point from the other curves in units of their combined
+    /// standard error. About 1 when the curves agree within their errors;
+    /// much more, when no choice of a, b, e_c^∞ makes them one curve.
+    pub spread: f64,
+    /// Point–curve comparisons the spread averages at the optimum.
+    pub n_terms: usize,
+    /// The optimum lies on an edge of the search box: the collapse is not
+    /// determined by these data.
+    pub at_search_edge: bool,
+}
+
+/// A curve as the collapse sees it: its radius (cm) and the points of its
+/// [`collapse_window`], (e, mean, standard error).
+pub type Window = (f64, Vec<(f64, f64, f64)>);
+
+/// The optimum of a collapse: a, b, e_c (erg/g), its spread and terms
+/// ([`spread`]), and whether it lies on an edge of the search box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Optimum {
+    a: f64,
+    b: f64,
+    ec: f64,
+    spread: f64,
+    n_terms: usize,
+    at_edge: bool,
+}
+
+/// The stretch of a curve that enters the collapse: the indices around its
+/// grid maximum where its mean is at least [`COLLAPSE_LEVEL`] × the maximum,
+/// and those points as (e, mean, standard error).
+pub fn collapse_window(c: &SizeCurve) -> (std::ops::RangeInclusive<usize>, Vec<(f64, f64, f64)>) {
+    let (m, se) = c.means();
+    let k = (0..m.len())
+        .max_by(|&a, &b| m[a].total_cmp(&m[b]))
+        .expect("non-empty");
+    let level = COLLAPSE_LEVEL * m[k];
+    let (mut lo, mut hi) = (k, k);
+    while lo > 0 && m[lo - 1] >= level {
+        lo -= 1;
+    }
+    while hi + 1 < m.len() && m[hi + 1] >= level {
+        hi += 1;
+    }
+    (lo..=hi, (lo..=hi).map(|i| (c.e[i], m[i], se[i])).collect())
+}
+
+/// The spread of the curves `windows` (R, [(e, y, σ_y)]) after scaling:
+/// X = (e − e_c) R^b, Y = y R^a, σ = σ_y R^a. For every point of every
+/// curve and every other curve whose X range holds it, the other curve is
+/// interpolated linearly at X (value and error), and the term
+/// (Y − Y_q)² / (σ² + σ_q²) taken; the spread is their mean (the measure of
+/// Bhattacharjee & Seno, J. Phys. A 34, 6375 (2001), weighted by the
+/// errors as Houdayer & Hartmann, Phys. Rev. B 70, 014418 (2004)).
+/// `None` when fewer terms than points overlap (the curves have been pulled
+/// apart) or an error is zero.
+pub fn spread(windows: &[Window], a: f64, b: f64, ec: f64) -> Option<(f64, usize)> {
+    let scaled: Vec<Vec<(f64, f64, f64)>> = windows
+        .iter()
+        .map(|(r, pts)| {
+            let (ra, rb) = (r.powf(a), r.powf(b));
+            pts.iter()
+                .map(|&(e, y, s)| ((e - ec) * rb, y * ra, s * ra))
+                .collect()
+        })
+        .collect();
+    let n_points: usize = scaled.iter().map(Vec::len).sum();
+    let (mut sum, mut n) = (0.0, 0usize);
+    for (p, cp) in scaled.iter().enumerate() {
+        for &(x, y, s) in cp {
+            for (q, cq) in scaled.iter().enumerate() {
+                if q == p || cq.len() < 2 || x < cq[0].0 || x > cq[cq.len() - 1].0 {
+                    continue;
+                }
+                let j = cq.partition_point(|pt| pt.0 <= x).clamp(1, cq.len() - 1);
+                let ((x0, y0, s0), (x1, y1, s1)) = (cq[j - 1], cq[j]);
+                let t = (x - x0) / (x1 - x0);
+                let (yq, sq) = (y0 + t * (y1 - y0), s0 + t * (s1 - s0));
+                let var = s * s + sq * sq;
+                if var <= 0.0 {
+                    return None;
+                }
+                sum += (y - yq).powi(2) / var;
+                n += 1;
+            }
+        }
+    }
+    (n >= n_points.max(1)).then(|| (sum / n as f64, n))
+}
+
+/// The minimum of `f` over the box `bx` by Nelder–Mead from `x0`, with a
+/// first simplex of `step` × the box's width per parameter; points outside
+/// the box are projected onto it, and `None` counts as +∞.
+fn nelder_mead(
+    f: &dyn Fn([f64; 3]) -> Option<f64>,
+    x0: [f64; 3],
+    bx: [(f64, f64); 3],
+    step: f64,
+) -> ([f64; 3], f64) {
+    let clamp = |p: [f64; 3]| std::array::from_fn(|d| p[d].clamp(bx[d].0, bx[d].1));
+    let val = |p: [f64; 3]| f(p).unwrap_or(f64::INFINITY);
+    let mut simplex: Vec<([f64; 3], f64)> = (0..4)
+        .map(|i| {
+            let mut p = x0;
+            if i > 0 {
+                let d = i - 1;
+                let h = step * (bx[d].1 - bx[d].0);
+                p[d] = if p[d] + h <= bx[d].1 {
+                    p[d] + h
+                } else {
+                    p[d] - h
+                };
+            }
+            (p, val(p))
+        })
+        .collect();
+    let along =
+        |c: [f64; 3], w: [f64; 3], t: f64| clamp(std::array::from_fn(|d| c[d] + t * (w[d] - c[d])));
+    for _ in 0..NM_STEPS {
+        simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let (best, worst) = (simplex[0].1, simplex[3].1);
+        if worst.is_finite() && worst - best <= NM_TOL * best.abs().max(1e-300) {
+            break;
+        }
+        let c: [f64; 3] =
+            std::array::from_fn(|d| simplex[..3].iter().map(|v| v.0[d]).sum::<f64>() / 3.0);
+        let w = simplex[3].0;
+        let r = along(c, w, -1.0);
+        let fr = val(r);
+        if fr < best {
+            let e = along(c, w, -2.0);
+            let fe = val(e);
+            simplex[3] = if fe < fr { (e, fe) } else { (r, fr) };
+        } else if fr < simplex[2].1 {
+            simplex[3] = (r, fr);
+        } else {
+            let k = along(c, w, if fr < worst { -0.5 } else { 0.5 });
+            let fk = val(k);
+            if fk < worst.min(fr) {
+                simplex[3] = (k, fk);
+            } else {
+                let b = simplex[0].0;
+                for v in simplex.iter_mut().skip(1) {
+                    v.0 = along(b, v.0, 0.5);
+                    v.1 = val(v.0);
+                }
+            }
+        }
+    }
+    simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+    simplex[0]
+}
+
+/// The best collapse of `windows` over the box of [`A_MAX`], [`B_MIN`],
+/// [`B_MAX`] and the collapsed energies: (a, b, e_c, spread, terms, at an
+/// edge of the box). From `start` if given (a bootstrap replicate starts
+/// from the data's optimum), otherwise from the best point of a
+/// [`GRID`]³ grid over the box; then Nelder–Mead. `None` if no point tried
+/// overlaps the curves.
+fn best_collapse(windows: &[Window], start: Option<[f64; 3]>) -> Option<Optimum> {
+    let es = windows.iter().flat_map(|w| w.1.iter().map(|p| p.0));
+    let (e_lo, e_hi) = es.fold((f64::MAX, f64::MIN), |(l, h), e| (l.min(e), h.max(e)));
+    let full = [(-A_MAX, A_MAX), (B_MIN, B_MAX), (e_lo, e_hi)];
+    let f = |p: [f64; 3]| spread(windows, p[0], p[1], p[2]).map(|s| s.0);
+    let x0 = match start {
+        Some(p) => std::array::from_fn(|d| p[d].clamp(full[d].0, full[d].1)),
+        None => {
+            let at = |d: usize, i: usize| {
+                full[d].0 + (full[d].1 - full[d].0) * i as f64 / (GRID - 1) as f64
+            };
+            let mut best: Option<([f64; 3], f64)> = None;
+            for i in 0..GRID {
+                for j in 0..GRID {
+                    for k in 0..GRID {
+                        let p = [at(0, i), at(1, j), at(2, k)];
+                        if let Some(s) = f(p)
+                            && best.is_none_or(|b| s < b.1)
+                        {
+                            best = Some((p, s));
+                        }
+                    }
+                }
+            }
+            best?.0
+        }
+    };
+    let (p, _) = nelder_mead(&f, x0, full, 0.5 / (GRID - 1) as f64);
+    let (s, n) = spread(windows, p[0], p[1], p[2])?;
+    let edge = (0..3).any(|d| {
+        let tol = 1e-3 * (full[d].1 - full[d].0);
+        (p[d] - full[d].0).abs() < tol || (full[d].1 - p[d]).abs() < tol
+    });
+    Some(Optimum {
+        a: p[0],
+        b: p[1],
+        ec: p[2],
+        spread: s,
+        n_terms: n,
+        at_edge: edge,
+    })
+}
+
+/// The scaling of one observable over the radii.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ObservableScaling {
+    /// What it is: `m2_frac` (m_2/m_tot, 1) or `m2_over_m1` (M2/M1, g).
+    pub name: &'static str,
+    /// Per radius, ascending.
+    pub per_radius: Vec<RadiusPeak>,
+    /// Peak height ∝ R^s (γ/ν-like).
+    pub height_law: Option<PowerLaw>,
+    /// FWHM ∝ R^s (−1/ν-like), over the radii whose curve has a width.
+    pub width_law: Option<PowerLaw>,
+    /// The data collapse.
+    pub collapse: Option<Collapse>,
+}
+
+/// The peak of one observable at one radius, with bootstrap intervals.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct RadiusPeak {
+    /// R (cm).
+    pub radius: f64,
+    /// e_c(R), the peak's position (erg/g).
+    pub position: Interval,
+    /// Its height (the observable's unit).
+    pub height: Interval,
+    /// Its full width at half maximum (erg/g); `None` if the curve does not
+    /// fall to half its height on both sides within the grid.
+    pub fwhm: Option<Interval>,
+}
+
+/// Everything one replicate (or the data) gives: per radius the shape, the
+/// two power laws' exponents, the collapse.
+struct Measured {
+    shapes: Vec<PeakShape>,
+    height: Option<(f64, f64)>,
+    width: Option<(f64, f64)>,
+    collapse: Option<Optimum>,
+}
+
+/// The shapes, power laws and (unless `collapse_from` is `None`) the
+/// collapse of `curves`, the collapse searched from `collapse_from`'s point
+/// if it has one ([`best_collapse`]).
+fn measure(curves: &[SizeCurve], collapse_from: Option<Option<[f64; 3]>>) -> Measured {
+    let shapes: Vec<PeakShape> = curves
+        .iter()
+        .map(|c| peak_shape(&c.e, &c.means().0))
+        .collect();
+    let radii = curves.iter().map(|c| c.radius);
+    let heights: Vec<(f64, f64)> = radii.clone().zip(shapes.iter().map(|s| s.height)).collect();
+    let widths: Vec<(f64, f64)> = radii
+        .zip(shapes.iter())
+        .filter_map(|(r, s)| s.fwhm.map(|w| (r, w)))
+        .collect();
+    let windows: Vec<_> = curves
+        .iter()
+        .map(|c| (c.radius, collapse_window(c).1))
+        .collect();
+    Measured {
+        height: power_law_line(&heights),
+        width: power_law_line(&widths),
+        collapse: collapse_from.and_then(|start| best_collapse(&windows, start)),
+        shapes,
+    }
+}
+
+/// The 95% bootstrap interval of `values` around `value`.
+fn interval(value: f64, values: impl Iterator<Item = Option<f64>>) -> Interval {
+    let mut v: Vec<f64> = values.flatten().filter(|x| x.is_finite()).collect();
+    v.sort_by(f64::total_cmp);
+    Interval {
+        value,
+        lo: stats::quantile(&v, 0.025),
+        hi: stats::quantile(&v, 0.975),
+    }
+}
+
+/// The finite-size scaling of the observable `name` given by `curves` (one
+/// per radius, ascending, at least [`MIN_RADII`]), with `resamples`
+/// bootstrap replicates drawn from the stream `seed` (replicate k from its
+/// own stream, so the result does not depend on the thread count).
+/// `None` for fewer than [`MIN_RADII`] curves.
+pub fn observable_scaling(
+    name: &'static str,
+    curves: &[SizeCurve],
+    resamples: usize,
+    seed: u64,
+) -> Option<ObservableScaling> {
+    if curves.len() < MIN_RADII || curves.iter().any(|c| c.e.is_empty()) {
+        return None;
+    }
+    let data = measure(curves, Some(None));
+    let start = data.collapse.map(|c| Some([c.a, c.b, c.ec]));
+    let replicates: Vec<Measured> = (0..resamples)
+        .into_par_iter()
+        .map(|k| {
+            let mut rng = Stream::new(
+                seed.wrapping_mul(1_000_003).wrapping_add(k as u64),
+                Purpose::Bootstrap,
+            );
+            let rep: Vec<SizeCurve> = curves.iter().map(|c| c.resample(&mut rng)).collect();
+            measure(&rep, start)
+        })
+        .collect();
+    let per_radius = curves
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let s = data.shapes[i];
+            RadiusPeak {
+                radius: c.radius,
+                position: interval(
+                    s.position,
+                    replicates.iter().map(|m| Some(m.shapes[i].position)),
+                ),
+                height: interval(
+                    s.height,
+                    replicates.iter().map(|m| Some(m.shapes[i].height)),
+                ),
+                fwhm: s
+                    .fwhm
+                    .map(|w| interval(w, replicates.iter().map(|m| m.shapes[i].fwhm))),
+            }
+        })
+        .collect();
+    let law = |fit: Option<(f64, f64)>, of: fn(&Measured) -> Option<(f64, f64)>, n: usize| {
+        fit.map(|(ln_c, s)| PowerLaw {
+            exponent: interval(s, replicates.iter().map(|m| of(m).map(|f| f.1))),
+            prefactor: ln_c.exp(),
+            n_radii: n,
+        })
+    };
+    let n_widths = data.shapes.iter().filter(|s| s.fwhm.is_some()).count();
+    let collapse = data.collapse.map(|o| {
+        let of =
+            |f: fn(&Optimum) -> f64| replicates.iter().map(move |m| m.collapse.as_ref().map(f));
+        Collapse {
+            a: interval(o.a, of(|c| c.a)),
+            b: interval(o.b, of(|c| c.b)),
+            e_c_inf: interval(o.ec, of(|c| c.ec)),
+            spread: o.spread,
+            n_terms: o.n_terms,
+            at_search_edge: o.at_edge,
+        }
+    });
+    Some(ObservableScaling {
+        name,
+        per_radius,
+        height_law: law(data.height, |m| m.height, curves.len()),
+        width_law: law(data.width, |m| m.width, n_widths),
+        collapse,
+    })
+}
+
+/// The finite-size scaling of a sweep ([`crate::analysis::Analysis::finite_size`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FiniteSize {
+    /// Radii (cm), ascending.
+    pub radii: Vec<f64>,
+    /// m_2/m_tot (1).
+    pub m2_frac: ObservableScaling,
+    /// M2/M1 (g).
+    pub m2_over_m1: ObservableScaling,
+    /// τ by maximum likelihood at each radius's E_c (the grid energy nearest it).
+    pub tau: Vec<TauAtSize>,
+}
+
+/// τ at one radius.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TauAtSize {
+    /// R (cm).
+    pub radius: f64,
+    /// The specific energy it is measured at (erg/g).
+    pub specific_energy: f64,
+    /// τ_MLE (1), with its bootstrap interval.
+    pub tau: Interval,
+}
+
+/// The collapsed points of `curves` at (a, b, e_c): per curve (R, [(X, Y)]),
+/// over the same stretch the fit used, for the figure.
+pub fn collapsed(curves: &[SizeCurve], a: f64, b: f64, ec: f64) -> Vec<(f64, Vec<(f64, f64)>)> {
+    curves
+        .iter()
+        .map(|c| {
+            let (r, pts) = (c.radius, collapse_window(c).1);
+            let (ra, rb) = (r.powf(a), r.powf(b));
+            (
+                r,
+                pts.iter()
+                    .map(|&(e, y, _)| ((e - ec) * rb, y * ra))
+                    .collect(),
+            )
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A standard normal deviate (Box–Muller) from the analysis stream.
+    fn normal(rng: &mut Stream) -> f64 {
+        let (u, v) = (rng.uniform().max(1e-300), rng.uniform());
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+
+    /// Curves y_R(e) = R^{−a} F((e − e_c) R^b), F(x) = exp(−x²/2), at
+    /// `seeds` samples per energy with Gaussian noise of `noise` × the height.
+    fn synthetic(a: f64, b: f64, ec: f64, noise: f64, seeds: usize) -> Vec<SizeCurve> {
+        let mut rng = Stream::new(7, Purpose::Bootstrap);
+        [10.0, 15.0, 20.0, 30.0, 40.0]
+            .iter()
+            .map(|&r: &f64| {
+                let e: Vec<f64> = (0..31).map(|k| 0.4 + 0.04 * k as f64).collect();
+                let samples = e
+                    .iter()
+                    .map(|&e| {
+                        let x = (e - ec) * r.powf(b);
+                        let y = r.powf(-a) * (-0.5 * x * x).exp();
+                        (0..seeds)
+                            .map(|_| y + noise * r.powf(-a) * normal(&mut rng))
+                            .collect()
+                    })
+                    .collect();
+                SizeCurve {
+                    radius: r,
+                    e,
+                    samples,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn fwhm_of_a_gaussian() {
+        // exp(−(x − 1)²/(2σ²)): FWHM = 2 √(2 ln 2) σ, to the grid's
+        // linear interpolation (error ∝ spacing², here < 1e-3 relative).
+        let sigma = 0.1;
+        let x: Vec<f64> = (0..201).map(|k| 0.5 + 0.005 * k as f64).collect();
+        let y: Vec<f64> = x
+            .iter()
+            .map(|v| (-(v - 1.0f64).powi(2) / (2.0 * sigma * sigma)).exp())
+            .collect();
+        let s = peak_shape(&x, &y);
+        let exact = 2.0 * (2.0 * 2f64.ln()).sqrt() * sigma;
+        assert!((s.fwhm.unwrap() / exact - 1.0).abs() < 1e-3, "{:?}", s);
+        assert!((s.position - 1.0).abs() < 1e-9 && (s.height - 1.0).abs() < 1e-6);
+        // A curve that does not fall to half on the right has no width.
+        let cut = &y[..110];
+        assert_eq!(peak_shape(&x[..110], cut).fwhm, None);
+    }
+
+    #[test]
+    fn power_laws_of_exact_heights() {
+        let pts: Vec<(f64, f64)> = [10.0, 20.0, 40.0f64]
+            .iter()
+            .map(|&r| (r, 3.0 * r.powf(-0.7)))
+            .collect();
+        let (ln_c, s) = power_law_line(&pts).unwrap();
+        assert!((s + 0.7).abs() < 1e-12 && (ln_c.exp() - 3.0).abs() < 1e-12);
+        assert_eq!(power_law_line(&pts[..2]), None);
+    }
+
+    #[test]
+    fn spread_of_exact_curves_is_zero_at_the_true_exponents() {
+        let curves = synthetic(0.3, 0.5, 1.0, 0.0, 1);
+        // Without noise the errors are zero: give every point the same one.
+        let windows: Vec<_> = curves
+            .iter()
+            .map(|c| {
+                let (r, pts) = (c.radius, collapse_window(c).1);
+                (
+                    r,
+                    pts.into_iter()
+                        .map(|(e, y, _)| (e, y, 1e-3 * r.powf(-0.3)))
+                        .collect::<Vec<_>>(),
+                )
+            })
+            .collect();
+        let (s_true, n) = spread(&windows, 0.3, 0.5, 1.0).unwrap();
+        let (s_off, _) = spread(&windows, 0.3, 0.8, 1.0).unwrap();
+        assert!(n > 0);
+        // The true collapse leaves only the linear interpolation's error.
+        assert!(s_true < 1e-2 * s_off, "{s_true} {s_off}");
+    }
+
+    #[test]
+    fn collapse_recovers_known_exponents_within_its_intervals() {
+        let (a, b, ec) = (0.3, 0.5, 1.0);
+        let curves = synthetic(a, b, ec, 0.05, 20);
+        let fs = observable_scaling("m2_frac", &curves, 100, 1).unwrap();
+        let c = fs.collapse.unwrap();
+        let within = |i: Interval, v: f64| i.lo.unwrap() <= v && v <= i.hi.unwrap();
+        assert!(within(c.a, a), "{:?}", c.a);
+        assert!(within(c.b, b), "{:?}", c.b);
+        assert!(within(c.e_c_inf, ec), "{:?}", c.e_c_inf);
+        assert!(!c.at_search_edge);
+        // The curves agree within their errors at the optimum: spread ≈ 1.
+        assert!(c.spread > 0.3 && c.spread < 3.0, "{}", c.spread);
+        // Intervals narrow enough to mean something.
+        assert!(c.b.hi.unwrap() - c.b.lo.unwrap() < 0.3, "{:?}", c.b);
+        // Height ∝ R^{−a}, width ∝ R^{−b}, each within its interval.
+        let h = fs.height_law.unwrap().exponent;
+        let w = fs.width_law.unwrap().exponent;
+        assert!(within(h, -a), "{h:?}");
+        assert!(within(w, -b), "{w:?}");
+        // Peak positions at e_c at every radius.
+        for p in &fs.per_radius {
+            assert!(within(p.position, ec), "{p:?}");
+        }
+        // The same answer on any thread count: replicates have their own streams.
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let again = one.install(|| observable_scaling("m2_frac", &curves, 100, 1).unwrap());
+        assert_eq!(again, fs);
+    }
+
+    #[test]
+    fn curves_of_other_shapes_do_not_collapse() {
+        // Above R = 20 the peak is a Lorentzian with the Gaussian's height
+        // and width: no a, b, e_c makes the curves one within their errors.
+        let mut curves = synthetic(0.3, 0.5, 1.0, 0.02, 20);
+        for c in curves.iter_mut().filter(|c| c.radius > 20.0) {
+            for (e, s) in c.e.iter().zip(c.samples.iter_mut()) {
+                let x = (e - 1.0) * c.radius.powf(0.5);
+                let g = c.radius.powf(-0.3) * (-0.5 * x * x).exp();
+                let l = c.radius.powf(-0.3) / (1.0 + 0.5 * x * x);
+                for v in s.iter_mut() {
+                    *v += l - g;
+                }
+            }
+        }
+        let fs = observable_scaling("m2_frac", &curves, 20, 1).unwrap();
+        assert!(fs.collapse.unwrap().spread > 10.0, "{:?}", fs.collapse);
+    }
+
+    #[test]
+    fn too_few_radii_give_no_scaling() {
+        let curves = synthetic(0.3, 0.5, 1.0, 0.05, 5);
+        assert!(observable_scaling("m2_frac", &curves[..2], 10, 1).is_none());
+    }
+}
