@@ -129,7 +129,7 @@ struct SweepArgs {
     lean: bool,
     /// Run nothing: print how many of the sweep's runs are finished in --out,
     /// per radius, and estimate the time the rest takes (from the finished
-    /// runs' wall times; by R² for a radius with none yet). Writes nothing.
+    /// runs' wall times; by R³ for a radius with none yet). Writes nothing.
     #[arg(long)]
     status: bool,
     /// Add runs to a sweep folder even though this build's arithmetic
@@ -663,7 +663,7 @@ fn print_status(status: &[brittle::sweep::RadiusStatus], out: &Path, workers: us
                 s.planned - s.finished,
                 human_duration(t),
                 if s.finished == 0 {
-                    " (scaled by R²)"
+                    " (scaled by R³)"
                 } else {
                     ""
                 }
@@ -676,6 +676,9 @@ fn print_status(status: &[brittle::sweep::RadiusStatus], out: &Path, workers: us
             s.finished,
             s.planned
         );
+        for d in &s.damaged {
+            say!("                damaged, not finished (a sweep runs it again): {d}");
+        }
         planned += s.planned;
         finished += s.finished;
     }
@@ -755,12 +758,13 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
     let report = |job: &brittle::sweep::Job, outcome: &Outcome, done: usize, total: usize| {
         let what = match outcome {
             Outcome::Ran => "done".to_string(),
+            Outcome::Redone(why) => format!("done again (its folder was damaged: {why})"),
             Outcome::Skipped => "already finished".to_string(),
             Outcome::Busy => "running in another process, left to it".to_string(),
             Outcome::Failed(e) => format!("FAILED: {e}"),
         };
         let left = match outcome {
-            Outcome::Ran if done < total => {
+            Outcome::Ran | Outcome::Redone(_) if done < total => {
                 brittle::sweep::time_left(&brittle::sweep::status(&jobs, &args.out), workers)
             }
             _ => None,
@@ -798,7 +802,7 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
         .filter(|(_, o)| matches!(o, Outcome::Failed(_)))
         .collect();
     let count = |f: fn(&Outcome) -> bool| outcomes.iter().filter(|o| f(o)).count();
-    let ran = count(|o| matches!(o, Outcome::Ran));
+    let ran = count(|o| matches!(o, Outcome::Ran | Outcome::Redone(_)));
     let busy = count(|o| matches!(o, Outcome::Busy));
     say!("sweep folder    {}", args.out.display());
     say!(
@@ -841,7 +845,7 @@ fn main() -> ExitCode {
         Err(e) => {
             complain!("error: {e}");
             ExitCode::from(match e {
-                RunError::Usage(_) | RunError::Busy(_) => 2,
+                RunError::Usage(_) | RunError::Busy(_) | RunError::Corrupt { .. } => 2,
                 RunError::BlowUp(_) => 3,
                 RunError::Io { .. } => 1,
             })

@@ -30,6 +30,17 @@ pub enum RunError {
          wait for it, or choose another folder"
     )]
     Busy(PathBuf),
+    /// A file of a folder given to the command does not parse (a damaged
+    /// or foreign run folder; exit status 2, as for a bad configuration file).
+    #[error("invalid file {path}{}: {why}", line.map_or(String::new(), |l| format!(", line {l}")))]
+    Corrupt {
+        /// The file.
+        path: PathBuf,
+        /// Its line, when known (1-based).
+        line: Option<u64>,
+        /// What is wrong.
+        why: String,
+    },
     /// Writing the outputs failed.
     #[error("writing {path}: {source}")]
     Io {

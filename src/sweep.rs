@@ -27,6 +27,7 @@
 
 use crate::config::{Config, ConfigError};
 use crate::fingerprint;
+use crate::output::read::{Frag, check_run_folder};
 use crate::output::{RunOptions, Summary, write_atomic};
 use crate::run::{RunError, run};
 use serde::{Deserialize, Serialize};
@@ -67,14 +68,15 @@ impl Job {
     }
 }
 
-/// The relative cost of a run of radius `radius` (cm): R², its polygon
-/// count up to a constant. [`status`] scales by it, from the other radii,
-/// the run time of a radius with no timed run yet. Runs of larger discs
-/// also last longer (the paper study: 183,600 steps on average at
-/// R = 20 cm, 223,500 at R = 30), so that estimate is low by that ratio;
-/// [`status`] uses each radius's own runs once it has some.
+/// The relative cost of a run of radius `radius` (cm): R³, its polygon
+/// count (∝ R²) times its duration (∝ R: the waves cross a larger disc
+/// for longer) up to a constant. [`status`] scales by it, from the other
+/// radii, the run time of a radius with no timed run yet; it uses each
+/// radius's own runs once it has some. Measured at the default step
+/// (docs/timestep/): median run 12.2 s at R = 20 cm, 38.4 s at R = 30, a
+/// ratio of 3.1 against R³'s 3.4 (R² would say 2.25).
 pub fn cost_weight(radius: f64) -> f64 {
-    radius * radius
+    radius.powi(3)
 }
 
 /// A sweep: what to run, and the configuration every run shares.
@@ -470,11 +472,10 @@ pub fn failed_runs(sweep_dir: &Path) -> std::io::Result<Vec<FailureRecord>> {
     Ok(out)
 }
 
-/// The `runs.csv` row of a finished run folder's `summary.json`; `None` if it
-/// cannot be read as a [`Summary`].
-fn row_of(summary_path: &Path, dir: String) -> Option<RunRow> {
-    let s: Summary = serde_json::from_str(&std::fs::read_to_string(summary_path).ok()?).ok()?;
-    Some(RunRow {
+/// The `runs.csv` row of a finished run folder `dir` (relative to the
+/// sweep folder) with the summary `s`.
+fn row_of(s: &Summary, dir: String) -> RunRow {
+    RunRow {
         radius: s.radius,
         energy: s.energy,
         seed: s.seed,
@@ -494,32 +495,57 @@ fn row_of(summary_path: &Path, dir: String) -> Option<RunRow> {
         wall_seconds: s.wall_seconds,
         status: finished(),
         failure: String::new(),
-    })
+    }
 }
 
-/// Every finished run under `sweep_dir/runs`, sorted by (radius, energy, seed).
-pub fn finished_runs(sweep_dir: &Path) -> std::io::Result<Vec<RunRow>> {
+/// What the run folders under a sweep folder's `runs/` hold.
+pub struct RunScan {
+    /// The finished runs, sorted by (radius, energy, seed), with their fragments.
+    pub finished: Vec<(RunRow, Vec<Frag>)>,
+    /// The folders under a run's final name whose files do not parse
+    /// ([`check_run_folder`]), each error naming the file: not finished,
+    /// so a sweep runs them again.
+    pub damaged: Vec<RunError>,
+}
+
+/// Read every run folder under `sweep_dir/runs` ([`check_run_folder`]).
+pub fn scan_runs(sweep_dir: &Path) -> std::io::Result<RunScan> {
     let runs = sweep_dir.join("runs");
-    let mut rows = Vec::new();
+    let (mut finished, mut damaged) = (Vec::new(), Vec::new());
     if runs.is_dir() {
+        let mut names: Vec<String> = Vec::new();
         for entry in std::fs::read_dir(&runs)? {
             let entry = entry?;
             let name = entry.file_name().to_string_lossy().into_owned();
-            if name.starts_with('.') || !entry.path().is_dir() {
-                continue;
+            if !name.starts_with('.') && entry.path().is_dir() {
+                names.push(name);
             }
-            if let Some(row) = row_of(&entry.path().join("summary.json"), format!("runs/{name}")) {
-                rows.push(row);
+        }
+        names.sort();
+        for name in names {
+            match check_run_folder(&runs.join(&name)) {
+                Ok((s, frags)) => finished.push((row_of(&s, format!("runs/{name}")), frags)),
+                Err(e) => damaged.push(e),
             }
         }
     }
-    rows.sort_by(|a, b| {
-        a.radius
-            .total_cmp(&b.radius)
-            .then(a.energy.total_cmp(&b.energy))
-            .then(a.seed.cmp(&b.seed))
+    finished.sort_by(|a, b| {
+        a.0.radius
+            .total_cmp(&b.0.radius)
+            .then(a.0.energy.total_cmp(&b.0.energy))
+            .then(a.0.seed.cmp(&b.0.seed))
     });
-    Ok(rows)
+    Ok(RunScan { finished, damaged })
+}
+
+/// Every finished run under `sweep_dir/runs`, sorted by (radius, energy,
+/// seed); damaged folders ([`scan_runs`]) left out.
+pub fn finished_runs(sweep_dir: &Path) -> std::io::Result<Vec<RunRow>> {
+    Ok(scan_runs(sweep_dir)?
+        .finished
+        .into_iter()
+        .map(|r| r.0)
+        .collect())
 }
 
 /// Rebuild `runs.csv` from the finished folders, then the failure records
@@ -608,6 +634,9 @@ fn run_columns() -> Vec<String> {
 pub enum Outcome {
     /// Ran now.
     Ran,
+    /// Ran again: a folder under its name was damaged (the reason; see
+    /// [`check_run_folder`]), and was removed.
+    Redone(String),
     /// Its folder already existed.
     Skipped,
     /// Another process (a second sweep, a shard) is running it now.
@@ -623,7 +652,9 @@ pub enum Outcome {
 fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Result<(), RunError> {
     for job in jobs {
         let folder = runs.join(job.name());
-        if !folder.exists() {
+        // A damaged folder is not a run of either configuration: the sweep
+        // runs it again.
+        if !folder.exists() || check_run_folder(&folder).is_err() {
             continue;
         }
         let made_with = std::fs::read_to_string(folder.join("config.toml")).ok();
@@ -846,8 +877,23 @@ pub fn sweep(
                 while let Some(&k) = order.get(next.fetch_add(1, Ordering::SeqCst)) {
                     let job = &jobs[k];
                     let out: PathBuf = runs.join(job.name());
-                    let outcome = if out.exists() {
+                    // A folder under the run's name that does not parse
+                    // is not finished: it goes, and the run runs again.
+                    let damaged = match out.exists() {
+                        true => check_run_folder(&out).err(),
+                        false => None,
+                    };
+                    let removed = match &damaged {
+                        Some(_) => std::fs::remove_dir_all(&out).map_err(|source| RunError::Io {
+                            path: out.clone(),
+                            source,
+                        }),
+                        None => Ok(()),
+                    };
+                    let outcome = if out.exists() && damaged.is_none() {
                         Outcome::Skipped
+                    } else if let Err(e) = removed {
+                        Outcome::Failed(e)
                     } else {
                         let record = failure_path(&runs, job);
                         let result = run(
@@ -863,7 +909,10 @@ pub fn sweep(
                         match result {
                             Ok(_) => {
                                 let _ = std::fs::remove_file(&record);
-                                Outcome::Ran
+                                match &damaged {
+                                    Some(why) => Outcome::Redone(why.to_string()),
+                                    None => Outcome::Ran,
+                                }
                             }
                             Err(RunError::Busy(_)) => Outcome::Busy,
                             // Finished by another process since the check above.
@@ -913,15 +962,19 @@ pub struct RadiusStatus {
     /// Estimated run time of the missing runs (s, summed over runs): their
     /// number times the median `wall_seconds` of this radius's finished
     /// runs, or, with none finished yet, the median over the finished runs
-    /// of all radii of `wall_seconds` / R², times R² (the polygon count).
+    /// of all radii of `wall_seconds` / R³, times R³ ([`cost_weight`]).
     /// The median, not the mean: a run whose process was stopped for a
     /// while (a suspended machine, a paused job) has a wall time that says
     /// nothing about the others. `None` with nothing finished anywhere.
     pub seconds_left: Option<f64>,
+    /// Folders under a run's name whose files do not parse, each named by
+    /// its error: not finished (the sweep runs them again).
+    pub damaged: Vec<String>,
 }
 
 /// What `sweep_dir` holds of `jobs`, per radius (ascending). A job counts
-/// as finished when its folder exists, as for [`sweep`]; reads only.
+/// as finished when its folder's files parse ([`check_run_folder`]), as for
+/// [`sweep`]; reads only.
 pub fn status(jobs: &[Job], sweep_dir: &Path) -> Vec<RadiusStatus> {
     let mut radii: Vec<f64> = jobs.iter().map(|j| j.radius).collect();
     radii.sort_by(f64::total_cmp);
@@ -929,18 +982,20 @@ pub fn status(jobs: &[Job], sweep_dir: &Path) -> Vec<RadiusStatus> {
     // Per job: whether its folder is finished, and its wall time if its
     // summary reads (a finished folder always has one; without it the run
     // counts as finished but not in the time estimate).
-    let state = |job: &Job| -> (bool, Option<f64>) {
+    let state = |job: &Job| -> (bool, Option<f64>, Option<String>) {
         let dir = sweep_dir.join("runs").join(job.name());
-        let wall = std::fs::read_to_string(dir.join("summary.json"))
-            .ok()
-            .and_then(|t| serde_json::from_str::<Summary>(&t).ok())
-            .map(|s| s.wall_seconds);
-        (dir.is_dir(), wall)
+        if !dir.is_dir() {
+            return (false, None, None);
+        }
+        match check_run_folder(&dir) {
+            Ok((s, _)) => (true, Some(s.wall_seconds), None),
+            Err(e) => (false, None, Some(e.to_string())),
+        }
     };
     let per_radius: Vec<(RadiusStatus, Vec<f64>)> = radii
         .iter()
         .map(|&radius| {
-            let states: Vec<(bool, Option<f64>)> = jobs
+            let states: Vec<(bool, Option<f64>, Option<String>)> = jobs
                 .iter()
                 .filter(|j| j.radius == radius)
                 .map(state)
@@ -952,6 +1007,7 @@ pub fn status(jobs: &[Job], sweep_dir: &Path) -> Vec<RadiusStatus> {
                 finished: states.iter().filter(|s| s.0).count(),
                 wall_seconds: walls.iter().sum(),
                 seconds_left: None,
+                damaged: states.iter().filter_map(|s| s.2.clone()).collect(),
             };
             (status, walls)
         })
@@ -1013,8 +1069,23 @@ pub fn human_duration(seconds: f64) -> String {
 mod tests {
     use super::*;
 
+    /// A finished run folder for `job` in the sweep folder `dir`: the golden
+    /// run's summary (its wall time set to `wall`) and fragments, and a
+    /// configuration.
+    fn finished_folder(dir: &Path, job: &Job, wall: f64) {
+        let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/R10_E4e7_seed1");
+        let run = dir.join("runs").join(job.name());
+        std::fs::create_dir_all(&run).unwrap();
+        let text = std::fs::read_to_string(golden.join("summary.json")).unwrap();
+        let mut summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+        summary["wall_seconds"] = wall.into();
+        std::fs::write(run.join("summary.json"), summary.to_string()).unwrap();
+        std::fs::copy(golden.join("fragments.csv"), run.join("fragments.csv")).unwrap();
+        std::fs::write(run.join("config.toml"), Config::default().to_toml()).unwrap();
+    }
+
     #[test]
-    fn status_counts_finished_folders_and_scales_the_rest_by_r_squared() {
+    fn status_counts_finished_folders_and_scales_the_rest_by_r_cubed() {
         let dir = tempfile::tempdir().unwrap();
         let job = |radius, seed| Job {
             radius,
@@ -1022,21 +1093,14 @@ mod tests {
             seed,
         };
         let jobs = [job(10.0, 1), job(10.0, 2), job(20.0, 1)];
-        let summary = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/tests/golden/R10_E4e7_seed1/summary.json"
-        );
-        let text = std::fs::read_to_string(summary).unwrap();
-        let wall = serde_json::from_str::<Summary>(&text).unwrap().wall_seconds;
+        let wall = 42.0;
         let before = status(&jobs, dir.path());
         assert!(
             before
                 .iter()
                 .all(|s| s.finished == 0 && s.seconds_left.is_none())
         );
-        let run = dir.path().join("runs").join(jobs[0].name());
-        std::fs::create_dir_all(&run).unwrap();
-        std::fs::write(run.join("summary.json"), text).unwrap();
+        finished_folder(dir.path(), &jobs[0], wall);
         let s = status(&jobs, dir.path());
         assert_eq!(
             s[0],
@@ -1046,17 +1110,23 @@ mod tests {
                 finished: 1,
                 wall_seconds: wall,
                 seconds_left: Some(wall),
+                damaged: vec![],
             }
         );
-        // No R = 20 run yet: 4× the R = 10 run's time (R² = 400 against 100).
+        // No R = 20 run yet: 8× the R = 10 run's time (R³ = 8000 against 1000).
         assert_eq!((s[1].planned, s[1].finished), (1, 0));
-        assert!((s[1].seconds_left.unwrap() - 4.0 * wall).abs() < 1e-9 * wall);
-        // A finished folder whose summary does not read counts as finished,
-        // and not as a run of zero seconds.
+        assert!((s[1].seconds_left.unwrap() - 8.0 * wall).abs() < 1e-9 * wall);
+        // A folder whose summary does not read is damaged, not finished,
+        // and named.
         std::fs::create_dir_all(dir.path().join("runs").join(jobs[2].name())).unwrap();
         let s = status(&jobs, dir.path());
-        assert_eq!((s[1].finished, s[1].wall_seconds), (1, 0.0));
-        assert_eq!(s[1].seconds_left, Some(0.0));
+        assert_eq!((s[1].finished, s[1].wall_seconds), (0, 0.0));
+        assert_eq!(s[1].damaged.len(), 1);
+        assert!(
+            s[1].damaged[0].contains("R20_E4e7_seed1"),
+            "{:?}",
+            s[1].damaged
+        );
         assert_eq!(s[0].seconds_left, Some(wall));
     }
 
@@ -1069,18 +1139,9 @@ mod tests {
             seed,
         };
         let jobs: Vec<Job> = (1..=5).map(job).collect();
-        let golden = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/tests/golden/R10_E4e7_seed1/summary.json"
-        );
-        let text = std::fs::read_to_string(golden).unwrap();
         // Three finished runs of 100, 120 and 900 s (the last one paused).
         for (job, wall) in jobs.iter().zip([100.0, 120.0, 900.0]) {
-            let mut summary: serde_json::Value = serde_json::from_str(&text).unwrap();
-            summary["wall_seconds"] = wall.into();
-            let run = dir.path().join("runs").join(job.name());
-            std::fs::create_dir_all(&run).unwrap();
-            std::fs::write(run.join("summary.json"), summary.to_string()).unwrap();
+            finished_folder(dir.path(), job, wall);
         }
         let s = status(&jobs, dir.path());
         assert_eq!((s[0].finished, s[0].wall_seconds), (3, 1120.0));
@@ -1088,8 +1149,8 @@ mod tests {
         assert_eq!(s[0].seconds_left, Some(240.0));
         assert_eq!(time_left(&s, 1), Some(240.0));
         assert_eq!(time_left(&s, 2), Some(120.0));
-        // A radius with no finished run is scaled from the others by R²:
-        // R = 20 is 4× R = 10, so 4 × 120 s for its one run.
+        // A radius with no finished run is scaled from the others by R³:
+        // R = 20 is 8× R = 10, so 8 × 120 s for its one run.
         let more: Vec<Job> = jobs
             .iter()
             .cloned()
@@ -1099,8 +1160,8 @@ mod tests {
             }])
             .collect();
         let s = status(&more, dir.path());
-        assert_eq!(s[1].seconds_left, Some(480.0));
-        assert_eq!(time_left(&s, 2), Some(360.0));
+        assert_eq!(s[1].seconds_left, Some(960.0));
+        assert_eq!(time_left(&s, 2), Some(600.0));
         // With nothing finished anywhere there is no estimate.
         let empty = tempfile::tempdir().unwrap();
         assert_eq!(time_left(&status(&jobs, empty.path()), 2), None);

@@ -744,3 +744,75 @@ fn three_radii_get_finite_size_scaling() {
     let csv = std::fs::read_to_string(a.join("fig11_collapse.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 3 * 4);
 }
+
+#[test]
+fn damaged_run_folders_are_named_and_run_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    assert!(
+        sweep_cmd(&out, &["--lean"])
+            .output()
+            .unwrap()
+            .status
+            .success()
+    );
+    let before = folder_contents(&out);
+    let runs = out.join("runs");
+    // A summary cut in half, a NaN mass, a fragments.csv without rows.
+    let summary = runs.join("R4_E5e6_seed1/summary.json");
+    let text = std::fs::read_to_string(&summary).unwrap();
+    std::fs::write(&summary, &text[..text.len() / 2]).unwrap();
+    let frags = runs.join("R4_E1e7_seed2/fragments.csv");
+    let text = std::fs::read_to_string(&frags).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let mass_col = lines[0].split(',').position(|c| c == "mass").unwrap();
+    let mut cells: Vec<&str> = lines[1].split(',').collect();
+    cells[mass_col] = "NaN";
+    lines[1] = cells.join(",");
+    std::fs::write(&frags, lines.join("\n") + "\n").unwrap();
+    let empty = runs.join("R4_E2e7_seed3/fragments.csv");
+    let header = std::fs::read_to_string(&empty)
+        .unwrap()
+        .lines()
+        .next()
+        .unwrap()
+        .to_string();
+    std::fs::write(&empty, header + "\n").unwrap();
+    // --status counts them unfinished and names each.
+    let status = sweep_cmd(&out, &["--status"]).output().unwrap();
+    let text = String::from_utf8_lossy(&status.stdout);
+    assert!(text.contains("6 of 9 runs finished"), "{text}");
+    assert_eq!(text.matches("damaged, not finished").count(), 3, "{text}");
+    assert!(
+        text.contains("R4_E5e6_seed1") && text.contains("summary.json"),
+        "{text}"
+    );
+    assert!(
+        text.contains("fragments.csv, line 2: `mass` = \"NaN\""),
+        "{text}"
+    );
+    assert!(text.contains("no fragments"), "{text}");
+    // analyze refuses (exit 2), naming the file and its line, and writes nothing.
+    let an = Command::new(env!("CARGO_BIN_EXE_brittle"))
+        .arg("analyze")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(an.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&an.stderr);
+    assert!(
+        err.contains("invalid file") && err.contains(", line "),
+        "{err}"
+    );
+    assert!(err.contains("3 damaged run folders"), "{err}");
+    assert!(!out.join("analysis").exists());
+    // The sweep runs the three again, to the same bytes.
+    let again = sweep_cmd(&out, &["--lean"]).output().unwrap();
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+    assert!(String::from_utf8_lossy(&again.stdout).contains("3 run now"));
+    assert_eq!(folder_contents(&out), before);
+}

@@ -24,7 +24,7 @@ pub use report::report;
 use crate::output::write_atomic;
 use crate::rng::{Purpose, Stream};
 use crate::run::RunError;
-use crate::sweep::{RunRow, finished_runs, write_runs_csv};
+use crate::sweep::{RunRow, finished_runs, scan_runs, write_runs_csv};
 use serde::Serialize;
 use stats::{
     bootstrap, linear_fit, log_binned_density, mean_stderr, peak, power_law_fit, top_centre,
@@ -80,18 +80,7 @@ impl PeakEstimates {
     }
 }
 
-/// One fragment, as read from a run's `fragments.csv`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Frag {
-    /// Mass (g).
-    pub mass: f64,
-    /// Centre-of-mass velocity (cm/s).
-    pub vx: f64,
-    /// Centre-of-mass velocity (cm/s).
-    pub vy: f64,
-    /// ½ m V² (erg).
-    pub energy: f64,
-}
+pub use crate::output::read::Frag;
 
 /// One run: its row of `runs.csv` and its fragments.
 #[derive(Clone, Debug)]
@@ -284,46 +273,39 @@ pub fn load(dir: &Path) -> Result<Vec<Run>, RunError> {
     read_runs(dir)
 }
 
-/// Every finished run of the sweep folder with its fragments, writing nothing.
+/// Every finished run of the sweep folder with its fragments, writing
+/// nothing. A damaged run folder (one whose files do not parse,
+/// [`crate::output::read::check_run_folder`]) is refused, naming it: the
+/// analysis of a study is not silently made smaller.
 pub fn read_runs(dir: &Path) -> Result<Vec<Run>, RunError> {
-    let io = |source| RunError::Io {
-        path: dir.into(),
-        source,
-    };
     if !dir.join("runs").is_dir() {
         return Err(not_a_sweep(dir));
     }
-    let rows = finished_runs(dir).map_err(io)?;
-    let mut runs = Vec::with_capacity(rows.len());
-    for row in rows {
-        let path = dir.join(&row.dir).join("fragments.csv");
-        let err = |e: csv::Error| RunError::Io {
-            path: path.clone(),
-            source: std::io::Error::other(e),
-        };
-        let mut rd = csv::Reader::from_path(&path).map_err(err)?;
-        let h = rd.headers().map_err(err)?.clone();
-        let col = |n: &str| {
-            h.iter().position(|c| c == n).ok_or_else(|| RunError::Io {
+    let scan = scan_runs(dir).map_err(|source| RunError::Io {
+        path: dir.into(),
+        source,
+    })?;
+    if let Some(first) = scan.damaged.first() {
+        let n = scan.damaged.len();
+        return Err(match first {
+            RunError::Corrupt { path, line, why } => RunError::Corrupt {
                 path: path.clone(),
-                source: std::io::Error::other(format!("no column {n}")),
-            })
-        };
-        let (cm, cx, cy, ce) = (col("mass")?, col("vx")?, col("vy")?, col("kinetic_energy")?);
-        let mut frags = Vec::new();
-        for rec in rd.records() {
-            let rec = rec.map_err(err)?;
-            let f = |k: usize| rec[k].parse::<f64>().unwrap_or(f64::NAN);
-            frags.push(Frag {
-                mass: f(cm),
-                vx: f(cx),
-                vy: f(cy),
-                energy: f(ce),
-            });
-        }
-        runs.push(Run { row, frags });
+                line: *line,
+                why: format!(
+                    "{why} ({n} damaged run folder{} in {}: `brittle sweep` with the same plan runs {} again)",
+                    if n == 1 { "" } else { "s" },
+                    dir.display(),
+                    if n == 1 { "it" } else { "them" }
+                ),
+            },
+            _ => scan.damaged.into_iter().next().expect("one"),
+        });
     }
-    Ok(runs)
+    Ok(scan
+        .finished
+        .into_iter()
+        .map(|(row, frags)| Run { row, frags })
+        .collect())
 }
 
 /// Group runs by energy (ascending), for one radius.

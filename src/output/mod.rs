@@ -5,6 +5,7 @@
 
 pub mod image;
 pub mod plots;
+pub mod read;
 pub mod scene;
 pub mod text;
 pub mod vtk;

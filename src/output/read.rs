@@ -1,0 +1,134 @@
+//! Reading a run folder back: `summary.json`, `config.toml` and
+//! `fragments.csv`, each checked, with errors that name the file and the
+//! line ([`RunError::Corrupt`]). A sweep counts a run as finished only if
+//! [`check_run_folder`] passes: a folder whose files do not parse (a
+//! truncated summary, a NaN mass) is damaged, and runs again.
+
+use super::Summary;
+use crate::config::Config;
+use crate::run::RunError;
+use std::path::Path;
+
+/// One fragment, as read from a run's `fragments.csv`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frag {
+    /// Mass (g).
+    pub mass: f64,
+    /// Centre-of-mass velocity (cm/s).
+    pub vx: f64,
+    /// Centre-of-mass velocity (cm/s).
+    pub vy: f64,
+    /// ½ m V² (erg).
+    pub energy: f64,
+}
+
+fn corrupt(path: &Path, line: Option<u64>, why: impl Into<String>) -> RunError {
+    RunError::Corrupt {
+        path: path.into(),
+        line,
+        why: why.into(),
+    }
+}
+
+/// The run folder `dir`'s `summary.json`.
+pub fn read_summary(dir: &Path) -> Result<Summary, RunError> {
+    let path = dir.join("summary.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| corrupt(&path, None, e.to_string()))?;
+    serde_json::from_str(&text).map_err(|e| {
+        corrupt(
+            &path,
+            Some(e.line() as u64),
+            format!("not a run's summary ({e})"),
+        )
+    })
+}
+
+/// The run folder `dir`'s `fragments.csv`: at least one fragment (a run
+/// always has one, the disc itself), every mass finite and > 0, every
+/// velocity and energy finite.
+pub fn read_fragments(dir: &Path) -> Result<Vec<Frag>, RunError> {
+    let path = dir.join("fragments.csv");
+    let csv_err = |e: csv::Error| {
+        let line = e.position().map(|p| p.line());
+        corrupt(&path, line, e.to_string())
+    };
+    let mut rd = csv::Reader::from_path(&path).map_err(csv_err)?;
+    let h = rd.headers().map_err(csv_err)?.clone();
+    let col = |n: &str| {
+        h.iter()
+            .position(|c| c == n)
+            .ok_or_else(|| corrupt(&path, Some(1), format!("no column `{n}`")))
+    };
+    let (cm, cx, cy, ce) = (col("mass")?, col("vx")?, col("vy")?, col("kinetic_energy")?);
+    let mut frags = Vec::new();
+    for rec in rd.records() {
+        let rec = rec.map_err(csv_err)?;
+        let line = rec.position().map(|p| p.line());
+        let field = |k: usize, name: &str| {
+            rec.get(k)
+                .and_then(|v| v.trim().parse::<f64>().ok())
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    corrupt(
+                        &path,
+                        line,
+                        format!(
+                            "`{name}` = {:?}: must be a finite number",
+                            rec.get(k).unwrap_or("")
+                        ),
+                    )
+                })
+        };
+        let mass = field(cm, "mass")?;
+        if mass <= 0.0 {
+            return Err(corrupt(
+                &path,
+                line,
+                format!("`mass` = {mass}: must be > 0 g"),
+            ));
+        }
+        frags.push(Frag {
+            mass,
+            vx: field(cx, "vx")?,
+            vy: field(cy, "vy")?,
+            energy: field(ce, "kinetic_energy")?,
+        });
+    }
+    if frags.is_empty() {
+        return Err(corrupt(
+            &path,
+            None,
+            "no fragments (a run has at least one)",
+        ));
+    }
+    Ok(frags)
+}
+
+/// Check a run folder for what `brittle analyze` reads: its summary and
+/// configuration parse, and `fragments.csv` reads ([`read_fragments`])
+/// with as many fragments as the summary counts. Returns the summary and
+/// the fragments.
+pub fn check_run_folder(dir: &Path) -> Result<(Summary, Vec<Frag>), RunError> {
+    let summary = read_summary(dir)?;
+    let cfg = dir.join("config.toml");
+    let text = std::fs::read_to_string(&cfg).map_err(|e| corrupt(&cfg, None, e.to_string()))?;
+    Config::from_toml(&text).map_err(|e| {
+        let line = e
+            .span()
+            .map(|s| 1 + text[..s.start].matches('\n').count() as u64);
+        corrupt(&cfg, line, e.message())
+    })?;
+    let frags = read_fragments(dir)?;
+    if frags.len() != summary.n_fragments {
+        return Err(corrupt(
+            &dir.join("fragments.csv"),
+            None,
+            format!(
+                "{} fragments, but summary.json counts {}",
+                frags.len(),
+                summary.n_fragments
+            ),
+        ));
+    }
+    Ok((summary, frags))
+}
