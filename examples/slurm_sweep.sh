@@ -1,30 +1,39 @@
 #!/usr/bin/env bash
 # The paper's study on a cluster: one SLURM array task per shard.
 #
-#   sbatch --array=1-32 examples/slurm_sweep.sh
+#   BRITTLE_SHARDS=32 sbatch --array=1-32 examples/slurm_sweep.sh
 #
-# Every task runs its deterministic 1/32 of the plan into its own folder;
+# BRITTLE_SHARDS is the N of --shard K/N, the number of shards of the
+# whole plan: it must be given, and be the same for every submission.
+# (SLURM_ARRAY_TASK_COUNT counts the tasks of one submission, so it is
+# wrong as soon as a task is resubmitted.) sbatch passes the environment on.
+#
+# Every task runs its deterministic 1/N of the plan into its own folder;
 # afterwards merge the run folders and analyse:
 #
-#   mkdir -p study/runs && mv study-shard-*/runs/* study/runs/
-#   cp study-shard-1/plan.toml study/   # every shard writes the whole plan
-#   cat study-shard-*/fingerprint.toml | sort -u   # one arithmetic: one build
-#   cp study-shard-1/fingerprint.toml study/
+#   examples/merge_shards.sh study study-shard-*
 #   brittle analyze study        # rebuilds runs.csv from the run folders
 #
-# --lean keeps only what the analysis reads (~50 kB a run instead of ~2 MB);
-# drop it to keep every run's CSVs and pictures.
+# A task that dies (or a node that fails) is resubmitted alone, with the same
+# N: its finished runs are kept, half-written ones discarded and run again,
+# and merging again adds what is new:
 #
-# A task that dies can simply be resubmitted: finished runs are kept, half-
-# written ones are discarded and run again.
-#SBATCH --job-name=brittle-paper
+#   BRITTLE_SHARDS=32 sbatch --array=3 examples/slurm_sweep.sh
+#   examples/merge_shards.sh study study-shard-3
+#
+# BRITTLE_PLAN holds the sweep's plan flags (default: the paper's study),
+# e.g. BRITTLE_PLAN="--preset scaling --radii 40". --lean keeps only what
+# the analysis reads (~50 kB a run instead of ~2 MB).
+#SBATCH --job-name=brittle-sweep
 #SBATCH --cpus-per-task=1
 #SBATCH --time=04:00:00
 #SBATCH --mem=2G
 set -euo pipefail
 : "${SLURM_ARRAY_TASK_ID:?run with sbatch --array=1-N}"
-N="${SLURM_ARRAY_TASK_COUNT:-32}"
+: "${BRITTLE_SHARDS:?set BRITTLE_SHARDS to the number of shards N (the N of --array=1-N) for every submission}"
 BRITTLE="${BRITTLE:-./target/release/brittle}"
-"$BRITTLE" sweep --preset paper --jobs 1 \
-    --shard "${SLURM_ARRAY_TASK_ID}/${N}" --lean \
-    --out "study-shard-${SLURM_ARRAY_TASK_ID}"
+PREFIX="${BRITTLE_PREFIX:-study}"
+# shellcheck disable=SC2086 # the plan is a list of flags
+"$BRITTLE" sweep ${BRITTLE_PLAN:---preset paper} --jobs 1 \
+    --shard "${SLURM_ARRAY_TASK_ID}/${BRITTLE_SHARDS}" --lean \
+    --out "${PREFIX}-shard-${SLURM_ARRAY_TASK_ID}"

@@ -281,7 +281,12 @@ fn apply_sets(mut cfg: Config, sets: &[String]) -> Result<Config, Usage> {
     for kv in sets {
         let (k, v) = kv
             .split_once('=')
-            .ok_or_else(|| Usage(format!("invalid `--set` = {kv}: must be KEY=VALUE")))?;
+            .filter(|(k, _)| !k.trim().is_empty())
+            .ok_or_else(|| {
+                Usage(format!(
+                    "invalid `--set` = {kv}: must be KEY=VALUE, KEY a configuration key"
+                ))
+            })?;
         let value: toml::Value = format!("v = {v}")
             .parse::<toml::Table>()
             .ok()

@@ -40,10 +40,21 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
     }
 }
 
+/// A CSV of the run folder that does not read: the file and its line.
 fn csv_io(path: &Path) -> impl Fn(csv::Error) -> RunError + '_ {
-    move |e| RunError::Io {
+    move |e| RunError::Corrupt {
         path: path.into(),
-        source: std::io::Error::other(e),
+        line: e.position().map(|p| p.line()),
+        why: e.to_string(),
+    }
+}
+
+/// A record of a run folder's CSV whose field is not what it must be.
+fn bad_field(path: &Path, rec: &csv::StringRecord, why: &str) -> RunError {
+    RunError::Corrupt {
+        path: path.into(),
+        line: rec.position().map(|p| p.line()),
+        why: why.into(),
     }
 }
 
@@ -74,11 +85,11 @@ pub fn load(run: &Path) -> Result<(Simulation, Vec<State>), RunError> {
         let rec = rec.map_err(csv_io(&beams_path))?;
         let id: usize = rec[c_id]
             .parse()
-            .map_err(|_| usage("RUN", &beams_path, "numeric beam ids"))?;
+            .map_err(|_| bad_field(&beams_path, &rec, "beam ids must be numbers"))?;
         if !rec[c_t].is_empty() && id < t_break.len() {
             t_break[id] = rec[c_t]
                 .parse()
-                .map_err(|_| usage("RUN", &beams_path, "numeric t_break"))?;
+                .map_err(|_| bad_field(&beams_path, &rec, "t_break must be a number"))?;
         }
     }
     // Snapshot states.
@@ -96,9 +107,15 @@ pub fn load(run: &Path) -> Result<(Simulation, Vec<State>), RunError> {
     for rec in rd.records() {
         let rec = rec.map_err(csv_io(&states_path))?;
         let f = |k: usize| {
-            rec[k]
-                .parse::<f64>()
-                .map_err(|_| usage("RUN", &states_path, "numeric states"))
+            rec.get(k)
+                .and_then(|v| v.parse::<f64>().ok())
+                .ok_or_else(|| {
+                    bad_field(
+                        &states_path,
+                        &rec,
+                        "every field of a state must be a number",
+                    )
+                })
         };
         let snap = f(0)? as usize;
         if snap == states.len() {

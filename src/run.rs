@@ -220,29 +220,24 @@ fn put_in_place(tmp: &Path, out: &Path, force: bool) -> Result<(), RunError> {
         path: out.into(),
         source,
     };
-    let aside = out.with_file_name(format!(
-        ".{}.old-{}",
-        out.file_name()
-            .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
-        std::process::id()
-    ));
-    let replacing = force && out.exists();
-    if replacing {
-        std::fs::rename(out, &aside).map_err(io)?;
-    } else if out.exists() {
+    if force {
+        return crate::output::swap_in(tmp, out).map_err(io);
+    }
+    if out.exists() {
         return Err(out_error(
             out,
             "a path that does not exist yet: another process wrote it while this run \
              ran (pass --force to replace it)",
         ));
     }
-    // rename(2) onto a directory that appeared since the check replaces it
-    // only if it is empty; a finished run is never empty, so it fails.
+    // Every file on the disk before the folder takes its final name, so a
+    // power loss cannot leave a truncated run under it. rename(2) onto a
+    // directory that appeared since the check replaces it only if it is
+    // empty; a finished run is never empty, so it fails.
+    crate::output::sync_tree(tmp).map_err(io)?;
     std::fs::rename(tmp, out).map_err(io)?;
-    if replacing {
-        std::fs::remove_dir_all(&aside).map_err(io)?;
-    }
-    Ok(())
+    let parent = out.parent().filter(|p| !p.as_os_str().is_empty());
+    crate::output::sync_dir(parent.unwrap_or(Path::new("."))).map_err(io)
 }
 
 /// Simulate `cfg` to its end and write the run's files into the existing `dir`.

@@ -561,12 +561,10 @@ pub fn write_runs_csv(sweep_dir: &Path) -> std::io::Result<usize> {
             .unwrap_or(std::cmp::Ordering::Equal)
             .then(a.seed.cmp(&b.seed))
     });
-    let tmp = sweep_dir.join(".runs.csv.tmp");
-    {
+    let bytes = {
         let mut w = csv::WriterBuilder::new()
             .has_headers(false)
-            .from_path(&tmp)
-            .map_err(std::io::Error::other)?;
+            .from_writer(Vec::new());
         let header = run_columns();
         w.write_record(&header).map_err(std::io::Error::other)?;
         for r in &rows {
@@ -589,9 +587,9 @@ pub fn write_runs_csv(sweep_dir: &Path) -> std::io::Result<usize> {
             });
             w.write_record(record).map_err(std::io::Error::other)?;
         }
-        w.flush()?;
-    }
-    std::fs::rename(&tmp, sweep_dir.join("runs.csv"))?;
+        w.into_inner().map_err(|e| e.into_error())?
+    };
+    write_atomic(&sweep_dir.join("runs.csv"), &bytes)?;
     Ok(rows.len())
 }
 

@@ -816,3 +816,68 @@ fn damaged_run_folders_are_named_and_run_again() {
     assert!(String::from_utf8_lossy(&again.stdout).contains("3 run now"));
     assert_eq!(folder_contents(&out), before);
 }
+
+/// `examples/slurm_sweep.sh` as SLURM runs it (its environment set by hand):
+/// two array tasks, one of which dies and is resubmitted alone, merged twice
+/// by `examples/merge_shards.sh`, give the unsharded sweep's runs.csv.
+#[test]
+fn the_slurm_example_resubmits_and_merges_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let task = |k: &str| {
+        let o = Command::new("bash")
+            .arg(root.join("examples/slurm_sweep.sh"))
+            .current_dir(dir.path())
+            .env("SLURM_ARRAY_TASK_ID", k)
+            .env("BRITTLE_SHARDS", "2")
+            .env("BRITTLE", env!("CARGO_BIN_EXE_brittle"))
+            .env(
+                "BRITTLE_PLAN",
+                "--radii 4 --energies 5e6,1e7,2e7 --seeds 3 --set duration=1e-3",
+            )
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let merge = |shards: &[&str]| {
+        let o = Command::new("bash")
+            .arg(root.join("examples/merge_shards.sh"))
+            .arg("study")
+            .args(shards)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    // Without BRITTLE_SHARDS the task refuses to guess N.
+    let o = Command::new("bash")
+        .arg(root.join("examples/slurm_sweep.sh"))
+        .current_dir(dir.path())
+        .env("SLURM_ARRAY_TASK_ID", "1")
+        .env_remove("BRITTLE_SHARDS")
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("BRITTLE_SHARDS"));
+    task("1");
+    task("2");
+    // Task 2 "died" after one run: the others are lost.
+    let shard2 = dir.path().join("study-shard-2/runs");
+    let mut names: Vec<_> = std::fs::read_dir(&shard2)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_dir())
+        .collect();
+    names.sort();
+    for p in &names[1..] {
+        std::fs::remove_dir_all(p).unwrap();
+    }
+    assert!(merge(&["study-shard-1", "study-shard-2"]).contains("merged 6 new runs"));
+    task("2"); // resubmitted alone, with the same N
+    assert!(merge(&["study-shard-2"]).contains("merged 3 new runs into study/runs (9 in all)"));
+    brittle::sweep::write_runs_csv(&dir.path().join("study")).unwrap();
+    let whole = dir.path().join("whole");
+    assert!(sweep_cmd(&whole, &[]).output().unwrap().status.success());
+    assert_eq!(runs_csv(&dir.path().join("study")), runs_csv(&whole));
+}

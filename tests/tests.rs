@@ -5,6 +5,7 @@ mod common;
 mod breaking;
 mod cli;
 mod conservation;
+mod corpus;
 mod golden;
 mod overlap;
 mod pictures;

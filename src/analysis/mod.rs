@@ -24,7 +24,7 @@ pub use report::report;
 use crate::output::write_atomic;
 use crate::rng::{Purpose, Stream};
 use crate::run::RunError;
-use crate::sweep::{RunRow, finished_runs, scan_runs, write_runs_csv};
+use crate::sweep::{RunRow, scan_runs, write_runs_csv};
 use serde::Serialize;
 use stats::{
     bootstrap, linear_fit, log_binned_density, mean_stderr, peak, power_law_fit, top_centre,
@@ -262,15 +262,16 @@ pub fn load(dir: &Path) -> Result<Vec<Run>, RunError> {
         return Err(not_a_sweep(dir));
     }
     // A refused command changes nothing: no runs.csv rewritten for a folder
-    // without finished runs.
-    if finished_runs(dir).map_or(true, |r| r.is_empty()) {
+    // without finished runs, or with damaged ones (named by read_runs).
+    let runs = read_runs(dir)?;
+    if runs.is_empty() {
         return Err(not_a_sweep(dir));
     }
     write_runs_csv(dir).map_err(|source| RunError::Io {
         path: dir.into(),
         source,
     })?;
-    read_runs(dir)
+    Ok(runs)
 }
 
 /// Every finished run of the sweep folder with its fragments, writing
@@ -621,23 +622,30 @@ pub struct Analysis {
 }
 
 /// Run the analysis of `dir` and write `dir/analysis/`, with E_c located by
-/// `ec_from` for everything measured at or above it. Every file is written
-/// through a temporary name and renamed, so no file of `analysis/` is ever
-/// half written under its own name, even if the analysis is killed.
+/// `ec_from` for everything measured at or above it. The folder is written
+/// under a temporary name (`.analysis.tmp-PID`), flushed to the disk and
+/// swapped in whole ([`crate::output::swap_in`]): `analysis/` is always the
+/// whole old analysis or the whole new one, even if the analysis is killed
+/// or the disk fills; the temporary is removed if anything fails.
 pub fn analyze(dir: &Path, ec_from: EcEstimator) -> Result<Analysis, RunError> {
     let runs = load(dir)?;
     let analysis = analysis_of(dir, &runs, ec_from)?;
     let out = dir.join("analysis");
-    let io = |source| RunError::Io {
-        path: out.clone(),
-        source,
-    };
-    std::fs::create_dir_all(&out).map_err(io)?;
-    write_figures(&out, &runs, &analysis).map_err(io)?;
-    let mut json = serde_json::to_string_pretty(&analysis).expect("serialises");
-    json.push('\n');
-    write_atomic(&out.join("summary.json"), json.as_bytes()).map_err(io)?;
-    write_atomic(&out.join("report.md"), report(&analysis).as_bytes()).map_err(io)?;
+    let tmp = dir.join(format!(".analysis.tmp-{}", std::process::id()));
+    let written = (|| {
+        let _ = std::fs::remove_dir_all(&tmp);
+        std::fs::create_dir(&tmp)?;
+        write_figures(&tmp, &runs, &analysis)?;
+        let mut json = serde_json::to_string_pretty(&analysis).expect("serialises");
+        json.push('\n');
+        write_atomic(&tmp.join("summary.json"), json.as_bytes())?;
+        write_atomic(&tmp.join("report.md"), report(&analysis).as_bytes())?;
+        crate::output::swap_in(&tmp, &out)
+    })();
+    if written.is_err() {
+        let _ = std::fs::remove_dir_all(&tmp);
+    }
+    written.map_err(|source| RunError::Io { path: out, source })?;
     Ok(analysis)
 }
 
