@@ -207,7 +207,7 @@ pub fn collapse_window(c: &SizeCurve) -> (std::ops::RangeInclusive<usize>, Vec<(
 /// Bhattacharjee & Seno, J. Phys. A 34, 6375 (2001), weighted by the
 /// errors as Houdayer & Hartmann, Phys. Rev. B 70, 014418 (2004)).
 /// `None` when fewer terms than points overlap (the curves have been pulled
-/// apart) or an error is zero.
+/// apart); a pair of points without any error is left out.
 pub fn spread(windows: &[Window], a: f64, b: f64, ec: f64) -> Option<(f64, usize)> {
     let scaled: Vec<Vec<(f64, f64, f64)>> = windows
         .iter()
@@ -232,7 +232,8 @@ pub fn spread(windows: &[Window], a: f64, b: f64, ec: f64) -> Option<(f64, usize
                 let (yq, sq) = (y0 + t * (y1 - y0), s0 + t * (s1 - s0));
                 let var = s * s + sq * sq;
                 if var <= 0.0 {
-                    return None;
+                    // Points without scatter (every seed alike) weigh nothing.
+                    continue;
                 }
                 sum += (y - yq).powi(2) / var;
                 n += 1;
