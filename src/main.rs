@@ -743,7 +743,7 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
     if args.status {
         plan.validate()?;
         print_status(
-            &brittle::sweep::status(&jobs, &args.out),
+            &brittle::sweep::status(&jobs, &args.out, brittle::sweep::Check::Whole),
             &args.out,
             workers,
         );
@@ -769,9 +769,10 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
             Outcome::Failed(e) => format!("FAILED: {e}"),
         };
         let left = match outcome {
-            Outcome::Ran | Outcome::Redone(_) if done < total => {
-                brittle::sweep::time_left(&brittle::sweep::status(&jobs, &args.out), workers)
-            }
+            Outcome::Ran | Outcome::Redone(_) if done < total => brittle::sweep::time_left(
+                &brittle::sweep::status(&jobs, &args.out, brittle::sweep::Check::Summary),
+                workers,
+            ),
             _ => None,
         };
         let left = match left {

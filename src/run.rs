@@ -101,10 +101,7 @@ pub fn run(
     let name = out
         .file_name()
         .ok_or_else(|| out_error(out, "a folder path with a final name"))?;
-    let parent = out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
+    let parent = crate::output::parent_of(out);
     let name = name.to_string_lossy();
     let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
     std::fs::create_dir_all(parent)
@@ -236,8 +233,7 @@ fn put_in_place(tmp: &Path, out: &Path, force: bool) -> Result<(), RunError> {
     // empty; a finished run is never empty, so it fails.
     crate::output::sync_tree(tmp).map_err(io)?;
     std::fs::rename(tmp, out).map_err(io)?;
-    let parent = out.parent().filter(|p| !p.as_os_str().is_empty());
-    crate::output::sync_dir(parent.unwrap_or(Path::new("."))).map_err(io)
+    crate::output::sync_dir(crate::output::parent_of(out)).map_err(io)
 }
 
 /// Simulate `cfg` to its end and write the run's files into the existing `dir`.

@@ -27,7 +27,7 @@
 
 use crate::config::{Config, ConfigError};
 use crate::fingerprint;
-use crate::output::read::{Frag, check_run_folder};
+use crate::output::read::{Frag, check_run_folder, read_summary};
 use crate::output::{RunOptions, Summary, write_atomic};
 use crate::run::{RunError, run};
 use serde::{Deserialize, Serialize};
@@ -553,7 +553,12 @@ pub fn finished_runs(sweep_dir: &Path) -> std::io::Result<Vec<RunRow>> {
 /// each part sorted by (radius, energy, seed); written to a temporary name,
 /// then renamed. Returns the number of finished runs.
 pub fn write_runs_csv(sweep_dir: &Path) -> std::io::Result<usize> {
-    let rows = finished_runs(sweep_dir)?;
+    write_runs_csv_of(sweep_dir, &finished_runs(sweep_dir)?)
+}
+
+/// [`write_runs_csv`] with the finished runs' rows `rows` already read
+/// (sorted by radius, energy, seed), as `brittle analyze` has them.
+pub fn write_runs_csv_of(sweep_dir: &Path, rows: &[RunRow]) -> std::io::Result<usize> {
     let mut failed = failed_runs(sweep_dir)?;
     failed.sort_by(|a, b| {
         (a.radius, a.energy)
@@ -567,7 +572,7 @@ pub fn write_runs_csv(sweep_dir: &Path) -> std::io::Result<usize> {
             .from_writer(Vec::new());
         let header = run_columns();
         w.write_record(&header).map_err(std::io::Error::other)?;
-        for r in &rows {
+        for r in rows {
             w.serialize(r).map_err(std::io::Error::other)?;
         }
         for f in &failed {
@@ -970,23 +975,38 @@ pub struct RadiusStatus {
     pub damaged: Vec<String>,
 }
 
+/// How much of a run folder [`status`] reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Check {
+    /// Every file the analysis reads ([`check_run_folder`]), as [`sweep`]
+    /// decides what is finished: for `--status`.
+    Whole,
+    /// Only `summary.json` (its wall time): for the estimate a sweep prints
+    /// after each run, which would otherwise read every fragment table of
+    /// the folder after every run.
+    Summary,
+}
+
 /// What `sweep_dir` holds of `jobs`, per radius (ascending). A job counts
-/// as finished when its folder's files parse ([`check_run_folder`]), as for
-/// [`sweep`]; reads only.
-pub fn status(jobs: &[Job], sweep_dir: &Path) -> Vec<RadiusStatus> {
+/// as finished when its folder's files parse, as far as `check` reads them;
+/// reads only.
+pub fn status(jobs: &[Job], sweep_dir: &Path, check: Check) -> Vec<RadiusStatus> {
     let mut radii: Vec<f64> = jobs.iter().map(|j| j.radius).collect();
     radii.sort_by(f64::total_cmp);
     radii.dedup();
-    // Per job: whether its folder is finished, and its wall time if its
-    // summary reads (a finished folder always has one; without it the run
-    // counts as finished but not in the time estimate).
+    // Per job: whether its folder is finished, its wall time, and why not
+    // if its folder is there but damaged.
     let state = |job: &Job| -> (bool, Option<f64>, Option<String>) {
         let dir = sweep_dir.join("runs").join(job.name());
         if !dir.is_dir() {
             return (false, None, None);
         }
-        match check_run_folder(&dir) {
-            Ok((s, _)) => (true, Some(s.wall_seconds), None),
+        let summary = match check {
+            Check::Whole => check_run_folder(&dir).map(|r| r.0),
+            Check::Summary => read_summary(&dir),
+        };
+        match summary {
+            Ok(s) => (true, Some(s.wall_seconds), None),
             Err(e) => (false, None, Some(e.to_string())),
         }
     };
@@ -1092,14 +1112,14 @@ mod tests {
         };
         let jobs = [job(10.0, 1), job(10.0, 2), job(20.0, 1)];
         let wall = 42.0;
-        let before = status(&jobs, dir.path());
+        let before = status(&jobs, dir.path(), Check::Whole);
         assert!(
             before
                 .iter()
                 .all(|s| s.finished == 0 && s.seconds_left.is_none())
         );
         finished_folder(dir.path(), &jobs[0], wall);
-        let s = status(&jobs, dir.path());
+        let s = status(&jobs, dir.path(), Check::Whole);
         assert_eq!(
             s[0],
             RadiusStatus {
@@ -1117,7 +1137,7 @@ mod tests {
         // A folder whose summary does not read is damaged, not finished,
         // and named.
         std::fs::create_dir_all(dir.path().join("runs").join(jobs[2].name())).unwrap();
-        let s = status(&jobs, dir.path());
+        let s = status(&jobs, dir.path(), Check::Whole);
         assert_eq!((s[1].finished, s[1].wall_seconds), (0, 0.0));
         assert_eq!(s[1].damaged.len(), 1);
         assert!(
@@ -1141,7 +1161,7 @@ mod tests {
         for (job, wall) in jobs.iter().zip([100.0, 120.0, 900.0]) {
             finished_folder(dir.path(), job, wall);
         }
-        let s = status(&jobs, dir.path());
+        let s = status(&jobs, dir.path(), Check::Whole);
         assert_eq!((s[0].finished, s[0].wall_seconds), (3, 1120.0));
         // Two left at the median, 120 s each (the mean would say 373 s).
         assert_eq!(s[0].seconds_left, Some(240.0));
@@ -1157,12 +1177,15 @@ mod tests {
                 ..jobs[0]
             }])
             .collect();
-        let s = status(&more, dir.path());
+        let s = status(&more, dir.path(), Check::Whole);
         assert_eq!(s[1].seconds_left, Some(960.0));
         assert_eq!(time_left(&s, 2), Some(600.0));
         // With nothing finished anywhere there is no estimate.
         let empty = tempfile::tempdir().unwrap();
-        assert_eq!(time_left(&status(&jobs, empty.path()), 2), None);
+        assert_eq!(
+            time_left(&status(&jobs, empty.path(), Check::Whole), 2),
+            None
+        );
     }
 
     #[test]

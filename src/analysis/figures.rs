@@ -524,7 +524,10 @@ fn write_finite_size_figures(
     a: &Analysis,
     fs: &scaling::FiniteSize,
 ) -> std::io::Result<()> {
-    let obs = [(&fs.m2_frac, "m_2/m_tot"), (&fs.m2_over_m1, "M2/M1")];
+    let obs = [
+        (&fs.m2_frac, "m_2/m_tot", "(1)"),
+        (&fs.m2_over_m1, "M2/M1", "(g)"),
+    ];
     let law_label = |what: &str, l: &scaling::PowerLaw| {
         format!("{what} ∝ R^s, s = {}", fmt_plain(Some(l.exponent)))
     };
@@ -547,7 +550,7 @@ fn write_finite_size_figures(
     };
     let rs: Vec<f64> = fs.radii.clone();
     let mut panels = vec![];
-    for (k, (o, name)) in obs.iter().enumerate() {
+    for (k, (o, name, unit)) in obs.iter().enumerate() {
         let mut s = vec![peaks(o, palette(k), &format!("{name} at the peak"), |p| {
             Some(p.height)
         })];
@@ -558,7 +561,6 @@ fn write_finite_size_figures(
                 power_law_points(l, &rs),
             ));
         }
-        let unit = if k == 0 { "(1)" } else { "(g)" };
         panels.push(chart(
             &format!("Peak height of {name} (bars: 95% bootstrap interval)"),
             "disc radius R (cm)",
@@ -570,7 +572,7 @@ fn write_finite_size_figures(
     }
     let mut widths = vec![];
     let mut positions = vec![];
-    for (k, (o, name)) in obs.iter().enumerate() {
+    for (k, (o, name, _)) in obs.iter().enumerate() {
         widths.push(peaks(o, palette(k), &format!("FWHM of {name}"), |p| p.fwhm));
         if let Some(l) = &o.width_law {
             widths.push(Series::line(
@@ -640,20 +642,23 @@ fn write_finite_size_figures(
     // Fig. 11: raw and collapsed, a row per observable.
     let mut panels = vec![];
     let mut rows11: Vec<Vec<f64>> = vec![];
-    let curves = [
-        size_curves(runs, &a.radii, Run::m2_frac),
-        size_curves(runs, &a.radii, Run::mbar),
-    ];
-    let fs_curves: Vec<Vec<scaling::SizeCurve>> = curves
+    // The curves of the radii the scaling used.
+    let used: Vec<RadiusResult> = a
+        .radii
         .iter()
-        .map(|cs| {
-            cs.iter()
-                .filter(|c| fs.radii.contains(&c.radius))
-                .cloned()
-                .collect()
-        })
+        .filter(|r| fs.radii.contains(&r.radius))
+        .cloned()
         .collect();
-    for (k, (o, name)) in obs.iter().enumerate() {
+    let fs_curves = [
+        size_curves(runs, &used, Run::m2_frac),
+        size_curves(runs, &used, Run::mbar),
+    ];
+    let collapsed: Vec<Option<scaling::Collapsed>> = obs
+        .iter()
+        .zip(&fs_curves)
+        .map(|((o, _, _), cs)| o.collapse.map(|c| scaling::collapsed(cs, &c)))
+        .collect();
+    for (k, (o, name, unit)) in obs.iter().enumerate() {
         let cs = &fs_curves[k];
         let raw: Vec<Series> = cs
             .iter()
@@ -669,7 +674,6 @@ fn write_finite_size_figures(
                 }
             })
             .collect();
-        let unit = if k == 0 { "(1)" } else { "(g)" };
         panels.push(chart(
             &format!("{name} against specific energy (mean ± s.e.)"),
             "e = E_0/m_tot (erg/g)",
@@ -678,9 +682,6 @@ fn write_finite_size_figures(
             false,
             raw,
         ));
-        let collapsed = o
-            .collapse
-            .map(|c| scaling::collapsed(cs, c.a.value, c.b.value, c.e_c_inf.value));
         let title = match &o.collapse {
             Some(c) => format!(
                 "Collapse: a = {:.2}, b = {:.2}, e_c^∞ = {:.3e} erg/g, spread {:.2}",
@@ -688,15 +689,16 @@ fn write_finite_size_figures(
             ),
             None => "No collapse found".into(),
         };
-        let series = collapsed
+        let series = collapsed[k]
             .iter()
             .flatten()
+            .zip(cs)
             .enumerate()
-            .map(|(j, (r, pts))| Series {
-                label: format!("R = {r} cm"),
+            .map(|(j, (pts, c))| Series {
+                label: format!("R = {} cm", c.radius),
                 color: energy_color(j),
                 style: Style::LinePoints,
-                points: pts.clone(),
+                points: pts.iter().flatten().copied().collect(),
                 y_err: vec![],
             })
             .collect();
@@ -711,32 +713,15 @@ fn write_finite_size_figures(
     }
     // The CSV: a row per (radius, energy), both observables (the same runs).
     for (j, c) in fs_curves[0].iter().enumerate() {
-        let cols: Vec<[Vec<f64>; 4]> = obs
-            .iter()
-            .enumerate()
-            .map(|(k, (o, _))| {
-                let c = &fs_curves[k][j];
-                let (m, se) = c.means();
-                let window = scaling::collapse_window(c).0;
-                let (x, y) =
-                    c.e.iter()
-                        .zip(&m)
-                        .enumerate()
-                        .map(|(i, (e, m))| match &o.collapse {
-                            Some(cl) if window.contains(&i) => (
-                                (e - cl.e_c_inf.value) * c.radius.powf(cl.b.value),
-                                m * c.radius.powf(cl.a.value),
-                            ),
-                            _ => (f64::NAN, f64::NAN),
-                        })
-                        .unzip();
-                [m, se, x, y]
-            })
-            .collect();
+        let means: Vec<(Vec<f64>, Vec<f64>)> = fs_curves.iter().map(|cs| cs[j].means()).collect();
         for (i, e) in c.e.iter().enumerate() {
             let mut row = vec![c.radius, *e];
-            for col in &cols {
-                row.extend(col.iter().map(|v| v[i]));
+            for (k, (m, se)) in means.iter().enumerate() {
+                let (x, y) = collapsed[k]
+                    .as_ref()
+                    .and_then(|cc| cc[j][i])
+                    .unwrap_or((f64::NAN, f64::NAN));
+                row.extend([m[i], se[i], x, y]);
             }
             rows11.push(row);
         }

@@ -24,7 +24,7 @@ pub use report::report;
 use crate::output::write_atomic;
 use crate::rng::{Purpose, Stream};
 use crate::run::RunError;
-use crate::sweep::{RunRow, scan_runs, write_runs_csv};
+use crate::sweep::{RunRow, scan_runs, write_runs_csv_of};
 use serde::Serialize;
 use stats::{
     bootstrap, linear_fit, log_binned_density, mean_stderr, peak, power_law_fit, top_centre,
@@ -267,7 +267,8 @@ pub fn load(dir: &Path) -> Result<Vec<Run>, RunError> {
     if runs.is_empty() {
         return Err(not_a_sweep(dir));
     }
-    write_runs_csv(dir).map_err(|source| RunError::Io {
+    let rows: Vec<RunRow> = runs.iter().map(|r| r.row.clone()).collect();
+    write_runs_csv_of(dir, &rows).map_err(|source| RunError::Io {
         path: dir.into(),
         source,
     })?;
@@ -286,21 +287,17 @@ pub fn read_runs(dir: &Path) -> Result<Vec<Run>, RunError> {
         path: dir.into(),
         source,
     })?;
-    if let Some(first) = scan.damaged.first() {
-        let n = scan.damaged.len();
-        return Err(match first {
-            RunError::Corrupt { path, line, why } => RunError::Corrupt {
-                path: path.clone(),
-                line: *line,
-                why: format!(
-                    "{why} ({n} damaged run folder{} in {}: `brittle sweep` with the same plan runs {} again)",
-                    if n == 1 { "" } else { "s" },
-                    dir.display(),
-                    if n == 1 { "it" } else { "them" }
-                ),
-            },
-            _ => scan.damaged.into_iter().next().expect("one"),
-        });
+    let n = scan.damaged.len();
+    if let Some(mut first) = scan.damaged.into_iter().next() {
+        if let RunError::Corrupt { why, .. } = &mut first {
+            why.push_str(&format!(
+                " ({n} damaged run folder{} in {}: `brittle sweep` with the same plan runs {} again)",
+                if n == 1 { "" } else { "s" },
+                dir.display(),
+                if n == 1 { "it" } else { "them" }
+            ));
+        }
+        return Err(first);
     }
     Ok(scan
         .finished

@@ -393,10 +393,19 @@ struct Measured {
     collapse: Option<Optimum>,
 }
 
-/// The shapes, power laws and (unless `collapse_from` is `None`) the
-/// collapse of `curves`, the collapse searched from `collapse_from`'s point
-/// if it has one ([`best_collapse`]).
-fn measure(curves: &[SizeCurve], collapse_from: Option<Option<[f64; 3]>>) -> Measured {
+/// Where [`measure`] looks for the collapse.
+#[derive(Clone, Copy)]
+enum Search {
+    /// Not at all (the data had none).
+    Skip,
+    /// Over the whole box ([`best_collapse`] with no start): the data.
+    Box,
+    /// From (a, b, e_c): a bootstrap replicate, from the data's optimum.
+    From([f64; 3]),
+}
+
+/// The shapes, power laws and the collapse of `curves` (searched as `search` says).
+fn measure(curves: &[SizeCurve], search: Search) -> Measured {
     let shapes: Vec<PeakShape> = curves
         .iter()
         .map(|c| peak_shape(&c.e, &c.means().0))
@@ -414,7 +423,11 @@ fn measure(curves: &[SizeCurve], collapse_from: Option<Option<[f64; 3]>>) -> Mea
     Measured {
         height: power_law_line(&heights),
         width: power_law_line(&widths),
-        collapse: collapse_from.and_then(|start| best_collapse(&windows, start)),
+        collapse: match search {
+            Search::Skip => None,
+            Search::Box => best_collapse(&windows, None),
+            Search::From(p) => best_collapse(&windows, Some(p)),
+        },
         shapes,
     }
 }
@@ -444,8 +457,10 @@ pub fn observable_scaling(
     if curves.len() < MIN_RADII || curves.iter().any(|c| c.e.is_empty()) {
         return None;
     }
-    let data = measure(curves, Some(None));
-    let start = data.collapse.map(|c| Some([c.a, c.b, c.ec]));
+    let data = measure(curves, Search::Box);
+    let start = data
+        .collapse
+        .map_or(Search::Skip, |c| Search::From([c.a, c.b, c.ec]));
     let replicates: Vec<Measured> = (0..resamples)
         .into_par_iter()
         .map(|k| {
@@ -531,20 +546,30 @@ pub struct TauAtSize {
     pub tau: Interval,
 }
 
-/// The collapsed points of `curves` at (a, b, e_c): per curve (R, [(X, Y)]),
-/// over the same stretch the fit used, for the figure.
-pub fn collapsed(curves: &[SizeCurve], a: f64, b: f64, ec: f64) -> Vec<(f64, Vec<(f64, f64)>)> {
+/// Collapsed points per curve and grid point ([`collapsed`]).
+pub type Collapsed = Vec<Vec<Option<(f64, f64)>>>;
+
+/// The collapsed points of `curves` at the collapse `c`: per curve and per
+/// grid point, (X, Y) = ((e − e_c^∞) R^b, mean R^a) inside the stretch the
+/// fit used ([`collapse_window`]), `None` outside it.
+pub fn collapsed(curves: &[SizeCurve], c: &Collapse) -> Collapsed {
     curves
         .iter()
-        .map(|c| {
-            let (r, pts) = (c.radius, collapse_window(c).1);
-            let (ra, rb) = (r.powf(a), r.powf(b));
-            (
-                r,
-                pts.iter()
-                    .map(|&(e, y, _)| ((e - ec) * rb, y * ra))
-                    .collect(),
-            )
+        .map(|curve| {
+            let window = collapse_window(curve).0;
+            let (ra, rb) = (curve.radius.powf(c.a.value), curve.radius.powf(c.b.value));
+            let (m, _) = curve.means();
+            curve
+                .e
+                .iter()
+                .zip(m)
+                .enumerate()
+                .map(|(i, (e, y))| {
+                    window
+                        .contains(&i)
+                        .then(|| ((e - c.e_c_inf.value) * rb, y * ra))
+                })
+                .collect()
         })
         .collect()
 }

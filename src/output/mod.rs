@@ -395,11 +395,14 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
         let _ = std::fs::remove_file(&tmp);
     }
     written?;
-    sync_dir(
-        path.parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new(".")),
-    )
+    sync_dir(parent_of(path))
+}
+
+/// The folder `path` lies in ("." for a bare name).
+pub fn parent_of(path: &Path) -> &Path {
+    path.parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."))
 }
 
 /// Flush a folder's entries (names, renames) to the disk.
@@ -435,11 +438,7 @@ pub fn swap_in(tmp: &Path, out: &Path) -> io::Result<()> {
         std::fs::rename(out, &aside)?;
     }
     std::fs::rename(tmp, out)?;
-    sync_dir(
-        out.parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new(".")),
-    )?;
+    sync_dir(parent_of(out))?;
     if existed {
         std::fs::remove_dir_all(&aside)?;
     }
