@@ -60,6 +60,67 @@ pub enum ProjectileVelocity {
     Radial,
 }
 
+/// Default `projectile_mass_fraction`, M_p/m_tot: the median M_p of the
+/// one-shell projectile at R = 20 cm (13.7 g of 6,280 g), on which E_c(R = 20)
+/// was calibrated. Scaling M_p with the disc gives the paper's E_c(R = 30)
+/// and moves β toward it (docs/projectile); a fixed M_p does neither.
+pub const DEFAULT_PROJECTILE_MASS_FRACTION: f64 = 2.18e-3;
+
+/// How the projectile's mass M_p is set (MODEL §1.9, docs/projectile).
+/// In TOML: `"fraction"`, `"shells"` or a number of grams.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ProjectileMass {
+    /// M_p = `projectile_mass_fraction` × m_tot: the projectile grows with
+    /// the disc, the same share of its mass at every R \[DEFAULT\].
+    Fraction,
+    /// The centre polygon and `projectile_shells` shells of its beam
+    /// neighbours: M_p follows the lattice (6–20 g over seeds at R = 20 cm)
+    /// and does not grow with R. The default before docs/projectile.
+    Shells,
+    /// A fixed M_p (g), whatever the disc.
+    Grams(f64),
+}
+
+impl ProjectileMass {
+    /// The target M_p (g) for a disc of mass `m_tot` (g), `None` for shells.
+    pub fn target(self, fraction: f64, m_tot: f64) -> Option<f64> {
+        match self {
+            ProjectileMass::Fraction => Some(fraction * m_tot),
+            ProjectileMass::Shells => None,
+            ProjectileMass::Grams(g) => Some(g),
+        }
+    }
+}
+
+impl Serialize for ProjectileMass {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            ProjectileMass::Fraction => s.serialize_str("fraction"),
+            ProjectileMass::Shells => s.serialize_str("shells"),
+            ProjectileMass::Grams(g) => s.serialize_f64(*g),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for ProjectileMass {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Toml {
+            Grams(f64),
+            Word(String),
+        }
+        match Toml::deserialize(d)? {
+            Toml::Grams(g) => Ok(ProjectileMass::Grams(g)),
+            Toml::Word(w) if w == "fraction" => Ok(ProjectileMass::Fraction),
+            Toml::Word(w) if w == "shells" => Ok(ProjectileMass::Shells),
+            Toml::Word(w) => Err(serde::de::Error::custom(format!(
+                "projectile_mass = \"{w}\": must be \"fraction\", \"shells\" or a mass in g"
+            ))),
+        }
+    }
+}
+
 /// Whether the projectile polygons keep their beams to the rest of the disc.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -199,15 +260,19 @@ pub struct Config {
     /// with the damping in the calibration (docs/CALIBRATION.md); MODEL's
     /// \[DEFAULT\] was `full`.
     pub bonded_contact: BondedContact,
-    /// Projectile: the centre polygon plus this many shells of beam neighbours [DEFAULT 1].
+    /// How M_p is set: `"fraction"` \[DEFAULT\], `"shells"` or a mass in g.
+    /// With a fraction or a mass, the projectile is the centre polygon and
+    /// the polygons nearest it (by distance between centres of mass at
+    /// t = 0), added while each brings M_p closer to the target; M_p is then
+    /// within half a polygon of it. A file that sets `projectile_shells` and
+    /// not this key means `"shells"` (files written before this key did).
+    pub projectile_mass: ProjectileMass,
+    /// With `projectile_mass = "fraction"`: M_p/m_tot (1), in (0, 0.5)
+    /// \[CALIBRATED 2.18e-3\].
+    pub projectile_mass_fraction: f64,
+    /// With `projectile_mass = "shells"`: the centre polygon plus this many
+    /// shells of beam neighbours (1), in [0, 10].
     pub projectile_shells: u32,
-    /// Projectile by mass M_p (g), instead of by shells: the centre polygon
-    /// and the polygons nearest it (by distance between centres of mass at
-    /// t = 0), added while each brings the mass closer to this value. Absent:
-    /// `projectile_shells` decides. The shells' M_p follows the lattice (at
-    /// R = 20 cm, 6–20 g over seeds); a mass holds it within half a polygon.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub projectile_mass: Option<f64>,
     /// Projectile velocity direction [DEFAULT parallel].
     pub projectile_velocity: ProjectileVelocity,
     /// Projectile polygons keep or cut their beams to the disc [DEFAULT keep].
@@ -250,8 +315,9 @@ impl Default for Config {
             friction: 0.3,
             tangential_damping: 1.0,
             bonded_contact: BondedContact::NoFriction,
+            projectile_mass: ProjectileMass::Fraction,
+            projectile_mass_fraction: DEFAULT_PROJECTILE_MASS_FRACTION,
             projectile_shells: 1,
-            projectile_mass: None,
             projectile_velocity: ProjectileVelocity::Parallel,
             projectile_beams: ProjectileBeams::Keep,
             neighbor_skin: 0.1,
@@ -287,7 +353,26 @@ impl Config {
     /// Parse TOML text; unknown keys and wrong types are errors that name the key
     /// with its line and column.
     pub fn from_toml(text: &str) -> Result<Config, toml::de::Error> {
-        toml::from_str(text)
+        let mut cfg: Config = toml::from_str(text)?;
+        cfg.read_shells_as_before(&toml::from_str(text)?);
+        Ok(cfg)
+    }
+
+    /// Parse a TOML table (a plan's `[config]`), like [`Config::from_toml`].
+    pub fn from_table(table: toml::Table) -> Result<Config, toml::de::Error> {
+        let mut cfg: Config = table.clone().try_into()?;
+        cfg.read_shells_as_before(&table);
+        Ok(cfg)
+    }
+
+    /// A file that sets `projectile_shells` but not `projectile_mass` asks
+    /// for shells. Every config.toml written before `projectile_mass` took
+    /// `"fraction"` as its default is such a file, so it still means the
+    /// run it made.
+    fn read_shells_as_before(&mut self, table: &toml::Table) {
+        if table.contains_key("projectile_shells") && !table.contains_key("projectile_mass") {
+            self.projectile_mass = ProjectileMass::Shells;
+        }
     }
 
     /// The fully resolved configuration as TOML.
@@ -438,8 +523,26 @@ impl Config {
             self.neighbor_skin > 0.0 && self.neighbor_skin <= self.cell_size,
             "in (0, cell_size] cm",
         )?;
-        if let Some(m) = self.projectile_mass {
+        if let ProjectileMass::Grams(m) = self.projectile_mass {
             check("projectile_mass", m, m > 0.0, "a finite mass in g > 0")?;
+        }
+        check(
+            "projectile_mass_fraction",
+            self.projectile_mass_fraction,
+            self.projectile_mass_fraction > 0.0 && self.projectile_mass_fraction < 0.5,
+            "a share of the disc's mass in (0, 0.5)",
+        )?;
+        if self.projectile_shells != 1 && self.projectile_mass != ProjectileMass::Shells {
+            return Err(ConfigError {
+                key: "projectile_shells".into(),
+                value: self.projectile_shells.to_string(),
+                allowed: format!(
+                    "left at 1 unless projectile_mass = \"shells\" (it is {})",
+                    toml::Value::try_from(self.projectile_mass)
+                        .map(|v| v.to_string())
+                        .unwrap_or_default()
+                ),
+            });
         }
         if self.projectile_shells > 10 {
             return Err(ConfigError {
@@ -488,17 +591,79 @@ mod tests {
 
     #[test]
     fn optional_keys_are_left_out_when_absent_and_round_trip_when_set() {
-        // A default config.toml has no `projectile_mass` or `duration`: runs
-        // made before they existed have the same file, so a sweep folder's
-        // runs still match its configuration (sweep::refuse_foreign_runs).
+        // A default config.toml has no `duration`: runs made before it
+        // existed have the same file, so a sweep folder's runs still match
+        // its configuration (sweep::refuse_foreign_runs).
         let text = Config::default().to_toml();
-        assert!(!text.contains("projectile_mass") && !text.contains("\nduration"));
+        assert!(!text.contains("\nduration"));
+        for projectile_mass in [
+            ProjectileMass::Grams(30.0),
+            ProjectileMass::Shells,
+            ProjectileMass::Fraction,
+        ] {
+            let c = Config {
+                projectile_mass,
+                duration: Some(1e-3),
+                ..Config::default()
+            };
+            assert_eq!(Config::from_toml(&c.to_toml()).unwrap(), c);
+        }
+    }
+
+    #[test]
+    fn a_file_from_before_projectile_mass_still_means_shells() {
+        // An old config.toml: `projectile_shells`, no `projectile_mass`.
+        let old = "radius = 30.0\nprojectile_shells = 1\n";
+        assert_eq!(
+            Config::from_toml(old).unwrap().projectile_mass,
+            ProjectileMass::Shells
+        );
+        let table: toml::Table = toml::from_str(old).unwrap();
+        assert_eq!(
+            Config::from_table(table).unwrap().projectile_mass,
+            ProjectileMass::Shells
+        );
+        // A file with neither key takes the default, a fraction of m_tot.
+        assert_eq!(
+            Config::from_toml("radius = 30.0").unwrap().projectile_mass,
+            ProjectileMass::Fraction
+        );
+        // Both keys: `projectile_mass` decides.
+        let both = "projectile_shells = 1\nprojectile_mass = 12.5\n";
+        assert_eq!(
+            Config::from_toml(both).unwrap().projectile_mass,
+            ProjectileMass::Grams(12.5)
+        );
+        let e = Config::from_toml("projectile_mass = \"heavy\"").unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("\"fraction\", \"shells\" or a mass in g"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn shells_other_than_one_need_projectile_mass_shells() {
         let c = Config {
-            projectile_mass: Some(30.0),
-            duration: Some(1e-3),
+            projectile_shells: 2,
             ..Config::default()
         };
-        assert_eq!(Config::from_toml(&c.to_toml()).unwrap(), c);
+        let e = c.validate().unwrap_err();
+        assert_eq!(e.key, "projectile_shells");
+        assert!(e.allowed.contains("\"fraction\""), "{}", e.allowed);
+        Config {
+            projectile_mass: ProjectileMass::Shells,
+            ..c
+        }
+        .validate()
+        .unwrap();
+        for bad in [0.0, 0.5, -1e-3, f64::NAN] {
+            let c = Config {
+                projectile_mass_fraction: bad,
+                ..Config::default()
+            };
+            assert_eq!(c.validate().unwrap_err().key, "projectile_mass_fraction");
+        }
     }
 
     #[test]

@@ -1,7 +1,8 @@
 //! The projectile (MODEL §1.9): the surface polygon with the largest x, plus
-//! `projectile_shells` shells of its beam neighbours (or, with
-//! `projectile_mass`, its nearest polygons up to that mass), all given the
-//! speed v₀ = √(2E_0/M_p) so that their kinetic energy is exactly E_0.
+//! its nearest polygons up to the target M_p (`projectile_mass`: a fraction
+//! of m_tot, or grams), or plus `projectile_shells` shells of its beam
+//! neighbours, all given the speed v₀ = √(2E_0/M_p) so that their kinetic
+//! energy is exactly E_0.
 
 use crate::beam::Beams;
 use crate::bodies::Bodies;
@@ -9,7 +10,7 @@ use crate::config::{Config, ConfigError, ProjectileVelocity};
 use glam::DVec2;
 
 /// Which polygons form the projectile: the centre polygon first, then the
-/// others in ascending id order. An error if `projectile_mass` is half the
+/// others in ascending id order. An error if the target M_p is half the
 /// disc's mass or more (the projectile would be most of the target).
 pub fn projectile_polygons(
     bodies: &Bodies,
@@ -20,10 +21,13 @@ pub fn projectile_polygons(
         .filter(|&k| bodies.on_surface[k])
         .max_by(|&a, &b| bodies.x0[a].x.total_cmp(&bodies.x0[b].x).then(b.cmp(&a)))
         .expect("a disc has surface polygons");
-    let member = match cfg.projectile_mass {
+    let total = bodies.total_mass();
+    let member = match cfg
+        .projectile_mass
+        .target(cfg.projectile_mass_fraction, total)
+    {
         None => by_shells(centre, beams, bodies.len(), cfg.projectile_shells),
         Some(target) => {
-            let total = bodies.total_mass();
             if target >= 0.5 * total {
                 return Err(ConfigError {
                     key: "projectile_mass".into(),
@@ -112,11 +116,11 @@ pub fn initial_velocities(
 
 #[cfg(test)]
 mod tests {
-    use crate::config::Config;
+    use crate::config::{Config, ProjectileMass};
     use crate::sim::Simulation;
 
     fn disc(
-        projectile_mass: Option<f64>,
+        projectile_mass: ProjectileMass,
         seed: u64,
     ) -> Result<Simulation, crate::config::ConfigError> {
         Simulation::new(&Config {
@@ -130,7 +134,7 @@ mod tests {
     #[test]
     fn projectile_by_mass_is_the_nearest_polygons_up_to_the_target() {
         for seed in 1..=4 {
-            let sim = disc(Some(25.0), seed).unwrap();
+            let sim = disc(ProjectileMass::Grams(25.0), seed).unwrap();
             let (b, p) = (&sim.bodies, &sim.projectile);
             let c = b.x0[p[0]];
             let mut member = vec![false; b.len()];
@@ -157,7 +161,7 @@ mod tests {
     fn projectile_by_shells_without_a_mass_and_no_heavier_than_half_the_disc() {
         // Without a mass: the centre and exactly the polygons it shares a
         // beam with (one shell, the default).
-        let sim = disc(None, 1).unwrap();
+        let sim = disc(ProjectileMass::Shells, 1).unwrap();
         let (beams, centre) = (&sim.beams, sim.projectile[0]);
         let mut first_shell: Vec<usize> = (0..beams.len())
             .filter_map(|b| {
@@ -168,15 +172,35 @@ mod tests {
         first_shell.sort_unstable();
         assert_eq!(sim.projectile[1..], first_shell[..]);
         let half = 0.5 * sim.bodies.total_mass();
-        let err = disc(Some(half), 1).err().expect("refused");
+        let err = disc(ProjectileMass::Grams(half), 1).err().expect("refused");
         assert_eq!(err.key, "projectile_mass");
-        assert!(disc(Some(0.99 * half), 1).is_ok());
+        assert!(disc(ProjectileMass::Grams(0.99 * half), 1).is_ok());
         for bad in [0.0, -3.0, f64::NAN, f64::INFINITY] {
             let cfg = Config {
-                projectile_mass: Some(bad),
+                projectile_mass: ProjectileMass::Grams(bad),
                 ..Config::default()
             };
             assert_eq!(cfg.validate().unwrap_err().key, "projectile_mass");
         }
+    }
+
+    #[test]
+    fn projectile_by_fraction_is_that_share_of_each_disc() {
+        // The default: M_p = 2.18e-3 m_tot, the same polygons as the mass
+        // in grams that the fraction gives for this disc.
+        for seed in 1..=3 {
+            let sim = disc(ProjectileMass::Fraction, seed).unwrap();
+            let m_tot = sim.bodies.total_mass();
+            let target = crate::config::DEFAULT_PROJECTILE_MASS_FRACTION * m_tot;
+            let half_largest = 0.5 * sim.bodies.mass.iter().copied().fold(0.0, f64::max);
+            assert!((sim.projectile_mass - target).abs() <= half_largest);
+            let by_grams = disc(ProjectileMass::Grams(target), seed).unwrap();
+            assert_eq!(sim.projectile, by_grams.projectile, "seed {seed}");
+        }
+        // At R = 20 cm the default fraction gives the 13.7 g of docs/projectile
+        // to within half a polygon (the centre polygon alone at R = 10).
+        let sim = Simulation::new(&Config::default()).unwrap();
+        let half_largest = 0.5 * sim.bodies.mass.iter().copied().fold(0.0, f64::max);
+        assert!((sim.projectile_mass - 13.7).abs() <= half_largest + 0.1);
     }
 }

@@ -106,7 +106,14 @@ pub struct Plan {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub limits: Vec<RadiusLimit>,
     /// The configuration shared by all runs (radius, energy and seed are set per run).
+    #[serde(deserialize_with = "config_from_table")]
     pub config: Config,
+}
+
+/// A plan's `[config]`, read like a config.toml ([`Config::from_table`]).
+fn config_from_table<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Config, D::Error> {
+    let table = <toml::Table as serde::Deserialize>::deserialize(d)?;
+    Config::from_table(table).map_err(serde::de::Error::custom)
 }
 
 /// What one radius of a [`Plan`] leaves out.
@@ -1298,6 +1305,20 @@ mod tests {
         // A limit survives the plan file's round trip, and bad ones are refused.
         let text = toml::to_string(&scaling).unwrap();
         assert_eq!(toml::from_str::<Plan>(&text).unwrap(), scaling);
+        // A plan written before `projectile_mass` had "fraction" as its
+        // default keeps its shells.
+        let old = "radii = [20.0]\nenergies = [1e8]\nseeds = [1]\n\
+                   [config]\nprojectile_shells = 1\n";
+        let old: Plan = toml::from_str(old).unwrap();
+        assert_eq!(
+            old.config.projectile_mass,
+            crate::config::ProjectileMass::Shells
+        );
+        let e = toml::from_str::<Plan>(
+            "radii = [20.0]\nenergies = [1e8]\nseeds = [1]\n[config]\nradus = 3.0\n",
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("radus"), "{e}");
         for (limit, key) in [
             (
                 RadiusLimit {

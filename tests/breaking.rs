@@ -2,13 +2,14 @@
 
 use crate::common::bonded_squares;
 use brittle::beam::BreakMode;
-use brittle::config::{CompressionBreaking, Config};
+use brittle::config::{CompressionBreaking, Config, ProjectileMass};
 use brittle::sim::Simulation;
 
 /// Two bonded squares at rest, with polygon 1 displaced along the beam by
 /// `strain`·l_0 and polygon 0 turned by `theta`.
 fn pair(cfg: &Config, strain: f64, theta: f64) -> Simulation {
     let cfg = Config {
+        projectile_mass: ProjectileMass::Shells,
         projectile_shells: 0,
         ..cfg.clone()
     };

@@ -149,6 +149,21 @@ const CORPUS: &[(&str, i32, &[&str])] = &[
         2,
         &["projectile_shells"],
     ),
+    (
+        "run --set projectile_shells=2 --out o",
+        2,
+        &["projectile_shells", "\"shells\""],
+    ),
+    (
+        "run --set projectile_mass=\"heavy\" --out o",
+        2,
+        &["projectile_mass", "\"fraction\""],
+    ),
+    (
+        "run --set projectile_mass_fraction=0.6 --out o",
+        2,
+        &["projectile_mass_fraction", "(0, 0.5)"],
+    ),
     ("run --set beam_model=\"timo\" --out o", 2, &["beam_model"]),
     ("run --set poisson_ratio=0.7 --out o", 2, &["poisson_ratio"]),
     ("run --set friction=-1 --out o", 2, &["friction"]),

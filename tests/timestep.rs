@@ -3,7 +3,7 @@
 //! error no longer linear in Δt), and blow-ups caught with exit status 3.
 
 use crate::common::{bonded_squares, brittle};
-use brittle::config::{Config, TimeStep};
+use brittle::config::{Config, ProjectileMass, TimeStep};
 use brittle::sim::Simulation;
 use brittle::timestep::GEAR6_STABLE_OMEGA_DT;
 
@@ -15,6 +15,7 @@ use brittle::timestep::GEAR6_STABLE_OMEGA_DT;
 #[test]
 fn critical_step_of_two_bonded_squares_is_their_axial_mode() {
     let cfg = Config {
+        projectile_mass: ProjectileMass::Shells,
         projectile_shells: 0,
         time_step: TimeStep::Fixed(1e-7),
         ..Config::default()
@@ -61,6 +62,7 @@ fn critical_step_of_two_bonded_squares_is_their_axial_mode() {
 fn a_broken_beam_stops_acting_at_its_break() {
     let error_at = |dt: f64| {
         let cfg = Config {
+            projectile_mass: ProjectileMass::Shells,
             projectile_shells: 0,
             damping_ratio: 0.0,
             friction: 0.0,

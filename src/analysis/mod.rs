@@ -215,8 +215,9 @@ pub struct RadiusResult {
     pub max_ledger_error: f64,
     /// The projectile mass M_p over the runs (g): smallest, median (nearest
     /// rank), largest.
-    /// With `projectile_shells` it follows each seed's lattice, a source of
-    /// scatter between seeds (docs/CALIBRATION.md).
+    /// With `projectile_mass = "shells"` it follows each seed's lattice, a
+    /// source of scatter between seeds (docs/CALIBRATION.md); with a
+    /// fraction or a mass it is within half a polygon of its target.
     pub projectile_mass: (f64, f64, f64),
 }
 
