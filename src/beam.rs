@@ -220,7 +220,7 @@ impl Beams {
 }
 
 /// Which term of the breaking rule dominated.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum BreakMode {
     /// (ε/ε_max)² ≥ max|θ|/θ_max.

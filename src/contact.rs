@@ -51,7 +51,7 @@ pub struct Body<'a> {
 
 /// Power (erg/s) of the parts of contact forces on their pairs: F·(v_j − v_i)
 /// at the contact point. Sums over contacts add field by field.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContactPower {
     /// Elastic part, F_el v_n.
     pub elastic: f64,

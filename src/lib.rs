@@ -23,6 +23,7 @@
 pub mod analysis;
 pub mod beam;
 pub mod bodies;
+pub mod checkpoint;
 pub mod config;
 pub mod contact;
 pub mod cracks;

@@ -127,6 +127,10 @@ struct SweepArgs {
     /// (what `brittle analyze` reads; ~10–150 kB a run instead of ~2 MB).
     #[arg(long)]
     lean: bool,
+    /// Each run writes a checkpoint every DT seconds of simulated time; a sweep started again
+    /// goes on with its killed runs from their last checkpoints (see `brittle run --checkpoint-every`).
+    #[arg(long, value_name = "DT", allow_hyphen_values = true)]
+    checkpoint_every: Option<f64>,
     /// Run nothing: print how many of the sweep's runs are finished in --out,
     /// per radius, and estimate the time the rest takes (from the finished
     /// runs' wall times; by R³ for a radius with none yet). Writes nothing.
@@ -255,6 +259,20 @@ struct RunArgs {
         allow_hyphen_values = true
     )]
     crack_angle_deg: f64,
+    /// Write a checkpoint every DT seconds of simulated time (to .checkpoint in the run's
+    /// temporary folder). If the process dies, the same command, a sweep, or --resume
+    /// goes on from the last one, and the run folder comes out byte-identical.
+    #[arg(long, value_name = "DT", allow_hyphen_values = true)]
+    checkpoint_every: Option<f64>,
+    /// Go on with the killed run of folder DIR (or of its temporary .DIR.tmp-PID) from its
+    /// last checkpoint, with the configuration and outputs it was started with.
+    #[arg(
+        long,
+        value_name = "DIR",
+        conflicts_with_all = ["config", "radius", "energy", "seed", "duration", "out", "force", "set",
+                              "print_config", "snapshots", "snapshot_every", "svg", "vtk", "crack_angle_deg"]
+    )]
+    resume: Option<PathBuf>,
 }
 
 /// A user's mistake: printed, exit status 2.
@@ -343,25 +361,71 @@ fn progress_bar(total_steps: u64) -> ProgressBar {
 }
 
 fn cmd_run(args: RunArgs) -> Result<(), RunError> {
-    let cfg = match resolve(&args) {
-        Ok(c) => c,
-        Err(Usage(m)) => {
-            complain!("error: {m}");
-            std::process::exit(2);
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let (cfg, out, opts) = match &args.resume {
+        Some(path) => {
+            let (out, ck) = brittle::run::checkpoint_to_resume(path)?;
+            let cfg = ck.config().map_err(|why| RunError::Corrupt {
+                path: path.clone(),
+                line: None,
+                why,
+            })?;
+            let opts = RunOptions {
+                threads,
+                checkpoint_every: args.checkpoint_every.or(Some(ck.every)),
+                resume_only: true,
+                ..ck.outputs
+            };
+            (cfg, out, opts)
+        }
+        None => {
+            let cfg = match resolve(&args) {
+                Ok(c) => c,
+                Err(Usage(m)) => {
+                    complain!("error: {m}");
+                    std::process::exit(2);
+                }
+            };
+            if args.print_config {
+                say!("{}", cfg.to_toml().trim_end());
+                return Ok(());
+            }
+            let out = args.out.clone().unwrap_or_else(|| default_out(&cfg));
+            let opts = RunOptions {
+                threads,
+                snapshots: args.snapshots.clone(),
+                snapshot_every: args.snapshot_every,
+                svg: args.svg,
+                vtk: args.vtk,
+                crack_angle_deg: args.crack_angle_deg,
+                lean: false,
+                checkpoint_every: args.checkpoint_every,
+                resume_only: false,
+            };
+            (cfg, out, opts)
         }
     };
-    if args.print_config {
-        say!("{}", cfg.to_toml().trim_end());
-        return Ok(());
-    }
-    let out = args.out.clone().unwrap_or_else(|| default_out(&cfg));
     let bar = progress_bar(1);
     let start = Instant::now();
+    let (mut first, mut steps_before) = (true, 0);
     let mut report = |sim: &Simulation| {
-        if sim.steps == 0 {
+        if first {
+            first = false;
+            steps_before = sim.steps;
             for w in sim.warnings() {
                 bar.suspend(|| {
                     complain!("warning: {w}");
+                });
+            }
+            if sim.steps > 0 {
+                bar.suspend(|| {
+                    complain!(
+                        "note: going on from the checkpoint at t = {:.4} ms (step {})",
+                        sim.time * 1e3,
+                        sim.steps
+                    );
                 });
             }
             let planned = (cfg.planned_duration() / sim.time_step()).round() as u64;
@@ -371,25 +435,13 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
             bar.set_length(sim.steps + brittle::run::REPORT_EVERY * 20);
         }
         bar.set_position(sim.steps);
-        let rate = sim.steps as f64 / start.elapsed().as_secs_f64().max(1e-9);
+        let rate = (sim.steps - steps_before) as f64 / start.elapsed().as_secs_f64().max(1e-9);
         bar.set_message(format!(
             "t = {:.3} ms, {} broken, {:.0} steps/s",
             sim.time * 1e3,
             sim.breaks.len(),
             rate
         ));
-    };
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let opts = RunOptions {
-        threads,
-        snapshots: args.snapshots.clone(),
-        snapshot_every: args.snapshot_every,
-        svg: args.svg,
-        vtk: args.vtk,
-        crack_angle_deg: args.crack_angle_deg,
-        lean: false,
     };
     let summary = run(&cfg, &opts, &out, args.force, &mut report);
     bar.finish_and_clear();
@@ -736,8 +788,14 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
         complain!("error: invalid `--jobs` = 0: must be at least 1");
         std::process::exit(2);
     }
-    if args.threads == 0 {
-        complain!("error: invalid `--threads` = 0: must be at least 1");
+    let run_opts = RunOptions {
+        threads: args.threads,
+        lean: args.lean,
+        checkpoint_every: args.checkpoint_every,
+        ..RunOptions::default()
+    };
+    if let Err(e) = run_opts.validate() {
+        complain!("error: {e}");
         std::process::exit(2);
     }
     if args.status {
@@ -763,16 +821,22 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
     let report = |job: &brittle::sweep::Job, outcome: &Outcome, done: usize, total: usize| {
         let what = match outcome {
             Outcome::Ran => "done".to_string(),
+            Outcome::Resumed(t) => format!(
+                "done (went on from its checkpoint at t = {:.4} ms)",
+                t * 1e3
+            ),
             Outcome::Redone(why) => format!("done again (its folder was damaged: {why})"),
             Outcome::Skipped => "already finished".to_string(),
             Outcome::Busy => "running in another process, left to it".to_string(),
             Outcome::Failed(e) => format!("FAILED: {e}"),
         };
         let left = match outcome {
-            Outcome::Ran | Outcome::Redone(_) if done < total => brittle::sweep::time_left(
-                &brittle::sweep::status(&jobs, &args.out, brittle::sweep::Check::Summary),
-                workers,
-            ),
+            Outcome::Ran | Outcome::Resumed(_) | Outcome::Redone(_) if done < total => {
+                brittle::sweep::time_left(
+                    &brittle::sweep::status(&jobs, &args.out, brittle::sweep::Check::Summary),
+                    workers,
+                )
+            }
             _ => None,
         };
         let left = match left {
@@ -786,11 +850,6 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
             // A closed stderr (its reader gone) must not stop the sweep.
             complain!("[{done}/{total}] {} {what}{left}", job.name());
         }
-    };
-    let run_opts = RunOptions {
-        threads: args.threads,
-        lean: args.lean,
-        ..RunOptions::default()
     };
     let outcomes = sweep(
         &plan,
@@ -808,7 +867,7 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
         .filter(|(_, o)| matches!(o, Outcome::Failed(_)))
         .collect();
     let count = |f: fn(&Outcome) -> bool| outcomes.iter().filter(|o| f(o)).count();
-    let ran = count(|o| matches!(o, Outcome::Ran | Outcome::Redone(_)));
+    let ran = count(|o| matches!(o, Outcome::Ran | Outcome::Resumed(_) | Outcome::Redone(_)));
     let busy = count(|o| matches!(o, Outcome::Busy));
     say!("sweep folder    {}", args.out.display());
     say!(

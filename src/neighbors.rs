@@ -32,6 +32,20 @@ impl NeighborList {
         }
     }
 
+    /// Positions at the last build (cm), empty before the first.
+    pub fn anchor(&self) -> &[DVec2] {
+        &self.anchor
+    }
+
+    /// The list as it was after `builds` builds, the last at `anchor` with
+    /// `pairs`: what [`NeighborList::update`] then does is the same as it
+    /// would have been (a restart, [`crate::sim::Simulation::resume`]).
+    pub fn restore(&mut self, anchor: Vec<DVec2>, pairs: Vec<(u32, u32)>, builds: u64) {
+        self.anchor = anchor;
+        self.pairs = pairs;
+        self.builds = builds;
+    }
+
     /// Rebuild if any polygon moved more than skin/2 since the last build (or it
     /// was never built). Returns whether it rebuilt.
     #[inline(never)]

@@ -9,6 +9,7 @@
 //! temporary folder `.NAME.tmp-PID` whose lock is free belongs to a dead
 //! process: the next run or sweep of NAME removes it.
 
+use crate::checkpoint::{self, Checkpoint, Header};
 use crate::config::{Config, ConfigError};
 use crate::output::{RunOptions, Summary, write_run};
 use crate::sim::{BlowUp, Simulation};
@@ -115,12 +116,25 @@ pub fn run(
     if out.exists() && !force {
         return Err(exists());
     }
-    remove_dead_temporaries(parent, &name).map_err(|source| RunError::Io {
+    let io = |source| RunError::Io {
         path: parent.into(),
         source,
-    })?;
-    std::fs::create_dir(&tmp).map_err(|e| out_error(out, &format!("a writable location ({e})")))?;
-    let result = simulate_into(cfg, opts, &tmp, progress).and_then(|summary| {
+    };
+    let taken = take_over(parent, &name, cfg, opts, out)?;
+    let adopted = taken.as_ref().map(|(dir, _)| dir.clone());
+    remove_dead_temporaries(parent, &name, |d| Some(d) == adopted.as_deref()).map_err(io)?;
+    let resumed = match taken {
+        Some((dir, ck)) => {
+            std::fs::rename(&dir, &tmp).map_err(io)?;
+            Some(ck)
+        }
+        None => {
+            std::fs::create_dir(&tmp)
+                .map_err(|e| out_error(out, &format!("a writable location ({e})")))?;
+            None
+        }
+    };
+    let result = simulate_into(cfg, opts, &tmp, resumed, progress).and_then(|summary| {
         put_in_place(&tmp, out, force)?;
         Ok(summary)
     });
@@ -128,6 +142,60 @@ pub fn run(
         let _ = std::fs::remove_dir_all(&tmp);
     }
     result
+}
+
+/// What `brittle run --resume PATH` goes on with: the run folder PATH is
+/// to become (PATH itself, or NAME for a temporary `.NAME.tmp-PID`) and
+/// the newest checkpoint among its dead temporaries, whose configuration
+/// and outputs the run takes. An error (exit status 2) if there is none
+/// this build can read; [`run`] then refuses one of another build.
+pub fn checkpoint_to_resume(path: &Path) -> Result<(PathBuf, Checkpoint), RunError> {
+    let bad = |allowed: String| {
+        RunError::Usage(ConfigError {
+            key: "--resume".into(),
+            value: path.display().to_string(),
+            allowed,
+        })
+    };
+    let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned());
+    let Some(file_name) = file_name else {
+        return Err(bad("a run folder path with a final name".into()));
+    };
+    let parent = crate::output::parent_of(path);
+    let name = temporary_of(&file_name).unwrap_or(&file_name).to_string();
+    let out = parent.join(&name);
+    if out.exists() {
+        return Err(bad(format!(
+            "a run not finished yet: {} is a finished run folder",
+            out.display()
+        )));
+    }
+    let found = checkpoint::candidates(parent, &name).map_err(|source| RunError::Io {
+        path: parent.into(),
+        source,
+    })?;
+    let mut why = Vec::new();
+    for (dir, read) in found {
+        match read {
+            Ok((_, Some(ck))) => return Ok((out, ck)),
+            Ok((h, None)) => why.push(format!(
+                "{}: its format is {}, this build reads format {}",
+                dir.display(),
+                h.format,
+                checkpoint::FORMAT
+            )),
+            Err(e) => why.push(e.to_string()),
+        }
+    }
+    Err(bad(if why.is_empty() {
+        format!(
+            "a run whose temporary folder ({}/.{name}.tmp-PID) holds a checkpoint: there is none \
+             (a run writes them with --checkpoint-every)",
+            parent.display()
+        )
+    } else {
+        format!("a run with a readable checkpoint: {}", why.join("; "))
+    }))
 }
 
 /// The exclusive lock on `parent/.NAME.lock` of a run folder being written.
@@ -166,16 +234,78 @@ impl Drop for OutLock {
 }
 
 /// Remove the temporary folders `.NAME.tmp-*` of run folder `name` in
-/// `parent`: the caller holds NAME's lock, so their writers are dead.
-fn remove_dead_temporaries(parent: &Path, name: &str) -> std::io::Result<()> {
+/// `parent` but those `keep` says to keep: the caller holds NAME's lock, so
+/// their writers are dead.
+fn remove_dead_temporaries(
+    parent: &Path,
+    name: &str,
+    keep: impl Fn(&Path) -> bool,
+) -> std::io::Result<()> {
     let prefix = format!(".{name}.tmp-");
     for entry in std::fs::read_dir(parent)? {
         let entry = entry?;
-        if entry.file_name().to_string_lossy().starts_with(&prefix) {
+        if entry.file_name().to_string_lossy().starts_with(&prefix) && !keep(&entry.path()) {
             std::fs::remove_dir_all(entry.path())?;
         }
     }
     Ok(())
+}
+
+/// The dead temporary of run folder `name` in `parent` whose checkpoint
+/// this run goes on from, with it: the newest made by this build for the
+/// same configuration and outputs. `None` if there is none; with
+/// `opts.resume_only`, that is an error naming why each was not taken.
+fn take_over(
+    parent: &Path,
+    name: &str,
+    cfg: &Config,
+    opts: &RunOptions,
+    out: &Path,
+) -> Result<Option<(PathBuf, Checkpoint)>, RunError> {
+    let found = checkpoint::candidates(parent, name).map_err(|source| RunError::Io {
+        path: parent.into(),
+        source,
+    })?;
+    let mut why = Vec::new();
+    if !found.is_empty() {
+        let (mine, text, outputs) = (Header::of(cfg)?, cfg.to_toml(), opts.outputs());
+        for (dir, read) in found {
+            match read {
+                Ok((h, Some(ck))) if h.refusal(&mine).is_none() => {
+                    if ck.config == text && ck.outputs == outputs {
+                        return Ok(Some((dir, ck)));
+                    }
+                    why.push(format!(
+                        "{}: of another configuration or other output options",
+                        dir.display()
+                    ));
+                }
+                Ok((h, _)) => why.push(format!(
+                    "{}: {}",
+                    dir.display(),
+                    h.refusal(&mine).unwrap_or_default()
+                )),
+                Err(e) => why.push(e.to_string()),
+            }
+        }
+    }
+    if !opts.resume_only {
+        return Ok(None);
+    }
+    Err(RunError::Usage(ConfigError {
+        key: "--resume".into(),
+        value: out.display().to_string(),
+        allowed: if why.is_empty() {
+            "a run whose temporary folder (.NAME.tmp-PID) holds a checkpoint: there is none \
+             (a run writes them with --checkpoint-every)"
+                .into()
+        } else {
+            format!(
+                "a run with a checkpoint this build can go on from: {}",
+                why.join("; ")
+            )
+        },
+    }))
 }
 
 /// The run folder name of a temporary folder `.NAME.tmp-PID`.
@@ -187,8 +317,9 @@ pub fn temporary_of(file_name: &str) -> Option<&str> {
 }
 
 /// Remove every dead temporary run folder in `parent` (`.NAME.tmp-PID`
-/// whose NAME's lock is free); live ones, of runs in progress in any
-/// process, are kept.
+/// whose NAME's lock is free) but those with a checkpoint, which the next
+/// run of NAME goes on from; live ones, of runs in progress in any process,
+/// are kept.
 pub fn clean_dead_temporaries(parent: &Path) -> std::io::Result<()> {
     if !parent.is_dir() {
         return Ok(());
@@ -201,7 +332,7 @@ pub fn clean_dead_temporaries(parent: &Path) -> std::io::Result<()> {
     names.dedup();
     for name in names {
         if let Some(_lock) = OutLock::try_new(parent, &name)? {
-            remove_dead_temporaries(parent, &name)?;
+            remove_dead_temporaries(parent, &name, checkpoint::has_checkpoint)?;
         }
     }
     Ok(())
@@ -236,14 +367,27 @@ fn put_in_place(tmp: &Path, out: &Path, force: bool) -> Result<(), RunError> {
     crate::output::sync_dir(crate::output::parent_of(out)).map_err(io)
 }
 
-/// Simulate `cfg` to its end and write the run's files into the existing `dir`.
+/// Simulate `cfg` to its end and write the run's files into the existing
+/// `dir`: from its start, or from `resumed`, a checkpoint of it (of `cfg`
+/// and `opts`' outputs, by this build). With `opts.checkpoint_every`, a
+/// checkpoint goes to `dir` as it runs; it is removed before the files are
+/// written.
 pub fn simulate_into(
     cfg: &Config,
     opts: &RunOptions,
     dir: &Path,
+    resumed: Option<Checkpoint>,
     progress: &mut (dyn FnMut(&Simulation) + Send),
 ) -> Result<Summary, RunError> {
-    let mut sim = Simulation::new(cfg)?;
+    let corrupt = |why: String| RunError::Corrupt {
+        path: dir.join(checkpoint::FILE),
+        line: None,
+        why,
+    };
+    let (mut sim, resumed) = match resumed {
+        Some(ck) => (ck.simulation().map_err(corrupt)?, Some(ck)),
+        None => (Simulation::new(cfg)?, None),
+    };
     sim.set_threads(opts.threads);
     let dt = sim.time_step();
     if let Some(every) = opts.snapshot_every.filter(|&e| e < dt) {
@@ -253,11 +397,23 @@ pub fn simulate_into(
             allowed: format!("at least the time step, {dt:e} s"),
         }));
     }
-    let mut schedule = opts.schedule(dt);
-    let mut states = Vec::new();
-    if schedule.due(0.0) {
-        states.push(sim.state());
-    }
+    let (mut schedule, mut states, next_at, wall_before) = match resumed {
+        Some(ck) => (ck.schedule, ck.states, ck.next_at, ck.wall_seconds),
+        None => {
+            let mut schedule = opts.schedule(dt);
+            let mut states = Vec::new();
+            if schedule.due(0.0) {
+                states.push(sim.state());
+            }
+            (schedule, states, opts.checkpoint_every.unwrap_or(0.0), 0.0)
+        }
+    };
+    let mut next_at = next_at;
+    let header = match opts.checkpoint_every {
+        Some(_) => Some(Header::of(cfg)?),
+        None => None,
+    };
+    let text = cfg.to_toml();
     progress(&sim);
     let start = Instant::now();
     sim.in_pool(|sim| -> Result<(), RunError> {
@@ -270,11 +426,41 @@ pub fn simulate_into(
                 sim.check_health()?;
                 progress(sim);
             }
+            if let (Some(every), Some(header)) = (opts.checkpoint_every, &header)
+                && sim.time >= next_at - 0.5 * dt
+            {
+                while next_at < sim.time + 0.5 * dt {
+                    next_at += every;
+                }
+                let ck = Checkpoint {
+                    config: text.clone(),
+                    outputs: opts.outputs(),
+                    sim: sim.save(),
+                    states: states.clone(),
+                    schedule: schedule.clone(),
+                    next_at,
+                    every,
+                    wall_seconds: wall_before + start.elapsed().as_secs_f64(),
+                };
+                checkpoint::write(dir, header, &ck).map_err(|source| RunError::Io {
+                    path: dir.join(checkpoint::FILE),
+                    source,
+                })?;
+            }
         }
         Ok(())
     })?;
     sim.check_health()?;
-    let wall = start.elapsed().as_secs_f64();
+    let wall = wall_before + start.elapsed().as_secs_f64();
+    match std::fs::remove_file(dir.join(checkpoint::FILE)) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            return Err(RunError::Io {
+                path: dir.join(checkpoint::FILE),
+                source: e,
+            });
+        }
+        _ => {}
+    }
     write_run(dir, &sim, opts, &states, wall).map_err(|source| RunError::Io {
         path: dir.into(),
         source,

@@ -27,7 +27,7 @@ mod domain;
 mod forces;
 
 /// One broken beam.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BreakEvent {
     /// Beam id.
     pub beam: usize,
@@ -44,7 +44,7 @@ pub struct BreakEvent {
 }
 
 /// Energy bookkeeping (erg), MODEL §1.6.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Ledger {
     /// Minus the accumulated work of the elastic contact forces, by the
     /// trapezoid rule. The area law is not the gradient of a potential, so
@@ -83,7 +83,7 @@ pub struct EnergyBalance {
 }
 
 /// The state of every polygon and beam at one moment: what a snapshot shows.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct State {
     /// Simulated time (s).
     pub time: f64,
@@ -97,6 +97,35 @@ pub struct State {
     pub omega: Vec<f64>,
     /// Whether each beam is intact.
     pub intact: Vec<bool>,
+}
+
+/// What of a simulation changes as it runs. With the configuration, which
+/// rebuilds the rest (lattice, bodies, beams' constants, projectile, Δt),
+/// it is all a restart needs to go on bit for bit ([`Simulation::save`],
+/// [`Simulation::resume`]): the per-step buffers are recomputed by the next
+/// predictor, the contact-pair hints only save time, and the domain bounds
+/// change no bit.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SavedSim {
+    /// Gear derivatives 0..=5 of x, y, φ of every polygon.
+    pub r: [Vec<f64>; 6],
+    /// Whether each beam is intact.
+    pub intact: Vec<bool>,
+    /// Simulated time (s).
+    pub time: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Broken beams in order of breaking.
+    pub breaks: Vec<BreakEvent>,
+    /// Energy ledger, with the last step's contact power.
+    pub ledger: Ledger,
+    /// The neighbour list: positions at its last build (cm), its pairs, and
+    /// the number of builds.
+    pub anchor: Vec<DVec2>,
+    /// Candidate pairs of the neighbour list.
+    pub pairs: Vec<(u32, u32)>,
+    /// Neighbour-list builds so far.
+    pub builds: u64,
 }
 
 /// A run that went numerically wrong ([`Simulation::check_health`]).
@@ -277,6 +306,55 @@ impl Simulation {
         };
         sim.set_domains(&[0, n]);
         sim.initial_energy = sim.energy_balance().kinetic;
+        Ok(sim)
+    }
+
+    /// What changes as the simulation runs ([`SavedSim`]).
+    pub fn save(&self) -> SavedSim {
+        SavedSim {
+            r: self.gear.r.clone(),
+            intact: self.beams.intact.clone(),
+            time: self.time,
+            steps: self.steps,
+            breaks: self.breaks.clone(),
+            ledger: self.ledger,
+            anchor: self.neighbors.anchor().to_vec(),
+            pairs: self.neighbors.pairs.clone(),
+            builds: self.neighbors.builds,
+        }
+    }
+
+    /// The simulation of `cfg` at the moment `saved` was taken from it: the
+    /// same next step, bit for bit, as the simulation that was saved. An
+    /// error (what does not fit) if `saved` is not of a simulation of `cfg`.
+    pub fn resume(cfg: &Config, saved: SavedSim) -> Result<Simulation, String> {
+        let mut sim = Simulation::new(cfg).map_err(|e| e.to_string())?;
+        let (n, nb) = (sim.bodies.len(), sim.beams.len());
+        let fits = saved.r.iter().all(|v| v.len() == 3 * n)
+            && saved.intact.len() == nb
+            && (saved.builds == 0 || saved.anchor.len() == n)
+            && saved
+                .breaks
+                .iter()
+                .all(|e| e.beam < nb && !saved.intact[e.beam])
+            && saved.pairs.iter().all(|&(i, j)| i < j && (j as usize) < n);
+        if !fits {
+            return Err(format!(
+                "its state is not of this configuration's disc ({n} polygons, {nb} beams)"
+            ));
+        }
+        sim.gear.r = saved.r;
+        sim.beams.intact = saved.intact;
+        sim.time = saved.time;
+        sim.steps = saved.steps;
+        sim.breaks = saved.breaks;
+        sim.ledger = saved.ledger;
+        sim.neighbors
+            .restore(saved.anchor, saved.pairs, saved.builds);
+        sim.mark_bonded_pairs();
+        for d in &mut sim.domains {
+            d.set_pairs(&sim.neighbors.pairs);
+        }
         Ok(sim)
     }
 

@@ -644,6 +644,9 @@ fn run_columns() -> Vec<String> {
 pub enum Outcome {
     /// Ran now.
     Ran,
+    /// Ran now, going on from the checkpoint of a killed run of it at this
+    /// simulated time (s).
+    Resumed(f64),
     /// Ran again: a folder under its name was damaged (the reason; see
     /// [`check_run_folder`]), and was removed.
     Redone(String),
@@ -835,6 +838,21 @@ pub fn execution_order(jobs: &[Job]) -> Vec<usize> {
     order
 }
 
+/// The names of the runs in `runs` whose dead temporary holds a checkpoint.
+fn checkpointed_runs(runs: &Path) -> std::io::Result<Vec<String>> {
+    let mut names = Vec::new();
+    for entry in std::fs::read_dir(runs)? {
+        let entry = entry?;
+        if let Some(name) = crate::run::temporary_of(&entry.file_name().to_string_lossy())
+            && crate::checkpoint::has_checkpoint(&entry.path())
+        {
+            names.push(name.to_string());
+        }
+    }
+    names.sort();
+    Ok(names)
+}
+
 /// Run the `jobs` of `plan` into `sweep_dir` with `workers` runs at once,
 /// each with `run_opts` (its threads; `lean` folders or full ones);
 /// `report(job, outcome, done, total)` is called as each finishes. A build
@@ -877,7 +895,10 @@ pub fn sweep(
     let plan_path = sweep_dir.join("plan.toml");
     let text = toml::to_string(plan).expect("a plan serialises");
     write_atomic(&plan_path, text.as_bytes()).map_err(io(&plan_path))?;
-    let order = execution_order(jobs);
+    // Killed runs with a checkpoint first: they go on from it and finish soonest.
+    let mut order = execution_order(jobs);
+    let in_flight = checkpointed_runs(&runs).map_err(io(&runs))?;
+    order.sort_by_key(|&k| !in_flight.contains(&jobs[k].name()));
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
     let outcomes: Mutex<Vec<Option<Outcome>>> = Mutex::new((0..jobs.len()).map(|_| None).collect());
@@ -906,12 +927,15 @@ pub fn sweep(
                         Outcome::Failed(e)
                     } else {
                         let record = failure_path(&runs, job);
+                        let mut from = None;
                         let result = run(
                             &job.config(&plan.config),
                             run_opts,
                             &out,
                             false,
-                            &mut |_| {},
+                            &mut |sim| {
+                                from.get_or_insert((sim.steps, sim.time));
+                            },
                         );
                         // A record of an earlier failure goes when the run
                         // finishes; a blow-up (not an I/O or usage error,
@@ -919,9 +943,10 @@ pub fn sweep(
                         match result {
                             Ok(_) => {
                                 let _ = std::fs::remove_file(&record);
-                                match &damaged {
-                                    Some(why) => Outcome::Redone(why.to_string()),
-                                    None => Outcome::Ran,
+                                match (&damaged, from) {
+                                    (Some(why), _) => Outcome::Redone(why.to_string()),
+                                    (None, Some((steps, t))) if steps > 0 => Outcome::Resumed(t),
+                                    (None, _) => Outcome::Ran,
                                 }
                             }
                             Err(RunError::Busy(_)) => Outcome::Busy,

@@ -160,6 +160,27 @@ const CORPUS: &[(&str, i32, &[&str])] = &[
         &["projectile_mass", "\"fraction\""],
     ),
     (
+        "run --checkpoint-every 0 --out o",
+        2,
+        &["--checkpoint-every", "> 0 s"],
+    ),
+    (
+        "run --checkpoint-every -1e-3 --out o",
+        2,
+        &["--checkpoint-every"],
+    ),
+    ("run --resume o --energy 1e7", 2, &["--resume", "--energy"]),
+    (
+        "run --resume nowhere",
+        2,
+        &["--resume", "holds a checkpoint"],
+    ),
+    (
+        "sweep --radii 6 --energies 1e7 --seeds 1 --checkpoint-every nan --out s",
+        2,
+        &["--checkpoint-every"],
+    ),
+    (
         "run --set projectile_mass_fraction=0.6 --out o",
         2,
         &["projectile_mass_fraction", "(0, 0.5)"],

@@ -3,6 +3,7 @@
 mod common;
 
 mod breaking;
+mod checkpoint;
 mod cli;
 mod conservation;
 mod corpus;

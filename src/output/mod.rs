@@ -227,7 +227,7 @@ fn write_csv<T: Serialize>(path: &Path, rows: impl Iterator<Item = T>) -> io::Re
 
 /// How a run is carried out and which files it writes. None of it changes
 /// the run's results.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct RunOptions {
     /// Worker threads of the time step (results are bit-identical for any number).
     pub threads: usize,
@@ -245,6 +245,13 @@ pub struct RunOptions {
     /// Write only [`LEAN_FILES`], what `brittle analyze` reads (a study's
     /// runs: ~10–150 kB each instead of ~2 MB).
     pub lean: bool,
+    /// Write a checkpoint every this much simulated time (s), from which a
+    /// killed run goes on exactly ([`crate::checkpoint`]).
+    pub checkpoint_every: Option<f64>,
+    /// Only go on from a checkpoint: fail if there is none to go on from
+    /// (`brittle run --resume`). Without it a run still goes on from a
+    /// checkpoint of its own configuration and outputs when there is one.
+    pub resume_only: bool,
 }
 
 /// The files of a lean run folder: all that `brittle analyze` reads.
@@ -263,6 +270,8 @@ impl Default for RunOptions {
             vtk: false,
             crack_angle_deg: 30.0,
             lean: false,
+            checkpoint_every: None,
+            resume_only: false,
         }
     }
 }
@@ -312,7 +321,28 @@ impl RunOptions {
                 "an angle in (0, 45] degrees",
             ));
         }
+        if let Some(d) = self.checkpoint_every
+            && !(d.is_finite() && d > 0.0)
+        {
+            return Err(bad(
+                "--checkpoint-every",
+                d.to_string(),
+                "a finite interval of simulated time > 0 s",
+            ));
+        }
         Ok(())
+    }
+
+    /// What of these options shapes the run folder: all but the threads
+    /// and the checkpoint policy. A checkpoint is taken up only by a run
+    /// whose outputs are the same.
+    pub fn outputs(&self) -> RunOptions {
+        RunOptions {
+            threads: 1,
+            checkpoint_every: None,
+            resume_only: false,
+            ..self.clone()
+        }
     }
 
     /// The snapshot schedule of these options for time step `dt` (s).
@@ -334,7 +364,7 @@ impl RunOptions {
 }
 
 /// When to take snapshots: at the step nearest each requested time.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct Schedule {
     explicit: Vec<f64>,
     next: usize,

@@ -1,0 +1,196 @@
+//! Exact checkpoint/restart of a run (issue 22).
+//!
+//! With `checkpoint_every` ([`RunOptions`], `brittle run --checkpoint-every
+//! DT`), a run writes the whole of its changing state every DT of simulated
+//! time to [`FILE`] in its temporary folder `.NAME.tmp-PID/`, atomically (a
+//! temporary name, fsync, rename). If the process dies, the next run of NAME
+//! (the same `brittle run`, a sweep resuming, or `brittle run --resume`)
+//! finds that dead temporary, takes it over and goes on from the
+//! checkpoint. The finished folder is byte-identical to that of a run never
+//! interrupted, on any number of threads, but for the wall-clock fields of
+//! summary.json (`wall_seconds` is the sum over the pieces, and the rate
+//! follows it).
+//!
+//! What is saved: the simulation's changing state ([`SavedSim`]: the Gear
+//! derivatives, the beams' states and the break log, the neighbour list
+//! and the energy ledger), the snapshots taken so far and the snapshot
+//! schedule, the resolved configuration and the output options. The rest is
+//! rebuilt from the configuration, which fixes it bit for bit.
+//!
+//! The file is [`Header`] then [`Checkpoint`], each in postcard's stable
+//! binary format (f64 as its 8 bytes). The header holds the format version
+//! and the arithmetic fingerprint of the build ([`crate::fingerprint`]): a
+//! checkpoint is taken up only by a build that computes exactly like the one
+//! that wrote it, and only by a run of the same configuration and outputs.
+
+use crate::config::{Config, ConfigError};
+use crate::output::{RunOptions, Schedule, write_atomic};
+use crate::sim::{SavedSim, Simulation, State};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The checkpoint's name in a run's temporary folder.
+pub const FILE: &str = ".checkpoint";
+
+/// The version of the file's layout; a file of another is refused.
+pub const FORMAT: u32 = 1;
+
+/// What says whether this build may go on from a checkpoint.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Header {
+    /// [`FORMAT`] of the build that wrote it.
+    pub format: u32,
+    /// The version of the build that wrote it.
+    pub version: String,
+    /// Its arithmetic fingerprint for the run's configuration.
+    pub arithmetic: String,
+}
+
+impl Header {
+    /// This build's header for runs of `cfg` (costs a short reference run,
+    /// ~0.2 s: [`crate::fingerprint::arithmetic`]).
+    pub fn of(cfg: &Config) -> Result<Header, ConfigError> {
+        Ok(Header {
+            format: FORMAT,
+            version: crate::VERSION.into(),
+            arithmetic: crate::fingerprint::arithmetic(cfg)?,
+        })
+    }
+
+    /// Why this build (header `mine`) may not go on from a checkpoint with
+    /// this header, if it may not.
+    pub fn refusal(&self, mine: &Header) -> Option<String> {
+        if self.format != mine.format {
+            return Some(format!(
+                "its format is {}, this build reads format {}",
+                self.format, mine.format
+            ));
+        }
+        (self.arithmetic != mine.arithmetic).then(|| {
+            format!(
+                "it was written by a build with arithmetic fingerprint {} (brittle {}), and \
+                 this build's is {}: it would not go on bit for bit",
+                self.arithmetic, self.version, mine.arithmetic
+            )
+        })
+    }
+}
+
+/// A run at one moment: all it needs to go on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Checkpoint {
+    /// The resolved configuration (TOML, as in config.toml).
+    pub config: String,
+    /// The output options ([`RunOptions::outputs`]).
+    pub outputs: RunOptions,
+    /// The simulation's changing state.
+    pub sim: SavedSim,
+    /// The snapshots taken so far.
+    pub states: Vec<State>,
+    /// The snapshot schedule.
+    pub schedule: Schedule,
+    /// Simulated time of the next checkpoint (s).
+    pub next_at: f64,
+    /// The interval between checkpoints (s), which `brittle run --resume`
+    /// keeps unless told another.
+    pub every: f64,
+    /// Wall-clock time of the run so far (s).
+    pub wall_seconds: f64,
+}
+
+impl Checkpoint {
+    /// The configuration it was taken from.
+    pub fn config(&self) -> Result<Config, String> {
+        Config::from_toml(&self.config).map_err(|e| format!("its configuration: {e}"))
+    }
+
+    /// The simulation it holds, ready for its next step.
+    pub fn simulation(&self) -> Result<Simulation, String> {
+        Simulation::resume(&self.config()?, self.sim.clone())
+    }
+}
+
+/// Write `ck` with `header` to `dir/`[`FILE`], atomically.
+pub fn write(dir: &Path, header: &Header, ck: &Checkpoint) -> std::io::Result<()> {
+    let mut bytes = postcard::to_stdvec(header).map_err(std::io::Error::other)?;
+    bytes.extend(postcard::to_stdvec(ck).map_err(std::io::Error::other)?);
+    write_atomic(&dir.join(FILE), &bytes)
+}
+
+/// A checkpoint file that could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum ReadError {
+    /// Reading the file failed.
+    #[error("reading {path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The error.
+        source: std::io::Error,
+    },
+    /// The file is not a checkpoint this build can read.
+    #[error("{path} is not a readable checkpoint: {why}")]
+    Corrupt {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        why: String,
+    },
+}
+
+/// The header of the checkpoint `path`, and its body if its format is this
+/// build's ([`FORMAT`]; another format's body is not decoded).
+pub fn read(path: &Path) -> Result<(Header, Option<Checkpoint>), ReadError> {
+    let bytes = std::fs::read(path).map_err(|source| ReadError::Io {
+        path: path.into(),
+        source,
+    })?;
+    let corrupt = |why: String| ReadError::Corrupt {
+        path: path.into(),
+        why,
+    };
+    let (header, rest) = postcard::take_from_bytes::<Header>(&bytes)
+        .map_err(|e| corrupt(format!("its header does not decode ({e})")))?;
+    if header.format != FORMAT {
+        return Ok((header, None));
+    }
+    let (ck, tail) = postcard::take_from_bytes::<Checkpoint>(rest)
+        .map_err(|e| corrupt(format!("its state does not decode ({e})")))?;
+    if !tail.is_empty() {
+        return Err(corrupt(format!("{} bytes after its end", tail.len())));
+    }
+    Ok((header, Some(ck)))
+}
+
+/// A checkpoint file as read: its header, and its body if of this format.
+pub type Read = Result<(Header, Option<Checkpoint>), ReadError>;
+
+/// The dead temporaries of run folder `name` in `parent` that hold a
+/// checkpoint, newest state first (most steps; unreadable ones last). The
+/// caller holds NAME's lock, so their writers are dead.
+pub fn candidates(parent: &Path, name: &str) -> std::io::Result<Vec<(PathBuf, Read)>> {
+    let prefix = format!(".{name}.tmp-");
+    let mut found = Vec::new();
+    if !parent.is_dir() {
+        return Ok(found);
+    }
+    for entry in std::fs::read_dir(parent)? {
+        let entry = entry?;
+        let file = entry.path().join(FILE);
+        if entry.file_name().to_string_lossy().starts_with(&prefix) && file.is_file() {
+            found.push((entry.path(), read(&file)));
+        }
+    }
+    let steps = |r: &Read| match r {
+        Ok((_, Some(ck))) => ck.sim.steps as i128,
+        Ok((_, None)) => -1,
+        Err(_) => -2,
+    };
+    found.sort_by(|a, b| steps(&b.1).cmp(&steps(&a.1)).then(a.0.cmp(&b.0)));
+    Ok(found)
+}
+
+/// Whether `dir` holds a checkpoint.
+pub fn has_checkpoint(dir: &Path) -> bool {
+    dir.join(FILE).is_file()
+}
