@@ -21,6 +21,10 @@
 #   BRITTLE_SHARDS=32 sbatch --array=3 examples/slurm_sweep.sh
 #   examples/merge_shards.sh study study-shard-3
 #
+# Each run writes a checkpoint every BRITTLE_CHECKPOINT_EVERY seconds of
+# simulated time (default 5e-4): a task killed at its time limit, resubmitted,
+# goes on with its runs in flight from their checkpoints, to the same bytes.
+#
 # BRITTLE_PLAN holds the sweep's plan flags (default: the paper's study),
 # e.g. BRITTLE_PLAN="--preset scaling --radii 40". --lean keeps only what
 # the analysis reads (~50 kB a run instead of ~2 MB).
@@ -36,4 +40,5 @@ PREFIX="${BRITTLE_PREFIX:-study}"
 # shellcheck disable=SC2086 # the plan is a list of flags
 "$BRITTLE" sweep ${BRITTLE_PLAN:---preset paper} --jobs 1 \
     --shard "${SLURM_ARRAY_TASK_ID}/${BRITTLE_SHARDS}" --lean \
+    --checkpoint-every "${BRITTLE_CHECKPOINT_EVERY:-5e-4}" \
     --out "${PREFIX}-shard-${SLURM_ARRAY_TASK_ID}"
