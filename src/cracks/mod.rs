@@ -8,6 +8,8 @@
 //! polygon (MODEL §1.9). The paper's claims to check: radial cracks form first,
 //! transverse ones later, and transverse ones appear only near E_c.
 
+pub mod paths;
+
 use crate::beam::BreakMode;
 use crate::sim::Simulation;
 use glam::DVec2;
