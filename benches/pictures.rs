@@ -4,6 +4,8 @@
 //! Run: `cargo bench --bench pictures`.
 
 use brittle::config::Config;
+use brittle::cracks::paths::{PathOptions, crack_paths};
+use brittle::cracks::{broken_sides, impact_point};
 use brittle::output::image::{crack_scene, snapshot_scene};
 use brittle::sim::Simulation;
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -19,14 +21,20 @@ fn bench_pictures(c: &mut Criterion) {
         sim.step();
     }
     let (frags, frag_of) = sim.fragments();
+    let paths = crack_paths(
+        &broken_sides(&sim),
+        impact_point(&sim),
+        30f64.to_radians(),
+        &PathOptions::default(),
+    );
     let state = sim.state();
     let mut group = c.benchmark_group("pictures");
     group.sample_size(10);
     group.bench_function("crack_png/R30", |b| {
-        b.iter(|| crack_scene(&sim, &frag_of, frags.len()).to_png())
+        b.iter(|| crack_scene(&sim, &frag_of, frags.len(), &paths).to_png())
     });
     group.bench_function("crack_svg/R30", |b| {
-        b.iter(|| crack_scene(&sim, &frag_of, frags.len()).to_svg())
+        b.iter(|| crack_scene(&sim, &frag_of, frags.len(), &paths).to_svg())
     });
     group.bench_function("snapshot_png/R30", |b| {
         b.iter(|| snapshot_scene(&sim, &state).to_png())

@@ -190,6 +190,21 @@ pub fn candidates(parent: &Path, name: &str) -> std::io::Result<Vec<(PathBuf, Re
     Ok(found)
 }
 
+/// Remove what a killed writer left of checkpoints in `dir`: the partial
+/// files of [`write`] (`..checkpoint.part-PID`), and with `all` the
+/// checkpoint itself.
+pub fn remove(dir: &Path, all: bool) -> std::io::Result<()> {
+    let partial = format!(".{FILE}.part-");
+    for entry in std::fs::read_dir(dir)? {
+        let entry = entry?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if name.starts_with(&partial) || (all && name == FILE) {
+            std::fs::remove_file(entry.path())?;
+        }
+    }
+    Ok(())
+}
+
 /// Whether `dir` holds a checkpoint.
 pub fn has_checkpoint(dir: &Path) -> bool {
     dir.join(FILE).is_file()

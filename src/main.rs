@@ -3,6 +3,7 @@
 
 use brittle::analysis::EcEstimator;
 use brittle::config::Config;
+use brittle::cracks::paths::PathOptions;
 use brittle::output::RunOptions;
 use brittle::render::{RenderOptions, render};
 use brittle::run::{RunError, default_out, run};
@@ -259,6 +260,20 @@ struct RunArgs {
         allow_hyphen_values = true
     )]
     crack_angle_deg: f64,
+    /// Crack paths: broken sides within this distance of the impact point are the
+    /// comminution zone, counted apart (cm).
+    #[arg(long, value_name = "CM", default_value_t = PathOptions::default().zone_radius, allow_hyphen_values = true)]
+    crack_zone: f64,
+    /// Crack paths: a path goes on through a junction along the branch that turns least,
+    /// if by at most this (degrees).
+    #[arg(long, value_name = "DEG", default_value_t = PathOptions::default().max_turn_deg, allow_hyphen_values = true)]
+    crack_turn_deg: f64,
+    /// Crack paths: shorter paths (along the path) are not counted (cm).
+    #[arg(long, value_name = "CM", default_value_t = PathOptions::default().min_length, allow_hyphen_values = true)]
+    crack_min_length: f64,
+    /// Crack paths: a branch's direction at a junction is taken over this length of it (cm).
+    #[arg(long, value_name = "CM", default_value_t = PathOptions::default().direction_length, allow_hyphen_values = true)]
+    crack_direction_length: f64,
     /// Write a checkpoint every DT seconds of simulated time (to .checkpoint in the run's
     /// temporary folder). If the process dies, the same command, a sweep, or --resume
     /// goes on from the last one, and the run folder comes out byte-identical.
@@ -270,7 +285,8 @@ struct RunArgs {
         long,
         value_name = "DIR",
         conflicts_with_all = ["config", "radius", "energy", "seed", "duration", "out", "force", "set",
-                              "print_config", "snapshots", "snapshot_every", "svg", "vtk", "crack_angle_deg"]
+                              "print_config", "snapshots", "snapshot_every", "svg", "vtk", "crack_angle_deg",
+                              "crack_zone", "crack_turn_deg", "crack_min_length", "crack_direction_length"]
     )]
     resume: Option<PathBuf>,
 }
@@ -400,6 +416,12 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
                 svg: args.svg,
                 vtk: args.vtk,
                 crack_angle_deg: args.crack_angle_deg,
+                crack_paths: PathOptions {
+                    zone_radius: args.crack_zone,
+                    max_turn_deg: args.crack_turn_deg,
+                    min_length: args.crack_min_length,
+                    direction_length: args.crack_direction_length,
+                },
                 lean: false,
                 checkpoint_every: args.checkpoint_every,
                 resume_only: false,

@@ -384,8 +384,16 @@ pub fn simulate_into(
         line: None,
         why,
     };
+    let io = |source| RunError::Io {
+        path: dir.into(),
+        source,
+    };
     let (mut sim, resumed) = match resumed {
-        Some(ck) => (ck.simulation().map_err(corrupt)?, Some(ck)),
+        Some(ck) => {
+            // A write the killed process did not finish.
+            checkpoint::remove(dir, false).map_err(io)?;
+            (ck.simulation().map_err(corrupt)?, Some(ck))
+        }
         None => (Simulation::new(cfg)?, None),
     };
     sim.set_threads(opts.threads);
@@ -452,19 +460,8 @@ pub fn simulate_into(
     })?;
     sim.check_health()?;
     let wall = wall_before + start.elapsed().as_secs_f64();
-    match std::fs::remove_file(dir.join(checkpoint::FILE)) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-            return Err(RunError::Io {
-                path: dir.join(checkpoint::FILE),
-                source: e,
-            });
-        }
-        _ => {}
-    }
-    write_run(dir, &sim, opts, &states, wall).map_err(|source| RunError::Io {
-        path: dir.into(),
-        source,
-    })
+    checkpoint::remove(dir, true).map_err(io)?;
+    write_run(dir, &sim, opts, &states, wall).map_err(io)
 }
 
 #[cfg(test)]

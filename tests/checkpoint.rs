@@ -97,6 +97,8 @@ fn a_run_resumed_from_any_checkpoint_is_byte_identical() {
         let dead = dir.path().join(format!(".{name}.tmp-1"));
         std::fs::create_dir(&dead).unwrap();
         std::fs::write(dead.join(checkpoint::FILE), &copies[k]).unwrap();
+        // Killed while writing the next one: its partial file goes too.
+        std::fs::write(dead.join("..checkpoint.part-1"), &copies[k][..100]).unwrap();
         let mut first_step = None;
         let resumed = dir.path().join(&name);
         let opts = RunOptions {

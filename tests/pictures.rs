@@ -4,6 +4,8 @@
 use crate::common::small_impact;
 use brittle::beam::BreakMode;
 use brittle::config::Config;
+use brittle::cracks::paths::{PathOptions, Paths, crack_paths};
+use brittle::cracks::{broken_sides, impact_point};
 use brittle::output::RunOptions;
 use brittle::output::image::{BAR_PANEL, SIZE, crack_scene, snapshot_scene};
 use brittle::run::run;
@@ -52,7 +54,7 @@ fn crack_picture_of_an_unbroken_disc() {
     let sim = small();
     let (frags, frag_of) = sim.fragments();
     assert_eq!(frags.len(), 1);
-    let (w, h, px) = decode(&crack_scene(&sim, &frag_of, frags.len()).to_png());
+    let (w, h, px) = decode(&crack_scene(&sim, &frag_of, frags.len(), &Paths::default()).to_png());
     assert_eq!((w, h), (SIZE, SIZE));
     // The disc fills π/4 of its square view of half-width 1.04 R: 0.726.
     let f = non_white(&px);
@@ -77,16 +79,34 @@ fn crack_picture_with_every_beam_broken() {
     }
     let (frags, frag_of) = sim.fragments();
     assert_eq!(frags.len(), sim.n_polygons());
-    let scene = crack_scene(&sim, &frag_of, frags.len());
+    // Without paths: grey fill and dark cracks, no saturated colours but
+    // the legend's three lines.
+    let scene = crack_scene(&sim, &frag_of, frags.len(), &Paths::default());
     let (_, _, px) = decode(&scene.to_png());
-    // All single polygons: grey fill and dark cracks, no saturated colours.
-    let saturated = count(&px, |p| {
-        p.iter().take(3).max().unwrap() - p.iter().take(3).min().unwrap() > 40
-    });
-    assert_eq!(saturated, 0);
+    let saturated = |px: &[[u8; 4]]| {
+        count(px, |p| {
+            p.iter().take(3).max().unwrap() - p.iter().take(3).min().unwrap() > 40
+        })
+    };
+    assert!(saturated(&px) < 3 * 40 * 8, "{}", saturated(&px));
     let dark = count(&px, |p| p[0] < 60 && p[1] < 60 && p[2] < 60) as f64 / px.len() as f64;
     assert!(dark > 0.05, "cracks should cover the disc: {dark}");
-    assert!(scene.to_svg().matches("<line").count() == sim.beams.len());
+    assert_eq!(
+        scene.to_svg().matches("<line").count(),
+        sim.beams.len() + 3,
+        "a line per broken side and three in the legend"
+    );
+    // With the paths: their sides take their class's colour.
+    let sides = broken_sides(&sim);
+    let paths = crack_paths(
+        &sides,
+        impact_point(&sim),
+        30f64.to_radians(),
+        &PathOptions::default(),
+    );
+    assert!(!paths.paths.is_empty());
+    let (_, _, px) = decode(&crack_scene(&sim, &frag_of, frags.len(), &paths).to_png());
+    assert!(saturated(&px) > 10_000, "{}", saturated(&px));
     // A snapshot without beams draws no strain colours.
     let mut state = sim.state();
     state.intact.iter_mut().for_each(|b| *b = false);

@@ -73,6 +73,42 @@ fn folder_has_spec_files_that_agree() {
     );
     let (fh, frags) = read_csv(&out.join("fragments.csv"));
     starts_with(&fh, "id, n_polygons, mass, x, y, vx, vy, kinetic_energy");
+    // Crack paths (SPEC): one row per path; every broken side is in one
+    // path, the comminution zone, or a chain too short to count.
+    let (ch, paths) = read_csv(&out.join("cracks.csv"));
+    starts_with(
+        &ch,
+        "id, class, length, n_sides, chord, angle_deg, t_first, t_median, t_last",
+    );
+    let (sh, sides) = read_csv(&out.join("crack_sides.csv"));
+    starts_with(
+        &sh,
+        "beam, time, x, y, angle, class, mode, energy, x_a, y_a, x_b, y_b, part, path",
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(sides.len() as u64, summary["n_broken"].as_u64().unwrap());
+    let in_paths: usize = paths
+        .iter()
+        .map(|r| r["n_sides"].parse::<usize>().unwrap())
+        .sum();
+    let part = |p: &str| sides.iter().filter(|r| r["part"] == p).count();
+    assert_eq!(part("path"), in_paths);
+    assert_eq!(part("path") + part("zone") + part("short"), sides.len());
+    let cp = &summary["crack_paths"];
+    assert_eq!(
+        cp["zone"]["n_sides"].as_u64().unwrap() as usize,
+        part("zone")
+    );
+    for class in ["radial", "transverse", "oblique"] {
+        let rows: Vec<_> = paths.iter().filter(|r| r["class"] == class).collect();
+        assert_eq!(cp[class]["count"].as_u64().unwrap() as usize, rows.len());
+        let length: f64 = rows
+            .iter()
+            .map(|r| r["length"].parse::<f64>().unwrap())
+            .sum();
+        assert!((cp[class]["length"].as_f64().unwrap() - length).abs() <= 1e-9 * length.max(1.0));
+    }
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     for key in [
@@ -282,6 +318,8 @@ fn one_and_two_threads_give_byte_identical_folders() {
         "beams.csv",
         "fragments.csv",
         "cracks.csv",
+        "crack_sides.csv",
+        "cracks_time.csv",
         "snapshots/states.csv",
         "vtk/polygons_0000.vtp",
     ] {

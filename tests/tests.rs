@@ -7,6 +7,7 @@ mod checkpoint;
 mod cli;
 mod conservation;
 mod corpus;
+mod crack_paths;
 mod golden;
 mod overlap;
 mod pictures;

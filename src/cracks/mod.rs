@@ -64,9 +64,32 @@ pub struct Crack {
     pub energy: f64,
 }
 
+/// The impact point (cm): the initial centre of mass of the projectile's
+/// centre polygon.
+pub fn impact_point(sim: &Simulation) -> DVec2 {
+    sim.bodies.x0[sim.projectile[0]]
+}
+
+/// The Voronoi sides of a run's broken beams, in order of breaking (the
+/// order of [`cracks`]), for [`paths::crack_paths`].
+pub fn broken_sides(sim: &Simulation) -> Vec<paths::BrokenSide> {
+    sim.breaks
+        .iter()
+        .map(|e| {
+            let [a, b] = sim.beams.side[e.beam];
+            paths::BrokenSide {
+                a,
+                b,
+                time: e.time,
+                mode: e.mode,
+            }
+        })
+        .collect()
+}
+
 /// The cracks of a run, in order of breaking.
 pub fn cracks(sim: &Simulation, alpha: f64) -> Vec<Crack> {
-    let impact = sim.bodies.x0[sim.projectile[0]];
+    let impact = impact_point(sim);
     sim.breaks
         .iter()
         .map(|e| {

@@ -411,6 +411,105 @@ pub fn totals(paths: &[CrackPath], class: CrackClass) -> ClassTotals {
     }
 }
 
+/// The comminution zone of a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ZoneTotals {
+    /// Broken sides in it.
+    pub n_sides: usize,
+    /// Their total length (cm).
+    pub length: f64,
+    /// Mass of the single-polygon fragments whose polygon's centre lies
+    /// in it at t = 0 (g).
+    pub single_polygon_mass: f64,
+}
+
+/// The crack paths of a run, for `summary.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PathSummary {
+    /// The classifier's parameters.
+    #[serde(flatten)]
+    pub options: PathOptions,
+    /// α, the half-width of the radial and transverse classes (degrees).
+    pub class_angle_deg: f64,
+    /// Radial chains.
+    pub radial: ClassTotals,
+    /// Transverse chains.
+    pub transverse: ClassTotals,
+    /// Oblique chains.
+    pub oblique: ClassTotals,
+    /// Sides in chains shorter than `min_length`.
+    pub dropped_sides: usize,
+    /// The comminution zone.
+    pub zone: ZoneTotals,
+}
+
+impl PathSummary {
+    /// The summary of `paths` found among `sides` with `options` and α =
+    /// `class_angle_deg`; `single_polygon_mass` (g) is the zone's.
+    pub fn of(
+        paths: &Paths,
+        sides: &[BrokenSide],
+        options: PathOptions,
+        class_angle_deg: f64,
+        single_polygon_mass: f64,
+    ) -> PathSummary {
+        PathSummary {
+            options,
+            class_angle_deg,
+            radial: totals(&paths.paths, CrackClass::Radial),
+            transverse: totals(&paths.paths, CrackClass::Transverse),
+            oblique: totals(&paths.paths, CrackClass::Oblique),
+            dropped_sides: paths.dropped.len(),
+            zone: ZoneTotals {
+                n_sides: paths.zone.len(),
+                length: paths
+                    .zone
+                    .iter()
+                    .map(|&k| sides[k].a.distance(sides[k].b))
+                    .sum(),
+                single_polygon_mass,
+            },
+        }
+    }
+
+    /// The totals of `class`.
+    pub fn class(&self, class: CrackClass) -> &ClassTotals {
+        match class {
+            CrackClass::Radial => &self.radial,
+            CrackClass::Transverse => &self.transverse,
+            CrackClass::Oblique => &self.oblique,
+        }
+    }
+}
+
+/// Cumulative crack length (cm) per class at each of `times` (s): the
+/// sides of each class's chains broken by then.
+pub fn cumulative_length(
+    paths: &[CrackPath],
+    sides: &[BrokenSide],
+    times: &[f64],
+) -> Vec<[f64; 3]> {
+    let mut by_class: [Vec<(f64, f64)>; 3] = Default::default();
+    for p in paths {
+        for &k in &p.sides {
+            by_class[p.class as usize].push((sides[k].time, sides[k].a.distance(sides[k].b)));
+        }
+    }
+    for v in &mut by_class {
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    times
+        .iter()
+        .map(|&t| {
+            let mut row = [0.0; 3];
+            for (c, v) in by_class.iter().enumerate() {
+                row[c] = v.iter().take_while(|s| s.0 <= t).map(|s| s.1).sum();
+            }
+            row
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,15 +1,18 @@
 //! The run's pictures, built as [`Scene`]s and written as PNG (and SVG):
 //!
 //! * `crack.png`: the fragments put back at their initial positions, one
-//!   colour per fragment (single polygons grey), each crack drawn dark as the
-//!   Voronoi side shared by the two polygons of a broken beam (the paper's
-//!   Fig. 1e, 2);
+//!   tint per fragment (single polygons grey), each crack drawn as the
+//!   Voronoi side shared by the two polygons of a broken beam, coloured by
+//!   the class of its crack path (dark in the comminution zone and in short
+//!   chains), with a legend (the paper's Fig. 1e, 2);
 //! * snapshots: the disc as it is at a time, polygons at their current
 //!   positions, intact beams coloured by their strain on a diverging map
 //!   centred at zero, projectile polygons dark (the paper's Fig. 1a–d).
 
 use super::scene::{Rgb, Scene, Shape};
 use super::text::Anchor;
+use crate::cracks::CrackClass;
+use crate::cracks::paths::Paths;
 use crate::geometry::to_world;
 use crate::sim::{Simulation, State};
 use glam::DVec2;
@@ -22,6 +25,9 @@ pub const BAR_PANEL: u32 = 170;
 const GREY: Rgb = [170, 170, 170];
 const CRACK: Rgb = [20, 20, 20];
 const PROJECTILE: Rgb = [30, 30, 30];
+/// Colours of the crack classes, by [`CrackClass`] order: radial red,
+/// transverse blue, oblique green.
+pub const CLASS_COLORS: [Rgb; 3] = [[200, 30, 30], [30, 60, 200], [20, 150, 60]];
 
 /// World (cm, y up) to pixels (y down): a square of half-width `half` (cm)
 /// around the origin mapped onto `size` px.
@@ -94,29 +100,88 @@ fn polygon_pts(view: &View, verts: impl Iterator<Item = DVec2>) -> Vec<(f32, f32
 }
 
 /// The crack pattern: fragment `frag_of[k]` of each polygon, `n_fragments` in all.
-pub fn crack_scene(sim: &Simulation, frag_of: &[usize], n_fragments: usize) -> Scene {
+pub fn crack_scene(
+    sim: &Simulation,
+    frag_of: &[usize],
+    n_fragments: usize,
+    paths: &Paths,
+) -> Scene {
     let view = View::new(sim.cfg.radius * 1.04, SIZE);
     let mut scene = Scene::new(SIZE, SIZE);
     let mut size = vec![0usize; n_fragments];
     frag_of.iter().for_each(|&f| size[f] += 1);
     let b = &sim.bodies;
+    // Fragments in lighter tints, so the crack paths' colours stand out.
+    let tint = |c: Rgb| c.map(|v| (v as u16 + 2 * 255).div_ceil(3) as u8);
     for k in 0..b.len() {
         let f = frag_of[k];
-        let fill = if size[f] > 1 { fragment_color(f) } else { GREY };
+        let fill = if size[f] > 1 {
+            tint(fragment_color(f))
+        } else {
+            GREY
+        };
         scene.shapes.push(Shape::Polygon {
             pts: polygon_pts(&view, b.initial_verts(k)),
             fill,
             stroke: None,
         });
     }
+    // Each broken side: the colour of its path's class; dark in the
+    // comminution zone and in chains too short to count.
+    let mut color = vec![CRACK; sim.breaks.len()];
+    for p in &paths.paths {
+        p.sides
+            .iter()
+            .for_each(|&k| color[k] = CLASS_COLORS[p.class as usize]);
+    }
     let width = (0.12 * view.scale * sim.cfg.cell_size).clamp(1.0, 4.0) as f32;
-    for e in &sim.breaks {
+    for (n, e) in sim.breaks.iter().enumerate() {
         let [a, c] = sim.beams.side[e.beam];
+        let on_path = color[n] != CRACK;
         scene.shapes.push(Shape::Line {
             a: view.px(a),
             b: view.px(c),
-            color: CRACK,
-            width,
+            color: color[n],
+            width: if on_path { 1.5 * width } else { width },
+        });
+    }
+    if !sim.breaks.is_empty() {
+        let count = |c: CrackClass| paths.paths.iter().filter(|p| p.class == c).count();
+        let length = |c: CrackClass| -> f64 {
+            paths
+                .paths
+                .iter()
+                .filter(|p| p.class == c)
+                .map(|p| p.length)
+                .sum()
+        };
+        let legend = [
+            (CrackClass::Radial, "radial"),
+            (CrackClass::Transverse, "transverse"),
+            (CrackClass::Oblique, "oblique"),
+        ];
+        for (row, (class, name)) in legend.into_iter().enumerate() {
+            let y = 30.0 + 26.0 * row as f32;
+            scene.shapes.push(Shape::Line {
+                a: (16.0, y - 6.0),
+                b: (48.0, y - 6.0),
+                color: CLASS_COLORS[class as usize],
+                width: 5.0,
+            });
+            scene.shapes.push(Shape::Text {
+                at: (56.0, y),
+                size: 18.0,
+                anchor: Anchor::Left,
+                color: [60, 60, 60],
+                text: format!("{name}: {} paths, {:.0} cm", count(class), length(class)),
+            });
+        }
+        scene.shapes.push(Shape::Text {
+            at: (16.0, 30.0 + 26.0 * 3.0),
+            size: 16.0,
+            anchor: Anchor::Left,
+            color: [90, 90, 90],
+            text: "dark: comminution zone and short chains".into(),
         });
     }
     scene

@@ -11,7 +11,8 @@ pub mod text;
 pub mod vtk;
 
 use crate::config::ConfigError;
-use crate::cracks::{CrackSummary, cracks, histogram, summarize};
+use crate::cracks::paths::{PathOptions, PathSummary, crack_paths, cumulative_length};
+use crate::cracks::{CrackClass, CrackSummary, broken_sides, cracks, impact_point, summarize};
 use crate::fragments::{Fragment, moments};
 use crate::sim::{EnergyBalance, Simulation, State};
 use plotters::style::RGBColor;
@@ -84,8 +85,12 @@ pub struct Summary {
     pub momentum: [f64; 2],
     /// Neighbour-list rebuilds.
     pub neighbor_builds: u64,
-    /// Crack classes, modes and timing.
+    /// Crack classes, modes and timing, per broken side.
     pub cracks: CrackSummary,
+    /// The macroscopic crack paths ([`crate::cracks::paths`]); absent in
+    /// summaries written before them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crack_paths: Option<PathSummary>,
     /// Snapshots taken.
     pub n_snapshots: usize,
     /// Wall-clock time of the simulation (s).
@@ -100,6 +105,7 @@ impl Summary {
         sim: &Simulation,
         frags: &[Fragment],
         cracks: CrackSummary,
+        crack_paths: PathSummary,
         n_snapshots: usize,
         wall_seconds: f64,
     ) -> Summary {
@@ -138,6 +144,7 @@ impl Summary {
             momentum: [p.x, p.y],
             neighbor_builds: sim.neighbors.builds,
             cracks,
+            crack_paths: Some(crack_paths),
             n_snapshots,
             wall_seconds,
             polygon_steps_per_second: sim.n_polygons() as f64 * sim.steps as f64
@@ -192,12 +199,51 @@ struct BeamRow {
 }
 
 #[derive(Serialize)]
-struct CrackBinRow {
-    t_start: f64,
-    t_end: f64,
-    radial: usize,
-    transverse: usize,
-    oblique: usize,
+struct CrackLengthRow {
+    time: f64,
+    radial: f64,
+    transverse: f64,
+    oblique: f64,
+}
+
+/// A row of cracks.csv: one macroscopic crack path.
+#[derive(Serialize)]
+struct PathRow {
+    id: usize,
+    class: CrackClass,
+    length: f64,
+    n_sides: usize,
+    chord: f64,
+    angle_deg: f64,
+    t_first: f64,
+    t_median: f64,
+    t_last: f64,
+    bending_fraction: f64,
+    x_start: f64,
+    y_start: f64,
+    x_end: f64,
+    y_end: f64,
+}
+
+/// A row of crack_sides.csv: one broken side, with the path it belongs to.
+#[derive(Serialize)]
+struct SideRow {
+    beam: usize,
+    time: f64,
+    x: f64,
+    y: f64,
+    angle: f64,
+    class: CrackClass,
+    mode: crate::beam::BreakMode,
+    energy: f64,
+    x_a: f64,
+    y_a: f64,
+    x_b: f64,
+    y_b: f64,
+    /// `path`, `zone` (comminution zone) or `short` (a chain under min_length).
+    part: &'static str,
+    /// The path's id, empty otherwise.
+    path: Option<usize>,
 }
 
 #[derive(Serialize)]
@@ -242,6 +288,8 @@ pub struct RunOptions {
     pub vtk: bool,
     /// α, half-width of the radial and transverse crack classes (degrees).
     pub crack_angle_deg: f64,
+    /// How broken sides are joined into crack paths.
+    pub crack_paths: PathOptions,
     /// Write only [`LEAN_FILES`], what `brittle analyze` reads (a study's
     /// runs: ~10–150 kB each instead of ~2 MB).
     pub lean: bool,
@@ -269,6 +317,7 @@ impl Default for RunOptions {
             svg: false,
             vtk: false,
             crack_angle_deg: 30.0,
+            crack_paths: PathOptions::default(),
             lean: false,
             checkpoint_every: None,
             resume_only: false,
@@ -320,6 +369,37 @@ impl RunOptions {
                 self.crack_angle_deg.to_string(),
                 "an angle in (0, 45] degrees",
             ));
+        }
+        let p = &self.crack_paths;
+        for (key, v, ok, allowed) in [
+            (
+                "--crack-zone",
+                p.zone_radius,
+                p.zone_radius >= 0.0,
+                "a radius ≥ 0 cm",
+            ),
+            (
+                "--crack-turn-deg",
+                p.max_turn_deg,
+                (0.0..=90.0).contains(&p.max_turn_deg),
+                "an angle in [0, 90] degrees",
+            ),
+            (
+                "--crack-min-length",
+                p.min_length,
+                p.min_length >= 0.0,
+                "a length ≥ 0 cm",
+            ),
+            (
+                "--crack-direction-length",
+                p.direction_length,
+                p.direction_length > 0.0,
+                "a length > 0 cm",
+            ),
+        ] {
+            if !(v.is_finite() && ok) {
+                return Err(bad(key, v.to_string(), allowed));
+            }
         }
         if let Some(d) = self.checkpoint_every
             && !(d.is_finite() && d > 0.0)
@@ -509,10 +589,28 @@ pub fn write_run(
     let (frags, frag_of) = sim.fragments();
     let alpha = opts.crack_angle_deg.to_radians();
     let crack_list = cracks(sim, alpha);
+    let sides = broken_sides(sim);
+    let impact = impact_point(sim);
+    let paths = crack_paths(&sides, impact, alpha, &opts.crack_paths);
+    let zone_singles: f64 = frags
+        .iter()
+        .filter(|f| {
+            f.polygons.len() == 1
+                && sim.bodies.x0[f.polygons[0]].distance(impact) <= opts.crack_paths.zone_radius
+        })
+        .map(|f| f.mass)
+        .sum();
     let summary = Summary::of(
         sim,
         &frags,
         summarize(&crack_list, opts.crack_angle_deg),
+        PathSummary::of(
+            &paths,
+            &sides,
+            opts.crack_paths,
+            opts.crack_angle_deg,
+            zone_singles,
+        ),
         states.len(),
         wall_seconds,
     );
@@ -603,43 +701,91 @@ pub fn write_run(
             }
         }),
     )?;
-    let crack_scene = image::crack_scene(sim, &frag_of, frags.len());
+    let crack_scene = image::crack_scene(sim, &frag_of, frags.len(), &paths);
     std::fs::write(dir.join("crack.png"), crack_scene.to_png())?;
     std::fs::write(dir.join("crack.svg"), crack_scene.to_svg())?;
 
-    write_csv(&dir.join("cracks.csv"), crack_list.iter())?;
-    let rows = histogram(&crack_list, sim.time.max(sim.time_step()), 50);
     write_csv(
-        &dir.join("cracks_time.csv"),
-        rows.iter().map(|r| CrackBinRow {
-            t_start: r.0,
-            t_end: r.1,
-            radial: r.2,
-            transverse: r.3,
-            oblique: r.4,
+        &dir.join("cracks.csv"),
+        paths.paths.iter().map(|p| PathRow {
+            id: p.id,
+            class: p.class,
+            length: p.length,
+            n_sides: p.sides.len(),
+            chord: p.chord,
+            angle_deg: p.angle.to_degrees(),
+            t_first: p.t_first,
+            t_median: p.t_median,
+            t_last: p.t_last,
+            bending_fraction: p.bending_fraction,
+            x_start: p.start.x,
+            y_start: p.start.y,
+            x_end: p.end.x,
+            y_end: p.end.y,
         }),
     )?;
-    let series =
-        |label: &str, color: RGBColor, pick: fn(&(f64, f64, usize, usize, usize)) -> usize| {
-            plots::Series {
-                label: label.into(),
-                color,
-                style: plots::Style::Line,
-                y_err: vec![],
-                points: rows
-                    .iter()
-                    .flat_map(|r| [(r.0 * 1e3, pick(r) as f64), (r.1 * 1e3, pick(r) as f64)])
-                    .collect(),
-            }
-        };
+    let mut part: Vec<(&'static str, Option<usize>)> = vec![("short", None); sides.len()];
+    paths.zone.iter().for_each(|&k| part[k] = ("zone", None));
+    for p in &paths.paths {
+        p.sides.iter().for_each(|&k| part[k] = ("path", Some(p.id)));
+    }
+    write_csv(
+        &dir.join("crack_sides.csv"),
+        crack_list
+            .iter()
+            .zip(&sides)
+            .zip(&part)
+            .map(|((c, s), &(part, path))| SideRow {
+                beam: c.beam,
+                time: c.time,
+                x: c.x,
+                y: c.y,
+                angle: c.angle,
+                class: c.class,
+                mode: c.mode,
+                energy: c.energy,
+                x_a: s.a.x,
+                y_a: s.a.y,
+                x_b: s.b.x,
+                y_b: s.b.y,
+                part,
+                path,
+            }),
+    )?;
+    let t_end = sim.time.max(sim.time_step());
+    let times: Vec<f64> = (0..=100).map(|k| t_end * k as f64 / 100.0).collect();
+    let lengths = cumulative_length(&paths.paths, &sides, &times);
+    write_csv(
+        &dir.join("cracks_time.csv"),
+        times.iter().zip(&lengths).map(|(&time, l)| CrackLengthRow {
+            time,
+            radial: l[0],
+            transverse: l[1],
+            oblique: l[2],
+        }),
+    )?;
+    let series = |label: &str, color: RGBColor, class: usize| plots::Series {
+        label: label.into(),
+        color,
+        style: plots::Style::Line,
+        y_err: vec![],
+        points: times
+            .iter()
+            .zip(&lengths)
+            .map(|(t, l)| (t * 1e3, l[class]))
+            .collect(),
+    };
     let chart = plots::LineChart {
-        title: format!("Breaks per time bin (α = {}°)", opts.crack_angle_deg),
+        title: format!(
+            "Crack length by class (α = {}°, zone {} cm apart)",
+            opts.crack_angle_deg, opts.crack_paths.zone_radius
+        ),
         x_label: "time t (ms)".into(),
-        y_label: "broken beams per bin (count)".into(),
+        y_label: "cumulative crack length (cm)".into(),
         series: vec![
-            series("radial", RGBColor(200, 30, 30), |r| r.2),
-            series("transverse", RGBColor(30, 60, 200), |r| r.3),
-            series("oblique", RGBColor(120, 120, 120), |r| r.4),
+            series("radial", RGBColor(200, 30, 30), 0),
+            series("transverse", RGBColor(30, 60, 200), 1),
+            series("oblique", RGBColor(20, 150, 60), 2),
         ],
         log_x: false,
         log_y: false,
