@@ -32,8 +32,11 @@ use std::path::{Path, PathBuf};
 /// The checkpoint's name in a run's temporary folder.
 pub const FILE: &str = ".checkpoint";
 
-/// The version of the file's layout; a file of another is refused.
-pub const FORMAT: u32 = 1;
+/// The version of the file's layout; a file of another is refused. Any
+/// change to what [`Checkpoint`] serialises (its fields, or those of
+/// [`SavedSim`], [`State`], [`RunOptions`], [`Schedule`] and what they hold)
+/// must raise it: `tests::the_layout_is_format_2` fails until it is. Format 1 (before the crack-path options) is refused.
+pub const FORMAT: u32 = 2;
 
 /// What says whether this build may go on from a checkpoint.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -208,4 +211,76 @@ pub fn remove(dir: &Path, all: bool) -> std::io::Result<()> {
 /// Whether `dir` holds a checkpoint.
 pub fn has_checkpoint(dir: &Path) -> bool {
     dir.join(FILE).is_file()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::beam::BreakMode;
+    use crate::sim::{BreakEvent, Ledger};
+    use glam::DVec2;
+
+    /// A checkpoint of hand-made values: its bytes depend on the layout
+    /// only, not on the physics.
+    fn example() -> Checkpoint {
+        let opts = RunOptions {
+            snapshots: vec![1e-3],
+            ..RunOptions::default()
+        };
+        Checkpoint {
+            config: "seed = 1\n".into(),
+            outputs: opts.outputs(),
+            sim: SavedSim {
+                r: std::array::from_fn(|d| vec![d as f64, 0.5]),
+                intact: vec![true, false],
+                time: 2e-6,
+                steps: 2,
+                breaks: vec![BreakEvent {
+                    beam: 1,
+                    time: 1e-6,
+                    strain: 0.03,
+                    theta: 0.01,
+                    mode: BreakMode::Bending,
+                    energy: 7.0,
+                }],
+                ledger: Ledger::default(),
+                anchor: vec![DVec2::new(1.0, 2.0)],
+                pairs: vec![(0, 1)],
+                builds: 1,
+            },
+            states: vec![],
+            schedule: opts.schedule(1e-6),
+            next_at: 4e-6,
+            every: 2e-6,
+            wall_seconds: 0.25,
+        }
+    }
+
+    #[test]
+    fn the_layout_is_format_2() {
+        let bytes = postcard::to_stdvec(&example()).unwrap();
+        // FNV-1a of the bytes: a changed layout changes it. If this fails,
+        // raise FORMAT (old checkpoints are then refused by name rather
+        // than misread) and put the new hash and format here.
+        let hash = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+        });
+        assert_eq!((FORMAT, bytes.len(), hash), (2, 337, 0xf0e8_3cd3_da9c_a1ac), "{hash:#x}");
+    }
+
+    #[test]
+    fn a_checkpoint_reads_back_as_written() {
+        let dir = tempfile::tempdir().unwrap();
+        let header = Header {
+            format: FORMAT,
+            version: "x".into(),
+            arithmetic: "0000000000000000".into(),
+        };
+        write(dir.path(), &header, &example()).unwrap();
+        let (h, ck) = read(&dir.path().join(FILE)).unwrap();
+        assert_eq!((h, ck), (header, Some(example())));
+        assert!(has_checkpoint(dir.path()));
+        remove(dir.path(), true).unwrap();
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
 }
