@@ -496,12 +496,26 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
         s.steps
     );
     say!(
-        "cracks          {} radial, {} transverse, {} oblique (α = {}°)",
+        "broken sides    {} radial, {} transverse, {} oblique (α = {}°)",
         s.cracks.radial,
         s.cracks.transverse,
         s.cracks.oblique,
         s.cracks.class_angle_deg
     );
+    if let Some(p) = &s.crack_paths {
+        say!(
+            "crack paths     radial {} ({:.0} cm), transverse {} ({:.0} cm), oblique {} ({:.0} cm); \
+             zone of {} cm: {} sides",
+            p.radial.count,
+            p.radial.length,
+            p.transverse.count,
+            p.transverse.length,
+            p.oblique.count,
+            p.oblique.length,
+            p.options.zone_radius,
+            p.zone.n_sides
+        );
+    }
     say!(
         "wall time       {:.1} s ({:.2e} polygon-steps/s)",
         s.wall_seconds,
