@@ -265,7 +265,11 @@ mod tests {
         let hash = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
             (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
         });
-        assert_eq!((FORMAT, bytes.len(), hash), (2, 337, 0xf0e8_3cd3_da9c_a1ac), "{hash:#x}");
+        assert_eq!(
+            (FORMAT, bytes.len(), hash),
+            (2, 337, 0xf0e8_3cd3_da9c_a1ac),
+            "{hash:#x}"
+        );
     }
 
     #[test]

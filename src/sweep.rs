@@ -26,6 +26,7 @@
 //!   mix is allowed on purpose; see [`check_fingerprint`].
 
 use crate::config::{Config, ConfigError};
+use crate::cracks::paths::PathSummary;
 use crate::fingerprint;
 use crate::output::read::{Frag, check_run_folder, read_summary};
 use crate::output::{RunOptions, Summary, write_atomic};
@@ -383,7 +384,7 @@ impl Shard {
 }
 
 /// One row of `runs.csv`.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq, Default)]
 pub struct RunRow {
     /// Disc radius (cm).
     pub radius: f64,
@@ -507,8 +508,9 @@ fn row_of(s: &Summary, dir: String) -> RunRow {
 
 /// What the run folders under a sweep folder's `runs/` hold.
 pub struct RunScan {
-    /// The finished runs, sorted by (radius, energy, seed), with their fragments.
-    pub finished: Vec<(RunRow, Vec<Frag>)>,
+    /// The finished runs, sorted by (radius, energy, seed), with their
+    /// fragments and crack paths (absent in runs made before them).
+    pub finished: Vec<(RunRow, Vec<Frag>, Option<PathSummary>)>,
     /// The folders under a run's final name whose files do not parse
     /// ([`check_run_folder`]), each error naming the file: not finished,
     /// so a sweep runs them again.
@@ -531,7 +533,11 @@ pub fn scan_runs(sweep_dir: &Path) -> std::io::Result<RunScan> {
         names.sort();
         for name in names {
             match check_run_folder(&runs.join(&name)) {
-                Ok((s, frags)) => finished.push((row_of(&s, format!("runs/{name}")), frags)),
+                Ok((s, frags)) => finished.push((
+                    row_of(&s, format!("runs/{name}")),
+                    frags,
+                    s.crack_paths.clone(),
+                )),
                 Err(e) => damaged.push(e),
             }
         }
@@ -608,28 +614,7 @@ pub fn write_runs_csv_of(sweep_dir: &Path, rows: &[RunRow]) -> std::io::Result<u
 /// The column names of `runs.csv`: [`RunRow`]'s fields, as csv writes them.
 fn run_columns() -> Vec<String> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.serialize(RunRow {
-        radius: 0.0,
-        energy: 0.0,
-        seed: 0,
-        total_mass: 0.0,
-        n_fragments: 0,
-        m_max: 0.0,
-        m_second: 0.0,
-        m1: 0.0,
-        m2: 0.0,
-        cracking_energy: 0.0,
-        dir: String::new(),
-        n_broken: 0,
-        duration: 0.0,
-        energy_error: 0.0,
-        projectile_mass: 0.0,
-        time_step: 0.0,
-        wall_seconds: 0.0,
-        status: finished(),
-        failure: String::new(),
-    })
-    .expect("a row serialises");
+    w.serialize(RunRow::default()).expect("a row serialises");
     let text = String::from_utf8(w.into_inner().expect("in memory")).expect("UTF-8");
     text.lines()
         .next()

@@ -199,6 +199,7 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
         "fig7_velocity_distributions",
         "fig8_cracking_efficiency",
         "fig9_energy_distribution",
+        "fig12_crack_classes",
     ] {
         for ext in ["png", "svg", "csv"] {
             assert!(a.join(format!("{f}.{ext}")).is_file(), "{f}.{ext}");
@@ -210,6 +211,10 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
     assert_eq!(s["n_runs"], 9);
     assert_eq!(r["points"].as_array().unwrap().len(), 3);
     assert_eq!(r["points"][0]["n_runs"], 3);
+    // Every run records its crack paths, and the report has their section.
+    assert_eq!(r["points"][0]["crack_paths"]["n_runs"], 3);
+    let report = std::fs::read_to_string(a.join("report.md")).unwrap();
+    assert!(report.contains("## Crack paths") && report.contains("fig12_crack_classes.png"));
     // m_max/m_tot is a fraction and falls (weakly) with energy at this size.
     let m0 = r["points"][0]["m_max_frac"]["mean"].as_f64().unwrap();
     let m2 = r["points"][2]["m_max_frac"]["mean"].as_f64().unwrap();

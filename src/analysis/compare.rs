@@ -567,20 +567,16 @@ mod tests {
                 n_fragments: frags.len() + 1,
                 m_max: m1 * total,
                 m_second: 0.1 * total * (1.0 - m1),
-                m1: 0.0,
-                m2: 0.0,
                 cracking_energy: 0.3 * energy,
-                dir: String::new(),
-                n_broken: 0,
                 duration: 0.01,
-                energy_error: 0.0,
                 projectile_mass: 10.0,
                 time_step: 1e-7,
                 wall_seconds: 1.0,
                 status: "finished".into(),
-                failure: String::new(),
+                ..RunRow::default()
             },
             frags,
+            crack_paths: None,
         }
     }
 

@@ -495,6 +495,7 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
         &["radius", "energy", "fragment_energy", "density"],
         &r9,
     )?;
+    write_crack_figure(out, a)?;
     match &a.finite_size {
         Some(fs) => write_finite_size_figures(out, runs, a, fs),
         None => Ok(()),
@@ -744,6 +745,125 @@ fn write_finite_size_figures(
             "mbar_collapsed_y",
         ],
         &rows11,
+    )
+}
+
+/// A class's value at an energy (mean, s.e.), if it has one: the `usize`
+/// is the class, 0 radial, 1 transverse, 2 oblique.
+type ClassValue<'a> = &'a dyn Fn(&CrackPoint, usize) -> Option<(f64, f64)>;
+
+/// Fig. 12 (issue 21), for the radii whose runs record crack paths: per
+/// radius, the total length of the radial, transverse and oblique paths of
+/// a run against E_0, and their median formation time against E_0 (mean ±
+/// s.e. over seeds). Not written when no run records crack paths.
+fn write_crack_figure(out: &Path, a: &Analysis) -> std::io::Result<()> {
+    const CLASSES: [(&str, RGBColor); 3] = [
+        ("radial", RGBColor(200, 30, 30)),
+        ("transverse", RGBColor(30, 60, 200)),
+        ("oblique", RGBColor(20, 150, 60)),
+    ];
+    let (mut panels, mut rows) = (Vec::new(), Vec::new());
+    for res in &a.radii {
+        let pts: Vec<(f64, &CrackPoint)> = res
+            .points
+            .iter()
+            .filter_map(|p| p.crack_paths.as_ref().map(|c| (p.energy, c)))
+            .collect();
+        if pts.is_empty() {
+            continue;
+        }
+        let length =
+            |c: &CrackPoint, k: usize| [c.radial_length, c.transverse_length, c.oblique_length][k];
+        let time = |c: &CrackPoint, k: usize| [c.radial_time, c.transverse_time, c.oblique_time][k];
+        let series = |f: ClassValue, scale: f64| {
+            CLASSES
+                .iter()
+                .enumerate()
+                .map(|(k, (name, color))| {
+                    let (points, y_err): (Vec<(f64, f64)>, Vec<f64>) = pts
+                        .iter()
+                        .filter_map(|(e, c)| f(c, k).map(|(m, se)| ((*e, m * scale), se * scale)))
+                        .unzip();
+                    Series {
+                        label: (*name).into(),
+                        color: *color,
+                        style: Style::LinePoints,
+                        points,
+                        y_err,
+                    }
+                })
+                .collect::<Vec<_>>()
+        };
+        let title = |t: &str| format!("{t}, R = {} cm (mean ± s.e. over seeds)", res.radius);
+        panels.push(chart(
+            &title("Crack paths: length per run"),
+            "projectile energy E_0 (erg)",
+            "total length of the class's paths (cm)",
+            false,
+            false,
+            series(&|c, k| Some((length(c, k).mean, length(c, k).stderr)), 1.0),
+        ));
+        panels.push(chart(
+            &title("Crack paths: formation time"),
+            "projectile energy E_0 (erg)",
+            "median break time of the class's paths (ms)",
+            false,
+            false,
+            series(
+                &|c, k| (time(c, k).1 > 0).then(|| (time(c, k).0.mean, time(c, k).0.stderr)),
+                1e3,
+            ),
+        ));
+        for (e, c) in &pts {
+            let ratio = c.radial_to_transverse;
+            let mut row = vec![res.radius, *e, c.n_runs as f64];
+            for k in 0..3 {
+                row.extend([length(c, k).mean, length(c, k).stderr]);
+            }
+            row.extend([
+                ratio.map_or(f64::NAN, |r| r.value),
+                ratio.and_then(|r| r.lo).unwrap_or(f64::NAN),
+                ratio.and_then(|r| r.hi).unwrap_or(f64::NAN),
+            ]);
+            for k in 0..3 {
+                let (t, n) = time(c, k);
+                row.extend([t.mean, t.stderr, n as f64]);
+            }
+            rows.push(row);
+        }
+    }
+    if panels.is_empty() {
+        return Ok(());
+    }
+    write_chart(
+        out,
+        "fig12_crack_classes",
+        &panels,
+        2,
+        &[
+            "radius",
+            "energy",
+            "n_runs",
+            "radial_length",
+            "radial_length_se",
+            "transverse_length",
+            "transverse_length_se",
+            "oblique_length",
+            "oblique_length_se",
+            "radial_to_transverse",
+            "radial_to_transverse_lo",
+            "radial_to_transverse_hi",
+            "radial_time",
+            "radial_time_se",
+            "radial_time_n",
+            "transverse_time",
+            "transverse_time_se",
+            "transverse_time_n",
+            "oblique_time",
+            "oblique_time_se",
+            "oblique_time_n",
+        ],
+        &rows,
     )
 }
 

@@ -21,6 +21,8 @@ pub mod stats;
 use figures::write_figures;
 pub use report::report;
 
+use crate::cracks::CrackClass;
+use crate::cracks::paths::PathSummary;
 use crate::output::write_atomic;
 use crate::rng::{Purpose, Stream};
 use crate::run::RunError;
@@ -82,13 +84,16 @@ impl PeakEstimates {
 
 pub use crate::output::read::Frag;
 
-/// One run: its row of `runs.csv` and its fragments.
+/// One run: its row of `runs.csv`, its fragments and its crack paths.
 #[derive(Clone, Debug)]
 pub struct Run {
     /// The summary row.
     pub row: RunRow,
     /// The fragments.
     pub frags: Vec<Frag>,
+    /// Its crack paths (summary.json's `crack_paths`; absent in runs made
+    /// before them).
+    pub crack_paths: Option<PathSummary>,
 }
 
 impl Run {
@@ -150,6 +155,81 @@ pub struct EnergyPoint {
     pub cracking_efficiency: Estimate,
     /// Fraction of fragments with v_x > 0.
     pub fraction_vx_positive: Estimate,
+    /// The crack paths, over the runs that record them (none: null).
+    pub crack_paths: Option<CrackPoint>,
+}
+
+/// The macroscopic crack paths at one (radius, energy) (issue 21): per
+/// class, the total length per run and the median formation time, mean ±
+/// standard error over the seeds.
+#[derive(Clone, Debug, Serialize)]
+pub struct CrackPoint {
+    /// Runs with crack paths.
+    pub n_runs: usize,
+    /// Total length of the radial paths of a run (cm).
+    pub radial_length: Estimate,
+    /// Same, transverse (cm).
+    pub transverse_length: Estimate,
+    /// Same, oblique (cm).
+    pub oblique_length: Estimate,
+    /// Mean radial length over mean transverse length (1), with a 95%
+    /// bootstrap interval over the seeds; null without transverse paths.
+    pub radial_to_transverse: Option<Interval>,
+    /// Median formation time of a run's radial paths (s), over the runs
+    /// that have some (`n` of them).
+    pub radial_time: (Estimate, usize),
+    /// Same, transverse (s).
+    pub transverse_time: (Estimate, usize),
+    /// Same, oblique (s).
+    pub oblique_time: (Estimate, usize),
+}
+
+/// The [`CrackPoint`] of the runs of one energy (the `k`-th of its radius,
+/// which seeds its bootstrap); `None` if none records crack paths.
+fn crack_point(runs: &[&Run], k: usize) -> Option<CrackPoint> {
+    let paths: Vec<&PathSummary> = runs.iter().filter_map(|r| r.crack_paths.as_ref()).collect();
+    if paths.is_empty() {
+        return None;
+    }
+    let length = |c: CrackClass| -> Vec<f64> { paths.iter().map(|p| p.class(c).length).collect() };
+    let est = |v: &[f64]| {
+        let (mean, stderr) = mean_stderr(v);
+        Estimate { mean, stderr }
+    };
+    let time = |c: CrackClass| {
+        let t: Vec<f64> = paths
+            .iter()
+            .filter_map(|p| p.class(c).median_time)
+            .collect();
+        (est(&t), t.len())
+    };
+    let (radial, transverse) = (length(CrackClass::Radial), length(CrackClass::Transverse));
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let radial_to_transverse = (mean(&transverse) > 0.0).then(|| {
+        let mut rng = Stream::new(1000 + k as u64, Purpose::Bootstrap);
+        let n = paths.len();
+        let vals = (0..RESAMPLES)
+            .filter_map(|_| {
+                let (mut r, mut t) = (0.0, 0.0);
+                for _ in 0..n {
+                    let j = (rng.uniform() * n as f64) as usize;
+                    (r, t) = (r + radial[j], t + transverse[j]);
+                }
+                (t > 0.0).then(|| r / t)
+            })
+            .collect();
+        bootstrap_interval(mean(&radial) / mean(&transverse), vals)
+    });
+    Some(CrackPoint {
+        n_runs: paths.len(),
+        radial_length: est(&radial),
+        transverse_length: est(&transverse),
+        oblique_length: est(&length(CrackClass::Oblique)),
+        radial_to_transverse,
+        radial_time: time(CrackClass::Radial),
+        transverse_time: time(CrackClass::Transverse),
+        oblique_time: time(CrackClass::Oblique),
+    })
 }
 
 /// A value with a confidence interval.
@@ -303,7 +383,11 @@ pub fn read_runs(dir: &Path) -> Result<Vec<Run>, RunError> {
     Ok(scan
         .finished
         .into_iter()
-        .map(|(row, frags)| Run { row, frags })
+        .map(|(row, frags, crack_paths)| Run {
+            row,
+            frags,
+            crack_paths,
+        })
         .collect())
 }
 
@@ -472,7 +556,8 @@ fn analyze_radius(
     let groups = by_energy(runs);
     let points: Vec<EnergyPoint> = groups
         .iter()
-        .map(|(e, g)| EnergyPoint {
+        .enumerate()
+        .map(|(k, (e, g))| EnergyPoint {
             energy: *e,
             total_mass: g.iter().map(|r| r.row.total_mass).sum::<f64>() / g.len() as f64,
             n_runs: g.len(),
@@ -482,6 +567,7 @@ fn analyze_radius(
             n_fragments: estimate(g, |r| r.row.n_fragments as f64),
             cracking_efficiency: estimate(g, Run::ed_frac),
             fraction_vx_positive: estimate(g, Run::vx_pos_frac),
+            crack_paths: crack_point(g, k),
         })
         .collect();
     let total_mass = runs.iter().map(|r| r.row.total_mass).sum::<f64>() / runs.len() as f64;
@@ -753,6 +839,76 @@ fn finite_size(runs: &[Run], results: &[RadiusResult]) -> Option<scaling::Finite
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A run that records only its crack paths: radial and transverse
+    /// lengths (cm) and the transverse paths' median time (s), if any.
+    fn cracked(radial: f64, transverse: f64, t_transverse: Option<f64>) -> Run {
+        use crate::cracks::paths::{ClassTotals, PathOptions, ZoneTotals};
+        let totals = |length: f64, median_time: Option<f64>| ClassTotals {
+            count: usize::from(length > 0.0),
+            length,
+            median_time,
+        };
+        Run {
+            row: RunRow {
+                radius: 20.0,
+                energy: 1e8,
+                seed: 1,
+                total_mass: 1.0,
+                ..RunRow::default()
+            },
+            frags: vec![],
+            crack_paths: Some(PathSummary {
+                options: PathOptions::default(),
+                class_angle_deg: 30.0,
+                radial: totals(radial, Some(1e-3)),
+                transverse: totals(transverse, t_transverse),
+                oblique: totals(0.0, None),
+                dropped_sides: 0,
+                zone: ZoneTotals::default(),
+            }),
+        }
+    }
+
+    #[test]
+    fn crack_point_means_ratio_and_times_over_the_runs_that_have_them() {
+        let runs = [
+            cracked(10.0, 5.0, Some(2e-3)),
+            cracked(12.0, 6.0, Some(4e-3)),
+            cracked(14.0, 7.0, None),
+            cracked(16.0, 8.0, Some(3e-3)),
+        ];
+        let mut refs: Vec<&Run> = runs.iter().collect();
+        let c = crack_point(&refs, 0).unwrap();
+        assert_eq!(c.n_runs, 4);
+        assert!((c.radial_length.mean - 13.0).abs() < 1e-12);
+        // Every run has radial = 2 × transverse: so has every resample.
+        let r = c.radial_to_transverse.unwrap();
+        assert!((r.value - 2.0).abs() < 1e-12);
+        assert!((r.lo.unwrap() - 2.0).abs() < 1e-12 && (r.hi.unwrap() - 2.0).abs() < 1e-12);
+        // The transverse time over the three runs that have one.
+        assert_eq!(c.transverse_time.1, 3);
+        assert!((c.transverse_time.0.mean - 3e-3).abs() < 1e-15);
+        assert_eq!(c.oblique_time.1, 0);
+        // Runs of different ratios give an interval around the ratio of the means.
+        let other = cracked(30.0, 5.0, None);
+        refs.push(&other);
+        let r = crack_point(&refs, 0).unwrap().radial_to_transverse.unwrap();
+        assert!(r.lo.unwrap() < r.value && r.value < r.hi.unwrap(), "{r:?}");
+        // Without transverse paths there is no ratio; without crack paths no point.
+        let none = [cracked(10.0, 0.0, None)];
+        assert!(
+            crack_point(&none.iter().collect::<Vec<_>>(), 0)
+                .unwrap()
+                .radial_to_transverse
+                .is_none()
+        );
+        let old = Run {
+            crack_paths: None,
+            ..cracked(1.0, 1.0, None)
+        };
+        assert!(crack_point(&[&old], 0).is_none());
+    }
 
     #[test]
     fn beta_fit_recovers_a_synthetic_power_law() {

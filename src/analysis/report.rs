@@ -244,9 +244,64 @@ pub fn report(a: &Analysis) -> String {
     ] {
         let _ = writeln!(s, "### {cap}\n\n![{cap}]({f}.png)\n");
     }
+    s.push_str(&crack_section(a));
     if let Some(fs) = &a.finite_size {
         s.push_str(&finite_size_section(fs));
     }
+    s
+}
+
+/// The report's section on crack paths (issue 21), for the energies whose
+/// runs record them; a line saying so when none does.
+fn crack_section(a: &Analysis) -> String {
+    let mut s = String::from("\n## Crack paths\n\n");
+    let with: usize = a
+        .radii
+        .iter()
+        .flat_map(|r| &r.points)
+        .filter_map(|p| p.crack_paths.as_ref().map(|c| c.n_runs))
+        .sum();
+    if with == 0 {
+        s.push_str(
+            "No run records crack paths (summary.json `crack_paths`, written by builds \
+             since issue 21): no Fig. 12.\n",
+        );
+        return s;
+    }
+    s.push_str(
+        "Per run, the total length of the radial, transverse and oblique crack paths \
+         (cm, mean ± s.e. over seeds), the ratio of the mean radial to the mean transverse \
+         length (95% bootstrap interval over seeds), and the median formation time of each \
+         class's paths (ms, over the runs with paths of the class).\n\n\
+         | R (cm) | E_0 (erg) | runs | radial (cm) | transverse (cm) | oblique (cm) | radial/transverse | t radial (ms) | t transverse (ms) | t oblique (ms) |\n\
+         |---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    let e = |x: Estimate, scale: f64| format!("{:.1} ± {:.1}", x.mean * scale, x.stderr * scale);
+    let t = |(x, n): (Estimate, usize)| match n {
+        0 => "—".to_string(),
+        _ => format!("{:.2} ± {:.2}", x.mean * 1e3, x.stderr * 1e3),
+    };
+    for r in &a.radii {
+        for p in &r.points {
+            let Some(c) = &p.crack_paths else { continue };
+            let _ = writeln!(
+                s,
+                "| {} | {:.3e} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                r.radius,
+                p.energy,
+                c.n_runs,
+                e(c.radial_length, 1.0),
+                e(c.transverse_length, 1.0),
+                e(c.oblique_length, 1.0),
+                fmt_plain(c.radial_to_transverse),
+                t(c.radial_time),
+                t(c.transverse_time),
+                t(c.oblique_time),
+            );
+        }
+    }
+    let cap = "Fig. 12: crack path length and formation time per class against E_0";
+    let _ = writeln!(s, "\n### {cap}\n\n![{cap}](fig12_crack_classes.png)");
     s
 }
 
