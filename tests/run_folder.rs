@@ -95,6 +95,24 @@ fn folder_has_spec_files_that_agree() {
     let part = |p: &str| sides.iter().filter(|r| r["part"] == p).count();
     assert_eq!(part("path"), in_paths);
     assert_eq!(part("path") + part("zone") + part("short"), sides.len());
+    // The classifier is a pure function of the folder's files: from
+    // beams.csv, polygons.csv and fragments.csv it finds what the run did.
+    let input = brittle::output::read::read_crack_input(&out)
+        .unwrap()
+        .unwrap();
+    let options = brittle::cracks::paths::PathOptions::default();
+    let from_files = input.summary(&input.paths(30.0, &options), 30.0, options);
+    let written = brittle::output::read::read_summary(&out)
+        .unwrap()
+        .crack_paths
+        .unwrap();
+    assert_eq!(from_files, written);
+    assert_eq!(input.sides.len(), sides.len());
+    assert!(
+        written.zone.n_sides > 0
+            && written.radial.count + written.transverse.count + written.oblique.count > 0,
+        "{written:?}"
+    );
     let cp = &summary["crack_paths"];
     assert_eq!(
         cp["zone"]["n_sides"].as_u64().unwrap() as usize,

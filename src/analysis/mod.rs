@@ -22,7 +22,7 @@ use figures::write_figures;
 pub use report::report;
 
 use crate::cracks::CrackClass;
-use crate::cracks::paths::PathSummary;
+use crate::cracks::paths::{PathOptions, PathSummary};
 use crate::output::write_atomic;
 use crate::rng::{Purpose, Stream};
 use crate::run::RunError;
@@ -83,6 +83,10 @@ impl PeakEstimates {
 }
 
 pub use crate::output::read::Frag;
+
+/// α of the crack classes when a run folder made before crack paths is
+/// classified from its files (degrees): `brittle run`'s default.
+pub const DEFAULT_CRACK_ANGLE_DEG: f64 = 30.0;
 
 /// One run: its row of `runs.csv`, its fragments and its crack paths.
 #[derive(Clone, Debug)]
@@ -380,15 +384,23 @@ pub fn read_runs(dir: &Path) -> Result<Vec<Run>, RunError> {
         }
         return Err(first);
     }
-    Ok(scan
-        .finished
-        .into_iter()
-        .map(|(row, frags, crack_paths)| Run {
+    let mut runs = Vec::with_capacity(scan.finished.len());
+    for (row, frags, crack_paths) in scan.finished {
+        // A full folder made before crack paths: classified from its files.
+        let crack_paths = match crack_paths {
+            Some(p) => Some(p),
+            None => crate::output::read::read_crack_input(&dir.join(&row.dir))?.map(|input| {
+                let (alpha, options) = (DEFAULT_CRACK_ANGLE_DEG, PathOptions::default());
+                input.summary(&input.paths(alpha, &options), alpha, options)
+            }),
+        };
+        runs.push(Run {
             row,
             frags,
             crack_paths,
-        })
-        .collect())
+        });
+    }
+    Ok(runs)
 }
 
 /// Group runs by energy (ascending), for one radius.

@@ -87,6 +87,19 @@ pub fn broken_sides(sim: &Simulation) -> Vec<paths::BrokenSide> {
         .collect()
 }
 
+/// The crack-path classifier's input of a run whose fragments are
+/// `frag_of` (fragment of each polygon) with `frag_sizes` polygons each.
+pub fn crack_input(sim: &Simulation, frag_of: &[usize], frag_sizes: &[usize]) -> paths::CrackInput {
+    paths::CrackInput {
+        sides: broken_sides(sim),
+        impact: impact_point(sim),
+        singles: (0..sim.bodies.len())
+            .filter(|&k| frag_sizes[frag_of[k]] == 1)
+            .map(|k| (sim.bodies.x0[k], sim.bodies.mass[k]))
+            .collect(),
+    }
+}
+
 /// The cracks of a run, in order of breaking.
 pub fn cracks(sim: &Simulation, alpha: f64) -> Vec<Crack> {
     let impact = impact_point(sim);

@@ -482,6 +482,50 @@ impl PathSummary {
     }
 }
 
+/// What the classifier needs of a run: the broken sides in order of
+/// breaking, the impact point, and the single-polygon fragments' positions
+/// at t = 0 with their masses, in polygon order. Built from a simulation
+/// ([`super::crack_input`]) or from a full run folder's files
+/// ([`crate::output::read::read_crack_input`]), which give the same.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CrackInput {
+    /// The broken sides, in order of breaking.
+    pub sides: Vec<BrokenSide>,
+    /// The impact point (cm).
+    pub impact: DVec2,
+    /// Single-polygon fragments: position at t = 0 (cm) and mass (g).
+    pub singles: Vec<(DVec2, f64)>,
+}
+
+impl CrackInput {
+    /// The crack paths for α = `class_angle_deg` and `options`.
+    pub fn paths(&self, class_angle_deg: f64, options: &PathOptions) -> Paths {
+        crack_paths(
+            &self.sides,
+            self.impact,
+            class_angle_deg.to_radians(),
+            options,
+        )
+    }
+
+    /// The summary of `paths` (found by [`CrackInput::paths`] with the
+    /// same arguments), as summary.json holds it.
+    pub fn summary(
+        &self,
+        paths: &Paths,
+        class_angle_deg: f64,
+        options: PathOptions,
+    ) -> PathSummary {
+        let zone_singles = self
+            .singles
+            .iter()
+            .filter(|(x, _)| x.distance(self.impact) <= options.zone_radius)
+            .map(|(_, m)| m)
+            .sum();
+        PathSummary::of(paths, &self.sides, options, class_angle_deg, zone_singles)
+    }
+}
+
 /// Cumulative crack length (cm) per class at each of `times` (s): the
 /// sides of each class's chains broken by then.
 pub fn cumulative_length(

@@ -11,8 +11,8 @@ pub mod text;
 pub mod vtk;
 
 use crate::config::ConfigError;
-use crate::cracks::paths::{PathOptions, PathSummary, crack_paths, cumulative_length};
-use crate::cracks::{CrackClass, CrackSummary, broken_sides, cracks, impact_point, summarize};
+use crate::cracks::paths::{PathOptions, PathSummary, cumulative_length};
+use crate::cracks::{CrackClass, CrackSummary, crack_input, cracks, summarize};
 use crate::fragments::{Fragment, moments};
 use crate::sim::{EnergyBalance, Simulation, State};
 use plotters::style::RGBColor;
@@ -589,28 +589,15 @@ pub fn write_run(
     let (frags, frag_of) = sim.fragments();
     let alpha = opts.crack_angle_deg.to_radians();
     let crack_list = cracks(sim, alpha);
-    let sides = broken_sides(sim);
-    let impact = impact_point(sim);
-    let paths = crack_paths(&sides, impact, alpha, &opts.crack_paths);
-    let zone_singles: f64 = frags
-        .iter()
-        .filter(|f| {
-            f.polygons.len() == 1
-                && sim.bodies.x0[f.polygons[0]].distance(impact) <= opts.crack_paths.zone_radius
-        })
-        .map(|f| f.mass)
-        .sum();
+    let sizes: Vec<usize> = frags.iter().map(|f| f.polygons.len()).collect();
+    let input = crack_input(sim, &frag_of, &sizes);
+    let paths = input.paths(opts.crack_angle_deg, &opts.crack_paths);
+    let sides = &input.sides;
     let summary = Summary::of(
         sim,
         &frags,
         summarize(&crack_list, opts.crack_angle_deg),
-        PathSummary::of(
-            &paths,
-            &sides,
-            opts.crack_paths,
-            opts.crack_angle_deg,
-            zone_singles,
-        ),
+        input.summary(&paths, opts.crack_angle_deg, opts.crack_paths),
         states.len(),
         wall_seconds,
     );
@@ -733,7 +720,7 @@ pub fn write_run(
         &dir.join("crack_sides.csv"),
         crack_list
             .iter()
-            .zip(&sides)
+            .zip(sides)
             .zip(&part)
             .map(|((c, s), &(part, path))| SideRow {
                 beam: c.beam,
@@ -754,7 +741,7 @@ pub fn write_run(
     )?;
     let t_end = sim.time.max(sim.time_step());
     let times: Vec<f64> = (0..=100).map(|k| t_end * k as f64 / 100.0).collect();
-    let lengths = cumulative_length(&paths.paths, &sides, &times);
+    let lengths = cumulative_length(&paths.paths, sides, &times);
     write_csv(
         &dir.join("cracks_time.csv"),
         times.iter().zip(&lengths).map(|(&time, l)| CrackLengthRow {

@@ -5,8 +5,11 @@
 //! truncated summary, a NaN mass) is damaged, and runs again.
 
 use super::Summary;
+use crate::beam::BreakMode;
 use crate::config::Config;
+use crate::cracks::paths::{BrokenSide, CrackInput};
 use crate::run::RunError;
+use glam::DVec2;
 use std::path::Path;
 
 /// One fragment, as read from a run's `fragments.csv`.
@@ -131,4 +134,85 @@ pub fn check_run_folder(dir: &Path) -> Result<(Summary, Vec<Frag>), RunError> {
         ));
     }
     Ok((summary, frags))
+}
+
+/// Rows of a run's CSV file `name` as `T` (columns by header; others
+/// ignored), errors naming the file and the line.
+fn read_rows<T: serde::de::DeserializeOwned>(dir: &Path, name: &str) -> Result<Vec<T>, RunError> {
+    let path = dir.join(name);
+    let csv_err = |e: csv::Error| {
+        let line = e.position().map(|p| p.line());
+        corrupt(&path, line, e.to_string())
+    };
+    csv::Reader::from_path(&path)
+        .map_err(csv_err)?
+        .deserialize()
+        .map(|r| r.map_err(csv_err))
+        .collect()
+}
+
+/// What the crack-path classifier needs of a full run folder (its
+/// beams.csv, polygons.csv and fragments.csv): the broken sides in order of
+/// breaking, the impact point, and where the single-polygon fragments
+/// were at t = 0 with their masses. `None` for a lean folder.
+pub fn read_crack_input(dir: &Path) -> Result<Option<CrackInput>, RunError> {
+    #[derive(serde::Deserialize)]
+    struct Beam {
+        id: usize,
+        t_break: Option<f64>,
+        mode_break: Option<BreakMode>,
+        side_x0: f64,
+        side_y0: f64,
+        side_x1: f64,
+        side_y1: f64,
+    }
+    #[derive(serde::Deserialize)]
+    struct Polygon {
+        id: usize,
+        fragment: usize,
+        mass: f64,
+        x0: f64,
+        y0: f64,
+        projectile: bool,
+    }
+    #[derive(serde::Deserialize)]
+    struct Fragment {
+        n_polygons: usize,
+    }
+    if !dir.join("beams.csv").is_file() {
+        return Ok(None);
+    }
+    let mut broken: Vec<(f64, usize, BrokenSide)> = Vec::new();
+    for b in read_rows::<Beam>(dir, "beams.csv")? {
+        if let (Some(time), Some(mode)) = (b.t_break, b.mode_break) {
+            let side = BrokenSide {
+                a: DVec2::new(b.side_x0, b.side_y0),
+                b: DVec2::new(b.side_x1, b.side_y1),
+                time,
+                mode,
+            };
+            broken.push((time, b.id, side));
+        }
+    }
+    // The order of the run's break log: by step, then by beam id.
+    broken.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)));
+    let polygons = read_rows::<Polygon>(dir, "polygons.csv")?;
+    let fragments = read_rows::<Fragment>(dir, "fragments.csv")?;
+    // The projectile's centre: the projectile polygon of largest x at t = 0
+    // (ties: the lowest id), as crate::impact chooses it.
+    let centre = polygons
+        .iter()
+        .filter(|p| p.projectile)
+        .max_by(|p, q| p.x0.total_cmp(&q.x0).then(q.id.cmp(&p.id)))
+        .ok_or_else(|| corrupt(&dir.join("polygons.csv"), None, "no projectile polygon"))?;
+    let single = |p: &Polygon| fragments.get(p.fragment).is_some_and(|f| f.n_polygons == 1);
+    Ok(Some(CrackInput {
+        sides: broken.into_iter().map(|b| b.2).collect(),
+        impact: DVec2::new(centre.x0, centre.y0),
+        singles: polygons
+            .iter()
+            .filter(|p| single(p))
+            .map(|p| (DVec2::new(p.x0, p.y0), p.mass))
+            .collect(),
+    }))
 }
