@@ -138,7 +138,10 @@ pub fn run(
         put_in_place(&tmp, out, force)?;
         Ok(summary)
     });
-    if result.is_err() {
+    // A failed run's folder goes, but for one that failed writing (a full
+    // disk) with a checkpoint: the next run of NAME goes on from it.
+    let keep = matches!(result, Err(RunError::Io { .. })) && checkpoint::has_checkpoint(&tmp);
+    if result.is_err() && !keep {
         let _ = std::fs::remove_dir_all(&tmp);
     }
     result
@@ -209,16 +212,34 @@ impl OutLock {
     /// process holds it.
     pub fn try_new(parent: &Path, name: &str) -> std::io::Result<Option<OutLock>> {
         let path = parent.join(format!(".{name}.lock"));
-        let file = std::fs::OpenOptions::new()
-            .create(true)
-            .truncate(false)
-            .write(true)
-            .open(&path)?;
-        match file.try_lock() {
-            Ok(()) => Ok(Some(OutLock { file, path })),
-            Err(std::fs::TryLockError::WouldBlock) => Ok(None),
-            Err(std::fs::TryLockError::Error(e)) => Err(e),
+        loop {
+            let file = std::fs::OpenOptions::new()
+                .create(true)
+                .truncate(false)
+                .write(true)
+                .open(&path)?;
+            match file.try_lock() {
+                Ok(()) => {}
+                Err(std::fs::TryLockError::WouldBlock) => return Ok(None),
+                Err(std::fs::TryLockError::Error(e)) => return Err(e),
+            }
+            // The holder before us removes the file before it unlocks it
+            // (Drop), so the file we locked may be one no longer at `path`:
+            // then another process may lock the new one. Only a lock on the
+            // file that is at `path` counts.
+            if same_file(&file, &path) {
+                return Ok(Some(OutLock { file, path }));
+            }
         }
+    }
+}
+
+/// Whether the open `file` is the file now at `path`.
+fn same_file(file: &std::fs::File, path: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (file.metadata(), std::fs::metadata(path)) {
+        (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+        _ => false,
     }
 }
 
@@ -460,8 +481,11 @@ pub fn simulate_into(
     })?;
     sim.check_health()?;
     let wall = wall_before + start.elapsed().as_secs_f64();
+    // The checkpoint goes only once the files are written: a run killed
+    // while writing them goes on from it (and writes them again).
+    let summary = write_run(dir, &sim, opts, &states, wall).map_err(io)?;
     checkpoint::remove(dir, true).map_err(io)?;
-    write_run(dir, &sim, opts, &states, wall).map_err(io)
+    Ok(summary)
 }
 
 #[cfg(test)]

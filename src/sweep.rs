@@ -655,8 +655,12 @@ fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Result<(), Run
         if !folder.exists() || check_run_folder(&folder).is_err() {
             continue;
         }
-        let made_with = std::fs::read_to_string(folder.join("config.toml")).ok();
-        if made_with.as_deref() != Some(job.config(&plan.config).to_toml().as_str()) {
+        // Compared as configurations, not as text: a config.toml written
+        // before a key existed means what it meant (Config::from_toml).
+        let made_with = std::fs::read_to_string(folder.join("config.toml"))
+            .ok()
+            .and_then(|t| Config::from_toml(&t).ok());
+        if made_with.as_ref() != Some(&job.config(&plan.config)) {
             return Err(RunError::Usage(ConfigError {
                 key: "--out".into(),
                 value: folder.display().to_string(),

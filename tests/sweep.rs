@@ -886,3 +886,55 @@ fn the_slurm_example_resubmits_and_merges_again() {
     assert!(sweep_cmd(&whole, &[]).output().unwrap().status.success());
     assert_eq!(runs_csv(&dir.path().join("study")), runs_csv(&whole));
 }
+
+/// A finished run counts only for a sweep of its configuration, compared
+/// as configurations: a config.toml from before `projectile_mass` existed
+/// (with `projectile_shells`, without `projectile_mass`) is a shells run,
+/// and a sweep of another configuration into the folder is refused.
+#[test]
+fn finished_runs_of_another_configuration_are_refused_old_files_read_as_they_meant() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = |extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "--radii",
+            "4",
+            "--energies",
+            "1e6",
+            "--seeds",
+            "1",
+            "--set",
+            "duration=1e-4",
+            "--jobs",
+            "1",
+            "--lean",
+            "--out",
+            "s",
+        ];
+        args.extend_from_slice(extra);
+        crate::common::brittle(&args, dir.path())
+    };
+    let shells = ["--set", "projectile_mass=\"shells\""];
+    assert!(sweep(&shells).status.success());
+    // Make its config.toml one written before the key existed.
+    let cfg = dir.path().join("s/runs/R4_E1e6_seed1/config.toml");
+    let old: String = std::fs::read_to_string(&cfg)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with("projectile_mass"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert!(old.contains("projectile_shells") && !old.contains("projectile_mass"));
+    std::fs::write(&cfg, &old).unwrap();
+    let again = sweep(&shells);
+    let err = String::from_utf8_lossy(&again.stderr);
+    assert!(again.status.success(), "{err}");
+    assert!(err.contains("already finished"), "{err}");
+    let damped = [shells[0], shells[1], "--set", "damping_ratio=0.01"];
+    for other in [&[][..], &damped[..]] {
+        let out = sweep(other);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{other:?}: {err}");
+        assert!(err.contains("config.toml differs"), "{err}");
+    }
+}

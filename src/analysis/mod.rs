@@ -212,17 +212,22 @@ fn crack_point(runs: &[&Run], k: usize) -> Option<CrackPoint> {
     let radial_to_transverse = (mean(&transverse) > 0.0).then(|| {
         let mut rng = Stream::new(1000 + k as u64, Purpose::Bootstrap);
         let n = paths.len();
+        // A resample without transverse paths has an infinite ratio: kept,
+        // so the interval is not conditioned on having them (its upper end
+        // is then open, null, if more than 2.5% of resamples are such).
         let vals = (0..RESAMPLES)
-            .filter_map(|_| {
+            .map(|_| {
                 let (mut r, mut t) = (0.0, 0.0);
                 for _ in 0..n {
                     let j = (rng.uniform() * n as f64) as usize;
                     (r, t) = (r + radial[j], t + transverse[j]);
                 }
-                (t > 0.0).then(|| r / t)
+                if t > 0.0 { r / t } else { f64::INFINITY }
             })
             .collect();
-        bootstrap_interval(mean(&radial) / mean(&transverse), vals)
+        let mut i = bootstrap_interval(mean(&radial) / mean(&transverse), vals);
+        i.hi = i.hi.filter(|h| h.is_finite());
+        i
     });
     Some(CrackPoint {
         n_runs: paths.len(),
@@ -907,6 +912,20 @@ mod tests {
         refs.push(&other);
         let r = crack_point(&refs, 0).unwrap().radial_to_transverse.unwrap();
         assert!(r.lo.unwrap() < r.value && r.value < r.hi.unwrap(), "{r:?}");
+        // Resamples without transverse paths count as an infinite ratio:
+        // with half the runs lacking them, over 2.5% of resamples are such
+        // ((1/2)^4), and the interval's upper end is open.
+        let half = [
+            cracked(10.0, 5.0, None),
+            cracked(12.0, 0.0, None),
+            cracked(14.0, 7.0, None),
+            cracked(16.0, 0.0, None),
+        ];
+        let r = crack_point(&half.iter().collect::<Vec<_>>(), 0)
+            .unwrap()
+            .radial_to_transverse
+            .unwrap();
+        assert!(r.lo.is_some() && r.hi.is_none(), "{r:?}");
         // Without transverse paths there is no ratio; without crack paths no point.
         let none = [cracked(10.0, 0.0, None)];
         assert!(

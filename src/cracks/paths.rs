@@ -100,7 +100,8 @@ pub struct CrackPath {
     pub bending_fraction: f64,
     /// Start of the path (cm).
     pub start: DVec2,
-    /// End of the path (cm).
+    /// End of the path (cm); for a closed path, its vertex farthest from
+    /// the start (the chord's other end).
     pub end: DVec2,
     /// Its sides (indices into the input), in order along the path.
     pub sides: Vec<usize>,
@@ -113,14 +114,14 @@ pub struct Paths {
     pub paths: Vec<CrackPath>,
     /// The sides of the comminution zone (indices into the input).
     pub zone: Vec<usize>,
-    /// The sides of chains shorter than `min_length`.
+    /// The sides of chains shorter than `min_length`, and sides of no length.
     pub dropped: Vec<usize>,
 }
 
 /// Merge endpoints into vertices: each side's two vertex ids, and the
 /// vertices' positions.
 fn vertices(sides: &[BrokenSide]) -> (Vec<[usize; 2]>, Vec<DVec2>) {
-    let mut grid: BTreeMap<(i64, i64), usize> = BTreeMap::new();
+    let mut grid: BTreeMap<(i64, i64), Vec<usize>> = BTreeMap::new();
     let mut pos: Vec<DVec2> = Vec::new();
     let mut id = |p: DVec2| -> usize {
         let key = (
@@ -129,14 +130,15 @@ fn vertices(sides: &[BrokenSide]) -> (Vec<[usize; 2]>, Vec<DVec2>) {
         );
         for dx in -1..=1 {
             for dy in -1..=1 {
-                if let Some(&v) = grid.get(&(key.0 + dx, key.1 + dy))
-                    && pos[v].distance(p) <= VERTEX_TOLERANCE
+                if let Some(&v) = grid
+                    .get(&(key.0 + dx, key.1 + dy))
+                    .and_then(|vs| vs.iter().find(|&&v| pos[v].distance(p) <= VERTEX_TOLERANCE))
                 {
                     return v;
                 }
             }
         }
-        grid.insert(key, pos.len());
+        grid.entry(key).or_default().push(pos.len());
         pos.push(p);
         pos.len() - 1
     };
@@ -216,7 +218,8 @@ pub fn crack_paths(sides: &[BrokenSide], impact: DVec2, alpha: f64, opt: &PathOp
     let mut kept = Vec::new();
     for (k, s) in sides.iter().enumerate() {
         if ends[k][0] == ends[k][1] {
-            continue; // a side of no length joins nothing
+            result.dropped.push(k); // a side of no length joins nothing
+            continue;
         }
         if (0.5 * (s.a + s.b)).distance(impact) <= opt.zone_radius {
             result.zone.push(k);
@@ -361,7 +364,7 @@ pub fn crack_paths(sides: &[BrokenSide], impact: DVec2, alpha: f64, opt: &PathOp
             t_last: times[times.len() - 1],
             bending_fraction: bending as f64 / chain_sides.len() as f64,
             start,
-            end: pos[last],
+            end,
             sides: chain_sides,
         });
     }

@@ -36,6 +36,7 @@ chmod 755 "$work"   # munged, as its own user, reaches its folder inside
 host=$(hostname -s)
 cpus=$(nproc)
 mem=$(awk '/MemTotal/ {print int($2 / 1024) - 512}' /proc/meminfo)   # MB, for the example's --mem
+[ "$mem" -ge 2048 ] || skip "the node has $mem MB, less than the example's --mem=2G"
 conf="$work/slurm.conf"
 mkdir -p "$work/spool/ctld" "$work/spool/d" "$work/log"
 cat >"$conf" <<CONF
@@ -88,16 +89,18 @@ echo "AuthInfo=socket=$work/munge/socket" >>"$conf"
 slurmctld -f "$conf" || skip "slurmctld did not start ($work/log/slurmctld.log)"
 slurmd -f "$conf" || skip "slurmd did not start ($work/log/slurmd.log)"
 for _ in $(seq 60); do
-    sinfo -h -o %t 2>/dev/null | grep -qE '^(idle|mix|alloc)' && break
+    sinfo -h -o %t 2>/dev/null | grep -qE '^(idle|mix|alloc)$' && break
     sleep 1
 done
-sinfo -h -o %t | grep -qE '^(idle|mix|alloc)' || skip "the node did not come up: $(sinfo -h 2>&1 || true)"
+sinfo -h -o %t | grep -qE '^(idle|mix|alloc)$' || skip "the node did not come up: $(sinfo -h 2>&1 || true)"
 
 plan="--radii 6 --energies 1e7,2e7,3e7 --seeds 2 --set duration=1e-3"
 cd "$work"
 # The same plan on the cluster (3 shards of 6 runs) and locally.
+# --wait returns when the tasks end; timeout bounds a job that never starts.
 BRITTLE=$BRITTLE BRITTLE_SHARDS=3 BRITTLE_PLAN=$plan BRITTLE_PREFIX=$work/study \
-    sbatch --wait --array=1-3 --output="$work/log/task-%a.out" "$root/examples/slurm_sweep.sh" >/dev/null
+    timeout 600 sbatch --wait --array=1-3 --output="$work/log/task-%a.out" "$root/examples/slurm_sweep.sh" >/dev/null ||
+    { echo "FAILED: the job array did not finish ($work/log)"; exit 1; }
 # shellcheck disable=SC2086 # the plan is a list of flags
 "$BRITTLE" sweep $plan --lean --jobs 1 --out local >/dev/null 2>&1
 "$root/examples/merge_shards.sh" study study-shard-*
@@ -127,7 +130,8 @@ diff -r local/analysis study/analysis >/dev/null || { echo "FAILED: analysis/ di
 # A task resubmitted alone, with the same BRITTLE_SHARDS: it finds its runs
 # finished, and merging again keeps the folder as it was.
 BRITTLE=$BRITTLE BRITTLE_SHARDS=3 BRITTLE_PLAN=$plan BRITTLE_PREFIX=$work/study \
-    sbatch --wait --array=2 --output="$work/log/resubmit-%a.out" "$root/examples/slurm_sweep.sh" >/dev/null
+    timeout 600 sbatch --wait --array=2 --output="$work/log/resubmit-%a.out" "$root/examples/slurm_sweep.sh" >/dev/null ||
+    { echo "FAILED: the resubmitted task did not finish ($work/log)"; exit 1; }
 grep -q "already finished" "$work/log/resubmit-2.out" || { echo "FAILED: the resubmitted task ran its runs again"; cat "$work/log/resubmit-2.out"; exit 1; }
 "$root/examples/merge_shards.sh" study study-shard-2
 "$BRITTLE" analyze study >/dev/null
