@@ -509,8 +509,9 @@ fn row_of(s: &Summary, dir: String) -> RunRow {
 /// What the run folders under a sweep folder's `runs/` hold.
 pub struct RunScan {
     /// The finished runs, sorted by (radius, energy, seed), with their
-    /// fragments and crack paths (absent in runs made before them).
-    pub finished: Vec<(RunRow, Vec<Frag>, Option<PathSummary>)>,
+    /// fragments, crack paths (absent in runs made before them) and their
+    /// crack-class half-width α (degrees).
+    pub finished: Vec<(RunRow, Vec<Frag>, Option<PathSummary>, f64)>,
     /// The folders under a run's final name whose files do not parse
     /// ([`check_run_folder`]), each error naming the file: not finished,
     /// so a sweep runs them again.
@@ -537,6 +538,7 @@ pub fn scan_runs(sweep_dir: &Path) -> std::io::Result<RunScan> {
                     row_of(&s, format!("runs/{name}")),
                     frags,
                     s.crack_paths.clone(),
+                    s.cracks.class_angle_deg,
                 )),
                 Err(e) => damaged.push(e),
             }

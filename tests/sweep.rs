@@ -938,3 +938,54 @@ fn finished_runs_of_another_configuration_are_refused_old_files_read_as_they_mea
         assert!(err.contains("config.toml differs"), "{err}");
     }
 }
+
+/// A full run folder whose summary.json has no crack paths (made before
+/// them) is classified from its files by `brittle analyze`, to the same
+/// numbers as the run's own.
+#[test]
+fn analyze_classifies_old_full_folders_from_their_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = crate::common::brittle(
+        &[
+            "sweep",
+            "--radii",
+            "6",
+            "--energies",
+            "1.44e7",
+            "--seeds",
+            "1",
+            "--set",
+            "duration=1e-3",
+            "--jobs",
+            "1",
+            "--out",
+            "s",
+        ],
+        dir.path(),
+    );
+    assert!(sweep.status.success(), "{sweep:?}");
+    let analyze = || {
+        let out = crate::common::brittle(&["analyze", "s"], dir.path());
+        assert!(out.status.success(), "{out:?}");
+        let a: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join("s/analysis/summary.json")).unwrap(),
+        )
+        .unwrap();
+        a["radii"][0]["points"][0]["crack_paths"].clone()
+    };
+    let own = analyze();
+    assert!(
+        own["n_runs"] == 1 && own["radial_length"]["mean"].is_number(),
+        "{own}"
+    );
+    let path = dir.path().join("s/runs/R6_E1.44e7_seed1/summary.json");
+    let mut summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    summary
+        .as_object_mut()
+        .unwrap()
+        .remove("crack_paths")
+        .unwrap();
+    std::fs::write(&path, serde_json::to_string_pretty(&summary).unwrap()).unwrap();
+    assert_eq!(analyze(), own);
+}

@@ -84,10 +84,6 @@ impl PeakEstimates {
 
 pub use crate::output::read::Frag;
 
-/// α of the crack classes when a run folder made before crack paths is
-/// classified from its files (degrees): `brittle run`'s default.
-pub const DEFAULT_CRACK_ANGLE_DEG: f64 = 30.0;
-
 /// One run: its row of `runs.csv`, its fragments and its crack paths.
 #[derive(Clone, Debug)]
 pub struct Run {
@@ -390,12 +386,13 @@ pub fn read_runs(dir: &Path) -> Result<Vec<Run>, RunError> {
         return Err(first);
     }
     let mut runs = Vec::with_capacity(scan.finished.len());
-    for (row, frags, crack_paths) in scan.finished {
-        // A full folder made before crack paths: classified from its files.
+    for (row, frags, crack_paths, alpha) in scan.finished {
+        // A full folder made before crack paths: classified from its files,
+        // at its own α and the default path options.
         let crack_paths = match crack_paths {
             Some(p) => Some(p),
             None => crate::output::read::read_crack_input(&dir.join(&row.dir))?.map(|input| {
-                let (alpha, options) = (DEFAULT_CRACK_ANGLE_DEG, PathOptions::default());
+                let options = PathOptions::default();
                 input.summary(&input.paths(alpha, &options), alpha, options)
             }),
         };
