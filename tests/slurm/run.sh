@@ -65,14 +65,28 @@ PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF="$conf"
 
-# The daemons go whatever happens; the folder (logs) stays if the test failed.
+# The daemons go whatever happens (each waited for: slurmctld writes its
+# state as it stops); the folder (logs) stays if the test failed. The exit
+# status is the script's, not the clean-up's.
 passed=
+alive() {
+    local s
+    s=$(ps -o stat= -p "$1" 2>/dev/null || true)
+    [ -n "$s" ] && [ "${s:0:1}" != Z ]
+}
+stop() {
+    kill "$1" 2>/dev/null || true
+    for _ in $(seq 50); do alive "$1" || return 0; sleep 0.2; done
+    kill -9 "$1" 2>/dev/null || true
+}
 cleanup() {
+    local status=$?
     for p in slurmd slurmctld; do
-        if [ -f "$work/$p.pid" ]; then kill "$(cat "$work/$p.pid")" 2>/dev/null || true; fi
+        if [ -f "$work/$p.pid" ]; then stop "$(cat "$work/$p.pid")"; fi
     done
-    if [ -n "${munge_pid:-}" ]; then kill "$munge_pid" 2>/dev/null || true; fi
-    if [ -n "$passed" ]; then rm -rf "$work"; else echo "SLURM test folder kept: $work"; fi
+    if [ -n "${munge_pid:-}" ]; then stop "$munge_pid"; fi
+    if [ -n "$passed" ]; then rm -rf "$work" 2>/dev/null || true; else echo "SLURM test folder kept: $work"; fi
+    exit "$status"
 }
 trap cleanup EXIT
 
