@@ -160,6 +160,21 @@ const CORPUS: &[(&str, i32, &[&str])] = &[
         &["projectile_mass", "\"fraction\""],
     ),
     (
+        "run --crack-zone -1 --out o",
+        2,
+        &["--crack-zone", "≥ 0 cm"],
+    ),
+    (
+        "run --crack-turn-deg 100 --out o",
+        2,
+        &["--crack-turn-deg", "[0, 90]"],
+    ),
+    (
+        "run --crack-direction-length 0 --out o",
+        2,
+        &["--crack-direction-length"],
+    ),
+    (
         "run --checkpoint-every 0 --out o",
         2,
         &["--checkpoint-every", "> 0 s"],
