@@ -164,8 +164,11 @@ pub struct EnergyPoint {
 /// standard error over the seeds.
 #[derive(Clone, Debug, Serialize)]
 pub struct CrackPoint {
-    /// Runs with crack paths.
+    /// Runs with crack paths, classified alike (the first run's settings).
     pub n_runs: usize,
+    /// Runs left out because their crack paths were found with other
+    /// settings (`PathOptions`, α).
+    pub other_settings: usize,
     /// Total length of the radial paths of a run (cm).
     pub radial_length: Estimate,
     /// Same, transverse (cm).
@@ -187,10 +190,13 @@ pub struct CrackPoint {
 /// The [`CrackPoint`] of the runs of one energy (the `k`-th of its radius,
 /// which seeds its bootstrap); `None` if none records crack paths.
 fn crack_point(runs: &[&Run], k: usize) -> Option<CrackPoint> {
-    let paths: Vec<&PathSummary> = runs.iter().filter_map(|r| r.crack_paths.as_ref()).collect();
-    if paths.is_empty() {
-        return None;
-    }
+    let all: Vec<&PathSummary> = runs.iter().filter_map(|r| r.crack_paths.as_ref()).collect();
+    let first = all.first()?;
+    // Only runs classified alike are averaged: those with the first's settings.
+    let alike =
+        |p: &&PathSummary| p.options == first.options && p.class_angle_deg == first.class_angle_deg;
+    let paths: Vec<&PathSummary> = all.iter().copied().filter(alike).collect();
+    let other_settings = all.len() - paths.len();
     let length = |c: CrackClass| -> Vec<f64> { paths.iter().map(|p| p.class(c).length).collect() };
     let est = |v: &[f64]| {
         let (mean, stderr) = mean_stderr(v);
@@ -227,6 +233,7 @@ fn crack_point(runs: &[&Run], k: usize) -> Option<CrackPoint> {
     });
     Some(CrackPoint {
         n_runs: paths.len(),
+        other_settings,
         radial_length: est(&radial),
         transverse_length: est(&transverse),
         oblique_length: est(&length(CrackClass::Oblique)),
@@ -894,7 +901,7 @@ mod tests {
         ];
         let mut refs: Vec<&Run> = runs.iter().collect();
         let c = crack_point(&refs, 0).unwrap();
-        assert_eq!(c.n_runs, 4);
+        assert_eq!((c.n_runs, c.other_settings), (4, 0));
         assert!((c.radial_length.mean - 13.0).abs() < 1e-12);
         // Every run has radial = 2 × transverse: so has every resample.
         let r = c.radial_to_transverse.unwrap();
@@ -931,6 +938,13 @@ mod tests {
                 .radial_to_transverse
                 .is_none()
         );
+        // A run classified with other settings is left out, and counted.
+        let mut zoned = cracked(100.0, 1.0, None);
+        zoned.crack_paths.as_mut().unwrap().options.zone_radius = 5.0;
+        let mixed = [cracked(10.0, 5.0, None), zoned];
+        let c = crack_point(&mixed.iter().collect::<Vec<_>>(), 0).unwrap();
+        assert_eq!((c.n_runs, c.other_settings), (1, 1));
+        assert!((c.radial_length.mean - 10.0).abs() < 1e-12);
         let old = Run {
             crack_paths: None,
             ..cracked(1.0, 1.0, None)
