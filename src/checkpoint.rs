@@ -60,14 +60,23 @@ impl Header {
         })
     }
 
+    /// Why a checkpoint of this header's format is refused, if it is not
+    /// this build's [`FORMAT`] (empty otherwise).
+    pub fn format_refusal(&self) -> String {
+        if self.format == FORMAT {
+            return String::new();
+        }
+        format!(
+            "its format is {}, this build reads format {FORMAT}",
+            self.format
+        )
+    }
+
     /// Why this build (header `mine`) may not go on from a checkpoint with
     /// this header, if it may not.
     pub fn refusal(&self, mine: &Header) -> Option<String> {
         if self.format != mine.format {
-            return Some(format!(
-                "its format is {}, this build reads format {}",
-                self.format, mine.format
-            ));
+            return Some(self.format_refusal());
         }
         (self.arithmetic != mine.arithmetic).then(|| {
             format!(

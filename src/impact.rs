@@ -197,10 +197,13 @@ mod tests {
             let by_grams = disc(ProjectileMass::Grams(target), seed).unwrap();
             assert_eq!(sim.projectile, by_grams.projectile, "seed {seed}");
         }
-        // At R = 20 cm the default fraction gives the 13.7 g of docs/projectile
-        // to within half a polygon (the centre polygon alone at R = 10).
+        // At R = 20 cm the default fraction's target is the 13.7 g of
+        // docs/projectile (m_tot ≈ ρ h π R² = 6,283 g; the cut disc's within
+        // 1%), and M_p is within half a polygon of it.
         let sim = Simulation::new(&Config::default()).unwrap();
+        let target = crate::config::DEFAULT_PROJECTILE_MASS_FRACTION * sim.bodies.total_mass();
+        assert!((target - 13.7).abs() < 0.01 * 13.7, "target {target} g");
         let half_largest = 0.5 * sim.bodies.mass.iter().copied().fold(0.0, f64::max);
-        assert!((sim.projectile_mass - 13.7).abs() <= half_largest + 0.1);
+        assert!((sim.projectile_mass - target).abs() <= half_largest);
     }
 }

@@ -181,12 +181,7 @@ pub fn checkpoint_to_resume(path: &Path) -> Result<(PathBuf, Checkpoint), RunErr
     for (dir, read) in found {
         match read {
             Ok((_, Some(ck))) => return Ok((out, ck)),
-            Ok((h, None)) => why.push(format!(
-                "{}: its format is {}, this build reads format {}",
-                dir.display(),
-                h.format,
-                checkpoint::FORMAT
-            )),
+            Ok((h, None)) => why.push(format!("{}: {}", dir.display(), h.format_refusal())),
             Err(e) => why.push(e.to_string()),
         }
     }
@@ -426,7 +421,7 @@ pub fn simulate_into(
             allowed: format!("at least the time step, {dt:e} s"),
         }));
     }
-    let (mut schedule, mut states, next_at, wall_before) = match resumed {
+    let (mut schedule, mut states, mut next_at, wall_before) = match resumed {
         Some(ck) => (ck.schedule, ck.states, ck.next_at, ck.wall_seconds),
         None => {
             let mut schedule = opts.schedule(dt);
@@ -437,7 +432,6 @@ pub fn simulate_into(
             (schedule, states, opts.checkpoint_every.unwrap_or(0.0), 0.0)
         }
     };
-    let mut next_at = next_at;
     let header = match opts.checkpoint_every {
         Some(_) => Some(Header::of(cfg)?),
         None => None,

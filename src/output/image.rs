@@ -12,7 +12,7 @@
 use super::scene::{Rgb, Scene, Shape};
 use super::text::Anchor;
 use crate::cracks::CrackClass;
-use crate::cracks::paths::Paths;
+use crate::cracks::paths::{Paths, totals};
 use crate::geometry::to_world;
 use crate::sim::{Simulation, State};
 use glam::DVec2;
@@ -146,15 +146,6 @@ pub fn crack_scene(
         });
     }
     if !sim.breaks.is_empty() {
-        let count = |c: CrackClass| paths.paths.iter().filter(|p| p.class == c).count();
-        let length = |c: CrackClass| -> f64 {
-            paths
-                .paths
-                .iter()
-                .filter(|p| p.class == c)
-                .map(|p| p.length)
-                .sum()
-        };
         let legend = [
             (CrackClass::Radial, "radial"),
             (CrackClass::Transverse, "transverse"),
@@ -173,7 +164,10 @@ pub fn crack_scene(
                 size: 18.0,
                 anchor: Anchor::Left,
                 color: [60, 60, 60],
-                text: format!("{name}: {} paths, {:.0} cm", count(class), length(class)),
+                text: {
+                    let t = totals(&paths.paths, class);
+                    format!("{name}: {} paths, {:.0} cm", t.count, t.length)
+                },
             });
         }
         scene.shapes.push(Shape::Text {
