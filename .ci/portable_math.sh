@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The physics (lattice → bodies and beams → contacts and forces → integrator →
-# breaking → fragments; the future brittle-core crate) must give the same
+# breaking → fragments: the whole brittle-core crate) must give the same
 # bits on every machine. Refused there: mul_add (a fused multiply-add where
 # the hardware has one, two roundings where not), powi (LLVM's expansion is
 # not specified) and the platform's transcendental functions (sin, cos, exp,
@@ -10,10 +10,16 @@
 # analytic values, not with other machines.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-files=(src/beam.rs src/bodies.rs src/contact.rs src/fragments.rs src/geometry.rs
-       src/integrator.rs src/lattice.rs src/neighbors.rs src/rng.rs src/sim.rs
-       src/timestep.rs src/sim/*.rs src/loading/*.rs)
-pattern='\.(mul_add|powi|powf|sin|cos|tan|asin|acos|atan|atan2|sin_cos|sinh|cosh|tanh|exp|exp2|exp_m1|ln|ln_1p|log|log2|log10|cbrt|hypot)\('
+# Every Rust file of the core crate: a new module is checked without a list
+# to keep up to date.
+mapfile -t files < <(find crates/brittle-core/src -name '*.rs' | sort)
+if [ "${#files[@]}" -lt 10 ]; then
+    echo "portable_math: found ${#files[@]} files under crates/brittle-core/src; is this the workspace root?" >&2
+    exit 1
+fi
+fns='mul_add|powi|powf|sin|cos|tan|asin|acos|atan|atan2|sin_cos|sinh|cosh|tanh|exp|exp2|exp_m1|ln|ln_1p|log|log2|log10|cbrt|hypot'
+# Method calls (`x.sin()`) and path calls (`f64::sin(x)`).
+pattern="(\\.|f64::|f32::)($fns)\\("
 bad=0
 for f in "${files[@]}"; do
     # Lines before the file's test module, numbered.

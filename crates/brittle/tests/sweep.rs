@@ -829,7 +829,8 @@ fn damaged_run_folders_are_named_and_run_again() {
 #[test]
 fn the_slurm_example_resubmits_and_merges_again() {
     let dir = tempfile::tempdir().unwrap();
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    // The workspace root: examples/ is the project's, beside crates/.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let task = |k: &str| {
         let o = Command::new("bash")
             .arg(root.join("examples/slurm_sweep.sh"))

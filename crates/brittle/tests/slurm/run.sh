@@ -13,7 +13,7 @@
 # daemons do not come up); with BRITTLE_REQUIRE_SLURM=1 that is a failure.
 # .ci/run calls it after the test suite.
 set -euo pipefail
-cd "$(dirname "$0")/../.."
+cd "$(dirname "$0")/../../../.."   # the workspace root
 root=$PWD
 BRITTLE=$(realpath "${1:-target/release/brittle}")
 

@@ -8,7 +8,7 @@ use brittle::output::RunOptions;
 use brittle::render::{RenderOptions, render};
 use brittle::run::{RunError, default_out, run};
 use brittle::sim::Simulation;
-use brittle::sweep::{Outcome, Plan, Shard, parse_energy_range, sweep};
+use brittle::sweep::{Outcome, Plan, PlanChanges, Shard, sweep};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::{IsTerminal, Write};
@@ -335,9 +335,8 @@ fn apply_sets(mut cfg: Config, sets: &[String]) -> Result<Config, Usage> {
             .ok()
             .and_then(|mut t| t.remove("v"))
             .ok_or_else(|| Usage(format!("invalid `--set {k}` = {v}: must be a TOML value (quote strings: \"timoshenko\")")))?;
-        let mut table = toml::Table::try_from(&cfg).expect("a Config always serialises");
-        table.insert(k.trim().to_string(), value);
-        cfg = Config::from_toml(&table.to_string())
+        cfg = cfg
+            .with_key(k.trim(), Some(value))
             .map_err(|e| Usage(format!("invalid `--set {kv}`: {}", e.message())))?;
     }
     Ok(cfg)
@@ -692,87 +691,28 @@ fn resolve_plan(args: &SweepArgs) -> Result<Plan, Usage> {
                 "`--plan` and `--preset` exclude each other: give one".into(),
             ));
         }
-        (Some(path), None) => {
-            let text = std::fs::read_to_string(path).map_err(|e| {
-                Usage(format!(
-                    "invalid `--plan` = {}: must be a readable TOML file ({e})",
-                    path.display()
-                ))
-            })?;
-            toml::from_str::<Plan>(&text)
-                .map_err(|e| Usage(format!("in {}: {e}", path.display())))?
-        }
+        (Some(path), None) => Plan::load(path).map_err(Usage)?,
         (None, Some(name)) => Plan::preset(name).ok_or_else(|| {
             Usage(format!(
                 "invalid `--preset` = {name}: must be one of {}",
                 Plan::PRESETS.join(", ")
             ))
         })?,
-        (None, None) => Plan {
-            radii: vec![20.0],
-            energies: vec![],
-            speeds: vec![],
-            strain_rates: vec![],
-            seeds: vec![1],
-            scale_energy_with_mass: false,
-            reference_radius: None,
-            limits: vec![],
-            config: Config::default(),
-        },
+        (None, None) => Plan::bare(),
     };
     plan.config = apply_sets(load_config(args.config.as_ref(), plan.config)?, &args.set)?;
-    if !args.radii.is_empty() {
-        plan.radii = args.radii.clone();
-    }
-    let axes = [
-        ("--energies", !args.energies.is_empty()),
-        ("--energy-range", args.energy_range.is_some()),
-        ("--speeds", !args.speeds.is_empty()),
-        ("--strain-rates", !args.strain_rates.is_empty()),
-    ];
-    let given: Vec<&str> = axes.iter().filter(|a| a.1).map(|a| a.0).collect();
-    if let [first, second, ..] = given[..] {
-        return Err(Usage(format!(
-            "invalid `{second}` together with `{first}`: give one of them"
-        )));
-    }
-    // One axis on the command line replaces the plan's, whichever it was.
-    if !given.is_empty() {
-        (plan.energies, plan.speeds, plan.strain_rates) = (vec![], vec![], vec![]);
-    }
-    if let Some(r) = &args.energy_range {
-        plan.energies = parse_energy_range(r).map_err(|e| Usage(e.to_string()))?;
-    }
-    if !args.energies.is_empty() {
-        plan.energies = args.energies.clone();
-    }
-    if !args.speeds.is_empty() {
-        plan.speeds = args.speeds.clone();
-    }
-    if !args.strain_rates.is_empty() {
-        plan.strain_rates = args.strain_rates.clone();
-    }
-
-    if let Some(n) = args.seeds {
-        if n == 0 || n > brittle::sweep::MAX_RUNS as u64 {
-            return Err(Usage(format!(
-                "invalid `--seeds` = {n}: must be from 1 to {} (a larger plan is a mistake)",
-                brittle::sweep::MAX_RUNS
-            )));
-        }
-        plan.seeds = (1..=n).collect();
-    }
-    if !args.seed_list.is_empty() {
-        plan.seeds = args.seed_list.clone();
-    }
-    if args.scale_energy_with_mass {
-        plan.scale_energy_with_mass = true;
-    }
-    if args.reference_radius.is_some() {
-        plan.reference_radius = args.reference_radius;
-    }
-    plan.validate().map_err(|e| Usage(e.to_string()))?;
-    Ok(plan)
+    plan.with_changes(&PlanChanges {
+        radii: args.radii.clone(),
+        energies: args.energies.clone(),
+        energy_range: args.energy_range.clone(),
+        speeds: args.speeds.clone(),
+        strain_rates: args.strain_rates.clone(),
+        seed_count: args.seeds,
+        seeds: args.seed_list.clone(),
+        scale_energy_with_mass: args.scale_energy_with_mass,
+        reference_radius: args.reference_radius,
+    })
+    .map_err(Usage)
 }
 
 /// The `sweep --status` report.

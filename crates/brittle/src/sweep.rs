@@ -174,6 +174,116 @@ impl RadiusLimit {
     }
 }
 
+/// What a caller asks of a plan beyond its file or preset: the flags of
+/// `brittle sweep`, the keywords of Python's `brittle.sweep`. Each field
+/// given replaces the plan's; [`Plan::with_changes`] applies them.
+#[derive(Debug, Clone, Default)]
+pub struct PlanChanges {
+    /// Disc radii (cm).
+    pub radii: Vec<f64>,
+    /// Projectile energies (erg).
+    pub energies: Vec<f64>,
+    /// Energies as `MIN:MAX:N[:log]` (erg; [`parse_energy_range`]).
+    pub energy_range: Option<String>,
+    /// Impact speeds (cm/s: plate, collision).
+    pub speeds: Vec<f64>,
+    /// Strain rates (1/s: explosion).
+    pub strain_rates: Vec<f64>,
+    /// Seeds 1..=N.
+    pub seed_count: Option<u64>,
+    /// Explicit seeds.
+    pub seeds: Vec<u64>,
+    /// Scale each energy by m_tot(R)/m_tot(reference radius).
+    pub scale_energy_with_mass: bool,
+    /// The radius (cm) the plan's energies are given for.
+    pub reference_radius: Option<f64>,
+}
+
+impl Plan {
+    /// The plan of a sweep without a file or preset: R = 20 cm, seed 1, the
+    /// default configuration, no values yet (they come as [`PlanChanges`]).
+    pub fn bare() -> Plan {
+        Plan {
+            radii: vec![20.0],
+            energies: vec![],
+            speeds: vec![],
+            strain_rates: vec![],
+            seeds: vec![1],
+            scale_energy_with_mass: false,
+            reference_radius: None,
+            limits: vec![],
+            config: Config::default(),
+        }
+    }
+
+    /// A plan file (TOML); the error names the file and what is wrong.
+    pub fn load(path: &Path) -> Result<Plan, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            format!(
+                "invalid `--plan` = {}: must be a readable TOML file ({e})",
+                path.display()
+            )
+        })?;
+        toml::from_str::<Plan>(&text).map_err(|e| format!("in {}: {e}", path.display()))
+    }
+
+    /// The plan with `changes` applied, then checked ([`Plan::validate`]).
+    /// The error is a user's mistake, in words that name the flag or key.
+    pub fn with_changes(mut self, changes: &PlanChanges) -> Result<Plan, String> {
+        let c = changes;
+        if !c.radii.is_empty() {
+            self.radii = c.radii.clone();
+        }
+        let axes = [
+            ("--energies", !c.energies.is_empty()),
+            ("--energy-range", c.energy_range.is_some()),
+            ("--speeds", !c.speeds.is_empty()),
+            ("--strain-rates", !c.strain_rates.is_empty()),
+        ];
+        let given: Vec<&str> = axes.iter().filter(|a| a.1).map(|a| a.0).collect();
+        if let [first, second, ..] = given[..] {
+            return Err(format!(
+                "invalid `{second}` together with `{first}`: give one of them"
+            ));
+        }
+        // One axis given replaces the plan's, whichever it was.
+        if !given.is_empty() {
+            (self.energies, self.speeds, self.strain_rates) = (vec![], vec![], vec![]);
+        }
+        if let Some(r) = &c.energy_range {
+            self.energies = parse_energy_range(r).map_err(|e| e.to_string())?;
+        }
+        if !c.energies.is_empty() {
+            self.energies = c.energies.clone();
+        }
+        if !c.speeds.is_empty() {
+            self.speeds = c.speeds.clone();
+        }
+        if !c.strain_rates.is_empty() {
+            self.strain_rates = c.strain_rates.clone();
+        }
+        if let Some(n) = c.seed_count {
+            if n == 0 || n > MAX_RUNS as u64 {
+                return Err(format!(
+                    "invalid `--seeds` = {n}: must be from 1 to {MAX_RUNS} (a larger plan is a mistake)"
+                ));
+            }
+            self.seeds = (1..=n).collect();
+        }
+        if !c.seeds.is_empty() {
+            self.seeds = c.seeds.clone();
+        }
+        if c.scale_energy_with_mass {
+            self.scale_energy_with_mass = true;
+        }
+        if c.reference_radius.is_some() {
+            self.reference_radius = c.reference_radius;
+        }
+        self.validate().map_err(|e| e.to_string())?;
+        Ok(self)
+    }
+}
+
 /// An energy range `MIN:MAX:N[:log]` (erg): N values, linear or logarithmic.
 pub fn parse_energy_range(text: &str) -> Result<Vec<f64>, ConfigError> {
     let bad = || ConfigError {

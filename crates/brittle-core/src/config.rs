@@ -519,6 +519,25 @@ impl Config {
         }
     }
 
+    /// `self` with one key set to `value` (TOML), or back to its default
+    /// with `None`: `brittle run --set KEY=VALUE` and Python's
+    /// `brittle.Config(**keys)` both go through here, so a key or a type
+    /// is refused with the same words. The rules of a config.toml apply
+    /// (unknown keys, types, `projectile_shells` read as before); values
+    /// are not checked here ([`Config::validate`]).
+    pub fn with_key(
+        &self,
+        key: &str,
+        value: Option<toml::Value>,
+    ) -> Result<Config, toml::de::Error> {
+        let mut table = toml::Table::try_from(self).expect("a Config always serialises");
+        match value {
+            Some(v) => table.insert(key.to_string(), v),
+            None => table.remove(key),
+        };
+        Config::from_table(table)
+    }
+
     /// The fully resolved configuration as TOML.
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("a Config always serialises")

@@ -62,7 +62,8 @@ pub fn brittle(args: &[&str], cwd: &std::path::Path) -> std::process::Output {
 
 /// Whether `python3` can import `module`. When it cannot: a panic if the
 /// environment variable `require` is set (CI sets it: a missing install must
-/// fail there, not skip), else a SKIPPED line and `false`.
+/// fail there, not skip), else a SKIPPED line that `cargo test` shows, and
+/// `false`.
 pub fn python_has(module: &str, require: &str) -> bool {
     let ok = std::process::Command::new("python3")
         .args(["-c", &format!("import {module}")])
@@ -73,7 +74,15 @@ pub fn python_has(module: &str, require: &str) -> bool {
             std::env::var_os(require).is_none(),
             "{require} is set but `python3 -c 'import {module}'` fails: pip install {module}"
         );
-        eprintln!("SKIPPED: needs the Python package {module} (CI sets {require}=1)");
+        // Straight to the process's stderr, past the test harness's capture
+        // (which takes `eprintln!`): `cargo test` shows the line even when
+        // the test passes, so a comparison that did not run is seen.
+        use std::io::Write;
+        let _ = writeln!(
+            std::io::stderr().lock(),
+            "SKIPPED: a comparison with an independent library: needs the Python package \
+             {module} (python3 -m pip install {module}; CI sets {require}=1)"
+        );
     }
     ok
 }

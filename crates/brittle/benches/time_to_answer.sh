@@ -8,7 +8,7 @@
 #
 # CASE is default, r30 or r60 (all three without any).
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../../.." && pwd)"   # the workspace root
 threads="${1:-2}"
 shift || true
 want="${*:-default r30 r60}"

@@ -1,0 +1,175 @@
+"""brittle from Python: the fragmentation of a brittle disc (Behera, Kun,
+McNamara, Herrmann), a 2D discrete element model of Voronoi polygons glued
+by breakable beams, struck by a projectile or another loading.
+
+The physics is the Rust library that the ``brittle`` command line runs;
+every call here goes through the same functions, so a configuration is
+checked with the same words, a run writes the same files and a sweep
+resumes the same folders. Units are cgs (cm, g, s, dyne, erg).
+
+    import brittle
+    cfg = brittle.Config(radius=10.0, energy=4e7)
+    run = brittle.run(cfg)                 # a temporary folder, read back
+    run.summary["n_fragments"], run.fragments.head()
+
+    sim = brittle.Simulation(cfg)          # your own loop
+    while not sim.finished:
+        sim.step(500)                      # the GIL is released meanwhile
+        x = sim.positions()                # (n, 3): x, y (cm), phi (rad)
+
+``brittle.sweep(...)`` and ``brittle.analyze(dir)`` mirror ``brittle sweep``
+and ``brittle analyze``.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any, Optional, Union
+
+import numpy as np
+
+from . import _brittle
+from ._brittle import BlowUp, Busy, Config, Simulation
+
+__all__ = [
+    "BlowUp",
+    "Busy",
+    "Config",
+    "Run",
+    "Simulation",
+    "analyze",
+    "read_table",
+    "run",
+    "sweep",
+]
+
+__version__ = _brittle.VERSION
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def read_table(path: PathLike):
+    """A CSV file of a run folder: a pandas DataFrame when pandas is
+    installed, else a numpy structured array with the file's column names
+    (integers as int64, the rest as float64, text columns as str)."""
+    try:
+        import pandas as pd
+    except ImportError:
+        pd = None
+    if pd is not None:
+        return pd.read_csv(path)
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    names, body = rows[0], rows[1:]
+    columns = list(zip(*body)) if body else [() for _ in names]
+    dtypes = []
+    for name, col in zip(names, columns):
+        dtypes.append((name, _column_type(col)))
+    out = np.empty(len(body), dtype=dtypes)
+    for (name, kind), col in zip(dtypes, columns):
+        if kind is object:
+            out[name] = list(col)
+        else:
+            out[name] = np.array([np.nan if v == "" else v for v in col], dtype=float).astype(kind)
+    return out
+
+
+def _column_type(col):
+    def all_parse(conv):
+        try:
+            for v in col:
+                if v != "":
+                    conv(v)
+            return True
+        except ValueError:
+            return False
+
+    if all_parse(int) and all(v != "" for v in col):
+        return np.int64
+    if all_parse(float):
+        return np.float64
+    return object
+
+
+class Run:
+    """A finished run: ``summary`` (the dict of summary.json), and its
+    tables read from the folder's CSV files, as DataFrames with pandas or
+    numpy structured arrays without: ``fragments`` (fragments.csv: one row
+    per fragment, mass g, centre cm, velocity cm/s, energies erg),
+    ``polygons`` (polygons.csv) and ``beams`` (beams.csv; ``None`` for a
+    lean run). ``path`` is the run folder, ``None`` once a temporary one is
+    gone."""
+
+    def __init__(self, folder: PathLike, keep: bool = True):
+        folder = Path(folder)
+        with open(folder / "summary.json") as f:
+            self.summary: dict = json.load(f)
+        self.config: Config = Config.from_toml((folder / "config.toml").read_text())
+        self.fragments = read_table(folder / "fragments.csv")
+        self.polygons = read_table(folder / "polygons.csv") if (folder / "polygons.csv").exists() else None
+        self.beams = read_table(folder / "beams.csv") if (folder / "beams.csv").exists() else None
+        self.path: Optional[Path] = folder if keep else None
+
+    def __repr__(self) -> str:
+        s = self.summary
+        where = f", path={str(self.path)!r}" if self.path else ""
+        return f"Run(n_fragments={s.get('n_fragments')}, energy={s.get('energy')}{where})"
+
+
+def run(
+    config: Optional[Config] = None,
+    out: Optional[PathLike] = None,
+    *,
+    force: bool = False,
+    threads: int = 1,
+    lean: bool = False,
+    vtk: bool = False,
+    checkpoint_every: Optional[float] = None,
+) -> Run:
+    """Run ``config`` (the default run without one) to its end, as ``brittle
+    run --out OUT``. With ``out``, its folder stays there (an existing one is
+    refused unless ``force``); without, the run goes to a temporary folder
+    that is read back and removed. ``threads`` changes no bit of the result.
+    Raises ``ValueError`` for a bad option, ``BlowUp`` for a numerical
+    blow-up, ``Busy`` if another process writes ``out``."""
+    config = Config() if config is None else config
+    if out is not None:
+        _brittle.run(config, os.fspath(out), force, threads, lean, vtk, checkpoint_every)
+        return Run(out)
+    with tempfile.TemporaryDirectory(prefix="brittle-") as tmp:
+        folder = Path(tmp) / "run"
+        _brittle.run(config, os.fspath(folder), False, threads, lean, vtk, checkpoint_every)
+        return Run(folder, keep=False)
+
+
+def sweep(out: PathLike, **options: Any) -> list:
+    """``brittle sweep --out OUT``: run every (radius, value, seed) of a plan
+    that is not finished in ``out`` yet, ``jobs`` at a time, and write
+    ``out/runs.csv``. Options, as the command line's flags: ``preset``
+    ("paper", "quick", "scaling") or ``plan`` (a plan.toml), ``config`` (a
+    Config for every run) and ``set`` (a dict of keys over it), ``radii``
+    (cm), one of ``energies`` (erg), ``energy_range`` ("MIN:MAX:N[:log]"),
+    ``speeds`` (cm/s) or ``strain_rates`` (1/s), ``seeds`` (1..N) or
+    ``seed_list``, ``scale_energy_with_mass``, ``reference_radius`` (cm),
+    ``jobs``, ``threads``, ``lean``, ``checkpoint_every`` (s),
+    ``allow_mixed_builds``, ``progress`` (a line per run on stderr).
+
+    Returns a list of (name, outcome, error) per run; outcome is "ran",
+    "resumed", "redone", "already finished", "running in another process",
+    "failed" or "blew up". With ``status=True`` nothing runs: a list of one
+    dict per radius (planned, finished, wall_seconds, seconds_left, damaged),
+    as ``brittle sweep --status``."""
+    return _brittle.sweep(os.fspath(out), **options)
+
+
+def analyze(dir: PathLike, ec: str = "parabola") -> dict:
+    """``brittle analyze DIR``: the figures, report.md and summary.json of a
+    sweep folder, written to ``DIR/analysis``; returns that summary.json as a
+    dict. ``ec`` is the estimator of E_c: "parabola" or "top-centre"."""
+    path = _brittle.analyze(os.fspath(dir), ec)
+    with open(path) as f:
+        return json.load(f)

@@ -1,0 +1,583 @@
+//! `brittle._brittle`: the compiled half of the Python package `brittle`
+//! (the other half, `python/brittle/__init__.py`, turns these results into
+//! DataFrames and documents the API). Every call goes through the same
+//! library functions as the command line: `Config::with_key` and
+//! `Config::validate` for keys, `brittle::run::run` for a run folder,
+//! `Plan::with_changes` and `brittle::sweep::sweep` for a sweep,
+//! `brittle::analysis::analyze` for an analysis. The GIL is released while
+//! the physics runs.
+//!
+//! Errors: a user's mistake is `ValueError` naming the key, a numerical
+//! blow-up `brittle.BlowUp` (the CLI's exit status 3), another process
+//! writing the same folder `brittle.Busy`, a file error `OSError`.
+
+use brittle::analysis::EcEstimator;
+use brittle::config::{Config, ConfigError};
+use brittle::output::RunOptions;
+use brittle::run::{REPORT_EVERY, RunError};
+use brittle::sim::Simulation;
+use brittle::sweep::{Check, Outcome, Plan, PlanChanges};
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use std::path::{Path, PathBuf};
+
+create_exception!(
+    _brittle,
+    BlowUp,
+    PyRuntimeError,
+    "The simulation blew up (a non-finite state, or more kinetic energy than E_0 allows): the command line's exit status 3."
+);
+create_exception!(
+    _brittle,
+    Busy,
+    PyRuntimeError,
+    "Another process is writing the same run folder now (its lock is held)."
+);
+
+fn config_error(e: ConfigError) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+fn run_error(e: RunError) -> PyErr {
+    match e {
+        RunError::Usage(e) => config_error(e),
+        RunError::BlowUp(b) => BlowUp::new_err(b.to_string()),
+        RunError::Busy(_) => Busy::new_err(e.to_string()),
+        RunError::Corrupt { .. } => PyValueError::new_err(e.to_string()),
+        RunError::Io { .. } => PyOSError::new_err(e.to_string()),
+    }
+}
+
+/// A Python value as the TOML value a config.toml would hold; `None` for
+/// `None` (the key back to its default).
+fn toml_value(key: &str, v: &Bound<'_, PyAny>) -> PyResult<Option<toml::Value>> {
+    let bad = || {
+        PyValueError::new_err(format!(
+            "invalid `{key}` = {}: must be a number, a string, a bool, or a list or dict of them",
+            v.repr().map_or_else(|_| "?".into(), |r| r.to_string())
+        ))
+    };
+    Ok(Some(if v.is_none() {
+        return Ok(None);
+    } else if let Ok(b) = v.cast::<PyBool>() {
+        toml::Value::Boolean(b.is_true())
+    } else if v.is_instance_of::<PyInt>() {
+        toml::Value::Integer(v.extract::<i64>().map_err(|_| bad())?)
+    } else if v.is_instance_of::<PyFloat>() {
+        toml::Value::Float(v.extract::<f64>()?)
+    } else if let Ok(s) = v.cast::<PyString>() {
+        toml::Value::String(s.extract::<String>()?)
+    } else if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+        let mut items = Vec::new();
+        for item in v.try_iter()? {
+            items.push(toml_value(key, &item?)?.ok_or_else(bad)?);
+        }
+        toml::Value::Array(items)
+    } else if let Ok(d) = v.cast::<PyDict>() {
+        let mut table = toml::Table::new();
+        for (k, item) in d.iter() {
+            let k: String = k.extract().map_err(|_| bad())?;
+            if let Some(item) = toml_value(&k, &item)? {
+                table.insert(k, item);
+            }
+        }
+        toml::Value::Table(table)
+    } else {
+        return Err(bad());
+    }))
+}
+
+/// `cfg` with `keys` set one by one, as `--set KEY=VALUE` does.
+fn with_keys(mut cfg: Config, keys: Option<&Bound<'_, PyDict>>) -> PyResult<Config> {
+    if let Some(keys) = keys {
+        for (k, v) in keys.iter() {
+            let k: String = k.extract()?;
+            let value = toml_value(&k, &v)?;
+            cfg = cfg.with_key(&k, value).map_err(|e| {
+                PyValueError::new_err(format!(
+                    "invalid `{k}` = {}: {}",
+                    v.repr().map_or_else(|_| "?".into(), |r| r.to_string()),
+                    e.message()
+                ))
+            })?;
+        }
+    }
+    Ok(cfg)
+}
+
+fn json_loads<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+/// A configuration of a run, checked exactly as the command line checks
+/// `--config` and `--set`.
+#[pyclass(name = "Config", module = "brittle", frozen, eq)]
+#[derive(Clone, PartialEq)]
+struct PyConfig {
+    inner: Config,
+}
+
+#[pymethods]
+impl PyConfig {
+    /// `Config(radius=30.0, energy=2e8, ...)`: the defaults with these keys
+    /// (cgs units; the keys of config.toml, MODEL.md). A key or value the
+    /// command line would refuse raises `ValueError` naming the key.
+    #[new]
+    #[pyo3(signature = (**keys))]
+    fn new(keys: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let inner = with_keys(Config::default(), keys)?;
+        inner.validate().map_err(config_error)?;
+        Ok(PyConfig { inner })
+    }
+
+    /// A configuration from TOML text (a config.toml).
+    #[staticmethod]
+    fn from_toml(text: &str) -> PyResult<Self> {
+        let inner = Config::from_toml(text).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        inner.validate().map_err(config_error)?;
+        Ok(PyConfig { inner })
+    }
+
+    /// A copy with these keys changed (`None`: back to the default).
+    #[pyo3(signature = (**keys))]
+    fn replace(&self, keys: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let inner = with_keys(self.inner.clone(), keys)?;
+        inner.validate().map_err(config_error)?;
+        Ok(PyConfig { inner })
+    }
+
+    /// The resolved configuration as a config.toml.
+    fn to_toml(&self) -> String {
+        self.inner.to_toml()
+    }
+
+    /// Every key and its value (keys left unset, such as `duration`, are absent).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let text =
+            serde_json::to_string(&self.inner).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        json_loads(py, &text)
+    }
+
+    fn __getitem__<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyAny>> {
+        let d = self.to_dict(py)?;
+        d.get_item(key)
+    }
+
+    fn __repr__(&self) -> String {
+        let d = Config::default();
+        let changed: Vec<String> = toml::Table::try_from(&self.inner)
+            .expect("a Config always serialises")
+            .into_iter()
+            .filter(|(k, v)| {
+                toml::Table::try_from(&d)
+                    .ok()
+                    .and_then(|t| t.get(k).cloned())
+                    .as_ref()
+                    != Some(v)
+            })
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect();
+        format!("Config({})", changed.join(", "))
+    }
+}
+
+/// Run `config` to its end and write its folder to `out` (as `brittle run
+/// --out OUT`); the summary as JSON text.
+#[pyfunction]
+#[pyo3(signature = (config, out, force = false, threads = 1, lean = false, vtk = false, checkpoint_every = None))]
+#[allow(clippy::too_many_arguments)] // the keywords of `brittle.run`
+fn run(
+    py: Python<'_>,
+    config: &PyConfig,
+    out: PathBuf,
+    force: bool,
+    threads: usize,
+    lean: bool,
+    vtk: bool,
+    checkpoint_every: Option<f64>,
+) -> PyResult<String> {
+    let opts = RunOptions {
+        threads,
+        lean,
+        vtk,
+        checkpoint_every,
+        ..RunOptions::default()
+    };
+    let cfg = config.inner.clone();
+    let summary = py
+        .detach(|| brittle::run::run(&cfg, &opts, &out, force, &mut |_| {}))
+        .map_err(run_error)?;
+    serde_json::to_string(&summary).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+/// A simulation stepped from Python.
+#[pyclass(name = "Simulation", module = "brittle")]
+struct PySimulation {
+    sim: Simulation,
+}
+
+fn array1<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_vec(py, v)
+}
+
+#[pymethods]
+impl PySimulation {
+    /// Build the disc, its beams and its loading (`threads`: workers of the
+    /// step; the results are the same bits for any number).
+    #[new]
+    #[pyo3(signature = (config, threads = 1))]
+    fn new(py: Python<'_>, config: &PyConfig, threads: usize) -> PyResult<Self> {
+        if threads == 0 {
+            return Err(PyValueError::new_err(
+                "invalid `threads` = 0: must be at least 1",
+            ));
+        }
+        let cfg = config.inner.clone();
+        let mut sim = py.detach(|| Simulation::new(&cfg)).map_err(config_error)?;
+        sim.set_threads(threads);
+        Ok(PySimulation { sim })
+    }
+
+    /// Take `n` steps (fewer if the run ends: the stop rule of MODEL §1.10,
+    /// or `duration`; `to_end`: until then); the GIL is released meanwhile.
+    /// The state is checked for a blow-up every 500 steps and at the end,
+    /// as `brittle run` does (`BlowUp`).
+    /// Returns the steps taken.
+    #[pyo3(signature = (n = 1, to_end = false))]
+    fn step(&mut self, py: Python<'_>, n: u64, to_end: bool) -> PyResult<u64> {
+        let sim = &mut self.sim;
+        py.detach(|| {
+            sim.in_pool(|sim| {
+                let mut taken = 0;
+                while (to_end || taken < n) && !sim.finished() {
+                    sim.step();
+                    taken += 1;
+                    // As `brittle run`: every REPORT_EVERY steps, and at the end.
+                    if sim.steps.is_multiple_of(REPORT_EVERY) || sim.finished() {
+                        sim.check_health()?;
+                    }
+                }
+                Ok(taken)
+            })
+        })
+        .map_err(|e: brittle::sim::BlowUp| BlowUp::new_err(e.to_string()))
+    }
+
+    /// What `brittle run` warns of before it starts (a time step above the
+    /// safe one, …), one line each.
+    fn warnings(&self) -> Vec<String> {
+        self.sim.warnings()
+    }
+
+    /// Whether the run is over (its stop rule or `duration`).
+    #[getter]
+    fn finished(&self) -> bool {
+        self.sim.finished()
+    }
+
+    /// Simulated time (s).
+    #[getter]
+    fn time(&self) -> f64 {
+        self.sim.time
+    }
+
+    /// Steps taken.
+    #[getter]
+    fn steps(&self) -> u64 {
+        self.sim.steps
+    }
+
+    /// The time step Δt (s).
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.sim.time_step()
+    }
+
+    /// E_0, the energy the loading gave (erg).
+    #[getter]
+    fn initial_energy(&self) -> f64 {
+        self.sim.initial_energy
+    }
+
+    /// Number of polygons.
+    #[getter]
+    fn n_polygons(&self) -> usize {
+        self.sim.n_polygons()
+    }
+
+    /// Number of beams (intact or broken).
+    #[getter]
+    fn n_beams(&self) -> usize {
+        self.sim.beams.len()
+    }
+
+    /// Polygon masses (g), shape (n,).
+    fn masses<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array1(py, self.sim.bodies.mass.clone())
+    }
+
+    /// Centre x, y (cm) and rotation φ (rad) of every polygon, shape (n, 3):
+    /// a copy of the state now.
+    fn positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.sim.n_polygons();
+        Ok(array1(py, self.sim.gear.r[0].clone())
+            .reshape([n, 3])?
+            .into_any())
+    }
+
+    /// v_x, v_y (cm/s) and ω (rad/s) of every polygon, shape (n, 3): a copy.
+    fn velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.sim.n_polygons();
+        Ok(array1(py, self.sim.gear.r[1].clone())
+            .reshape([n, 3])?
+            .into_any())
+    }
+
+    /// The polygons i, j of every beam, shape (m, 2).
+    fn beam_ends<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let b = &self.sim.beams;
+        let ends: Vec<u64> = (0..b.len())
+            .flat_map(|k| [b.i[k] as u64, b.j[k] as u64])
+            .collect();
+        Ok(PyArray1::from_vec(py, ends)
+            .reshape([b.len(), 2])?
+            .into_any())
+    }
+
+    /// Whether each beam is broken, shape (m,).
+    fn broken<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_vec(py, self.sim.beams.intact.iter().map(|&i| !i).collect())
+    }
+
+    /// The fragments now (connected components of intact beams): a dict of
+    /// columns as fragments.csv has them (`id`, `n_polygons`, `mass` g, `x`,
+    /// `y` cm, `vx`, `vy` cm/s, `kinetic_energy`, `internal_kinetic_energy`
+    /// erg), and `fragment_of`, the fragment of every polygon.
+    fn fragments<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let (frags, of) = self.sim.fragments();
+        let d = PyDict::new(py);
+        let col = |f: &dyn Fn(&brittle::fragments::Fragment) -> f64| -> Vec<f64> {
+            frags.iter().map(f).collect()
+        };
+        d.set_item(
+            "id",
+            PyArray1::from_vec(py, (0..frags.len() as u64).collect()),
+        )?;
+        d.set_item(
+            "n_polygons",
+            PyArray1::from_vec(py, frags.iter().map(|f| f.polygons.len() as u64).collect()),
+        )?;
+        d.set_item("mass", array1(py, col(&|f| f.mass)))?;
+        d.set_item("x", array1(py, col(&|f| f.x.x)))?;
+        d.set_item("y", array1(py, col(&|f| f.x.y)))?;
+        d.set_item("vx", array1(py, col(&|f| f.v.x)))?;
+        d.set_item("vy", array1(py, col(&|f| f.v.y)))?;
+        d.set_item("kinetic_energy", array1(py, col(&|f| f.kinetic_energy)))?;
+        d.set_item(
+            "internal_kinetic_energy",
+            array1(py, col(&|f| f.internal_kinetic_energy)),
+        )?;
+        d.set_item(
+            "fragment_of",
+            PyArray1::from_vec(py, of.iter().map(|&k| k as u64).collect()),
+        )?;
+        Ok(d)
+    }
+
+    /// The energy balance now (erg): kinetic (and its rotational part), beam
+    /// and contact elastic, cracking E_d, damping (with its friction part),
+    /// and `error`, their sum minus E_0.
+    fn energy_balance<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let e = self.sim.energy_balance();
+        let d = PyDict::new(py);
+        for (k, v) in [
+            ("kinetic", e.kinetic),
+            ("kinetic_rotational", e.kinetic_rotational),
+            ("beam_elastic", e.beam_elastic),
+            ("contact_elastic", e.contact_elastic),
+            ("cracking", e.cracking),
+            ("damping", e.damping),
+            ("friction", e.friction),
+            ("error", e.error),
+            ("initial", self.sim.initial_energy),
+        ] {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
+    }
+
+    /// Seconds of wall time per stage of the steps taken (predict,
+    /// neighbours, beams, contacts, gather, correct, breaks, ledger).
+    fn stage_seconds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let text = serde_json::to_string(&self.sim.stage_seconds())
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        json_loads(py, &text)
+    }
+}
+
+/// `brittle sweep` (see `brittle.sweep`): the outcome of every run as
+/// (name, outcome, error or None), or with `status` the state of the
+/// folder per radius.
+#[pyfunction]
+#[pyo3(signature = (out, *, preset = None, plan = None, config = None, set = None, radii = vec![], energies = vec![], energy_range = None, speeds = vec![], strain_rates = vec![], seeds = None, seed_list = vec![], scale_energy_with_mass = false, reference_radius = None, jobs = None, threads = 1, lean = false, checkpoint_every = None, allow_mixed_builds = false, status = false, progress = false))]
+#[allow(clippy::too_many_arguments)] // the flags of `brittle sweep`
+fn sweep<'py>(
+    py: Python<'py>,
+    out: PathBuf,
+    preset: Option<String>,
+    plan: Option<PathBuf>,
+    config: Option<PyConfig>,
+    set: Option<&Bound<'py, PyDict>>,
+    radii: Vec<f64>,
+    energies: Vec<f64>,
+    energy_range: Option<String>,
+    speeds: Vec<f64>,
+    strain_rates: Vec<f64>,
+    seeds: Option<u64>,
+    seed_list: Vec<u64>,
+    scale_energy_with_mass: bool,
+    reference_radius: Option<f64>,
+    jobs: Option<usize>,
+    threads: usize,
+    lean: bool,
+    checkpoint_every: Option<f64>,
+    allow_mixed_builds: bool,
+    status: bool,
+    progress: bool,
+) -> PyResult<Bound<'py, PyList>> {
+    let usage = |m: String| PyValueError::new_err(m);
+    let mut p = match (plan, preset) {
+        (Some(_), Some(_)) => {
+            return Err(usage(
+                "`plan` and `preset` exclude each other: give one".into(),
+            ));
+        }
+        (Some(path), None) => Plan::load(&path).map_err(usage)?,
+        (None, Some(name)) => Plan::preset(&name).ok_or_else(|| {
+            usage(format!(
+                "invalid `preset` = {name}: must be one of {}",
+                Plan::PRESETS.join(", ")
+            ))
+        })?,
+        (None, None) => Plan::bare(),
+    };
+    if let Some(c) = config {
+        p.config = c.inner;
+    }
+    p.config = with_keys(p.config, set)?;
+    let p = p
+        .with_changes(&PlanChanges {
+            radii,
+            energies,
+            energy_range,
+            speeds,
+            strain_rates,
+            seed_count: seeds,
+            seeds: seed_list,
+            scale_energy_with_mass,
+            reference_radius,
+        })
+        .map_err(usage)?;
+    let workers =
+        jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if workers == 0 {
+        return Err(usage("invalid `jobs` = 0: must be at least 1".into()));
+    }
+    let run_opts = RunOptions {
+        threads,
+        lean,
+        checkpoint_every,
+        ..RunOptions::default()
+    };
+    run_opts.validate().map_err(config_error)?;
+    let job_list = p.jobs();
+    let result = PyList::empty(py);
+    if status {
+        for s in brittle::sweep::status(&job_list, &out, Check::Whole) {
+            let d = PyDict::new(py);
+            d.set_item("radius", s.radius)?;
+            d.set_item("planned", s.planned)?;
+            d.set_item("finished", s.finished)?;
+            d.set_item("wall_seconds", s.wall_seconds)?;
+            d.set_item("seconds_left", s.seconds_left)?;
+            d.set_item("damaged", s.damaged)?;
+            result.append(d)?;
+        }
+        return Ok(result);
+    }
+    let report = |job: &brittle::sweep::Job, outcome: &Outcome, done: usize, total: usize| {
+        if progress {
+            eprintln!("[{done}/{total}] {} {}", job.name(), outcome_name(outcome));
+        }
+    };
+    let outcomes = py
+        .detach(|| {
+            brittle::sweep::sweep(
+                &p,
+                &job_list,
+                &out,
+                workers,
+                &run_opts,
+                allow_mixed_builds,
+                &report,
+            )
+        })
+        .map_err(run_error)?;
+    for (job, o) in job_list.iter().zip(&outcomes) {
+        let error = match o {
+            Outcome::Failed(e) => Some(e.to_string()),
+            _ => None,
+        };
+        result.append((job.name(), outcome_name(o), error))?;
+    }
+    Ok(result)
+}
+
+fn outcome_name(o: &Outcome) -> &'static str {
+    match o {
+        Outcome::Ran => "ran",
+        Outcome::Resumed(_) => "resumed",
+        Outcome::Redone(_) => "redone",
+        Outcome::Skipped => "already finished",
+        Outcome::Busy => "running in another process",
+        Outcome::Failed(RunError::BlowUp(_)) => "blew up",
+        Outcome::Failed(_) => "failed",
+    }
+}
+
+/// `brittle analyze DIR`: writes DIR/analysis/ and returns the path of its
+/// summary.json.
+#[pyfunction]
+#[pyo3(signature = (dir, ec = "parabola"))]
+fn analyze(py: Python<'_>, dir: PathBuf, ec: &str) -> PyResult<PathBuf> {
+    let ec_from = match ec {
+        "parabola" => EcEstimator::Parabola,
+        "top-centre" => EcEstimator::TopCentre,
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "invalid `ec` = {ec}: must be \"parabola\" or \"top-centre\""
+            )));
+        }
+    };
+    let d: &Path = &dir;
+    py.detach(|| brittle::analysis::analyze(d, ec_from))
+        .map_err(run_error)?;
+    Ok(dir.join("analysis").join("summary.json"))
+}
+
+/// The compiled module.
+#[pymodule]
+fn _brittle(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyConfig>()?;
+    m.add_class::<PySimulation>()?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(analyze, m)?)?;
+    m.add("BlowUp", m.py().get_type::<BlowUp>())?;
+    m.add("Busy", m.py().get_type::<Busy>())?;
+    m.add("VERSION", brittle::VERSION)?;
+    Ok(())
+}

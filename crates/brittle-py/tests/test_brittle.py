@@ -1,0 +1,195 @@
+"""The Python package against the command line: the same checks of a
+configuration, the same files of a run, the same state from stepping.
+Needs the `brittle` binary (BRITTLE, or the workspace's target/release)."""
+
+import os
+import subprocess
+import sys
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import brittle
+
+ROOT = Path(__file__).resolve().parents[3]
+BIN = Path(os.environ.get("BRITTLE", ROOT / "target" / "release" / "brittle"))
+
+# A small, short run: R = 8 cm, 1 ms (≈ 1,000 steps, under a second).
+SMALL = dict(radius=8.0, energy=2e7, duration=1e-3)
+SMALL_FLAGS = ["--radius", "8", "--energy", "2e7", "--duration", "1e-3"]
+
+
+def cli(*args, cwd=None):
+    if not BIN.exists():
+        pytest.fail(f"no brittle binary at {BIN}: cargo build --release first, or set BRITTLE")
+    return subprocess.run([str(BIN), *args], capture_output=True, text=True, cwd=cwd)
+
+
+# --- Config -----------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "keys, flag, words",
+    [
+        (dict(cell_size=-1.0), "cell_size=-1.0", "invalid `cell_size` = -1: must be a finite number > 0"),
+        (dict(beam_model="rubber"), 'beam_model="rubber"', "beam_model"),
+        (dict(radus=3.0), "radus=3.0", "unknown field `radus`"),
+        (dict(radius="big"), 'radius="big"', "invalid type: string \"big\", expected f64"),
+        (dict(impact_speed=100.0), "impact_speed=100.0", "invalid `impact_speed`"),
+    ],
+)
+def test_config_refuses_what_the_cli_refuses_with_the_same_words(tmp_path, keys, flag, words):
+    with pytest.raises(ValueError) as e:
+        brittle.Config(**keys)
+    assert words in str(e.value)
+    out = cli("run", "--out", str(tmp_path / "o"), "--set", flag)
+    assert out.returncode == 2, out.stderr
+    assert words in out.stderr, out.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_config_round_trips_and_reads_like_a_config_toml():
+    c = brittle.Config(**SMALL)
+    assert c["radius"] == 8.0 and c["energy"] == 2e7 and c["duration"] == 1e-3
+    assert brittle.Config.from_toml(c.to_toml()) == c
+    assert c.replace(duration=None) == brittle.Config(radius=8.0, energy=2e7)
+    assert "duration" not in brittle.Config().to_dict()
+    with pytest.raises(ValueError, match="radius"):
+        brittle.Config(radius=object())
+
+
+# --- run --------------------------------------------------------------------
+
+
+def test_a_run_writes_the_files_the_cli_writes(tmp_path):
+    out = cli("run", *SMALL_FLAGS, "--threads", "1", "--out", str(tmp_path / "cli"))
+    assert out.returncode == 0, out.stderr
+    run = brittle.run(brittle.Config(**SMALL), tmp_path / "py")
+    for name in ["fragments.csv", "polygons.csv", "beams.csv", "config.toml"]:
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    cli_frags = brittle.read_table(tmp_path / "cli" / "fragments.csv")
+    assert run.fragments.equals(cli_frags)
+    assert run.summary["n_fragments"] == len(cli_frags)
+    assert run.path == tmp_path / "py"
+    # A temporary folder by default: read back, then gone.
+    again = brittle.run(brittle.Config(**SMALL))
+    assert again.path is None and again.fragments.equals(cli_frags)
+    # An existing folder is refused without force, as the CLI does.
+    with pytest.raises(ValueError, match="--out"):
+        brittle.run(brittle.Config(**SMALL), tmp_path / "py")
+    brittle.run(brittle.Config(**SMALL), tmp_path / "py", force=True)
+
+
+def test_tables_without_pandas_are_numpy_arrays(tmp_path, monkeypatch):
+    brittle.run(brittle.Config(**SMALL), tmp_path / "o", lean=True)
+    monkeypatch.setitem(sys.modules, "pandas", None)
+    run = brittle.Run(tmp_path / "o")
+    f = run.fragments
+    assert isinstance(f, np.ndarray) and f.dtype.names[:3] == ("id", "n_polygons", "mass")
+    assert f["id"].dtype == np.int64 and f["mass"].dtype == np.float64
+    assert run.polygons is None and run.beams is None  # a lean run
+    assert abs(f["mass"].sum() - run.summary["total_mass"]) < 1e-9 * run.summary["total_mass"]
+
+
+# --- Simulation -------------------------------------------------------------
+
+
+def test_stepping_to_the_end_is_the_run():
+    cfg = brittle.Config(**SMALL)
+    run = brittle.run(cfg)
+    sim = brittle.Simulation(cfg)
+    taken = 0
+    while not sim.finished:
+        taken += sim.step(300)
+    assert taken == sim.steps == run.summary["steps"]
+    f = sim.fragments()
+    for col in ["n_polygons", "mass", "x", "y", "vx", "vy", "kinetic_energy", "internal_kinetic_energy"]:
+        assert np.array_equal(f[col], run.fragments[col].to_numpy()), col
+    poly = run.polygons
+    assert np.array_equal(f["fragment_of"], poly["fragment"].to_numpy())
+    assert sim.broken().sum() == run.summary["n_broken"]
+    e = sim.energy_balance()
+    assert abs(e["error"]) < 1e-2 * e["initial"]
+    assert e["initial"] == pytest.approx(2e7, rel=1e-12)
+
+
+def test_state_arrays_and_threads():
+    cfg = brittle.Config(**SMALL)
+    one, two = brittle.Simulation(cfg), brittle.Simulation(cfg, threads=2)
+    n = one.n_polygons
+    assert one.positions().shape == (n, 3) and one.velocities().shape == (n, 3)
+    assert one.masses().shape == (n,) and one.beam_ends().shape == (one.n_beams, 2)
+    # The projectile moves at t = 0, the rest of the disc is at rest.
+    assert (np.abs(one.velocities()[:, 0]) > 0).sum() >= 1
+    one.step(400)
+    two.step(400)
+    assert np.array_equal(one.positions(), two.positions())
+    assert np.array_equal(one.velocities(), two.velocities())
+    assert one.time == pytest.approx(400 * one.dt, rel=1e-12)
+    # A copy: stepping does not change an array already returned.
+    x = one.positions()
+    one.step(10)
+    assert not np.array_equal(x, one.positions())
+    with pytest.raises(ValueError, match="threads"):
+        brittle.Simulation(cfg, threads=0)
+
+
+def test_the_gil_is_released_while_stepping():
+    sim = brittle.Simulation(brittle.Config(radius=12.0, energy=4e7))
+    count = [0]
+    stop = threading.Event()
+    started = threading.Event()
+
+    def spin():
+        started.set()
+        while not stop.is_set():
+            count[0] += 1
+
+    t = threading.Thread(target=spin)
+    t.start()
+    started.wait()
+    before = count[0]
+    sim.step(1500)
+    during = count[0] - before
+    stop.set()
+    t.join()
+    # With the GIL held the other thread could not run during the step.
+    assert during > 1000, during
+
+
+def test_a_blow_up_raises_blowup():
+    sim = brittle.Simulation(brittle.Config(radius=6.0, time_step=1e-5))
+    assert any("time_step" in w for w in sim.warnings())
+    with pytest.raises(brittle.BlowUp, match="numerical blow-up"):
+        sim.step(to_end=True)
+    with pytest.raises(brittle.BlowUp):
+        brittle.run(brittle.Config(radius=6.0, time_step=1e-5))
+
+
+# --- sweep and analyze --------------------------------------------------------
+
+
+def test_sweep_status_and_analyze_mirror_the_cli(tmp_path):
+    opts = dict(radii=[6.0], energies=[1e7, 2e7], seeds=2, set=dict(duration=1e-3), jobs=2, lean=True)
+    first = brittle.sweep(tmp_path / "s", **opts)
+    assert [o for _, o, _ in first] == ["ran"] * 4
+    assert {n for n, _, _ in first} == {f"R6_E{e}_seed{s}" for e in ["1e7", "2e7"] for s in [1, 2]}
+    again = brittle.sweep(tmp_path / "s", **opts)
+    assert [o for _, o, _ in again] == ["already finished"] * 4
+    (st,) = brittle.sweep(tmp_path / "s", status=True, **opts)
+    assert st["planned"] == st["finished"] == 4 and st["seconds_left"] == 0
+    # The CLI resumes the same folder: nothing left to run.
+    out = cli("sweep", "--out", str(tmp_path / "s"), "--radii", "6", "--energies", "1e7,2e7",
+              "--seeds", "2", "--set", "duration=1e-3", "--lean", "--jobs", "2")
+    assert out.returncode == 0 and "0 run now, 4 already finished" in out.stdout, out.stdout + out.stderr
+    a = brittle.analyze(tmp_path / "s")
+    assert (tmp_path / "s" / "analysis" / "report.md").exists()
+    assert a["n_runs"] == 4
+    with pytest.raises(ValueError, match="speeds"):
+        brittle.sweep(tmp_path / "t", radii=[6.0], energies=[1e7], speeds=[100.0])
+    with pytest.raises(ValueError, match="preset"):
+        brittle.sweep(tmp_path / "t", preset="nope")
+    with pytest.raises(ValueError, match="ec"):
+        brittle.analyze(tmp_path / "s", ec="middle")

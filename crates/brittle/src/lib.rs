@@ -1,0 +1,31 @@
+//! `brittle`: the command line, outputs, pictures, sweeps and analysis of the
+//! 2D discrete element model of *Fragmentation of a circular disc by
+//! projectiles* (Behera, Kun, McNamara, Herrmann). The model and its time step
+//! are the `brittle-core` crate; its modules are re-exported here under their
+//! old paths (`brittle::sim`, `brittle::config`, …).
+//!
+//! The pipeline: [`lattice`] → [`bodies`] and [`beam`] → [`neighbors`] and
+//! [`contact`] → [`integrator`] → breaking (in [`beam`]) → [`fragments`] (all
+//! in `brittle-core`) → [`cracks`] → [`output`], [`analysis`]. [`run`] is one
+//! run with its folder, [`checkpoint`] its exact restart, [`sweep`] many runs.
+//! Units are cgs throughout (cm, g, s, dyne, erg).
+#![warn(missing_docs)]
+// Arrays per property are indexed in parallel by polygon or beam id: an index
+// loop says that more plainly than zipped iterators.
+#![allow(clippy::needless_range_loop)]
+
+pub use brittle_core::{
+    beam, bodies, config, contact, fingerprint, fragments, geometry, integrator, lattice, loading,
+    neighbors, rng, sim, timestep,
+};
+
+pub mod analysis;
+pub mod checkpoint;
+pub mod cracks;
+pub mod output;
+pub mod render;
+pub mod run;
+pub mod sweep;
+
+/// The crate version, written into every summary.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
