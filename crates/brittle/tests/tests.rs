@@ -12,6 +12,7 @@ mod golden;
 mod loadings;
 mod overlap;
 mod pictures;
+mod reference;
 mod run_folder;
 mod sweep;
 mod timestep;
