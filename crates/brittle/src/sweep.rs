@@ -774,31 +774,39 @@ pub fn failed_runs(sweep_dir: &Path) -> std::io::Result<Vec<FailureRecord>> {
     Ok(out)
 }
 
-/// The `runs.csv` row of a finished run folder `dir` (relative to the
-/// sweep folder) with the summary `s`.
-fn row_of(s: &Summary, dir: String) -> RunRow {
-    RunRow {
-        radius: s.radius,
-        energy: s.energy,
-        seed: s.seed,
-        total_mass: s.total_mass,
-        n_fragments: s.n_fragments,
-        m_max: s.m_max,
-        m_second: s.m_second,
-        m1: s.m1,
-        m2: s.m2,
-        cracking_energy: s.cracking_energy,
-        dir,
-        n_broken: s.n_broken,
-        duration: s.duration,
-        energy_error: s.energy_balance.error,
-        projectile_mass: s.projectile_mass,
-        time_step: s.time_step,
-        control: s.control,
-        control_value: s.control_value(),
-        wall_seconds: s.wall_seconds,
-        status: finished(),
-        failure: String::new(),
+impl RunRow {
+    /// The `runs.csv` row of a finished run folder `dir` (relative to the
+    /// sweep folder) with the summary `s`: the only way a finished row is
+    /// made. Its observables are the summary's fields of the same names
+    /// (`energy_error` is `energy_balance.error`, `control_value` is
+    /// [`Summary::control_value`]); a flat struct rather than the summary's
+    /// fields `#[serde(flatten)]`ed in, because the csv crate cannot write a
+    /// flattened struct (rust-csv issues 155, 305). A test holds the two
+    /// together: every field of both has the same value.
+    pub fn of(s: &Summary, dir: String) -> RunRow {
+        RunRow {
+            radius: s.radius,
+            energy: s.energy,
+            seed: s.seed,
+            total_mass: s.total_mass,
+            n_fragments: s.n_fragments,
+            m_max: s.m_max,
+            m_second: s.m_second,
+            m1: s.m1,
+            m2: s.m2,
+            cracking_energy: s.cracking_energy,
+            dir,
+            n_broken: s.n_broken,
+            duration: s.duration,
+            energy_error: s.energy_balance.error,
+            projectile_mass: s.projectile_mass,
+            time_step: s.time_step,
+            control: s.control,
+            control_value: s.control_value(),
+            wall_seconds: s.wall_seconds,
+            status: finished(),
+            failure: String::new(),
+        }
     }
 }
 
@@ -829,7 +837,7 @@ pub fn scan_runs(sweep_dir: &Path) -> std::io::Result<RunScan> {
         names.sort();
         for name in names {
             match check_run_folder(&runs.join(&name)) {
-                Ok((s, frags)) => finished.push((row_of(&s, format!("runs/{name}")), frags, s)),
+                Ok((s, frags)) => finished.push((RunRow::of(&s, format!("runs/{name}")), frags, s)),
                 Err(e) => damaged.push(e),
             }
         }
@@ -1436,6 +1444,46 @@ mod tests {
         std::fs::write(run.join("summary.json"), summary.to_string()).unwrap();
         std::fs::copy(golden.join("fragments.csv"), run.join("fragments.csv")).unwrap();
         std::fs::write(run.join("config.toml"), Config::default().to_toml()).unwrap();
+    }
+
+    /// A runs.csv row is its summary: every field they share has the same
+    /// value, and the row's own fields are only these few. A field added to
+    /// one and not mapped in [`RunRow::of`] fails here.
+    #[test]
+    fn a_run_row_is_its_summary() {
+        let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/R10_E4e7_seed1");
+        let summary = crate::output::read::read_summary(&golden).unwrap();
+        let row = RunRow::of(&summary, "runs/x".into());
+        let (s, r) = (
+            serde_json::to_value(&summary).unwrap(),
+            serde_json::to_value(&row).unwrap(),
+        );
+        let (s, r) = (s.as_object().unwrap(), r.as_object().unwrap());
+        let mut own = vec![];
+        for (key, value) in r {
+            match s.get(key) {
+                Some(v) => assert_eq!(v, value, "{key}"),
+                None => own.push(key.as_str()),
+            }
+        }
+        own.sort_unstable();
+        // `control` is left out of an energy run's summary.json.
+        assert_eq!(
+            own,
+            [
+                "control",
+                "control_value",
+                "dir",
+                "energy_error",
+                "failure",
+                "status"
+            ]
+        );
+        assert_eq!(row.control, summary.control);
+        assert_eq!(r["energy_error"], s["energy_balance"]["error"]);
+        assert_eq!(row.control_value, summary.control_value());
+        // Not a column, but the summary's too.
+        assert_eq!(row.wall_seconds, summary.wall_seconds);
     }
 
     #[test]

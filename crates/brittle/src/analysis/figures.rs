@@ -156,41 +156,83 @@ fn energy_color(n: usize) -> RGBColor {
     palette(NOT_BLACK[n % NOT_BLACK.len()])
 }
 
+/// Every figure of `brittle analyze`, each as PNG, SVG and CSV. Figs. 3, 6,
+/// 7 and 9 have one panel per radius (Fig. 7 two: n(v_x), n(v_y)), as the
+/// paper shows them for one disc at a time; Figs. 4, 5 and 8 compare the
+/// radii on one plot.
 pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> {
-    let (mut s4, mut s5, mut s8) = (vec![], vec![], vec![]);
-    // Figs. 3, 6, 7 and 9 have one panel per radius (Fig. 7 two: n(v_x),
-    // n(v_y)), as the paper shows them for one disc at a time; Figs. 4, 5 and
-    // 8 compare the radii on one plot.
-    let (mut p3, mut p6, mut p7, mut p9) = (vec![], vec![], vec![], vec![]);
-    let (mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9) =
-        (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
-    for (k, res) in a.radii.iter().enumerate() {
-        let rs: Vec<&Run> = runs.iter().filter(|r| r.row.radius == res.radius).collect();
-        let groups = by_energy(&rs);
+    fig3_largest_fragments(out, a)?;
+    fig4_average_fragment_mass(out, a)?;
+    fig5_order_parameter(out, a)?;
+    fig6_mass_distribution(out, runs, a)?;
+    fig7_velocity_distributions(out, runs, a)?;
+    fig8_cracking_efficiency(out, a)?;
+    fig9_energy_distribution(out, runs, a)?;
+    write_crack_figure(out, a)?;
+    match &a.finite_size {
+        Some(fs) => write_finite_size_figures(out, runs, a, fs),
+        None => Ok(()),
+    }
+}
+
+/// The runs of one sweep point: its E_0 (erg) and its runs.
+type EnergyGroup<'a> = (f64, Vec<&'a Run>);
+
+/// The runs of one radius, grouped by energy ascending.
+fn energy_groups(runs: &[Run], radius: f64) -> Vec<EnergyGroup<'_>> {
+    let rs: Vec<&Run> = runs.iter().filter(|r| r.row.radius == radius).collect();
+    by_energy(&rs)
+}
+
+/// `what` of the panel of radius `r`.
+fn panel_title(what: &str, r: f64) -> String {
+    format!("{what}, R = {r} cm")
+}
+
+/// Mean ± s.e. of one observable of each energy point, as a series.
+fn point_series(
+    label: String,
+    color: RGBColor,
+    res: &RadiusResult,
+    f: &dyn Fn(&EnergyPoint) -> (f64, f64, f64),
+) -> Series {
+    let (points, y_err) = res
+        .points
+        .iter()
+        .map(|p| {
+            let (x, y, e) = f(p);
+            ((x, y), e)
+        })
+        .unzip();
+    Series {
+        label,
+        color,
+        style: Style::LinePoints,
+        points,
+        y_err,
+    }
+}
+
+/// Fig. 3: m_max/m_tot and m_2/m_tot against E_0, E_c by both estimators.
+fn fig3_largest_fragments(out: &Path, a: &Analysis) -> std::io::Result<()> {
+    let (mut panels, mut rows) = (vec![], vec![]);
+    for res in &a.radii {
         let r = res.radius;
-        let pts =
-            |f: &dyn Fn(&EnergyPoint) -> (f64, f64)| res.points.iter().map(f).collect::<Vec<_>>();
-        let mut s3 = vec![Series {
-            label: "m_max/m_tot".into(),
-            color: palette(0),
-            style: Style::LinePoints,
-            points: pts(&|p| (p.energy, p.m_max_frac.mean)),
-            y_err: res.points.iter().map(|p| p.m_max_frac.stderr).collect(),
-        }];
-        s3.push(Series {
-            label: "m_2/m_tot".into(),
-            color: palette(1),
-            style: Style::LinePoints,
-            points: pts(&|p| (p.energy, p.m_second_frac.mean)),
-            y_err: res.points.iter().map(|p| p.m_second_frac.stderr).collect(),
-        });
+        let mut s = vec![
+            point_series("m_max/m_tot".into(), palette(0), res, &|p| {
+                (p.energy, p.m_max_frac.mean, p.m_max_frac.stderr)
+            }),
+            point_series("m_2/m_tot".into(), palette(1), res, &|p| {
+                (p.energy, p.m_second_frac.mean, p.m_second_frac.stderr)
+            }),
+        ];
         // E_c by both estimators, as vertical lines across the fractions.
         for (how, name, color) in [
             (EcEstimator::Parabola, "3-point parabola", FIT_COLOR),
             (EcEstimator::TopCentre, "centre of the top", palette(2)),
         ] {
             if let Some(ec) = res.ec_m2.by(how) {
-                s3.push(Series {
+                s.push(Series {
                     label: format!("E_c = {:.3e} erg, {name}", ec.value),
                     color,
                     style: Style::Line,
@@ -199,215 +241,29 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
                 });
             }
         }
-        s4.push(Series {
-            label: format!("R = {r} cm"),
-            color: palette(k),
-            style: Style::LinePoints,
-            points: pts(&|p| (p.energy / p.total_mass, p.m2_over_m1.mean / p.total_mass)),
-            y_err: res
-                .points
-                .iter()
-                .map(|p| p.m2_over_m1.stderr / p.total_mass)
-                .collect(),
-        });
-        s8.push(Series {
-            label: format!("R = {r} cm"),
-            color: palette(k),
-            style: Style::LinePoints,
-            points: pts(&|p| (p.energy / p.total_mass, p.cracking_efficiency.mean)),
-            y_err: res
-                .points
-                .iter()
-                .map(|p| p.cracking_efficiency.stderr)
-                .collect(),
-        });
-        for p in &res.points {
-            r3.push(vec![
+        rows.extend(res.points.iter().map(|p| {
+            vec![
                 r,
                 p.energy,
                 p.m_max_frac.mean,
                 p.m_max_frac.stderr,
                 p.m_second_frac.mean,
                 p.m_second_frac.stderr,
-            ]);
-            r4.push(vec![
-                r,
-                p.energy / p.total_mass,
-                p.m2_over_m1.mean / p.total_mass,
-                p.m2_over_m1.stderr / p.total_mass,
-            ]);
-            r8.push(vec![
-                r,
-                p.energy / p.total_mass,
-                p.cracking_efficiency.mean,
-                p.cracking_efficiency.stderr,
-            ]);
-        }
-        if let Some(line) = &res.beta_line {
-            // The fitted energies and the fit itself, the same line as β.
-            let c = line.ec;
-            let fitted: Vec<&EnergyPoint> = res
-                .points
-                .iter()
-                .filter(|p| line.energies.contains(&p.energy))
-                .collect();
-            s5.push(Series {
-                label: format!("R = {r} cm"),
-                color: palette(k),
-                style: Style::Points,
-                y_err: fitted.iter().map(|p| p.m_max_frac.stderr).collect(),
-                points: fitted
-                    .iter()
-                    .map(|p| (p.energy - c, p.m_max_frac.mean))
-                    .collect(),
-            });
-            s5.push(Series {
-                label: format!("fit β = {:.2}, E_c = {:.3e} erg", line.beta, c),
-                color: palette(k),
-                style: Style::Line,
-                y_err: vec![],
-                points: line.energies.iter().map(|&e| (e - c, line.at(e))).collect(),
-            });
-            for p in &fitted {
-                r5.push(vec![
-                    r,
-                    c,
-                    p.energy - c,
-                    p.m_max_frac.mean,
-                    p.m_max_frac.stderr,
-                    line.at(p.energy),
-                ]);
-            }
-        }
-        let (mut s6, mut s7x, mut s7y, mut s9) = (vec![], vec![], vec![], vec![]);
-        for (n, &g) in some_energies(&groups, res.ec.map(|e| e.value), 4)
-            .iter()
-            .enumerate()
-        {
-            let (e, grs) = &groups[g];
-            let label = format!("E_0 = {e:.2e} erg");
-            let color = energy_color(n);
-            let density = |pick: fn(&Frag) -> f64,
-                           series: &mut Vec<Series>,
-                           rows: &mut Vec<Vec<f64>>| {
-                let values: Vec<f64> = grs.iter().flat_map(|r| r.frags.iter().map(pick)).collect();
-                let (bins, _) = log_binned_density(&values, DENSITY_BINS_PER_DECADE);
-                rows.extend(bins.iter().map(|(x, f)| vec![r, *e, *x, *f]));
-                // No line across empty bins: one series per run of filled ones.
-                let step = 10f64.powf(1.0 / DENSITY_BINS_PER_DECADE as f64);
-                for (m, part) in split_at_gaps(&bins, 1.01 * step).into_iter().enumerate() {
-                    series.push(Series {
-                        label: if m == 0 { label.clone() } else { String::new() },
-                        color,
-                        style: Style::LinePoints,
-                        y_err: vec![],
-                        points: part,
-                    });
-                }
-            };
-            density(|f| f.mass, &mut s6, &mut r6);
-            density(|f| f.energy, &mut s9, &mut r9);
-            // Velocity distributions: probability densities n(v_x), n(v_y).
-            let vx: Vec<f64> = grs
-                .iter()
-                .flat_map(|r| r.frags.iter().map(|f| f.vx))
-                .collect();
-            let vy: Vec<f64> = grs
-                .iter()
-                .flat_map(|r| r.frags.iter().map(|f| f.vy))
-                .collect();
-            let (hx, hy) = velocity_densities(&vx, &vy, VELOCITY_BINS);
-            let nb = hx.len();
-            s7x.push(Series {
-                label: label.clone(),
-                color,
-                style: Style::LinePoints,
-                y_err: vec![],
-                points: hx.clone(),
-            });
-            s7y.push(Series {
-                label,
-                color,
-                style: Style::LinePoints,
-                y_err: vec![],
-                points: hy.clone(),
-            });
-            for b in 0..nb {
-                r7.push(vec![r, *e, hx[b].0, hx[b].1, hy[b].1]);
-            }
-        }
-        if let (Some(t), Some(e)) = (res.tau_lsq, res.tau_energy) {
-            // The least-squares line at E_c over its fit range.
-            let rs_e: Vec<f64> = groups
-                .iter()
-                .find(|g| g.0 == e)
-                .map(|g| {
-                    g.1.iter()
-                        .flat_map(|r| r.frags.iter().map(|f| f.mass))
-                        .collect()
-                })
-                .unwrap_or_default();
-            let (bins, _) = log_binned_density(&rs_e, DENSITY_BINS_PER_DECADE);
-            let (lo, hi) = res.tau_lsq_range;
-            let fit_pts: Vec<(f64, f64)> = bins
-                .iter()
-                .filter(|(m, _)| *m >= lo && *m <= hi)
-                .copied()
-                .collect();
-            if fit_pts.len() >= 2 {
-                let x: Vec<f64> = fit_pts.iter().map(|p| p.0.ln()).collect();
-                let y: Vec<f64> = fit_pts.iter().map(|p| p.1.ln()).collect();
-                let (a0, _, _) = linear_fit(&x, &y);
-                s6.push(Series::line(
-                    format!("fit τ = {t:.2} at E_c"),
-                    FIT_COLOR,
-                    fit_pts
-                        .iter()
-                        .map(|p| (p.0, (a0 - t * p.0.ln()).exp()))
-                        .collect(),
-                ));
-            }
-        }
-        let title = |what: &str| format!("{what}, R = {r} cm");
-        p3.push(chart(
-            &title("m_max and m_2 (mean ± s.e. over seeds)"),
+            ]
+        }));
+        panels.push(chart(
+            &panel_title("m_max and m_2 (mean ± s.e. over seeds)", r),
             "input energy E_0 (erg)",
             "fragment mass / total mass (1)",
             false,
             false,
-            s3,
-        ));
-        p6.push(chart(
-            &title("Fragment mass distribution"),
-            "fragment mass m (g)",
-            "F(m) (1/g)",
-            true,
-            true,
-            s6,
-        ));
-        for (v, series) in [("v_x", s7x), ("v_y", s7y)] {
-            p7.push(chart(
-                &title(&format!("Fragment velocities n({v})")),
-                &format!("{v} (cm/s)"),
-                &format!("probability density n({v}) (s/cm)"),
-                false,
-                false,
-                series,
-            ));
-        }
-        p9.push(chart(
-            &title("Fragment kinetic energy distribution"),
-            "fragment energy E (erg)",
-            "F(E) (1/erg)",
-            true,
-            true,
-            s9,
+            s,
         ));
     }
     write_chart(
         out,
         "fig3_largest_fragments",
-        &p3,
+        &panels,
         PANEL_COLUMNS,
         &[
             "radius",
@@ -417,8 +273,31 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
             "m_second_frac",
             "m_second_frac_se",
         ],
-        &r3,
-    )?;
+        &rows,
+    )
+}
+
+/// Fig. 4: (M2/M1)/m_tot against the specific energy, a curve per radius.
+fn fig4_average_fragment_mass(out: &Path, a: &Analysis) -> std::io::Result<()> {
+    let (mut series, mut rows) = (vec![], vec![]);
+    for (k, res) in a.radii.iter().enumerate() {
+        let r = res.radius;
+        series.push(point_series(format!("R = {r} cm"), palette(k), res, &|p| {
+            (
+                p.energy / p.total_mass,
+                p.m2_over_m1.mean / p.total_mass,
+                p.m2_over_m1.stderr / p.total_mass,
+            )
+        }));
+        rows.extend(res.points.iter().map(|p| {
+            vec![
+                r,
+                p.energy / p.total_mass,
+                p.m2_over_m1.mean / p.total_mass,
+                p.m2_over_m1.stderr / p.total_mass,
+            ]
+        }));
+    }
     write_chart(
         out,
         "fig4_average_fragment_mass",
@@ -428,12 +307,58 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
             "(M2/M1) / m_tot (1)",
             false,
             false,
-            s4,
+            series,
         )],
         1,
         &["radius", "specific_energy", "mbar_frac", "mbar_frac_se"],
-        &r4,
-    )?;
+        &rows,
+    )
+}
+
+/// Fig. 5: m_max/m_tot against E_0 − E_c over the energies of the β fit,
+/// with the fit.
+fn fig5_order_parameter(out: &Path, a: &Analysis) -> std::io::Result<()> {
+    let (mut series, mut rows) = (vec![], vec![]);
+    for (k, res) in a.radii.iter().enumerate() {
+        let r = res.radius;
+        let Some(line) = &res.beta_line else {
+            continue;
+        };
+        // The fitted energies and the fit itself, the same line as β.
+        let c = line.ec;
+        let fitted: Vec<&EnergyPoint> = res
+            .points
+            .iter()
+            .filter(|p| line.energies.contains(&p.energy))
+            .collect();
+        series.push(Series {
+            label: format!("R = {r} cm"),
+            color: palette(k),
+            style: Style::Points,
+            y_err: fitted.iter().map(|p| p.m_max_frac.stderr).collect(),
+            points: fitted
+                .iter()
+                .map(|p| (p.energy - c, p.m_max_frac.mean))
+                .collect(),
+        });
+        series.push(Series {
+            label: format!("fit β = {:.2}, E_c = {:.3e} erg", line.beta, c),
+            color: palette(k),
+            style: Style::Line,
+            y_err: vec![],
+            points: line.energies.iter().map(|&e| (e - c, line.at(e))).collect(),
+        });
+        rows.extend(fitted.iter().map(|p| {
+            vec![
+                r,
+                c,
+                p.energy - c,
+                p.m_max_frac.mean,
+                p.m_max_frac.stderr,
+                line.at(p.energy),
+            ]
+        }));
+    }
     write_chart(
         out,
         "fig5_order_parameter",
@@ -443,7 +368,7 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
             "m_max / m_tot (1)",
             true,
             true,
-            s5,
+            series,
         )],
         1,
         &[
@@ -454,24 +379,192 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
             "m_max_frac_se",
             "m_max_frac_fit",
         ],
-        &r5,
-    )?;
+        &rows,
+    )
+}
+
+/// The log-binned density of `values` (one energy `e` of radius `r`) as
+/// series, one per run of filled bins (no line across empty ones), and its
+/// rows (radius, energy, x, density).
+fn density_series(
+    values: &[f64],
+    (r, e): (f64, f64),
+    label: &str,
+    color: RGBColor,
+    series: &mut Vec<Series>,
+    rows: &mut Vec<Vec<f64>>,
+) {
+    let (bins, _) = log_binned_density(values, DENSITY_BINS_PER_DECADE);
+    rows.extend(bins.iter().map(|(x, f)| vec![r, e, *x, *f]));
+    let step = 10f64.powf(1.0 / DENSITY_BINS_PER_DECADE as f64);
+    for (m, part) in split_at_gaps(&bins, 1.01 * step).into_iter().enumerate() {
+        series.push(Series {
+            label: if m == 0 { label.into() } else { String::new() },
+            color,
+            style: Style::LinePoints,
+            y_err: vec![],
+            points: part,
+        });
+    }
+}
+
+/// The energies a per-radius distribution shows (up to 4, E_c's among
+/// them), each with its legend label and colour.
+fn shown_energies<'g, 'r>(
+    groups: &'g [EnergyGroup<'r>],
+    res: &RadiusResult,
+) -> Vec<(&'g EnergyGroup<'r>, String, RGBColor)> {
+    some_energies(groups, res.ec.map(|e| e.value), 4)
+        .into_iter()
+        .enumerate()
+        .map(|(n, g)| {
+            let e = groups[g].0;
+            (&groups[g], format!("E_0 = {e:.2e} erg"), energy_color(n))
+        })
+        .collect()
+}
+
+/// The log-binned densities of `pick` over the fragments at the energies a
+/// panel shows, as its series; their numbers go to `rows`.
+fn distribution_series(
+    groups: &[EnergyGroup<'_>],
+    res: &RadiusResult,
+    pick: fn(&Frag) -> f64,
+    rows: &mut Vec<Vec<f64>>,
+) -> Vec<Series> {
+    let mut series = vec![];
+    for ((e, grs), label, color) in shown_energies(groups, res) {
+        let values: Vec<f64> = grs.iter().flat_map(|r| r.frags.iter().map(pick)).collect();
+        density_series(&values, (res.radius, *e), &label, color, &mut series, rows);
+    }
+    series
+}
+
+/// Fig. 6: the fragment mass density F(m) at a few energies per radius,
+/// with the least-squares line of τ at E_c.
+fn fig6_mass_distribution(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> {
+    let (mut panels, mut rows) = (vec![], vec![]);
+    for res in &a.radii {
+        let r = res.radius;
+        let groups = energy_groups(runs, r);
+        let mut series = distribution_series(&groups, res, |f| f.mass, &mut rows);
+        if let (Some(t), Some(e)) = (res.tau_lsq, res.tau_energy) {
+            // The least-squares line at E_c over its fit range.
+            let masses: Vec<f64> = groups
+                .iter()
+                .find(|g| g.0 == e)
+                .map(|g| {
+                    g.1.iter()
+                        .flat_map(|r| r.frags.iter().map(|f| f.mass))
+                        .collect()
+                })
+                .unwrap_or_default();
+            let (bins, _) = log_binned_density(&masses, DENSITY_BINS_PER_DECADE);
+            let (lo, hi) = res.tau_lsq_range;
+            let fit_pts: Vec<(f64, f64)> = bins
+                .iter()
+                .filter(|(m, _)| *m >= lo && *m <= hi)
+                .copied()
+                .collect();
+            if fit_pts.len() >= 2 {
+                let x: Vec<f64> = fit_pts.iter().map(|p| p.0.ln()).collect();
+                let y: Vec<f64> = fit_pts.iter().map(|p| p.1.ln()).collect();
+                let (a0, _, _) = linear_fit(&x, &y);
+                series.push(Series::line(
+                    format!("fit τ = {t:.2} at E_c"),
+                    FIT_COLOR,
+                    fit_pts
+                        .iter()
+                        .map(|p| (p.0, (a0 - t * p.0.ln()).exp()))
+                        .collect(),
+                ));
+            }
+        }
+        panels.push(chart(
+            &panel_title("Fragment mass distribution", r),
+            "fragment mass m (g)",
+            "F(m) (1/g)",
+            true,
+            true,
+            series,
+        ));
+    }
     write_chart(
         out,
         "fig6_mass_distribution",
-        &p6,
+        &panels,
         PANEL_COLUMNS,
         &["radius", "energy", "mass", "density"],
-        &r6,
-    )?;
+        &rows,
+    )
+}
+
+/// Fig. 7: the probability densities n(v_x), n(v_y) of the fragments'
+/// velocities at a few energies, two panels per radius.
+fn fig7_velocity_distributions(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> {
+    let (mut panels, mut rows) = (vec![], vec![]);
+    for res in &a.radii {
+        let r = res.radius;
+        let groups = energy_groups(runs, r);
+        let (mut sx, mut sy) = (vec![], vec![]);
+        for ((e, grs), label, color) in shown_energies(&groups, res) {
+            let pick = |v: fn(&Frag) -> f64| -> Vec<f64> {
+                grs.iter().flat_map(|r| r.frags.iter().map(v)).collect()
+            };
+            let (hx, hy) = velocity_densities(&pick(|f| f.vx), &pick(|f| f.vy), VELOCITY_BINS);
+            rows.extend((0..hx.len()).map(|b| vec![r, *e, hx[b].0, hx[b].1, hy[b].1]));
+            for (s, points, label) in [(&mut sx, hx, label.clone()), (&mut sy, hy, label)] {
+                s.push(Series {
+                    label,
+                    color,
+                    style: Style::LinePoints,
+                    y_err: vec![],
+                    points,
+                });
+            }
+        }
+        for (v, series) in [("v_x", sx), ("v_y", sy)] {
+            panels.push(chart(
+                &panel_title(&format!("Fragment velocities n({v})"), r),
+                &format!("{v} (cm/s)"),
+                &format!("probability density n({v}) (s/cm)"),
+                false,
+                false,
+                series,
+            ));
+        }
+    }
     write_chart(
         out,
         "fig7_velocity_distributions",
-        &p7,
+        &panels,
         2, // n(v_x), n(v_y): a row per radius
         &["radius", "energy", "velocity", "n_vx", "n_vy"],
-        &r7,
-    )?;
+        &rows,
+    )
+}
+
+/// Fig. 8: E_d/E_0 against the specific energy, a curve per radius.
+fn fig8_cracking_efficiency(out: &Path, a: &Analysis) -> std::io::Result<()> {
+    let (mut series, mut rows) = (vec![], vec![]);
+    for (k, res) in a.radii.iter().enumerate() {
+        let r = res.radius;
+        series.push(point_series(format!("R = {r} cm"), palette(k), res, &|p| {
+            (
+                p.energy / p.total_mass,
+                p.cracking_efficiency.mean,
+                p.cracking_efficiency.stderr,
+            )
+        }));
+        rows.extend(res.points.iter().map(|p| {
+            vec![
+                r,
+                p.energy / p.total_mass,
+                p.cracking_efficiency.mean,
+                p.cracking_efficiency.stderr,
+            ]
+        }));
+    }
     write_chart(
         out,
         "fig8_cracking_efficiency",
@@ -481,25 +574,39 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
             "E_d / E_0 (1)",
             false,
             false,
-            s8,
+            series,
         )],
         1,
         &["radius", "specific_energy", "ed_frac", "ed_frac_se"],
-        &r8,
-    )?;
+        &rows,
+    )
+}
+
+/// Fig. 9: the fragment kinetic energy density F(E) at a few energies per
+/// radius.
+fn fig9_energy_distribution(out: &Path, runs: &[Run], a: &Analysis) -> std::io::Result<()> {
+    let (mut panels, mut rows) = (vec![], vec![]);
+    for res in &a.radii {
+        let r = res.radius;
+        let groups = energy_groups(runs, r);
+        let series = distribution_series(&groups, res, |f| f.energy, &mut rows);
+        panels.push(chart(
+            &panel_title("Fragment kinetic energy distribution", r),
+            "fragment energy E (erg)",
+            "F(E) (1/erg)",
+            true,
+            true,
+            series,
+        ));
+    }
     write_chart(
         out,
         "fig9_energy_distribution",
-        &p9,
+        &panels,
         PANEL_COLUMNS,
         &["radius", "energy", "fragment_energy", "density"],
-        &r9,
-    )?;
-    write_crack_figure(out, a)?;
-    match &a.finite_size {
-        Some(fs) => write_finite_size_figures(out, runs, a, fs),
-        None => Ok(()),
-    }
+        &rows,
+    )
 }
 
 /// The half-width of the error bar drawn for an interval: its larger side,

@@ -11,8 +11,8 @@ pub mod text;
 pub mod vtk;
 
 use crate::config::{ConfigError, Control};
-use crate::cracks::paths::{PathOptions, PathSummary, cumulative_length};
-use crate::cracks::{CrackClass, CrackSummary, crack_input, cracks, summarize};
+use crate::cracks::paths::{BrokenSide, PathOptions, PathSummary, Paths, cumulative_length};
+use crate::cracks::{Crack, CrackClass, CrackSummary, crack_input, cracks, summarize};
 use crate::fragments::{Fragment, moments};
 use crate::loading::plate::PlateForce;
 use crate::loading::{Boundary, Parameters};
@@ -738,7 +738,7 @@ pub fn write_snapshot_images(
 
 /// Write every file of the run folder into `dir` (which must exist), with
 /// the snapshots `states` taken during the run; with `opts.lean` only
-/// [`LEAN_FILES`], which come first.
+/// [`LEAN_FILES`], which come first. One function per file (or picture).
 pub fn write_run(
     dir: &Path,
     sim: &Simulation,
@@ -765,7 +765,37 @@ pub fn write_run(
     let mut json = serde_json::to_string_pretty(&summary).map_err(io::Error::other)?;
     json.push('\n');
     std::fs::write(dir.join("summary.json"), json)?;
+    write_fragments_csv(dir, sim, &frags)?;
+    if opts.lean {
+        return Ok(summary);
+    }
+    if matches!(sim.loading.boundary, Boundary::Plate(_)) {
+        write_csv(
+            &dir.join("plate_force.csv"),
+            plate_force_bins(&sim.plate_force, sim.time_step()).into_iter(),
+        )?;
+    }
+    write_polygons_csv(dir, sim, &frag_of)?;
+    write_vertices_csv(dir, sim)?;
+    write_beams_csv(dir, sim)?;
+    write_crack_picture(dir, sim, &frag_of, frags.len(), &paths)?;
+    write_cracks_csv(dir, &paths)?;
+    write_crack_sides_csv(dir, &crack_list, sides, &paths)?;
+    write_crack_lengths(dir, sim, opts, sides, &paths)?;
+    if !states.is_empty() {
+        write_snapshots(dir, sim, opts, states)?;
+    }
+    if opts.vtk {
+        let v = dir.join("vtk");
+        std::fs::create_dir_all(&v)?;
+        vtk::write_series(&v, sim, states)?;
+    }
+    Ok(summary)
+}
 
+/// fragments.csv: one row per fragment (mass g, centre cm, velocity cm/s,
+/// energies erg; `disc` for a collision).
+fn write_fragments_csv(dir: &Path, sim: &Simulation, frags: &[Fragment]) -> io::Result<()> {
     let split = sim.loading.parameters.second_disc_from;
     write_csv(
         &dir.join("fragments.csv"),
@@ -781,17 +811,11 @@ pub fn write_run(
             internal_kinetic_energy: f.internal_kinetic_energy,
             disc: split.map(|s| u8::from(f.polygons[0] >= s)),
         }),
-    )?;
-    if opts.lean {
-        return Ok(summary);
-    }
-    if matches!(sim.loading.boundary, Boundary::Plate(_)) {
-        write_csv(
-            &dir.join("plate_force.csv"),
-            plate_force_bins(&sim.plate_force, sim.time_step()).into_iter(),
-        )?;
-    }
+    )
+}
 
+/// polygons.csv: one row per polygon, its fragment, place and motion at the end.
+fn write_polygons_csv(dir: &Path, sim: &Simulation, frag_of: &[usize]) -> io::Result<()> {
     let b = &sim.bodies;
     let mut is_p = vec![false; b.len()];
     sim.loading.projectile.iter().for_each(|&k| is_p[k] = true);
@@ -817,7 +841,12 @@ pub fn write_run(
                 phi,
             }
         }),
-    )?;
+    )
+}
+
+/// vertices.csv: every polygon's vertices at t = 0 (cm).
+fn write_vertices_csv(dir: &Path, sim: &Simulation) -> io::Result<()> {
+    let b = &sim.bodies;
     write_csv(
         &dir.join("vertices.csv"),
         (0..b.len()).flat_map(|k| {
@@ -827,7 +856,11 @@ pub fn write_run(
                 y: v.y,
             })
         }),
-    )?;
+    )
+}
+
+/// beams.csv: one row per beam, with its break (time, strain, angle, energy, mode).
+fn write_beams_csv(dir: &Path, sim: &Simulation) -> io::Result<()> {
     let mut event = vec![None; sim.beams.len()];
     for e in &sim.breaks {
         event[e.beam] = Some(*e);
@@ -855,11 +888,25 @@ pub fn write_run(
                 side_y1: bm.side[k][1].y,
             }
         }),
-    )?;
-    let crack_scene = image::crack_scene(sim, &frag_of, frags.len(), &paths);
+    )
+}
+
+/// crack.png and crack.svg: the final crack pattern.
+fn write_crack_picture(
+    dir: &Path,
+    sim: &Simulation,
+    frag_of: &[usize],
+    n_fragments: usize,
+    paths: &Paths,
+) -> io::Result<()> {
+    let crack_scene = image::crack_scene(sim, frag_of, n_fragments, paths);
     std::fs::write(dir.join("crack.png"), crack_scene.to_png())?;
     std::fs::write(dir.join("crack.svg"), crack_scene.to_svg())?;
+    Ok(())
+}
 
+/// cracks.csv: one row per macroscopic crack path.
+fn write_cracks_csv(dir: &Path, paths: &Paths) -> io::Result<()> {
     write_csv(
         &dir.join("cracks.csv"),
         paths.paths.iter().map(|p| PathRow {
@@ -878,7 +925,16 @@ pub fn write_run(
             x_end: p.end.x,
             y_end: p.end.y,
         }),
-    )?;
+    )
+}
+
+/// crack_sides.csv: one row per broken side, with the path it belongs to.
+fn write_crack_sides_csv(
+    dir: &Path,
+    crack_list: &[Crack],
+    sides: &[BrokenSide],
+    paths: &Paths,
+) -> io::Result<()> {
     let mut part: Vec<(&'static str, Option<usize>)> = vec![("short", None); sides.len()];
     paths.zone.iter().for_each(|&k| part[k] = ("zone", None));
     for p in &paths.paths {
@@ -906,7 +962,18 @@ pub fn write_run(
                 part,
                 path,
             }),
-    )?;
+    )
+}
+
+/// cracks_time.csv and its chart (PNG, SVG): the cumulative crack length
+/// of each class against time.
+fn write_crack_lengths(
+    dir: &Path,
+    sim: &Simulation,
+    opts: &RunOptions,
+    sides: &[BrokenSide],
+    paths: &Paths,
+) -> io::Result<()> {
     let t_end = sim.time.max(sim.time_step());
     let times: Vec<f64> = (0..=100).map(|k| t_end * k as f64 / 100.0).collect();
     let lengths = cumulative_length(&paths.paths, sides, &times);
@@ -947,34 +1014,36 @@ pub fn write_run(
     };
     std::fs::write(dir.join("cracks_time.png"), chart.to_png()?)?;
     std::fs::write(dir.join("cracks_time.svg"), chart.to_svg()?)?;
+    Ok(())
+}
 
-    if !states.is_empty() {
-        let snap = dir.join("snapshots");
-        std::fs::create_dir_all(&snap)?;
-        write_snapshot_images(&snap, sim, states, opts.svg)?;
-        write_csv(
-            &snap.join("states.csv"),
-            states.iter().enumerate().flat_map(|(n, st)| {
-                (0..st.x.len()).map(move |k| StateRow {
-                    snapshot: n,
-                    time: st.time,
-                    polygon: k,
-                    x: st.x[k].x,
-                    y: st.x[k].y,
-                    phi: st.phi[k],
-                    vx: st.v[k].x,
-                    vy: st.v[k].y,
-                    omega: st.omega[k],
-                })
-            }),
-        )?;
-    }
-    if opts.vtk {
-        let v = dir.join("vtk");
-        std::fs::create_dir_all(&v)?;
-        vtk::write_series(&v, sim, states)?;
-    }
-    Ok(summary)
+/// snapshots/: the pictures of the snapshots and states.csv.
+fn write_snapshots(
+    dir: &Path,
+    sim: &Simulation,
+    opts: &RunOptions,
+    states: &[State],
+) -> io::Result<()> {
+    let snap = dir.join("snapshots");
+    std::fs::create_dir_all(&snap)?;
+    write_snapshot_images(&snap, sim, states, opts.svg)?;
+    write_csv(
+        &snap.join("states.csv"),
+        states.iter().enumerate().flat_map(|(n, st)| {
+            (0..st.x.len()).map(move |k| StateRow {
+                snapshot: n,
+                time: st.time,
+                polygon: k,
+                x: st.x[k].x,
+                y: st.x[k].y,
+                phi: st.phi[k],
+                vx: st.v[k].x,
+                vy: st.v[k].y,
+                omega: st.omega[k],
+            })
+        }),
+    )?;
+    Ok(())
 }
 
 #[cfg(test)]
