@@ -7,7 +7,8 @@ distribution.
 Runs the paper's impact (R = 20 cm, E_0 = 1.6e8 erg, seed 1; ~15 s), checks
 that stepping it by hand gives the same fragments as `brittle.run`, and
 plots n(m), the number of fragments per unit mass (1/g, log-binned), with
-the power law m^-tau of the paper (tau = 1.93) for the eye. Writes OUT.png
+the power law m^-tau of the paper (tau = 1.93) for the eye over the
+fragments of two polygons and more. Writes OUT.png
 (default fragment_masses.png).
 """
 
@@ -53,8 +54,12 @@ density = counts[keep] / np.diff(edges)[keep]
 
 fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
 ax.loglog(centres[keep], density, "o", label="brittle, default run")
-ref = density[0] * (centres[keep] / centres[keep][0]) ** -1.93
-ax.loglog(centres[keep], ref, "--", color="grey", label=r"$m^{-1.93}$ (paper's $\tau$)")
+# The guide over the fragments of two polygons and more (m >= 2 rho h a^2,
+# where the analysis fits tau), through the first such bin.
+x, y = centres[keep], density
+tail = x >= 2 * cfg["density"] * cfg["thickness"] * cfg["cell_size"] ** 2
+ref = y[tail][0] * (x[tail] / x[tail][0]) ** -1.93
+ax.loglog(x[tail], ref, "--", color="grey", label=r"$m^{-1.93}$ (paper's $\tau$)")
 ax.set_xlabel("fragment mass m (g)")
 ax.set_ylabel("n(m) (fragments per g)")
 ax.set_title(f"R = {cfg['radius']:g} cm, E$_0$ = {cfg['energy']:.2g} erg")

@@ -56,7 +56,25 @@ pub struct Job {
     pub seed: u64,
 }
 
+/// The order of runs in `runs.csv` and in the analysis: radius, then the
+/// sweep point (what was given, then its value), then seed. One function
+/// for finished rows ([`RunRow::order`]) and failure records alike.
+fn run_order(
+    (ra, ca, va, sa): (f64, Control, f64, u64),
+    (rb, cb, vb, sb): (f64, Control, f64, u64),
+) -> std::cmp::Ordering {
+    ra.total_cmp(&rb)
+        .then((ca as u8).cmp(&(cb as u8)))
+        .then(va.total_cmp(&vb))
+        .then(sa.cmp(&sb))
+}
+
 impl Job {
+    /// Its place in [`run_order`].
+    fn order_key(&self) -> (f64, Control, f64, u64) {
+        (self.radius, self.control, self.value, self.seed)
+    }
+
     /// An energy sweep's run: E_0 = `energy` (erg).
     pub fn of_energy(radius: f64, energy: f64, seed: u64) -> Job {
         Job {
@@ -707,12 +725,11 @@ impl RunRow {
     /// The order of `runs.csv` and of the analysis: radius, then the sweep
     /// point ([`RunRow::point`]), then seed.
     pub fn order(a: &RunRow, b: &RunRow) -> std::cmp::Ordering {
-        let ((ca, va), (cb, vb)) = (a.point(), b.point());
-        a.radius
-            .total_cmp(&b.radius)
-            .then((ca as u8).cmp(&(cb as u8)))
-            .then(va.total_cmp(&vb))
-            .then(a.seed.cmp(&b.seed))
+        let key = |r: &RunRow| {
+            let (c, v) = r.point();
+            (r.radius, c, v, r.seed)
+        };
+        run_order(key(a), key(b))
     }
 }
 
@@ -875,7 +892,7 @@ pub fn write_runs_csv(sweep_dir: &Path) -> std::io::Result<usize> {
 /// with POSIX locks, which need a file open for writing; Lustre without
 /// its `flock` option has none) the runs.csv is written unlocked, as
 /// before the lock, with a note: a lock must never fail a finished sweep.
-fn lock_runs(sweep_dir: &Path) -> Option<std::fs::File> {
+pub(crate) fn lock_runs(sweep_dir: &Path) -> Option<std::fs::File> {
     let locked = std::fs::File::open(sweep_dir.join("runs")).and_then(|f| f.lock().map(|()| f));
     match locked {
         Ok(f) => Some(f),
@@ -894,14 +911,7 @@ fn lock_runs(sweep_dir: &Path) -> Option<std::fs::File> {
 /// (sorted by radius, energy, seed), as `brittle analyze` has them.
 pub fn write_runs_csv_of(sweep_dir: &Path, rows: &[RunRow]) -> std::io::Result<usize> {
     let mut failed = failed_runs(sweep_dir)?;
-    failed.sort_by(|a, b| {
-        let (a, b) = (a.job(), b.job());
-        a.radius
-            .total_cmp(&b.radius)
-            .then((a.control as u8).cmp(&(b.control as u8)))
-            .then(a.value.total_cmp(&b.value))
-            .then(a.seed.cmp(&b.seed))
-    });
+    failed.sort_by(|a, b| run_order(a.job().order_key(), b.job().order_key()));
     let bytes = {
         let mut w = csv::WriterBuilder::new()
             .has_headers(false)

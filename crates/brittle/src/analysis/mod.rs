@@ -452,6 +452,9 @@ pub fn load(dir: &Path) -> Result<Vec<Run>, RunError> {
     }
     // A refused command changes nothing: no runs.csv rewritten for a folder
     // without finished runs, or with damaged ones (named by read_runs).
+    // Scanned and written under the sweeps' lock: a sweep finishing a run
+    // meanwhile writes its runs.csv after this one, not before.
+    let _lock = crate::sweep::lock_runs(dir);
     let runs = read_runs(dir)?;
     if runs.is_empty() {
         return Err(not_a_sweep(dir));
