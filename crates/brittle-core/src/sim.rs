@@ -762,6 +762,34 @@ impl Simulation {
         l.last_power = p;
     }
 
+    /// Give every polygon a new velocity, as a loading does at t = 0: `v`
+    /// holds v_x, v_y (cm/s) and ω (rad/s) of each polygon in turn (3 n
+    /// values). E_0 ([`Self::initial_energy`]) grows by the change of
+    /// kinetic energy, the work of whatever gave it, so the energy ledger
+    /// stays balanced; the higher Gear derivatives (acceleration and up)
+    /// are reset, as at a start. An error names `velocities` when `v` is not
+    /// 3 n finite numbers, and nothing changes then.
+    pub fn set_velocities(&mut self, v: &[f64]) -> Result<(), ConfigError> {
+        let n = self.bodies.len();
+        if v.len() != 3 * n || v.iter().any(|x| !x.is_finite()) {
+            return Err(ConfigError {
+                key: "velocities".into(),
+                value: format!("{} values", v.len()),
+                allowed: format!(
+                    "3 finite numbers (v_x, v_y cm/s, ω rad/s) for each of the {n} polygons"
+                ),
+            });
+        }
+        let kinetic = |s: &Simulation| s.energy_balance().kinetic;
+        let before = kinetic(self);
+        self.gear.r[1].copy_from_slice(v);
+        for r in self.gear.r.iter_mut().skip(2) {
+            r.fill(0.0);
+        }
+        self.initial_energy += kinetic(self) - before;
+        Ok(())
+    }
+
     /// Velocity (cm/s) and angular velocity (rad/s) of polygon `k`.
     pub fn velocity(&self, k: usize) -> (DVec2, f64) {
         let r = &self.gear.r[1];

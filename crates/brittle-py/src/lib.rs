@@ -336,6 +336,20 @@ impl PySimulation {
             .into_any())
     }
 
+    /// Give every polygon a new velocity (`v`: shape (n, 3), v_x, v_y cm/s
+    /// and ω rad/s), as a loading of your own would: E_0 grows by the change
+    /// of kinetic energy, so `energy_balance()["error"]` stays near 0; the
+    /// higher Gear derivatives are reset, as at a start.
+    fn set_velocities(&mut self, v: Vec<Vec<f64>>) -> PyResult<()> {
+        if v.iter().any(|row| row.len() != 3) {
+            return Err(PyValueError::new_err(
+                "invalid `velocities`: must have shape (n, 3): v_x, v_y (cm/s), ω (rad/s) per polygon",
+            ));
+        }
+        let flat: Vec<f64> = v.into_iter().flatten().collect();
+        self.sim.set_velocities(&flat).map_err(config_error)
+    }
+
     /// The polygons i, j of every beam, shape (m, 2).
     fn beam_ends<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let b = &self.sim.beams;

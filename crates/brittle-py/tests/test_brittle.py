@@ -193,3 +193,29 @@ def test_sweep_status_and_analyze_mirror_the_cli(tmp_path):
         brittle.sweep(tmp_path / "t", preset="nope")
     with pytest.raises(ValueError, match="ec"):
         brittle.analyze(tmp_path / "s", ec="middle")
+
+
+def test_a_loading_of_ones_own_a_rigid_translation_breaks_nothing():
+    """Set every polygon moving at 100 cm/s along x (no projectile: E_0 is
+    then all the user's): a rigid translation stretches no beam, so nothing
+    breaks, the disc moves by v t, and the ledger stays balanced because
+    E_0 took the kinetic energy given."""
+    cfg = brittle.Config(radius=6.0, projectile_mass="shells", projectile_shells=0, duration=2e-4)
+    sim = brittle.Simulation(cfg)
+    n, m = sim.n_polygons, sim.masses()
+    v = np.zeros((n, 3))
+    v[:, 0] = 100.0
+    x0 = sim.positions()
+    sim.set_velocities(v)
+    assert sim.initial_energy == pytest.approx(0.5 * m.sum() * 100.0**2, rel=1e-12)
+    taken = sim.step(to_end=True)
+    assert taken > 100 and not sim.broken().any()
+    dx = sim.positions() - x0
+    assert np.allclose(dx[:, 0], 100.0 * sim.time, rtol=1e-9)
+    assert np.abs(dx[:, 1:]).max() < 1e-9
+    e = sim.energy_balance()
+    assert abs(e["error"]) < 1e-9 * e["initial"]
+    with pytest.raises(ValueError, match="velocities"):
+        sim.set_velocities(np.zeros((n, 2)))
+    with pytest.raises(ValueError, match="velocities"):
+        sim.set_velocities(np.full((n, 3), np.nan))
