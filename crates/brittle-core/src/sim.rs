@@ -267,6 +267,17 @@ impl Simulation {
             TimeStep::Fixed(dt) => dt,
             TimeStep::Auto => cfg.time_step_safety * critical.time_step,
         };
+        // A set of polygons with no beam (a hand-built one; a generated disc
+        // always has beams) has no ω_max, so no automatic step.
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(ConfigError {
+                key: "time_step".into(),
+                value: "\"auto\"".into(),
+                allowed: format!(
+                    "a fixed step in s here: the automatic one is {dt:e} s (no beam to bound it)"
+                ),
+            });
+        }
         let gear = Gear::new(x, vel, inv, dt, GEAR_VELOCITY_DEPENDENT);
         let law = ContactLaw {
             modulus_thickness: cfg.grain_modulus * cfg.thickness,

@@ -8,7 +8,8 @@
 //!   (SIGKILL included) leaves at most temporary folders, which the next start
 //!   removes and runs again.
 //! * `runs.csv` is rebuilt from the finished folders' `summary.json` after
-//!   every sweep, sorted by (radius, energy, seed), so it cannot disagree with them.
+//!   every sweep, sorted by radius, sweep point, seed (`run_order`), so it
+//!   cannot disagree with them.
 //! * A run that fails (a numerical blow-up, exit status 3 for `brittle run`)
 //!   leaves no folder but a record `DIR/runs/<name>.failed.json` (its
 //!   radius, energy, seed and reason), which `runs.csv` lists with
@@ -829,7 +830,7 @@ impl RunRow {
 
 /// What the run folders under a sweep folder's `runs/` hold.
 pub struct RunScan {
-    /// The finished runs, sorted by (radius, energy, seed), with their
+    /// The finished runs, sorted by radius, sweep point, seed, with their
     /// fragments and summary.
     pub finished: Vec<(RunRow, Vec<Frag>, Summary)>,
     /// The folders under a run's final name whose files do not parse
@@ -875,7 +876,7 @@ pub fn finished_runs(sweep_dir: &Path) -> std::io::Result<Vec<RunRow>> {
 
 /// Rebuild `runs.csv` from the finished folders, then the failure records
 /// (`status = failed`, only radius, energy, seed, dir and failure filled),
-/// each part sorted by (radius, energy, seed); written to a temporary name,
+/// each part sorted by radius, sweep point, seed; written to a temporary name,
 /// then renamed. Returns the number of finished runs.
 pub fn write_runs_csv(sweep_dir: &Path) -> std::io::Result<usize> {
     // Two sweeps (or shards) ending together on one folder: each scans and

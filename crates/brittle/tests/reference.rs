@@ -196,3 +196,19 @@ fn every_reference_case_gives_its_forces_torques_and_energies() {
         check(path);
     }
 }
+
+/// Without a beam there is no ω_max to bound the step: `time_step = "auto"`
+/// is refused, naming the key, rather than stepping with Δt = ∞.
+#[test]
+fn a_beamless_set_of_polygons_needs_a_fixed_step() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/contact_cluster.toml");
+    let case: Case = toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let mut table = case.config.clone();
+    table.remove("time_step");
+    let cfg = Config::from_table(table).unwrap();
+    let err = Simulation::with_lattice(&cfg, lattice(&case))
+        .err()
+        .unwrap();
+    assert_eq!(err.key, "time_step");
+    assert!(err.allowed.contains("no beam"), "{err}");
+}
