@@ -532,9 +532,34 @@ impl Config {
     ) -> Result<Config, toml::de::Error> {
         let mut table = toml::Table::try_from(self).expect("a Config always serialises");
         match value {
-            Some(v) => table.insert(key.to_string(), v),
-            None => table.remove(key),
-        };
+            Some(v) => {
+                table.insert(key.to_string(), v);
+            }
+            None => {
+                let defaults =
+                    toml::Table::try_from(Config::default()).expect("a Config always serialises");
+                match defaults.get(key) {
+                    // The default's own value: `projectile_mass` stays
+                    // written, so no old-file reading switches on.
+                    Some(v) => {
+                        table.insert(key.to_string(), v.clone());
+                    }
+                    None => {
+                        // An optional key unset by default (`duration`), or
+                        // no key at all: a probe tells (an unknown key is
+                        // refused whatever its value).
+                        let mut probe = table.clone();
+                        probe.insert(key.to_string(), toml::Value::Table(toml::Table::new()));
+                        if let Err(e) = Config::from_table(probe)
+                            && e.message().contains("unknown field")
+                        {
+                            return Err(e);
+                        }
+                        table.remove(key);
+                    }
+                }
+            }
+        }
         Config::from_table(table)
     }
 
@@ -974,6 +999,25 @@ mod tests {
             };
             assert_eq!(c.validate().unwrap_err().key, "projectile_mass_fraction");
         }
+    }
+
+    /// `None` is the key's default, also for a key the old-file rule
+    /// reads (`projectile_mass`), and an unknown key is refused with it too.
+    #[test]
+    fn a_key_set_to_none_is_its_default() {
+        let c = Config::default()
+            .with_key("projectile_mass", Some("shells".into()))
+            .unwrap()
+            .with_key("duration", Some(1e-3.into()))
+            .unwrap();
+        let back = c
+            .with_key("projectile_mass", None)
+            .unwrap()
+            .with_key("duration", None)
+            .unwrap();
+        assert_eq!(back, Config::default());
+        let e = c.with_key("radus", None).unwrap_err();
+        assert!(e.message().contains("unknown field `radus`"), "{e}");
     }
 
     #[test]

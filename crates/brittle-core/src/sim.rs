@@ -777,9 +777,10 @@ impl Simulation {
     /// holds v_x, v_y (cm/s) and ω (rad/s) of each polygon in turn (3 n
     /// values). E_0 ([`Self::initial_energy`]) grows by the change of
     /// kinetic energy, the work of whatever gave it, so the energy ledger
-    /// stays balanced; the higher Gear derivatives (acceleration and up)
-    /// are reset, as at a start. An error names `velocities` when `v` is not
-    /// 3 n finite numbers, and nothing changes then.
+    /// stays balanced. The acceleration (the forces at this state) is kept;
+    /// the third to fifth Gear derivatives, which belong to the old motion,
+    /// are reset (all zero at t = 0 anyway). An error names `velocities`
+    /// when `v` is not 3 n finite numbers, and nothing changes then.
     pub fn set_velocities(&mut self, v: &[f64]) -> Result<(), ConfigError> {
         let n = self.bodies.len();
         if v.len() != 3 * n || v.iter().any(|x| !x.is_finite()) {
@@ -794,7 +795,7 @@ impl Simulation {
         let kinetic = |s: &Simulation| s.energy_balance().kinetic;
         let before = kinetic(self);
         self.gear.r[1].copy_from_slice(v);
-        for r in self.gear.r.iter_mut().skip(2) {
+        for r in self.gear.r.iter_mut().skip(3) {
             r.fill(0.0);
         }
         self.initial_energy += kinetic(self) - before;

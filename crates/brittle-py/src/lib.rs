@@ -37,18 +37,56 @@ create_exception!(
     "Another process is writing the same run folder now (its lock is held)."
 );
 
+/// A message of the library in Python's words: the command line's flags
+/// (`--out`, `--energy-range`, …) become the keywords that carry them here
+/// (`out`, `energy_range`), `--force` becomes `force=True`.
+fn python_words(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(at) = rest.find("--") {
+        let (before, flag) = rest.split_at(at);
+        out.push_str(before);
+        let name: String = flag[2..]
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '-')
+            .collect();
+        match name.as_str() {
+            "" => out.push_str("--"),
+            "force" => out.push_str("force=True"),
+            _ => out.push_str(&name.replace('-', "_")),
+        }
+        rest = &flag[2 + name.len()..];
+    }
+    out.push_str(rest);
+    out
+}
+
+fn usage(message: &str) -> PyErr {
+    PyValueError::new_err(python_words(message))
+}
+
 fn config_error(e: ConfigError) -> PyErr {
-    PyValueError::new_err(e.to_string())
+    usage(&e.to_string())
 }
 
 fn run_error(e: RunError) -> PyErr {
     match e {
         RunError::Usage(e) => config_error(e),
         RunError::BlowUp(b) => BlowUp::new_err(b.to_string()),
-        RunError::Busy(_) => Busy::new_err(e.to_string()),
+        RunError::Busy(_) => Busy::new_err(python_words(&e.to_string())),
         RunError::Corrupt { .. } => PyValueError::new_err(e.to_string()),
         RunError::Io { .. } => PyOSError::new_err(e.to_string()),
     }
+}
+
+/// `threads` as the command line allows it (1 to 1024), not a panic later.
+fn check_threads(threads: usize) -> PyResult<()> {
+    RunOptions {
+        threads,
+        ..RunOptions::default()
+    }
+    .validate()
+    .map_err(config_error)
 }
 
 /// A Python value as the TOML value a config.toml would hold; `None` for
@@ -70,6 +108,12 @@ fn toml_value(key: &str, v: &Bound<'_, PyAny>) -> PyResult<Option<toml::Value>> 
         toml::Value::Float(v.extract::<f64>()?)
     } else if let Ok(s) = v.cast::<PyString>() {
         toml::Value::String(s.extract::<String>()?)
+    } else if v.hasattr("__index__")? {
+        // numpy's integers (np.int64 …): an integer by `__index__`.
+        toml::Value::Integer(v.extract::<i64>().map_err(|_| bad())?)
+    } else if v.hasattr("__float__")? {
+        // numpy's floats other than float64 (float32 …).
+        toml::Value::Float(v.extract::<f64>().map_err(|_| bad())?)
     } else if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
         let mut items = Vec::new();
         for item in v.try_iter()? {
@@ -230,11 +274,7 @@ impl PySimulation {
     #[new]
     #[pyo3(signature = (config, threads = 1))]
     fn new(py: Python<'_>, config: &PyConfig, threads: usize) -> PyResult<Self> {
-        if threads == 0 {
-            return Err(PyValueError::new_err(
-                "invalid `threads` = 0: must be at least 1",
-            ));
-        }
+        check_threads(threads)?;
         let cfg = config.inner.clone();
         let mut sim = py.detach(|| Simulation::new(&cfg)).map_err(config_error)?;
         sim.set_threads(threads);
@@ -248,25 +288,37 @@ impl PySimulation {
     /// Returns the steps taken.
     #[pyo3(signature = (n = 1, to_end = false))]
     fn step(&mut self, py: Python<'_>, n: u64, to_end: bool) -> PyResult<u64> {
-        let sim = &mut self.sim;
-        py.detach(|| {
-            sim.in_pool(|sim| {
-                let mut taken = 0;
-                while (to_end || taken < n) && !sim.finished() {
-                    sim.step();
-                    taken += 1;
-                    // As `brittle run`: every REPORT_EVERY steps, and at the end.
-                    if sim.steps.is_multiple_of(REPORT_EVERY) || sim.finished() {
-                        sim.check_health()?;
-                    }
-                }
-                Ok(taken)
-            })
-        })
-        .map_err(|e: brittle::sim::BlowUp| BlowUp::new_err(e.to_string()))
+        let mut taken = 0;
+        // In pieces that end where `brittle run` checks the state (every
+        // REPORT_EVERY steps), taking the GIL back between them for Ctrl-C.
+        while (to_end || taken < n) && !self.sim.finished() {
+            let sim = &mut self.sim;
+            let piece = py
+                .detach(|| {
+                    sim.in_pool(|sim| {
+                        let mut k = 0;
+                        loop {
+                            sim.step();
+                            k += 1;
+                            // As `brittle run`: every REPORT_EVERY steps, and at the end.
+                            let due = sim.steps.is_multiple_of(REPORT_EVERY) || sim.finished();
+                            if due {
+                                sim.check_health()?;
+                            }
+                            if due || (!to_end && taken + k == n) {
+                                return Ok(k);
+                            }
+                        }
+                    })
+                })
+                .map_err(|e: brittle::sim::BlowUp| BlowUp::new_err(e.to_string()))?;
+            taken += piece;
+            py.check_signals()?;
+        }
+        Ok(taken)
     }
 
-    /// What `brittle run` warns of before it starts (a time step above the
+    /// What `brittle run` warns of    /// What `brittle run` warns of before it starts (a time step above the
     /// safe one, …), one line each.
     fn warnings(&self) -> Vec<String> {
         self.sim.warnings()
@@ -462,7 +514,7 @@ fn sweep<'py>(
     status: bool,
     progress: bool,
 ) -> PyResult<Bound<'py, PyList>> {
-    let usage = |m: String| PyValueError::new_err(m);
+    let usage = |m: String| usage(&m);
     let mut p = match (plan, preset) {
         (Some(_), Some(_)) => {
             return Err(usage(
@@ -500,6 +552,7 @@ fn sweep<'py>(
     if workers == 0 {
         return Err(usage("invalid `jobs` = 0: must be at least 1".into()));
     }
+    check_threads(threads)?;
     let run_opts = RunOptions {
         threads,
         lean,

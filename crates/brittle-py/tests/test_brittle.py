@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 import threading
+import time
 from pathlib import Path
 
 import numpy as np
@@ -56,6 +57,13 @@ def test_config_round_trips_and_reads_like_a_config_toml():
     assert brittle.Config.from_toml(c.to_toml()) == c
     assert c.replace(duration=None) == brittle.Config(radius=8.0, energy=2e7)
     assert "duration" not in brittle.Config().to_dict()
+    # None is the key's default, the projectile's reading too.
+    shells = brittle.Config(projectile_mass="shells")
+    assert shells.replace(projectile_mass=None) == brittle.Config()
+    with pytest.raises(ValueError, match="radus"):
+        brittle.Config(radus=None)
+    # numpy's numbers are numbers.
+    assert brittle.Config(seed=np.int64(3), radius=np.float32(8.0)) == brittle.Config(seed=3, radius=8.0)
     with pytest.raises(ValueError, match="radius"):
         brittle.Config(radius=object())
 
@@ -77,7 +85,8 @@ def test_a_run_writes_the_files_the_cli_writes(tmp_path):
     again = brittle.run(brittle.Config(**SMALL))
     assert again.path is None and again.fragments.equals(cli_frags)
     # An existing folder is refused without force, as the CLI does.
-    with pytest.raises(ValueError, match="--out"):
+    # ... in Python's words: the keyword, not the CLI's flag.
+    with pytest.raises(ValueError, match=r"invalid `out` = .*force=True"):
         brittle.run(brittle.Config(**SMALL), tmp_path / "py")
     brittle.run(brittle.Config(**SMALL), tmp_path / "py", force=True)
 
@@ -132,31 +141,38 @@ def test_state_arrays_and_threads():
     x = one.positions()
     one.step(10)
     assert not np.array_equal(x, one.positions())
-    with pytest.raises(ValueError, match="threads"):
-        brittle.Simulation(cfg, threads=0)
+    for bad in [0, 10**6]:
+        with pytest.raises(ValueError, match="threads"):
+            brittle.Simulation(cfg, threads=bad)
 
 
 def test_the_gil_is_released_while_stepping():
+    """Another Python thread runs *during* a step: it stamps the clock, and
+    some stamps fall well inside the step's own interval. (Counting alone
+    would not do: when the step returns, the waiting thread takes the GIL
+    and counts before the main thread reads.)"""
     sim = brittle.Simulation(brittle.Config(radius=12.0, energy=4e7))
-    count = [0]
+    stamps = []
     stop = threading.Event()
     started = threading.Event()
 
     def spin():
         started.set()
         while not stop.is_set():
-            count[0] += 1
+            stamps.append(time.perf_counter())
 
     t = threading.Thread(target=spin)
     t.start()
     started.wait()
-    before = count[0]
-    sim.step(1500)
-    during = count[0] - before
+    t0 = time.perf_counter()
+    sim.step(400)  # one piece: no GIL taken back inside it
+    t1 = time.perf_counter()
     stop.set()
     t.join()
-    # With the GIL held the other thread could not run during the step.
-    assert during > 1000, during
+    margin = 0.2 * (t1 - t0)
+    inside = [s for s in stamps if t0 + margin < s < t1 - margin]
+    # With the GIL held the other thread could not stamp inside.
+    assert len(inside) > 100, (len(inside), t1 - t0)
 
 
 def test_a_blow_up_raises_blowup():
@@ -196,10 +212,10 @@ def test_sweep_status_and_analyze_mirror_the_cli(tmp_path):
 
 
 def test_a_loading_of_ones_own_a_rigid_translation_breaks_nothing():
-    """Set every polygon moving at 100 cm/s along x (no projectile: E_0 is
-    then all the user's): a rigid translation stretches no beam, so nothing
-    breaks, the disc moves by v t, and the ledger stays balanced because
-    E_0 took the kinetic energy given."""
+    """Set every polygon moving at 100 cm/s along x, the projectile's polygon
+    too (its velocity is replaced, and E_0 with it): a rigid translation
+    stretches no beam, so nothing breaks, the disc moves by v t, and the
+    ledger stays balanced because E_0 took the kinetic energy given."""
     cfg = brittle.Config(radius=6.0, projectile_mass="shells", projectile_shells=0, duration=2e-4)
     sim = brittle.Simulation(cfg)
     n, m = sim.n_polygons, sim.masses()
@@ -219,3 +235,30 @@ def test_a_loading_of_ones_own_a_rigid_translation_breaks_nothing():
         sim.set_velocities(np.zeros((n, 2)))
     with pytest.raises(ValueError, match="velocities"):
         sim.set_velocities(np.full((n, 3), np.nan))
+
+
+def test_velocities_set_mid_run_keep_the_ledger():
+    """Halfway through an impact, the velocities set to what they are: E_0
+    does not change, and the run goes on with its ledger balanced (the
+    forces are kept; only the Gear's third to fifth derivatives restart)."""
+    cfg = brittle.Config(**SMALL)
+    sim = brittle.Simulation(cfg)
+    sim.step(500)
+    e0 = sim.initial_energy
+    sim.set_velocities(sim.velocities())
+    assert sim.initial_energy == pytest.approx(e0, rel=1e-12)
+    sim.step(to_end=True)
+    e = sim.energy_balance()
+    assert abs(e["error"]) < 1e-2 * e["initial"]
+
+
+def test_tables_read_without_pandas_keep_their_types(tmp_path, monkeypatch):
+    monkeypatch.setitem(sys.modules, "pandas", None)
+    (tmp_path / "empty.csv").write_text("")
+    assert len(brittle.read_table(tmp_path / "empty.csv")) == 0
+    (tmp_path / "t.csv").write_text("id,broken,t_break,mode\n0,false,,\n1,true,1.5e-4,bending\n")
+    t = brittle.read_table(tmp_path / "t.csv")
+    assert t["id"].dtype == np.int64 and t["broken"].dtype == np.bool_
+    assert list(t["broken"]) == [False, True]
+    assert np.isnan(t["t_break"][0]) and t["t_break"][1] == 1.5e-4
+    assert list(t["mode"]) == ["", "bending"]

@@ -3,7 +3,7 @@
 # callgrind: repeatable to a few parts in 10^6 on a loaded or virtualised
 # machine, where wall-clock benchmarks move by ±15%. Not run by CI.
 #
-#   benches/icount.sh [BINARY] [DURATION_S] [-- extra `brittle run` flags]
+#   crates/brittle/benches/icount.sh [BINARY] [DURATION_S] [-- extra `brittle run` flags]
 #
 # BINARY defaults to target/release/brittle (build it first), DURATION_S to
 # 1.5e-4 (1,500 steps, the intact and first compressive phase; ~1 min under

@@ -4,7 +4,7 @@
 # pair run one right after the other on this machine. Not run by CI
 # (≈ 10 minutes on 2 cores at 1e-7, most of it the R = 30 run).
 #
-#   benches/time_to_answer.sh [THREADS] [CASE...]   # prints a Markdown table
+#   crates/brittle/benches/time_to_answer.sh [THREADS] [CASE...]   # prints a Markdown table
 #
 # CASE is default, r30 or r60 (all three without any).
 set -euo pipefail

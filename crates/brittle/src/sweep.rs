@@ -1459,7 +1459,8 @@ mod tests {
 
     /// A runs.csv row is its summary: every field they share has the same
     /// value, and the row's own fields are only these few. A field added to
-    /// one and not mapped in [`RunRow::of`] fails here.
+    /// RunRow and not mapped in [`RunRow::of`] fails here (one added to
+    /// Summary alone is not a column, and need not be).
     #[test]
     fn a_run_row_is_its_summary() {
         let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/R10_E4e7_seed1");

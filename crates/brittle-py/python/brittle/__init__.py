@@ -10,7 +10,7 @@ resumes the same folders. Units are cgs (cm, g, s, dyne, erg).
     import brittle
     cfg = brittle.Config(radius=10.0, energy=4e7)
     run = brittle.run(cfg)                 # a temporary folder, read back
-    run.summary["n_fragments"], run.fragments.head()
+    run.summary["n_fragments"], run.fragments   # a DataFrame with pandas
 
     sim = brittle.Simulation(cfg)          # your own loop
     while not sim.finished:
@@ -19,6 +19,11 @@ resumes the same folders. Units are cgs (cm, g, s, dyne, erg).
 
 ``brittle.sweep(...)`` and ``brittle.analyze(dir)`` mirror ``brittle sweep``
 and ``brittle analyze``.
+
+A Simulation belongs to one thread at a time: while it steps (the GIL
+released), a call on it from another thread raises RuntimeError ("Already
+mutably borrowed"). Ctrl-C stops ``Simulation.step`` within 500 steps;
+``run`` and ``sweep`` finish their run first.
 """
 
 from __future__ import annotations
@@ -55,26 +60,32 @@ PathLike = Union[str, "os.PathLike[str]"]
 def read_table(path: PathLike):
     """A CSV file of a run folder: a pandas DataFrame when pandas is
     installed, else a numpy structured array with the file's column names
-    (integers as int64, the rest as float64, text columns as str)."""
+    (integer columns as int64, true/false ones as bool, the other numbers as
+    float64 with empty cells NaN, text as str). An empty file (a table with
+    no rows: cracks.csv of a run without breaks) gives an empty table."""
     try:
         import pandas as pd
     except ImportError:
         pd = None
+    if os.path.getsize(path) == 0:
+        return pd.DataFrame() if pd is not None else np.empty(0)
     if pd is not None:
         return pd.read_csv(path)
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     names, body = rows[0], rows[1:]
-    columns = list(zip(*body)) if body else [() for _ in names]
-    dtypes = []
-    for name, col in zip(names, columns):
-        dtypes.append((name, _column_type(col)))
-    out = np.empty(len(body), dtype=dtypes)
-    for (name, kind), col in zip(dtypes, columns):
-        if kind is object:
-            out[name] = list(col)
+    columns = [[row[k] for row in body] for k in range(len(names))]
+    kinds = [_column_type(col) for col in columns]
+    out = np.empty(len(body), dtype=[(n, k) for n, k in zip(names, kinds)])
+    for name, kind, col in zip(names, kinds, columns):
+        if kind is np.int64:
+            out[name] = [int(v) for v in col]
+        elif kind is np.bool_:
+            out[name] = [v == "true" for v in col]
+        elif kind is np.float64:
+            out[name] = [float(v) if v != "" else np.nan for v in col]
         else:
-            out[name] = np.array([np.nan if v == "" else v for v in col], dtype=float).astype(kind)
+            out[name] = col
     return out
 
 
@@ -82,15 +93,16 @@ def _column_type(col):
     def all_parse(conv):
         try:
             for v in col:
-                if v != "":
-                    conv(v)
+                conv(v)
             return True
         except ValueError:
             return False
 
-    if all_parse(int) and all(v != "" for v in col):
+    if col and all(v in ("true", "false") for v in col):
+        return np.bool_
+    if all_parse(int):
         return np.int64
-    if all_parse(float):
+    if all_parse(lambda v: v == "" or float(v)):
         return np.float64
     return object
 
@@ -100,9 +112,9 @@ class Run:
     tables read from the folder's CSV files, as DataFrames with pandas or
     numpy structured arrays without: ``fragments`` (fragments.csv: one row
     per fragment, mass g, centre cm, velocity cm/s, energies erg),
-    ``polygons`` (polygons.csv) and ``beams`` (beams.csv; ``None`` for a
-    lean run). ``path`` is the run folder, ``None`` once a temporary one is
-    gone."""
+    ``polygons`` (polygons.csv) and ``beams`` (beams.csv); the last two are
+    ``None`` for a lean run. ``path`` is the run folder, ``None`` once a
+    temporary one is gone."""
 
     def __init__(self, folder: PathLike, keep: bool = True):
         folder = Path(folder)

@@ -3,10 +3,10 @@
 # ~11,000 elements struck at its edge, one core each. Not run by CI: it
 # downloads LAMMPS (~90 MB) from PyPI into a virtual environment.
 #
-#   benches/peers/run_peers.sh            # prints both rates and their ratio
+#   crates/brittle/benches/peers/run_peers.sh            # prints both rates and their ratio
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-root="$here/../.."
+root="$here/../../../.."   # the workspace root
 venv="${LAMMPS_VENV:-/tmp/brittle-lammps-venv}"
 steps="${STEPS:-2000}"
 if [ ! -x "$venv/bin/lmp" ]; then

@@ -5,7 +5,7 @@
 # with the same plan swept locally; then one task resubmitted alone and
 # merged again, which must change nothing.
 #
-#   tests/slurm/run.sh [BRITTLE]     # BRITTLE: the binary (default target/release/brittle)
+#   crates/brittle/tests/slurm/run.sh [BRITTLE]     # BRITTLE: the binary (default target/release/brittle)
 #
 # Needs root and Debian's slurm-wlm and munge (installed here with apt-get
 # if missing). Prints "SKIPPED: why" and exits 0 when the machine does not
