@@ -421,7 +421,8 @@ impl PySimulation {
     /// The fragments now (connected components of intact beams): a dict of
     /// columns as fragments.csv has them (`id`, `n_polygons`, `mass` g, `x`,
     /// `y` cm, `vx`, `vy` cm/s, `kinetic_energy`, `internal_kinetic_energy`
-    /// erg), and `fragment_of`, the fragment of every polygon.
+    /// erg; `disc`, 0 or 1, for a collision), and `fragment_of`, the
+    /// fragment of every polygon.
     fn fragments<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let (frags, of) = self.sim.fragments();
         let d = PyDict::new(py);
@@ -446,6 +447,14 @@ impl PySimulation {
             "internal_kinetic_energy",
             array1(py, col(&|f| f.internal_kinetic_energy)),
         )?;
+        // A collision's fragments.csv has `disc` (0 or 1): so does this.
+        if let Some(split) = self.sim.loading.parameters.second_disc_from {
+            let disc: Vec<u8> = frags
+                .iter()
+                .map(|f| u8::from(f.polygons[0] >= split))
+                .collect();
+            d.set_item("disc", PyArray1::from_vec(py, disc))?;
+        }
         d.set_item(
             "fragment_of",
             PyArray1::from_vec(py, of.iter().map(|&k| k as u64).collect()),

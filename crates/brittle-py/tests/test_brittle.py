@@ -262,3 +262,19 @@ def test_tables_read_without_pandas_keep_their_types(tmp_path, monkeypatch):
     assert list(t["broken"]) == [False, True]
     assert np.isnan(t["t_break"][0]) and t["t_break"][1] == 1.5e-4
     assert list(t["mode"]) == ["", "bending"]
+
+
+def test_a_collision_steps_to_the_cli_files(tmp_path):
+    """Another loading through Python: two discs colliding; stepping to the
+    end gives fragments.csv's columns, `disc` among them."""
+    keys = dict(radius=5.0, loading="collision", collision_speed=400.0, duration=5e-4)
+    out = cli("run", "--threads", "1", "--out", str(tmp_path / "c"),
+              *[a for k, v in keys.items() for a in ("--set", f"{k}={v!r}".replace("'", '"'))])
+    assert out.returncode == 0, out.stderr
+    files = brittle.read_table(tmp_path / "c" / "fragments.csv")
+    sim = brittle.Simulation(brittle.Config(**keys))
+    sim.step(to_end=True)
+    f = sim.fragments()
+    for col in ["mass", "vx", "disc"]:
+        assert np.array_equal(f[col], files[col].to_numpy()), col
+    assert set(f["disc"]) == {0, 1}
