@@ -261,6 +261,8 @@ fn run(
 #[pyclass(name = "Simulation", module = "brittle")]
 struct PySimulation {
     sim: Simulation,
+    /// Wall-clock seconds spent in `step` (the summary's `wall_seconds`).
+    wall_seconds: f64,
 }
 
 fn array1<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
@@ -278,7 +280,10 @@ impl PySimulation {
         let cfg = config.inner.clone();
         let mut sim = py.detach(|| Simulation::new(&cfg)).map_err(config_error)?;
         sim.set_threads(threads);
-        Ok(PySimulation { sim })
+        Ok(PySimulation {
+            sim,
+            wall_seconds: 0.0,
+        })
     }
 
     /// Take `n` steps (fewer if the run ends: the stop rule of MODEL §1.10,
@@ -293,6 +298,7 @@ impl PySimulation {
         // REPORT_EVERY steps), taking the GIL back between them for Ctrl-C.
         while (to_end || taken < n) && !self.sim.finished() {
             let sim = &mut self.sim;
+            let start = std::time::Instant::now();
             let piece = py
                 .detach(|| {
                     sim.in_pool(|sim| {
@@ -313,12 +319,31 @@ impl PySimulation {
                 })
                 .map_err(|e: brittle::sim::BlowUp| BlowUp::new_err(e.to_string()))?;
             taken += piece;
+            self.wall_seconds += start.elapsed().as_secs_f64();
             py.check_signals()?;
         }
         Ok(taken)
     }
 
-    /// What `brittle run` warns of    /// What `brittle run` warns of before it starts (a time step above the
+    /// Write the run folder of the simulation as it is now to `out`, as
+    /// `brittle run --out` does at a run's end (summary.json, fragments.csv,
+    /// polygons.csv, beams.csv, the crack picture and paths; only the lean
+    /// files with `lean`): refused if `out` exists unless `force`, written
+    /// under a temporary name and renamed. Returns the summary as JSON text.
+    #[pyo3(signature = (out, force = false, lean = false))]
+    fn write(&self, py: Python<'_>, out: PathBuf, force: bool, lean: bool) -> PyResult<String> {
+        let opts = RunOptions {
+            lean,
+            ..RunOptions::default()
+        };
+        let (sim, wall) = (&self.sim, self.wall_seconds);
+        let summary = py
+            .detach(|| brittle::run::write_simulation(sim, &opts, &out, force, wall))
+            .map_err(run_error)?;
+        serde_json::to_string(&summary).map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    /// What `brittle run` warns of before it starts (a time step above the
     /// safe one, …), one line each.
     fn warnings(&self) -> Vec<String> {
         self.sim.warnings()

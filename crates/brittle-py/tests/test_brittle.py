@@ -2,6 +2,7 @@
 configuration, the same files of a run, the same state from stepping.
 Needs the `brittle` binary (BRITTLE, or the workspace's target/release)."""
 
+import json
 import os
 import subprocess
 import sys
@@ -122,6 +123,27 @@ def test_stepping_to_the_end_is_the_run():
     e = sim.energy_balance()
     assert abs(e["error"]) < 1e-2 * e["initial"]
     assert e["initial"] == pytest.approx(2e7, rel=1e-12)
+
+
+def test_a_stepped_simulation_writes_the_run_folder(tmp_path):
+    """Stepped from Python to the end and written: the CLI's folder, file
+    for file (the summary but for its clock fields)."""
+    out = cli("run", *SMALL_FLAGS, "--threads", "1", "--out", str(tmp_path / "cli"))
+    assert out.returncode == 0, out.stderr
+    sim = brittle.Simulation(brittle.Config(**SMALL))
+    sim.step(to_end=True)
+    run = brittle.write(sim, tmp_path / "py")
+    cli_files = sorted(p.name for p in (tmp_path / "cli").iterdir())
+    assert sorted(p.name for p in (tmp_path / "py").iterdir()) == cli_files
+    for name in cli_files:
+        if name != "summary.json":
+            assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    clock = {"wall_seconds", "polygon_steps_per_second", "stage_seconds"}
+    mine = {k: v for k, v in run.summary.items() if k not in clock}
+    theirs = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    assert mine == {k: v for k, v in theirs.items() if k not in clock}
+    with pytest.raises(ValueError, match="force=True"):
+        brittle.write(sim, tmp_path / "py")
 
 
 def test_state_arrays_and_threads():

@@ -71,6 +71,93 @@ fn out_error(out: &Path, allowed: &str) -> RunError {
     })
 }
 
+/// A run folder `out` claimed for writing: refused if it exists (unless
+/// `force`) or is a file, its parent made, and this process's lock on the
+/// name held until the claim is dropped; `tmp` is the temporary folder the
+/// files go to before they are renamed into place.
+struct Claim {
+    parent: PathBuf,
+    name: String,
+    tmp: PathBuf,
+    _lock: OutLock,
+}
+
+impl Claim {
+    fn of(out: &Path, force: bool) -> Result<Claim, RunError> {
+        let exists = || {
+            out_error(
+                out,
+                "a path that does not exist yet (or pass --force to replace it)",
+            )
+        };
+        if out.exists() && !force {
+            return Err(exists());
+        }
+        if out.exists() && !out.is_dir() {
+            return Err(out_error(
+                out,
+                "a folder: --force replaces a run folder, never a file",
+            ));
+        }
+        let name = out
+            .file_name()
+            .ok_or_else(|| out_error(out, "a folder path with a final name"))?;
+        let parent = crate::output::parent_of(out);
+        let name = name.to_string_lossy().into_owned();
+        let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
+        std::fs::create_dir_all(parent)
+            .map_err(|e| out_error(out, &format!("a writable location ({e})")))?;
+        let Some(lock) = OutLock::try_new(parent, &name)
+            .map_err(|e| out_error(out, &format!("a writable location ({e})")))?
+        else {
+            return Err(RunError::Busy(out.into()));
+        };
+        // Another process may have finished it between the check above and the lock.
+        if out.exists() && !force {
+            return Err(exists());
+        }
+        Ok(Claim {
+            parent: parent.to_path_buf(),
+            name,
+            tmp,
+            _lock: lock,
+        })
+    }
+}
+
+/// Write the run folder of `sim` as it is now (stepped by its caller: a
+/// loop of one's own, Python's `Simulation`) to `out`, with the rules of
+/// [`run`]: refused if it exists unless `force`, written under a temporary
+/// name and renamed. `wall_seconds` is what the summary reports as the
+/// run's wall time. No snapshots (they are taken during a run).
+pub fn write_simulation(
+    sim: &Simulation,
+    opts: &RunOptions,
+    out: &Path,
+    force: bool,
+    wall_seconds: f64,
+) -> Result<Summary, RunError> {
+    opts.validate()?;
+    let claim = Claim::of(out, force)?;
+    let tmp = &claim.tmp;
+    let io = |source| RunError::Io {
+        path: claim.parent.clone(),
+        source,
+    };
+    remove_dead_temporaries(&claim.parent, &claim.name, |_| false).map_err(io)?;
+    std::fs::create_dir(tmp).map_err(|e| out_error(out, &format!("a writable location ({e})")))?;
+    let result = write_run(tmp, sim, opts, &[], wall_seconds)
+        .map_err(io)
+        .and_then(|summary| {
+            put_in_place(tmp, out, force)?;
+            Ok(summary)
+        });
+    if result.is_err() {
+        let _ = std::fs::remove_dir_all(tmp);
+    }
+    result
+}
+
 /// Run `cfg` and write its folder to `out`. An existing `out` is refused
 /// unless `force`. `opts` says what is written beyond the standard files.
 /// `progress` is called before the first step and every [`REPORT_EVERY`]
@@ -84,65 +171,35 @@ pub fn run(
 ) -> Result<Summary, RunError> {
     cfg.validate()?;
     opts.validate()?;
-    let exists = || {
-        out_error(
-            out,
-            "a path that does not exist yet (or pass --force to replace it)",
-        )
-    };
-    if out.exists() && !force {
-        return Err(exists());
-    }
-    if out.exists() && !out.is_dir() {
-        return Err(out_error(
-            out,
-            "a folder: --force replaces a run folder, never a file",
-        ));
-    }
-    let name = out
-        .file_name()
-        .ok_or_else(|| out_error(out, "a folder path with a final name"))?;
-    let parent = crate::output::parent_of(out);
-    let name = name.to_string_lossy();
-    let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
-    std::fs::create_dir_all(parent)
-        .map_err(|e| out_error(out, &format!("a writable location ({e})")))?;
-    let Some(_lock) = OutLock::try_new(parent, &name)
-        .map_err(|e| out_error(out, &format!("a writable location ({e})")))?
-    else {
-        return Err(RunError::Busy(out.into()));
-    };
-    // Another process may have finished it between the check above and the lock.
-    if out.exists() && !force {
-        return Err(exists());
-    }
+    let claim = Claim::of(out, force)?;
+    let (parent, name, tmp) = (claim.parent.as_path(), claim.name.as_str(), &claim.tmp);
     let io = |source| RunError::Io {
         path: parent.into(),
         source,
     };
-    let taken = take_over(parent, &name, cfg, opts, out)?;
+    let taken = take_over(parent, name, cfg, opts, out)?;
     let adopted = taken.as_ref().map(|(dir, _)| dir.clone());
-    remove_dead_temporaries(parent, &name, |d| Some(d) == adopted.as_deref()).map_err(io)?;
+    remove_dead_temporaries(parent, name, |d| Some(d) == adopted.as_deref()).map_err(io)?;
     let resumed = match taken {
         Some((dir, ck)) => {
-            std::fs::rename(&dir, &tmp).map_err(io)?;
+            std::fs::rename(&dir, tmp).map_err(io)?;
             Some(ck)
         }
         None => {
-            std::fs::create_dir(&tmp)
+            std::fs::create_dir(tmp)
                 .map_err(|e| out_error(out, &format!("a writable location ({e})")))?;
             None
         }
     };
-    let result = simulate_into(cfg, opts, &tmp, resumed, progress).and_then(|summary| {
-        put_in_place(&tmp, out, force)?;
+    let result = simulate_into(cfg, opts, tmp, resumed, progress).and_then(|summary| {
+        put_in_place(tmp, out, force)?;
         Ok(summary)
     });
     // A failed run's folder goes, but for one that failed writing (a full
     // disk) with a checkpoint: the next run of NAME goes on from it.
-    let keep = matches!(result, Err(RunError::Io { .. })) && checkpoint::has_checkpoint(&tmp);
+    let keep = matches!(result, Err(RunError::Io { .. })) && checkpoint::has_checkpoint(tmp);
     if result.is_err() && !keep {
-        let _ = std::fs::remove_dir_all(&tmp);
+        let _ = std::fs::remove_dir_all(tmp);
     }
     result
 }

@@ -50,6 +50,7 @@ __all__ = [
     "read_table",
     "run",
     "sweep",
+    "write",
 ]
 
 __version__ = _brittle.VERSION
@@ -130,6 +131,14 @@ class Run:
         s = self.summary
         where = f", path={str(self.path)!r}" if self.path else ""
         return f"Run(n_fragments={s.get('n_fragments')}, energy={s.get('energy')}{where})"
+
+
+def write(sim: Simulation, out: PathLike, *, force: bool = False, lean: bool = False) -> Run:
+    """The run folder of ``sim`` as it is now (after your own loop), as
+    ``brittle run --out OUT`` writes it at a run's end, read back as a
+    ``Run``; ``brittle.analyze`` takes such folders in a sweep's ``runs/``."""
+    sim.write(os.fspath(out), force, lean)
+    return Run(out)
 
 
 def run(
