@@ -70,6 +70,35 @@ fn run_order(
         .then(sa.cmp(&sb))
 }
 
+/// The tag of a run's name that says what its value is: `E` (erg), `v`
+/// (the plate's speed), `V` (the collision's), `rate` (the strain rate).
+fn name_tag(control: Control) -> &'static str {
+    match control {
+        Control::Energy => "E",
+        Control::ImpactSpeed => "v",
+        Control::CollisionSpeed => "V",
+        Control::StrainRate => "rate",
+    }
+}
+
+/// What a run's folder name (`R20_v1.5e2_seed1`, or a failure record's)
+/// says its value is; `None` for a name of another shape.
+fn control_of_name(name: &str) -> Option<Control> {
+    let (_, rest) = name.strip_prefix('R')?.split_once('_')?;
+    // Longest tag first: "rate" before the one-letter ones.
+    [
+        Control::StrainRate,
+        Control::Energy,
+        Control::ImpactSpeed,
+        Control::CollisionSpeed,
+    ]
+    .into_iter()
+    .find(|&c| {
+        rest.strip_prefix(name_tag(c))
+            .is_some_and(|v| v.starts_with(|ch: char| ch.is_ascii_digit()))
+    })
+}
+
 impl Job {
     /// Its place in [`run_order`].
     fn order_key(&self) -> (f64, Control, f64, u64) {
@@ -91,12 +120,7 @@ impl Job {
     /// collision's speed, `rate<ε̇>` for the explosion's strain rate in place
     /// of the energy.
     pub fn name(&self) -> String {
-        let tag = match self.control {
-            Control::Energy => "E",
-            Control::ImpactSpeed => "v",
-            Control::CollisionSpeed => "V",
-            Control::StrainRate => "rate",
-        };
+        let tag = name_tag(self.control);
         format!("R{}_{tag}{:e}_seed{}", self.radius, self.value, self.seed)
     }
 
@@ -979,6 +1003,44 @@ pub enum Outcome {
 /// configuration: a folder of the same name from another configuration (an
 /// earlier sweep with other `--set` values into the same `--out`) is refused
 /// before anything runs, rather than silently reused.
+/// A sweep folder holds runs of one axis: energies, or one loading's
+/// speeds or strain rates. Runs over another axis (their names say it) are
+/// refused, naming one: the analysis would set two families side by side
+/// at different E_0 as one curve.
+fn refuse_another_axis(plan: &Plan, runs: &Path) -> Result<(), RunError> {
+    let (mine, _) = plan.axis();
+    let entries = std::fs::read_dir(runs).map_err(|source| RunError::Io {
+        path: runs.into(),
+        source,
+    })?;
+    let mut names: Vec<String> = entries
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| !n.starts_with('.'))
+        .collect();
+    names.sort();
+    if let Some((name, other)) = names
+        .iter()
+        .filter_map(|n| Some((n, control_of_name(n)?)))
+        .find(|(_, c)| *c != mine)
+    {
+        let flag = |c: Control| match c {
+            Control::Energy => "--energies",
+            Control::ImpactSpeed | Control::CollisionSpeed => "--speeds",
+            Control::StrainRate => "--strain-rates",
+        };
+        return Err(RunError::Usage(ConfigError {
+            key: flag(mine).into(),
+            value: format!("(runs over {})", mine.key()),
+            allowed: format!(
+                "runs of the folder's own axis: {} holds runs over {} ({name}); use another --out",
+                runs.display(),
+                other.key()
+            ),
+        }));
+    }
+    Ok(())
+}
+
 fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Result<(), RunError> {
     for job in jobs {
         let folder = runs.join(job.name());
@@ -1210,6 +1272,7 @@ pub fn sweep(
     })?;
     crate::run::clean_dead_temporaries(&runs).map_err(io(&runs))?;
     refuse_foreign_runs(plan, jobs, &runs)?;
+    refuse_another_axis(plan, &runs)?;
     check_fingerprint(plan, sweep_dir, allow_mixed)?;
     // The plan of the latest command: a sweep extended with more energies or
     // seeds records the extended plan (runs.csv lists every finished run).
@@ -1455,6 +1518,49 @@ mod tests {
         std::fs::write(run.join("summary.json"), summary.to_string()).unwrap();
         std::fs::copy(golden.join("fragments.csv"), run.join("fragments.csv")).unwrap();
         std::fs::write(run.join("config.toml"), Config::default().to_toml()).unwrap();
+    }
+
+    #[test]
+    fn a_run_name_says_its_axis() {
+        for (name, c) in [
+            ("R20_E1.6e8_seed1", Some(Control::Energy)),
+            ("R20_v1.5e2_seed3", Some(Control::ImpactSpeed)),
+            ("R7.5_V3e2_seed1.failed.json", Some(Control::CollisionSpeed)),
+            ("R20_rate1.3e1_seed2", Some(Control::StrainRate)),
+            ("notes.txt", None),
+            ("R20_Ex_seed1", None),
+        ] {
+            assert_eq!(control_of_name(name), c, "{name}");
+        }
+        for control in [Control::Energy, Control::ImpactSpeed, Control::StrainRate] {
+            let job = Job {
+                radius: 20.0,
+                control,
+                value: 150.0,
+                seed: 1,
+            };
+            assert_eq!(control_of_name(&job.name()), Some(control));
+        }
+    }
+
+    /// Runs over speeds in a folder of energies: refused before anything
+    /// runs, naming the axis and a run of the other.
+    #[test]
+    fn a_folder_holds_one_axis() {
+        let dir = tempfile::tempdir().unwrap();
+        let runs = dir.path().join("runs");
+        std::fs::create_dir_all(runs.join("R20_E1e8_seed1")).unwrap();
+        let mut plan = Plan::bare();
+        plan.energies = vec![2e8];
+        refuse_another_axis(&plan, &runs).unwrap();
+        plan.config.loading = crate::config::Loading::Plate;
+        plan.speeds = vec![150.0];
+        plan.energies = vec![];
+        let e = refuse_another_axis(&plan, &runs).unwrap_err().to_string();
+        assert!(
+            e.contains("--speeds") && e.contains("R20_E1e8_seed1"),
+            "{e}"
+        );
     }
 
     /// A runs.csv row is its summary: every field they share has the same
