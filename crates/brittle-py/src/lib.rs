@@ -549,21 +549,7 @@ fn sweep<'py>(
     progress: bool,
 ) -> PyResult<Bound<'py, PyList>> {
     let usage = |m: String| usage(&m);
-    let mut p = match (plan, preset) {
-        (Some(_), Some(_)) => {
-            return Err(usage(
-                "`plan` and `preset` exclude each other: give one".into(),
-            ));
-        }
-        (Some(path), None) => Plan::load(&path).map_err(usage)?,
-        (None, Some(name)) => Plan::preset(&name).ok_or_else(|| {
-            usage(format!(
-                "invalid `preset` = {name}: must be one of {}",
-                Plan::PRESETS.join(", ")
-            ))
-        })?,
-        (None, None) => Plan::bare(),
-    };
+    let mut p = Plan::from_source(plan.as_deref(), preset.as_deref()).map_err(usage)?;
     if let Some(c) = config {
         p.config = c.inner;
     }

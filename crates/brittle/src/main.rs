@@ -685,21 +685,8 @@ fn cmd_render(args: RenderArgs) -> Result<(), RunError> {
 }
 
 fn resolve_plan(args: &SweepArgs) -> Result<Plan, Usage> {
-    let mut plan = match (&args.plan, &args.preset) {
-        (Some(_), Some(_)) => {
-            return Err(Usage(
-                "`--plan` and `--preset` exclude each other: give one".into(),
-            ));
-        }
-        (Some(path), None) => Plan::load(path).map_err(Usage)?,
-        (None, Some(name)) => Plan::preset(name).ok_or_else(|| {
-            Usage(format!(
-                "invalid `--preset` = {name}: must be one of {}",
-                Plan::PRESETS.join(", ")
-            ))
-        })?,
-        (None, None) => Plan::bare(),
-    };
+    let mut plan =
+        Plan::from_source(args.plan.as_deref(), args.preset.as_deref()).map_err(Usage)?;
     plan.config = apply_sets(load_config(args.config.as_ref(), plan.config)?, &args.set)?;
     plan.with_changes(&PlanChanges {
         radii: args.radii.clone(),

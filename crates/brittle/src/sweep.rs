@@ -259,6 +259,25 @@ impl Plan {
         }
     }
 
+    /// The plan a sweep starts from: a plan file, a named preset, or
+    /// neither ([`Plan::bare`]); both is a mistake. The error names the
+    /// flag (`--plan`, `--preset`) and what is wrong.
+    pub fn from_source(plan: Option<&Path>, preset: Option<&str>) -> Result<Plan, String> {
+        match (plan, preset) {
+            (Some(_), Some(_)) => {
+                Err("`--plan` and `--preset` exclude each other: give one".into())
+            }
+            (Some(path), None) => Plan::load(path),
+            (None, Some(name)) => Plan::preset(name).ok_or_else(|| {
+                format!(
+                    "invalid `--preset` = {name}: must be one of {}",
+                    Plan::PRESETS.join(", ")
+                )
+            }),
+            (None, None) => Ok(Plan::bare()),
+        }
+    }
+
     /// A plan file (TOML); the error names the file and what is wrong.
     pub fn load(path: &Path) -> Result<Plan, String> {
         let text = std::fs::read_to_string(path).map_err(|e| {

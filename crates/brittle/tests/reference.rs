@@ -140,11 +140,11 @@ fn check(path: &Path) {
             sim.gear.r[0][3 * k + d] += m[d];
         }
     }
+    // Relative to the expected energy: an expected 0 must be exactly 0.
     let beam = sim.beam_energy();
-    let scale_e = case.expected.beam_elastic.abs().max(1e-300);
     assert!(
-        (beam - case.expected.beam_elastic).abs() <= case.epsilon * scale_e
-            || (case.expected.beam_elastic == 0.0 && beam == 0.0),
+        (beam - case.expected.beam_elastic).abs()
+            <= case.epsilon * case.expected.beam_elastic.abs(),
         "{name}: beam energy {beam} erg, expected {}",
         case.expected.beam_elastic
     );
