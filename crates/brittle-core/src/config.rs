@@ -38,6 +38,32 @@ pub const CALIBRATED_DAMPING_RATIO: f64 = 0.002;
 /// (docs/TIMESTEP.md), in a twelfth of the time.
 pub const DEFAULT_TIME_STEP_SAFETY: f64 = 1.0;
 
+/// The time integrator of translation and rotation (`integrator`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Integrator {
+    /// The paper's 6-value (5th-order) Gear predictor–corrector (MODEL
+    /// §1.8), stable to ω Δt ≤ 0.3129 ([`crate::timestep::GEAR6_STABLE_OMEGA_DT`]).
+    #[default]
+    Gear,
+    /// Velocity Verlet (kick–drift–kick, 2nd order, symplectic for the
+    /// conservative forces), as LAMMPS BPM, LIGGGHTS and Yade use: stable
+    /// to ω Δt < 2 ([`crate::timestep::VERLET_STABLE_OMEGA_DT`]), with a
+    /// bounded energy error. Velocity-dependent forces (damping, friction)
+    /// take the velocity extrapolated to the step's end, v_n + Δt a_n.
+    Verlet,
+}
+
+impl Integrator {
+    /// The name used in config files and `summary.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::Gear => "gear",
+            Integrator::Verlet => "verlet",
+        }
+    }
+}
+
 /// Which contact forces act between polygons still joined by an intact beam
 /// (MODEL §5.8).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -337,6 +363,10 @@ pub struct Config {
     /// with every side pressed (a warning says so); contacts press only
     /// where a compressive wave passes, so such steps can still run.
     pub time_step_safety: f64,
+    /// Time integrator: `"gear"` (the paper's 6-value Gear
+    /// predictor–corrector) or `"verlet"` (velocity Verlet). Its stability
+    /// bound sets Δt_crit, so `"auto"` follows the choice (default `"gear"`).
+    pub integrator: Integrator,
     /// A run stops as blown up (exit status 3) when |energy ledger error|
     /// exceeds this × E_0 (1), checked every few hundred steps.
     pub max_energy_error: f64,
@@ -425,6 +455,7 @@ impl Default for Config {
             max_duration: 0.05,
             time_step: TimeStep::Auto,
             time_step_safety: DEFAULT_TIME_STEP_SAFETY,
+            integrator: Integrator::Gear,
             max_energy_error: 0.02,
             density: 5.0,
             thickness: 1.0,

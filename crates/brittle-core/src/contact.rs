@@ -69,6 +69,50 @@ impl std::ops::AddAssign for ContactPower {
     }
 }
 
+/// A contact's force split as the ledger books it, with where it acts:
+/// enough to evaluate its power at other velocities of its two polygons.
+/// Velocity Verlet books the power at the step's end velocities, known only
+/// after the force pass (`Simulation::contact_power`; docs/TIMESTEP.md).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PowerParts {
+    /// Unit normal from i to j; the tangent is its `perp()`.
+    pub normal: DVec2,
+    /// Elastic normal force F_el on j (dyne).
+    pub elastic: f64,
+    /// Normal damping F_n − F_el on j (dyne).
+    pub damping: f64,
+    /// Tangential force f_t on j along the tangent (dyne).
+    pub friction: f64,
+    /// The contact point from i's centre of mass (cm).
+    pub ri: DVec2,
+    /// The contact point from j's centre of mass (cm).
+    pub rj: DVec2,
+}
+
+impl PowerParts {
+    /// The power of the parts at centre velocities `vi`, `vj` (cm/s) and
+    /// angular velocities `wi`, `wj` (rad/s).
+    #[inline]
+    pub fn power(&self, vi: DVec2, wi: f64, vj: DVec2, wj: f64) -> ContactPower {
+        let v_rel = relative_velocity(vi, wi, self.ri, vj, wj, self.rj);
+        let (vn, vt) = (v_rel.dot(self.normal), v_rel.dot(self.normal.perp()));
+        ContactPower {
+            elastic: self.elastic * vn,
+            damping: self.damping * vn,
+            friction: self.friction * vt,
+        }
+    }
+}
+
+/// Velocity (cm/s) of the contact point on j relative to that on i, the
+/// point at `ri` from i's centre and `rj` from j's.
+#[inline]
+fn relative_velocity(vi: DVec2, wi: f64, ri: DVec2, vj: DVec2, wj: f64, rj: DVec2) -> DVec2 {
+    let vi = vi + ri.perp() * wi;
+    let vj = vj + rj.perp() * wj;
+    vj - vi
+}
+
 /// Force of one contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactForce {
@@ -80,6 +124,8 @@ pub struct ContactForce {
     pub torque_j: f64,
     /// Power of the contact's force parts on the pair.
     pub power: ContactPower,
+    /// The parts themselves, to evaluate the power at other velocities.
+    pub parts: PowerParts,
     /// The overlap geometry.
     pub overlap: Overlap,
 }
@@ -143,9 +189,7 @@ impl ContactLaw {
         let f_el = self.modulus_thickness * ov.area / l_c;
         let xc = ov.centroid;
         let (ri, rj) = (xc - i.x, xc - j.x);
-        let vi = i.v + ri.perp() * i.omega;
-        let vj = j.v + rj.perp() * j.omega;
-        let v_rel = vj - vi;
+        let v_rel = relative_velocity(i.v, i.omega, ri, j.v, j.omega, rj);
         let (vn, vt) = (v_rel.dot(n), v_rel.dot(t));
         let m_eff = i.mass * j.mass / (i.mass + j.mass);
         // k_c uses ℓ_c, or the equivalent diameter when the line is undefined.
@@ -172,6 +216,14 @@ impl ContactLaw {
                 elastic: f_el * vn,
                 damping: (f_n - f_el) * vn,
                 friction: f_t * vt,
+            },
+            parts: PowerParts {
+                normal: n,
+                elastic: f_el,
+                damping: f_n - f_el,
+                friction: f_t,
+                ri,
+                rj,
             },
             overlap: ov,
         })

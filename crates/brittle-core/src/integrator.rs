@@ -1,6 +1,15 @@
-//! The 6-value (5th-order) Gear predictor–corrector (MODEL §1.8) over a flat
-//! array of degrees of freedom: for polygon k, entries 3k, 3k+1, 3k+2 are x, y
-//! (cm) and φ (rad). The predictor and corrector are plain loops over arrays.
+//! The time integrators over a flat array of degrees of freedom: for polygon
+//! k, entries 3k, 3k+1, 3k+2 are x, y (cm) and φ (rad). Two schemes share one
+//! state, the derivatives `r[0..6]` of every DOF ([`Gear`]):
+//!
+//! * the 6-value (5th-order) Gear predictor–corrector (MODEL §1.8), the
+//!   paper's: [`predict_dofs`] and [`correct_dofs`], all six derivatives;
+//! * velocity Verlet (`integrator = "verlet"`): [`verlet_drift_dofs`] and
+//!   [`verlet_kick_dofs`], which use r0 = x, r1 = v, r2 = a = F/m and leave
+//!   r3…r5 at zero.
+//!
+//! Both are plain loops over arrays, each DOF on its own (rotation in 2D is
+//! one angle, so φ is integrated exactly as x and y are).
 
 /// Corrector coefficients for forces that depend on velocity (damping,
 /// friction): c0 = 3/16, then 251/360, 1, 11/18, 1/6, 1/60 \[SRC:6,7\].
@@ -166,6 +175,40 @@ pub fn correct_dofs(
         r3[d] = floor_tiny(r3[d] + k3 * da);
         r4[d] = floor_tiny(r4[d] + k4 * da);
         r5[d] = floor_tiny(r5[d] + k5 * da);
+    }
+}
+
+/// Velocity Verlet's first half on the DOFs of `r` over Δt = `dt` (s): the
+/// half kick v_{n+½} = v_n + (Δt/2) a_n and the drift
+/// x_{n+1} = x_n + Δt v_{n+½}, with a_n = r2 (F/m of the last step). `rate`
+/// (one per DOF) gets v_n + Δt a_n, the velocity extrapolated to the step's
+/// end, at which the velocity-dependent forces (normal damping, tangential
+/// damping and friction) and the contact power are evaluated: first order
+/// in Δt, where v_{n+½} (LAMMPS' choice) is off by (Δt/2) a. Each DOF on
+/// its own.
+#[inline(never)] // a stage of the step: keep it visible in profiles
+pub fn verlet_drift_dofs(dt: f64, r: &mut Derivatives<'_>, rate: &mut [f64]) {
+    let half = 0.5 * dt;
+    let [r0, r1, r2, ..] = r;
+    for (((x, v), &a), rate) in r0.iter_mut().zip(r1.iter_mut()).zip(r2.iter()).zip(rate) {
+        let v_half = *v + half * a;
+        *x += dt * v_half;
+        *v = v_half;
+        *rate = v_half + half * a;
+    }
+}
+
+/// Velocity Verlet's second half on the DOFs of `r`: a_{n+1} = F/m from the
+/// forces (dyne) and torques (dyne cm) `force` at x_{n+1}, and the half kick
+/// v_{n+1} = v_{n+½} + (Δt/2) a_{n+1}; `inv_mass` is 1/m or 1/J of each DOF.
+/// Each DOF on its own.
+#[inline(never)] // a stage of the step: keep it visible in profiles
+pub fn verlet_kick_dofs(dt: f64, r: &mut Derivatives<'_>, inv_mass: &[f64], force: &[f64]) {
+    let half = 0.5 * dt;
+    let [_, r1, r2, ..] = r;
+    for (((v, a), &f), &inv) in r1.iter_mut().zip(r2.iter_mut()).zip(force).zip(inv_mass) {
+        *a = f * inv;
+        *v += half * *a;
     }
 }
 

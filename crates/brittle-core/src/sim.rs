@@ -6,12 +6,13 @@
 
 use crate::beam::{Beams, BreakMode, breaks};
 use crate::bodies::Bodies;
-use crate::config::{Config, ConfigError, DEFAULT_TIME_STEP_SAFETY, TimeStep};
+use crate::config::{Config, ConfigError, DEFAULT_TIME_STEP_SAFETY, Integrator, TimeStep};
 use crate::contact::{ContactLaw, ContactPower, MIN_AREA_FRACTION, TOUCH_FRACTION};
 use crate::fragments::{Fragment, find_fragments};
 use crate::geometry::{cross, to_world};
 use crate::integrator::{
     Derivatives, GEAR_VELOCITY_DEPENDENT, Gear, correct_dofs, predict_dofs, split_derivatives,
+    verlet_drift_dofs, verlet_kick_dofs,
 };
 use crate::lattice::Lattice;
 use crate::loading::plate::PlateForce;
@@ -525,7 +526,7 @@ impl Simulation {
     /// every polygon, so they split the vertices evenly ([`predict_bounds`]),
     /// while the domains split the force pass's time.
     fn predict_world(&mut self) {
-        let (dt, b) = (self.gear.dt, &self.bodies);
+        let (dt, b, scheme) = (self.gear.dt, &self.bodies, self.cfg.integrator);
         let mut rest = (
             self.gear.r.each_mut().map(|v| v.as_mut_slice()),
             &mut self.pos[..],
@@ -549,9 +550,14 @@ impl Simulation {
             self.predict_bounds.len() > 2,
             work,
             |(lo, mut r, pos, world, phi, rate)| {
-                predict_dofs(dt, &mut r);
+                match scheme {
+                    Integrator::Gear => {
+                        predict_dofs(dt, &mut r);
+                        rate.copy_from_slice(r[1]);
+                    }
+                    Integrator::Verlet => verlet_drift_dofs(dt, &mut r, rate),
+                }
                 update_world(b, lo, &r, pos, world);
-                rate.copy_from_slice(r[1]);
                 for (phi, q) in phi.iter_mut().zip(r[0].chunks_exact(3)) {
                     *phi = q[2];
                 }
@@ -579,7 +585,7 @@ impl Simulation {
         };
         let (dt, c, inv_mass) = (self.gear.dt, &self.gear.c, &self.gear.inv_mass[..]);
         let time = self.end_of_step();
-        let breaking = self.cfg.breaking;
+        let (breaking, scheme) = (self.cfg.breaking, self.cfg.integrator);
         let mut rest = self.gear.r.each_mut().map(|v| v.as_mut_slice());
         let parallel = self.domains.len() > 1;
         let work = self.domains.iter_mut().map(|d| {
@@ -599,7 +605,11 @@ impl Simulation {
             clock.lap(&mut t.gather);
             inputs.boundary_forces(d);
             clock.lap(&mut t.contacts);
-            correct_dofs(dt, c, &mut r, &inv_mass[3 * d.lo..3 * d.hi], &d.force);
+            let inv_mass = &inv_mass[3 * d.lo..3 * d.hi];
+            match scheme {
+                Integrator::Gear => correct_dofs(dt, c, &mut r, inv_mass, &d.force),
+                Integrator::Verlet => verlet_kick_dofs(dt, &mut r, inv_mass, &d.force),
+            }
             clock.lap(&mut t.correct);
             d.breaks.clear();
             d.across.clear();
@@ -649,7 +659,21 @@ impl Simulation {
     /// The summed power of the contact forces on their pairs, in pair order
     /// (each pair from the domain that owns it: the owned pairs of the
     /// domains, in domain order, are the list in order).
+    ///
+    /// Under velocity Verlet the power is evaluated at the step's end
+    /// velocities v_{n+1} (after the second half kick), from each contact's
+    /// force parts. Then the trapezoid of the ledger is the scheme's own work
+    /// identity: the force F_m acts in two half kicks, and their work on the
+    /// kinetic energy is exactly Δt F_m·v_m, so the sum over steps differs
+    /// from the ledger's trapezoid only by (Δt²/8) F·F/m at the two ends,
+    /// which does not accumulate. At the extrapolated velocity v_n + Δt a_n
+    /// (the one the damping force takes) the booking missed
+    /// (Δt²/4m) Σ (F_{m+1} − F_m)², which grows as (ω Δt)³ per contact
+    /// (5.7e-3 E_0 in 3 ms of the default run at ω_max Δt = 0.4).
     fn contact_power(&self) -> ContactPower {
+        if self.cfg.integrator == Integrator::Verlet {
+            return self.contact_power_at_step_end();
+        }
         // The pairs without contact would add ±0, no change.
         let mut power = ContactPower::default();
         for d in &self.domains {
@@ -662,6 +686,27 @@ impl Simulation {
         for d in &self.domains {
             for c in &d.boundary {
                 power += c.power;
+            }
+        }
+        power
+    }
+
+    /// [`Self::contact_power`] at the corrected velocities, in the same
+    /// order (pairs in list order, then the boundary's in polygon order).
+    fn contact_power_at_step_end(&self) -> ContactPower {
+        let r1 = &self.gear.r[1];
+        let rate = |k: usize| centre_in(r1, k);
+        let mut power = ContactPower::default();
+        for d in &self.domains {
+            for &(i, j, parts) in &d.owned_parts {
+                let ((vi, wi), (vj, wj)) = (rate(i as usize), rate(j as usize));
+                power += parts.power(vi, wi, vj, wj);
+            }
+        }
+        for d in &self.domains {
+            for (n, c) in d.boundary.iter().enumerate() {
+                let (v, w) = rate(d.boundary_polygons[n] as usize);
+                power += c.parts.power(v, w, DVec2::ZERO, 0.0);
             }
         }
         power
@@ -723,6 +768,12 @@ impl Simulation {
     /// without it L would drift by ~1e-13 per break. With both, the ledger
     /// error of a break is second order in Δt (`tests/timestep.rs`) and L is
     /// kept to round-off (`tests/conservation.rs`).
+    ///
+    /// Under velocity Verlet r2 is a_{n+1} = F(x_{n+1})/m, which the next
+    /// step's first half kick applies: only r2 is changed (x does not move
+    /// in the kick, so `now` is exactly the load the kick used), and the
+    /// beam's impulse ends at the break, the trapezoid (Δt/2)(F_n + F_{n+1})
+    /// of the step before and nothing after.
     fn release_load(&mut self, b: usize) {
         let (i, j) = (self.beams.i[b] as usize, self.beams.j[b] as usize);
         let load = |t: f64| {
@@ -737,14 +788,14 @@ impl Simulation {
         };
         let dt = self.gear.dt;
         let now = load(0.0);
-        let (later, earlier) = (load(dt), load(-dt));
+        let rate = (self.cfg.integrator == Integrator::Gear).then(|| (load(dt), load(-dt)));
+        let dofs = [3 * i, 3 * i + 1, 3 * i + 2, 3 * j, 3 * j + 1, 3 * j + 2];
         let inv = &self.gear.inv_mass;
-        for (n, d) in [3 * i, 3 * i + 1, 3 * i + 2, 3 * j, 3 * j + 1, 3 * j + 2]
-            .into_iter()
-            .enumerate()
-        {
+        for (n, &d) in dofs.iter().enumerate() {
             self.gear.r[2][d] -= now[n] * inv[d];
-            self.gear.r[3][d] -= (later[n] - earlier[n]) / (2.0 * dt) * inv[d];
+            if let Some((later, earlier)) = &rate {
+                self.gear.r[3][d] -= (later[n] - earlier[n]) / (2.0 * dt) * inv[d];
+            }
         }
     }
 

@@ -1,7 +1,8 @@
 //! The largest time step the model allows (MODEL §1.14): the stability bound
-//! of the 6-value Gear corrector on a harmonic oscillator, and the highest
-//! natural frequency ω_max of a built disc, so that
-//! Δt_crit = [`GEAR6_STABLE_OMEGA_DT`] / ω_max.
+//! of the integrator on a harmonic oscillator, and the highest natural
+//! frequency ω_max of a built disc, so that Δt_crit = [`GEAR6_STABLE_OMEGA_DT`]
+//! / ω_max for the 6-value Gear corrector and [`VERLET_STABLE_OMEGA_DT`] / ω_max
+//! for velocity Verlet ([`stable_omega_dt`]).
 //!
 //! ω_max² is the largest eigenvalue of the mass-normalised stiffness matrix
 //! M^{-1/2} K M^{-1/2} of the disc at t = 0, linearised about the rest state,
@@ -26,7 +27,7 @@
 
 use crate::beam::Beams;
 use crate::bodies::Bodies;
-use crate::config::Config;
+use crate::config::{Config, Integrator};
 use glam::DVec2;
 
 /// The 6-value Gear predictor–corrector with the velocity-dependent
@@ -39,6 +40,25 @@ use glam::DVec2;
 /// step can drift for a whole run before it blows up.
 pub const GEAR6_STABLE_OMEGA_DT: f64 = 0.3129;
 
+/// Velocity Verlet is stable on ẍ = −ω² x for ω Δt < 2 (one step is a 2 × 2
+/// map of x, v with trace 2 − (ω Δt)² and determinant 1: eigenvalues on the
+/// unit circle while |trace| < 2). `verlet_stability_bound_is_found_numerically`
+/// finds it from our own half kicks and drift; at 2 itself the eigenvalues
+/// meet at −1 and the amplitude grows linearly, above it exponentially
+/// (a factor 4 per step at 2.5): unlike Gear's, a step past Verlet's
+/// bound fails within tens of steps, not a run. Damping evaluated at the
+/// extrapolated velocity lowers the bound by ≈ 4ζ (0.4% at the disc's
+/// ζ = 0.002).
+pub const VERLET_STABLE_OMEGA_DT: f64 = 2.0;
+
+/// The ω Δt bound of `integrator` on a harmonic oscillator.
+pub fn stable_omega_dt(integrator: Integrator) -> f64 {
+    match integrator {
+        Integrator::Gear => GEAR6_STABLE_OMEGA_DT,
+        Integrator::Verlet => VERLET_STABLE_OMEGA_DT,
+    }
+}
+
 /// The critical time step of a built disc.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CriticalStep {
@@ -46,7 +66,7 @@ pub struct CriticalStep {
     pub omega_max: f64,
     /// The polygon whose degree of freedom attains it.
     pub polygon: usize,
-    /// Δt_crit = [`GEAR6_STABLE_OMEGA_DT`] / ω_max (s).
+    /// Δt_crit = [`stable_omega_dt`] / ω_max (s), for the configured integrator.
     pub time_step: f64,
 }
 
@@ -62,7 +82,7 @@ pub fn critical_step(bodies: &Bodies, beams: &Beams, cfg: &Config) -> CriticalSt
     CriticalStep {
         omega_max,
         polygon,
-        time_step: GEAR6_STABLE_OMEGA_DT / omega_max,
+        time_step: stable_omega_dt(cfg.integrator) / omega_max,
     }
 }
 
@@ -269,7 +289,94 @@ fn side_contact_stiffness(bodies: &Bodies, beams: &Beams, b: usize, cfg: &Config
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::integrator::{GEAR_POSITION_ONLY, GEAR_VELOCITY_DEPENDENT, Gear};
+    use crate::integrator::{
+        GEAR_POSITION_ONLY, GEAR_VELOCITY_DEPENDENT, Gear, verlet_drift_dofs, verlet_kick_dofs,
+    };
+
+    /// One velocity Verlet step of ẍ = −ω² x − 2ζω ẋ with Δt = 1 (h = ω Δt),
+    /// through the integrator's own half kicks and drift; the damping takes
+    /// the velocity the drift extrapolates, as the contacts do.
+    fn verlet_step(g: &mut Gear, h: f64, zeta: f64) {
+        let mut rate = [0.0];
+        let mut r = g.r.each_mut().map(|v| v.as_mut_slice());
+        verlet_drift_dofs(1.0, &mut r, &mut rate);
+        let f = -h * h * r[0][0] - 2.0 * zeta * h * rate[0];
+        verlet_kick_dofs(1.0, &mut r, &[1.0], &[f]);
+    }
+
+    /// The matrix of one Verlet step on (r0, r1, r2), embedded in 6 × 6
+    /// (r3…r5 unused: zero rows and columns).
+    fn verlet_amplification(h: f64, zeta: f64) -> [[f64; 6]; 6] {
+        let mut a = [[0.0; 6]; 6];
+        for col in 0..3 {
+            let mut g = Gear::new(vec![0.0], vec![0.0], vec![1.0], 1.0, GEAR_VELOCITY_DEPENDENT);
+            g.r[col][0] = 1.0;
+            verlet_step(&mut g, h, zeta);
+            for row in 0..3 {
+                a[row][col] = g.r[row][0];
+            }
+        }
+        a
+    }
+
+    #[test]
+    fn verlet_stability_bound_is_found_numerically() {
+        let rho = |h: f64, zeta: f64| log_spectral_radius(verlet_amplification(h, zeta));
+        let bound = |zeta: f64| {
+            let (mut lo, mut hi) = (0.2, 3.0);
+            assert!(rho(lo, zeta) <= 1e-12 && rho(hi, zeta) > 1e-12);
+            while hi - lo > 1e-7 {
+                let mid = 0.5 * (lo + hi);
+                if rho(mid, zeta) <= 1e-12 { lo = mid } else { hi = mid }
+            }
+            lo
+        };
+        let undamped = bound(0.0);
+        assert!((undamped - 2.0).abs() < 1e-5, "ω Δt bound of Verlet: {undamped}");
+        assert!(VERLET_STABLE_OMEGA_DT - undamped < 1e-5);
+        // Stable on the whole of (0, 2): no unstable island.
+        for k in 1..=60 {
+            assert!(rho(undamped * k as f64 / 61.0, 0.0) <= 1e-12);
+        }
+        // Past it the growth is fast: a factor 4 per step at 2.5 (λ² + 4.25 λ + 1 = 0).
+        assert!((rho(2.5, 0.0) - 4f64.ln()).abs() < 1e-9, "{}", rho(2.5, 0.0));
+        // Damping at the extrapolated velocity lowers the bound by ≈ 4ζ
+        // (measured 1.9216 at ζ = 0.02): 0.4% at the disc's ζ = 0.002,
+        // inside the margin every "auto" step below 1 leaves.
+        for zeta in [0.002, 0.02] {
+            let b = bound(zeta);
+            assert!(b < 2.0 && b > 2.0 - 5.0 * zeta, "bound {b} at ζ = {zeta}");
+        }
+    }
+
+    /// Verlet's bound by direct integration: at 0.95 of it an oscillation
+    /// keeps its amplitude (to the scheme's bounded energy error, which at
+    /// ω Δt = 1.9 is large but does not grow) over 2·10⁵ steps; at 2.05 it
+    /// has grown by orders of magnitude within 100 steps.
+    #[test]
+    fn verlet_oscillator_amplitude_obeys_the_bound() {
+        let amplitude = |h: f64, steps: usize| {
+            let mut g = Gear::new(vec![1.0], vec![0.0], vec![1.0], 1.0, GEAR_VELOCITY_DEPENDENT);
+            g.r[2][0] = -h * h;
+            let (mut early, mut late): (f64, f64) = (0.0, 0.0);
+            for s in 0..steps {
+                verlet_step(&mut g, h, 0.0);
+                let a = g.r[0][0].abs();
+                if s < 100 {
+                    early = early.max(a);
+                } else if s >= steps - 100 {
+                    late = late.max(a);
+                }
+            }
+            (early, late)
+        };
+        let (early, late) = amplitude(0.95 * VERLET_STABLE_OMEGA_DT, 200_000);
+        // The peak of x over 100 steps samples the (aliased) oscillation: the
+        // same envelope at the start and the end, to round-off's drift.
+        assert!(early > 0.99 && (late / early - 1.0).abs() < 1e-3, "{early} {late}");
+        let (_, grown) = amplitude(2.05, 200);
+        assert!(grown > 1e6, "amplitude {grown}");
+    }
 
     /// One Gear step of ẍ = −ω² x with Δt = 1 (so ω = h = ω Δt), through the
     /// integrator's own predictor and corrector.

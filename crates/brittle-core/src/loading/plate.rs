@@ -17,7 +17,7 @@
 use super::{Boundary, Parameters, Setup, outermost_polygon};
 use crate::bodies::Bodies;
 use crate::config::Config;
-use crate::contact::{Body, ContactLaw, ContactPower};
+use crate::contact::{Body, ContactLaw, ContactPower, PowerParts};
 use crate::geometry::{cross, plate_overlap};
 use glam::DVec2;
 
@@ -38,6 +38,8 @@ pub struct PlateContact {
     /// Power of the force's parts on the polygon (erg/s): the plate is at
     /// rest, so this is the pair law's F·(v_j − v_i).
     pub power: ContactPower,
+    /// Its parts, the polygon as i and the plate (at rest) as j.
+    pub parts: PowerParts,
 }
 
 /// The force on the plate at the end of one step that touched it.
@@ -80,6 +82,14 @@ impl Plate {
                 elastic: f_el * vn,
                 damping: (f_n - f_el) * vn,
                 friction: 0.0,
+            },
+            parts: PowerParts {
+                normal: DVec2::X,
+                elastic: f_el,
+                damping: f_n - f_el,
+                friction: 0.0,
+                ri: r,
+                rj: DVec2::ZERO,
             },
         })
     }

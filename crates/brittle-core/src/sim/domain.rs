@@ -22,7 +22,7 @@
 
 use super::forces::{BeamSlot, PairSlot};
 use super::{BreakEvent, Simulation};
-use crate::contact::ContactPower;
+use crate::contact::{ContactPower, PowerParts};
 use crate::geometry::OverlapScratch;
 use crate::loading::plate::PlateContact;
 use rayon::prelude::*;
@@ -63,9 +63,14 @@ pub(super) struct Domain {
     pub across: Vec<u32>,
     /// Contact power of the pairs it owns that are in contact, in list order.
     pub owned_power: Vec<ContactPower>,
+    /// Under velocity Verlet, the same contacts' pairs and force parts, in
+    /// the same order: their power is booked at the step's end velocities.
+    pub owned_parts: Vec<(u32, u32, PowerParts)>,
     /// Its polygons' contacts with the loading's boundary (the plate), in
     /// polygon order.
     pub boundary: Vec<PlateContact>,
+    /// The polygon of each of those contacts.
+    pub boundary_polygons: Vec<u32>,
     /// Time spent on its force pass since the bounds last moved (s): for
     /// balancing only, never in a result.
     pub busy: f64,
@@ -99,7 +104,9 @@ impl Domain {
             breaks: Vec::new(),
             across: Vec::new(),
             owned_power: Vec::new(),
+            owned_parts: Vec::new(),
             boundary: Vec::new(),
+            boundary_polygons: Vec::new(),
             busy: 0.0,
             stage_seconds: super::StageSeconds::default(),
         }

@@ -6,7 +6,7 @@
 use super::domain::Domain;
 use crate::beam::{Beams, rule_terms};
 use crate::bodies::Bodies;
-use crate::config::{BondedContact, Config};
+use crate::config::{BondedContact, Config, Integrator};
 use crate::contact::{Body, ContactLaw};
 use crate::geometry::NO_HINT;
 use crate::loading::Boundary;
@@ -72,6 +72,8 @@ impl ForceInputs<'_> {
         let no_bonded_friction = self.cfg.bonded_contact == BondedContact::NoFriction;
         let (scratch, owned_from) = (&mut d.scratch, d.owned_from);
         d.owned_power.clear();
+        d.owned_parts.clear();
+        let book_parts = self.cfg.integrator == Integrator::Verlet;
         for (n, (slot, &p)) in d.pair_slots.iter_mut().zip(&d.pairs).enumerate() {
             let p = p as usize;
             let (i, j) = self.pairs[p];
@@ -113,6 +115,9 @@ impl ForceInputs<'_> {
                 };
                 if n >= owned_from {
                     d.owned_power.push(f.power);
+                    if book_parts {
+                        d.owned_parts.push((i as u32, j as u32, f.parts));
+                    }
                 }
             }
         }
@@ -181,6 +186,7 @@ impl ForceInputs<'_> {
     #[inline(never)] // a stage of the step: keep it visible in profiles
     pub(super) fn boundary_forces(&self, d: &mut Domain) {
         d.boundary.clear();
+        d.boundary_polygons.clear();
         let Boundary::Plate(plate) = self.boundary else {
             return;
         };
@@ -204,6 +210,7 @@ impl ForceInputs<'_> {
                 f[1] += c.force.y;
                 f[2] += c.torque;
                 d.boundary.push(c);
+                d.boundary_polygons.push(k as u32);
             }
         }
     }
