@@ -64,6 +64,11 @@ impl Integrator {
     }
 }
 
+/// Default `max_steps`: 1e8 time steps, 1000× the longest run of the
+/// studies (≈ 6e4 steps at R = 60), an hour per 10 polygons at 3e6
+/// polygon-steps/s.
+pub const DEFAULT_MAX_STEPS: f64 = 1e8;
+
 /// Which contact forces act between polygons still joined by an intact beam
 /// (MODEL §5.8).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -367,6 +372,12 @@ pub struct Config {
     /// predictor–corrector) or `"verlet"` (velocity Verlet). Its stability
     /// bound sets Δt_crit, so `"auto"` follows the choice (default `"gear"`).
     pub integrator: Integrator,
+    /// The most time steps a run may need, (`duration` or `max_duration`)
+    /// / Δt (1) [DEFAULT 1e8]. A configuration that would need more (a
+    /// Δt_crit of 1e-22 s from `density = 1e-30`, say: 1e19 steps, a run
+    /// that never ends) is refused before it starts, naming `time_step`; raise
+    /// this to run it anyway. The largest study run needs ≈ 1e5 steps.
+    pub max_steps: f64,
     /// A run stops as blown up (exit status 3) when |energy ledger error|
     /// exceeds this × E_0 (1), checked every few hundred steps.
     pub max_energy_error: f64,
@@ -456,6 +467,7 @@ impl Default for Config {
             time_step: TimeStep::Auto,
             time_step_safety: DEFAULT_TIME_STEP_SAFETY,
             integrator: Integrator::Gear,
+            max_steps: DEFAULT_MAX_STEPS,
             max_energy_error: 0.02,
             density: 5.0,
             thickness: 1.0,
@@ -640,6 +652,12 @@ impl Config {
             self.time_step_safety,
             self.time_step_safety > 0.0 && self.time_step_safety <= 4.0,
             "in (0, 4]",
+        )?;
+        check(
+            "max_steps",
+            self.max_steps,
+            self.max_steps >= 1.0,
+            "a finite number ≥ 1",
         )?;
         check(
             "max_energy_error",

@@ -113,7 +113,10 @@ pub struct State {
 /// change no bit.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SavedSim {
-    /// Gear derivatives 0..=5 of x, y, φ of every polygon.
+    /// The integrator that made `r` (Gear's six derivatives, or Verlet's
+    /// x, v, a with r3…r5 zero): a state is resumed only by the same one.
+    pub integrator: Integrator,
+    /// Derivatives 0..=5 of x, y, φ of every polygon.
     pub r: [Vec<f64>; 6],
     /// Whether each beam is intact.
     pub intact: Vec<bool>,
@@ -279,6 +282,20 @@ impl Simulation {
                 ),
             });
         }
+        let longest = cfg.duration.unwrap_or(cfg.max_duration);
+        let steps = (longest / dt).ceil();
+        if steps > cfg.max_steps {
+            return Err(ConfigError {
+                key: "time_step".into(),
+                value: format!("{} = {dt:e} s", cfg.time_step),
+                allowed: format!(
+                    "a step for which the run's {longest:e} s (duration or max_duration) takes \
+                     at most max_steps = {:e} steps; this one takes {steps:e} (Δt_crit = {:e} s \
+                     follows density, the moduli and cell_size; raise max_steps to run it anyway)",
+                    cfg.max_steps, critical.time_step
+                ),
+            });
+        }
         let gear = Gear::new(x, vel, inv, dt, GEAR_VELOCITY_DEPENDENT);
         let law = ContactLaw {
             modulus_thickness: cfg.grain_modulus * cfg.thickness,
@@ -327,6 +344,7 @@ impl Simulation {
     /// What changes as the simulation runs ([`SavedSim`]).
     pub fn save(&self) -> SavedSim {
         SavedSim {
+            integrator: self.cfg.integrator,
             r: self.gear.r.clone(),
             intact: self.beams.intact.clone(),
             time: self.time,
@@ -344,6 +362,15 @@ impl Simulation {
     /// same next step, bit for bit, as the simulation that was saved. An
     /// error (what does not fit) if `saved` is not of a simulation of `cfg`.
     pub fn resume(cfg: &Config, saved: SavedSim) -> Result<Simulation, String> {
+        if saved.integrator != cfg.integrator {
+            return Err(format!(
+                "it was made by integrator = \"{}\" and the configuration asks for \"{}\" \
+                 (their states do not mean the same: set integrator = \"{}\" to go on)",
+                saved.integrator.name(),
+                cfg.integrator.name(),
+                saved.integrator.name()
+            ));
+        }
         let mut sim = Simulation::new(cfg).map_err(|e| e.to_string())?;
         let (n, nb) = (sim.bodies.len(), sim.beams.len());
         let fits = saved.r.iter().all(|v| v.len() == 3 * n)
@@ -1212,7 +1239,15 @@ mod tests {
     /// misordering those fails here too.
     #[test]
     fn moving_domain_bounds_changes_no_bit() {
-        let cfg = small_disc();
+        for integrator in [Integrator::Gear, Integrator::Verlet] {
+            moving_domain_bounds_changes_no_bit_with(Config {
+                integrator,
+                ..small_disc()
+            });
+        }
+    }
+
+    fn moving_domain_bounds_changes_no_bit_with(cfg: Config) {
         let mut one = Simulation::new(&cfg).unwrap();
         let mut seven = Simulation::new(&cfg).unwrap();
         seven.set_threads(7);

@@ -309,7 +309,13 @@ mod tests {
     fn verlet_amplification(h: f64, zeta: f64) -> [[f64; 6]; 6] {
         let mut a = [[0.0; 6]; 6];
         for col in 0..3 {
-            let mut g = Gear::new(vec![0.0], vec![0.0], vec![1.0], 1.0, GEAR_VELOCITY_DEPENDENT);
+            let mut g = Gear::new(
+                vec![0.0],
+                vec![0.0],
+                vec![1.0],
+                1.0,
+                GEAR_VELOCITY_DEPENDENT,
+            );
             g.r[col][0] = 1.0;
             verlet_step(&mut g, h, zeta);
             for row in 0..3 {
@@ -327,19 +333,30 @@ mod tests {
             assert!(rho(lo, zeta) <= 1e-12 && rho(hi, zeta) > 1e-12);
             while hi - lo > 1e-7 {
                 let mid = 0.5 * (lo + hi);
-                if rho(mid, zeta) <= 1e-12 { lo = mid } else { hi = mid }
+                if rho(mid, zeta) <= 1e-12 {
+                    lo = mid
+                } else {
+                    hi = mid
+                }
             }
             lo
         };
         let undamped = bound(0.0);
-        assert!((undamped - 2.0).abs() < 1e-5, "ω Δt bound of Verlet: {undamped}");
+        assert!(
+            (undamped - 2.0).abs() < 1e-5,
+            "ω Δt bound of Verlet: {undamped}"
+        );
         assert!(VERLET_STABLE_OMEGA_DT - undamped < 1e-5);
         // Stable on the whole of (0, 2): no unstable island.
         for k in 1..=60 {
             assert!(rho(undamped * k as f64 / 61.0, 0.0) <= 1e-12);
         }
         // Past it the growth is fast: a factor 4 per step at 2.5 (λ² + 4.25 λ + 1 = 0).
-        assert!((rho(2.5, 0.0) - 4f64.ln()).abs() < 1e-9, "{}", rho(2.5, 0.0));
+        assert!(
+            (rho(2.5, 0.0) - 4f64.ln()).abs() < 1e-9,
+            "{}",
+            rho(2.5, 0.0)
+        );
         // Damping at the extrapolated velocity lowers the bound by ≈ 4ζ
         // (measured 1.9216 at ζ = 0.02): 0.4% at the disc's ζ = 0.002,
         // inside the margin every "auto" step below 1 leaves.
@@ -356,7 +373,13 @@ mod tests {
     #[test]
     fn verlet_oscillator_amplitude_obeys_the_bound() {
         let amplitude = |h: f64, steps: usize| {
-            let mut g = Gear::new(vec![1.0], vec![0.0], vec![1.0], 1.0, GEAR_VELOCITY_DEPENDENT);
+            let mut g = Gear::new(
+                vec![1.0],
+                vec![0.0],
+                vec![1.0],
+                1.0,
+                GEAR_VELOCITY_DEPENDENT,
+            );
             g.r[2][0] = -h * h;
             let (mut early, mut late): (f64, f64) = (0.0, 0.0);
             for s in 0..steps {
@@ -373,7 +396,10 @@ mod tests {
         let (early, late) = amplitude(0.95 * VERLET_STABLE_OMEGA_DT, 200_000);
         // The peak of x over 100 steps samples the (aliased) oscillation: the
         // same envelope at the start and the end, to round-off's drift.
-        assert!(early > 0.99 && (late / early - 1.0).abs() < 1e-3, "{early} {late}");
+        assert!(
+            early > 0.99 && (late / early - 1.0).abs() < 1e-3,
+            "{early} {late}"
+        );
         let (_, grown) = amplitude(2.05, 200);
         assert!(grown > 1e6, "amplitude {grown}");
     }

@@ -36,9 +36,9 @@ pub const FILE: &str = ".checkpoint";
 /// change to what [`Checkpoint`] serialises (its fields, or those of
 /// [`SavedSim`], [`State`], [`RunOptions`], [`Schedule`] and what they hold)
 /// must raise it: `tests::the_layout_is_pinned` fails until it is. Formats 1
-/// (before the crack-path options) and 2 (before the plate's force record)
-/// are refused.
-pub const FORMAT: u32 = 3;
+/// (before the crack-path options), 2 (before the plate's force record) and
+/// 3 (before the integrator was recorded) are refused.
+pub const FORMAT: u32 = 4;
 
 /// What says whether this build may go on from a checkpoint.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -242,6 +242,7 @@ mod tests {
             config: "seed = 1\n".into(),
             outputs: opts.outputs(),
             sim: SavedSim {
+                integrator: crate::config::Integrator::Verlet,
                 r: std::array::from_fn(|d| vec![d as f64, 0.5]),
                 intact: vec![true, false],
                 time: 2e-6,
@@ -283,7 +284,7 @@ mod tests {
         });
         assert_eq!(
             (FORMAT, bytes.len(), hash),
-            (3, 355, 0xa1d5_260b_ec70_b7f9),
+            (4, 356, 0xd219_3599_6711_f72c),
             "{hash:#x}"
         );
     }

@@ -5,9 +5,10 @@
 
 use crate::common::{brittle, small_impact};
 use brittle::checkpoint::{self, Header};
-use brittle::config::Config;
+use brittle::config::{Config, Integrator};
 use brittle::output::RunOptions;
 use brittle::run::run;
+use brittle::sim::Simulation;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -87,6 +88,30 @@ fn a_plate_run_resumed_from_any_checkpoint_is_byte_identical() {
         ..cfg
     };
     resumes_byte_identical(&cfg, &opts);
+}
+
+/// Velocity Verlet: its state (x, v, a) resumes as exactly as Gear's, and
+/// a state made by one integrator is refused by the other, naming both.
+#[test]
+fn a_verlet_run_resumes_byte_identical_and_not_as_gear() {
+    let (cfg, opts) = case();
+    // A small fraction of Verlet's bound, so that the 3 ms take as many
+    // steps as Gear's (the test copies a checkpoint every 500 steps).
+    let verlet = Config {
+        integrator: Integrator::Verlet,
+        time_step_safety: 0.1,
+        ..cfg.clone()
+    };
+    resumes_byte_identical(&verlet, &opts);
+    let mut sim = Simulation::new(&cfg).unwrap();
+    for _ in 0..10 {
+        sim.step();
+    }
+    let err = Simulation::resume(&verlet, sim.save()).err().unwrap();
+    assert!(
+        err.contains("integrator = \"gear\"") && err.contains("\"verlet\""),
+        "{err}"
+    );
 }
 
 fn resumes_byte_identical(cfg: &Config, opts: &RunOptions) {

@@ -69,6 +69,60 @@ pub struct Test {
     pub p: f64,
     /// Holm-adjusted p-value within the comparison.
     pub p_holm: f64,
+    /// Paired tests: the mean paired difference, other − reference (the
+    /// observable's unit); NaN for KS.
+    pub difference: f64,
+    /// Its 90% interval (normal approximation, mean ± 1.645 s/√n over the
+    /// pairs): the two one-sided tests of equivalence at 5% each pass when
+    /// it lies inside the margin ([`EQUIVALENCE_MARGINS`]).
+    pub difference_low: f64,
+    /// See `difference_low`.
+    pub difference_high: f64,
+    /// The smallest shift of the mean this test would see with 80% power at
+    /// an unadjusted two-sided 5%: (1.960 + 0.842) s/√n (a t-test's; the
+    /// Wilcoxon test's efficiency on normal data is 0.955 of it).
+    pub detectable_shift: f64,
+}
+
+/// The equivalence margins of the pooled paired differences, fixed before
+/// the runs they judge (docs/TIMESTEP.md, section 7): an absolute margin,
+/// or (for the number of fragments) a fraction of the reference's mean.
+pub const EQUIVALENCE_MARGINS: [(&str, Margin); 4] = [
+    ("m_max_frac", Margin::Absolute(0.02)),
+    ("m_second_frac", Margin::Absolute(0.02)),
+    ("n_fragments", Margin::OfReference(0.02)),
+    ("cracking_efficiency", Margin::Absolute(0.005)),
+];
+
+/// An equivalence margin: ± this.
+#[derive(Clone, Copy, Debug)]
+pub enum Margin {
+    /// In the observable's own unit.
+    Absolute(f64),
+    /// As a fraction of the reference's mean.
+    OfReference(f64),
+}
+
+impl Test {
+    /// The equivalence margin of this test's observable (± in its unit), if
+    /// it has one.
+    pub fn margin(&self) -> Option<f64> {
+        let (_, m) = EQUIVALENCE_MARGINS
+            .iter()
+            .find(|(name, _)| *name == self.observable)?;
+        Some(match *m {
+            Margin::Absolute(x) => x,
+            Margin::OfReference(f) => f * self.mean_reference.abs(),
+        })
+    }
+
+    /// Whether the 90% interval of the difference lies inside the margin.
+    pub fn equivalent(&self) -> Option<bool> {
+        let m = self.margin()?;
+        self.difference_low
+            .is_finite()
+            .then(|| self.difference_low > -m && self.difference_high < m)
+    }
 }
 
 /// A quantity with its interval in both sweeps.
@@ -287,7 +341,19 @@ fn paired_tests(
             let b: Vec<f64> = pairs.iter().map(|p| f(p.1)).collect();
             let d: Vec<f64> = a.iter().zip(&b).map(|(x, y)| y - x).collect();
             let (w, p, n) = wilcoxon_signed_rank(&d);
+            let difference = mean(&d);
+            let se = if d.len() > 1 {
+                let var =
+                    d.iter().map(|x| (x - difference).powi(2)).sum::<f64>() / (d.len() - 1) as f64;
+                (var / d.len() as f64).sqrt()
+            } else {
+                f64::NAN
+            };
             Test {
+                difference,
+                difference_low: difference - 1.645 * se,
+                difference_high: difference + 1.645 * se,
+                detectable_shift: (1.960 + 0.842) * se,
                 sweep: o_dir.display().to_string(),
                 radius,
                 energy,
@@ -358,6 +424,10 @@ fn compare_two(
             statistic: d,
             p,
             p_holm: f64::NAN,
+            difference: f64::NAN,
+            difference_low: f64::NAN,
+            difference_high: f64::NAN,
+            detectable_shift: f64::NAN,
         });
     }
     // Pooled over the energies of each radius.
@@ -489,6 +559,7 @@ fn report(comparisons: &[Comparison]) -> String {
                 r.wall_seconds.1 / 3600.0,
                 r.wall_seconds.0 / r.wall_seconds.1
             );
+            equivalence_table(&mut s, c, r.radius);
             let _ = writeln!(
                 s,
                 "| E_0 (erg) | observable | mean ref. | mean other | n | p | p (Holm) |\n|---|---|---|---|---|---|---|"
@@ -516,6 +587,40 @@ fn report(comparisons: &[Comparison]) -> String {
          Mean ± standard error over seeds; numbers in `fig_mmax_m2.csv`, every test in `tests.csv`.\n",
     );
     s
+}
+
+/// The pooled paired differences of radius `radius` against their
+/// equivalence margins (two one-sided tests at 5%: the 90% interval inside
+/// ± the margin), with the smallest shift each pooled test could see.
+fn equivalence_table(s: &mut String, c: &Comparison, radius: f64) {
+    let _ = writeln!(
+        s,
+        "Equivalence, pooled over the energies (other − reference; 90% interval; \
+         margins fixed in advance, docs/TIMESTEP.md §7):\n\n\
+         | observable | difference | 90% interval | margin | equivalent | detectable shift (80% power) |\n\
+         |---|---|---|---|---|---|"
+    );
+    for t in c
+        .tests
+        .iter()
+        .filter(|t| t.radius == radius && t.energy.is_none())
+    {
+        let (Some(m), Some(eq)) = (t.margin(), t.equivalent()) else {
+            continue;
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {:+.4} | [{:+.4}, {:+.4}] | ±{:.4} | {} | {:.4} |",
+            t.observable,
+            t.difference,
+            t.difference_low,
+            t.difference_high,
+            m,
+            if eq { "yes" } else { "**no**" },
+            t.detectable_shift
+        );
+    }
+    s.push('\n');
 }
 
 /// m_max/m_tot and m_2/m_tot against E_0, a panel per radius, a colour per
@@ -809,6 +914,35 @@ mod tests {
         );
         let first = &shifted.tests[0];
         assert!((first.p - 2.0 / 1048576.0).abs() < 1e-15, "{}", first.p);
+        // Equivalence: a copy is equivalent in every pooled observable; the
+        // shift (pooled differences 0.05 s/20 for s = 1…20 at three
+        // energies: mean 0.02625, s = 0.01479, 90% half-width 1.645 s/√60
+        // = 0.00314) lies beyond m_max's margin of 0.02.
+        let pooled = |c: &Comparison, name: &str| {
+            c.tests
+                .iter()
+                .find(|t| t.energy.is_none() && t.observable == name)
+                .cloned()
+                .unwrap()
+        };
+        for (name, _) in EQUIVALENCE_MARGINS {
+            let t = pooled(&same, name);
+            assert_eq!((t.difference, t.equivalent()), (0.0, Some(true)), "{name}");
+        }
+        let m = pooled(&shifted, "m_max_frac");
+        let d: Vec<f64> = (0..3)
+            .flat_map(|_| (1..=20).map(|s| 0.05 * s as f64 / 20.0))
+            .collect();
+        let mean = d.iter().sum::<f64>() / 60.0;
+        let sd = (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 59.0).sqrt();
+        assert!((m.difference - mean).abs() < 1e-12, "{}", m.difference);
+        assert!((m.difference_high - m.difference - 1.645 * sd / 60f64.sqrt()).abs() < 1e-9);
+        assert!((m.detectable_shift - 2.802 * sd / 60f64.sqrt()).abs() < 1e-9);
+        assert_eq!(m.equivalent(), Some(false));
+        assert_eq!(
+            pooled(&shifted, "cracking_efficiency").equivalent(),
+            Some(true)
+        );
         assert!(
             !rejected
                 .iter()

@@ -10,7 +10,7 @@ pub mod scene;
 pub mod text;
 pub mod vtk;
 
-use crate::config::{ConfigError, Control};
+use crate::config::{ConfigError, Control, Integrator};
 use crate::cracks::paths::{BrokenSide, PathOptions, PathSummary, Paths, cumulative_length};
 use crate::cracks::{Crack, CrackClass, CrackSummary, crack_input, cracks, summarize};
 use crate::fragments::{Fragment, moments};
@@ -187,10 +187,14 @@ pub struct Summary {
     /// The time step Δt taken (s): `time_step`, or its `"auto"` value.
     #[serde(default)]
     pub time_step: f64,
-    /// The disc's critical step Δt_crit (s): the Gear corrector's stability
+    /// The disc's critical step Δt_crit (s): the integrator's stability
     /// bound over the disc's highest natural frequency ([`crate::timestep`]).
     #[serde(default)]
     pub time_step_critical: f64,
+    /// The time integrator, `"gear"` or `"verlet"` (a summary written before
+    /// the key existed was made by Gear).
+    #[serde(default)]
+    pub integrator: Integrator,
     /// Δt/Δt_crit (1): `time_step_safety` when `time_step = "auto"`.
     #[serde(default)]
     pub time_step_safety: f64,
@@ -286,6 +290,7 @@ impl Summary {
             steps: sim.steps,
             time_step: sim.time_step(),
             time_step_critical: sim.critical.time_step,
+            integrator: sim.cfg.integrator,
             time_step_safety: sim.time_step() / sim.critical.time_step,
             last_break_time: sim.last_break_time(),
             discarded_mass,
