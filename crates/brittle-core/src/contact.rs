@@ -95,7 +95,13 @@ impl PowerParts {
     #[inline]
     pub fn power(&self, vi: DVec2, wi: f64, vj: DVec2, wj: f64) -> ContactPower {
         let v_rel = relative_velocity(vi, wi, self.ri, vj, wj, self.rj);
-        let (vn, vt) = (v_rel.dot(self.normal), v_rel.dot(self.normal.perp()));
+        self.power_at(v_rel.dot(self.normal), v_rel.dot(self.normal.perp()))
+    }
+
+    /// The power of the parts at the normal and tangential relative
+    /// velocities `vn`, `vt` (cm/s) of the contact point.
+    #[inline]
+    pub fn power_at(&self, vn: f64, vt: f64) -> ContactPower {
         ContactPower {
             elastic: self.elastic * vn,
             damping: self.damping * vn,
@@ -208,23 +214,20 @@ impl ContactLaw {
             0.0
         };
         let f = n * f_n + t * f_t;
+        let parts = PowerParts {
+            normal: n,
+            elastic: f_el,
+            damping: f_n - f_el,
+            friction: f_t,
+            ri,
+            rj,
+        };
         Some(ContactForce {
             force_on_j: f,
             torque_i: cross(ri, -f),
             torque_j: cross(rj, f),
-            power: ContactPower {
-                elastic: f_el * vn,
-                damping: (f_n - f_el) * vn,
-                friction: f_t * vt,
-            },
-            parts: PowerParts {
-                normal: n,
-                elastic: f_el,
-                damping: f_n - f_el,
-                friction: f_t,
-                ri,
-                rj,
-            },
+            power: parts.power_at(vn, vt),
+            parts,
             overlap: ov,
         })
     }

@@ -287,7 +287,10 @@ impl Simulation {
         if steps > cfg.max_steps {
             return Err(ConfigError {
                 key: "time_step".into(),
-                value: format!("{} = {dt:e} s", cfg.time_step),
+                value: match cfg.time_step {
+                    TimeStep::Auto => format!("\"auto\" ({dt:e} s)"),
+                    TimeStep::Fixed(_) => format!("{dt:e}"),
+                },
                 allowed: format!(
                     "a step for which the run's {longest:e} s (duration or max_duration) takes \
                      at most max_steps = {:e} steps; this one takes {steps:e} (Δt_crit = {:e} s \

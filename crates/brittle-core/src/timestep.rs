@@ -307,40 +307,15 @@ mod tests {
     /// The matrix of one Verlet step on (r0, r1, r2), embedded in 6 × 6
     /// (r3…r5 unused: zero rows and columns).
     fn verlet_amplification(h: f64, zeta: f64) -> [[f64; 6]; 6] {
-        let mut a = [[0.0; 6]; 6];
-        for col in 0..3 {
-            let mut g = Gear::new(
-                vec![0.0],
-                vec![0.0],
-                vec![1.0],
-                1.0,
-                GEAR_VELOCITY_DEPENDENT,
-            );
-            g.r[col][0] = 1.0;
-            verlet_step(&mut g, h, zeta);
-            for row in 0..3 {
-                a[row][col] = g.r[row][0];
-            }
-        }
-        a
+        matrix_of_step(3, GEAR_VELOCITY_DEPENDENT, |g| verlet_step(g, h, zeta))
     }
 
     #[test]
     fn verlet_stability_bound_is_found_numerically() {
         let rho = |h: f64, zeta: f64| log_spectral_radius(verlet_amplification(h, zeta));
-        let bound = |zeta: f64| {
-            let (mut lo, mut hi) = (0.2, 3.0);
-            assert!(rho(lo, zeta) <= 1e-12 && rho(hi, zeta) > 1e-12);
-            while hi - lo > 1e-7 {
-                let mid = 0.5 * (lo + hi);
-                if rho(mid, zeta) <= 1e-12 {
-                    lo = mid
-                } else {
-                    hi = mid
-                }
-            }
-            lo
-        };
+        // ln ρ ≤ 1e-12, not 0: at the bound two eigenvalues meet on the unit
+        // circle, and Gelfand's formula resolves ln ρ = 0 only to ~1e-13.
+        let bound = |zeta: f64| largest_stable(|h| rho(h, zeta), (0.2, 3.0), 1e-12, 1e-7);
         let undamped = bound(0.0);
         assert!(
             (undamped - 2.0).abs() < 1e-5,
@@ -373,14 +348,7 @@ mod tests {
     #[test]
     fn verlet_oscillator_amplitude_obeys_the_bound() {
         let amplitude = |h: f64, steps: usize| {
-            let mut g = Gear::new(
-                vec![1.0],
-                vec![0.0],
-                vec![1.0],
-                1.0,
-                GEAR_VELOCITY_DEPENDENT,
-            );
-            g.r[2][0] = -h * h;
+            let mut g = unit_oscillator(h);
             let (mut early, mut late): (f64, f64) = (0.0, 0.0);
             for s in 0..steps {
                 verlet_step(&mut g, h, 0.0);
@@ -415,16 +383,56 @@ mod tests {
     /// The 6 × 6 matrix of one step on the unscaled (r0 … r5), column by
     /// column: the step applied to each unit vector (the step is linear).
     fn amplification(h: f64, c: [f64; 6]) -> [[f64; 6]; 6] {
+        matrix_of_step(6, c, |g| step(g, h))
+    }
+
+    /// The matrix of the linear one-step map `step` on the first `dofs`
+    /// derivatives of one DOF (Gear coefficients `c`), column by column: the
+    /// step applied to each unit vector; the other rows and columns are 0.
+    fn matrix_of_step(dofs: usize, c: [f64; 6], step: impl Fn(&mut Gear)) -> [[f64; 6]; 6] {
         let mut a = [[0.0; 6]; 6];
-        for col in 0..6 {
+        for col in 0..dofs {
             let mut g = Gear::new(vec![0.0], vec![0.0], vec![1.0], 1.0, c);
             g.r[col][0] = 1.0;
-            step(&mut g, h);
-            for row in 0..6 {
+            step(&mut g);
+            for row in 0..dofs {
                 a[row][col] = g.r[row][0];
             }
         }
         a
+    }
+
+    /// ẍ = −h² x at x = 1, v = 0 (Δt = 1), its acceleration set.
+    fn unit_oscillator(h: f64) -> Gear {
+        let mut g = Gear::new(
+            vec![1.0],
+            vec![0.0],
+            vec![1.0],
+            1.0,
+            GEAR_VELOCITY_DEPENDENT,
+        );
+        g.r[2][0] = -h * h;
+        g
+    }
+
+    /// The largest h in `range` with ln ρ(h) ≤ `slack`, by bisection to
+    /// `tol`; the range's ends must be stable and unstable.
+    fn largest_stable(
+        log_rho: impl Fn(f64) -> f64,
+        (mut lo, mut hi): (f64, f64),
+        slack: f64,
+        tol: f64,
+    ) -> f64 {
+        assert!(log_rho(lo) <= slack && log_rho(hi) > slack);
+        while hi - lo > tol {
+            let mid = 0.5 * (lo + hi);
+            if log_rho(mid) <= slack {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
     }
 
     fn product(a: &[[f64; 6]; 6], b: &[[f64; 6]; 6]) -> [[f64; 6]; 6] {
@@ -454,18 +462,12 @@ mod tests {
 
     /// The largest ω Δt in [0.2, 1] with spectral radius ≤ 1, by bisection.
     fn stability_bound(c: [f64; 6]) -> f64 {
-        let (mut lo, mut hi) = (0.2, 1.0);
-        assert!(log_spectral_radius(amplification(lo, c)) <= 0.0);
-        assert!(log_spectral_radius(amplification(hi, c)) > 0.0);
-        while hi - lo > 1e-6 {
-            let mid = 0.5 * (lo + hi);
-            if log_spectral_radius(amplification(mid, c)) <= 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        lo
+        largest_stable(
+            |h| log_spectral_radius(amplification(h, c)),
+            (0.2, 1.0),
+            0.0,
+            1e-6,
+        )
     }
 
     #[test]
@@ -492,14 +494,7 @@ mod tests {
     #[test]
     fn oscillator_amplitude_obeys_the_bound() {
         let amplitude = |h: f64, steps: usize| {
-            let mut g = Gear::new(
-                vec![1.0],
-                vec![0.0],
-                vec![1.0],
-                1.0,
-                GEAR_VELOCITY_DEPENDENT,
-            );
-            g.r[2][0] = -h * h;
+            let mut g = unit_oscillator(h);
             let mut peak: f64 = 0.0;
             for s in 0..steps {
                 step(&mut g, h);

@@ -149,7 +149,9 @@ fn verlet_books_the_contact_work_its_kicks_do() {
         let b = sim.energy_balance();
         let (vx, _) = sim.velocity(0);
         assert!(vx.x < 0.0, "the squares parted");
-        assert_eq!(b.contact_elastic.abs() > 0.0, omega_dt > 0.0);
+        // The collision changed the kinetic energy (the step's error), and
+        // the contact's booked work follows it.
+        assert!(b.contact_elastic != 0.0 && b.kinetic != e0);
         eprintln!(
             "ω Δt {omega_dt}: kinetic {:.3e} E_0 changed, ledger error {:.3e} E_0",
             b.kinetic / e0 - 1.0,

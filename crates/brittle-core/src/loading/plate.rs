@@ -75,22 +75,19 @@ impl Plate {
         let gamma_n = 2.0 * law.damping_ratio * (k_c / body.mass).sqrt();
         let f_n = (f_el - gamma_n * body.mass * vn).max(0.0);
         let force = DVec2::new(-f_n, 0.0);
+        let parts = PowerParts {
+            normal: DVec2::X,
+            elastic: f_el,
+            damping: f_n - f_el,
+            friction: 0.0,
+            ri: r,
+            rj: DVec2::ZERO,
+        };
         Some(PlateContact {
             force,
             torque: cross(r, force),
-            power: ContactPower {
-                elastic: f_el * vn,
-                damping: (f_n - f_el) * vn,
-                friction: 0.0,
-            },
-            parts: PowerParts {
-                normal: DVec2::X,
-                elastic: f_el,
-                damping: f_n - f_el,
-                friction: 0.0,
-                ri: r,
-                rj: DVec2::ZERO,
-            },
+            power: parts.power_at(vn, 0.0),
+            parts,
         })
     }
 }

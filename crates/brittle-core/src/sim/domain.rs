@@ -61,10 +61,12 @@ pub(super) struct Domain {
     /// Those of them whose second end is in another domain: tested once
     /// every domain is corrected.
     pub across: Vec<u32>,
-    /// Contact power of the pairs it owns that are in contact, in list order.
+    /// Contact power of the pairs it owns that are in contact, in list order
+    /// (Gear; empty under Verlet).
     pub owned_power: Vec<ContactPower>,
-    /// Under velocity Verlet, the same contacts' pairs and force parts, in
-    /// the same order: their power is booked at the step's end velocities.
+    /// Under velocity Verlet (empty under Gear), the same contacts' pairs and
+    /// force parts, in the same order: their power is booked at the step's
+    /// end velocities.
     pub owned_parts: Vec<(u32, u32, PowerParts)>,
     /// Its polygons' contacts with the loading's boundary (the plate), in
     /// polygon order.

@@ -114,9 +114,12 @@ impl ForceInputs<'_> {
                     in_contact: true,
                 };
                 if n >= owned_from {
-                    d.owned_power.push(f.power);
+                    // Verlet books the power later, at the step's end
+                    // velocities, from the parts; Gear takes it now.
                     if book_parts {
                         d.owned_parts.push((i as u32, j as u32, f.parts));
+                    } else {
+                        d.owned_power.push(f.power);
                     }
                 }
             }
