@@ -81,6 +81,35 @@ pub enum BondedContact {
     NoFriction,
 }
 
+/// How the overlap of two polygons still joined by an intact beam is found
+/// (`bonded_overlap`; [`crate::bed`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum BondedOverlap {
+    /// Exact clipping, as for any pair (MODEL §1.7) \[DEFAULT\].
+    #[default]
+    Clip,
+    /// The bonded-side law: the overlap to first order in the pair's relative
+    /// motion, the integral of the penetration along the shared side, while
+    /// its bound on the force's relative error stays within
+    /// `bonded_overlap_tolerance`; exact clipping beyond.
+    Bed,
+}
+
+impl BondedOverlap {
+    /// The name used in config files.
+    pub fn name(self) -> &'static str {
+        match self {
+            BondedOverlap::Clip => "clip",
+            BondedOverlap::Bed => "bed",
+        }
+    }
+}
+
+/// Default `bonded_overlap_tolerance`: the bed's force within 1% of the
+/// exact clip's.
+pub const DEFAULT_BONDED_OVERLAP_TOLERANCE: f64 = 0.01;
+
 /// Direction of the projectile polygons' initial velocity (MODEL §1.9).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -423,6 +452,15 @@ pub struct Config {
     /// with the damping in the calibration (docs/CALIBRATION.md); MODEL's
     /// \[DEFAULT\] was `full`.
     pub bonded_contact: BondedContact,
+    /// How the overlap of polygons joined by an intact beam is found:
+    /// `"clip"` (exact, as any pair) \[DEFAULT\] or `"bed"` (the penetration
+    /// integrated along their shared side, first order in their relative
+    /// motion, with the exact clip wherever its error bound exceeds
+    /// `bonded_overlap_tolerance`; docs/TIMESTEP.md §8).
+    pub bonded_overlap: BondedOverlap,
+    /// With `bonded_overlap = "bed"`: the bound on the bed's relative error
+    /// in each part of a contact force (1), in (0, 0.05] \[DEFAULT 0.01\].
+    pub bonded_overlap_tolerance: f64,
     /// How M_p is set: `"fraction"` \[DEFAULT\], `"shells"` or a mass in g.
     /// With a fraction or a mass, the projectile is the centre polygon and
     /// the polygons nearest it (by distance between centres of mass at
@@ -488,6 +526,8 @@ impl Default for Config {
             friction: 0.3,
             tangential_damping: 1.0,
             bonded_contact: BondedContact::NoFriction,
+            bonded_overlap: BondedOverlap::Clip,
+            bonded_overlap_tolerance: DEFAULT_BONDED_OVERLAP_TOLERANCE,
             projectile_mass: ProjectileMass::Fraction,
             projectile_mass_fraction: DEFAULT_PROJECTILE_MASS_FRACTION,
             projectile_shells: 1,
@@ -743,6 +783,12 @@ impl Config {
             self.tangential_damping,
             self.tangential_damping >= 0.0,
             nonneg,
+        )?;
+        check(
+            "bonded_overlap_tolerance",
+            self.bonded_overlap_tolerance,
+            self.bonded_overlap_tolerance > 0.0 && self.bonded_overlap_tolerance <= 0.05,
+            "in (0, 0.05]",
         )?;
         check(
             "neighbor_skin",

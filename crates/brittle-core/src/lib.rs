@@ -24,6 +24,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod beam;
+pub mod bed;
 pub mod bodies;
 pub mod config;
 pub mod contact;

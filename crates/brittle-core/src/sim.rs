@@ -5,8 +5,11 @@
 //! force pass is `sim/forces.rs`.
 
 use crate::beam::{Beams, BreakMode, breaks};
+use crate::bed::{BedCounts, SharedSide};
 use crate::bodies::Bodies;
-use crate::config::{Config, ConfigError, DEFAULT_TIME_STEP_SAFETY, Integrator, TimeStep};
+use crate::config::{
+    BondedOverlap, Config, ConfigError, DEFAULT_TIME_STEP_SAFETY, Integrator, TimeStep,
+};
 use crate::contact::{ContactLaw, ContactPower, MIN_AREA_FRACTION, TOUCH_FRACTION};
 use crate::fragments::{Fragment, find_fragments};
 use crate::geometry::{cross, to_world};
@@ -199,10 +202,17 @@ pub struct Simulation {
     /// is `gear.dt`.
     pub critical: CriticalStep,
     law: ContactLaw,
-    /// For each candidate pair (neighbour-list order), whether an intact beam
-    /// joins it (for `bonded_contact = "no-friction"`); redone when the list is
-    /// rebuilt or a beam breaks.
-    pair_bonded: Vec<bool>,
+    /// For each candidate pair (neighbour-list order), the intact beam that
+    /// joins it, or [`NO_BEAM`] (for `bonded_contact = "no-friction"` and
+    /// `bonded_overlap = "bed"`); redone when the list is rebuilt or a beam
+    /// breaks.
+    pair_beam: Vec<u32>,
+    /// With `bonded_overlap = "bed"`, each beam's shared side as vertices of
+    /// its two polygons ([`crate::bed`]); `None` where the side is not a
+    /// side of both (such pairs are clipped exactly). Empty otherwise.
+    bonded_sides: Vec<Option<SharedSide>>,
+    /// What the bed decided in the steps this process took.
+    bed_counts: BedCounts,
     /// Worker threads of the step (results do not depend on their number).
     threads: usize,
     /// Their pool; unused with one thread, which runs the step on the caller.
@@ -336,9 +346,14 @@ impl Simulation {
             neighbors: NeighborList::new(cfg.neighbor_skin),
             critical,
             law,
-            pair_bonded: Vec::new(),
+            pair_beam: Vec::new(),
+            bonded_sides: Vec::new(),
+            bed_counts: BedCounts::default(),
             stage_seconds: StageSeconds::default(),
         };
+        if cfg.bonded_overlap == BondedOverlap::Bed {
+            sim.bonded_sides = sim.find_bonded_sides();
+        }
         sim.set_domains(&[0, n]);
         sim.initial_energy = sim.energy_balance().kinetic;
         Ok(sim)
@@ -501,6 +516,32 @@ impl Simulation {
         self.stage_seconds
     }
 
+    /// With `bonded_overlap = "bed"`, how often the bed decided a bonded pair
+    /// within reach and how often it left it to the exact clip, in the steps
+    /// this process took; `None` under `"clip"`.
+    pub fn bed_counts(&self) -> Option<BedCounts> {
+        (self.cfg.bonded_overlap == BondedOverlap::Bed).then_some(self.bed_counts)
+    }
+
+    /// Each beam's shared side as vertices of its polygons at t = 0, its ends
+    /// within 1e-9 of the larger polygon's size of a vertex of both.
+    fn find_bonded_sides(&self) -> Vec<Option<SharedSide>> {
+        let b = &self.bodies;
+        let world = |k: usize| -> Vec<DVec2> {
+            b.verts[b.start[k]..b.start[k + 1]]
+                .iter()
+                .map(|v| *v + b.x0[k])
+                .collect()
+        };
+        (0..self.beams.len())
+            .map(|n| {
+                let (i, j) = (self.beams.i[n] as usize, self.beams.j[n] as usize);
+                let tol = 1e-9 * b.radius_bound[i].max(b.radius_bound[j]);
+                SharedSide::find(&world(i), &world(j), self.beams.side[n], tol)
+            })
+            .collect()
+    }
+
     /// Rebuild the neighbour list if a polygon moved past the skin; then
     /// mark the bonded pairs and share the pairs among the domains.
     fn update_neighbors(&mut self) {
@@ -518,6 +559,7 @@ impl Simulation {
         for d in &mut self.domains {
             self.stage_seconds
                 .add_times(&std::mem::take(&mut d.stage_seconds));
+            self.bed_counts += std::mem::take(&mut d.bed_counts);
         }
         let mut clock = Clock::start();
         self.collect_breaks();
@@ -610,7 +652,8 @@ impl Simulation {
             rate: &self.pred_rate,
             world: &self.world,
             pairs: &self.neighbors.pairs,
-            pair_bonded: &self.pair_bonded,
+            pair_beam: &self.pair_beam,
+            bonded_sides: &self.bonded_sides,
             boundary: &self.loading.boundary,
         };
         let (dt, c, inv_mass) = (self.gear.dt, &self.gear.c, &self.gear.inv_mass[..]);
@@ -829,19 +872,20 @@ impl Simulation {
         }
     }
 
-    /// Mark the candidate pairs joined by an intact beam, from the beams of
+    /// Find the intact beam joining each candidate pair, from the beams of
     /// their first polygon (a handful each): done only when the list or the
     /// beams change, not per pair per step.
     fn mark_bonded_pairs(&mut self) {
         let (beams, beam_adj) = (&self.beams, &self.beam_adj);
-        let joined = |i: u32, j: u32| {
+        let joining = |i: u32, j: u32| {
             beam_adj
                 .of(i as usize)
-                .any(|(b, _)| beams.intact[b] && (beams.i[b] == j || beams.j[b] == j))
+                .find(|&(b, _)| beams.intact[b] && (beams.i[b] == j || beams.j[b] == j))
+                .map_or(NO_BEAM, |(b, _)| b as u32)
         };
-        self.pair_bonded.clear();
-        self.pair_bonded
-            .extend(self.neighbors.pairs.iter().map(|&(i, j)| joined(i, j)));
+        self.pair_beam.clear();
+        self.pair_beam
+            .extend(self.neighbors.pairs.iter().map(|&(i, j)| joining(i, j)));
     }
 
     /// Trapezoidal update of the contact work integrals.
@@ -1184,6 +1228,9 @@ fn break_test(
 /// threads).
 const BALANCE_EVERY: u64 = 500;
 
+/// A candidate pair that no intact beam joins (in `pair_beam`).
+pub(crate) const NO_BEAM: u32 = u32::MAX;
+
 /// The breaking test (MODEL §1.7) of domain `d`'s beams near breaking, at
 /// its corrected positions and rates `r` (r0, r1 of its polygons) at the
 /// end of the step (`time`, s): the breaks of its own beams into
@@ -1248,6 +1295,10 @@ mod tests {
                 ..small_disc()
             });
         }
+        moving_domain_bounds_changes_no_bit_with(Config {
+            bonded_overlap: BondedOverlap::Bed,
+            ..small_disc()
+        });
     }
 
     fn moving_domain_bounds_changes_no_bit_with(cfg: Config) {
@@ -1277,6 +1328,7 @@ mod tests {
         assert_eq!(one.gear.r, seven.gear.r);
         assert_eq!(one.breaks, seven.breaks);
         assert_eq!(one.ledger, seven.ledger);
+        assert_eq!(one.bed_counts(), seven.bed_counts());
     }
 
     /// The stage timers cover the step: with one thread their sum is the

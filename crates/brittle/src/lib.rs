@@ -15,8 +15,8 @@
 #![allow(clippy::needless_range_loop)]
 
 pub use brittle_core::{
-    beam, bodies, config, contact, fingerprint, fragments, geometry, integrator, lattice, loading,
-    neighbors, rng, sim, timestep,
+    beam, bed, bodies, config, contact, fingerprint, fragments, geometry, integrator, lattice,
+    loading, neighbors, rng, sim, timestep,
 };
 
 pub mod analysis;

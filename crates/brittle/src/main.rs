@@ -537,6 +537,14 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
             .collect();
         say!("stages          {}", shares.join(", "));
     }
+    if let Some(c) = s.bed_counts {
+        say!(
+            "bonded overlap  bed {} pairs, exact clip {} ({:.2}%)",
+            c.bed,
+            c.clip,
+            100.0 * c.clip as f64 / (c.bed + c.clip).max(1) as f64
+        );
+    }
     Ok(())
 }
 

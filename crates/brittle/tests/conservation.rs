@@ -1,7 +1,7 @@
 //! Conservation laws in impact runs.
 
 use crate::common::small_impact;
-use brittle::config::{Config, TimeStep};
+use brittle::config::{BondedOverlap, Config, TimeStep};
 use brittle::sim::Simulation;
 
 /// At the paper's Δt = 1e-7 s, where Gear's truncation error is below
@@ -13,9 +13,19 @@ fn paper_step() -> Config {
     }
 }
 
+/// With either overlap of bonded pairs (the bed's forces come in pairs at
+/// one point as the clip's do).
 #[test]
 fn momentum_is_conserved_in_an_impact() {
-    let cfg = paper_step();
+    for bonded_overlap in [BondedOverlap::Clip, BondedOverlap::Bed] {
+        momentum_is_conserved_with(Config {
+            bonded_overlap,
+            ..paper_step()
+        });
+    }
+}
+
+fn momentum_is_conserved_with(cfg: Config) {
     let mut sim = Simulation::new(&cfg).unwrap();
     let (p0, l0) = sim.momentum();
     let scale_p = p0.length();
@@ -31,7 +41,8 @@ fn momentum_is_conserved_in_an_impact() {
     let dp = (p - p0).length() / scale_p;
     let dl = (l - l0).abs() / scale_l;
     eprintln!(
-        "relative change of P {dp:e}, of L {dl:e}, {} broken",
+        "{:?}: relative change of P {dp:e}, of L {dl:e}, {} broken",
+        cfg.bonded_overlap,
         sim.breaks.len()
     );
     assert!(dp < 1e-12, "relative momentum change {dp:e}");
@@ -41,15 +52,25 @@ fn momentum_is_conserved_in_an_impact() {
     assert!(dl < 1e-12, "relative angular momentum change {dl:e}");
 }
 
+/// With either overlap of bonded pairs: the ledger books the contacts'
+/// work from the forces that act, so the bed's forces (and their switch to
+/// the clip's beyond its bound, a jump of at most 1% of the force) keep it
+/// to the same bound.
 #[test]
 fn energy_is_conserved_without_damping_friction_and_breaking() {
-    let cfg = Config {
-        damping_ratio: 0.0,
-        friction: 0.0,
-        breaking: false,
-        duration: Some(2e-3),
-        ..paper_step()
-    };
+    for bonded_overlap in [BondedOverlap::Clip, BondedOverlap::Bed] {
+        energy_is_conserved_with(Config {
+            damping_ratio: 0.0,
+            friction: 0.0,
+            breaking: false,
+            duration: Some(2e-3),
+            bonded_overlap,
+            ..paper_step()
+        });
+    }
+}
+
+fn energy_is_conserved_with(cfg: Config) {
     let mut sim = Simulation::new(&cfg).unwrap();
     let e0 = sim.initial_energy;
     assert!(
@@ -64,7 +85,15 @@ fn energy_is_conserved_without_damping_friction_and_breaking() {
         }
     }
     let b = sim.energy_balance();
-    eprintln!("worst ledger error {worst:e} of E_0; at the end {b:?}");
+    eprintln!(
+        "{:?}: worst ledger error {worst:e} of E_0; at the end {b:?}; bed {:?}",
+        cfg.bonded_overlap,
+        sim.bed_counts()
+    );
+    if cfg.bonded_overlap == BondedOverlap::Bed {
+        let c = sim.bed_counts().expect("counted under the bed");
+        assert!(c.bed > c.clip, "the bed decides most bonded pairs: {c:?}");
+    }
     assert!(
         b.beam_elastic > 0.01 * e0,
         "the impact must load the beams: {b:?}"

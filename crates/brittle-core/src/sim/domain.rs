@@ -78,6 +78,9 @@ pub(super) struct Domain {
     pub busy: f64,
     /// Its force pass's stages in this step (s), taken by the step's end.
     pub stage_seconds: super::StageSeconds,
+    /// The bonded pairs it owns that the bed decided or clipped in this
+    /// step, taken by the step's end.
+    pub bed_counts: crate::bed::BedCounts,
 }
 
 impl Domain {
@@ -111,6 +114,7 @@ impl Domain {
             boundary_polygons: Vec::new(),
             busy: 0.0,
             stage_seconds: super::StageSeconds::default(),
+            bed_counts: Default::default(),
         }
     }
 

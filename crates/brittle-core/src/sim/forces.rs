@@ -5,6 +5,7 @@
 
 use super::domain::Domain;
 use crate::beam::{Beams, rule_terms};
+use crate::bed::{Bed, SharedSide};
 use crate::bodies::Bodies;
 use crate::config::{BondedContact, Config, Integrator};
 use crate::contact::{Body, ContactLaw};
@@ -33,7 +34,11 @@ pub(super) struct ForceInputs<'a> {
     pub(super) rate: &'a [f64],
     pub(super) world: &'a [DVec2],
     pub(super) pairs: &'a [(u32, u32)],
-    pub(super) pair_bonded: &'a [bool],
+    /// The intact beam joining each pair, or [`super::NO_BEAM`].
+    pub(super) pair_beam: &'a [u32],
+    /// Under `bonded_overlap = "bed"`, each beam's shared side; empty
+    /// otherwise.
+    pub(super) bonded_sides: &'a [Option<SharedSide>],
     pub(super) boundary: &'a Boundary,
 }
 
@@ -74,6 +79,7 @@ impl ForceInputs<'_> {
         d.owned_power.clear();
         d.owned_parts.clear();
         let book_parts = self.cfg.integrator == Integrator::Verlet;
+        let bed_tolerance = self.cfg.bonded_overlap_tolerance;
         for (n, (slot, &p)) in d.pair_slots.iter_mut().zip(&d.pairs).enumerate() {
             let p = p as usize;
             let (i, j) = self.pairs[p];
@@ -89,8 +95,36 @@ impl ForceInputs<'_> {
             }
             let verts = |k: usize| &world[b.start[k]..b.start[k + 1]];
             let (vi, vj) = (verts(i), verts(j));
-            let ov = law.overlap(scratch, vi, vj, &mut hint);
-            slot.hint = hint;
+            let beam = self.pair_beam[p];
+            // A pair joined by an intact beam whose side is known: the bed
+            // decides it while within its bound (a pair's side is found for
+            // the beam's order of ends; the overlap does not depend on it).
+            let side = self
+                .bonded_sides
+                .get(beam as usize)
+                .and_then(|s| s.as_ref());
+            let bed = side.map(|s| {
+                let (bi, bj) = if self.beams.i[beam as usize] as usize == i {
+                    (vi, vj)
+                } else {
+                    (vj, vi)
+                };
+                s.overlap(bi, bj, law.touch_tolerance, law.min_area, bed_tolerance)
+            });
+            if bed.is_some() && n >= owned_from {
+                match bed {
+                    Some(Bed::Beyond) => d.bed_counts.clip += 1,
+                    _ => d.bed_counts.bed += 1,
+                }
+            }
+            let ov = match bed {
+                Some(Bed::Decided(ov)) => ov,
+                _ => {
+                    let ov = law.overlap(scratch, vi, vj, &mut hint);
+                    slot.hint = hint;
+                    ov
+                }
+            };
             let Some(ov) = ov else {
                 continue;
             };
@@ -105,7 +139,7 @@ impl ForceInputs<'_> {
                     radius_eq: b.radius_eq[k],
                 }
             };
-            let friction = !(no_bonded_friction && self.pair_bonded[p]);
+            let friction = !(no_bonded_friction && beam != super::NO_BEAM);
             if let Some(f) = law.force_of(ov, &body(i, vi), &body(j, vj), friction) {
                 *slot = PairSlot {
                     force_on_j: f.force_on_j,

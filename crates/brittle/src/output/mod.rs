@@ -10,6 +10,7 @@ pub mod scene;
 pub mod text;
 pub mod vtk;
 
+use crate::bed::BedCounts;
 use crate::config::{ConfigError, Control, Integrator};
 use crate::cracks::paths::{BrokenSide, PathOptions, PathSummary, Paths, cumulative_length};
 use crate::cracks::{Crack, CrackClass, CrackSummary, crack_input, cracks, summarize};
@@ -230,6 +231,12 @@ pub struct Summary {
     /// before it. Like `wall_seconds`, not a result: it differs run to run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stage_seconds: Option<StageSeconds>,
+    /// With `bonded_overlap = "bed"`: the bonded pairs within reach, summed
+    /// over the steps, that the bed decided (`bed`) and that it left to the
+    /// exact clip (`clip`), in the steps of the process that finished the
+    /// run; absent under `"clip"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bed_counts: Option<BedCounts>,
 }
 
 impl Summary {
@@ -311,6 +318,7 @@ impl Summary {
             polygon_steps_per_second: sim.n_polygons() as f64 * sim.steps as f64
                 / wall_seconds.max(1e-9),
             stage_seconds: Some(sim.stage_seconds()),
+            bed_counts: sim.bed_counts(),
         }
     }
 }
