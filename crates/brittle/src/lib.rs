@@ -25,6 +25,7 @@ pub mod cracks;
 pub mod output;
 pub mod render;
 pub mod run;
+pub mod study;
 pub mod sweep;
 
 /// The crate version, written into every summary.

@@ -816,7 +816,7 @@ fn write_plate_figure(out: &Path, sweeps: &[(&Path, &[Run])]) -> std::io::Result
 mod tests {
     use super::*;
     use crate::analysis::Frag;
-    use crate::sweep::RunRow;
+    use crate::study::RunRow;
 
     /// A synthetic run: m_max/m_tot = `m1`, one fragment per 10 g of the rest.
     fn run(energy: f64, seed: u64, m1: f64) -> Run {

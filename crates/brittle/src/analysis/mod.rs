@@ -29,7 +29,7 @@ use crate::loading::Parameters;
 use crate::output::{DiscSummary, write_atomic};
 use crate::rng::{Purpose, Stream};
 use crate::run::RunError;
-use crate::sweep::{RunRow, scan_runs, write_runs_csv_of};
+use crate::study::{RunRow, scan_runs, write_runs_csv_of};
 use serde::Serialize;
 use stats::{
     bootstrap, linear_fit, log_binned_density, mean_stderr, peak, power_law_fit, top_centre,
@@ -454,7 +454,7 @@ pub fn load(dir: &Path) -> Result<Vec<Run>, RunError> {
     // without finished runs, or with damaged ones (named by read_runs).
     // Scanned and written under the sweeps' lock: a sweep finishing a run
     // meanwhile writes its runs.csv after this one, not before.
-    let _lock = crate::sweep::lock_runs(dir);
+    let _lock = crate::study::lock_runs(dir);
     let runs = read_runs(dir)?;
     if runs.is_empty() {
         return Err(not_a_sweep(dir));
@@ -979,7 +979,7 @@ pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Ana
         .ok()
         .and_then(|t| toml::from_str::<crate::sweep::Plan>(&t).ok())
         .map(|p| p.jobs().len());
-    let arithmetic = crate::sweep::recorded_fingerprint(dir)
+    let arithmetic = crate::study::recorded_fingerprint(dir)
         .map(|f| std::iter::once(f.arithmetic).chain(f.mixed).collect())
         .unwrap_or_default();
     let analysis = Analysis {

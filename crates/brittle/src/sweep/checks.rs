@@ -1,0 +1,158 @@
+//! What a sweep checks of its folder before it adds a run: one axis, no
+//! foreign runs, the same arithmetic (the fingerprint record).
+
+use super::{Job, Plan, control_of_name};
+use crate::config::{Config, ConfigError, Control};
+use crate::fingerprint;
+use crate::output::read::check_run_folder;
+use crate::output::write_atomic;
+use crate::run::RunError;
+use crate::study::*;
+use std::io::Write;
+use std::path::Path;
+
+/// A sweep folder holds runs of one axis: energies, or one loading's
+/// speeds or strain rates. Runs over another axis (their names say it) are
+/// refused, naming one: the analysis would set two families side by side
+/// at different E_0 as one curve.
+pub(super) fn refuse_another_axis(plan: &Plan, runs: &Path) -> Result<(), RunError> {
+    let (mine, _) = plan.axis();
+    let entries = std::fs::read_dir(runs).map_err(|source| RunError::Io {
+        path: runs.into(),
+        source,
+    })?;
+    let mut names: Vec<String> = entries
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| !n.starts_with('.'))
+        .collect();
+    names.sort();
+    if let Some((name, other)) = names
+        .iter()
+        .filter_map(|n| Some((n, control_of_name(n)?)))
+        .find(|(_, c)| *c != mine)
+    {
+        let flag = |c: Control| match c {
+            Control::Energy => "--energies",
+            Control::ImpactSpeed | Control::CollisionSpeed => "--speeds",
+            Control::StrainRate => "--strain-rates",
+        };
+        return Err(RunError::Usage(ConfigError {
+            key: flag(mine).into(),
+            value: format!("(runs over {})", mine.key()),
+            allowed: format!(
+                "runs of the folder's own axis: {} holds runs over {} ({name}); use another --out",
+                runs.display(),
+                other.key()
+            ),
+        }));
+    }
+    Ok(())
+}
+
+/// A finished run counts for a job only if it was made with the job's resolved
+/// configuration: a folder of the same name from another configuration (an
+/// earlier sweep with other `--set` values into the same `--out`) is refused
+/// before anything runs, rather than silently reused.
+pub(super) fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Result<(), RunError> {
+    for job in jobs {
+        let folder = runs.join(job.name());
+        // A damaged folder is not a run of either configuration: the sweep
+        // runs it again.
+        if !folder.exists() || check_run_folder(&folder).is_err() {
+            continue;
+        }
+        // Compared as configurations, not as text: a config.toml written
+        // before a key existed means what it meant (Config::from_toml).
+        let made_with = std::fs::read_to_string(folder.join("config.toml"))
+            .ok()
+            .and_then(|t| Config::from_toml(&t).ok());
+        if made_with.as_ref() != Some(&job.config(&plan.config)) {
+            return Err(RunError::Usage(ConfigError {
+                key: "--out".into(),
+                value: folder.display().to_string(),
+                allowed: "a sweep folder whose finished runs have this sweep's configuration \
+                          (that run's config.toml differs: use a new --out, or remove the run)"
+                    .into(),
+            }));
+        }
+    }
+    Ok(())
+}
+
+/// Compare this build's arithmetic for `plan` with the record in `sweep_dir`.
+/// Runs the reference impact (~0.2 s); writes nothing.
+pub fn fingerprint_check(plan: &Plan, sweep_dir: &Path) -> Result<FingerprintCheck, RunError> {
+    let mine = fingerprint::arithmetic(&plan.config)?;
+    Ok(match read_fingerprint(sweep_dir)? {
+        None => FingerprintCheck::Unrecorded(mine),
+        Some(rec) if rec.arithmetic == mine || rec.mixed.contains(&mine) => {
+            FingerprintCheck::Same(mine)
+        }
+        Some(rec) => FingerprintCheck::Differs(mine, rec),
+    })
+}
+
+/// Make sure the runs this build adds to `sweep_dir` compute like those
+/// already there, and record its fingerprint.
+///
+/// * No record: this build's is written. If finished runs are already there
+///   (a folder from a build before the record), they cannot be checked; a
+///   note on stderr says so.
+/// * The same: nothing to do.
+/// * Another, and finished runs are there: refused (exit 2, key `--out`) —
+///   unless `allow_mixed`, which adds this build's fingerprint to `mixed`
+///   so the record shows that the folder holds two arithmetics. Without
+///   finished runs the record is simply replaced.
+pub fn check_fingerprint(plan: &Plan, sweep_dir: &Path, allow_mixed: bool) -> Result<(), RunError> {
+    let path = sweep_dir.join(FINGERPRINT_FILE);
+    let finished = has_finished_runs(&sweep_dir.join("runs"));
+    let fresh = |mine| FolderFingerprint {
+        arithmetic: mine,
+        version: crate::VERSION.into(),
+        mixed: Vec::new(),
+    };
+    let record = match fingerprint_check(plan, sweep_dir)? {
+        FingerprintCheck::Same(_) => return Ok(()),
+        FingerprintCheck::Unrecorded(mine) => {
+            if finished {
+                // A note to a closed stderr is dropped, not a panic.
+                let _ = writeln!(
+                    std::io::stderr(),
+                    "note: {} had no {FINGERPRINT_FILE}; recording this build's arithmetic \
+                     ({mine}); the runs already there were not checked against it",
+                    sweep_dir.display()
+                );
+            }
+            fresh(mine)
+        }
+        FingerprintCheck::Differs(mine, mut rec) => {
+            if !finished {
+                fresh(mine)
+            } else if allow_mixed {
+                let _ = writeln!(
+                    std::io::stderr(),
+                    "warning: this build's arithmetic ({mine}) differs from that of the runs \
+                     in {} ({}); adding runs anyway (--allow-mixed-builds), recorded in {FINGERPRINT_FILE}",
+                    sweep_dir.display(),
+                    rec.arithmetic
+                );
+                rec.mixed.push(mine);
+                rec
+            } else {
+                return Err(RunError::Usage(ConfigError {
+                    key: "--out".into(),
+                    value: sweep_dir.display().to_string(),
+                    allowed: format!(
+                        "a sweep folder whose runs this build would repeat bit for bit: its \
+                         runs were made by a build with arithmetic fingerprint {} (brittle {}), \
+                         this build's is {mine}, so its runs would not be comparable with them \
+                         (use a new --out, the build that made them, or --allow-mixed-builds)",
+                        rec.arithmetic, rec.version
+                    ),
+                }));
+            }
+        }
+    };
+    let text = toml::to_string(&record).expect("a fingerprint record serialises");
+    write_atomic(&path, text.as_bytes()).map_err(|source| RunError::Io { path, source })
+}

@@ -1,0 +1,657 @@
+//! The plan of a sweep: its radii, sweep points and seeds, the base
+//! configuration, presets, jobs (one run each) and shards.
+
+use crate::config::{Config, ConfigError, Control};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The most runs a plan may have: more is a mistake (a typo in `--seeds`),
+/// refused before anything is allocated or written.
+pub const MAX_RUNS: usize = 1_000_000;
+
+/// One run of a sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Job {
+    /// Disc radius (cm).
+    pub radius: f64,
+    /// What `value` is: E_0, or the loading's speed or strain rate.
+    pub control: Control,
+    /// E_0 (erg), a speed (cm/s) or a strain rate (1/s), as `control` says.
+    pub value: f64,
+    /// Seed.
+    pub seed: u64,
+}
+
+/// The order of runs in `runs.csv` and in the analysis: radius, then the
+/// sweep point (what was given, then its value), then seed. One function
+/// for finished rows ([`RunRow::order`]) and failure records alike.
+pub(crate) fn run_order(
+    (ra, ca, va, sa): (f64, Control, f64, u64),
+    (rb, cb, vb, sb): (f64, Control, f64, u64),
+) -> std::cmp::Ordering {
+    ra.total_cmp(&rb)
+        .then((ca as u8).cmp(&(cb as u8)))
+        .then(va.total_cmp(&vb))
+        .then(sa.cmp(&sb))
+}
+
+/// The tag of a run's name that says what its value is: `E` (erg), `v`
+/// (the plate's speed), `V` (the collision's), `rate` (the strain rate).
+pub(crate) fn name_tag(control: Control) -> &'static str {
+    match control {
+        Control::Energy => "E",
+        Control::ImpactSpeed => "v",
+        Control::CollisionSpeed => "V",
+        Control::StrainRate => "rate",
+    }
+}
+
+/// What a run's folder name (`R20_v1.5e2_seed1`, or a failure record's)
+/// says its value is; `None` for a name of another shape.
+pub(crate) fn control_of_name(name: &str) -> Option<Control> {
+    let (_, rest) = name.strip_prefix('R')?.split_once('_')?;
+    // Longest tag first: "rate" before the one-letter ones.
+    [
+        Control::StrainRate,
+        Control::Energy,
+        Control::ImpactSpeed,
+        Control::CollisionSpeed,
+    ]
+    .into_iter()
+    .find(|&c| {
+        rest.strip_prefix(name_tag(c))
+            .is_some_and(|v| v.starts_with(|ch: char| ch.is_ascii_digit()))
+    })
+}
+
+impl Job {
+    /// Its place in [`run_order`].
+    pub(crate) fn order_key(&self) -> (f64, Control, f64, u64) {
+        (self.radius, self.control, self.value, self.seed)
+    }
+
+    /// An energy sweep's run: E_0 = `energy` (erg).
+    pub fn of_energy(radius: f64, energy: f64, seed: u64) -> Job {
+        Job {
+            radius,
+            control: Control::Energy,
+            value: energy,
+            seed,
+        }
+    }
+
+    /// The run folder's name: `R<radius>_E<energy>_seed<seed>`, with
+    /// `v<speed>` for the plate's impact speed, `V<speed>` for the
+    /// collision's speed, `rate<ε̇>` for the explosion's strain rate in place
+    /// of the energy.
+    pub fn name(&self) -> String {
+        let tag = name_tag(self.control);
+        format!("R{}_{tag}{:e}_seed{}", self.radius, self.value, self.seed)
+    }
+
+    /// The run's configuration: `base` with this radius, control value and seed.
+    pub fn config(&self, base: &Config) -> Config {
+        Config {
+            radius: self.radius,
+            seed: self.seed,
+            ..base.with_control(self.control, self.value)
+        }
+    }
+}
+
+/// The relative cost of a run of radius `radius` (cm): R³, its polygon
+/// count (∝ R²) times its duration (∝ R: the waves cross a larger disc
+/// for longer) up to a constant. [`super::status()`] scales by it, from the other
+/// radii, the run time of a radius with no timed run yet; it uses each
+/// radius's own runs once it has some. Measured at the default step
+/// (docs/timestep/): median run 12.2 s at R = 20 cm, 38.4 s at R = 30, a
+/// ratio of 3.1 against R³'s 3.4 (R² would say 2.25).
+pub fn cost_weight(radius: f64) -> f64 {
+    radius.powi(3)
+}
+
+/// A sweep: what to run, and the configuration every run shares.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Plan {
+    /// Disc radii (cm).
+    pub radii: Vec<f64>,
+    /// Input energies E_0 (erg). For radii other than the first, each energy
+    /// is scaled by (R/R₀)² when `scale_energy_with_mass` is set. Empty when
+    /// the plan has `speeds` or `strain_rates`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub energies: Vec<f64>,
+    /// Instead of energies: the plate's `impact_speed` or the collision's
+    /// `collision_speed` (cm/s), the same at every radius.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub speeds: Vec<f64>,
+    /// Instead of energies: the explosion's `strain_rate` (1/s), the same at
+    /// every radius.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub strain_rates: Vec<f64>,
+    /// Seeds.
+    pub seeds: Vec<u64>,
+    /// Scale the energies with the disc mass, E₀ × (R/R₀)², so every radius
+    /// sees the same specific energies.
+    #[serde(default)]
+    pub scale_energy_with_mass: bool,
+    /// R₀ (cm), the radius the energies are given for when they are scaled;
+    /// absent: the first radius. The `paper` preset's is 20, so
+    /// `--preset paper --radii 30` gives R = 30's energies of the study.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference_radius: Option<f64>,
+    /// Fewer runs at some radii than the product radii × energies × seeds:
+    /// a large disc's seeds capped, or its energies kept to a window around
+    /// the peak, where its cost buys most (the `scaling` preset). A limit
+    /// for a radius the plan does not have is ignored.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub limits: Vec<RadiusLimit>,
+    /// The configuration shared by all runs (radius, energy and seed are set per run).
+    #[serde(deserialize_with = "config_from_table")]
+    pub config: Config,
+}
+
+/// A plan's `[config]`, read like a config.toml ([`Config::from_table`]).
+fn config_from_table<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Config, D::Error> {
+    let table = <toml::Table as serde::Deserialize>::deserialize(d)?;
+    Config::from_table(table).map_err(serde::de::Error::custom)
+}
+
+/// What one radius of a [`Plan`] leaves out.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RadiusLimit {
+    /// The radius it applies to (cm).
+    pub radius: f64,
+    /// At most this many seeds there: the first of the plan's seeds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_seeds: Option<usize>,
+    /// Only the plan's energies E with lo ≤ E ≤ hi there (erg, as the plan
+    /// lists them, before any scaling with the disc's mass; for a plan of
+    /// speeds or strain rates, in their unit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub energy_window: Option<[f64; 2]>,
+}
+
+impl RadiusLimit {
+    /// Whether the plan's energy `e` (before scaling, erg) and its `k`-th
+    /// seed (0-based) run at this radius.
+    fn keeps(&self, e: f64, k: usize) -> bool {
+        self.max_seeds.is_none_or(|n| k < n)
+            && self.energy_window.is_none_or(|[lo, hi]| lo <= e && e <= hi)
+    }
+}
+
+/// What a caller asks of a plan beyond its file or preset: the flags of
+/// `brittle sweep`, the keywords of Python's `brittle.sweep`. Each field
+/// given replaces the plan's; [`Plan::with_changes`] applies them.
+#[derive(Debug, Clone, Default)]
+pub struct PlanChanges {
+    /// Disc radii (cm).
+    pub radii: Vec<f64>,
+    /// Projectile energies (erg).
+    pub energies: Vec<f64>,
+    /// Energies as `MIN:MAX:N[:log]` (erg; [`parse_energy_range`]).
+    pub energy_range: Option<String>,
+    /// Impact speeds (cm/s: plate, collision).
+    pub speeds: Vec<f64>,
+    /// Strain rates (1/s: explosion).
+    pub strain_rates: Vec<f64>,
+    /// Seeds 1..=N.
+    pub seed_count: Option<u64>,
+    /// Explicit seeds.
+    pub seeds: Vec<u64>,
+    /// Scale each energy by m_tot(R)/m_tot(reference radius).
+    pub scale_energy_with_mass: bool,
+    /// The radius (cm) the plan's energies are given for.
+    pub reference_radius: Option<f64>,
+}
+
+impl Plan {
+    /// The plan of a sweep without a file or preset: R = 20 cm, seed 1, the
+    /// default configuration, no values yet (they come as [`PlanChanges`]).
+    pub fn bare() -> Plan {
+        Plan {
+            radii: vec![20.0],
+            energies: vec![],
+            speeds: vec![],
+            strain_rates: vec![],
+            seeds: vec![1],
+            scale_energy_with_mass: false,
+            reference_radius: None,
+            limits: vec![],
+            config: Config::default(),
+        }
+    }
+
+    /// The plan a sweep starts from: a plan file, a named preset, or
+    /// neither ([`Plan::bare`]); both is a mistake. The error names the
+    /// flag (`--plan`, `--preset`) and what is wrong.
+    pub fn from_source(plan: Option<&Path>, preset: Option<&str>) -> Result<Plan, String> {
+        match (plan, preset) {
+            (Some(_), Some(_)) => {
+                Err("`--plan` and `--preset` exclude each other: give one".into())
+            }
+            (Some(path), None) => Plan::load(path),
+            (None, Some(name)) => Plan::preset(name).ok_or_else(|| {
+                format!(
+                    "invalid `--preset` = {name}: must be one of {}",
+                    Plan::PRESETS.join(", ")
+                )
+            }),
+            (None, None) => Ok(Plan::bare()),
+        }
+    }
+
+    /// A plan file (TOML); the error names the file and what is wrong.
+    pub fn load(path: &Path) -> Result<Plan, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            format!(
+                "invalid `--plan` = {}: must be a readable TOML file ({e})",
+                path.display()
+            )
+        })?;
+        toml::from_str::<Plan>(&text).map_err(|e| format!("in {}: {e}", path.display()))
+    }
+
+    /// The plan with `changes` applied, then checked ([`Plan::validate`]).
+    /// The error is a user's mistake, in words that name the flag or key.
+    pub fn with_changes(mut self, changes: &PlanChanges) -> Result<Plan, String> {
+        let c = changes;
+        if !c.radii.is_empty() {
+            self.radii = c.radii.clone();
+        }
+        let axes = [
+            ("--energies", !c.energies.is_empty()),
+            ("--energy-range", c.energy_range.is_some()),
+            ("--speeds", !c.speeds.is_empty()),
+            ("--strain-rates", !c.strain_rates.is_empty()),
+        ];
+        let given: Vec<&str> = axes.iter().filter(|a| a.1).map(|a| a.0).collect();
+        if let [first, second, ..] = given[..] {
+            return Err(format!(
+                "invalid `{second}` together with `{first}`: give one of them"
+            ));
+        }
+        // One axis given replaces the plan's, whichever it was.
+        if !given.is_empty() {
+            (self.energies, self.speeds, self.strain_rates) = (vec![], vec![], vec![]);
+        }
+        if let Some(r) = &c.energy_range {
+            self.energies = parse_energy_range(r).map_err(|e| e.to_string())?;
+        }
+        if !c.energies.is_empty() {
+            self.energies = c.energies.clone();
+        }
+        if !c.speeds.is_empty() {
+            self.speeds = c.speeds.clone();
+        }
+        if !c.strain_rates.is_empty() {
+            self.strain_rates = c.strain_rates.clone();
+        }
+        if let Some(n) = c.seed_count {
+            if n == 0 || n > MAX_RUNS as u64 {
+                return Err(format!(
+                    "invalid `--seeds` = {n}: must be from 1 to {MAX_RUNS} (a larger plan is a mistake)"
+                ));
+            }
+            self.seeds = (1..=n).collect();
+        }
+        if !c.seeds.is_empty() {
+            self.seeds = c.seeds.clone();
+        }
+        if c.scale_energy_with_mass {
+            self.scale_energy_with_mass = true;
+        }
+        if c.reference_radius.is_some() {
+            self.reference_radius = c.reference_radius;
+        }
+        self.validate().map_err(|e| e.to_string())?;
+        Ok(self)
+    }
+}
+
+/// An energy range `MIN:MAX:N[:log]` (erg): N values, linear or logarithmic.
+pub fn parse_energy_range(text: &str) -> Result<Vec<f64>, ConfigError> {
+    let bad = || ConfigError {
+        key: "--energy-range".into(),
+        value: text.into(),
+        allowed: format!(
+            "MIN:MAX:N or MIN:MAX:N:log, with 0 < MIN < MAX (erg) and 2 ≤ N ≤ {MAX_RUNS}"
+        ),
+    };
+    let parts: Vec<&str> = text.split(':').collect();
+    if parts.len() < 3
+        || parts.len() > 4
+        || (parts.len() == 4 && parts[3] != "log" && parts[3] != "lin")
+    {
+        return Err(bad());
+    }
+    let lo: f64 = parts[0].trim().parse().map_err(|_| bad())?;
+    let hi: f64 = parts[1].trim().parse().map_err(|_| bad())?;
+    let n: usize = parts[2].trim().parse().map_err(|_| bad())?;
+    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo && (2..=MAX_RUNS).contains(&n)) {
+        return Err(bad());
+    }
+    let log = parts.get(3) == Some(&"log");
+    Ok((0..n)
+        .map(|k| {
+            let f = k as f64 / (n - 1) as f64;
+            if log {
+                lo * libm::pow(hi / lo, f)
+            } else {
+                lo + f * (hi - lo)
+            }
+        })
+        .collect())
+}
+
+impl Plan {
+    /// Names of the built-in plans.
+    pub const PRESETS: [&'static str; 3] = ["paper", "quick", "scaling"];
+
+    /// A built-in plan: `paper` (the paper's study: R = 20 and 30 cm, 14
+    /// energies from 0.5 to 6e8 erg dense around E_c = 1.6e8, scaled by
+    /// (R/20)² so both radii see the same specific energies, 20 seeds: 560
+    /// runs), `quick` (R = 10 cm, 6 energies, 3 seeds, 3 ms: a smoke test)
+    /// or `scaling` (finite-size scaling: the paper's grid of specific
+    /// energies at R = 10, 15, 20, 30, 40 and 60 cm, 20 seeds, 10 at R = 40,
+    /// and at R = 60 6 seeds and only the 8 energies around the peak,
+    /// 1.2–2.4e8 erg at R = 20: 1,308 runs; its R = 20 and 30 runs are the
+    /// paper preset's, so a copy of those is reused).
+    pub fn preset(name: &str) -> Option<Plan> {
+        let paper_energies = [
+            0.5, 0.8, 1.0, 1.2, 1.4, 1.5, 1.6, 1.7, 1.8, 2.0, 2.4, 3.0, 4.0, 6.0,
+        ]
+        .map(|e| e * 1e8)
+        .to_vec();
+        match name {
+            "paper" => Some(Plan {
+                radii: vec![20.0, 30.0],
+                energies: paper_energies,
+                speeds: vec![],
+                strain_rates: vec![],
+                seeds: (1..=20).collect(),
+                scale_energy_with_mass: true,
+                reference_radius: Some(20.0),
+                limits: vec![],
+                config: Config::default(),
+            }),
+            "scaling" => Some(Plan {
+                radii: vec![10.0, 15.0, 20.0, 30.0, 40.0, 60.0],
+                energies: paper_energies,
+                speeds: vec![],
+                strain_rates: vec![],
+                seeds: (1..=20).collect(),
+                scale_energy_with_mass: true,
+                reference_radius: Some(20.0),
+                limits: vec![
+                    RadiusLimit {
+                        radius: 40.0,
+                        max_seeds: Some(10),
+                        energy_window: None,
+                    },
+                    RadiusLimit {
+                        radius: 60.0,
+                        max_seeds: Some(6),
+                        energy_window: Some([1.2e8, 2.4e8]),
+                    },
+                ],
+                config: Config::default(),
+            }),
+            "quick" => Some(Plan {
+                radii: vec![10.0],
+                energies: [0.1, 0.2, 0.4, 0.6, 1.0, 2.0].map(|e| e * 1e8).to_vec(),
+                speeds: vec![],
+                strain_rates: vec![],
+                seeds: (1..=3).collect(),
+                scale_energy_with_mass: false,
+                reference_radius: None,
+                limits: vec![],
+                config: Config {
+                    duration: Some(3e-3),
+                    ..Config::default()
+                },
+            }),
+            _ => None,
+        }
+    }
+
+    /// Check the plan; errors name the key.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let bad = |key: &str, value: String, allowed: &str| ConfigError {
+            key: key.into(),
+            value,
+            allowed: allowed.into(),
+        };
+        if self.radii.is_empty() {
+            return Err(bad("radii", "[]".into(), "at least one radius (cm)"));
+        }
+        if let Some(r) = self.radii.iter().find(|r| !(r.is_finite() && **r > 0.0)) {
+            return Err(bad("radii", r.to_string(), "finite radii > 0 cm"));
+        }
+        if let Some(r) = self
+            .reference_radius
+            .filter(|r| !(r.is_finite() && *r > 0.0))
+        {
+            return Err(bad(
+                "reference_radius",
+                r.to_string(),
+                "a finite radius > 0 cm",
+            ));
+        }
+        for l in &self.limits {
+            if !(l.radius.is_finite() && l.radius > 0.0) {
+                return Err(bad(
+                    "limits.radius",
+                    l.radius.to_string(),
+                    "finite radii > 0 cm",
+                ));
+            }
+            if l.max_seeds == Some(0) {
+                return Err(bad("limits.max_seeds", "0".into(), "at least 1 seed"));
+            }
+            let (control, values) = self.axis();
+            if let Some([lo, hi]) = l.energy_window
+                && !(lo.is_finite()
+                    && hi.is_finite()
+                    && 0.0 <= lo
+                    && lo <= hi
+                    && values.iter().any(|v| lo <= *v && *v <= hi))
+            {
+                return Err(bad(
+                    "limits.energy_window",
+                    format!("[{lo}, {hi}]"),
+                    &format!(
+                        "[lo, hi] with 0 ≤ lo ≤ hi ({}, as the plan's {} are given) \
+                         keeping at least one of them",
+                        control.unit(),
+                        if control.is_energy() {
+                            "energies"
+                        } else {
+                            control.key()
+                        }
+                    ),
+                ));
+            }
+        }
+        let given: Vec<&str> = [
+            ("energies", &self.energies),
+            ("speeds", &self.speeds),
+            ("strain_rates", &self.strain_rates),
+        ]
+        .iter()
+        .filter(|(_, v)| !v.is_empty())
+        .map(|(k, _)| *k)
+        .collect();
+        let loading = self.config.loading.name();
+        match given[..] {
+            [] => {
+                return Err(bad(
+                    "energies",
+                    "[]".into(),
+                    "at least one energy (erg), or speeds (cm/s) or strain_rates (1/s)",
+                ));
+            }
+            [_] => {}
+            _ => {
+                return Err(bad(
+                    given[1],
+                    format!("given with {}", given[0]),
+                    "one of energies, speeds and strain_rates",
+                ));
+            }
+        }
+        if !self.speeds.is_empty() && self.axis().0.is_energy() {
+            return Err(bad(
+                "speeds",
+                format!("{:?} with loading = \"{loading}\"", self.speeds),
+                "speeds only with loading = \"plate\" (impact_speed) or \"collision\" \
+                 (collision_speed); energies for the others",
+            ));
+        }
+        if !self.strain_rates.is_empty() && self.axis().0.is_energy() {
+            return Err(bad(
+                "strain_rates",
+                format!("{:?} with loading = \"{loading}\"", self.strain_rates),
+                "strain_rates only with loading = \"explosion\"; energies for the others",
+            ));
+        }
+        let (control, values) = self.axis();
+        let (given_control, _) = self.config.control();
+        if !given_control.is_energy() {
+            return Err(bad(
+                given_control.key(),
+                "set in the plan's [config]".into(),
+                "absent from the shared configuration: a sweep sets it per run \
+                 (speeds or strain_rates)",
+            ));
+        }
+        if let Some(v) = values.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+            return Err(bad(
+                given[0],
+                v.to_string(),
+                &format!("finite values > 0 {}", control.unit()),
+            ));
+        }
+        if self.scale_energy_with_mass && !control.is_energy() {
+            return Err(bad(
+                "scale_energy_with_mass",
+                "true".into(),
+                &format!(
+                    "false with {}: a {} is the same at every radius, not scaled with the mass",
+                    given[0],
+                    control.key()
+                ),
+            ));
+        }
+        let runs = self.radii.len() * values.len() * self.seeds.len();
+        if runs > MAX_RUNS {
+            return Err(bad(
+                "seeds",
+                format!(
+                    "{} radii × {} {} × {} seeds",
+                    self.radii.len(),
+                    values.len(),
+                    given[0],
+                    self.seeds.len()
+                ),
+                &format!("a plan of at most {MAX_RUNS} runs"),
+            ));
+        }
+        if self.seeds.is_empty() {
+            return Err(bad("seeds", "[]".into(), "at least one seed"));
+        }
+        for job in self.jobs() {
+            job.config(&self.config).validate()?;
+        }
+        Ok(())
+    }
+
+    /// What the plan varies, and its values: `energies`, else `speeds` (the
+    /// plate's `impact_speed`, the collision's `collision_speed`), else
+    /// `strain_rates` (the explosion's). Speeds or strain rates under a
+    /// loading without that key give `Energy` ([`Plan::validate`] refuses
+    /// them).
+    pub fn axis(&self) -> (Control, &[f64]) {
+        let of = |rate| Control::of_loading(self.config.loading, rate);
+        if !self.speeds.is_empty() {
+            (of(false).unwrap_or(Control::Energy), &self.speeds)
+        } else if !self.strain_rates.is_empty() {
+            (of(true).unwrap_or(Control::Energy), &self.strain_rates)
+        } else {
+            (Control::Energy, &self.energies)
+        }
+    }
+
+    /// Every run, sorted by (radius, value, seed), duplicates removed.
+    pub fn jobs(&self) -> Vec<Job> {
+        let (control, values) = self.axis();
+        let r0 = self.reference_radius.unwrap_or(self.radii[0]);
+        let mut jobs = Vec::new();
+        for &radius in &self.radii {
+            let scale = if self.scale_energy_with_mass && control.is_energy() {
+                (radius / r0).powi(2)
+            } else {
+                1.0
+            };
+            let limit = self.limits.iter().find(|l| l.radius == radius);
+            for &e in values {
+                for (k, &seed) in self.seeds.iter().enumerate() {
+                    if limit.is_none_or(|l| l.keeps(e, k)) {
+                        jobs.push(Job {
+                            radius,
+                            control,
+                            value: e * scale,
+                            seed,
+                        });
+                    }
+                }
+            }
+        }
+        jobs.sort_by(|a, b| {
+            a.radius
+                .total_cmp(&b.radius)
+                .then(a.value.total_cmp(&b.value))
+                .then(a.seed.cmp(&b.seed))
+        });
+        jobs.dedup();
+        jobs
+    }
+}
+
+/// A deterministic part `K/N` of a sweep (1 ≤ K ≤ N).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// K, from 1.
+    pub index: usize,
+    /// N.
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Shard, String> {
+        let msg = || format!("invalid shard `{s}`: must be K/N with 1 ≤ K ≤ N");
+        let (k, n) = s.split_once('/').ok_or_else(msg)?;
+        let (index, count): (usize, usize) = (
+            k.trim().parse().map_err(|_| msg())?,
+            n.trim().parse().map_err(|_| msg())?,
+        );
+        if index == 0 || index > count {
+            return Err(msg());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+impl Shard {
+    /// The jobs of this shard: every N-th, starting at K−1.
+    pub fn select(&self, jobs: Vec<Job>) -> Vec<Job> {
+        jobs.into_iter()
+            .enumerate()
+            .filter(|(k, _)| k % self.count == self.index - 1)
+            .map(|(_, j)| j)
+            .collect()
+    }
+}
