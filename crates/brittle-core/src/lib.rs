@@ -19,9 +19,6 @@
 //! contacts → gather → correct → breaks → ledger. [`timestep`] bounds Δt,
 //! [`fingerprint`] names the build's arithmetic. The physics is `MODEL.md`.
 #![warn(missing_docs)]
-// Arrays per property are indexed in parallel by polygon or beam id: an index
-// loop says that more plainly than zipped iterators.
-#![allow(clippy::needless_range_loop)]
 
 pub mod beam;
 pub mod bed;

@@ -10,9 +10,6 @@
 //! run with its folder, [`checkpoint`] its exact restart, [`sweep`] many runs.
 //! Units are cgs throughout (cm, g, s, dyne, erg).
 #![warn(missing_docs)]
-// Arrays per property are indexed in parallel by polygon or beam id: an index
-// loop says that more plainly than zipped iterators.
-#![allow(clippy::needless_range_loop)]
 
 pub use brittle_core::{
     beam, bed, bodies, config, contact, fingerprint, fragments, geometry, integrator, lattice,

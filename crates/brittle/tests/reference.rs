@@ -7,9 +7,6 @@
 //! predicted state is the state itself (every rate is zero), and the
 //! corrector leaves r2 = F/m, so m r2 is the force the step saw.
 
-// Per polygon and per component: index loops say it plainly.
-#![allow(clippy::needless_range_loop)]
-
 use brittle::config::{Config, ProjectileMass};
 use brittle::geometry::{LabeledPolygon, area_centroid};
 use brittle::lattice::{Cell, Lattice, SURFACE, Side};
