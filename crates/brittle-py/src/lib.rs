@@ -14,6 +14,7 @@
 use brittle::analysis::EcEstimator;
 use brittle::config::{Config, ConfigError};
 use brittle::output::RunOptions;
+use brittle::result::RunResult;
 use brittle::run::{REPORT_EVERY, RunError};
 use brittle::sim::Simulation;
 use brittle::sweep::{Check, Outcome, Plan, PlanChanges};
@@ -341,6 +342,17 @@ impl PySimulation {
             .detach(|| brittle::run::write_simulation(sim, &opts, &out, force, wall))
             .map_err(run_error)?;
         serde_json::to_string(&summary).map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    /// The summary of the simulation as it is now, as summary.json holds it
+    /// (a dict), without writing a folder: its fragments, cracks and crack
+    /// paths found as `write` finds them.
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let (sim, wall) = (&self.sim, self.wall_seconds);
+        let found = py.detach(|| RunResult::of(sim, &RunOptions::default(), 0, wall));
+        let text = serde_json::to_string(&found.summary)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        py.import("json")?.call_method1("loads", (text,))
     }
 
     /// What `brittle run` warns of before it starts (a time step above the

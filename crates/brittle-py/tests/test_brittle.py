@@ -142,6 +142,9 @@ def test_a_stepped_simulation_writes_the_run_folder(tmp_path):
     mine = {k: v for k, v in run.summary.items() if k not in clock}
     theirs = json.loads((tmp_path / "cli" / "summary.json").read_text())
     assert mine == {k: v for k, v in theirs.items() if k not in clock}
+    # The same summary without writing a folder.
+    now = {k: v for k, v in sim.summary().items() if k not in clock}
+    assert now == mine
     with pytest.raises(ValueError, match="force=True"):
         brittle.write(sim, tmp_path / "py")
 

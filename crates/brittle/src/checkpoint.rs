@@ -24,7 +24,8 @@
 //! that wrote it, and only by a run of the same configuration and outputs.
 
 use crate::config::{Config, ConfigError};
-use crate::output::{RunOptions, Schedule, write_atomic};
+use crate::files::write_atomic;
+use crate::output::{RunOptions, Schedule};
 use crate::sim::{SavedSim, Simulation, State};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};

@@ -19,8 +19,10 @@ pub use brittle_core::{
 pub mod analysis;
 pub mod checkpoint;
 pub mod cracks;
+pub mod files;
 pub mod output;
 pub mod render;
+pub mod result;
 pub mod run;
 pub mod study;
 pub mod sweep;

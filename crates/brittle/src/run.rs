@@ -12,6 +12,7 @@
 use crate::checkpoint::{self, Checkpoint, Header};
 use crate::config::{Config, ConfigError};
 use crate::output::{RunOptions, Summary, write_run};
+use crate::result::RunResult;
 use crate::sim::{BlowUp, Simulation};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -102,7 +103,7 @@ impl Claim {
         let name = out
             .file_name()
             .ok_or_else(|| out_error(out, "a folder path with a final name"))?;
-        let parent = crate::output::parent_of(out);
+        let parent = crate::files::parent_of(out);
         let name = name.to_string_lossy().into_owned();
         let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
         std::fs::create_dir_all(parent)
@@ -146,11 +147,12 @@ pub fn write_simulation(
     };
     remove_dead_temporaries(&claim.parent, &claim.name, |_| false).map_err(io)?;
     std::fs::create_dir(tmp).map_err(|e| out_error(out, &format!("a writable location ({e})")))?;
-    let result = write_run(tmp, sim, opts, &[], wall_seconds)
+    let found = RunResult::of(sim, opts, 0, wall_seconds);
+    let result = write_run(tmp, sim, &found, opts, &[])
         .map_err(io)
-        .and_then(|summary| {
+        .and_then(|()| {
             put_in_place(tmp, out, force)?;
-            Ok(summary)
+            Ok(found.summary)
         });
     if result.is_err() {
         let _ = std::fs::remove_dir_all(tmp);
@@ -221,7 +223,7 @@ pub fn checkpoint_to_resume(path: &Path) -> Result<(PathBuf, Checkpoint), RunErr
     let Some(file_name) = file_name else {
         return Err(bad("a run folder path with a final name".into()));
     };
-    let parent = crate::output::parent_of(path);
+    let parent = crate::files::parent_of(path);
     let name = temporary_of(&file_name).unwrap_or(&file_name).to_string();
     let out = parent.join(&name);
     if out.exists() {
@@ -422,7 +424,7 @@ fn put_in_place(tmp: &Path, out: &Path, force: bool) -> Result<(), RunError> {
         source,
     };
     if force {
-        return crate::output::swap_in(tmp, out).map_err(io);
+        return crate::files::swap_in(tmp, out).map_err(io);
     }
     if out.exists() {
         return Err(out_error(
@@ -435,9 +437,9 @@ fn put_in_place(tmp: &Path, out: &Path, force: bool) -> Result<(), RunError> {
     // power loss cannot leave a truncated run under it. rename(2) onto a
     // directory that appeared since the check replaces it only if it is
     // empty; a finished run is never empty, so it fails.
-    crate::output::sync_tree(tmp).map_err(io)?;
+    crate::files::sync_tree(tmp).map_err(io)?;
     std::fs::rename(tmp, out).map_err(io)?;
-    crate::output::sync_dir(crate::output::parent_of(out)).map_err(io)
+    crate::files::sync_dir(crate::files::parent_of(out)).map_err(io)
 }
 
 /// Simulate `cfg` to its end and write the run's files into the existing
@@ -534,9 +536,10 @@ pub fn simulate_into(
     let wall = wall_before + start.elapsed().as_secs_f64();
     // The checkpoint goes only once the files are written: a run killed
     // while writing them goes on from it (and writes them again).
-    let summary = write_run(dir, &sim, opts, &states, wall).map_err(io)?;
+    let found = RunResult::of(&sim, opts, states.len(), wall);
+    write_run(dir, &sim, &found, opts, &states).map_err(io)?;
     checkpoint::remove(dir, true).map_err(io)?;
-    Ok(summary)
+    Ok(found.summary)
 }
 
 #[cfg(test)]

@@ -16,6 +16,7 @@ resumes the same folders. Units are cgs (cm, g, s, dyne, erg).
     while not sim.finished:
         sim.step(500)                      # the GIL is released meanwhile
         x = sim.positions()                # (n, 3): x, y (cm), phi (rad)
+    sim.summary()["m_max"]                 # summary.json's dict, no folder written
 
 ``brittle.sweep(...)`` and ``brittle.analyze(dir)`` mirror ``brittle sweep``
 and ``brittle analyze``.

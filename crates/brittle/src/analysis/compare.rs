@@ -32,8 +32,8 @@
 use super::figures::write_chart;
 use super::stats::{holm, ks_two_sample, wilcoxon_signed_rank};
 use super::{Analysis, EcEstimator, Interval, Run, analysis_of, read_runs};
+use crate::files::write_atomic;
 use crate::output::plots::{LineChart, Series, Style, palette};
-use crate::output::write_atomic;
 use crate::run::RunError;
 use serde::Serialize;
 use std::collections::BTreeMap;

@@ -3,10 +3,10 @@
 
 use super::report::fmt_plain;
 use super::*;
+use crate::files::write_atomic;
 use crate::output::plots::{
     LineChart, RGBColor, Series, Style, palette, panels_to_png, panels_to_svg,
 };
-use crate::output::write_atomic;
 
 /// Points (x, y) of a curve, x ascending.
 type Curve = Vec<(f64, f64)>;

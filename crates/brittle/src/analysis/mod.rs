@@ -25,8 +25,9 @@ use crate::config::{Control, Loading};
 
 use crate::cracks::CrackClass;
 use crate::cracks::paths::{PathOptions, PathSummary};
+use crate::files::write_atomic;
 use crate::loading::Parameters;
-use crate::output::{DiscSummary, write_atomic};
+use crate::output::DiscSummary;
 use crate::rng::{Purpose, Stream};
 use crate::run::RunError;
 use crate::study::{RunRow, scan_runs, write_runs_csv_of};
@@ -927,7 +928,7 @@ pub struct Analysis {
 /// Run the analysis of `dir` and write `dir/analysis/`, with E_c located by
 /// `ec_from` for everything measured at or above it. The folder is written
 /// under a temporary name (`.analysis.tmp-PID`), flushed to the disk and
-/// swapped in whole ([`crate::output::swap_in`]): `analysis/` is always the
+/// swapped in whole ([`crate::files::swap_in`]): `analysis/` is always the
 /// whole old analysis or the whole new one, even if the analysis is killed
 /// or the disk fills; the temporary is removed if anything fails.
 pub fn analyze(dir: &Path, ec_from: EcEstimator) -> Result<Analysis, RunError> {
@@ -943,7 +944,7 @@ pub fn analyze(dir: &Path, ec_from: EcEstimator) -> Result<Analysis, RunError> {
         json.push('\n');
         write_atomic(&tmp.join("summary.json"), json.as_bytes())?;
         write_atomic(&tmp.join("report.md"), report(&analysis).as_bytes())?;
-        crate::output::swap_in(&tmp, &out)
+        crate::files::swap_in(&tmp, &out)
     })();
     if written.is_err() {
         let _ = std::fs::remove_dir_all(&tmp);

@@ -13,10 +13,12 @@ pub mod vtk;
 use crate::bed::BedCounts;
 use crate::config::{ConfigError, Control, Integrator};
 use crate::cracks::paths::{BrokenSide, PathOptions, PathSummary, Paths, cumulative_length};
-use crate::cracks::{Crack, CrackClass, CrackSummary, crack_input, cracks, summarize};
+use crate::cracks::{Crack, CrackClass, CrackSummary};
+use crate::files::write_atomic;
 use crate::fragments::{Fragment, moments};
 use crate::loading::plate::PlateForce;
 use crate::loading::{Boundary, Parameters};
+use crate::result::RunResult;
 use crate::sim::{EnergyBalance, Simulation, StageSeconds, State};
 use plotters::style::RGBColor;
 use serde::Serialize;
@@ -658,76 +660,6 @@ struct StateRow {
     omega: f64,
 }
 
-/// Write a file through a temporary name beside it (`.NAME.part-PID`, so
-/// that two processes never share one, and not the `.NAME.tmp-PID` of a run
-/// folder being written), flushed to the disk, then renamed
-/// and the folder flushed: after a crash or a power loss `path` is the old
-/// file or the whole new one. The temporary is removed if anything fails.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
-    let name = path
-        .file_name()
-        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-    let tmp = path.with_file_name(format!(".{name}.part-{}", std::process::id()));
-    let written = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        io::Write::write_all(&mut f, bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if written.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    written?;
-    sync_dir(parent_of(path))
-}
-
-/// The folder `path` lies in ("." for a bare name).
-pub fn parent_of(path: &Path) -> &Path {
-    path.parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."))
-}
-
-/// Flush a folder's entries (names, renames) to the disk.
-pub fn sync_dir(dir: &Path) -> io::Result<()> {
-    std::fs::File::open(dir)?.sync_all()
-}
-
-/// Flush every file and folder under `dir` (and `dir` itself) to the disk,
-/// before `dir` is renamed to its final name.
-pub fn sync_tree(dir: &Path) -> io::Result<()> {
-    for entry in std::fs::read_dir(dir)? {
-        let path = entry?.path();
-        if path.is_dir() {
-            sync_tree(&path)?;
-        } else {
-            std::fs::File::open(&path)?.sync_all()?;
-        }
-    }
-    sync_dir(dir)
-}
-
-/// Put the finished folder `tmp` (flushed first, [`sync_tree`]) in place of
-/// the existing folder `out`: `out` renamed aside, `tmp` renamed in, the
-/// old one deleted, so that at every moment `out` is one whole folder.
-pub fn swap_in(tmp: &Path, out: &Path) -> io::Result<()> {
-    let name = out
-        .file_name()
-        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-    let aside = out.with_file_name(format!(".{name}.old-{}", std::process::id()));
-    sync_tree(tmp)?;
-    let existed = out.exists();
-    if existed {
-        std::fs::rename(out, &aside)?;
-    }
-    std::fs::rename(tmp, out)?;
-    sync_dir(parent_of(out))?;
-    if existed {
-        std::fs::remove_dir_all(&aside)?;
-    }
-    Ok(())
-}
-
 /// Write the snapshot pictures (`snapshot_NNNN.png`, and `.svg` if `svg`) of
 /// `states` into `dir`.
 pub fn write_snapshot_images(
@@ -749,38 +681,34 @@ pub fn write_snapshot_images(
     Ok(())
 }
 
-/// Write every file of the run folder into `dir` (which must exist), with
-/// the snapshots `states` taken during the run; with `opts.lean` only
-/// [`LEAN_FILES`], which come first. One function per file (or picture).
+/// Write every file of the run folder of `sim` into `dir` (which must
+/// exist) from its `result` ([`RunResult::of`]), with the snapshots `states`
+/// taken during the run; with `opts.lean` only [`LEAN_FILES`], which come
+/// first. One function per file (or picture); nothing is computed here that
+/// the result does not hold but the files' own rows.
 pub fn write_run(
     dir: &Path,
     sim: &Simulation,
+    result: &RunResult,
     opts: &RunOptions,
     states: &[State],
-    wall_seconds: f64,
-) -> io::Result<Summary> {
-    let (frags, frag_of) = sim.fragments();
-    let alpha = opts.crack_angle_deg.to_radians();
-    let crack_list = cracks(sim, alpha);
-    let sizes: Vec<usize> = frags.iter().map(|f| f.polygons.len()).collect();
-    let input = crack_input(sim, &frag_of, &sizes);
-    let paths = input.paths(opts.crack_angle_deg, &opts.crack_paths);
+) -> io::Result<()> {
+    let RunResult {
+        fragments: frags,
+        fragment_of: frag_of,
+        cracks: crack_list,
+        crack_input: input,
+        paths,
+        summary,
+    } = result;
     let sides = &input.sides;
-    let summary = Summary::of(
-        sim,
-        &frags,
-        summarize(&crack_list, opts.crack_angle_deg),
-        input.summary(&paths, opts.crack_angle_deg, opts.crack_paths),
-        states.len(),
-        wall_seconds,
-    );
     std::fs::write(dir.join("config.toml"), sim.cfg.to_toml())?;
-    let mut json = serde_json::to_string_pretty(&summary).map_err(io::Error::other)?;
+    let mut json = serde_json::to_string_pretty(summary).map_err(io::Error::other)?;
     json.push('\n');
     std::fs::write(dir.join("summary.json"), json)?;
-    write_fragments_csv(dir, sim, &frags)?;
+    write_fragments_csv(dir, sim, frags)?;
     if opts.lean {
-        return Ok(summary);
+        return Ok(());
     }
     if matches!(sim.loading.boundary, Boundary::Plate(_)) {
         write_csv(
@@ -788,13 +716,13 @@ pub fn write_run(
             plate_force_bins(&sim.plate_force, sim.time_step()).into_iter(),
         )?;
     }
-    write_polygons_csv(dir, sim, &frag_of)?;
+    write_polygons_csv(dir, sim, frag_of)?;
     write_vertices_csv(dir, sim)?;
     write_beams_csv(dir, sim)?;
-    write_crack_picture(dir, sim, &frag_of, frags.len(), &paths)?;
-    write_cracks_csv(dir, &paths)?;
-    write_crack_sides_csv(dir, &crack_list, sides, &paths)?;
-    write_crack_lengths(dir, sim, opts, sides, &paths)?;
+    write_crack_picture(dir, sim, frag_of, frags.len(), paths)?;
+    write_cracks_csv(dir, paths)?;
+    write_crack_sides_csv(dir, crack_list, sides, paths)?;
+    write_crack_lengths(dir, sim, opts, sides, paths)?;
     if !states.is_empty() {
         write_snapshots(dir, sim, opts, states)?;
     }
@@ -803,7 +731,7 @@ pub fn write_run(
         std::fs::create_dir_all(&v)?;
         vtk::write_series(&v, sim, states)?;
     }
-    Ok(summary)
+    Ok(())
 }
 
 /// fragments.csv: one row per fragment (mass g, centre cm, velocity cm/s,

@@ -3,9 +3,9 @@
 
 use super::{Job, Plan, control_of_name};
 use crate::config::{Config, ConfigError, Control};
+use crate::files::write_atomic;
 use crate::fingerprint;
 use crate::output::read::check_run_folder;
-use crate::output::write_atomic;
 use crate::run::RunError;
 use crate::study::*;
 use std::io::Write;

@@ -43,8 +43,9 @@ pub use crate::study::{
 };
 
 use crate::config::ConfigError;
+use crate::files::write_atomic;
+use crate::output::RunOptions;
 use crate::output::read::check_run_folder;
-use crate::output::{RunOptions, write_atomic};
 use crate::run::{RunError, run};
 use crate::study::*;
 use checks::{refuse_another_axis, refuse_foreign_runs};
