@@ -19,6 +19,7 @@ pub use brittle_core::{
 pub mod analysis;
 pub mod checkpoint;
 pub mod cracks;
+pub mod error;
 pub mod files;
 pub mod output;
 pub mod render;

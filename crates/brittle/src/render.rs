@@ -5,9 +5,9 @@
 //! ffmpeg) and/or an animated GIF.
 
 use crate::config::{Config, ConfigError};
+use crate::error::RunError;
 use crate::output::image::snapshot_scene;
 use crate::output::write_snapshot_images;
-use crate::run::RunError;
 use crate::sim::{Simulation, State};
 use glam::DVec2;
 use std::path::{Path, PathBuf};

@@ -13,45 +13,11 @@ use crate::checkpoint::{self, Checkpoint, Header};
 use crate::config::{Config, ConfigError};
 use crate::output::{RunOptions, Summary, write_run};
 use crate::result::RunResult;
-use crate::sim::{BlowUp, Simulation};
+use crate::sim::Simulation;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// Why a run did not produce its folder.
-#[derive(Debug, thiserror::Error)]
-pub enum RunError {
-    /// A user's mistake: bad configuration value or output path (exit status 2).
-    #[error("{0}")]
-    Usage(#[from] ConfigError),
-    /// The simulation blew up.
-    #[error(transparent)]
-    BlowUp(#[from] BlowUp),
-    /// Another process is writing the same run folder (its lock is held).
-    #[error(
-        "invalid `--out` = {0}: another process is writing it now (its lock file is held); \
-         wait for it, or choose another folder"
-    )]
-    Busy(PathBuf),
-    /// A file of a folder given to the command does not parse (a damaged
-    /// or foreign run folder; exit status 2, as for a bad configuration file).
-    #[error("invalid file {path}{}: {why}", line.map_or(String::new(), |l| format!(", line {l}")))]
-    Corrupt {
-        /// The file.
-        path: PathBuf,
-        /// Its line, when known (1-based).
-        line: Option<u64>,
-        /// What is wrong.
-        why: String,
-    },
-    /// Writing the outputs failed.
-    #[error("writing {path}: {source}")]
-    Io {
-        /// The file or folder.
-        path: PathBuf,
-        /// The error.
-        source: std::io::Error,
-    },
-}
+pub use crate::error::RunError;
 
 /// Steps between progress callbacks and blow-up checks.
 pub const REPORT_EVERY: u64 = 500;

@@ -7,10 +7,10 @@
 //! and [`crate::analysis::compare`] read it.
 
 use crate::config::{ConfigError, Control};
+use crate::error::RunError;
 use crate::files::write_atomic;
 use crate::output::Summary;
 use crate::output::read::{Frag, check_run_folder};
-use crate::run::RunError;
 use crate::sweep::{Job, run_order};
 use serde::{Deserialize, Serialize};
 use std::io::Write;

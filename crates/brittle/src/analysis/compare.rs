@@ -32,9 +32,9 @@
 use super::figures::write_chart;
 use super::stats::{holm, ks_two_sample, wilcoxon_signed_rank};
 use super::{Analysis, EcEstimator, Interval, Run, analysis_of, read_runs};
+use crate::error::RunError;
 use crate::files::write_atomic;
 use crate::output::plots::{LineChart, Series, Style, palette};
-use crate::run::RunError;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;

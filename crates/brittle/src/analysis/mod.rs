@@ -25,11 +25,11 @@ use crate::config::{Control, Loading};
 
 use crate::cracks::CrackClass;
 use crate::cracks::paths::{PathOptions, PathSummary};
+use crate::error::RunError;
 use crate::files::write_atomic;
 use crate::loading::Parameters;
 use crate::output::DiscSummary;
 use crate::rng::{Purpose, Stream};
-use crate::run::RunError;
 use crate::study::{RunRow, scan_runs, write_runs_csv_of};
 use serde::Serialize;
 use stats::{

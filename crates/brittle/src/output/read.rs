@@ -8,7 +8,7 @@ use super::Summary;
 use crate::beam::BreakMode;
 use crate::config::Config;
 use crate::cracks::paths::{BrokenSide, CrackInput};
-use crate::run::RunError;
+use crate::error::RunError;
 use glam::DVec2;
 use std::path::Path;
 

@@ -3,10 +3,10 @@
 
 use super::{Job, Plan, control_of_name};
 use crate::config::{Config, ConfigError, Control};
+use crate::error::RunError;
 use crate::files::write_atomic;
 use crate::fingerprint;
 use crate::output::read::check_run_folder;
-use crate::run::RunError;
 use crate::study::*;
 use std::io::Write;
 use std::path::Path;

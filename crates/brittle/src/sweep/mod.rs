@@ -43,10 +43,11 @@ pub use crate::study::{
 };
 
 use crate::config::ConfigError;
+use crate::error::RunError;
 use crate::files::write_atomic;
 use crate::output::RunOptions;
 use crate::output::read::check_run_folder;
-use crate::run::{RunError, run};
+use crate::run::run;
 use crate::study::*;
 use checks::{refuse_another_axis, refuse_foreign_runs};
 use std::path::{Path, PathBuf};
