@@ -3,8 +3,8 @@
 //! generator points: areas, centroids and neighbours of the interior cells.
 
 use crate::common::{python_has, python_json};
-use brittle::config::Config;
-use brittle::lattice::{Lattice, SURFACE};
+use brittle_core::config::Config;
+use brittle_core::lattice::{Lattice, SURFACE};
 
 #[test]
 fn voronoi_cells_match_qhull() {

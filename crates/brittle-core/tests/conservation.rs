@@ -1,8 +1,8 @@
 //! Conservation laws in impact runs.
 
 use crate::common::small_impact;
-use brittle::config::{BondedOverlap, Config, TimeStep};
-use brittle::sim::Simulation;
+use brittle_core::config::{BondedOverlap, Config, TimeStep};
+use brittle_core::sim::Simulation;
 
 /// At the paper's Δt = 1e-7 s, where Gear's truncation error is below
 /// round-off (the tolerances below are derived for it).

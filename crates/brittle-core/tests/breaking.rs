@@ -1,9 +1,9 @@
 //! The breaking rule inside the time step (MODEL §1.6), on two bonded squares.
 
 use crate::common::bonded_squares;
-use brittle::beam::BreakMode;
-use brittle::config::{CompressionBreaking, Config, ProjectileMass};
-use brittle::sim::Simulation;
+use brittle_core::beam::BreakMode;
+use brittle_core::config::{CompressionBreaking, Config, ProjectileMass};
+use brittle_core::sim::Simulation;
 
 /// Two bonded squares at rest, with polygon 1 displaced along the beam by
 /// `strain`·l_0 and polygon 0 turned by `theta`.
@@ -109,7 +109,7 @@ fn a_beam_breaks_at_the_step_end_nearest_its_crossing() {
     let dt = 1e-6;
     let cfg = Config {
         damping_ratio: 0.0,
-        time_step: brittle::config::TimeStep::Fixed(dt),
+        time_step: brittle_core::config::TimeStep::Fixed(dt),
         ..Config::default()
     };
     // The ends part at 1000 cm/s: the strain grows by 1e-3 a step (l_0 = 1 cm),

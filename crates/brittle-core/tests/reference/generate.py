@@ -6,7 +6,7 @@ each case, takes one step from rest (the predicted state is then the state
 itself, and the corrector leaves r2 = F/m) and compares within the case's
 epsilon.
 
-    python3 crates/brittle/tests/reference/generate.py   # rewrites the files
+    python3 crates/brittle-core/tests/reference/generate.py   # rewrites the files
 
 Units cgs: cm, g, s, dyne, dyne cm, erg.
 """

@@ -7,10 +7,10 @@
 //! predicted state is the state itself (every rate is zero), and the
 //! corrector leaves r2 = F/m, so m r2 is the force the step saw.
 
-use brittle::config::{Config, ProjectileMass};
-use brittle::geometry::{LabeledPolygon, area_centroid};
-use brittle::lattice::{Cell, Lattice, SURFACE, Side};
-use brittle::sim::Simulation;
+use brittle_core::config::{Config, ProjectileMass};
+use brittle_core::geometry::{LabeledPolygon, area_centroid};
+use brittle_core::lattice::{Cell, Lattice, SURFACE, Side};
+use brittle_core::sim::Simulation;
 use glam::DVec2;
 use serde::Deserialize;
 use std::path::Path;

@@ -4,10 +4,10 @@
 //! random pairs and on Voronoi neighbours pressed slightly together.
 
 use crate::common::{python_has, python_json};
-use brittle::config::Config;
-use brittle::geometry::{area, overlap};
-use brittle::lattice::{Lattice, SURFACE};
-use brittle::rng::{Purpose, Stream};
+use brittle_core::config::Config;
+use brittle_core::geometry::{area, overlap};
+use brittle_core::lattice::{Lattice, SURFACE};
+use brittle_core::rng::{Purpose, Stream};
 use glam::DVec2;
 
 /// A random convex polygon: 3–9 sorted random angles on a circle.

@@ -1,0 +1,12 @@
+//! The core's integration tests, built as one binary (see `autotests =
+//! false` in Cargo.toml): the model against analytic results, conservation
+//! laws and independent libraries, without the command line.
+
+mod common;
+
+mod breaking;
+mod conservation;
+mod overlap;
+mod reference;
+mod timestep;
+mod voronoi;
