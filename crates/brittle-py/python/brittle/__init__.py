@@ -30,13 +30,17 @@ mutably borrowed"). Ctrl-C stops ``Simulation.step`` within 500 steps;
 from __future__ import annotations
 
 import csv
+import importlib
 import json
 import os
 import tempfile
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Optional, Union
+from types import ModuleType
+from typing import Any, Callable, Literal, Optional, Union, overload
 
 import numpy as np
+from numpy.typing import NDArray
 
 from . import _brittle
 from ._brittle import BlowUp, Busy, Config, Simulation
@@ -58,15 +62,22 @@ __version__ = _brittle.VERSION
 
 PathLike = Union[str, "os.PathLike[str]"]
 
+# What the extension's list arguments take: a list, a tuple, a numpy array.
+_Floats = Union[Sequence[float], NDArray[Any]]
+_Ints = Union[Sequence[int], NDArray[Any]]
 
-def read_table(path: PathLike):
+
+def read_table(path: PathLike) -> Any:
     """A CSV file of a run folder: a pandas DataFrame when pandas is
     installed, else a numpy structured array with the file's column names
     (integer columns as int64, true/false ones as bool, the other numbers as
     float64 with empty cells NaN, text as str). An empty file (a table with
     no rows: cracks.csv of a run without breaks) gives an empty table."""
+    # pandas by name: a DataFrame or a numpy array comes back (hence Any), and
+    # type checkers need no pandas stubs.
+    pd: Optional[ModuleType]
     try:
-        import pandas as pd
+        pd = importlib.import_module("pandas")
     except ImportError:
         pd = None
     if os.path.getsize(path) == 0:
@@ -91,8 +102,8 @@ def read_table(path: PathLike):
     return out
 
 
-def _column_type(col):
-    def all_parse(conv):
+def _column_type(col: list[str]) -> type[Any]:
+    def all_parse(conv: Callable[[str], object]) -> bool:
         try:
             for v in col:
                 conv(v)
@@ -118,14 +129,14 @@ class Run:
     ``None`` for a lean run. ``path`` is the run folder, ``None`` once a
     temporary one is gone."""
 
-    def __init__(self, folder: PathLike, keep: bool = True):
+    def __init__(self, folder: PathLike, keep: bool = True) -> None:
         folder = Path(folder)
         with open(folder / "summary.json") as f:
-            self.summary: dict = json.load(f)
+            self.summary: dict[str, Any] = json.load(f)
         self.config: Config = Config.from_toml((folder / "config.toml").read_text())
-        self.fragments = read_table(folder / "fragments.csv")
-        self.polygons = read_table(folder / "polygons.csv") if (folder / "polygons.csv").exists() else None
-        self.beams = read_table(folder / "beams.csv") if (folder / "beams.csv").exists() else None
+        self.fragments: Any = read_table(folder / "fragments.csv")
+        self.polygons: Any = read_table(folder / "polygons.csv") if (folder / "polygons.csv").exists() else None
+        self.beams: Any = read_table(folder / "beams.csv") if (folder / "beams.csv").exists() else None
         self.path: Optional[Path] = folder if keep else None
 
     def __repr__(self) -> str:
@@ -168,30 +179,160 @@ def run(
         return Run(folder, keep=False)
 
 
-def sweep(out: PathLike, **options: Any) -> list:
+# The keywords of the extension's sweep (its #[pyo3(signature)] in lib.rs), passed
+# through unchanged; the empty lists are () here (the same to the extension).
+@overload
+def sweep(
+    out: PathLike,
+    *,
+    preset: Optional[str] = None,
+    plan: Optional[PathLike] = None,
+    config: Optional[Config] = None,
+    set: Optional[dict[str, Any]] = None,
+    radii: _Floats = (),
+    energies: _Floats = (),
+    energy_range: Optional[str] = None,
+    speeds: _Floats = (),
+    strain_rates: _Floats = (),
+    seeds: Optional[int] = None,
+    seed_list: _Ints = (),
+    scale_energy_with_mass: bool = False,
+    reference_radius: Optional[float] = None,
+    jobs: Optional[int] = None,
+    threads: int = 1,
+    lean: bool = False,
+    checkpoint_every: Optional[float] = None,
+    allow_mixed_builds: bool = False,
+    status: Literal[False] = False,
+    progress: bool = False,
+) -> list[tuple[str, str, Optional[str]]]: ...
+
+
+@overload
+def sweep(
+    out: PathLike,
+    *,
+    preset: Optional[str] = None,
+    plan: Optional[PathLike] = None,
+    config: Optional[Config] = None,
+    set: Optional[dict[str, Any]] = None,
+    radii: _Floats = (),
+    energies: _Floats = (),
+    energy_range: Optional[str] = None,
+    speeds: _Floats = (),
+    strain_rates: _Floats = (),
+    seeds: Optional[int] = None,
+    seed_list: _Ints = (),
+    scale_energy_with_mass: bool = False,
+    reference_radius: Optional[float] = None,
+    jobs: Optional[int] = None,
+    threads: int = 1,
+    lean: bool = False,
+    checkpoint_every: Optional[float] = None,
+    allow_mixed_builds: bool = False,
+    status: Literal[True],
+    progress: bool = False,
+) -> list[dict[str, Any]]: ...
+
+
+@overload
+def sweep(
+    out: PathLike,
+    *,
+    preset: Optional[str] = None,
+    plan: Optional[PathLike] = None,
+    config: Optional[Config] = None,
+    set: Optional[dict[str, Any]] = None,
+    radii: _Floats = (),
+    energies: _Floats = (),
+    energy_range: Optional[str] = None,
+    speeds: _Floats = (),
+    strain_rates: _Floats = (),
+    seeds: Optional[int] = None,
+    seed_list: _Ints = (),
+    scale_energy_with_mass: bool = False,
+    reference_radius: Optional[float] = None,
+    jobs: Optional[int] = None,
+    threads: int = 1,
+    lean: bool = False,
+    checkpoint_every: Optional[float] = None,
+    allow_mixed_builds: bool = False,
+    status: bool = False,
+    progress: bool = False,
+) -> list[Any]: ...
+
+
+def sweep(
+    out: PathLike,
+    *,
+    preset: Optional[str] = None,
+    plan: Optional[PathLike] = None,
+    config: Optional[Config] = None,
+    set: Optional[dict[str, Any]] = None,
+    radii: _Floats = (),
+    energies: _Floats = (),
+    energy_range: Optional[str] = None,
+    speeds: _Floats = (),
+    strain_rates: _Floats = (),
+    seeds: Optional[int] = None,
+    seed_list: _Ints = (),
+    scale_energy_with_mass: bool = False,
+    reference_radius: Optional[float] = None,
+    jobs: Optional[int] = None,
+    threads: int = 1,
+    lean: bool = False,
+    checkpoint_every: Optional[float] = None,
+    allow_mixed_builds: bool = False,
+    status: bool = False,
+    progress: bool = False,
+) -> list[Any]:
     """``brittle sweep --out OUT``: run every (radius, value, seed) of a plan
-    that is not finished in ``out`` yet, ``jobs`` at a time, and write
-    ``out/runs.csv``. Options, as the command line's flags: ``preset``
-    ("paper", "quick", "scaling") or ``plan`` (a plan.toml), ``config`` (a
-    Config for every run) and ``set`` (a dict of keys over it), ``radii``
-    (cm), one of ``energies`` (erg), ``energy_range`` ("MIN:MAX:N[:log]"),
-    ``speeds`` (cm/s) or ``strain_rates`` (1/s), ``seeds`` (1..N) or
-    ``seed_list``, ``scale_energy_with_mass``, ``reference_radius`` (cm),
-    ``jobs``, ``threads``, ``lean``, ``checkpoint_every`` (s),
-    ``allow_mixed_builds``, ``progress`` (a line per run on stderr).
+    that is not finished in ``out`` yet, ``jobs`` at a time (all cores by
+    default), and write ``out/runs.csv``. Options, as the command line's
+    flags: ``preset`` ("paper", "quick", "scaling") or ``plan`` (a
+    plan.toml), ``config`` (a Config for every run) and ``set`` (a dict of
+    keys over it), ``radii`` (cm), one of ``energies`` (erg),
+    ``energy_range`` ("MIN:MAX:N[:log]"), ``speeds`` (cm/s) or
+    ``strain_rates`` (1/s), ``seeds`` (1..N) or ``seed_list``,
+    ``scale_energy_with_mass``, ``reference_radius`` (cm), ``jobs``,
+    ``threads``, ``lean``, ``checkpoint_every`` (s), ``allow_mixed_builds``,
+    ``progress`` (a line per run on stderr).
 
     Returns a list of (name, outcome, error) per run; outcome is "ran",
     "resumed", "redone", "already finished", "running in another process",
     "failed" or "blew up". With ``status=True`` nothing runs: a list of one
-    dict per radius (planned, finished, wall_seconds, seconds_left, damaged),
-    as ``brittle sweep --status``."""
-    return _brittle.sweep(os.fspath(out), **options)
+    dict per radius (radius, planned, finished, wall_seconds, seconds_left,
+    damaged), as ``brittle sweep --status``."""
+    return _brittle.sweep(
+        os.fspath(out),
+        preset=preset,
+        plan=plan,
+        config=config,
+        set=set,
+        radii=radii,
+        energies=energies,
+        energy_range=energy_range,
+        speeds=speeds,
+        strain_rates=strain_rates,
+        seeds=seeds,
+        seed_list=seed_list,
+        scale_energy_with_mass=scale_energy_with_mass,
+        reference_radius=reference_radius,
+        jobs=jobs,
+        threads=threads,
+        lean=lean,
+        checkpoint_every=checkpoint_every,
+        allow_mixed_builds=allow_mixed_builds,
+        status=status,
+        progress=progress,
+    )
 
 
-def analyze(dir: PathLike, ec: str = "parabola") -> dict:
+def analyze(dir: PathLike, ec: str = "parabola") -> dict[str, Any]:
     """``brittle analyze DIR``: the figures, report.md and summary.json of a
     sweep folder, written to ``DIR/analysis``; returns that summary.json as a
     dict. ``ec`` is the estimator of E_c: "parabola" or "top-centre"."""
     path = _brittle.analyze(os.fspath(dir), ec)
     with open(path) as f:
-        return json.load(f)
+        summary: dict[str, Any] = json.load(f)
+    return summary
