@@ -231,7 +231,8 @@ struct RunArgs {
     /// Run folder [default: runs/R<radius>_E<energy>_seed<seed>].
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
-    /// Replace an existing run folder.
+    /// Replace an existing run folder (only a run folder: anything in it that
+    /// a run does not write, a file of yours, a sweep's runs/, is refused).
     #[arg(long)]
     force: bool,
     /// Override any configuration key, e.g. `--set damping_ratio=0.3 --set beam_model="timoshenko"` (TOML values).

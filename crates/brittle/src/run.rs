@@ -38,6 +38,25 @@ fn out_error(out: &Path, allowed: &str) -> RunError {
     })
 }
 
+/// `--force` replaces `out` only if it is a run folder: an entry no run
+/// writes (a user's file, a sweep's `runs/`) is refused, exit 2, naming it.
+fn refuse_foreign(out: &Path) -> Result<(), RunError> {
+    let foreign = crate::output::foreign_entry(out).map_err(|source| RunError::Io {
+        path: out.into(),
+        source,
+    })?;
+    match foreign {
+        None => Ok(()),
+        Some(name) => Err(out_error(
+            out,
+            &format!(
+                "a run folder to replace: it holds `{name}`, which no run writes (--force \
+                 replaces only a brittle run folder; move it, or choose another --out)"
+            ),
+        )),
+    }
+}
+
 /// A run folder `out` claimed for writing: refused if it exists (unless
 /// `force`) or is a file, its parent made, and this process's lock on the
 /// name held until the claim is dropped; `tmp` is the temporary folder the
@@ -65,6 +84,9 @@ impl Claim {
                 out,
                 "a folder: --force replaces a run folder, never a file",
             ));
+        }
+        if out.is_dir() {
+            refuse_foreign(out)?;
         }
         let name = out
             .file_name()

@@ -120,6 +120,44 @@ fn existing_out_needs_force() {
     assert!(brittle(&forced, dir.path()).status.success());
 }
 
+/// `--force` replaces a run folder, and only that: a folder holding anything
+/// no run writes (a user's notes, a sweep's runs/) is refused before the run,
+/// exit 2, naming what is there, and left as it was.
+#[test]
+fn force_replaces_only_a_run_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join(SMALL_RUN[8]);
+    for (foreign, is_dir) in [("notes.txt", false), ("runs", true), (".git", true)] {
+        std::fs::create_dir_all(&out).unwrap();
+        let path = out.join(foreign);
+        if is_dir {
+            std::fs::create_dir_all(&path).unwrap();
+        } else {
+            std::fs::write(&path, "mine").unwrap();
+        }
+        let mut forced = SMALL_RUN.to_vec();
+        forced.push("--force");
+        let r = brittle(&forced, dir.path());
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{foreign}: {err}");
+        assert!(
+            err.contains(&format!("`{foreign}`")) && err.contains("--out"),
+            "{err}"
+        );
+        assert!(path.exists(), "{foreign} must be left where it was");
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+    // A run folder, with a render's frames and a temporary of a file being
+    // written, is replaced.
+    assert!(brittle(&SMALL_RUN, dir.path()).status.success());
+    std::fs::create_dir_all(out.join("frames")).unwrap();
+    std::fs::write(out.join(".summary.json.part-123"), "").unwrap();
+    let mut forced = SMALL_RUN.to_vec();
+    forced.push("--force");
+    assert!(brittle(&forced, dir.path()).status.success());
+    assert!(!out.join("frames").exists() && out.join("summary.json").exists());
+}
+
 /// The write end of a pipe whose reader is already gone, as `| head -1`
 /// leaves it once `head` has exited: every write to it fails (EPIPE).
 fn closed_pipe() -> std::process::Stdio {

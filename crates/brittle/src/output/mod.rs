@@ -480,6 +480,53 @@ pub struct RunOptions {
 /// The files of a lean run folder: all that `brittle analyze` reads.
 pub const LEAN_FILES: [&str; 3] = ["config.toml", "summary.json", "fragments.csv"];
 
+/// Every name a run folder may hold: the files and folders [`write_run`]
+/// writes, what `brittle render` adds (`frames/`, `animation.gif`), and the
+/// checkpoint of a run under way. `--force` replaces a folder only if it holds
+/// nothing else ([`foreign_entry`]).
+pub const RUN_FOLDER_NAMES: [&str; 20] = [
+    "config.toml",
+    "summary.json",
+    "fragments.csv",
+    "plate_force.csv",
+    "polygons.csv",
+    "vertices.csv",
+    "beams.csv",
+    "crack.png",
+    "crack.svg",
+    "cracks.csv",
+    "crack_sides.csv",
+    "cracks_time.csv",
+    "cracks_time.png",
+    "cracks_time.svg",
+    "snapshots",
+    "vtk",
+    "frames",
+    "animation.gif",
+    "animation.gif.tmp",
+    ".checkpoint",
+];
+
+/// The first entry of the folder `dir` (by name) that no run folder holds,
+/// if any: a user's own file, a sweep's `runs/`, … Temporaries of files
+/// being written (`.NAME.part-PID`, [`crate::files::write_atomic`]) of run
+/// files are a run folder's too.
+pub fn foreign_entry(dir: &Path) -> io::Result<Option<String>> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)?
+        .map(|e| e.map(|e| e.file_name().to_string_lossy().into_owned()))
+        .collect::<io::Result<_>>()?;
+    names.sort();
+    let ours = |n: &str| {
+        RUN_FOLDER_NAMES.contains(&n)
+            || n.strip_prefix('.')
+                .and_then(|n| n.rsplit_once(".part-"))
+                .is_some_and(|(f, pid)| {
+                    RUN_FOLDER_NAMES.contains(&f) && pid.chars().all(|c| c.is_ascii_digit())
+                })
+    };
+    Ok(names.into_iter().find(|n| !ours(n)))
+}
+
 /// Snapshot interval (s) of `--vtk` when no snapshot times are given.
 pub const DEFAULT_VTK_EVERY: f64 = 2.5e-4;
 
