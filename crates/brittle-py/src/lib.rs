@@ -27,14 +27,20 @@ use std::path::{Path, PathBuf};
 
 create_exception!(
     _brittle,
-    BlowUp,
+    Error,
     PyRuntimeError,
+    "The base of brittle's own errors (BlowUp, Busy); a bad argument is a ValueError, a file that cannot be written an OSError."
+);
+create_exception!(
+    _brittle,
+    BlowUp,
+    Error,
     "The simulation blew up (a non-finite state, or more kinetic energy than E_0 allows): the command line's exit status 3."
 );
 create_exception!(
     _brittle,
     Busy,
-    PyRuntimeError,
+    Error,
     "Another process is writing the same run folder now (its lock is held)."
 );
 
@@ -206,6 +212,13 @@ impl PyConfig {
         json_loads(py, &text)
     }
 
+    /// Pickled as its config.toml (for multiprocessing): `Config.from_toml`
+    /// gives it back, equal.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let from_toml = py.get_type::<PyConfig>().getattr("from_toml")?;
+        Ok((from_toml, (self.inner.to_toml(),)))
+    }
+
     fn __getitem__<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyAny>> {
         let d = self.to_dict(py)?;
         d.get_item(key)
@@ -353,6 +366,21 @@ impl PySimulation {
         let text = serde_json::to_string(&found.summary)
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
         py.import("json")?.call_method1("loads", (text,))
+    }
+
+    fn __repr__(&self) -> String {
+        let s = &self.sim;
+        format!(
+            "Simulation(R = {} cm, E_0 = {:e} erg, {} polygons, {} of {} beams broken, t = {:.4e} s after {} steps{})",
+            s.cfg.radius,
+            s.loading.energy,
+            s.n_polygons(),
+            s.breaks.len(),
+            s.beams.len(),
+            s.time,
+            s.steps,
+            if s.finished() { ", finished" } else { "" }
+        )
     }
 
     /// What `brittle run` warns of before it starts (a time step above the
@@ -675,6 +703,7 @@ fn _brittle(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(analyze, m)?)?;
+    m.add("Error", m.py().get_type::<Error>())?;
     m.add("BlowUp", m.py().get_type::<BlowUp>())?;
     m.add("Busy", m.py().get_type::<Busy>())?;
     m.add("VERSION", brittle::VERSION)?;

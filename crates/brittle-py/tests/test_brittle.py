@@ -303,3 +303,13 @@ def test_a_collision_steps_to_the_cli_files(tmp_path):
     for col in ["mass", "vx", "disc"]:
         assert np.array_equal(f[col], files[col].to_numpy()), col
     assert set(f["disc"]) == {0, 1}
+
+
+def test_errors_share_a_base_and_config_pickles():
+    import pickle
+
+    assert issubclass(brittle.BlowUp, brittle.Error) and issubclass(brittle.Busy, brittle.Error)
+    c = brittle.Config(**SMALL)
+    assert pickle.loads(pickle.dumps(c)) == c
+    sim = brittle.Simulation(c)
+    assert repr(sim).startswith("Simulation(R = 8 cm") and "0 steps" in repr(sim)

@@ -43,12 +43,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _brittle
-from ._brittle import BlowUp, Busy, Config, Simulation
+from ._brittle import BlowUp, Busy, Config, Error, Simulation
 
 __all__ = [
     "BlowUp",
     "Busy",
     "Config",
+    "Error",
     "Run",
     "Simulation",
     "analyze",

@@ -13,7 +13,7 @@ from typing import Any, ClassVar, Literal, final, overload
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["Config", "Simulation", "run", "sweep", "analyze", "BlowUp", "Busy", "VERSION"]
+__all__ = ["Config", "Simulation", "run", "sweep", "analyze", "Error", "BlowUp", "Busy", "VERSION"]
 
 # What the arguments accept: `PathBuf` takes a str or an os.PathLike (os.fspath), not
 # bytes; `Vec<f64>` / `Vec<u64>` take any sequence (a list, a tuple, a numpy array).
@@ -23,11 +23,14 @@ _Ints = Sequence[int] | NDArray[Any]
 
 VERSION: str
 
-class BlowUp(RuntimeError):
+class Error(RuntimeError):
+    """The base of brittle's own errors (BlowUp, Busy)."""
+
+class BlowUp(Error):
     """The simulation blew up (a non-finite state, or more kinetic energy than E_0
     allows): the command line's exit status 3."""
 
-class Busy(RuntimeError):
+class Busy(Error):
     """Another process is writing the same run folder now (its lock is held)."""
 
 @final
@@ -49,6 +52,8 @@ class Config:
         """The resolved configuration as a config.toml."""
     def to_dict(self) -> dict[str, Any]:
         """Every key and its value (keys left unset, such as `duration`, are absent)."""
+    def __reduce__(self) -> tuple[Any, tuple[str]]:
+        """Pickled as its config.toml (for multiprocessing)."""
     def __getitem__(self, key: str, /) -> Any: ...
     def __eq__(self, other: object, /) -> bool: ...
     def __repr__(self) -> str: ...
@@ -57,6 +62,7 @@ class Config:
 class Simulation:
     """A simulation stepped from Python."""
 
+    def __repr__(self) -> str: ...
     def __new__(cls, config: Config, threads: int = 1) -> Simulation:
         """Build the disc, its beams and its loading (`threads`: workers of the step)."""
     def step(self, n: int = 1, to_end: bool = False) -> int:
