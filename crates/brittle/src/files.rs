@@ -64,6 +64,12 @@ pub fn swap_in(tmp: &Path, out: &Path) -> io::Result<()> {
         .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
     let aside = out.with_file_name(format!(".{name}.old-{}", std::process::id()));
     sync_tree(tmp)?;
+    if out.exists() && !out.is_dir() {
+        return Err(io::Error::new(
+            io::ErrorKind::AlreadyExists,
+            format!("{} is a file, not a folder to replace", out.display()),
+        ));
+    }
     let existed = out.exists();
     if existed {
         std::fs::rename(out, &aside)?;

@@ -102,6 +102,33 @@ fn analyze_of_a_folder_that_is_not_a_sweep() {
     refused(&["analyze", "."], "DIR", &[]);
 }
 
+/// A sweep folder whose `analysis` is a file (a user's): refused, exit 2,
+/// naming it, the file left as it was (it was once moved aside to a hidden
+/// name).
+#[test]
+fn analyze_refuses_an_analysis_that_is_a_file() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("runs")).unwrap();
+    std::fs::write(dir.path().join("analysis"), "my notes").unwrap();
+    let out = brittle(&["analyze", "."], dir.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("analysis") && err.contains("is a file"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("analysis")).unwrap(),
+        "my notes"
+    );
+    let hidden: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(hidden.is_empty(), "{hidden:?}");
+}
+
 #[test]
 fn unknown_flag() {
     refused(&["run", "--radios", "4"], "--radios", &[]);

@@ -932,9 +932,22 @@ pub struct Analysis {
 /// whole old analysis or the whole new one, even if the analysis is killed
 /// or the disk fills; the temporary is removed if anything fails.
 pub fn analyze(dir: &Path, ec_from: EcEstimator) -> Result<Analysis, RunError> {
+    let out = dir.join("analysis");
+    // `analysis` is replaced only if it is a folder (the last analysis): a
+    // file of that name is a user's, refused before anything is computed.
+    if out.exists() && !out.is_dir() {
+        return Err(RunError::Usage(crate::config::ConfigError {
+            key: "DIR".into(),
+            value: dir.display().to_string(),
+            allowed: format!(
+                "a sweep folder whose `analysis` is the folder of an earlier analysis or \
+                 absent: {} is a file (move it to analyse here)",
+                out.display()
+            ),
+        }));
+    }
     let runs = load(dir)?;
     let analysis = analysis_of(dir, &runs, ec_from)?;
-    let out = dir.join("analysis");
     let tmp = dir.join(format!(".analysis.tmp-{}", std::process::id()));
     let written = (|| {
         let _ = std::fs::remove_dir_all(&tmp);
