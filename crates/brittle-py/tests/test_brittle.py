@@ -228,6 +228,11 @@ def test_sweep_status_and_analyze_mirror_the_cli(tmp_path):
     a = brittle.analyze(tmp_path / "s")
     assert (tmp_path / "s" / "analysis" / "report.md").exists()
     assert a["n_runs"] == 4
+    # Two energies: no E_c, β or τ, and the dict says why (not only report.md).
+    (r,) = a["radii"]
+    assert r["ec"] is None and r["beta"] is None and r["tau_mle"] is None
+    assert "a peak needs 3" in r["ec_note"]
+    assert r["beta_note"] == "E_c not found" and "E_c not found" in r["tau_note"]
     with pytest.raises(ValueError, match="speeds"):
         brittle.sweep(tmp_path / "t", radii=[6.0], energies=[1e7], speeds=[100.0])
     with pytest.raises(ValueError, match="preset"):

@@ -380,6 +380,14 @@ pub struct RadiusResult {
     pub beta_line: Option<BetaLine>,
     /// Why there is no β, when there is none.
     pub beta_note: Option<&'static str>,
+    /// Why E_c is not (or not reliably) located, when it is not
+    /// ([`RadiusResult::ec_caveat`]): too few energies, or the grid maximum
+    /// at the grid's edge. Absent when E_c stands.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ec_note: Option<String>,
+    /// Why there is no τ, when there is none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tau_note: Option<&'static str>,
     /// Energy at which τ is measured: the grid energy nearest E_c (erg).
     pub tau_energy: Option<f64>,
     /// τ from least squares on the log-binned density over `tau_lsq_range`.
@@ -817,7 +825,7 @@ fn analyze_radius(
                 .collect();
             beta = Some(bootstrap_interval(b, vals));
         }
-        None => {}
+        None => beta_note = Some("E_c not found"),
     }
     // τ at the grid energy nearest E_c.
     let (mut tau_energy, mut tau_at_ec, mut tau_mle, mut tau_mle_xmin) = (None, None, None, None);
@@ -872,7 +880,14 @@ fn analyze_radius(
         stats::quantile(&masses, 0.5).expect("a radius has runs"),
         masses[masses.len() - 1],
     );
-    RadiusResult {
+    let tau_note = if ec.is_none() {
+        Some("E_c not found: τ is measured at the grid energy nearest it")
+    } else if tau_at_ec.is_none() && tau_mle.is_none() && tau_mle_fixed.is_none() {
+        Some("too few fragments at E_c for a power-law fit")
+    } else {
+        None
+    };
+    let mut result = RadiusResult {
         radius,
         total_mass,
         ec_specific: ec.map(|e| e.value / total_mass),
@@ -899,7 +914,11 @@ fn analyze_radius(
         max_cracking_efficiency,
         max_ledger_error,
         projectile_mass,
-    }
+        ec_note: None,
+        tau_note,
+    };
+    result.ec_note = result.ec_caveat();
+    result
 }
 
 /// The analysis of a whole sweep.
