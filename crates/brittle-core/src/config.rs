@@ -64,6 +64,25 @@ impl Integrator {
     }
 }
 
+/// A message of the configuration reader in a user's words: Rust's type
+/// names in serde's "expected …" (`f64`, `u64`, …) become what a value of
+/// that type is. For the command line's and Python's messages.
+pub fn plain_words(message: &str) -> String {
+    const WORDS: [(&str, &str); 8] = [
+        ("expected f64", "expected a number"),
+        ("expected u64", "expected a whole number ≥ 0"),
+        ("expected u32", "expected a whole number ≥ 0"),
+        ("expected u8", "expected a whole number ≥ 0"),
+        ("expected usize", "expected a whole number ≥ 0"),
+        ("expected i64", "expected a whole number"),
+        ("expected i32", "expected a whole number"),
+        ("expected a boolean", "expected true or false"),
+    ];
+    WORDS.iter().fold(message.to_string(), |m, (rust, plain)| {
+        m.replace(rust, plain)
+    })
+}
+
 /// Default `max_steps`: 1e8 time steps, 1000× the longest run of the
 /// studies (≈ 6e4 steps at R = 60), an hour per 10 polygons at 3e6
 /// polygon-steps/s.
@@ -1038,6 +1057,24 @@ mod tests {
             };
             assert_eq!(Config::from_toml(&c.to_toml()).unwrap(), c);
         }
+    }
+
+    #[test]
+    fn type_errors_are_in_a_users_words() {
+        let message = |k: &str, v: toml::Value| {
+            plain_words(
+                Config::default()
+                    .with_key(k, Some(v))
+                    .unwrap_err()
+                    .message(),
+            )
+        };
+        assert_eq!(
+            message("radius", "big".into()),
+            "invalid type: string \"big\", expected a number"
+        );
+        assert!(message("seed", (-1).into()).ends_with("expected a whole number ≥ 0"));
+        assert!(message("breaking", 3.into()).ends_with("expected true or false"));
     }
 
     #[test]

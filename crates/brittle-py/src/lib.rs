@@ -86,6 +86,17 @@ fn run_error(e: RunError) -> PyErr {
     }
 }
 
+/// A whole-number argument `name` as an unsigned count: a negative one is a
+/// `ValueError` naming it (pyo3's own conversion raises an OverflowError
+/// that names nothing).
+fn whole(name: &str, v: i64) -> PyResult<u64> {
+    u64::try_from(v).map_err(|_| {
+        usage(&format!(
+            "invalid `{name}` = {v}: must be a whole number ≥ 0"
+        ))
+    })
+}
+
 /// `threads` as the command line allows it (1 to 1024), not a panic later.
 fn check_threads(threads: usize) -> PyResult<()> {
     RunOptions {
@@ -151,7 +162,7 @@ fn with_keys(mut cfg: Config, keys: Option<&Bound<'_, PyDict>>) -> PyResult<Conf
                 PyValueError::new_err(format!(
                     "invalid `{k}` = {}: {}",
                     v.repr().map_or_else(|_| "?".into(), |r| r.to_string()),
-                    e.message()
+                    brittle::config::plain_words(e.message())
                 ))
             })?;
         }
@@ -252,11 +263,12 @@ fn run(
     config: &PyConfig,
     out: PathBuf,
     force: bool,
-    threads: usize,
+    threads: i64,
     lean: bool,
     vtk: bool,
     checkpoint_every: Option<f64>,
 ) -> PyResult<String> {
+    let threads = whole("threads", threads)? as usize;
     let opts = RunOptions {
         threads,
         lean,
@@ -289,7 +301,8 @@ impl PySimulation {
     /// step; the results are the same bits for any number).
     #[new]
     #[pyo3(signature = (config, threads = 1))]
-    fn new(py: Python<'_>, config: &PyConfig, threads: usize) -> PyResult<Self> {
+    fn new(py: Python<'_>, config: &PyConfig, threads: i64) -> PyResult<Self> {
+        let threads = whole("threads", threads)? as usize;
         check_threads(threads)?;
         let cfg = config.inner.clone();
         let mut sim = py.detach(|| Simulation::new(&cfg)).map_err(config_error)?;
@@ -306,7 +319,8 @@ impl PySimulation {
     /// as `brittle run` does (`BlowUp`).
     /// Returns the steps taken.
     #[pyo3(signature = (n = 1, to_end = false))]
-    fn step(&mut self, py: Python<'_>, n: u64, to_end: bool) -> PyResult<u64> {
+    fn step(&mut self, py: Python<'_>, n: i64, to_end: bool) -> PyResult<u64> {
+        let n = whole("n", n)?;
         let mut taken = 0;
         // In pieces that end where `brittle run` checks the state (every
         // REPORT_EVERY steps), taking the GIL back between them for Ctrl-C.
@@ -576,18 +590,28 @@ fn sweep<'py>(
     energy_range: Option<String>,
     speeds: Vec<f64>,
     strain_rates: Vec<f64>,
-    seeds: Option<u64>,
-    seed_list: Vec<u64>,
+    seeds: Option<i64>,
+    seed_list: Vec<i64>,
     scale_energy_with_mass: bool,
     reference_radius: Option<f64>,
-    jobs: Option<usize>,
-    threads: usize,
+    jobs: Option<i64>,
+    threads: i64,
     lean: bool,
     checkpoint_every: Option<f64>,
     allow_mixed_builds: bool,
     status: bool,
     progress: bool,
 ) -> PyResult<Bound<'py, PyList>> {
+    let seeds = seeds.map(|n| whole("seeds", n)).transpose()?;
+    let seed_list = seed_list
+        .into_iter()
+        .map(|n| whole("seed_list", n))
+        .collect::<PyResult<Vec<u64>>>()?;
+    let jobs = jobs
+        .map(|n| whole("jobs", n))
+        .transpose()?
+        .map(|n| n as usize);
+    let threads = whole("threads", threads)? as usize;
     let usage = |m: String| usage(&m);
     let mut p = Plan::from_source(plan.as_deref(), preset.as_deref()).map_err(usage)?;
     if let Some(c) = config {

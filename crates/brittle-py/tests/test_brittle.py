@@ -38,7 +38,7 @@ def cli(*args, cwd=None):
         (dict(cell_size=-1.0), "cell_size=-1.0", "invalid `cell_size` = -1: must be a finite number > 0"),
         (dict(beam_model="rubber"), 'beam_model="rubber"', "beam_model"),
         (dict(radus=3.0), "radus=3.0", "unknown field `radus`"),
-        (dict(radius="big"), 'radius="big"', "invalid type: string \"big\", expected f64"),
+        (dict(radius="big"), 'radius="big"', "invalid type: string \"big\", expected a number"),
         (dict(impact_speed=100.0), "impact_speed=100.0", "invalid `impact_speed`"),
     ],
 )
@@ -318,3 +318,14 @@ def test_errors_share_a_base_and_config_pickles():
     assert pickle.loads(pickle.dumps(c)) == c
     sim = brittle.Simulation(c)
     assert repr(sim).startswith("Simulation(R = 8 cm") and "0 steps" in repr(sim)
+
+
+def test_messages_are_in_python_words():
+    with pytest.raises(ValueError, match="expected a number"):
+        brittle.Config(radius="big")
+    with pytest.raises(ValueError, match="whole number"):
+        brittle.Config(seed=-1)
+    with pytest.raises(ValueError, match="invalid `threads` = -1"):
+        brittle.Simulation(brittle.Config(**SMALL), threads=-1)
+    with pytest.raises(ValueError, match="invalid `n` = -5"):
+        brittle.Simulation(brittle.Config(**SMALL)).step(-5)

@@ -314,7 +314,13 @@ fn load_config(config: Option<&PathBuf>, default: Config) -> Result<Config, Usag
                     path.display()
                 ))
             })?;
-            Config::from_toml(&text).map_err(|e| Usage(format!("in {}: {e}", path.display())))
+            Config::from_toml(&text).map_err(|e| {
+                Usage(format!(
+                    "in {}: {}",
+                    path.display(),
+                    brittle::config::plain_words(&e.to_string())
+                ))
+            })
         }
         None => Ok(default),
     }
@@ -336,9 +342,12 @@ fn apply_sets(mut cfg: Config, sets: &[String]) -> Result<Config, Usage> {
             .ok()
             .and_then(|mut t| t.remove("v"))
             .ok_or_else(|| Usage(format!("invalid `--set {k}` = {v}: must be a TOML value (quote strings: \"timoshenko\")")))?;
-        cfg = cfg
-            .with_key(k.trim(), Some(value))
-            .map_err(|e| Usage(format!("invalid `--set {kv}`: {}", e.message())))?;
+        cfg = cfg.with_key(k.trim(), Some(value)).map_err(|e| {
+            Usage(format!(
+                "invalid `--set {kv}`: {}",
+                brittle::config::plain_words(e.message())
+            ))
+        })?;
     }
     Ok(cfg)
 }

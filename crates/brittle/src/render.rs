@@ -67,7 +67,10 @@ pub fn load(run: &Path) -> Result<(Simulation, Vec<State>), RunError> {
         usage(
             "RUN",
             &cfg_path,
-            &format!("a valid configuration ({})", e.message()),
+            &format!(
+                "a valid configuration ({})",
+                crate::config::plain_words(e.message())
+            ),
         )
     })?;
     let sim = Simulation::new(&cfg)?;
