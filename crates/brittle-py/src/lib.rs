@@ -497,6 +497,33 @@ impl PySimulation {
         PyArray1::from_vec(py, self.sim.beams.intact.iter().map(|&i| !i).collect())
     }
 
+    /// The break log, in order of breaking: a dict of columns `beam` (id,
+    /// uint64), `time` (s), `strain` (1), `theta` (the end angle of larger
+    /// magnitude, rad), `mode` (`"stretching"` or `"bending"`, a list) and
+    /// `energy` (the beam's elastic energy released, erg), as beams.csv's
+    /// `*_break` columns hold them.
+    fn breaks<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let b = &self.sim.breaks;
+        let d = PyDict::new(py);
+        let col = |f: &dyn Fn(&brittle::sim::BreakEvent) -> f64| -> Vec<f64> {
+            b.iter().map(f).collect()
+        };
+        d.set_item(
+            "beam",
+            PyArray1::from_vec(py, b.iter().map(|e| e.beam as u64).collect()),
+        )?;
+        d.set_item("time", array1(py, col(&|e| e.time)))?;
+        d.set_item("strain", array1(py, col(&|e| e.strain)))?;
+        d.set_item("theta", array1(py, col(&|e| e.theta)))?;
+        let mode = |e: &brittle::sim::BreakEvent| match e.mode {
+            brittle::beam::BreakMode::Stretching => "stretching",
+            brittle::beam::BreakMode::Bending => "bending",
+        };
+        d.set_item("mode", b.iter().map(mode).collect::<Vec<_>>())?;
+        d.set_item("energy", array1(py, col(&|e| e.energy)))?;
+        Ok(d)
+    }
+
     /// The fragments now (connected components of intact beams): a dict of
     /// columns as fragments.csv has them (`id`, `n_polygons`, `mass` g, `x`,
     /// `y` cm, `vx`, `vy` cm/s, `kinetic_energy`, `internal_kinetic_energy`

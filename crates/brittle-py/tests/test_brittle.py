@@ -120,6 +120,15 @@ def test_stepping_to_the_end_is_the_run():
     poly = run.polygons
     assert np.array_equal(f["fragment_of"], poly["fragment"].to_numpy())
     assert sim.broken().sum() == run.summary["n_broken"]
+    # The break log without a folder: beams.csv's *_break columns.
+    b = sim.breaks()
+    assert len(b["beam"]) == run.summary["n_broken"] and set(b["mode"]) <= {"stretching", "bending"}
+    beams = run.beams
+    for k, col in [("time", "t_break"), ("strain", "strain_break"), ("energy", "energy_break")]:
+        logged = dict(zip(b["beam"].tolist(), b[k].tolist()))
+        for beam, v in zip(beams["id"].to_numpy(), beams[col].to_numpy()):
+            if int(beam) in logged:
+                assert logged[int(beam)] == pytest.approx(v, rel=1e-12, abs=1e-300), (k, beam)
     e = sim.energy_balance()
     assert abs(e["error"]) < 1e-2 * e["initial"]
     assert e["initial"] == pytest.approx(2e7, rel=1e-12)

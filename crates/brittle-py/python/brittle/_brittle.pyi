@@ -107,6 +107,10 @@ class Simulation:
         """The polygons i, j of every beam, shape (m, 2)."""
     def broken(self) -> NDArray[np.bool_]:
         """Whether each beam is broken, shape (m,)."""
+    def breaks(self) -> dict[str, Any]:
+        """The break log in order of breaking: `beam` (uint64), `time` (s),
+        `strain`, `theta` (rad), `energy` (erg) as arrays, `mode` a list of
+        "stretching" / "bending"."""
     def fragments(self) -> dict[str, NDArray[Any]]:
         """The fragments now, as columns: `id`, `n_polygons`, `fragment_of` (uint64),
         `mass`, `x`, `y`, `vx`, `vy`, `kinetic_energy`, `internal_kinetic_energy`
