@@ -216,11 +216,24 @@ impl PyConfig {
         self.inner.to_toml()
     }
 
-    /// Every key and its value (keys left unset, such as `duration`, are absent).
+    /// Every key and its value; the optional keys left unset (`duration`,
+    /// `impact_speed`, `collision_speed`, `strain_rate`) are `None`.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let text =
             serde_json::to_string(&self.inner).map_err(|e| PyValueError::new_err(e.to_string()))?;
-        json_loads(py, &text)
+        let d = json_loads(py, &text)?;
+        let c = &self.inner;
+        for (key, value) in [
+            ("duration", c.duration),
+            ("impact_speed", c.impact_speed),
+            ("collision_speed", c.collision_speed),
+            ("strain_rate", c.strain_rate),
+        ] {
+            if value.is_none() {
+                d.set_item(key, py.None())?;
+            }
+        }
+        Ok(d)
     }
 
     /// Pickled as its config.toml (for multiprocessing): `Config.from_toml`

@@ -57,7 +57,7 @@ def test_config_round_trips_and_reads_like_a_config_toml():
     assert c["radius"] == 8.0 and c["energy"] == 2e7 and c["duration"] == 1e-3
     assert brittle.Config.from_toml(c.to_toml()) == c
     assert c.replace(duration=None) == brittle.Config(radius=8.0, energy=2e7)
-    assert "duration" not in brittle.Config().to_dict()
+    assert brittle.Config().to_dict()["duration"] is None  # unset keys are listed, as None
     # None is the key's default, the projectile's reading too.
     shells = brittle.Config(projectile_mass="shells")
     assert shells.replace(projectile_mass=None) == brittle.Config()
@@ -338,3 +338,13 @@ def test_messages_are_in_python_words():
         brittle.Simulation(brittle.Config(**SMALL), threads=-1)
     with pytest.raises(ValueError, match="invalid `n` = -5"):
         brittle.Simulation(brittle.Config(**SMALL)).step(-5)
+
+
+def test_to_dict_lists_every_key():
+    d = brittle.Config().to_dict()
+    assert d["duration"] is None and d["impact_speed"] is None
+    assert brittle.Config(duration=1e-3).to_dict()["duration"] == 1e-3
+    # Every key the command line prints is there.
+    out = cli("run", "--print-config")
+    keys = {line.split("=")[0].strip() for line in out.stdout.splitlines() if "=" in line and not line.startswith("[")}
+    assert keys <= set(d), keys - set(d)

@@ -51,7 +51,7 @@ class Config:
     def to_toml(self) -> str:
         """The resolved configuration as a config.toml."""
     def to_dict(self) -> dict[str, Any]:
-        """Every key and its value (keys left unset, such as `duration`, are absent)."""
+        """Every key and its value; optional keys left unset (`duration`, …) are None."""
     def __reduce__(self) -> tuple[Any, tuple[str]]:
         """Pickled as its config.toml (for multiprocessing)."""
     def __getitem__(self, key: str, /) -> Any: ...
