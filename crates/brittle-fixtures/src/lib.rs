@@ -9,7 +9,7 @@ use brittle_core::lattice::{Cell, Lattice, SURFACE, Side};
 use glam::DVec2;
 use std::path::Path;
 
-/// Two unit squares, [0,1]² and [1,2]×[0,1], bonded across x = 1.
+/// Two unit squares, \[0,1\]² and \[1,2\]×\[0,1\], bonded across x = 1.
 pub fn bonded_squares() -> Lattice {
     let square = |x0: f64, neighbour_edge: usize, neighbour: u32| {
         let mut p =
