@@ -111,10 +111,11 @@ impl ForceInputs<'_> {
                 };
                 s.overlap(bi, bj, law.touch_tolerance, law.min_area, bed_tolerance)
             });
-            if bed.is_some() && n >= owned_from {
+            if n >= owned_from {
                 match bed {
                     Some(Bed::Beyond) => d.bed_counts.clip += 1,
-                    _ => d.bed_counts.bed += 1,
+                    Some(Bed::Decided(_)) => d.bed_counts.bed += 1,
+                    None => {}
                 }
             }
             let ov = match bed {

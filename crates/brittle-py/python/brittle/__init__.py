@@ -37,7 +37,7 @@ import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
-from typing import Any, Callable, Literal, Optional, Union, overload
+from typing import Any, Callable, Optional, Union
 
 import numpy as np
 from numpy.typing import NDArray
@@ -182,87 +182,6 @@ def run(
 
 # The keywords of the extension's sweep (its #[pyo3(signature)] in lib.rs), passed
 # through unchanged; the empty lists are () here (the same to the extension).
-@overload
-def sweep(
-    out: PathLike,
-    *,
-    preset: Optional[str] = None,
-    plan: Optional[PathLike] = None,
-    config: Optional[Config] = None,
-    set: Optional[dict[str, Any]] = None,
-    radii: _Floats = (),
-    energies: _Floats = (),
-    energy_range: Optional[str] = None,
-    speeds: _Floats = (),
-    strain_rates: _Floats = (),
-    seeds: Optional[int] = None,
-    seed_list: _Ints = (),
-    scale_energy_with_mass: bool = False,
-    reference_radius: Optional[float] = None,
-    jobs: Optional[int] = None,
-    threads: int = 1,
-    lean: bool = False,
-    checkpoint_every: Optional[float] = None,
-    allow_mixed_builds: bool = False,
-    status: Literal[False] = False,
-    progress: bool = False,
-) -> list[tuple[str, str, Optional[str]]]: ...
-
-
-@overload
-def sweep(
-    out: PathLike,
-    *,
-    preset: Optional[str] = None,
-    plan: Optional[PathLike] = None,
-    config: Optional[Config] = None,
-    set: Optional[dict[str, Any]] = None,
-    radii: _Floats = (),
-    energies: _Floats = (),
-    energy_range: Optional[str] = None,
-    speeds: _Floats = (),
-    strain_rates: _Floats = (),
-    seeds: Optional[int] = None,
-    seed_list: _Ints = (),
-    scale_energy_with_mass: bool = False,
-    reference_radius: Optional[float] = None,
-    jobs: Optional[int] = None,
-    threads: int = 1,
-    lean: bool = False,
-    checkpoint_every: Optional[float] = None,
-    allow_mixed_builds: bool = False,
-    status: Literal[True],
-    progress: bool = False,
-) -> list[dict[str, Any]]: ...
-
-
-@overload
-def sweep(
-    out: PathLike,
-    *,
-    preset: Optional[str] = None,
-    plan: Optional[PathLike] = None,
-    config: Optional[Config] = None,
-    set: Optional[dict[str, Any]] = None,
-    radii: _Floats = (),
-    energies: _Floats = (),
-    energy_range: Optional[str] = None,
-    speeds: _Floats = (),
-    strain_rates: _Floats = (),
-    seeds: Optional[int] = None,
-    seed_list: _Ints = (),
-    scale_energy_with_mass: bool = False,
-    reference_radius: Optional[float] = None,
-    jobs: Optional[int] = None,
-    threads: int = 1,
-    lean: bool = False,
-    checkpoint_every: Optional[float] = None,
-    allow_mixed_builds: bool = False,
-    status: bool = False,
-    progress: bool = False,
-) -> list[Any]: ...
-
-
 def sweep(
     out: PathLike,
     *,

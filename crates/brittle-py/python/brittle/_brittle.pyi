@@ -8,7 +8,7 @@
 from collections.abc import Sequence
 from os import PathLike
 from pathlib import Path
-from typing import Any, ClassVar, Literal, final, overload
+from typing import Any, ClassVar, final
 
 import numpy as np
 from numpy.typing import NDArray
@@ -133,57 +133,6 @@ def run(
     """Run `config` to its end and write its folder to `out`; the summary as JSON text."""
 
 # `status=True` gives one dict per radius instead of a (name, outcome, error) per run.
-@overload
-def sweep(
-    out: _StrPath,
-    *,
-    preset: str | None = None,
-    plan: _StrPath | None = None,
-    config: Config | None = None,
-    set: dict[str, Any] | None = None,
-    radii: _Floats = ...,
-    energies: _Floats = ...,
-    energy_range: str | None = None,
-    speeds: _Floats = ...,
-    strain_rates: _Floats = ...,
-    seeds: int | None = None,
-    seed_list: _Ints = ...,
-    scale_energy_with_mass: bool = False,
-    reference_radius: float | None = None,
-    jobs: int | None = None,
-    threads: int = 1,
-    lean: bool = False,
-    checkpoint_every: float | None = None,
-    allow_mixed_builds: bool = False,
-    status: Literal[False] = False,
-    progress: bool = False,
-) -> list[tuple[str, str, str | None]]: ...
-@overload
-def sweep(
-    out: _StrPath,
-    *,
-    preset: str | None = None,
-    plan: _StrPath | None = None,
-    config: Config | None = None,
-    set: dict[str, Any] | None = None,
-    radii: _Floats = ...,
-    energies: _Floats = ...,
-    energy_range: str | None = None,
-    speeds: _Floats = ...,
-    strain_rates: _Floats = ...,
-    seeds: int | None = None,
-    seed_list: _Ints = ...,
-    scale_energy_with_mass: bool = False,
-    reference_radius: float | None = None,
-    jobs: int | None = None,
-    threads: int = 1,
-    lean: bool = False,
-    checkpoint_every: float | None = None,
-    allow_mixed_builds: bool = False,
-    status: Literal[True],
-    progress: bool = False,
-) -> list[dict[str, Any]]: ...
-@overload
 def sweep(
     out: _StrPath,
     *,

@@ -430,16 +430,20 @@ impl RadiusResult {
     /// command line: too few energies with runs for a peak, or a grid
     /// maximum at the end of the grid.
     pub fn ec_caveat(&self) -> Option<String> {
-        match self.points.len() {
-            n @ 0..3 => Some(format!(
-                "runs at {n} energ{} so far: a peak needs 3",
-                if n == 1 { "y" } else { "ies" }
-            )),
-            _ if self.ec_at_grid_edge => {
-                Some("grid maximum at the edge of the energy grid: extend it".into())
-            }
-            _ => None,
-        }
+        ec_caveat(self.points.len(), self.ec_at_grid_edge)
+    }
+}
+
+/// Why E_c is not (or not reliably) located from `n_energies` energies with
+/// runs, the grid maximum of m_2 at the grid's edge or not.
+fn ec_caveat(n_energies: usize, at_grid_edge: bool) -> Option<String> {
+    match n_energies {
+        n @ 0..3 => Some(format!(
+            "runs at {n} energ{} so far: a peak needs 3",
+            if n == 1 { "y" } else { "ies" }
+        )),
+        _ if at_grid_edge => Some("grid maximum at the edge of the energy grid: extend it".into()),
+        _ => None,
     }
 }
 
@@ -887,7 +891,8 @@ fn analyze_radius(
     } else {
         None
     };
-    let mut result = RadiusResult {
+    RadiusResult {
+        ec_note: ec_caveat(points.len(), ec_at_grid_edge),
         radius,
         total_mass,
         ec_specific: ec.map(|e| e.value / total_mass),
@@ -914,11 +919,8 @@ fn analyze_radius(
         max_cracking_efficiency,
         max_ledger_error,
         projectile_mass,
-        ec_note: None,
         tau_note,
-    };
-    result.ec_note = result.ec_caveat();
-    result
+    }
 }
 
 /// The analysis of a whole sweep.
