@@ -616,7 +616,7 @@ impl PySimulation {
 /// (name, outcome, error or None), or with `status` the state of the
 /// folder per radius.
 #[pyfunction]
-#[pyo3(signature = (out, *, preset = None, plan = None, config = None, set = None, radii = vec![], energies = vec![], energy_range = None, speeds = vec![], strain_rates = vec![], seeds = None, seed_list = vec![], scale_energy_with_mass = false, reference_radius = None, jobs = None, threads = 1, lean = false, checkpoint_every = None, allow_mixed_builds = false, status = false, progress = false))]
+#[pyo3(signature = (out, *, preset = None, plan = None, config = None, set = None, radii = vec![], energies = vec![], energy_range = None, speeds = vec![], strain_rates = vec![], seeds = None, seed_list = vec![], scale_energy_with_mass = false, reference_radius = None, jobs = None, threads = 1, lean = false, checkpoint_every = None, allow_mixed_builds = false, status = false, progress = false, locate = false, locate_width = None, locate_max_runs = None))]
 #[allow(clippy::too_many_arguments)] // the flags of `brittle sweep`
 fn sweep<'py>(
     py: Python<'py>,
@@ -641,7 +641,14 @@ fn sweep<'py>(
     allow_mixed_builds: bool,
     status: bool,
     progress: bool,
+    locate: bool,
+    locate_width: Option<f64>,
+    locate_max_runs: Option<i64>,
 ) -> PyResult<Bound<'py, PyList>> {
+    let locate_max_runs = locate_max_runs
+        .map(|n| whole("locate_max_runs", n))
+        .transpose()?
+        .map(|n| n as usize);
     let seeds = seeds.map(|n| whole("seeds", n)).transpose()?;
     let seed_list = seed_list
         .into_iter()
@@ -669,6 +676,9 @@ fn sweep<'py>(
             seeds: seed_list,
             scale_energy_with_mass,
             reference_radius,
+            locate,
+            locate_width,
+            locate_max_runs,
         })
         .map_err(usage)?;
     let workers =
@@ -686,6 +696,44 @@ fn sweep<'py>(
     run_opts.validate().map_err(config_error)?;
     let job_list = p.jobs();
     let result = PyList::empty(py);
+    if let Some(locate) = &p.locate {
+        let report = |job: &brittle::sweep::Job, outcome: &Outcome, done: usize, total: usize| {
+            if progress {
+                eprintln!("[{done}/{total}] {} {}", job.name(), outcome_name(outcome));
+            }
+        };
+        if status {
+            for l in brittle::sweep::locate::locations(&p, locate, &out) {
+                let d = json_loads(py, &serde_json::to_string(&l).expect("serialises"))?;
+                let pending: Vec<String> = l.pending.iter().map(|j| j.name()).collect();
+                d.set_item("pending", pending)?;
+                result.append(d)?;
+            }
+            return Ok(result);
+        }
+        let located = py
+            .detach(|| {
+                brittle::sweep::locate_sweep(
+                    &p,
+                    &out,
+                    workers,
+                    &run_opts,
+                    None,
+                    allow_mixed_builds,
+                    &report,
+                    &|_| {},
+                )
+            })
+            .map_err(run_error)?;
+        for (job, o) in &located.outcomes {
+            let error = match o {
+                Outcome::Failed(e) => Some(e.to_string()),
+                _ => None,
+            };
+            result.append((job.name(), outcome_name(o), error))?;
+        }
+        return Ok(result);
+    }
     if status {
         for s in brittle::sweep::status(&job_list, &out, Check::Whole) {
             let d = PyDict::new(py);

@@ -221,6 +221,24 @@ def test_a_blow_up_raises_blowup():
 # --- sweep and analyze --------------------------------------------------------
 
 
+def test_a_locate_sweep_mirrors_the_cli(tmp_path):
+    opts = dict(radii=[4.0], energies=[2e6, 1e7, 5e7], seeds=2, set=dict(duration=1e-3), jobs=2,
+                lean=True, locate_width=0.25, locate_max_runs=10)
+    ran = brittle.sweep(tmp_path / "l", **opts)
+    assert len(ran) == 10 and all(o == "ran" for _, o, _ in ran)
+    (st,) = brittle.sweep(tmp_path / "l", status=True, **opts)
+    assert st["spent"] == 10 and st["budget"] == 10 and "budget" in st["done"]
+    assert st["pending"] == [] and len(st["rounds"]) >= 2
+    assert {p["observable"] for p in st["peaks"]} == {"m_second", "m2_over_m1"}
+    # The CLI finds the same locate done: nothing runs.
+    out = cli("sweep", "--out", str(tmp_path / "l"), "--radii", "4", "--energies", "2e6,1e7,5e7",
+              "--seeds", "2", "--set", "duration=1e-3", "--lean", "--locate-width", "0.25",
+              "--locate-max-runs", "10")
+    assert out.returncode == 0 and "done: run budget spent" in out.stdout, out.stdout + out.stderr
+    with pytest.raises(ValueError, match="locate.width"):
+        brittle.sweep(tmp_path / "m", radii=[4.0], energies=[1e6, 2e6, 3e6], locate_width=2.0)
+
+
 def test_sweep_status_and_analyze_mirror_the_cli(tmp_path):
     opts = dict(radii=[6.0], energies=[1e7, 2e7], seeds=2, set=dict(duration=1e-3), jobs=2, lean=True)
     first = brittle.sweep(tmp_path / "s", **opts)

@@ -152,6 +152,24 @@ struct SweepArgs {
     /// would not be comparable bit for bit with the folder's.
     #[arg(long)]
     allow_mixed_builds: bool,
+    /// Find E_c by itself: the energies are a coarse grid, then energies are
+    /// added around the peaks of m_2/m_tot and M2/M1 (and seeds where the
+    /// scatter is largest), round by round, until each peak's 95% bootstrap
+    /// interval is within ±--locate-width of it or --locate-max-runs runs are
+    /// spent at a radius. The plan's [locate] table, or its defaults when the
+    /// plan has none. The rounds are a pure function of the finished runs
+    /// (a killed or sharded locate takes the same decisions); DIR/locate.toml
+    /// records them.
+    #[arg(long)]
+    locate: bool,
+    /// The locate's goal: each peak's 95% interval within ± this fraction of
+    /// its estimate [default: 0.05]. Implies --locate.
+    #[arg(long, value_name = "FRACTION")]
+    locate_width: Option<f64>,
+    /// The locate's budget: at most N runs per radius, the grid's included
+    /// [default: 400]. Implies --locate.
+    #[arg(long, value_name = "N")]
+    locate_max_runs: Option<usize>,
 }
 
 #[derive(Args)]
@@ -716,6 +734,9 @@ fn resolve_plan(args: &SweepArgs) -> Result<Plan, Usage> {
         seeds: args.seed_list.clone(),
         scale_energy_with_mass: args.scale_energy_with_mass,
         reference_radius: args.reference_radius,
+        locate: args.locate,
+        locate_width: args.locate_width,
+        locate_max_runs: args.locate_max_runs,
     })
     .map_err(Usage)
 }
@@ -787,6 +808,184 @@ fn print_fingerprint(check: &brittle::sweep::FingerprintCheck) {
     }
 }
 
+/// What became of a sweep's run, in the words of its progress line.
+fn outcome_text(outcome: &Outcome) -> String {
+    match outcome {
+        Outcome::Ran => "done".to_string(),
+        Outcome::Resumed(t) => format!(
+            "done (went on from its checkpoint at t = {:.4} ms)",
+            t * 1e3
+        ),
+        Outcome::Redone(why) => format!("done again (its folder was damaged: {why})"),
+        Outcome::Skipped => "already finished".to_string(),
+        Outcome::Busy => "running in another process, left to it".to_string(),
+        Outcome::Failed(e) => format!("FAILED: {e}"),
+    }
+}
+
+/// The `sweep --status` report of a locate: per radius, its round, the
+/// peaks' intervals against the goal, and what it runs next.
+fn print_locate_status(
+    plan: &Plan,
+    locations: &[brittle::sweep::locate::Location],
+    out: &Path,
+    workers: usize,
+) {
+    use brittle::sweep::human_duration;
+    let goal = plan.locate.as_ref().map_or(0.0, |l| l.width);
+    say!("sweep folder    {}", out.display());
+    let all: Vec<brittle::sweep::Job> = locations
+        .iter()
+        .flat_map(|l| l.rounds.iter().flat_map(|r| r.jobs(l.radius)))
+        .collect();
+    let status = brittle::sweep::status(&all, out, brittle::sweep::Check::Summary);
+    for l in locations {
+        let round = l.rounds.len() - 1;
+        let why = &l.rounds[round].why;
+        say!(
+            "{:<16}round {round} ({why}); {} of at most {} runs spent",
+            format!("R = {} cm", l.radius),
+            l.spent,
+            l.budget
+        );
+        for p in &l.peaks {
+            let line = match (p.ec, p.half_width) {
+                (Some(i), Some(w)) => format!(
+                    "E_c = {:.4e} erg [{:.4e}, {:.4e}], ±{:.1}% (goal ±{:.1}%){}",
+                    i.value,
+                    i.lo.unwrap_or(f64::NAN),
+                    i.hi.unwrap_or(f64::NAN),
+                    100.0 * w,
+                    100.0 * goal,
+                    if p.narrow { ": narrow enough" } else { "" }
+                ),
+                _ => "not located yet".into(),
+            };
+            say!("                {:<10} {line}", p.observable.label());
+        }
+        match &l.done {
+            Some(why) => say!("                done: {why}"),
+            None => {
+                let mut energies: Vec<f64> = l.pending.iter().map(|j| j.value).collect();
+                energies.dedup();
+                let list: Vec<String> = energies.iter().map(|e| format!("{e:e}")).collect();
+                let left = status
+                    .iter()
+                    .find(|s| s.radius == l.radius)
+                    .and_then(|s| s.seconds_left)
+                    .map_or(String::new(), |t| {
+                        format!(", ≈ {} of run time", human_duration(t))
+                    });
+                say!(
+                    "                next: {} runs of this round at {} erg{left}",
+                    l.pending.len(),
+                    list.join(", ")
+                );
+            }
+        }
+    }
+    let left = brittle::sweep::time_left(&status, workers);
+    if let Some(t) = left.filter(|_| locations.iter().any(|l| l.done.is_none())) {
+        say!(
+            "this round      ≈ {} with {workers} at once (--jobs); later rounds are decided by its results",
+            human_duration(t)
+        );
+    }
+}
+
+/// `brittle sweep` with a `[locate]`: round by round until E_c is located.
+fn cmd_locate(
+    args: &SweepArgs,
+    plan: &Plan,
+    workers: usize,
+    run_opts: &RunOptions,
+) -> Result<(), RunError> {
+    use brittle::sweep::locate::{Location, locate_sweep, locations};
+    let locate = plan.locate.as_ref().expect("a locate plan");
+    if args.status {
+        print_locate_status(
+            plan,
+            &locations(plan, locate, &args.out),
+            &args.out,
+            workers,
+        );
+        print_fingerprint(&brittle::sweep::fingerprint_check(plan, &args.out)?);
+        return Ok(());
+    }
+    let bar = ProgressBar::new(0);
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} runs {msg}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    let terminal = std::io::stderr().is_terminal();
+    // A run held by another process is named once, not at every look.
+    let told_busy = std::sync::Mutex::new(Vec::<String>::new());
+    let report = |job: &brittle::sweep::Job, outcome: &Outcome, done: usize, total: usize| {
+        if matches!(outcome, Outcome::Busy) {
+            let mut told = told_busy.lock().expect("no worker panicked");
+            if told.contains(&job.name()) {
+                return;
+            }
+            told.push(job.name());
+        }
+        if terminal {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+            bar.set_message(format!("{} {}", job.name(), outcome_text(outcome)));
+        } else {
+            complain!("[{done}/{total}] {} {}", job.name(), outcome_text(outcome));
+        }
+    };
+    let on_round = |locations: &[Location]| {
+        for l in locations.iter().filter(|l| !l.pending.is_empty()) {
+            let round = l.rounds.len() - 1;
+            let text = format!(
+                "R = {} cm, round {round}: {} runs ({})",
+                l.radius,
+                l.pending.len(),
+                l.rounds[round].why
+            );
+            if terminal {
+                bar.println(text);
+            } else {
+                complain!("{text}");
+            }
+        }
+    };
+    let located = locate_sweep(
+        plan,
+        &args.out,
+        workers,
+        run_opts,
+        args.shard,
+        args.allow_mixed_builds,
+        &report,
+        &on_round,
+    )?;
+    bar.finish_and_clear();
+    print_locate_status(plan, &located.locations, &args.out, workers);
+    say!(
+        "locate.toml     {}",
+        args.out.join(brittle::sweep::locate::LOCATE_FILE).display()
+    );
+    let failed: Vec<_> = located
+        .outcomes
+        .iter()
+        .filter(|(_, o)| matches!(o, Outcome::Failed(_)))
+        .collect();
+    for (job, o) in &failed {
+        if let Outcome::Failed(e) = o {
+            complain!("failed: {}: {e}", job.name());
+        }
+    }
+    if !failed.is_empty() {
+        // Every failure a locate goes on past is a blow-up (others stop it).
+        std::process::exit(3);
+    }
+    Ok(())
+}
+
 fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
     let plan = match resolve_plan(&args) {
         Ok(p) => p,
@@ -816,6 +1015,9 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
         complain!("error: {e}");
         std::process::exit(2);
     }
+    if plan.locate.is_some() {
+        return cmd_locate(&args, &plan, workers, &run_opts);
+    }
     if args.status {
         plan.validate()?;
         print_status(
@@ -837,17 +1039,7 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
     // finished at the start for speed): `--status`'s, from the median run
     // time of the folder's runs, renewed as each run finishes.
     let report = |job: &brittle::sweep::Job, outcome: &Outcome, done: usize, total: usize| {
-        let what = match outcome {
-            Outcome::Ran => "done".to_string(),
-            Outcome::Resumed(t) => format!(
-                "done (went on from its checkpoint at t = {:.4} ms)",
-                t * 1e3
-            ),
-            Outcome::Redone(why) => format!("done again (its folder was damaged: {why})"),
-            Outcome::Skipped => "already finished".to_string(),
-            Outcome::Busy => "running in another process, left to it".to_string(),
-            Outcome::Failed(e) => format!("FAILED: {e}"),
-        };
+        let what = outcome_text(outcome);
         let left = match outcome {
             Outcome::Ran | Outcome::Resumed(_) | Outcome::Redone(_) if done < total => {
                 brittle::sweep::time_left(

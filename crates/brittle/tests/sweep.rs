@@ -1159,3 +1159,85 @@ fn a_sweep_over_speeds_or_strain_rates_groups_its_runs_by_them() {
     }
     assert!(!dir.path().join("refused").exists());
 }
+
+/// A locate on a real small disc: it adds rounds beyond the grid, writes
+/// them down, keeps every run of them in runs.csv within its budget, and a
+/// second call runs nothing. Two shards of the same locate started together
+/// share its rounds and reach the same runs and the same record.
+#[test]
+fn a_locate_sweep_on_a_small_disc_adds_rounds_and_shards_reach_the_same() {
+    let dir = tempfile::tempdir().unwrap();
+    let locate = |out: &Path, extra: &[&str]| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_brittle"));
+        c.args(["sweep", "--out"]).arg(out).args([
+            "--radii",
+            "4",
+            "--energies",
+            "2e6,1e7,5e7",
+            "--seeds",
+            "2",
+            "--set",
+            "duration=1e-3",
+            "--locate-width",
+            "0.25",
+            "--locate-max-runs",
+            "14",
+            "--lean",
+        ]);
+        c.args(extra);
+        c
+    };
+    let one = dir.path().join("one");
+    let out = locate(&one, &["--jobs", "2"]).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("R = 4 cm, round 1:"), "{err}");
+    let record = std::fs::read_to_string(one.join("locate.toml")).unwrap();
+    let parsed: toml::Table = toml::from_str(&record).unwrap();
+    let radius = &parsed["radius"].as_array().unwrap()[0];
+    let rounds = radius["rounds"].as_array().unwrap();
+    assert!(rounds.len() >= 2, "{record}");
+    let spent = radius["spent"].as_integer().unwrap() as usize;
+    assert!((7..=14).contains(&spent), "{record}");
+    let csv = runs_csv(&one);
+    assert_eq!(csv.lines().count() - 1, spent, "{csv}");
+    // Energies beyond the grid's three were run.
+    let energies: std::collections::BTreeSet<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap())
+        .collect();
+    assert!(energies.len() > 3, "{csv}");
+    // Done: a second call runs nothing and changes nothing.
+    let again = locate(&one, &["--jobs", "2"]).output().unwrap();
+    assert!(again.status.success());
+    let err = String::from_utf8_lossy(&again.stderr);
+    assert!(!err.contains(" done"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(one.join("locate.toml")).unwrap(),
+        record
+    );
+    assert_eq!(runs_csv(&one), csv);
+    let status = locate(&one, &["--status"]).output().unwrap();
+    let text = String::from_utf8_lossy(&status.stdout);
+    assert!(text.contains("round") && text.contains("E_c = "), "{text}");
+    // Two shards at once, one worker each.
+    let two = dir.path().join("two");
+    let shards: Vec<_> = ["1/2", "2/2"]
+        .iter()
+        .map(|s| {
+            locate(&two, &["--jobs", "1", "--shard", s])
+                .stderr(std::process::Stdio::null())
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    for mut s in shards {
+        assert!(s.wait().unwrap().success());
+    }
+    assert_eq!(
+        std::fs::read_to_string(two.join("locate.toml")).unwrap(),
+        record
+    );
+    assert_eq!(runs_csv(&two), csv);
+}

@@ -205,6 +205,9 @@ def sweep(
     allow_mixed_builds: bool = False,
     status: bool = False,
     progress: bool = False,
+    locate: bool = False,
+    locate_width: Optional[float] = None,
+    locate_max_runs: Optional[int] = None,
 ) -> list[Any]:
     """``brittle sweep --out OUT``: run every (radius, value, seed) of a plan
     that is not finished in ``out`` yet, ``jobs`` at a time (all cores by
@@ -216,13 +219,20 @@ def sweep(
     ``strain_rates`` (1/s), ``seeds`` (1..N) or ``seed_list``,
     ``scale_energy_with_mass``, ``reference_radius`` (cm), ``jobs``,
     ``threads``, ``lean``, ``checkpoint_every`` (s), ``allow_mixed_builds``,
-    ``progress`` (a line per run on stderr).
+    ``progress`` (a line per run on stderr), ``locate`` (find E_c by
+    itself: the energies are a coarse grid, refined round by round around
+    the peaks; the plan's ``[locate]`` table, or its defaults),
+    ``locate_width`` (the goal, each peak's 95% interval within ± this
+    fraction) and ``locate_max_runs`` (the budget per radius); either of
+    the last two implies ``locate``.
 
     Returns a list of (name, outcome, error) per run; outcome is "ran",
     "resumed", "redone", "already finished", "running in another process",
     "failed" or "blew up". With ``status=True`` nothing runs: a list of one
     dict per radius (radius, planned, finished, wall_seconds, seconds_left,
-    damaged), as ``brittle sweep --status``."""
+    damaged), as ``brittle sweep --status``; for a locate, one dict per
+    radius (radius, rounds, spent, budget, peaks, done, pending) as
+    ``out/locate.toml`` records it."""
     return _brittle.sweep(
         os.fspath(out),
         preset=preset,
@@ -245,6 +255,9 @@ def sweep(
         allow_mixed_builds=allow_mixed_builds,
         status=status,
         progress=progress,
+        locate=locate,
+        locate_width=locate_width,
+        locate_max_runs=locate_max_runs,
     )
 
 

@@ -156,6 +156,9 @@ def sweep(
     allow_mixed_builds: bool = False,
     status: bool = False,
     progress: bool = False,
+    locate: bool = False,
+    locate_width: float | None = None,
+    locate_max_runs: int | None = None,
 ) -> list[Any]: ...
 def analyze(dir: _StrPath, ec: str = "parabola") -> Path:
     """`brittle analyze DIR`: writes DIR/analysis/ and returns the path of its summary.json."""

@@ -54,7 +54,7 @@ pub const TOP_LEVEL: f64 = 0.75;
 /// How E_c is located on m_2(E_0) (and M2/M1(E_0)) for the quantities that
 /// depend on it: β's energies above E_c, τ and the fractions "at E_c", the
 /// energies of Figs. 6, 7 and 9. Both estimates are always reported.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum EcEstimator {
     /// The vertex of the parabola through the grid maximum and its two
@@ -591,50 +591,63 @@ fn by_energy<'a>(runs: &[&'a Run]) -> Vec<(f64, Vec<&'a Run>)> {
     groups
 }
 
+/// Per energy group, the values of `f` over its runs.
+fn values_of(groups: &[(f64, Vec<&Run>)], f: impl Fn(&Run) -> f64) -> Vec<Vec<f64>> {
+    groups
+        .iter()
+        .map(|g| g.1.iter().map(|r| f(r)).collect())
+        .collect()
+}
+
 /// Peak location of the mean of `f` over energies by both estimators, each
-/// with its bootstrap interval (runs resampled within each energy; the same
-/// resamples for both).
+/// with its bootstrap interval ([`peak_estimates`]).
 fn peak_with_interval(
     groups: &[(f64, Vec<&Run>)],
     f: &dyn Fn(&Run) -> f64,
     seed: u64,
 ) -> PeakEstimates {
-    if groups.len() < 3 {
+    let x: Vec<f64> = groups.iter().map(|g| g.0).collect();
+    peak_estimates(&x, &values_of(groups, f), seed)
+}
+
+/// Where the mean of the values peaks over `x` (ascending; `values[i]` the
+/// runs' values at `x[i]`, at least one each), by both estimators, each
+/// with its bootstrap interval: runs resampled within each point, the same
+/// resamples for both, from the bootstrap stream `seed`. None with fewer
+/// than three points. `brittle analyze` and the locating sweep
+/// ([`crate::sweep::locate`]) both read E_c through it.
+pub fn peak_estimates(x: &[f64], values: &[Vec<f64>], seed: u64) -> PeakEstimates {
+    if x.len() < 3 {
         return PeakEstimates {
             parabola: None,
             top_centre: None,
         };
     }
-    let x: Vec<f64> = groups.iter().map(|g| g.0).collect();
-    let mean = |g: &[&Run]| g.iter().map(|r| f(r)).sum::<f64>() / g.len() as f64;
-    let y: Vec<f64> = groups.iter().map(|g| mean(&g.1)).collect();
-    let centre = |y: &[f64]| top_centre(&x, y, TOP_LEVEL);
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let y: Vec<f64> = values.iter().map(|v| mean(v)).collect();
+    let centre = |y: &[f64]| top_centre(x, y, TOP_LEVEL);
     let mut rng = Stream::new(seed, Purpose::Bootstrap);
     let (vals_p, vals_c): (Vec<f64>, Vec<f64>) = (0..RESAMPLES)
         .map(|_| {
-            let yb = resampled_means(groups, f, &mut rng);
-            (peak(&x, &yb), centre(&yb))
+            let yb = resampled_means(values, &mut rng);
+            (peak(x, &yb), centre(&yb))
         })
         .unzip();
     PeakEstimates {
-        parabola: Some(bootstrap_interval(peak(&x, &y), vals_p)),
+        parabola: Some(bootstrap_interval(peak(x, &y), vals_p)),
         top_centre: Some(bootstrap_interval(centre(&y), vals_c)),
     }
 }
 
-/// One bootstrap resample: at each energy, its runs drawn with replacement,
-/// and the mean of `f` over them.
-fn resampled_means(
-    groups: &[(f64, Vec<&Run>)],
-    f: &dyn Fn(&Run) -> f64,
-    rng: &mut Stream,
-) -> Vec<f64> {
-    groups
+/// One bootstrap resample: at each point, its values drawn with
+/// replacement, and their mean.
+fn resampled_means(values: &[Vec<f64>], rng: &mut Stream) -> Vec<f64> {
+    values
         .iter()
-        .map(|g| {
-            let n = g.1.len();
+        .map(|v| {
+            let n = v.len();
             (0..n)
-                .map(|_| f(g.1[(rng.uniform() * n as f64) as usize]))
+                .map(|_| v[(rng.uniform() * n as f64) as usize])
                 .sum::<f64>()
                 / n as f64
         })
@@ -821,9 +834,10 @@ fn analyze_radius(
             beta_line = Some(line);
             // Bootstrap: runs resampled within each energy.
             let mut rng = Stream::new(3, Purpose::Bootstrap);
+            let m1_values = values_of(&groups, Run::m1_frac);
             let vals = (0..RESAMPLES)
                 .filter_map(|_| {
-                    let yb = resampled_means(&groups, &Run::m1_frac, &mut rng);
+                    let yb = resampled_means(&m1_values, &mut rng);
                     beta_fit(&energies, &yb, ec.value).ok().map(|r| r.beta)
                 })
                 .collect();

@@ -29,10 +29,12 @@
 //!   mix is allowed on purpose; see [`check_fingerprint`].
 
 mod checks;
+pub mod locate;
 mod plan;
 mod status;
 
 pub use checks::{check_fingerprint, fingerprint_check};
+pub use locate::{Locate, locate_sweep};
 pub use plan::*;
 pub use status::*;
 // The study folder's table and records, where callers of the sweep found
@@ -460,6 +462,7 @@ mod tests {
             scale_energy_with_mass: true,
             reference_radius: None,
             limits: vec![],
+            locate: None,
             config: Config::default(),
         }
     }

@@ -146,6 +146,11 @@ pub struct Plan {
     /// for a radius the plan does not have is ignored.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub limits: Vec<RadiusLimit>,
+    /// Find E_c by itself: the energies are a coarse grid, and energies and
+    /// seeds are added round by round around the peaks until E_c's interval
+    /// is as narrow as asked ([`super::locate`]). Absent: run the grid.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub locate: Option<super::locate::Locate>,
     /// The configuration shared by all runs (radius, energy and seed are set per run).
     #[serde(deserialize_with = "config_from_table")]
     pub config: Config,
@@ -205,6 +210,13 @@ pub struct PlanChanges {
     pub scale_energy_with_mass: bool,
     /// The radius (cm) the plan's energies are given for.
     pub reference_radius: Option<f64>,
+    /// Locate E_c ([`Plan::locate`]): the plan's `[locate]`, or the
+    /// defaults when it has none.
+    pub locate: bool,
+    /// The locate's relative half-width goal (`locate.width`); implies `locate`.
+    pub locate_width: Option<f64>,
+    /// The locate's run budget per radius (`locate.max_runs`); implies `locate`.
+    pub locate_max_runs: Option<usize>,
 }
 
 impl Plan {
@@ -220,6 +232,7 @@ impl Plan {
             scale_energy_with_mass: false,
             reference_radius: None,
             limits: vec![],
+            locate: None,
             config: Config::default(),
         }
     }
@@ -306,6 +319,15 @@ impl Plan {
         if c.reference_radius.is_some() {
             self.reference_radius = c.reference_radius;
         }
+        if c.locate || c.locate_width.is_some() || c.locate_max_runs.is_some() {
+            let locate = self.locate.get_or_insert_with(Default::default);
+            if let Some(w) = c.locate_width {
+                locate.width = w;
+            }
+            if let Some(n) = c.locate_max_runs {
+                locate.max_runs = n;
+            }
+        }
         self.validate().map_err(|e| e.to_string())?;
         Ok(self)
     }
@@ -375,6 +397,7 @@ impl Plan {
                 scale_energy_with_mass: true,
                 reference_radius: Some(20.0),
                 limits: vec![],
+                locate: None,
                 config: Config::default(),
             }),
             "scaling" => Some(Plan {
@@ -397,6 +420,7 @@ impl Plan {
                         energy_window: Some([1.2e8, 2.4e8]),
                     },
                 ],
+                locate: None,
                 config: Config::default(),
             }),
             "quick" => Some(Plan {
@@ -408,6 +432,7 @@ impl Plan {
                 scale_energy_with_mass: false,
                 reference_radius: None,
                 limits: vec![],
+                locate: None,
                 config: Config {
                     duration: Some(3e-3),
                     ..Config::default()
@@ -564,6 +589,9 @@ impl Plan {
         }
         for job in self.jobs() {
             job.config(&self.config).validate()?;
+        }
+        if let Some(locate) = &self.locate {
+            locate.validate(self)?;
         }
         Ok(())
     }
