@@ -857,7 +857,11 @@ fn print_locate_status(
                     i.hi.unwrap_or(f64::NAN),
                     100.0 * w,
                     100.0 * goal,
-                    if p.narrow { ": narrow enough" } else { "" }
+                    match (p.narrow, p.grid_fine) {
+                        (true, _) => ": located",
+                        (false, false) => ": the grid around it still coarse",
+                        (false, true) => "",
+                    }
                 ),
                 _ => "not located yet".into(),
             };
