@@ -340,6 +340,125 @@ fn crack_section(a: &Analysis) -> String {
 
 /// The report's section on finite-size scaling: the peaks per radius, the
 /// power laws, the collapse, τ(R), Figs. 10 and 11.
+/// ν from a power law w ∝ R^s of the peak's width, s = −1/ν: its value
+/// and interval, or `None` where s's interval reaches 0 or above (no
+/// upper bound on ν).
+fn nu_of_width(s: Interval) -> Option<Interval> {
+    let (lo, hi) = (s.lo?, s.hi?);
+    (hi < 0.0 && s.value < 0.0).then(|| Interval {
+        value: -1.0 / s.value,
+        lo: Some(-1.0 / lo),
+        hi: Some(-1.0 / hi),
+    })
+}
+
+/// The shift of e_c with size, and each exponent against the two classes
+/// the transition could belong to.
+fn shift_and_class_section(fs: &scaling::FiniteSize) -> String {
+    // Each class's ν, β/ν and γ/ν.
+    const CLASSES: [(&str, [f64; 3]); 2] = [
+        ("2D Ising", [1.0, 1.0 / 8.0, 7.0 / 4.0]),
+        ("2D percolation", [4.0 / 3.0, 5.0 / 48.0, 43.0 / 24.0]),
+    ];
+    const NU: usize = 0;
+    const BETA_NU: usize = 1;
+    const GAMMA_NU: usize = 2;
+    let mut s = String::from(
+        "\nThe shift of the pseudo-critical point, e_c(R) = e_c^∞ + A R^(−1/ν), fitted \
+         with e_c^∞ free (at least four radii; intervals from the same replicates):\n\n\
+         | observable | ν from the shift | e_c^∞ (erg/g) | A | ν from the FWHM |\n\
+         |---|---|---|---|---|\n",
+    );
+    let name = |o: &scaling::ObservableScaling| {
+        if o.name == "m2_frac" {
+            "m_2/m_tot"
+        } else {
+            "M2/M1"
+        }
+    };
+    for o in [&fs.m2_frac, &fs.m2_over_m1] {
+        let (nu, ec, amp) = match &o.shift_law {
+            Some(l) => (
+                format!(
+                    "{} ({} radii{})",
+                    fmt_plain(Some(l.nu)),
+                    l.n_radii,
+                    if l.at_search_edge {
+                        "; at an end of its range: not determined"
+                    } else {
+                        ""
+                    }
+                ),
+                fmt_interval(Some(l.e_c_inf), 3),
+                format!("{:.3e}", l.amplitude),
+            ),
+            None => ("—".into(), "—".into(), "—".into()),
+        };
+        let nu_w = o
+            .width_law
+            .and_then(|w| nu_of_width(w.exponent))
+            .map_or("— (unbounded)".into(), |i| fmt_plain(Some(i)));
+        let _ = writeln!(s, "| {} | {nu} | {ec} | {amp} | {nu_w} |", name(o));
+    }
+    s.push_str(
+        "\nEach exponent against the classes (\"inside\": the class's value is inside \
+         the 95% interval; the data exclude a class only where it is outside). \
+         β/ν is −s of the m_2/m_tot peak height ∝ R^s, γ/ν the s of the M2/M1 peak \
+         height (M2/M1 in g; in units of the polygon mass or of L = R/a the exponents \
+         are the same):\n\n| exponent | measured |",
+    );
+    for c in CLASSES {
+        let _ = write!(s, " {} |", c.0);
+    }
+    s.push_str("\n|---|---|---|---|\n");
+    let negate = |i: Interval| Interval {
+        value: -i.value,
+        lo: i.hi.map(|x| -x),
+        hi: i.lo.map(|x| -x),
+    };
+    let rows: [(&str, Option<Interval>, usize); 5] = [
+        (
+            "ν (shift of m_2's peak)",
+            fs.m2_frac.shift_law.map(|l| l.nu),
+            NU,
+        ),
+        (
+            "ν (shift of M2/M1's peak)",
+            fs.m2_over_m1.shift_law.map(|l| l.nu),
+            NU,
+        ),
+        (
+            "ν (FWHM of m_2)",
+            fs.m2_frac.width_law.and_then(|w| nu_of_width(w.exponent)),
+            NU,
+        ),
+        (
+            "β/ν (m_2/m_tot peak height)",
+            fs.m2_frac.height_law.map(|h| negate(h.exponent)),
+            BETA_NU,
+        ),
+        (
+            "γ/ν (M2/M1 peak height)",
+            fs.m2_over_m1.height_law.map(|h| h.exponent),
+            GAMMA_NU,
+        ),
+    ];
+    for (what, measured, exponent) in rows {
+        let _ = write!(s, "| {what} | {} |", fmt_plain(measured));
+        for c in &CLASSES {
+            let v = c.1[exponent];
+            let verdict = match measured.and_then(|i| Some((i.lo?, i.hi?))) {
+                Some((lo, hi)) if lo <= v && v <= hi => format!("{v:.3}: inside"),
+                Some(_) => format!("{v:.3}: **excluded**"),
+                None => format!("{v:.3}: —"),
+            };
+            let _ = write!(s, " {verdict} |");
+        }
+        s.push('\n');
+    }
+    s
+}
+
 fn finite_size_section(fs: &scaling::FiniteSize) -> String {
     let mut s = String::from(
         "\n## Finite-size scaling\n\n\
@@ -407,6 +526,7 @@ fn finite_size_section(fs: &scaling::FiniteSize) -> String {
             law(&o.width_law),
         );
     }
+    s.push_str(&shift_and_class_section(fs));
     s.push_str(
         "\nThe collapse plots y · R^a against (e − e_c^∞) R^b over each curve's points \
          above a quarter of its maximum; its spread is the mean squared distance of a \

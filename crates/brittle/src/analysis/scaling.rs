@@ -143,6 +143,70 @@ fn power_law_line(points: &[(f64, f64)]) -> Option<(f64, f64)> {
     Some((a, b))
 }
 
+/// The range of 1/ν the shift law searches ([`shift_line`]): ν from 0.25
+/// to 20. An optimum at an end is reported as such ([`ShiftLaw::at_search_edge`]).
+pub const THETA_MIN: f64 = 0.05;
+/// See [`THETA_MIN`].
+pub const THETA_MAX: f64 = 4.0;
+
+/// The fewest radii the shift law is fitted to: three parameters, and at
+/// least one degree of freedom left.
+pub const MIN_SHIFT_RADII: usize = 4;
+
+/// The shift of the pseudo-critical point with size, e_c(R) = e_c^∞ +
+/// A R^{−1/ν}, fitted with e_c^∞ free ([`shift_line`]). The exponents are
+/// the same in L = R/a (a the cell size) as in R; only A changes, by a^{1/ν}.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ShiftLaw {
+    /// ν (1), with its bootstrap interval.
+    pub nu: Interval,
+    /// e_c^∞ (erg/g), the transition of the infinite disc.
+    pub e_c_inf: Interval,
+    /// A (erg/g · cm^{1/ν}): positive when e_c falls towards e_c^∞ with size.
+    pub amplitude: f64,
+    /// Radii fitted.
+    pub n_radii: usize,
+    /// 1/ν at an end of [`THETA_MIN`]..[`THETA_MAX`]: the data do not
+    /// determine ν (a shift too small for its scatter, or not a power law).
+    pub at_search_edge: bool,
+}
+
+/// The least-squares fit of e = e_∞ + A R^{−θ} through the points (R, e):
+/// (e_∞, A, θ, whether θ is at an end of its range). For each θ the model
+/// is linear in (e_∞, A), so θ alone is searched: a logarithmic grid of
+/// 400 values over [`THETA_MIN`, `THETA_MAX`], then golden-section search
+/// between the best one's neighbours. `None` for fewer than
+/// [`MIN_SHIFT_RADII`] points.
+pub fn shift_line(points: &[(f64, f64)]) -> Option<(f64, f64, f64, bool)> {
+    if points.len() < MIN_SHIFT_RADII {
+        return None;
+    }
+    let y: Vec<f64> = points.iter().map(|p| p.1).collect();
+    let fit = |theta: f64| {
+        let x: Vec<f64> = points.iter().map(|p| p.0.powf(-theta)).collect();
+        linear_fit(&x, &y)
+    };
+    const N: usize = 400;
+    let at = |i: usize| THETA_MIN * (THETA_MAX / THETA_MIN).powf(i as f64 / (N - 1) as f64);
+    let best = (0..N)
+        .min_by(|&a, &b| fit(at(a)).2.total_cmp(&fit(at(b)).2))
+        .expect("a grid");
+    let (mut lo, mut hi) = (at(best.saturating_sub(1)), at((best + 1).min(N - 1)));
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    for _ in 0..60 {
+        let (c, d) = (hi - g * (hi - lo), lo + g * (hi - lo));
+        if fit(c).2 <= fit(d).2 {
+            hi = d;
+        } else {
+            lo = c;
+        }
+    }
+    let theta = 0.5 * (lo + hi);
+    let (e_inf, amplitude, _) = fit(theta);
+    let edge = best == 0 || best == N - 1;
+    Some((e_inf, amplitude, theta, edge))
+}
+
 /// The collapse of the curves y_R(e): y R^a against (e − e_c^∞) R^b.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Collapse {
@@ -366,6 +430,9 @@ pub struct ObservableScaling {
     pub height_law: Option<PowerLaw>,
     /// FWHM ∝ R^s (−1/ν-like), over the radii whose curve has a width.
     pub width_law: Option<PowerLaw>,
+    /// e_c(R) = e_c^∞ + A R^{−1/ν}, with e_c^∞ free (at least
+    /// [`MIN_SHIFT_RADII`] radii).
+    pub shift_law: Option<ShiftLaw>,
     /// The data collapse.
     pub collapse: Option<Collapse>,
 }
@@ -390,6 +457,7 @@ struct Measured {
     shapes: Vec<PeakShape>,
     height: Option<(f64, f64)>,
     width: Option<(f64, f64)>,
+    shift: Option<(f64, f64, f64, bool)>,
     collapse: Option<Optimum>,
 }
 
@@ -420,9 +488,15 @@ fn measure(curves: &[SizeCurve], search: Search) -> Measured {
         .iter()
         .map(|c| (c.radius, collapse_window(c).1))
         .collect();
+    let positions: Vec<(f64, f64)> = curves
+        .iter()
+        .zip(&shapes)
+        .map(|(c, s)| (c.radius, s.position))
+        .collect();
     Measured {
         height: power_law_line(&heights),
         width: power_law_line(&widths),
+        shift: shift_line(&positions),
         collapse: match search {
             Search::Skip => None,
             Search::Box => best_collapse(&windows, None),
@@ -513,11 +587,24 @@ pub fn observable_scaling(
             at_search_edge: o.at_edge,
         }
     });
+    let shift_law = data.shift.map(|(e_inf, amplitude, theta, at_edge)| {
+        let of = |f: fn(&(f64, f64, f64, bool)) -> f64| {
+            replicates.iter().map(move |m| m.shift.as_ref().map(f))
+        };
+        ShiftLaw {
+            nu: interval(1.0 / theta, of(|s| 1.0 / s.2)),
+            e_c_inf: interval(e_inf, of(|s| s.0)),
+            amplitude,
+            n_radii: curves.len(),
+            at_search_edge: at_edge,
+        }
+    });
     Some(ObservableScaling {
         name,
         per_radius,
         height_law: law(data.height, |m| m.height, curves.len()),
         width_law: law(data.width, |m| m.width, n_widths),
+        shift_law,
         collapse,
     })
 }
@@ -714,6 +801,95 @@ mod tests {
         }
         let fs = observable_scaling("m2_frac", &curves, 20, 1).unwrap();
         assert!(fs.collapse.unwrap().spread > 10.0, "{:?}", fs.collapse);
+    }
+
+    /// Curves whose peak moves with size as e_c(R) = e_c^∞ + A R^{−1/ν}
+    /// (1 + B R^{−ω}), width ∝ R^{−1/ν} and height ∝ R^{−a}, at the sizes
+    /// of the scaling study to R = 120, with Gaussian noise.
+    fn shifting(nu: f64, a: f64, correction: f64, noise: f64, seeds: usize) -> Vec<SizeCurve> {
+        let (ec, amp, omega) = (1.0, 3.0, 1.0);
+        let mut rng = Stream::new(11, Purpose::Bootstrap);
+        [10.0, 15.0, 20.0, 30.0, 40.0, 60.0, 80.0, 120.0]
+            .iter()
+            .map(|&r: &f64| {
+                let centre = ec + amp * r.powf(-1.0 / nu) * (1.0 + correction * r.powf(-omega));
+                let width = 2.0 * r.powf(-1.0 / nu);
+                // 41 energies across ±3 widths of the peak at every size, as a
+                // locate would place them.
+                let e: Vec<f64> = (0..41)
+                    .map(|k| centre + width * (-3.0 + 0.15 * k as f64))
+                    .collect();
+                let samples = e
+                    .iter()
+                    .map(|&e| {
+                        let x = (e - centre) / width;
+                        let y = r.powf(-a) * (-0.5 * x * x).exp();
+                        (0..seeds)
+                            .map(|_| y + noise * r.powf(-a) * normal(&mut rng))
+                            .collect()
+                    })
+                    .collect();
+                SizeCurve {
+                    radius: r,
+                    e,
+                    samples,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn shift_line_of_exact_positions() {
+        for nu in [1.0, 4.0 / 3.0, 2.5] {
+            let pts: Vec<(f64, f64)> = [10.0, 20.0, 40.0, 80.0f64]
+                .iter()
+                .map(|&r| (r, 0.7 + 2.0 * r.powf(-1.0 / nu)))
+                .collect();
+            let (e_inf, amp, theta, edge) = shift_line(&pts).unwrap();
+            assert!((1.0 / theta - nu).abs() < 1e-6 * nu, "{nu}: {theta}");
+            assert!((e_inf - 0.7).abs() < 1e-7 && (amp - 2.0).abs() < 1e-6);
+            assert!(!edge);
+        }
+        // No shift at all: 1/ν runs to an end of its range.
+        let flat: Vec<(f64, f64)> = [10.0, 20.0, 40.0, 80.0].map(|r| (r, 1.0)).to_vec();
+        assert!(shift_line(&flat).unwrap().3);
+        assert_eq!(shift_line(&flat[..3]), None);
+    }
+
+    /// ν of 2D Ising and of 2D percolation, each recovered within its
+    /// interval from noisy curves; and with a correction to scaling of 50%
+    /// at R = 10 (B = 5, ω = 1), the fit over every size is pulled, less
+    /// so without the smallest.
+    #[test]
+    fn shift_law_recovers_nu_from_noisy_curves() {
+        let within = |i: Interval, v: f64| i.lo.unwrap() <= v && v <= i.hi.unwrap();
+        for nu in [1.0, 4.0 / 3.0] {
+            let curves = shifting(nu, 0.125, 0.0, 0.05, 20);
+            let fs = observable_scaling("m2_frac", &curves, 100, 3).unwrap();
+            let shift = fs.shift_law.unwrap();
+            assert!(within(shift.nu, nu), "ν = {nu}: {:?}", shift.nu);
+            assert!(within(shift.e_c_inf, 1.0), "{:?}", shift.e_c_inf);
+            assert!(!shift.at_search_edge);
+            // Narrow enough to tell the two classes apart: the other's ν
+            // is outside the interval.
+            let other = if nu == 1.0 { 4.0 / 3.0 } else { 1.0 };
+            assert!(!within(shift.nu, other), "ν = {nu}: {:?}", shift.nu);
+            // The width law gives −1/ν, the height law −a.
+            assert!(within(fs.width_law.unwrap().exponent, -1.0 / nu));
+            assert!(within(fs.height_law.unwrap().exponent, -0.125));
+        }
+        let corrected = shifting(1.0, 0.125, 5.0, 0.0, 1);
+        let pts = |cs: &[SizeCurve]| -> Vec<(f64, f64)> {
+            cs.iter()
+                .map(|c| (c.radius, peak_shape(&c.e, &c.means().0).position))
+                .collect()
+        };
+        let all = 1.0 / shift_line(&pts(&corrected)).unwrap().2;
+        let large = 1.0 / shift_line(&pts(&corrected[3..])).unwrap().2;
+        assert!(
+            (large - 1.0).abs() < (all - 1.0).abs(),
+            "all sizes {all}, R ≥ 30 {large}"
+        );
     }
 
     #[test]
