@@ -1086,6 +1086,12 @@ fn finite_size(runs: &[Run], results: &[RadiusResult]) -> Option<scaling::Finite
         RESAMPLES / 2,
         6,
     )?;
+    let m_max_at_ec = scaling::at_critical(
+        &size_curves(runs, &results, Run::m2_frac),
+        &size_curves(runs, &results, Run::m1_frac),
+        RESAMPLES / 2,
+        7,
+    );
     let tau = results
         .iter()
         .filter_map(|r| {
@@ -1093,6 +1099,8 @@ fn finite_size(runs: &[Run], results: &[RadiusResult]) -> Option<scaling::Finite
                 radius: r.radius,
                 specific_energy: r.tau_energy? / r.total_mass,
                 tau: r.tau_mle?,
+                tau_mle_fixed: r.tau_mle_fixed,
+                tau_lsq: r.tau_lsq,
             })
         })
         .collect();
@@ -1100,6 +1108,7 @@ fn finite_size(runs: &[Run], results: &[RadiusResult]) -> Option<scaling::Finite
         radii: results.iter().map(|r| r.radius).collect(),
         m2_frac,
         m2_over_m1,
+        m_max_at_ec,
         tau,
     })
 }

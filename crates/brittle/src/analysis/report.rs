@@ -403,7 +403,8 @@ fn shift_and_class_section(fs: &scaling::FiniteSize) -> String {
     s.push_str(
         "\nEach exponent against the classes (\"inside\": the class's value is inside \
          the 95% interval; the data exclude a class only where it is outside). \
-         β/ν is −s of the m_2/m_tot peak height ∝ R^s, γ/ν the s of the M2/M1 peak \
+         β/ν is −s of m_max/m_tot at e_c(R) ∝ R^s (read on the mean curve at the \
+         peak of m_2) and of the m_2/m_tot peak height, γ/ν the s of the M2/M1 peak \
          height (M2/M1 in g; in units of the polygon mass or of L = R/a the exponents \
          are the same):\n\n| exponent | measured |",
     );
@@ -416,7 +417,7 @@ fn shift_and_class_section(fs: &scaling::FiniteSize) -> String {
         lo: i.hi.map(|x| -x),
         hi: i.lo.map(|x| -x),
     };
-    let rows: [(&str, Option<Interval>, usize); 5] = [
+    let rows: [(&str, Option<Interval>, usize); 6] = [
         (
             "ν (shift of m_2's peak)",
             fs.m2_frac.shift_law.map(|l| l.nu),
@@ -431,6 +432,14 @@ fn shift_and_class_section(fs: &scaling::FiniteSize) -> String {
             "ν (FWHM of m_2)",
             fs.m2_frac.width_law.and_then(|w| nu_of_width(w.exponent)),
             NU,
+        ),
+        (
+            "β/ν (m_max/m_tot at e_c(R))",
+            fs.m_max_at_ec
+                .as_ref()
+                .and_then(|a| a.law)
+                .map(|l| negate(l.exponent)),
+            BETA_NU,
         ),
         (
             "β/ν (m_2/m_tot peak height)",
@@ -467,14 +476,34 @@ fn finite_size_section(fs: &scaling::FiniteSize) -> String {
          at half maximum, each with its 95% bootstrap interval over seeds \
          (docs/SCALING.md says how each is measured).\n\n\
          | R (cm) | e_c by m_2 (erg/g) | peak of m_2/m_tot | FWHM of m_2 (erg/g) \
-         | e_c by M2/M1 (erg/g) | peak of M2/M1 (g) | FWHM of M2/M1 (erg/g) | τ_MLE at E_c |\n\
-         |---|---|---|---|---|---|---|---|\n",
+         | e_c by M2/M1 (erg/g) | peak of M2/M1 (g) | FWHM of M2/M1 (erg/g) \
+         | m_max/m_tot at e_c | τ at E_c: MLE / MLE above 2 m_cell / least squares |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
     );
-    for (m, b) in fs.m2_frac.per_radius.iter().zip(&fs.m2_over_m1.per_radius) {
-        let tau = fs.tau.iter().find(|t| t.radius == m.radius).map(|t| t.tau);
+    for (i, (m, b)) in fs
+        .m2_frac
+        .per_radius
+        .iter()
+        .zip(&fs.m2_over_m1.per_radius)
+        .enumerate()
+    {
+        let tau = match fs.tau.iter().find(|t| t.radius == m.radius) {
+            Some(t) => format!(
+                "{} / {} / {}",
+                fmt_plain(Some(t.tau)),
+                fmt_plain(t.tau_mle_fixed),
+                t.tau_lsq.map_or("—".into(), |x| format!("{x:.2}"))
+            ),
+            None => "—".into(),
+        };
+        let m_max = fs
+            .m_max_at_ec
+            .as_ref()
+            .and_then(|a| a.per_radius.get(i))
+            .map(|p| p.1);
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {tau} |",
             m.radius,
             fmt_interval(Some(m.position), 2),
             fmt_interval(Some(m.height), 2),
@@ -482,7 +511,7 @@ fn finite_size_section(fs: &scaling::FiniteSize) -> String {
             fmt_interval(Some(b.position), 2),
             fmt_interval(Some(b.height), 2),
             fmt_interval(b.fwhm, 2),
-            fmt_plain(tau),
+            fmt_plain(m_max),
         );
     }
     s.push_str(

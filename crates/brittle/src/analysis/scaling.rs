@@ -82,6 +82,118 @@ impl SizeCurve {
     }
 }
 
+/// Draws for a bootstrap replicate of curves made of the same runs: at each
+/// energy of `c`, as many run indices drawn with replacement as it has runs.
+fn draws(c: &SizeCurve, rng: &mut Stream) -> Vec<Vec<usize>> {
+    c.samples
+        .iter()
+        .map(|s| {
+            (0..s.len())
+                .map(|_| (rng.uniform() * s.len() as f64) as usize)
+                .collect()
+        })
+        .collect()
+}
+
+impl SizeCurve {
+    /// The replicate of `draws` ([`draws`]): the same runs for every
+    /// observable of them.
+    fn drawn(&self, draws: &[Vec<usize>]) -> SizeCurve {
+        SizeCurve {
+            samples: self
+                .samples
+                .iter()
+                .zip(draws)
+                .map(|(s, d)| d.iter().map(|&k| s[k]).collect())
+                .collect(),
+            ..self.clone()
+        }
+    }
+
+    /// Its mean at `e` (erg/g), linear between grid points, the end values
+    /// beyond them.
+    fn mean_at(&self, e: f64) -> f64 {
+        let (m, _) = self.means();
+        let j = self.e.partition_point(|&x| x <= e);
+        match j {
+            0 => m[0],
+            j if j == m.len() => m[m.len() - 1],
+            j => {
+                let t = (e - self.e[j - 1]) / (self.e[j] - self.e[j - 1]);
+                m[j - 1] + t * (m[j] - m[j - 1])
+            }
+        }
+    }
+}
+
+/// One observable read at each radius's pseudo-critical point, and its
+/// power law in R: m_max/m_tot at e_c(R) ∝ R^{−β/ν}.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AtCritical {
+    /// Per radius, ascending: (R in cm, the value with its interval).
+    pub per_radius: Vec<(f64, Interval)>,
+    /// value ∝ R^s.
+    pub law: Option<PowerLaw>,
+}
+
+/// The mean of `value` at the peak of `peak` (the three-point parabola's
+/// position on the mean curve), radius by radius, curves of the same runs
+/// (one per radius, the same energies and runs in the same order), and its
+/// power law; intervals from `resamples` replicates in which both curves
+/// are redrawn with the same runs (replicate k from its own stream of
+/// `seed`). `None` for fewer than [`MIN_RADII`] curves.
+pub fn at_critical(
+    peak: &[SizeCurve],
+    value: &[SizeCurve],
+    resamples: usize,
+    seed: u64,
+) -> Option<AtCritical> {
+    if peak.len() < MIN_RADII || peak.len() != value.len() {
+        return None;
+    }
+    let read = |p: &[SizeCurve], v: &[SizeCurve]| -> Vec<(f64, f64)> {
+        p.iter()
+            .zip(v)
+            .map(|(p, v)| (p.radius, v.mean_at(peak_point(&p.e, &p.means().0).0)))
+            .collect()
+    };
+    let data = read(peak, value);
+    let replicates: Vec<Vec<(f64, f64)>> = (0..resamples)
+        .into_par_iter()
+        .map(|k| {
+            let mut rng = Stream::new(
+                seed.wrapping_mul(1_000_003).wrapping_add(k as u64),
+                Purpose::Bootstrap,
+            );
+            let (p, v): (Vec<SizeCurve>, Vec<SizeCurve>) = peak
+                .iter()
+                .zip(value)
+                .map(|(p, v)| {
+                    let d = draws(p, &mut rng);
+                    (p.drawn(&d), v.drawn(&d))
+                })
+                .unzip();
+            read(&p, &v)
+        })
+        .collect();
+    let per_radius = data
+        .iter()
+        .enumerate()
+        .map(|(i, &(r, y))| (r, interval(y, replicates.iter().map(|rep| Some(rep[i].1)))))
+        .collect();
+    let law = power_law_line(&data).map(|(ln_c, s)| PowerLaw {
+        exponent: interval(
+            s,
+            replicates
+                .iter()
+                .map(|rep| power_law_line(rep).map(|f| f.1)),
+        ),
+        prefactor: ln_c.exp(),
+        n_radii: data.len(),
+    });
+    Some(AtCritical { per_radius, law })
+}
+
 /// The peak of a curve.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct PeakShape {
@@ -618,7 +730,10 @@ pub struct FiniteSize {
     pub m2_frac: ObservableScaling,
     /// M2/M1 (g).
     pub m2_over_m1: ObservableScaling,
-    /// τ by maximum likelihood at each radius's E_c (the grid energy nearest it).
+    /// m_max/m_tot at each radius's peak of m_2/m_tot, ∝ R^{−β/ν}.
+    pub m_max_at_ec: Option<AtCritical>,
+    /// τ at each radius's E_c (the grid energy nearest it), by each of the
+    /// analysis's three estimators.
     pub tau: Vec<TauAtSize>,
 }
 
@@ -631,6 +746,11 @@ pub struct TauAtSize {
     pub specific_energy: f64,
     /// τ_MLE (1), with its bootstrap interval.
     pub tau: Interval,
+    /// τ by maximum likelihood above the fixed x_min 2 ρ h a², with its
+    /// bootstrap interval.
+    pub tau_mle_fixed: Option<Interval>,
+    /// τ by least squares on the log-binned density.
+    pub tau_lsq: Option<f64>,
 }
 
 /// Collapsed points per curve and grid point ([`collapsed`]).
@@ -890,6 +1010,44 @@ mod tests {
             (large - 1.0).abs() < (all - 1.0).abs(),
             "all sizes {all}, R ≥ 30 {large}"
         );
+    }
+
+    /// An order parameter m ∝ R^{−β/ν} at the peak of another curve of the
+    /// same runs, read on a slope (m falls linearly through the peak): its
+    /// exponent is recovered within its interval.
+    #[test]
+    fn the_value_at_the_peak_gives_its_exponent() {
+        let beta_nu = 0.125;
+        let peaks = shifting(4.0 / 3.0, 0.2, 0.0, 0.05, 20);
+        let mut rng = Stream::new(5, Purpose::Bootstrap);
+        let values: Vec<SizeCurve> = peaks
+            .iter()
+            .map(|c| {
+                let centre = 1.0 + 3.0 * c.radius.powf(-0.75);
+                let samples =
+                    c.e.iter()
+                        .zip(&c.samples)
+                        .map(|(e, s)| {
+                            let m = c.radius.powf(-beta_nu) * (1.0 - 0.3 * (e - centre));
+                            s.iter()
+                                .map(|_| m * (1.0 + 0.02 * normal(&mut rng)))
+                                .collect()
+                        })
+                        .collect();
+                SizeCurve {
+                    samples,
+                    ..c.clone()
+                }
+            })
+            .collect();
+        let at = at_critical(&peaks, &values, 100, 2).unwrap();
+        let s = at.law.unwrap().exponent;
+        assert!(
+            s.lo.unwrap() <= -beta_nu && -beta_nu <= s.hi.unwrap(),
+            "{s:?}"
+        );
+        assert_eq!(at.per_radius.len(), peaks.len());
+        assert!(at_critical(&peaks[..2], &values[..2], 10, 2).is_none());
     }
 
     #[test]
