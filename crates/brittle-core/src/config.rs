@@ -32,11 +32,17 @@ pub enum CompressionBreaking {
 /// which leaves the disc merely damaged at the paper's E_c.
 pub const CALIBRATED_DAMPING_RATIO: f64 = 0.002;
 
-/// Default `time_step_safety`: `time_step = "auto"` takes Δt_crit itself,
-/// the linear stability bound of the lattice with every side pressed. At it
-/// the paper's study gives the same results as at 1e-7 s, run by run
-/// (docs/TIMESTEP.md), in a twelfth of the time.
+/// Gear's default `time_step_safety`: `time_step = "auto"` takes Δt_crit
+/// itself, the linear stability bound of the lattice with every side
+/// pressed. At it the paper's study gives the same results as at 1e-7 s,
+/// run by run (docs/TIMESTEP.md §3), in a twelfth of the time.
 pub const DEFAULT_TIME_STEP_SAFETY: f64 = 1.0;
+
+/// Verlet's default `time_step_safety`: ω_max Δt = 0.5, a quarter of its
+/// bound, 1.6 × Gear's default step. At it the paper's study gives the
+/// same results as Gear's at R = 20 and 30 cm within margins fixed before
+/// the runs (docs/TIMESTEP.md §7).
+pub const VERLET_TIME_STEP_SAFETY: f64 = 0.25;
 
 /// The time integrator of translation and rotation (`integrator`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -44,13 +50,15 @@ pub const DEFAULT_TIME_STEP_SAFETY: f64 = 1.0;
 pub enum Integrator {
     /// The paper's 6-value (5th-order) Gear predictor–corrector (MODEL
     /// §1.8), stable to ω Δt ≤ 0.3129 ([`crate::timestep::GEAR6_STABLE_OMEGA_DT`]).
-    #[default]
     Gear,
     /// Velocity Verlet (kick–drift–kick, 2nd order, symplectic for the
     /// conservative forces), as LAMMPS BPM, LIGGGHTS and Yade use: stable
     /// to ω Δt < 2 ([`crate::timestep::VERLET_STABLE_OMEGA_DT`]), with a
     /// bounded energy error. Velocity-dependent forces (damping, friction)
     /// take the velocity extrapolated to the step's end, v_n + Δt a_n.
+    /// The default since it was shown to give the paper's study as Gear
+    /// does (docs/TIMESTEP.md §7), at 1.6 × Gear's step.
+    #[default]
     Verlet,
 }
 
@@ -60,6 +68,16 @@ impl Integrator {
         match self {
             Integrator::Gear => "gear",
             Integrator::Verlet => "verlet",
+        }
+    }
+
+    /// Its `time_step_safety` when none is given: [`DEFAULT_TIME_STEP_SAFETY`]
+    /// for Gear, [`VERLET_TIME_STEP_SAFETY`] for Verlet, each the step proven
+    /// harmless for it.
+    pub fn default_safety(self) -> f64 {
+        match self {
+            Integrator::Gear => DEFAULT_TIME_STEP_SAFETY,
+            Integrator::Verlet => VERLET_TIME_STEP_SAFETY,
         }
     }
 }
@@ -411,14 +429,20 @@ pub struct Config {
     /// result of the paper's study at R = 20 and 30 cm (docs/TIMESTEP.md);
     /// the paper's 1e-7 s is `time_step = 1e-7`.
     pub time_step: TimeStep,
-    /// With `time_step = "auto"`: Δt as a multiple of Δt_crit (1), in (0, 4].
-    /// Above 1 the step exceeds the linear stability bound of the lattice
-    /// with every side pressed (a warning says so); contacts press only
-    /// where a compressive wave passes, so such steps can still run.
-    pub time_step_safety: f64,
-    /// Time integrator: `"gear"` (the paper's 6-value Gear
-    /// predictor–corrector) or `"verlet"` (velocity Verlet). Its stability
-    /// bound sets Δt_crit, so `"auto"` follows the choice (default `"gear"`).
+    /// With `time_step = "auto"`: Δt as a multiple of Δt_crit (1), in (0, 4];
+    /// absent, the integrator's own ([`Integrator::default_safety`]: 1 for
+    /// Gear, 0.25 for Verlet). Above 1 the step exceeds the linear stability
+    /// bound of the lattice with every side pressed (a warning says so);
+    /// contacts press only where a compressive wave passes, so such steps
+    /// can still run. Read it with [`Config::time_step_safety`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_step_safety: Option<f64>,
+    /// Time integrator: `"verlet"` (velocity Verlet, the default) or
+    /// `"gear"` (the paper's 6-value Gear predictor–corrector). Its
+    /// stability bound sets Δt_crit, so `"auto"` follows the choice. A
+    /// config.toml of a run or checkpoint without this key was written
+    /// before it existed, by a build whose only integrator was Gear, and
+    /// means Gear ([`Config::from_written_toml`]).
     pub integrator: Integrator,
     /// The most time steps a run may need, (`duration` or `max_duration`)
     /// / Δt (1) [DEFAULT 1e8]. A configuration that would need more (a
@@ -522,8 +546,8 @@ impl Default for Config {
             quiet_time: 4e-3,
             max_duration: 0.05,
             time_step: TimeStep::Auto,
-            time_step_safety: DEFAULT_TIME_STEP_SAFETY,
-            integrator: Integrator::Gear,
+            time_step_safety: None,
+            integrator: Integrator::Verlet,
             max_steps: DEFAULT_MAX_STEPS,
             max_energy_error: 0.02,
             density: 5.0,
@@ -602,6 +626,36 @@ impl Config {
         let mut cfg: Config = toml::from_str(text)?;
         cfg.read_shells_as_before(&toml::from_str(text)?);
         Ok(cfg)
+    }
+
+    /// Parse a config.toml that brittle wrote (a run folder's, a
+    /// checkpoint's), like [`Config::from_toml`], with one rule for files
+    /// from before a key existed: no `integrator` means Gear, the only
+    /// integrator then (the default since is Verlet). Input a user writes
+    /// (`--config`, a plan) takes today's defaults instead.
+    pub fn from_written_toml(text: &str) -> Result<Config, toml::de::Error> {
+        let mut table: toml::Table = toml::from_str(text)?;
+        if !table.contains_key("integrator") {
+            table.insert("integrator".into(), Integrator::Gear.name().into());
+        }
+        Config::from_table(table)
+    }
+
+    /// The time step's multiple of Δt_crit with `time_step = "auto"`: the
+    /// given `time_step_safety`, else the integrator's default.
+    pub fn time_step_safety(&self) -> f64 {
+        self.time_step_safety
+            .unwrap_or(self.integrator.default_safety())
+    }
+
+    /// This configuration with every default that depends on another key
+    /// written out (`time_step_safety`): two configurations that run alike
+    /// resolve alike.
+    pub fn resolved(&self) -> Config {
+        Config {
+            time_step_safety: Some(self.time_step_safety()),
+            ..self.clone()
+        }
     }
 
     /// Parse a TOML table (a plan's `[config]`), like [`Config::from_toml`].
@@ -708,8 +762,8 @@ impl Config {
         }
         check(
             "time_step_safety",
-            self.time_step_safety,
-            self.time_step_safety > 0.0 && self.time_step_safety <= 4.0,
+            self.time_step_safety(),
+            self.time_step_safety() > 0.0 && self.time_step_safety() <= 4.0,
             "in (0, 4]",
         )?;
         check(
@@ -1209,5 +1263,51 @@ mod tests {
         let phi = c.beam_phi(0.58, 1.0);
         assert!((phi - 12.0 * 0.58f64.powi(2) / (12.0 * (5.0 / 6.0) / 2.5)).abs() < 1e-12);
         assert!((phi - 1.0).abs() < 0.05, "{phi}");
+    }
+
+    /// Verlet is the default, at its own safety; Gear named alone takes
+    /// Gear's; a written config.toml without `integrator` (every file from
+    /// before it existed) is Gear's, one a user writes today's default.
+    #[test]
+    fn the_integrator_and_its_default_step() {
+        let d = Config::default();
+        assert_eq!(
+            (d.integrator, d.time_step_safety()),
+            (Integrator::Verlet, 0.25)
+        );
+        let gear = d.with_key("integrator", Some("gear".into())).unwrap();
+        assert_eq!(gear.time_step_safety(), 1.0);
+        let given = gear.with_key("time_step_safety", Some(0.5.into())).unwrap();
+        assert_eq!(given.time_step_safety(), 0.5);
+        let back = given.with_key("time_step_safety", None).unwrap();
+        assert_eq!(back.time_step_safety, None);
+        // Unset, the key is not written, and reads back unset.
+        assert!(!d.to_toml().contains("time_step_safety"));
+        assert_eq!(Config::from_toml(&d.to_toml()).unwrap(), d);
+        let old = "radius = 10.0\ntime_step = \"auto\"\ntime_step_safety = 1.0\n";
+        assert_eq!(
+            Config::from_written_toml(old).unwrap().integrator,
+            Integrator::Gear
+        );
+        assert_eq!(
+            Config::from_toml(old).unwrap().integrator,
+            Integrator::Verlet
+        );
+        let named = "integrator = \"verlet\"\n";
+        assert_eq!(
+            Config::from_written_toml(named).unwrap().integrator,
+            Integrator::Verlet
+        );
+        // Resolved alike when they run alike.
+        assert_eq!(
+            d.resolved(),
+            given
+                .with_key("integrator", Some("verlet".into()))
+                .unwrap()
+                .with_key("time_step_safety", Some(0.25.into()))
+                .unwrap()
+                .resolved()
+        );
+        assert_ne!(d.resolved(), gear.resolved());
     }
 }

@@ -7,9 +7,7 @@
 use crate::beam::{Beams, BreakMode, breaks};
 use crate::bed::{BedCounts, SharedSide};
 use crate::bodies::Bodies;
-use crate::config::{
-    BondedOverlap, Config, ConfigError, DEFAULT_TIME_STEP_SAFETY, Integrator, TimeStep,
-};
+use crate::config::{BondedOverlap, Config, ConfigError, Integrator, TimeStep};
 use crate::contact::{ContactLaw, ContactPower, MIN_AREA_FRACTION, TOUCH_FRACTION};
 use crate::fragments::{Fragment, find_fragments};
 use crate::geometry::{cross, to_world};
@@ -161,8 +159,8 @@ pub struct BlowUp {
     pub time_step: f64,
     /// Δt_crit of the disc (s).
     pub critical_time_step: f64,
-    /// A step that would be safe (s): `DEFAULT_TIME_STEP_SAFETY` × Δt_crit
-    /// (the default `"auto"` step) if the run's step is larger, else a
+    /// A step that would be safe (s): the integrator's default safety ×
+    /// Δt_crit (its default `"auto"` step) if the run's step is larger, else a
     /// quarter of the run's step (a blow-up below the critical step comes
     /// from elsewhere: round-off at absurd moduli, an absurd energy).
     pub safe_time_step: f64,
@@ -279,7 +277,7 @@ impl Simulation {
         let critical = critical_step(&bodies, &beams, cfg);
         let dt = match cfg.time_step {
             TimeStep::Fixed(dt) => dt,
-            TimeStep::Auto => cfg.time_step_safety * critical.time_step,
+            TimeStep::Auto => cfg.time_step_safety() * critical.time_step,
         };
         // A set of polygons with no beam (a hand-built one; a generated disc
         // always has beams) has no ω_max, so no automatic step.
@@ -1039,7 +1037,7 @@ impl Simulation {
         let blow_up = |polygon: usize, what: String| {
             let dt = self.gear.dt;
             let crit = self.critical.time_step;
-            let auto = DEFAULT_TIME_STEP_SAFETY * crit;
+            let auto = self.cfg.integrator.default_safety() * crit;
             Err(BlowUp {
                 time: self.time,
                 polygon,

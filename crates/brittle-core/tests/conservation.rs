@@ -114,7 +114,7 @@ fn default_run_closes_its_ledger() {
     let mut sim = Simulation::new(&cfg).unwrap();
     assert_eq!(
         sim.time_step(),
-        sim.critical.time_step * cfg.time_step_safety
+        sim.critical.time_step * cfg.time_step_safety()
     );
     let (p0, l0) = sim.momentum();
     sim.in_pool(|sim| {

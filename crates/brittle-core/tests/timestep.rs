@@ -20,6 +20,7 @@ fn critical_step_of_two_bonded_squares_is_their_axial_mode() {
         projectile_mass: ProjectileMass::Shells,
         projectile_shells: 0,
         time_step: TimeStep::Fixed(1e-7),
+        integrator: Integrator::Gear,
         ..Config::default()
     };
     let sim = Simulation::with_lattice(&cfg, bonded_squares()).unwrap();
@@ -39,7 +40,7 @@ fn critical_step_of_two_bonded_squares_is_their_axial_mode() {
     assert_eq!(sim.time_step(), 1e-7);
     let auto = Config {
         time_step: TimeStep::Auto,
-        time_step_safety: 0.7,
+        time_step_safety: Some(0.7),
         ..cfg
     };
     let sim = Simulation::with_lattice(&auto, bonded_squares()).unwrap();
@@ -185,7 +186,7 @@ fn verlet_conserves_energy_to_second_order() {
             tangential_damping: 0.0,
             breaking: false,
             integrator: Integrator::Verlet,
-            time_step_safety: safety,
+            time_step_safety: Some(safety),
             ..Config::default()
         };
         let mut sim = Simulation::new(&cfg).unwrap();
@@ -216,16 +217,28 @@ fn verlet_conserves_energy_to_second_order() {
 }
 
 /// Δt_crit follows the integrator: Verlet's is 2/0.3129 × Gear's for the
-/// same disc, and "auto" takes it.
+/// same disc, and "auto" takes it, at each integrator's own default safety
+/// (1 for Gear, 0.25 for Verlet) unless one is given.
 #[test]
 fn auto_takes_the_integrators_own_bound() {
-    let gear = Simulation::new(&crate::common::small_impact()).unwrap();
-    let verlet = Simulation::new(&Config {
-        integrator: Integrator::Verlet,
-        ..crate::common::small_impact()
-    })
-    .unwrap();
+    let with = |integrator, time_step_safety| {
+        Simulation::new(&Config {
+            integrator,
+            time_step_safety,
+            ..crate::common::small_impact()
+        })
+        .unwrap()
+    };
+    let (gear, verlet) = (with(Integrator::Gear, None), with(Integrator::Verlet, None));
     assert_eq!(gear.critical.omega_max, verlet.critical.omega_max);
-    let ratio = verlet.time_step() / gear.time_step();
-    assert!((ratio - VERLET_STABLE_OMEGA_DT / GEAR6_STABLE_OMEGA_DT).abs() < 1e-12);
+    let bound = VERLET_STABLE_OMEGA_DT / GEAR6_STABLE_OMEGA_DT;
+    let ratio = verlet.critical.time_step / gear.critical.time_step;
+    assert!((ratio - bound).abs() < 1e-12);
+    assert_eq!(gear.time_step(), gear.critical.time_step);
+    assert_eq!(verlet.time_step(), 0.25 * verlet.critical.time_step);
+    let same = with(Integrator::Verlet, Some(1.0));
+    assert!((same.time_step() / gear.time_step() - bound).abs() < 1e-12);
+    // The default is Verlet.
+    assert_eq!(Config::default().integrator, Integrator::Verlet);
+    assert_eq!(Config::default().time_step_safety(), 0.25);
 }

@@ -116,7 +116,7 @@ pub struct Checkpoint {
 impl Checkpoint {
     /// The configuration it was taken from.
     pub fn config(&self) -> Result<Config, String> {
-        Config::from_toml(&self.config).map_err(|e| format!("its configuration: {e}"))
+        Config::from_written_toml(&self.config).map_err(|e| format!("its configuration: {e}"))
     }
 
     /// The simulation it holds, ready for its next step.

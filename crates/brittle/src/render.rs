@@ -63,7 +63,7 @@ pub fn load(run: &Path) -> Result<(Simulation, Vec<State>), RunError> {
     let cfg_path = run.join("config.toml");
     let text = std::fs::read_to_string(&cfg_path)
         .map_err(|_| usage("RUN", run, "a run folder with config.toml"))?;
-    let cfg = Config::from_toml(&text).map_err(|e| {
+    let cfg = Config::from_written_toml(&text).map_err(|e| {
         usage(
             "RUN",
             &cfg_path,

@@ -57,9 +57,12 @@ fn assert_same_folder(a: &Path, b: &Path) {
 /// A short impact with every kind of output: snapshots at three times and
 /// the ParaView series, so the snapshot schedule and the states taken so
 /// far are part of what a checkpoint must carry.
+/// Gear at its default step (its 3 ms take enough steps for the copies a
+/// checkpoint every 500 steps gives); Verlet has its own test below.
 fn case() -> (Config, RunOptions) {
     let cfg = Config {
         duration: Some(3e-3),
+        integrator: Integrator::Gear,
         ..small_impact()
     };
     let opts = RunOptions {
@@ -99,7 +102,7 @@ fn a_verlet_run_resumes_byte_identical_and_not_as_gear() {
     // steps as Gear's (the test copies a checkpoint every 500 steps).
     let verlet = Config {
         integrator: Integrator::Verlet,
-        time_step_safety: 0.1,
+        time_step_safety: Some(0.1),
         ..cfg.clone()
     };
     resumes_byte_identical(&verlet, &opts);

@@ -10,14 +10,16 @@
 //! anywhere in the step shows in them.
 //!
 //! It runs on one thread and on two (the domain decomposition of the step
-//! must not change a bit either).
+//! must not change a bit either), for each integrator: the default
+//! (Verlet, `tests/golden/R10_E4e7_seed1_verlet`) and the paper's Gear
+//! (`tests/golden/R10_E4e7_seed1`, the committed studies' arithmetic).
 //!
 //! A change that fails this on purpose (new physics, a different rounding)
 //! makes the committed study stale: start it again with the new build (see
 //! `docs/study/README.md`), and write new golden files with
 //! `BRITTLE_BLESS=1 cargo test --release golden`.
 
-use brittle::config::Config;
+use brittle::config::{Config, Integrator};
 use brittle::output::RunOptions;
 use brittle::run::run;
 use std::path::Path;
@@ -33,12 +35,14 @@ fn summary_without_clock(path: &Path) -> serde_json::Value {
     v
 }
 
-/// Run the golden case with `threads` and compare it with the committed files.
-fn check_golden(threads: usize) {
+/// Run the golden case with `threads` and `integrator` (at its default
+/// step) and compare it with the committed files of `folder`.
+fn check_golden(threads: usize, integrator: Integrator, folder: &str) {
     let cfg = Config {
         radius: 10.0,
         energy: 4e7,
         seed: 1,
+        integrator,
         ..Config::default()
     };
     let dir = tempfile::tempdir().unwrap();
@@ -49,7 +53,9 @@ fn check_golden(threads: usize) {
         ..RunOptions::default()
     };
     run(&cfg, &opts, &out, false, &mut |_| {}).unwrap();
-    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/R10_E4e7_seed1");
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/golden")
+        .join(folder);
     if threads == 1 && std::env::var_os("BRITTLE_BLESS").is_some() {
         std::fs::create_dir_all(&golden).unwrap();
         for f in ["fragments.csv", "summary.json"] {
@@ -68,9 +74,12 @@ fn check_golden(threads: usize) {
     );
 }
 
+const GEAR: &str = "R10_E4e7_seed1";
+const VERLET: &str = "R10_E4e7_seed1_verlet";
+
 #[test]
 fn golden_whole_run_is_bit_identical() {
-    check_golden(1);
+    check_golden(1, Integrator::Verlet, VERLET);
 }
 
 /// The same whole run split into two domains (neighbour-list rebuilds,
@@ -78,5 +87,16 @@ fn golden_whole_run_is_bit_identical() {
 /// sides): the same bits.
 #[test]
 fn golden_whole_run_is_bit_identical_on_two_threads() {
-    check_golden(2);
+    check_golden(2, Integrator::Verlet, VERLET);
+}
+
+/// The paper's integrator, as the committed studies were run.
+#[test]
+fn golden_gear_run_is_bit_identical() {
+    check_golden(1, Integrator::Gear, GEAR);
+}
+
+#[test]
+fn golden_gear_run_is_bit_identical_on_two_threads() {
+    check_golden(2, Integrator::Gear, GEAR);
 }

@@ -939,6 +939,50 @@ fn finished_runs_of_another_configuration_are_refused_old_files_read_as_they_mea
         assert_eq!(out.status.code(), Some(2), "{other:?}: {err}");
         assert!(err.contains("config.toml differs"), "{err}");
     }
+    // A Gear run written before `integrator` existed: no key in its
+    // config.toml (and no time_step_safety). Today's default, Verlet, is
+    // refused with the word to add; naming Gear goes on with it.
+    let gear = dir.path().join("g");
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "--radii",
+            "4",
+            "--energies",
+            "1e6",
+            "--seeds",
+            "1",
+            "--set",
+            "duration=1e-4",
+            "--jobs",
+            "1",
+            "--lean",
+            "--out",
+            "g",
+        ];
+        args.extend_from_slice(extra);
+        crate::common::brittle(&args, dir.path())
+    };
+    let named = ["--set", "integrator=\"gear\""];
+    assert!(run(&named).status.success());
+    let cfg = gear.join("runs/R4_E1e6_seed1/config.toml");
+    let old: String = std::fs::read_to_string(&cfg)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with("integrator") && !l.starts_with("time_step_safety"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&cfg, &old).unwrap();
+    let out = run(&[]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("integrator = \"gear\""), "{err}");
+    let out = run(&named);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success() && err.contains("already finished"),
+        "{err}"
+    );
 }
 
 /// A full run folder whose summary.json has no crack paths (made before

@@ -65,7 +65,17 @@ fn blow_ups_exit_3_and_leave_no_folder() {
     ];
     for case in cases {
         let dir = tempfile::tempdir().unwrap();
-        let mut args = vec!["run", "--threads", "1", "--out", "o"];
+        // Gear's: its steps above were chosen against its bound (Verlet's
+        // is 6.4 × larger, and survives some of them).
+        let mut args = vec![
+            "run",
+            "--threads",
+            "1",
+            "--out",
+            "o",
+            "--set",
+            "integrator=\"gear\"",
+        ];
         args.extend_from_slice(case);
         let out = brittle(&args, dir.path());
         let err = String::from_utf8_lossy(&out.stderr);

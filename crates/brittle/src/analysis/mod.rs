@@ -1013,7 +1013,7 @@ pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Ana
     let cfg_of = |r: &Run| {
         std::fs::read_to_string(dir.join(&r.row.dir).join("config.toml"))
             .ok()
-            .and_then(|t| crate::config::Config::from_toml(&t).ok())
+            .and_then(|t| crate::config::Config::from_written_toml(&t).ok())
             .unwrap_or_default()
     };
     let results: Vec<RadiusResult> = radii

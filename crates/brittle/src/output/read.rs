@@ -133,7 +133,7 @@ pub fn check_run_folder(dir: &Path) -> Result<(Summary, Vec<Frag>), RunError> {
     let summary = read_summary(dir)?;
     let cfg = dir.join("config.toml");
     let text = std::fs::read_to_string(&cfg).map_err(|e| corrupt(&cfg, None, e.to_string()))?;
-    Config::from_toml(&text).map_err(|e| {
+    Config::from_written_toml(&text).map_err(|e| {
         let line = e
             .span()
             .map(|s| 1 + text[..s.start].matches('\n').count() as u64);

@@ -65,14 +65,26 @@ pub(super) fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Res
         // before a key existed means what it meant (Config::from_toml).
         let made_with = std::fs::read_to_string(folder.join("config.toml"))
             .ok()
-            .and_then(|t| Config::from_toml(&t).ok());
-        if made_with.as_ref() != Some(&job.config(&plan.config)) {
+            .and_then(|t| Config::from_written_toml(&t).ok());
+        let wanted = job.config(&plan.config).resolved();
+        if made_with.as_ref().map(Config::resolved) != Some(wanted.clone()) {
+            // The likeliest cause since Verlet became the default: a sweep of
+            // Gear runs resumed with a plan that does not name its integrator.
+            let hint = match &made_with {
+                Some(m) if m.integrator != wanted.integrator => format!(
+                    "; it was made with integrator = \"{}\" (Gear was the default before \
+                     the integrator switch of docs/TIMESTEP.md §9): set it in the plan's [config] or with --set to go on with it",
+                    m.integrator.name()
+                ),
+                _ => String::new(),
+            };
             return Err(RunError::Usage(ConfigError {
                 key: "--out".into(),
                 value: folder.display().to_string(),
-                allowed: "a sweep folder whose finished runs have this sweep's configuration \
-                          (that run's config.toml differs: use a new --out, or remove the run)"
-                    .into(),
+                allowed: format!(
+                    "a sweep folder whose finished runs have this sweep's configuration \
+                     (that run's config.toml differs: use a new --out, or remove the run{hint})"
+                ),
             }));
         }
     }
