@@ -105,6 +105,12 @@ pub struct Locate {
     /// the number of the plan's seeds].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seed_step: Option<usize>,
+    /// The fewest runs at each point a peak's estimate rests on (the grid
+    /// maximum and its two neighbours) before its interval is believed
+    /// [default: 10]: a percentile bootstrap of five values is narrower
+    /// than the scatter it stands for.
+    #[serde(default = "Locate::default_min_seeds")]
+    pub min_seeds: usize,
 }
 
 impl Default for Locate {
@@ -115,6 +121,7 @@ impl Default for Locate {
             width: Locate::default_width(),
             max_runs: Locate::default_max_runs(),
             seed_step: None,
+            min_seeds: Locate::default_min_seeds(),
         }
     }
 }
@@ -128,6 +135,9 @@ impl Locate {
     }
     fn default_max_runs() -> usize {
         400
+    }
+    fn default_min_seeds() -> usize {
+        10
     }
 
     /// Check it against the plan it is part of; errors name the key.
@@ -153,6 +163,9 @@ impl Locate {
         }
         if self.seed_step == Some(0) {
             return Err(bad("seed_step", "0".into(), "at least 1 seed".into()));
+        }
+        if self.min_seeds == 0 {
+            return Err(bad("min_seeds", "0".into(), "at least 1 run".into()));
         }
         let (control, _) = plan.axis();
         if !control.is_energy() {
@@ -244,8 +257,11 @@ pub struct PeakReading {
     /// parabola through 1, 2 and 4 × 10⁸ erg puts a peak at 1.7 × 10⁸
     /// near 2.3 × 10⁸, with a narrow interval around the wrong place).
     pub grid_fine: bool,
-    /// Whether it is located as asked: the interval within ±width and the
-    /// grid fine.
+    /// Whether the grid maximum and its neighbours have at least
+    /// [`Locate::min_seeds`] runs each.
+    pub seeds_enough: bool,
+    /// Whether it is located as asked: the interval within ±width, the
+    /// grid fine and the seeds enough.
     pub narrow: bool,
 }
 
@@ -310,12 +326,17 @@ pub fn readings(locate: &Locate, obs: &[Observation]) -> Vec<PeakReading> {
             let half_width = ec.and_then(|i| Some((i.hi? - i.lo?) / 2.0 / i.value));
             let top = values.iter().flatten().fold(0.0_f64, |a, &b| a.max(b));
             let grid_fine = grid_fine(&x, &values, locate.width);
+            let seeds_enough = lacking_seeds(&values, locate.min_seeds).is_empty();
             PeakReading {
                 observable,
                 ec,
                 half_width,
                 grid_fine,
-                narrow: top > 0.0 && grid_fine && half_width.is_some_and(|w| w <= locate.width),
+                seeds_enough,
+                narrow: top > 0.0
+                    && grid_fine
+                    && seeds_enough
+                    && half_width.is_some_and(|w| w <= locate.width),
             }
         })
         .collect()
@@ -334,6 +355,15 @@ fn grid_maximum(values: &[Vec<f64>]) -> (usize, Vec<f64>, Vec<f64>) {
     (k, mean, se)
 }
 
+/// The points among the grid maximum of `values` and its two neighbours
+/// with fewer than `min` runs.
+fn lacking_seeds(values: &[Vec<f64>], min: usize) -> Vec<usize> {
+    let (k, _, _) = grid_maximum(values);
+    (k.saturating_sub(1)..=(k + 1).min(values.len() - 1))
+        .filter(|&i| values[i].len() < min)
+        .collect()
+}
+
 /// Whether the grid maximum of `values` over `x` is inside the grid with
 /// both neighbours within a factor 1 + `width` ([`PeakReading::grid_fine`]).
 fn grid_fine(x: &[f64], values: &[Vec<f64>], width: f64) -> bool {
@@ -346,17 +376,17 @@ fn grid_fine(x: &[f64], values: &[Vec<f64>], width: f64) -> bool {
 /// (ascending), `seeds[i]` the seeds run there, `first_seeds` those a new
 /// energy starts with. Beyond the grid's end when the peak is at an end;
 /// else the geometric midpoints of its two neighbouring intervals that are
-/// wider than a factor 1 + 2 × `width`; when both are finer, `step` more seeds at the
-/// points the estimate rests on (the maximum, its neighbours, and the top
-/// it does not stand out from) whose standard error is at least half the
-/// largest among them.
+/// wider than a factor 1 + 2 × `width`; when both are finer, seeds up to
+/// `min_seeds` (at least `step`) at the maximum and its neighbours where
+/// they have fewer; then `step` more seeds at the points the estimate rests
+/// on (the maximum, its neighbours, and the top it does not stand out from)
+/// whose standard error is at least half the largest among them.
 fn runs_for_peak(
     x: &[f64],
     values: &[Vec<f64>],
     seeds: &[Vec<u64>],
     first_seeds: &[u64],
-    width: f64,
-    step: usize,
+    (width, step, min_seeds): (f64, usize, usize),
 ) -> (String, RoundRuns) {
     let n = x.len();
     let (k, mean, se) = grid_maximum(values);
@@ -397,13 +427,31 @@ fn runs_for_peak(
             runs,
         );
     }
+    let more = |i: usize, n: usize| {
+        let last = seeds[i].iter().copied().max().unwrap_or(0);
+        (x[i], (last + 1..=last + n as u64).collect::<Vec<u64>>())
+    };
+    let lacking = lacking_seeds(values, min_seeds);
+    if !lacking.is_empty() {
+        let runs = lacking
+            .iter()
+            .map(|&i| more(i, step.max(min_seeds - values[i].len())))
+            .collect();
+        return (
+            format!(
+                "the grid fine around the peak at {:e} erg: seeds added to {min_seeds} where \
+                 it rests on fewer",
+                x[k]
+            ),
+            runs,
+        );
+    }
     let (top_lo, top_hi) = top_within_errors(&mean, &se);
     let window: Vec<usize> = (top_lo.min(k - 1)..=top_hi.max(k + 1)).collect();
     let largest = window.iter().map(|&i| se[i]).fold(0.0_f64, f64::max);
     for &i in &window {
         if se[i] >= 0.5 * largest {
-            let last = seeds[i].iter().copied().max().unwrap_or(0);
-            runs.push((x[i], (last + 1..=last + step as u64).collect()));
+            runs.push(more(i, step));
         }
     }
     (
@@ -463,7 +511,13 @@ pub fn decide(
             .iter()
             .map(|p| p.1.iter().map(|o| r.observable.of(o)).collect())
             .collect();
-        let (why, more) = runs_for_peak(&x, &values, &seeds, first_seeds, locate.width, step);
+        let (why, more) = runs_for_peak(
+            &x,
+            &values,
+            &seeds,
+            first_seeds,
+            (locate.width, step, locate.min_seeds),
+        );
         whys.push(format!("{}: {why}", r.observable.label()));
         for (e, s) in more {
             match runs.iter_mut().find(|(f, _)| *f == e) {
