@@ -210,12 +210,13 @@ def test_the_gil_is_released_while_stepping():
 
 
 def test_a_blow_up_raises_blowup():
-    sim = brittle.Simulation(brittle.Config(radius=6.0, time_step=1e-5))
+    # Gear at 1e-5 s, far past its bound (Verlet's is 6.4 × larger).
+    sim = brittle.Simulation(brittle.Config(radius=6.0, time_step=1e-5, integrator="gear"))
     assert any("time_step" in w for w in sim.warnings())
     with pytest.raises(brittle.BlowUp, match="numerical blow-up"):
         sim.step(to_end=True)
     with pytest.raises(brittle.BlowUp):
-        brittle.run(brittle.Config(radius=6.0, time_step=1e-5))
+        brittle.run(brittle.Config(radius=6.0, time_step=1e-5, integrator="gear"))
 
 
 # --- sweep and analyze --------------------------------------------------------
