@@ -17,6 +17,10 @@
 //!   reference's same 10), and whether the intervals overlap; the largest
 //!   ledger error and the run time.
 //!
+//! Sweeps over the loading's own control parameter (the plate's or the
+//! collision's speed, the explosion's strain rate) are paired by it and the
+//! seed ([`pairing_value`]); every sweep compared must then vary the same one.
+//!
 //! Runs of an oblique plate impact (α ≠ 0) are paired by their normal
 //! energy E_0 cos²α ([`pairing_energy`]), and their E_d/E_0 is taken over
 //! it: compared with a normal-impact sweep whose energies are the normal
@@ -32,6 +36,7 @@
 use super::figures::write_chart;
 use super::stats::{holm, ks_two_sample, wilcoxon_signed_rank};
 use super::{Analysis, EcEstimator, Interval, Run, analysis_of, read_runs};
+use crate::config::Control;
 use crate::error::RunError;
 use crate::files::write_atomic;
 use crate::output::plots::{LineChart, Series, Style, palette};
@@ -47,8 +52,9 @@ pub struct Test {
     pub sweep: String,
     /// Disc radius (cm).
     pub radius: f64,
-    /// Projectile energy E_0 (erg); empty for a test pooled over the
-    /// radius's energies.
+    /// Projectile energy E_0 (erg): the sweep point's, or for a sweep of
+    /// speeds or strain rates the mean over the reference's runs of the
+    /// point; empty for a test pooled over the radius's points.
     pub energy: Option<f64>,
     /// What is compared: `m_max_frac`, `m_second_frac`, `n_fragments`,
     /// `cracking_efficiency` (paired) or `fragment_mass` (pooled).
@@ -82,6 +88,12 @@ pub struct Test {
     /// an unadjusted two-sided 5%: (1.960 + 0.842) s/√n (a t-test's; the
     /// Wilcoxon test's efficiency on normal data is 0.955 of it).
     pub detectable_shift: f64,
+    /// What the sweeps vary: `energy`, `impact_speed`, `collision_speed`
+    /// or `strain_rate`.
+    pub control: &'static str,
+    /// The sweep point's value in its unit (erg, cm/s, 1/s; for an
+    /// oblique plate's energy sweep, E_0 cos²α); empty when pooled.
+    pub control_value: Option<f64>,
 }
 
 /// The equivalence margins of the pooled paired differences, fixed before
@@ -177,6 +189,8 @@ pub struct Comparison {
     pub radii: Vec<RadiusComparison>,
     /// Whether either side has oblique plate impacts (paired by E_0 cos²α).
     pub oblique: bool,
+    /// What the sweeps vary.
+    pub control: Control,
 }
 
 /// Compare each of `others` with `reference` at family-wise level `alpha`,
@@ -194,17 +208,22 @@ pub fn compare(
     for o in others {
         sweeps.push((o.clone(), read_runs(o)?));
     }
-    // Runs are paired by energy and seed; a run given a speed or a strain
-    // rate has its own E_0 per seed (its m_tot), so such sweeps would not pair.
+    // Runs are paired by their sweep point and seed: every sweep must vary
+    // the same thing (energies, or one loading's speed or strain rate).
+    let control = sweeps[0]
+        .1
+        .first()
+        .map_or(Control::Energy, |r| r.row.control);
     for (dir, runs) in &sweeps {
-        if let Some(r) = runs.iter().find(|r| !r.row.control.is_energy()) {
+        if let Some(r) = runs.iter().find(|r| r.row.control != control) {
             return Err(RunError::Usage(crate::config::ConfigError {
                 key: "SWEEP".into(),
                 value: dir.display().to_string(),
                 allowed: format!(
-                    "sweeps over energies: brittle compare pairs runs by energy and seed, \
-                     and {} was given {} = {} (a sweep over speeds or strain rates is not \
-                     compared yet)",
+                    "sweeps that vary the same thing: runs are paired by their sweep point and \
+                     seed, {} varies {} and {} was given {} = {}",
+                    sweeps[0].0.display(),
+                    control.key(),
                     r.row.dir,
                     r.row.control.key(),
                     r.row.control_value
@@ -212,11 +231,10 @@ pub fn compare(
             }));
         }
     }
-
     let key = |r: &Run| {
         (
             r.row.radius.to_bits(),
-            pairing_energy(r).to_bits(),
+            pairing_value(r).to_bits(),
             r.row.seed,
         )
     };
@@ -295,13 +313,24 @@ pub fn pairing_energy(r: &Run) -> f64 {
         .expect("a formatted float parses")
 }
 
-/// The runs of `runs` by (radius, energy) bits, then seed.
+/// The value a run is paired by: in a sweep of energies its
+/// [`pairing_energy`]; in a sweep of a loading's speed or strain rate that
+/// value (the same for every seed, while E_0 follows each seed's m_tot).
+pub fn pairing_value(r: &Run) -> f64 {
+    if r.row.control.is_energy() {
+        pairing_energy(r)
+    } else {
+        r.row.control_value
+    }
+}
+
+/// The runs of `runs` by (radius, sweep point) bits, then seed.
 type Grid<'a> = BTreeMap<(u64, u64), BTreeMap<u64, &'a Run>>;
 
 fn grid(runs: &[Run]) -> Grid<'_> {
     let mut g: Grid = BTreeMap::new();
     for r in runs {
-        g.entry((r.row.radius.to_bits(), pairing_energy(r).to_bits()))
+        g.entry((r.row.radius.to_bits(), pairing_value(r).to_bits()))
             .or_default()
             .insert(r.row.seed, r);
     }
@@ -327,13 +356,24 @@ fn mean(x: &[f64]) -> f64 {
     x.iter().sum::<f64>() / x.len().max(1) as f64
 }
 
-/// The Wilcoxon tests of [`PAIRED`] on `pairs` (reference, other).
+/// E_0 (erg) of a sweep point's `pairs`: the point itself in a sweep of
+/// energies, else the mean over the reference's runs.
+fn point_energy(control: Control, value: f64, pairs: &[(&Run, &Run)]) -> f64 {
+    match control {
+        Control::Energy => value,
+        _ => mean(&pairs.iter().map(|p| p.0.row.energy).collect::<Vec<_>>()),
+    }
+}
+
+/// The Wilcoxon tests of [`PAIRED`] on `pairs` (reference, other), at the
+/// sweep point `point` (its value; `None` pooled) of a sweep of `control`.
 fn paired_tests(
     o_dir: &Path,
     radius: f64,
-    energy: Option<f64>,
+    (control, point): (Control, Option<f64>),
     pairs: &[(&Run, &Run)],
 ) -> Vec<Test> {
+    let energy = point.map(|v| point_energy(control, v, pairs));
     PAIRED
         .iter()
         .map(|&(name, f)| {
@@ -365,6 +405,8 @@ fn paired_tests(
                 statistic: w,
                 p,
                 p_holm: f64::NAN,
+                control: control.key(),
+                control_value: point,
             }
         })
         .collect()
@@ -379,6 +421,8 @@ fn compare_two(
     o_analysis: &Analysis,
     alpha: f64,
 ) -> Comparison {
+    // What the sweeps vary: [`compare`] has checked every run varies it.
+    let control = r_runs.first().map_or(Control::Energy, |r| r.row.control);
     let (rg, og) = (grid(r_runs), grid(o_runs));
     let mut tests = Vec::new();
     let mut per_radius: BTreeMap<u64, (usize, f64, f64)> = BTreeMap::new();
@@ -393,12 +437,12 @@ fn compare_two(
         if pairs.is_empty() {
             continue;
         }
-        let (radius, energy) = (f64::from_bits(key.0), f64::from_bits(key.1));
+        let (radius, value) = (f64::from_bits(key.0), f64::from_bits(key.1));
         let e = per_radius.entry(key.0).or_default();
         e.0 += pairs.len();
         e.1 += pairs.iter().map(|p| p.0.row.wall_seconds).sum::<f64>();
         e.2 += pairs.iter().map(|p| p.1.row.wall_seconds).sum::<f64>();
-        tests.extend(paired_tests(o_dir, radius, Some(energy), &pairs));
+        tests.extend(paired_tests(o_dir, radius, (control, Some(value)), &pairs));
         let masses = |side: usize| -> Vec<f64> {
             pairs
                 .iter()
@@ -415,7 +459,9 @@ fn compare_two(
         tests.push(Test {
             sweep: o_dir.display().to_string(),
             radius,
-            energy: Some(energy),
+            energy: Some(point_energy(control, value, &pairs)),
+            control: control.key(),
+            control_value: Some(value),
             observable: "fragment_mass",
             test: "ks-two-sample",
             n: a.len().min(b.len()),
@@ -442,7 +488,12 @@ fn compare_two(
                     .filter_map(|(s, r)| o_seeds.get(s).map(|o| (*r, *o)))
             })
             .collect();
-        tests.extend(paired_tests(o_dir, f64::from_bits(bits), None, &pairs));
+        tests.extend(paired_tests(
+            o_dir,
+            f64::from_bits(bits),
+            (control, None),
+            &pairs,
+        ));
     }
     let adjusted = holm(&tests.iter().map(|t| t.p).collect::<Vec<_>>());
     for (t, a) in tests.iter_mut().zip(adjusted) {
@@ -489,6 +540,7 @@ fn compare_two(
         rejected,
         radii,
         oblique,
+        control,
     }
 }
 
@@ -560,15 +612,20 @@ fn report(comparisons: &[Comparison]) -> String {
                 r.wall_seconds.0 / r.wall_seconds.1
             );
             equivalence_table(&mut s, c, r.radius);
+            let point = match c.control {
+                Control::Energy => "E_0 (erg)".to_string(),
+                other => format!("{} ({})", other.key(), other.unit()),
+            };
             let _ = writeln!(
                 s,
-                "| E_0 (erg) | observable | mean ref. | mean other | n | p | p (Holm) |\n|---|---|---|---|---|---|---|"
+                "| {point} | observable | mean ref. | mean other | n | p | p (Holm) |\n|---|---|---|---|---|---|---|"
             );
             for t in c.tests.iter().filter(|t| t.radius == r.radius) {
                 let _ = writeln!(
                     s,
                     "| {} | {} | {:.4} | {:.4} | {} | {:.3} | {}{:.3}{} |",
-                    t.energy.map_or("all".to_string(), |e| format!("{e:e}")),
+                    t.control_value
+                        .map_or("all".to_string(), |e| format!("{e:e}")),
                     t.observable,
                     t.mean_reference,
                     t.mean_other,
@@ -636,6 +693,10 @@ fn write_figure(out: &Path, sweeps: &[(&Path, &[Run])]) -> std::io::Result<()> {
         runs.iter()
             .any(|r| r.parameters.impact_angle_deg.is_some_and(|a| a != 0.0))
     });
+    let control = sweeps
+        .iter()
+        .find_map(|(_, runs)| runs.first())
+        .map_or(Control::Energy, |r| r.row.control);
     let mut rows = Vec::new();
     let mut panels = Vec::new();
     for &radius in &radii {
@@ -690,10 +751,10 @@ fn write_figure(out: &Path, sweeps: &[(&Path, &[Run])]) -> std::io::Result<()> {
         }
         panels.push(LineChart {
             title: format!("R = {radius} cm"),
-            x_label: if oblique {
-                "E_0 (erg; oblique plate impacts: E_0 cos²α)".into()
-            } else {
-                "E_0 (erg)".into()
+            x_label: match control {
+                Control::Energy if oblique => "E_0 (erg; oblique plate impacts: E_0 cos²α)".into(),
+                Control::Energy => "E_0 (erg)".into(),
+                other => format!("{} ({})", other.key(), other.unit()),
             },
             y_label: "fragment mass / m_tot".into(),
             series,
@@ -709,7 +770,8 @@ fn write_figure(out: &Path, sweeps: &[(&Path, &[Run])]) -> std::io::Result<()> {
         &[
             "sweep",
             "radius",
-            "energy",
+            // The sweep point: E_0 (erg), or the speed or strain rate varied.
+            control.key(),
             "m_max_frac",
             "m_max_frac_stderr",
             "m_second_frac",
@@ -869,6 +931,49 @@ mod tests {
             }
         }
         v
+    }
+
+    /// A sweep of the plate's speed: runs of one speed have E_0 differing
+    /// seed by seed (their m_tot), and still pair by the speed.
+    #[test]
+    fn sweeps_of_a_speed_pair_by_the_speed() {
+        let speeds = |shift: f64| -> Vec<Run> {
+            runs(shift)
+                .into_iter()
+                .map(|mut r| {
+                    r.row.control = Control::ImpactSpeed;
+                    r.row.control_value = (r.row.energy / 1e4).sqrt();
+                    r.row.energy *= 1.0 + 1e-3 * r.row.seed as f64;
+                    r
+                })
+                .collect()
+        };
+        let (a, b) = (speeds(0.0), speeds(0.0));
+        assert_ne!(grid(&a).len(), 0);
+        // Every run of a point in one cell: the energies differ, the speed not.
+        assert_eq!(grid(&a).len(), 3);
+        let c = compare_two(
+            Path::new("a"),
+            &a,
+            &empty(),
+            Path::new("b"),
+            &b,
+            &empty(),
+            0.05,
+        );
+        assert_eq!(c.tests.len(), 19);
+        assert_eq!(c.rejected, 0);
+        let t = c.tests.iter().find(|t| t.control_value.is_some()).unwrap();
+        assert_eq!(t.control, "impact_speed");
+        // E_0 is the mean over the point's reference runs.
+        let v = t.control_value.unwrap();
+        let at: Vec<f64> = a
+            .iter()
+            .filter(|r| r.row.control_value == v)
+            .map(|r| r.row.energy)
+            .collect();
+        assert!((t.energy.unwrap() - mean(&at)).abs() < 1e-9 * t.energy.unwrap());
+        assert!(report(&[c]).contains("| impact_speed (cm/s) |"));
     }
 
     #[test]
