@@ -1211,11 +1211,11 @@ fn a_sweep_over_speeds_or_strain_rates_groups_its_runs_by_them() {
 #[test]
 fn a_locate_sweep_on_a_small_disc_adds_rounds_and_shards_reach_the_same() {
     let dir = tempfile::tempdir().unwrap();
-    let locate = |out: &Path, extra: &[&str]| {
+    let locate = |out: &Path, radii: &str, extra: &[&str]| {
         let mut c = Command::new(env!("CARGO_BIN_EXE_brittle"));
         c.args(["sweep", "--out"]).arg(out).args([
             "--radii",
-            "4",
+            radii,
             "--energies",
             "2e6,1e7,5e7",
             "--seeds",
@@ -1232,7 +1232,7 @@ fn a_locate_sweep_on_a_small_disc_adds_rounds_and_shards_reach_the_same() {
         c
     };
     let one = dir.path().join("one");
-    let out = locate(&one, &["--jobs", "2"]).output().unwrap();
+    let out = locate(&one, "4", &["--jobs", "2"]).output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{err}");
     assert!(err.contains("R = 4 cm, round 1:"), "{err}");
@@ -1253,7 +1253,7 @@ fn a_locate_sweep_on_a_small_disc_adds_rounds_and_shards_reach_the_same() {
         .collect();
     assert!(energies.len() > 3, "{csv}");
     // Done: a second call runs nothing and changes nothing.
-    let again = locate(&one, &["--jobs", "2"]).output().unwrap();
+    let again = locate(&one, "4", &["--jobs", "2"]).output().unwrap();
     assert!(again.status.success());
     let err = String::from_utf8_lossy(&again.stderr);
     assert!(!err.contains(" done"), "{err}");
@@ -1262,7 +1262,7 @@ fn a_locate_sweep_on_a_small_disc_adds_rounds_and_shards_reach_the_same() {
         record
     );
     assert_eq!(runs_csv(&one), csv);
-    let status = locate(&one, &["--status"]).output().unwrap();
+    let status = locate(&one, "4", &["--status"]).output().unwrap();
     let text = String::from_utf8_lossy(&status.stdout);
     assert!(text.contains("round") && text.contains("E_c = "), "{text}");
     // Two shards at once, one worker each.
@@ -1270,7 +1270,7 @@ fn a_locate_sweep_on_a_small_disc_adds_rounds_and_shards_reach_the_same() {
     let shards: Vec<_> = ["1/2", "2/2"]
         .iter()
         .map(|s| {
-            locate(&two, &["--jobs", "1", "--shard", s])
+            locate(&two, "4", &["--jobs", "1", "--shard", s])
                 .stderr(std::process::Stdio::null())
                 .spawn()
                 .unwrap()
@@ -1284,4 +1284,21 @@ fn a_locate_sweep_on_a_small_disc_adds_rounds_and_shards_reach_the_same() {
         record
     );
     assert_eq!(runs_csv(&two), csv);
+    // Radii go on independently: with R = 3 beside it, R = 4 reaches the
+    // same runs as alone, whatever order the two workers took them in.
+    let both = dir.path().join("both");
+    let out = locate(&both, "3,4", &["--jobs", "2"]).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r4 = |text: &str| -> Vec<String> {
+        text.lines()
+            .filter(|l| l.starts_with("4.0,"))
+            .map(String::from)
+            .collect()
+    };
+    assert_eq!(r4(&runs_csv(&both)), r4(&csv));
+    assert!(runs_csv(&both).lines().any(|l| l.starts_with("3.0,")));
 }

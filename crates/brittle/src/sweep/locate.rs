@@ -23,7 +23,7 @@
 //! M2/M1), so the interval the locate stops at is the one the analysis of
 //! the folder then shows.
 
-use super::{Job, Outcome, Plan, Shard, sweep};
+use super::{Job, Outcome, Plan, Shard};
 use crate::analysis::{EcEstimator, Interval, peak_estimates, stats::top_within_errors};
 use crate::config::ConfigError;
 use crate::error::RunError;
@@ -727,15 +727,44 @@ pub struct Located {
     pub outcomes: Vec<(Job, Outcome)>,
 }
 
-/// Seconds a process waits before it looks again at runs another process
-/// holds.
-const WAIT_SECONDS: u64 = 5;
+/// How long a run another process holds is left alone before it is
+/// looked at again.
+const WAIT: std::time::Duration = std::time::Duration::from_secs(5);
 
-/// Run the locate of `plan` (its `[locate]`) into `sweep_dir`, round by
-/// round, each with [`sweep()`]'s guarantees: `workers` runs at once, with
-/// `run_opts`; with `shard`, this process's part of each round first, then
-/// what no other process has started. `report` is called as each run ends,
-/// `on_round` with the locations before each round.
+/// Every job of every round decided so far.
+fn all_jobs(locations: &[Location]) -> Vec<Job> {
+    locations
+        .iter()
+        .flat_map(|l| l.rounds.iter().flat_map(|r| r.jobs(l.radius)))
+        .collect()
+}
+
+/// What the workers of one [`locate_sweep`] share.
+struct Shared {
+    /// Jobs a worker of this process is running.
+    running: Vec<Job>,
+    /// Jobs another process held, and when that was found.
+    busy: Vec<(Job, std::time::Instant)>,
+    /// The rounds decided so far, over all radii.
+    rounds: usize,
+    /// The last outcome of each job met, in the order met.
+    outcomes: Vec<(Job, Outcome)>,
+    /// Runs ended so far.
+    done: usize,
+    /// A failure that stops the locate (not a run's own blow-up).
+    error: Option<RunError>,
+}
+
+/// Run the locate of `plan` (its `[locate]`) into `sweep_dir` with
+/// `workers` runs at once, each with `run_opts`, with [`sweep()`]'s
+/// guarantees for each run. The radii go on independently: a worker that
+/// is free takes any run of any radius's round at hand, and a radius whose
+/// round has finished has its next round decided at once, not after the
+/// other radii's. With `shard`, this process takes its part of each round
+/// first ([`Shard::select`] of the round's runs), then what no other
+/// process has started; a run another process holds is left to it and
+/// looked at again after a few seconds. `report` is called as each run
+/// ends, `on_round` with the locations whenever a round is decided.
 #[allow(clippy::too_many_arguments)] // sweep()'s, and the shard and the round's report
 pub fn locate_sweep(
     plan: &Plan,
@@ -745,7 +774,7 @@ pub fn locate_sweep(
     shard: Option<Shard>,
     allow_mixed: bool,
     report: &(dyn Fn(&Job, &Outcome, usize, usize) + Sync),
-    on_round: &dyn Fn(&[Location]),
+    on_round: &(dyn Fn(&[Location]) + Sync),
 ) -> Result<Located, RunError> {
     plan.validate()?;
     let locate = plan.locate.clone().ok_or_else(|| {
@@ -755,70 +784,108 @@ pub fn locate_sweep(
             allowed: "a plan with a [locate] table (or `--locate`)".into(),
         })
     })?;
-    let mut outcomes: Vec<(Job, Outcome)> = Vec::new();
-    loop {
-        let locations = locations(plan, &locate, sweep_dir);
-        if sweep_dir.join("runs").is_dir() {
-            write_record(sweep_dir, &locations)?;
-        }
-        let pending: Vec<Job> = locations.iter().flat_map(|l| l.pending.clone()).collect();
-        if pending.is_empty() {
-            return Ok(Located {
-                locations,
-                outcomes,
+    let first = locations(plan, &locate, sweep_dir);
+    let runs = super::prepare(plan, &all_jobs(&first), sweep_dir, allow_mixed)?;
+    let shared = std::sync::Mutex::new(Shared {
+        running: Vec::new(),
+        busy: Vec::new(),
+        rounds: 0,
+        outcomes: Vec::new(),
+        done: 0,
+        error: None,
+    });
+    let lock = || shared.lock().expect("no worker panicked");
+    std::thread::scope(|s| {
+        for _ in 0..workers.max(1) {
+            s.spawn(|| {
+                loop {
+                    let (job, left) = {
+                        let mut st = lock();
+                        if st.error.is_some() {
+                            return;
+                        }
+                        let now = locations(plan, &locate, sweep_dir);
+                        let rounds: usize = now.iter().map(|l| l.rounds.len()).sum();
+                        if rounds > st.rounds {
+                            // New rounds: their runs' folders are checked as
+                            // a sweep's are, and the record written.
+                            st.rounds = rounds;
+                            let checked =
+                                super::checks::refuse_foreign_runs(plan, &all_jobs(&now), &runs)
+                                    .and_then(|()| write_record(sweep_dir, &now));
+                            if let Err(e) = checked {
+                                st.error = Some(e);
+                                return;
+                            }
+                            on_round(&now);
+                        }
+                        let t = std::time::Instant::now();
+                        st.busy.retain(|(_, at)| t.duration_since(*at) < WAIT);
+                        let all: Vec<Job> = now.iter().flat_map(|l| l.pending.clone()).collect();
+                        let mine = shard.map_or_else(Vec::new, |sh| sh.select(all.clone()));
+                        let mut free: Vec<Job> = all
+                            .iter()
+                            .filter(|j| {
+                                !st.running.contains(j) && !st.busy.iter().any(|(b, _)| b == *j)
+                            })
+                            .cloned()
+                            .collect();
+                        // This shard's part first; the order within each part kept.
+                        free.sort_by_key(|j| shard.is_some() && !mine.contains(j));
+                        match free.into_iter().next() {
+                            Some(job) => {
+                                st.running.push(job.clone());
+                                (job, all.len())
+                            }
+                            None if all.is_empty() && st.running.is_empty() => return,
+                            None => {
+                                drop(st);
+                                std::thread::sleep(std::time::Duration::from_secs(2));
+                                continue;
+                            }
+                        }
+                    };
+                    let outcome = super::run_job(plan, &job, &runs, run_opts);
+                    let mut st = lock();
+                    st.running.retain(|j| *j != job);
+                    st.done += 1;
+                    let done = st.done;
+                    report(&job, &outcome, done, done + left - 1 + st.running.len());
+                    match outcome {
+                        // A failure that is not the run's own (I/O, a usage
+                        // error) leaves no record: the round could not be
+                        // finished by running on.
+                        Outcome::Failed(e) if !matches!(e, RunError::BlowUp(_)) => {
+                            st.error = Some(e);
+                            return;
+                        }
+                        Outcome::Busy => st.busy.push((job.clone(), std::time::Instant::now())),
+                        _ => {}
+                    }
+                    match st.outcomes.iter_mut().find(|(j, _)| *j == job) {
+                        Some(slot) => slot.1 = outcome,
+                        None => st.outcomes.push((job, outcome)),
+                    }
+                }
             });
         }
-        on_round(&locations);
-        let mine = shard.map_or_else(|| pending.clone(), |s| s.select(pending.clone()));
-        let mut batch = sweep(
-            plan,
-            &mine,
-            sweep_dir,
-            workers,
-            run_opts,
-            allow_mixed,
-            report,
-        )?;
-        let mut jobs = mine;
-        if shard.is_some() {
-            let rest: Vec<Job> = pending
-                .iter()
-                .filter(|j| !jobs.contains(j))
-                .cloned()
-                .collect();
-            batch.extend(sweep(
-                plan,
-                &rest,
-                sweep_dir,
-                workers,
-                run_opts,
-                allow_mixed,
-                report,
-            )?);
-            jobs.extend(rest);
-        }
-        // A failure that is not the run's own (I/O, a usage error) leaves no
-        // record: the round could not be completed by running again now.
-        if let Some(k) = batch
-            .iter()
-            .position(|o| matches!(o, Outcome::Failed(e) if !matches!(e, RunError::BlowUp(_))))
-        {
-            let Outcome::Failed(e) = batch.swap_remove(k) else {
-                unreachable!("found above")
-            };
-            return Err(e);
-        }
-        let busy = batch.iter().any(|o| matches!(o, Outcome::Busy));
-        for (job, outcome) in jobs.into_iter().zip(batch) {
-            match outcomes.iter_mut().find(|(j, _)| *j == job) {
-                Some(slot) => slot.1 = outcome,
-                None => outcomes.push((job, outcome)),
-            }
-        }
-        if busy {
-            std::thread::sleep(std::time::Duration::from_secs(WAIT_SECONDS));
-        }
+    });
+    let st = shared.into_inner().expect("no worker panicked");
+    let reached = locations(plan, &locate, sweep_dir);
+    let written = write_record(sweep_dir, &reached);
+    let csv = crate::study::write_runs_csv(sweep_dir).map_err(|source| RunError::Io {
+        path: sweep_dir.into(),
+        source,
+    });
+    if let Some(e) = st.error {
+        return Err(e);
     }
+    written?;
+    csv?;
+    Ok(Located {
+        locations: reached,
+        outcomes: st.outcomes,
+    })
 }
 
 #[cfg(test)]

@@ -119,6 +119,50 @@ pub fn sweep(
     allow_mixed: bool,
     report: &(dyn Fn(&Job, &Outcome, usize, usize) + Sync),
 ) -> Result<Vec<Outcome>, RunError> {
+    let runs = prepare(plan, jobs, sweep_dir, allow_mixed)?;
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| RunError::Io { path, source }
+    };
+    // Killed runs with a checkpoint first: they go on from it and finish soonest.
+    let mut order = execution_order(jobs);
+    let in_flight = checkpointed_runs(&runs).map_err(io(&runs))?;
+    order.sort_by_key(|&k| !in_flight.contains(&jobs[k].name()));
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let outcomes: Mutex<Vec<Option<Outcome>>> = Mutex::new((0..jobs.len()).map(|_| None).collect());
+    std::thread::scope(|s| {
+        for _ in 0..workers.max(1).min(jobs.len().max(1)) {
+            s.spawn(|| {
+                while let Some(&k) = order.get(next.fetch_add(1, Ordering::SeqCst)) {
+                    let job = &jobs[k];
+                    let outcome = run_job(plan, job, &runs, run_opts);
+                    let n = done.fetch_add(1, Ordering::SeqCst) + 1;
+                    report(job, &outcome, n, jobs.len());
+                    outcomes.lock().expect("no worker panicked")[k] = Some(outcome);
+                }
+            });
+        }
+    });
+    write_runs_csv(sweep_dir).map_err(io(sweep_dir))?;
+    Ok(outcomes
+        .into_inner()
+        .expect("no worker panicked")
+        .into_iter()
+        .map(|o| o.expect("every job ran"))
+        .collect())
+}
+
+/// What a sweep does before its first run: the plan checked, the folder
+/// made, dead temporaries removed, foreign runs (of `jobs`) and another
+/// axis refused, the arithmetic checked, the plan written. Returns the
+/// runs folder.
+pub(crate) fn prepare(
+    plan: &Plan,
+    jobs: &[Job],
+    sweep_dir: &Path,
+    allow_mixed: bool,
+) -> Result<PathBuf, RunError> {
     plan.validate()?;
     let io = |path: &Path| {
         let path = path.to_path_buf();
@@ -148,94 +192,76 @@ pub fn sweep(
     let plan_path = sweep_dir.join("plan.toml");
     let text = toml::to_string(plan).expect("a plan serialises");
     write_atomic(&plan_path, text.as_bytes()).map_err(io(&plan_path))?;
-    // Killed runs with a checkpoint first: they go on from it and finish soonest.
-    let mut order = execution_order(jobs);
-    let in_flight = checkpointed_runs(&runs).map_err(io(&runs))?;
-    order.sort_by_key(|&k| !in_flight.contains(&jobs[k].name()));
-    let next = AtomicUsize::new(0);
-    let done = AtomicUsize::new(0);
-    let outcomes: Mutex<Vec<Option<Outcome>>> = Mutex::new((0..jobs.len()).map(|_| None).collect());
-    std::thread::scope(|s| {
-        for _ in 0..workers.max(1).min(jobs.len().max(1)) {
-            s.spawn(|| {
-                while let Some(&k) = order.get(next.fetch_add(1, Ordering::SeqCst)) {
-                    let job = &jobs[k];
-                    let out: PathBuf = runs.join(job.name());
-                    // A folder under the run's name that does not parse
-                    // is not finished: it goes, and the run runs again.
-                    let damaged = match out.exists() {
-                        true => check_run_folder(&out).err(),
-                        false => None,
-                    };
-                    let removed = match &damaged {
-                        Some(_) => std::fs::remove_dir_all(&out).map_err(|source| RunError::Io {
-                            path: out.clone(),
-                            source,
-                        }),
-                        None => Ok(()),
-                    };
-                    let outcome = if out.exists() && damaged.is_none() {
-                        Outcome::Skipped
-                    } else if let Err(e) = removed {
-                        Outcome::Failed(e)
-                    } else {
-                        let record = failure_path(&runs, job);
-                        let mut from = None;
-                        let result = run(
-                            &job.config(&plan.config),
-                            run_opts,
-                            &out,
-                            false,
-                            &mut |sim| {
-                                from.get_or_insert((sim.steps, sim.time));
-                            },
-                        );
-                        // A record of an earlier failure goes when the run
-                        // finishes; a blow-up (not an I/O or usage error,
-                        // which says nothing about the run) writes one.
-                        match result {
-                            Ok(_) => {
-                                let _ = std::fs::remove_file(&record);
-                                match (&damaged, from) {
-                                    (Some(why), _) => Outcome::Redone(why.to_string()),
-                                    (None, Some((steps, t))) if steps > 0 => Outcome::Resumed(t),
-                                    (None, _) => Outcome::Ran,
-                                }
-                            }
-                            Err(RunError::Busy(_)) => Outcome::Busy,
-                            // Finished by another process since the check above.
-                            Err(RunError::Usage(_)) if out.exists() => Outcome::Skipped,
-                            Err(e) => {
-                                if matches!(e, RunError::BlowUp(_)) {
-                                    let text = serde_json::to_string_pretty(&FailureRecord {
-                                        radius: job.radius,
-                                        control: job.control,
-                                        energy: job.value,
+    Ok(runs)
+}
 
-                                        seed: job.seed,
-                                        failure: e.to_string(),
-                                    })
-                                    .expect("a record serialises");
-                                    let _ = write_atomic(&record, text.as_bytes());
-                                }
-                                Outcome::Failed(e)
-                            }
-                        }
-                    };
-                    let n = done.fetch_add(1, Ordering::SeqCst) + 1;
-                    report(job, &outcome, n, jobs.len());
-                    outcomes.lock().expect("no worker panicked")[k] = Some(outcome);
+/// Run one job of `plan` into the runs folder `runs`, as [`sweep`] does: a
+/// finished folder is skipped, a damaged one removed and run again, a
+/// blow-up recorded (`<name>.failed.json`), a run another process holds
+/// left to it ([`Outcome::Busy`]).
+pub(crate) fn run_job(plan: &Plan, job: &Job, runs: &Path, run_opts: &RunOptions) -> Outcome {
+    let out: PathBuf = runs.join(job.name());
+    // A folder under the run's name that does not parse
+    // is not finished: it goes, and the run runs again.
+    let damaged = match out.exists() {
+        true => check_run_folder(&out).err(),
+        false => None,
+    };
+    let removed = match &damaged {
+        Some(_) => std::fs::remove_dir_all(&out).map_err(|source| RunError::Io {
+            path: out.clone(),
+            source,
+        }),
+        None => Ok(()),
+    };
+    if out.exists() && damaged.is_none() {
+        Outcome::Skipped
+    } else if let Err(e) = removed {
+        Outcome::Failed(e)
+    } else {
+        let record = failure_path(runs, job);
+        let mut from = None;
+        let result = run(
+            &job.config(&plan.config),
+            run_opts,
+            &out,
+            false,
+            &mut |sim| {
+                from.get_or_insert((sim.steps, sim.time));
+            },
+        );
+        // A record of an earlier failure goes when the run
+        // finishes; a blow-up (not an I/O or usage error,
+        // which says nothing about the run) writes one.
+        match result {
+            Ok(_) => {
+                let _ = std::fs::remove_file(&record);
+                match (&damaged, from) {
+                    (Some(why), _) => Outcome::Redone(why.to_string()),
+                    (None, Some((steps, t))) if steps > 0 => Outcome::Resumed(t),
+                    (None, _) => Outcome::Ran,
                 }
-            });
+            }
+            Err(RunError::Busy(_)) => Outcome::Busy,
+            // Finished by another process since the check above.
+            Err(RunError::Usage(_)) if out.exists() => Outcome::Skipped,
+            Err(e) => {
+                if matches!(e, RunError::BlowUp(_)) {
+                    let text = serde_json::to_string_pretty(&FailureRecord {
+                        radius: job.radius,
+                        control: job.control,
+                        energy: job.value,
+
+                        seed: job.seed,
+                        failure: e.to_string(),
+                    })
+                    .expect("a record serialises");
+                    let _ = write_atomic(&record, text.as_bytes());
+                }
+                Outcome::Failed(e)
+            }
         }
-    });
-    write_runs_csv(sweep_dir).map_err(io(sweep_dir))?;
-    Ok(outcomes
-        .into_inner()
-        .expect("no worker panicked")
-        .into_iter()
-        .map(|o| o.expect("every job ran"))
-        .collect())
+    }
 }
 
 #[cfg(test)]
