@@ -756,7 +756,7 @@ struct Shared {
 }
 
 /// Run the locate of `plan` (its `[locate]`) into `sweep_dir` with
-/// `workers` runs at once, each with `run_opts`, with [`sweep()`]'s
+/// `workers` runs at once, each with `run_opts`, with [`super::sweep()`]'s
 /// guarantees for each run. The radii go on independently: a worker that
 /// is free takes any run of any radius's round at hand, and a radius whose
 /// round has finished has its next round decided at once, not after the
