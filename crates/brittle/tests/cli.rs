@@ -330,3 +330,45 @@ fn bad_snapshot_flags_and_render_input() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("snapshots"));
 }
+
+/// A config.toml that does not name the integrator runs under today's
+/// default, Verlet, and a note says how to repeat an old (Gear) run; one
+/// that names it says nothing.
+#[test]
+fn a_config_without_the_integrator_is_noted() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |file: &str, out: &str| {
+        crate::common::brittle(
+            &[
+                "run",
+                "--config",
+                file,
+                "--radius",
+                "4",
+                "--duration",
+                "1e-5",
+                "--out",
+                out,
+            ],
+            dir.path(),
+        )
+    };
+    std::fs::write(dir.path().join("old.toml"), "energy = 1e6\n").unwrap();
+    std::fs::write(
+        dir.path().join("new.toml"),
+        "energy = 1e6\nintegrator = \"gear\"\n",
+    )
+    .unwrap();
+    let old = run("old.toml", "a");
+    let err = String::from_utf8_lossy(&old.stderr);
+    assert!(old.status.success(), "{err}");
+    assert!(
+        err.contains("does not name `integrator`") && err.contains("integrator=\"gear\""),
+        "{err}"
+    );
+    let summary = std::fs::read_to_string(dir.path().join("a/summary.json")).unwrap();
+    assert!(summary.contains("\"integrator\": \"verlet\""), "{summary}");
+    let new = run("new.toml", "b");
+    assert!(new.status.success());
+    assert!(!String::from_utf8_lossy(&new.stderr).contains("does not name"));
+}
