@@ -195,11 +195,34 @@ impl PyConfig {
         Ok(PyConfig { inner })
     }
 
-    /// A configuration from TOML text (a config.toml).
+    /// A configuration from TOML text (a config.toml). Text that does not
+    /// name `integrator` takes today's default, Verlet, with a
+    /// `UserWarning` (a run made before the switch was Gear's, as `brittle
+    /// run --config` notes); with `written`, the text is a run folder's or
+    /// checkpoint's, and no `integrator` there means Gear, silently.
     #[staticmethod]
-    fn from_toml(text: &str) -> PyResult<Self> {
-        let inner = Config::from_toml(text).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    #[pyo3(signature = (text, written = false))]
+    fn from_toml(py: Python<'_>, text: &str, written: bool) -> PyResult<Self> {
+        let read = if written {
+            Config::from_written_toml(text)
+        } else {
+            Config::from_toml(text)
+        };
+        let inner = read.map_err(|e| PyValueError::new_err(e.to_string()))?;
         inner.validate().map_err(config_error)?;
+        let names_it =
+            toml::from_str::<toml::Table>(text).is_ok_and(|t| t.contains_key("integrator"));
+        if !names_it && !written {
+            let warning = py.get_type::<pyo3::exceptions::PyUserWarning>();
+            PyErr::warn(
+                py,
+                &warning,
+                c"this configuration does not name `integrator`, so it runs under today's \
+                  default, \"verlet\"; a run made before the switch to Verlet was Gear's: \
+                  add integrator=\"gear\" to repeat it bit for bit",
+                1,
+            )?;
+        }
         Ok(PyConfig { inner })
     }
 

@@ -52,6 +52,19 @@ def test_config_refuses_what_the_cli_refuses_with_the_same_words(tmp_path, keys,
     assert not (tmp_path / "o").exists()
 
 
+def test_a_config_without_the_integrator_warns_unless_written_by_a_run():
+    with pytest.warns(UserWarning, match="does not name `integrator`"):
+        c = brittle.Config.from_toml("radius = 10.0\n")
+    assert c.to_dict()["integrator"] == "verlet"
+    # A run folder's config.toml from before the key: Gear, silently.
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        old = brittle.Config.from_toml("radius = 10.0\n", written=True)
+        assert old.to_dict()["integrator"] == "gear"
+        brittle.Config.from_toml(c.to_toml())
+
+
 def test_config_round_trips_and_reads_like_a_config_toml():
     c = brittle.Config(**SMALL)
     assert c["radius"] == 8.0 and c["energy"] == 2e7 and c["duration"] == 1e-3

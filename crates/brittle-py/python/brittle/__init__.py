@@ -134,7 +134,7 @@ class Run:
         folder = Path(folder)
         with open(folder / "summary.json") as f:
             self.summary: dict[str, Any] = json.load(f)
-        self.config: Config = Config.from_toml((folder / "config.toml").read_text())
+        self.config: Config = Config.from_toml((folder / "config.toml").read_text(), written=True)
         self.fragments: Any = read_table(folder / "fragments.csv")
         self.polygons: Any = read_table(folder / "polygons.csv") if (folder / "polygons.csv").exists() else None
         self.beams: Any = read_table(folder / "beams.csv") if (folder / "beams.csv").exists() else None

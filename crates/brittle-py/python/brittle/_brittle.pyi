@@ -44,8 +44,8 @@ class Config:
         """The defaults with these keys (the keys of config.toml); a bad key or
         value raises ValueError naming it."""
     @staticmethod
-    def from_toml(text: str) -> Config:
-        """A configuration from TOML text (a config.toml)."""
+    def from_toml(text: str, written: bool = False) -> Config:
+        """A configuration from TOML text (a config.toml); without `integrator` it warns and takes Verlet, unless `written` (a run folder's file: Gear)."""
     def replace(self, **keys: Any) -> Config:
         """A copy with these keys changed (`None`: back to the default)."""
     def to_toml(self) -> str:
