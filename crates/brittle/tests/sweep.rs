@@ -896,7 +896,7 @@ fn the_slurm_example_resubmits_and_merges_again() {
 #[test]
 fn finished_runs_of_another_configuration_are_refused_old_files_read_as_they_meant() {
     let dir = tempfile::tempdir().unwrap();
-    let sweep = |extra: &[&str]| {
+    let sweep_into = |out: &str, extra: &[&str]| {
         let mut args = vec![
             "sweep",
             "--radii",
@@ -911,11 +911,12 @@ fn finished_runs_of_another_configuration_are_refused_old_files_read_as_they_mea
             "1",
             "--lean",
             "--out",
-            "s",
+            out,
         ];
         args.extend_from_slice(extra);
         crate::common::brittle(&args, dir.path())
     };
+    let sweep = |extra: &[&str]| sweep_into("s", extra);
     let shells = ["--set", "projectile_mass=\"shells\""];
     assert!(sweep(&shells).status.success());
     // Make its config.toml one written before the key existed.
@@ -943,26 +944,7 @@ fn finished_runs_of_another_configuration_are_refused_old_files_read_as_they_mea
     // config.toml (and no time_step_safety). Today's default, Verlet, is
     // refused with the word to add; naming Gear goes on with it.
     let gear = dir.path().join("g");
-    let run = |extra: &[&str]| {
-        let mut args = vec![
-            "sweep",
-            "--radii",
-            "4",
-            "--energies",
-            "1e6",
-            "--seeds",
-            "1",
-            "--set",
-            "duration=1e-4",
-            "--jobs",
-            "1",
-            "--lean",
-            "--out",
-            "g",
-        ];
-        args.extend_from_slice(extra);
-        crate::common::brittle(&args, dir.path())
-    };
+    let run = |extra: &[&str]| sweep_into("g", extra);
     let named = ["--set", "integrator=\"gear\""];
     assert!(run(&named).status.success());
     let cfg = gear.join("runs/R4_E1e6_seed1/config.toml");

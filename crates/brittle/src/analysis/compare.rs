@@ -949,7 +949,6 @@ mod tests {
                 .collect()
         };
         let (a, b) = (speeds(0.0), speeds(0.0));
-        assert_ne!(grid(&a).len(), 0);
         // Every run of a point in one cell: the energies differ, the speed not.
         assert_eq!(grid(&a).len(), 3);
         let c = compare_two(

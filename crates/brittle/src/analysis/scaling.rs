@@ -791,6 +791,30 @@ mod tests {
         (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
     }
 
+    /// The curve `mean(e)` at radius `r` over the energies `e`, `seeds`
+    /// samples each with Gaussian noise of standard deviation `noise`.
+    fn gaussian_curve(
+        r: f64,
+        e: Vec<f64>,
+        mean: impl Fn(f64) -> f64,
+        noise: f64,
+        seeds: usize,
+        rng: &mut Stream,
+    ) -> SizeCurve {
+        let samples = e
+            .iter()
+            .map(|&x| {
+                let y = mean(x);
+                (0..seeds).map(|_| y + noise * normal(rng)).collect()
+            })
+            .collect();
+        SizeCurve {
+            radius: r,
+            e,
+            samples,
+        }
+    }
+
     /// Curves y_R(e) = R^{−a} F((e − e_c) R^b), F(x) = exp(−x²/2), at
     /// `seeds` samples per energy with Gaussian noise of `noise` × the height.
     fn synthetic(a: f64, b: f64, ec: f64, noise: f64, seeds: usize) -> Vec<SizeCurve> {
@@ -799,21 +823,15 @@ mod tests {
             .iter()
             .map(|&r: &f64| {
                 let e: Vec<f64> = (0..31).map(|k| 0.4 + 0.04 * k as f64).collect();
-                let samples = e
-                    .iter()
-                    .map(|&e| {
-                        let x = (e - ec) * r.powf(b);
-                        let y = r.powf(-a) * (-0.5 * x * x).exp();
-                        (0..seeds)
-                            .map(|_| y + noise * r.powf(-a) * normal(&mut rng))
-                            .collect()
-                    })
-                    .collect();
-                SizeCurve {
-                    radius: r,
+                let (h, noise) = (r.powf(-a), noise * r.powf(-a));
+                gaussian_curve(
+                    r,
                     e,
-                    samples,
-                }
+                    |e| h * (-0.5 * ((e - ec) * r.powf(b)).powi(2)).exp(),
+                    noise,
+                    seeds,
+                    &mut rng,
+                )
             })
             .collect()
     }
@@ -939,21 +957,15 @@ mod tests {
                 let e: Vec<f64> = (0..41)
                     .map(|k| centre + width * (-3.0 + 0.15 * k as f64))
                     .collect();
-                let samples = e
-                    .iter()
-                    .map(|&e| {
-                        let x = (e - centre) / width;
-                        let y = r.powf(-a) * (-0.5 * x * x).exp();
-                        (0..seeds)
-                            .map(|_| y + noise * r.powf(-a) * normal(&mut rng))
-                            .collect()
-                    })
-                    .collect();
-                SizeCurve {
-                    radius: r,
+                let (h, noise) = (r.powf(-a), noise * r.powf(-a));
+                gaussian_curve(
+                    r,
                     e,
-                    samples,
-                }
+                    |e| h * (-0.5 * ((e - centre) / width).powi(2)).exp(),
+                    noise,
+                    seeds,
+                    &mut rng,
+                )
             })
             .collect()
     }
