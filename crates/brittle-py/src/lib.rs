@@ -639,7 +639,7 @@ impl PySimulation {
 /// (name, outcome, error or None), or with `status` the state of the
 /// folder per radius.
 #[pyfunction]
-#[pyo3(signature = (out, *, preset = None, plan = None, config = None, set = None, radii = vec![], energies = vec![], energy_range = None, speeds = vec![], strain_rates = vec![], seeds = None, seed_list = vec![], scale_energy_with_mass = false, reference_radius = None, jobs = None, threads = 1, lean = false, checkpoint_every = None, allow_mixed_builds = false, status = false, progress = false, locate = false, locate_width = None, locate_max_runs = None))]
+#[pyo3(signature = (out, *, preset = None, plan = None, config = None, set = None, radii = vec![], energies = vec![], energy_range = None, speeds = vec![], strain_rates = vec![], seeds = None, seed_list = vec![], scale_energy_with_mass = false, reference_radius = None, jobs = None, threads = 1, lean = false, checkpoint_every = None, allow_mixed_builds = false, status = false, progress = false, locate = false, locate_width = None, locate_max_runs = None, locate_estimator = None))]
 #[allow(clippy::too_many_arguments)] // the flags of `brittle sweep`
 fn sweep<'py>(
     py: Python<'py>,
@@ -667,7 +667,11 @@ fn sweep<'py>(
     locate: bool,
     locate_width: Option<f64>,
     locate_max_runs: Option<i64>,
+    locate_estimator: Option<String>,
 ) -> PyResult<Bound<'py, PyList>> {
+    let locate_estimator = locate_estimator
+        .map(|e| estimator("locate_estimator", &e))
+        .transpose()?;
     let locate_max_runs = locate_max_runs
         .map(|n| whole("locate_max_runs", n))
         .transpose()?
@@ -702,6 +706,7 @@ fn sweep<'py>(
             locate,
             locate_width,
             locate_max_runs,
+            locate_estimator,
         })
         .map_err(usage)?;
     let workers =
@@ -810,20 +815,24 @@ fn outcome_name(o: &Outcome) -> &'static str {
     }
 }
 
+/// An estimator of E_c by its name, for the keyword `key`.
+fn estimator(key: &str, name: &str) -> PyResult<EcEstimator> {
+    match name {
+        "parabola" => Ok(EcEstimator::Parabola),
+        "top-centre" => Ok(EcEstimator::TopCentre),
+        "fit" => Ok(EcEstimator::Fit),
+        _ => Err(PyValueError::new_err(format!(
+            "invalid `{key}` = {name}: must be \"parabola\", \"top-centre\" or \"fit\""
+        ))),
+    }
+}
+
 /// `brittle analyze DIR`: writes DIR/analysis/ and returns the path of its
 /// summary.json.
 #[pyfunction]
 #[pyo3(signature = (dir, ec = "parabola"))]
 fn analyze(py: Python<'_>, dir: PathBuf, ec: &str) -> PyResult<PathBuf> {
-    let ec_from = match ec {
-        "parabola" => EcEstimator::Parabola,
-        "top-centre" => EcEstimator::TopCentre,
-        _ => {
-            return Err(PyValueError::new_err(format!(
-                "invalid `ec` = {ec}: must be \"parabola\" or \"top-centre\""
-            )));
-        }
-    };
+    let ec_from = estimator("ec", ec)?;
     let d: &Path = &dir;
     py.detach(|| brittle::analysis::analyze(d, ec_from))
         .map_err(run_error)?;

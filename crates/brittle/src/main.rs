@@ -170,6 +170,12 @@ struct SweepArgs {
     /// [default: 400]. Implies --locate.
     #[arg(long, value_name = "N")]
     locate_max_runs: Option<usize>,
+    /// The locate's estimate of each peak's position: the least-squares
+    /// parabola in ln E_0 through the top above half its maximum (`fit`),
+    /// the three-point parabola (`parabola`, analyze's default) or the centre
+    /// of the top (`top-centre`) [default: fit]. Implies --locate.
+    #[arg(long, value_enum, value_name = "ESTIMATOR")]
+    locate_estimator: Option<EcArg>,
 }
 
 #[derive(Args)]
@@ -178,9 +184,11 @@ struct AnalyzeArgs {
     /// The sweep folder (runs/ inside it; runs.csv is rebuilt from them).
     dir: PathBuf,
     /// How E_c is located on m_2(E_0) for β, τ and the figures at E_c: the
-    /// parabola through the top three points (the paper's reading), or the
+    /// parabola through the top three points (the paper's reading), the
     /// centre of the top of the curve (above 3/4 of its maximum), which a flat
-    /// top does not throw about. Both are always reported.
+    /// top does not throw about, or the least-squares parabola in ln E_0
+    /// through every point of the top above half its maximum (the estimate
+    /// that narrows on a fine grid of many runs). All three are reported.
     #[arg(long, value_enum, default_value_t = EcArg::Parabola)]
     ec: EcArg,
 }
@@ -207,6 +215,17 @@ struct CompareArgs {
 enum EcArg {
     Parabola,
     TopCentre,
+    Fit,
+}
+
+impl EcArg {
+    fn estimator(self) -> EcEstimator {
+        match self {
+            EcArg::Parabola => EcEstimator::Parabola,
+            EcArg::TopCentre => EcEstimator::TopCentre,
+            EcArg::Fit => EcEstimator::Fit,
+        }
+    }
 }
 
 #[derive(Args)]
@@ -640,10 +659,7 @@ fn cmd_compare(args: CompareArgs) -> Result<(), RunError> {
 }
 
 fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
-    let ec_from = match args.ec {
-        EcArg::Parabola => EcEstimator::Parabola,
-        EcArg::TopCentre => EcEstimator::TopCentre,
-    };
+    let ec_from = args.ec.estimator();
     let a = brittle::analysis::analyze(&args.dir, ec_from)?;
     let planned = match a.n_planned {
         Some(n) if n > a.n_runs => format!(" of {n} planned (unfinished sweep: interim figures)"),
@@ -659,9 +675,10 @@ fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
             i.map_or("—".to_string(), |e| format!("{:.3e} erg", e.value))
         };
         let ec = format!(
-            "{} (parabola), {} (centre of the top)",
+            "{} (parabola), {} (centre of the top), {} (fit of the top)",
             erg(r.ec_m2.parabola),
-            erg(r.ec_m2.top_centre)
+            erg(r.ec_m2.top_centre),
+            erg(r.ec_m2.fit)
         );
         let beta = r
             .beta
@@ -750,6 +767,7 @@ fn resolve_plan(args: &SweepArgs) -> Result<Plan, Usage> {
         locate: args.locate,
         locate_width: args.locate_width,
         locate_max_runs: args.locate_max_runs,
+        locate_estimator: args.locate_estimator.map(EcArg::estimator),
     })
     .map_err(Usage)
 }

@@ -221,14 +221,14 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
     let m2 = r["points"][2]["m_max_frac"]["mean"].as_f64().unwrap();
     assert!(m0 <= 1.0 && m2 <= m0, "{m0} {m2}");
     assert_eq!(s["n_planned"], 9);
-    // Both E_c estimates lie on the grid's span; the default one is used.
+    // Every E_c estimate lie on the grid's span; the default one is used.
     assert_eq!(s["ec_estimator"], "parabola");
     assert_eq!(r["ec"], r["ec_m2"]["parabola"]);
     let (e_lo, e_hi) = (
         r["points"][0]["energy"].as_f64().unwrap(),
         r["points"][2]["energy"].as_f64().unwrap(),
     );
-    for how in ["parabola", "top_centre"] {
+    for how in ["parabola", "top_centre", "fit"] {
         let e = r["ec_m2"][how]["value"].as_f64().unwrap();
         assert!((e_lo..=e_hi).contains(&e), "{how}: {e}");
     }

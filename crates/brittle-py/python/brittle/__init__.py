@@ -208,6 +208,7 @@ def sweep(
     locate: bool = False,
     locate_width: Optional[float] = None,
     locate_max_runs: Optional[int] = None,
+    locate_estimator: Optional[str] = None,
 ) -> list[Any]:
     """``brittle sweep --out OUT``: run every (radius, value, seed) of a plan
     that is not finished in ``out`` yet, ``jobs`` at a time (all cores by
@@ -223,8 +224,9 @@ def sweep(
     itself: the energies are a coarse grid, refined round by round around
     the peaks; the plan's ``[locate]`` table, or its defaults),
     ``locate_width`` (the goal, each peak's 95% interval within ± this
-    fraction) and ``locate_max_runs`` (the budget per radius); either of
-    the last two implies ``locate``.
+    fraction), ``locate_max_runs`` (the budget per radius) and
+    ``locate_estimator`` ("fit", the default, "parabola" or "top-centre");
+    any of the last three implies ``locate``.
 
     Returns a list of (name, outcome, error) per run; outcome is "ran",
     "resumed", "redone", "already finished", "running in another process",
@@ -258,13 +260,14 @@ def sweep(
         locate=locate,
         locate_width=locate_width,
         locate_max_runs=locate_max_runs,
+        locate_estimator=locate_estimator,
     )
 
 
 def analyze(dir: PathLike, ec: str = "parabola") -> dict[str, Any]:
     """``brittle analyze DIR``: the figures, report.md and summary.json of a
     sweep folder, written to ``DIR/analysis``; returns that summary.json as a
-    dict. ``ec`` is the estimator of E_c: "parabola" or "top-centre"."""
+    dict. ``ec`` is the estimator of E_c: "parabola", "top-centre" or "fit"."""
     path = _brittle.analyze(os.fspath(dir), ec)
     with open(path) as f:
         summary: dict[str, Any] = json.load(f)

@@ -159,6 +159,7 @@ def sweep(
     locate: bool = False,
     locate_width: float | None = None,
     locate_max_runs: int | None = None,
+    locate_estimator: str | None = None,
 ) -> list[Any]: ...
 def analyze(dir: _StrPath, ec: str = "parabola") -> Path:
     """`brittle analyze DIR`: writes DIR/analysis/ and returns the path of its summary.json."""

@@ -226,10 +226,11 @@ fn fig3_largest_fragments(out: &Path, a: &Analysis) -> std::io::Result<()> {
                 (p.energy, p.m_second_frac.mean, p.m_second_frac.stderr)
             }),
         ];
-        // E_c by both estimators, as vertical lines across the fractions.
+        // E_c by each estimator, as vertical lines across the fractions.
         for (how, name, color) in [
             (EcEstimator::Parabola, "3-point parabola", FIT_COLOR),
             (EcEstimator::TopCentre, "centre of the top", palette(2)),
+            (EcEstimator::Fit, "fit of the top", palette(3)),
         ] {
             if let Some(ec) = res.ec_m2.by(how) {
                 s.push(Series {

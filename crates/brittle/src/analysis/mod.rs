@@ -51,6 +51,11 @@ pub const RESAMPLES: usize = 400;
 /// estimates at other levels).
 pub const TOP_LEVEL: f64 = 0.75;
 
+/// The level, as a fraction of the maximum, above which [`EcEstimator::Fit`]
+/// takes the points of the top it fits: the top's stretch at half maximum
+/// within the points' errors (at least three points, [`stats::top_stretch`]).
+pub const FIT_LEVEL: f64 = 0.5;
+
 /// How E_c is located on m_2(E_0) (and M2/M1(E_0)) for the quantities that
 /// depend on it: β's energies above E_c, τ and the fractions "at E_c", the
 /// energies of Figs. 6, 7 and 9. Both estimates are always reported.
@@ -65,15 +70,25 @@ pub enum EcEstimator {
     /// ([`stats::top_centre`]): the centre of a flat top, where noise moves
     /// the grid maximum from point to point.
     TopCentre,
+    /// The vertex of the least-squares parabola in ln E_0 through every point
+    /// of the top above [`FIT_LEVEL`] × its maximum, each weighted by its
+    /// runs ([`stats::fit_vertex`]); the stretch is found on the means and
+    /// kept for the bootstrap resamples. On a grid that a locating sweep has
+    /// made fine, its interval narrows as 1/√(runs in the top), where the
+    /// three-point vertex's does not (docs/locate/README.md). The peak spans a
+    /// factor of 2–3 in E_0 and is nearer symmetric in ln E_0, hence ln.
+    Fit,
 }
 
-/// A peak located by both estimators, each with its bootstrap interval (erg).
+/// A peak located by each estimator, each with its bootstrap interval (erg).
 #[derive(Clone, Copy, Debug, Serialize, PartialEq)]
 pub struct PeakEstimates {
     /// The three-point parabola.
     pub parabola: Option<Interval>,
     /// The centre of the top.
     pub top_centre: Option<Interval>,
+    /// The least-squares parabola through the top at half maximum.
+    pub fit: Option<Interval>,
 }
 
 impl PeakEstimates {
@@ -82,6 +97,7 @@ impl PeakEstimates {
         match how {
             EcEstimator::Parabola => self.parabola,
             EcEstimator::TopCentre => self.top_centre,
+            EcEstimator::Fit => self.fit,
         }
     }
 }
@@ -621,21 +637,30 @@ pub fn peak_estimates(x: &[f64], values: &[Vec<f64>], seed: u64) -> PeakEstimate
         return PeakEstimates {
             parabola: None,
             top_centre: None,
+            fit: None,
         };
     }
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let y: Vec<f64> = values.iter().map(|v| mean(v)).collect();
     let centre = |y: &[f64]| top_centre(x, y, TOP_LEVEL);
+    let ln_x: Vec<f64> = x.iter().map(|e| e.ln()).collect();
+    let runs: Vec<f64> = values.iter().map(|v| v.len() as f64).collect();
+    let se: Vec<f64> = values.iter().map(|v| mean_stderr(v).1).collect();
+    let stretch = stats::top_stretch(&y, &se, FIT_LEVEL);
+    let fit = |y: &[f64]| stats::fit_vertex(&ln_x, y, &runs, stretch).exp();
     let mut rng = Stream::new(seed, Purpose::Bootstrap);
-    let (vals_p, vals_c): (Vec<f64>, Vec<f64>) = (0..RESAMPLES)
-        .map(|_| {
-            let yb = resampled_means(values, &mut rng);
-            (peak(x, &yb), centre(&yb))
-        })
-        .unzip();
+    let mut vals = [Vec::new(), Vec::new(), Vec::new()];
+    for _ in 0..RESAMPLES {
+        let yb = resampled_means(values, &mut rng);
+        vals[0].push(peak(x, &yb));
+        vals[1].push(centre(&yb));
+        vals[2].push(fit(&yb));
+    }
+    let [vals_p, vals_c, vals_f] = vals;
     PeakEstimates {
         parabola: Some(bootstrap_interval(peak(x, &y), vals_p)),
         top_centre: Some(bootstrap_interval(centre(&y), vals_c)),
+        fit: Some(bootstrap_interval(fit(&y), vals_f)),
     }
 }
 

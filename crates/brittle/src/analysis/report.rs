@@ -83,11 +83,13 @@ pub fn report(a: &Analysis) -> String {
     );
     let _ = writeln!(
         s,
-        "E_c is located two ways: the vertex of the parabola through the grid maximum and its two \
-         neighbours, and the centre of the top (the centroid of the curve above {} of its maximum), \
-         which a flat top cannot throw from end to end. β, τ and the fractions near E_c use the \
-         one marked \"used below\" (chosen by `brittle analyze --ec`).\n",
-        TOP_LEVEL
+        "E_c is located three ways: the vertex of the parabola through the grid maximum and its two \
+         neighbours; the centre of the top (the centroid of the curve above {} of its maximum), \
+         which a flat top cannot throw from end to end; and the vertex of the least-squares \
+         parabola in ln E_0 through every point above {} of the maximum, each weighted by its \
+         runs (the fit of the top, which narrows as runs are added on a fine grid). β, τ and the \
+         fractions near E_c use the one marked \"used below\" (chosen by `brittle analyze --ec`).\n",
+        TOP_LEVEL, FIT_LEVEL
     );
     s.push_str("| quantity | R (cm) | paper | measured |\n|---|---|---|---|\n");
     for r in &a.radii {
@@ -111,6 +113,7 @@ pub fn report(a: &Analysis) -> String {
             for (how, label) in [
                 (EcEstimator::Parabola, "3-point parabola"),
                 (EcEstimator::TopCentre, "centre of the top"),
+                (EcEstimator::Fit, "fit of the top"),
             ] {
                 let _ = writeln!(
                     s,

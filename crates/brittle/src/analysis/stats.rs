@@ -106,6 +106,114 @@ pub fn top_centre(x: &[f64], y: &[f64], level: f64) -> f64 {
     if area > 0.0 { moment / area } else { x[k] }
 }
 
+/// The contiguous stretch `lo..=hi` of points around the grid maximum of
+/// `y` above h = `level` × the maximum, bridging a single point that is
+/// below h only within its standard error `se` (y_i + se_i > h) when the
+/// point beyond it is above h again, so that one point's noise does not cut
+/// the top short; the stretch's ends are always above h. Widened by whole
+/// points to at least three (the side with the larger neighbour first) when
+/// there are three points or more: the points [`fit_vertex`] fits.
+pub fn top_stretch(y: &[f64], se: &[f64], level: f64) -> (usize, usize) {
+    let k = (0..y.len())
+        .max_by(|&a, &b| y[a].total_cmp(&y[b]))
+        .expect("non-empty");
+    let h = level * y[k];
+    let above = |i: usize| y[i] > h;
+    let bridged = |i: usize, beyond: Option<usize>| y[i] + se[i] > h && beyond.is_some_and(above);
+    let (mut lo, mut hi) = (k, k);
+    while lo > 0 {
+        if above(lo - 1) {
+            lo -= 1;
+        } else if bridged(lo - 1, lo.checked_sub(2)) {
+            lo -= 2;
+        } else {
+            break;
+        }
+    }
+    let n = y.len();
+    while hi + 1 < n {
+        if above(hi + 1) {
+            hi += 1;
+        } else if bridged(hi + 1, (hi + 2 < n).then_some(hi + 2)) {
+            hi += 2;
+        } else {
+            break;
+        }
+    }
+    while hi - lo < 2 && hi - lo + 1 < y.len() {
+        let left = if lo > 0 { y[lo - 1] } else { f64::NEG_INFINITY };
+        let right = if hi + 1 < y.len() {
+            y[hi + 1]
+        } else {
+            f64::NEG_INFINITY
+        };
+        if left >= right {
+            lo -= 1;
+        } else {
+            hi += 1;
+        }
+    }
+    (lo, hi)
+}
+
+/// Location of the maximum of `y(x)` (x ascending) from all the points of
+/// the stretch `lo..=hi`: the vertex of the weighted least-squares parabola
+/// y = a x² + b x + c through them, point i weighted by `w[i]` (the number
+/// of runs its mean is of, so that every run counts once), clamped to
+/// [x_lo, x_hi]. Where the parabola is not concave, or the stretch has
+/// fewer than three points, the grid maximum within it.
+///
+/// Through exactly three points it is [`peak`]'s vertex. On a finely
+/// sampled noisy top its error falls as 1/√(runs in the stretch), where the
+/// three-point vertex's grows as the points close in (σ/h).
+pub fn fit_vertex(x: &[f64], y: &[f64], w: &[f64], (lo, hi): (usize, usize)) -> f64 {
+    let k = (lo..=hi)
+        .max_by(|&a, &b| y[a].total_cmp(&y[b]))
+        .expect("non-empty");
+    if hi < lo + 2 {
+        return x[k];
+    }
+    // Centred and scaled abscissa u = (x − x̄)/s keeps the normal equations
+    // well conditioned whatever the units of x.
+    let pts = lo..=hi;
+    let sw: f64 = w[lo..=hi].iter().sum();
+    let xm = pts.clone().map(|i| w[i] * x[i]).sum::<f64>() / sw;
+    let s = (x[hi] - x[lo]) / 2.0;
+    // Moments Σ w u^p (p = 0..4) and Σ w u^p y (p = 0..2).
+    let (mut m, mut r) = ([0.0_f64; 5], [0.0_f64; 3]);
+    for i in pts {
+        let u = (x[i] - xm) / s;
+        let mut up = 1.0;
+        for p in 0..5 {
+            m[p] += w[i] * up;
+            if p < 3 {
+                r[p] += w[i] * up * y[i];
+            }
+            up *= u;
+        }
+    }
+    // Solve [m0 m1 m2; m1 m2 m3; m2 m3 m4] (c, b, a) = r by Cramer's rule.
+    let det3 = |a: [[f64; 3]; 3]| {
+        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+    };
+    let mat = [[m[0], m[1], m[2]], [m[1], m[2], m[3]], [m[2], m[3], m[4]]];
+    let d = det3(mat);
+    let with = |col: usize| {
+        let mut a = mat;
+        for (row, rv) in a.iter_mut().zip(r) {
+            row[col] = rv;
+        }
+        det3(a) / d
+    };
+    let (b, a) = (with(1), with(2));
+    if d == 0.0 || !d.is_finite() || a >= 0.0 || !a.is_finite() || !b.is_finite() {
+        return x[k];
+    }
+    (xm - s * b / (2.0 * a)).clamp(x[lo], x[hi])
+}
+
 /// The stretch of grid points around the maximum of `y` that the maximum
 /// does not stand out from: the contiguous indices `lo..=hi` around the
 /// grid maximum k with y_k − y_i ≤ √(se_i² + se_k²) (one combined standard
@@ -533,6 +641,97 @@ mod tests {
             assert!((c - 5.0).abs() < 0.1, "lifted {lifted}: centre {c}");
             assert!((peak(&x, &y) - lifted as f64).abs() < 0.5);
         }
+    }
+
+    #[test]
+    fn fit_vertex_recovers_a_parabola_and_matches_the_three_point_one() {
+        // Exact points of y = 3 − 2 (x − 1.37)² on an uneven grid, with any
+        // weights: the vertex exactly, over any stretch of three or more.
+        let x = [0.5, 0.9, 1.2, 1.6, 2.5, 3.0];
+        let y: Vec<f64> = x
+            .iter()
+            .map(|v| 3.0 - 2.0 * (v - 1.37f64).powi(2))
+            .collect();
+        let w = [1.0, 5.0, 2.0, 7.0, 3.0, 1.0];
+        for stretch in [(0, 5), (1, 3), (1, 4), (2, 4)] {
+            let v = fit_vertex(&x, &y, &w, stretch);
+            assert!((v - 1.37).abs() < 1e-10, "{stretch:?}: {v}");
+        }
+        // Three noisy points: the three-point parabola's vertex, whatever
+        // the weights (three points fix a parabola).
+        let (x3, y3) = ([1.0e8, 1.4e8, 2.0e8], [0.15, 0.21, 0.18]);
+        let v = fit_vertex(&x3, &y3, &[10.0, 80.0, 30.0], (0, 2));
+        assert!(
+            (v - peak(&x3, &y3)).abs() < 1e-6 * v,
+            "{v} {}",
+            peak(&x3, &y3)
+        );
+        // Not concave: the stretch's grid maximum.
+        assert_eq!(fit_vertex(&x3, &[0.2, 0.1, 0.3], &[1.0; 3], (0, 2)), 2.0e8);
+    }
+
+    #[test]
+    fn fit_vertex_weights_count_each_run_once() {
+        // Five points at 0..4 of y = −(x − 2)², the one at x = 3 lifted by
+        // 0.3. With equal weights the vertex is the equal-weight least-squares
+        // parabola's, solved here independently (Gaussian elimination on the
+        // uncentred normal equations); a weight of 1e6 at x = 3 pins the
+        // parabola through that point and pulls the vertex further its way.
+        let x = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let mut y: Vec<f64> = x.iter().map(|v| -(v - 2.0f64).powi(2)).collect();
+        y[3] += 0.3;
+        let even = fit_vertex(&x, &y, &[1.0; 5], (0, 4));
+        let (a, b) = {
+            let s = |p: i32| x.iter().map(|v| v.powi(p)).sum::<f64>();
+            let t = |p: i32| x.iter().zip(&y).map(|(v, w)| v.powi(p) * w).sum::<f64>();
+            let m = [[s(4), s(3), s(2)], [s(3), s(2), s(1)], [s(2), s(1), s(0)]];
+            let r = [t(2), t(1), t(0)];
+            // Gaussian elimination on this small system.
+            let mut g = [[0.0; 4]; 3];
+            for i in 0..3 {
+                g[i][..3].copy_from_slice(&m[i]);
+                g[i][3] = r[i];
+            }
+            for c in 0..3 {
+                for rr in c + 1..3 {
+                    let f = g[rr][c] / g[c][c];
+                    for cc in c..4 {
+                        g[rr][cc] -= f * g[c][cc];
+                    }
+                }
+            }
+            let cq = g[2][3] / g[2][2];
+            let bq = (g[1][3] - g[1][2] * cq) / g[1][1];
+            let aq = (g[0][3] - g[0][1] * bq - g[0][2] * cq) / g[0][0];
+            (aq, bq)
+        };
+        assert!((even - (-b / (2.0 * a))).abs() < 1e-12, "{even}");
+        let pinned = fit_vertex(&x, &y, &[1.0, 1.0, 1.0, 1e6, 1.0], (0, 4));
+        assert!(even > 2.0 && pinned > even, "{even} {pinned}");
+    }
+
+    #[test]
+    fn top_stretch_by_hand() {
+        // Above 0.5 × 0.2 = 0.1: indices 2..=4.
+        let y = [0.01, 0.05, 0.15, 0.2, 0.12, 0.09, 0.11];
+        assert_eq!(top_stretch(&y, &[0.0; 7], 0.5), (2, 4));
+        // 0.09 ± 0.02 is above within its error and 0.11 beyond it is above:
+        // the stretch goes on through it; 0.05 ± 0.02 on the other side is
+        // not bridged (below within its error).
+        let se = [0.02; 7];
+        assert_eq!(top_stretch(&y, &se, 0.5), (2, 6));
+        // A point above within its error at the grid's end, or before a
+        // point below, is not taken: the ends are above h.
+        let y = [0.01, 0.15, 0.2, 0.12, 0.09];
+        assert_eq!(top_stretch(&y, &[0.02; 5], 0.5), (1, 3));
+        let y = [0.01, 0.15, 0.2, 0.12, 0.09, 0.05];
+        assert_eq!(top_stretch(&y, &[0.02; 6], 0.5), (1, 3));
+        // A sharp peak alone above the level: widened to three points on
+        // the side of the larger neighbour first.
+        let y = [0.0, 0.02, 0.2, 0.05, 0.0];
+        assert_eq!(top_stretch(&y, &[0.0; 5], 0.5), (1, 3));
+        let y = [0.2, 0.05, 0.0];
+        assert_eq!(top_stretch(&y, &[0.0; 3], 0.5), (0, 2));
     }
 
     #[test]

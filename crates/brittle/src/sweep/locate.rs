@@ -24,7 +24,8 @@
 //! the folder then shows.
 
 use super::{Job, Outcome, Plan, Shard};
-use crate::analysis::{EcEstimator, Interval, peak_estimates, stats::top_within_errors};
+use crate::analysis::stats::{self, top_within_errors};
+use crate::analysis::{EcEstimator, FIT_LEVEL, Interval, peak_estimates};
 use crate::config::ConfigError;
 use crate::error::RunError;
 use crate::files::write_atomic;
@@ -87,10 +88,13 @@ pub struct Locate {
     /// (M2/M1) [default: both].
     #[serde(default = "Locate::both")]
     pub peaks: Vec<Observable>,
-    /// Which estimate of each peak's position is narrowed: `"parabola"`
-    /// (the vertex through the top three points, analyze's default) or
-    /// `"top-centre"` [default: parabola].
-    #[serde(default)]
+    /// Which estimate of each peak's position is narrowed: `"fit"` (the
+    /// least-squares parabola in ln E_0 through the top above half its
+    /// maximum), `"parabola"` (the vertex through the top three points,
+    /// analyze's default) or `"top-centre"` [default: fit]. On the noise of
+    /// real runs the fit's error falls as runs are added on a fine grid and
+    /// the parabola's does not (docs/locate/README.md).
+    #[serde(default = "Locate::default_estimator")]
     pub estimator: EcEstimator,
     /// The goal: each peak's 95% bootstrap interval no wider than ±`width`
     /// × its estimate (relative; 0.05 is ±5%) [default: 0.05], and the grid
@@ -117,7 +121,7 @@ impl Default for Locate {
     fn default() -> Locate {
         Locate {
             peaks: Locate::both(),
-            estimator: EcEstimator::default(),
+            estimator: Locate::default_estimator(),
             width: Locate::default_width(),
             max_runs: Locate::default_max_runs(),
             seed_step: None,
@@ -129,6 +133,9 @@ impl Default for Locate {
 impl Locate {
     fn both() -> Vec<Observable> {
         vec![Observable::MSecond, Observable::M2OverM1]
+    }
+    fn default_estimator() -> EcEstimator {
+        EcEstimator::Fit
     }
     fn default_width() -> f64 {
         0.05
@@ -325,8 +332,9 @@ pub fn readings(locate: &Locate, obs: &[Observation]) -> Vec<PeakReading> {
             let ec = peak_estimates(&x, &values, observable.bootstrap_seed()).by(locate.estimator);
             let half_width = ec.and_then(|i| Some((i.hi? - i.lo?) / 2.0 / i.value));
             let top = values.iter().flatten().fold(0.0_f64, |a, &b| a.max(b));
-            let grid_fine = grid_fine(&x, &values, locate.width);
-            let seeds_enough = lacking_seeds(&values, locate.min_seeds).is_empty();
+            let grid_fine = grid_fine(&x, &values, locate.width, locate.estimator);
+            let seeds_enough =
+                lacking_seeds(&values, locate.min_seeds, locate.estimator).is_empty();
             PeakReading {
                 observable,
                 ec,
@@ -355,41 +363,75 @@ fn grid_maximum(values: &[Vec<f64>]) -> (usize, Vec<f64>, Vec<f64>) {
     (k, mean, se)
 }
 
-/// The points among the grid maximum of `values` and its two neighbours
-/// with fewer than `min` runs.
-fn lacking_seeds(values: &[Vec<f64>], min: usize) -> Vec<usize> {
-    let (k, _, _) = grid_maximum(values);
-    (k.saturating_sub(1)..=(k + 1).min(values.len() - 1))
-        .filter(|&i| values[i].len() < min)
-        .collect()
+/// The points an estimate of the peak of `values` rests on: the grid
+/// maximum and its two neighbours for the three-point parabola and the
+/// centre of the top; the top's stretch above half its maximum
+/// ([`stats::top_stretch`]) for the fit.
+fn rests_on(values: &[Vec<f64>], estimator: EcEstimator) -> (usize, usize) {
+    let (k, mean, se) = grid_maximum(values);
+    match estimator {
+        EcEstimator::Parabola | EcEstimator::TopCentre => {
+            (k.saturating_sub(1), (k + 1).min(values.len() - 1))
+        }
+        EcEstimator::Fit => stats::top_stretch(&mean, &se, FIT_LEVEL),
+    }
 }
 
-/// Whether the grid maximum of `values` over `x` is inside the grid with
-/// both neighbours within a factor 1 + `width` ([`PeakReading::grid_fine`]).
-fn grid_fine(x: &[f64], values: &[Vec<f64>], width: f64) -> bool {
+/// The fewest points the fit of the top needs across its stretch before
+/// the grid counts as fine: five, two more than fix a parabola, so that
+/// its vertex is a least-squares estimate rather than an interpolation.
+pub const FIT_POINTS: usize = 5;
+
+/// The points the estimate rests on ([`rests_on`]) with fewer than `min`
+/// runs.
+fn lacking_seeds(values: &[Vec<f64>], min: usize, estimator: EcEstimator) -> Vec<usize> {
+    let (lo, hi) = rests_on(values, estimator);
+    (lo..=hi).filter(|&i| values[i].len() < min).collect()
+}
+
+/// Whether the grid is fine around the peak of `values` over `x`
+/// ([`PeakReading::grid_fine`]). For the parabola and the centre of the
+/// top: the grid maximum inside the grid with both neighbours within a
+/// factor 1 + 2 × `width`. For the fit: the top's stretch has
+/// [`FIT_POINTS`] points or more and a point below it on each side (the
+/// whole top is on the grid).
+fn grid_fine(x: &[f64], values: &[Vec<f64>], width: f64, estimator: EcEstimator) -> bool {
     let (k, _, _) = grid_maximum(values);
-    let finest = 1.0 + 2.0 * width;
-    k > 0 && k + 1 < x.len() && x[k] / x[k - 1] <= finest && x[k + 1] / x[k] <= finest
+    match estimator {
+        EcEstimator::Parabola | EcEstimator::TopCentre => {
+            let finest = 1.0 + 2.0 * width;
+            k > 0 && k + 1 < x.len() && x[k] / x[k - 1] <= finest && x[k + 1] / x[k] <= finest
+        }
+        EcEstimator::Fit => {
+            let (lo, hi) = rests_on(values, estimator);
+            lo > 0 && hi + 1 < x.len() && hi + 1 - lo >= FIT_POINTS
+        }
+    }
 }
 
 /// The runs that would narrow one peak: `values[i]` at energies `x[i]`
 /// (ascending), `seeds[i]` the seeds run there, `first_seeds` those a new
-/// energy starts with. Beyond the grid's end when the peak is at an end;
-/// else the geometric midpoints of its two neighbouring intervals that are
-/// wider than a factor 1 + 2 × `width`; when both are finer, seeds up to
-/// `min_seeds` (at least `step`) at the maximum and its neighbours where
-/// they have fewer; then `step` more seeds at the points the estimate rests
-/// on (the maximum, its neighbours, and the top it does not stand out from)
-/// whose standard error is at least half the largest among them.
+/// energy starts with. Beyond the grid's end when the peak is at an end.
+/// Then, until the grid is fine ([`grid_fine`]): for the parabola and the
+/// centre of the top, the geometric midpoints of the maximum's two
+/// neighbouring intervals that are wider than a factor 1 + 2 × `width`;
+/// for the fit, the grid extended where the top's stretch reaches its end,
+/// else the midpoints of every interval across the stretch and its two
+/// flanks while it has fewer than [`FIT_POINTS`] points. Once it is fine,
+/// seeds up to `min_seeds` (at least `step`) at the points the estimate
+/// rests on ([`rests_on`]) where they have fewer; then `step` more seeds at
+/// the points it rests on (for the parabola and the centre, also the top the
+/// maximum does not stand out from) whose standard error is at least half
+/// the largest among them.
 fn runs_for_peak(
     x: &[f64],
     values: &[Vec<f64>],
     seeds: &[Vec<u64>],
     first_seeds: &[u64],
-    (width, step, min_seeds): (f64, usize, usize),
+    (width, step, min_seeds, estimator): (f64, usize, usize, EcEstimator),
 ) -> (String, RoundRuns) {
     let n = x.len();
-    let (k, mean, se) = grid_maximum(values);
+    let (k, mean, _) = grid_maximum(values);
     let at = |e: f64| vec![(e, first_seeds.to_vec())];
     if mean[k] <= 0.0 {
         // Nothing broke off at any energy yet: go up.
@@ -413,6 +455,32 @@ fn runs_for_peak(
         );
     }
     let mut runs: RoundRuns = Vec::new();
+    if estimator == EcEstimator::Fit {
+        let (lo, hi) = rests_on(values, estimator);
+        let mut why = "";
+        if lo == 0 || hi + 1 == n {
+            why = "the top at half maximum reaches the grid's end: the grid extended";
+            if lo == 0 {
+                runs.extend(
+                    new_energy(x[0] * x[0] / x[1], 0.0, x[0], x).map(|e| (e, first_seeds.to_vec())),
+                );
+            }
+            if hi + 1 == n {
+                let e = new_energy(x[n - 1] * x[n - 1] / x[n - 2], x[n - 1], f64::INFINITY, x);
+                runs.extend(e.map(|e| (e, first_seeds.to_vec())));
+            }
+        } else if hi + 1 - lo < FIT_POINTS {
+            why = "energies added across the top at half maximum";
+            for j in lo - 1..=hi {
+                let (a, b) = (x[j], x[j + 1]);
+                runs.extend(new_energy((a * b).sqrt(), a, b, x).map(|e| (e, first_seeds.to_vec())));
+            }
+        }
+        if !runs.is_empty() {
+            return (format!("{why} (peak at {:e} erg)", x[k]), runs);
+        }
+        return more_seeds(x, values, seeds, (step, min_seeds, estimator));
+    }
     for j in [k - 1, k + 1] {
         let (lo, hi) = (x[j].min(x[k]), x[j].max(x[k]));
         if hi / lo > 1.0 + 2.0 * width
@@ -427,11 +495,27 @@ fn runs_for_peak(
             runs,
         );
     }
+    more_seeds(x, values, seeds, (step, min_seeds, estimator))
+}
+
+/// Seeds where a peak whose grid is fine needs them: up to `min_seeds` (at
+/// least `step`) at the points its estimate rests on that have fewer, else
+/// `step` more at those of them (and, for the parabola and the centre of
+/// the top, of the top the maximum does not stand out from) whose standard
+/// error is at least half the largest.
+fn more_seeds(
+    x: &[f64],
+    values: &[Vec<f64>],
+    seeds: &[Vec<u64>],
+    (step, min_seeds, estimator): (usize, usize, EcEstimator),
+) -> (String, RoundRuns) {
+    let (k, mean, se) = grid_maximum(values);
+    let mut runs: RoundRuns = Vec::new();
     let more = |i: usize, n: usize| {
         let last = seeds[i].iter().copied().max().unwrap_or(0);
         (x[i], (last + 1..=last + n as u64).collect::<Vec<u64>>())
     };
-    let lacking = lacking_seeds(values, min_seeds);
+    let lacking = lacking_seeds(values, min_seeds, estimator);
     if !lacking.is_empty() {
         let runs = lacking
             .iter()
@@ -446,8 +530,14 @@ fn runs_for_peak(
             runs,
         );
     }
-    let (top_lo, top_hi) = top_within_errors(&mean, &se);
-    let window: Vec<usize> = (top_lo.min(k - 1)..=top_hi.max(k + 1)).collect();
+    let (lo, hi) = rests_on(values, estimator);
+    let window: Vec<usize> = match estimator {
+        EcEstimator::Fit => (lo..=hi).collect(),
+        EcEstimator::Parabola | EcEstimator::TopCentre => {
+            let (top_lo, top_hi) = top_within_errors(&mean, &se);
+            (top_lo.min(lo)..=top_hi.max(hi)).collect()
+        }
+    };
     let largest = window.iter().map(|&i| se[i]).fold(0.0_f64, f64::max);
     for &i in &window {
         if se[i] >= 0.5 * largest {
@@ -516,7 +606,7 @@ pub fn decide(
             &values,
             &seeds,
             first_seeds,
-            (locate.width, step, locate.min_seeds),
+            (locate.width, step, locate.min_seeds, locate.estimator),
         );
         whys.push(format!("{}: {why}", r.observable.label()));
         for (e, s) in more {
@@ -899,13 +989,23 @@ mod tests {
     /// `noise` that is a fixed function of (E, seed), as a run is of its
     /// configuration.
     fn surrogate(job: &Job, peak: f64, noise: f64) -> Observation {
+        surrogate_drawn(job, peak, noise, 0)
+    }
+
+    /// [`surrogate`] with another draw of the noise: `draw` is mixed into
+    /// the hash, so each draw is an independent sweep of the same response.
+    fn surrogate_drawn(job: &Job, peak: f64, noise: f64, draw: u64) -> Observation {
         let bump = |centre: f64| {
             let l = (job.value / centre).ln() / 0.25;
             0.1 * (-0.5 * l * l).exp()
         };
-        // splitmix64 of the energy's bits and the seed: uniform in [0, 1).
+        // splitmix64 of the energy's bits, the seed and the draw: uniform
+        // in [0, 1).
         let uniform = |salt: u64| {
-            let mut z = job.value.to_bits() ^ job.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ salt;
+            let mut z = job.value.to_bits()
+                ^ job.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15)
+                ^ salt
+                ^ draw.wrapping_mul(0xD1B5_4A32_D192_ED03);
             z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
             z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
             (z ^ (z >> 31)) as f64 / 2f64.powi(64)
@@ -937,11 +1037,21 @@ mod tests {
         peak: f64,
         noise: f64,
     ) -> (Location, Vec<Job>) {
+        run_locate_on(locate, grid, seeds, &|j| surrogate(j, peak, noise))
+    }
+
+    /// [`run_locate`] on any response `run`.
+    fn run_locate_on(
+        locate: &Locate,
+        grid: &[Job],
+        seeds: &[u64],
+        run: &dyn Fn(&Job) -> Observation,
+    ) -> (Location, Vec<Job>) {
         let mut ran: Vec<Job> = Vec::new();
         loop {
             let finished: BTreeSet<String> = ran.iter().map(|j| j.name()).collect();
             let state = |j: &Job| match finished.contains(&j.name()) {
-                true => RunState::Finished(surrogate(j, peak, noise)),
+                true => RunState::Finished(run(j)),
                 false => RunState::Missing,
             };
             let location = replay(locate, 20.0, grid, seeds, &state);
@@ -990,6 +1100,52 @@ mod tests {
         // Energies were added and the rounds say why.
         assert!(location.rounds.len() > 2, "{:?}", location.rounds);
         assert!(location.rounds[1..].iter().all(|r| !r.why.is_empty()));
+    }
+
+    /// At the noise of real runs (per-run scatter half the peak's height,
+    /// as m_2/m_tot's 0.1 on 0.2 at R = 10–20 in docs/scaling/located), over
+    /// twenty independent draws of a sweep spending its whole budget of 300
+    /// runs: the fit of the top lands closer to the true peak than the
+    /// three-point parabola, whose vertex on a fine grid follows the noise
+    /// of three points (the parabola's reading is analyze's, kept for the
+    /// paper), and its 95% interval holds the truth in most draws.
+    #[test]
+    fn the_fit_of_the_top_narrows_where_the_parabola_follows_the_noise() {
+        let seeds: Vec<u64> = (1..=10).collect();
+        let coarse = grid(&[0.5e8, 1.0e8, 2.0e8, 4.0e8], &seeds);
+        let (peak, noise) = (1.5e8, 0.05);
+        let locate = |estimator| Locate {
+            peaks: vec![Observable::MSecond],
+            estimator,
+            width: 0.01,
+            max_runs: 300,
+            ..Locate::default()
+        };
+        let draws = 20;
+        let mut error = [0.0; 2];
+        let mut covered = [0; 2];
+        for draw in 0..draws {
+            for (i, est) in [EcEstimator::Parabola, EcEstimator::Fit]
+                .into_iter()
+                .enumerate()
+            {
+                let (location, ran) = run_locate_on(&locate(est), &coarse, &seeds, &|j| {
+                    surrogate_drawn(j, peak, noise, draw)
+                });
+                assert_eq!(ran.len(), 300, "{est:?}, draw {draw}: the budget is spent");
+                let ec = location.peaks[0].ec.unwrap();
+                error[i] += (ec.value / peak).ln().powi(2) / draws as f64;
+                if ec.lo.unwrap() <= peak && peak <= ec.hi.unwrap() {
+                    covered[i] += 1;
+                }
+            }
+        }
+        let rms = error.map(f64::sqrt);
+        assert!(rms[1] < 0.75 * rms[0], "rms error in ln E_c: {rms:?}");
+        assert!(
+            covered[1] >= 16,
+            "the fit's interval held the peak {covered:?} of {draws}"
+        );
     }
 
     /// A locate killed part-way (any prefix of its runs finished, the last

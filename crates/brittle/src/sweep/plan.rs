@@ -217,6 +217,8 @@ pub struct PlanChanges {
     pub locate_width: Option<f64>,
     /// The locate's run budget per radius (`locate.max_runs`); implies `locate`.
     pub locate_max_runs: Option<usize>,
+    /// The locate's estimator (`locate.estimator`); implies `locate`.
+    pub locate_estimator: Option<crate::analysis::EcEstimator>,
 }
 
 impl Plan {
@@ -319,13 +321,20 @@ impl Plan {
         if c.reference_radius.is_some() {
             self.reference_radius = c.reference_radius;
         }
-        if c.locate || c.locate_width.is_some() || c.locate_max_runs.is_some() {
+        if c.locate
+            || c.locate_width.is_some()
+            || c.locate_max_runs.is_some()
+            || c.locate_estimator.is_some()
+        {
             let locate = self.locate.get_or_insert_with(Default::default);
             if let Some(w) = c.locate_width {
                 locate.width = w;
             }
             if let Some(n) = c.locate_max_runs {
                 locate.max_runs = n;
+            }
+            if let Some(e) = c.locate_estimator {
+                locate.estimator = e;
             }
         }
         self.validate().map_err(|e| e.to_string())?;
