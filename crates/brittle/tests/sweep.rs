@@ -221,7 +221,7 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
     let m2 = r["points"][2]["m_max_frac"]["mean"].as_f64().unwrap();
     assert!(m0 <= 1.0 && m2 <= m0, "{m0} {m2}");
     assert_eq!(s["n_planned"], 9);
-    // Every E_c estimate lie on the grid's span; the default one is used.
+    // Every E_c estimate lies on the grid's span; the default one is used.
     assert_eq!(s["ec_estimator"], "parabola");
     assert_eq!(r["ec"], r["ec_m2"]["parabola"]);
     let (e_lo, e_hi) = (
