@@ -83,6 +83,8 @@ fn run_error(e: RunError) -> PyErr {
         RunError::Busy(_) => Busy::new_err(python_words(&e.to_string())),
         RunError::Corrupt { .. } => PyValueError::new_err(e.to_string()),
         RunError::Io { .. } => PyOSError::new_err(e.to_string()),
+        RunError::Input(m) => usage(&m),
+        RunError::RunsFailed { .. } => PyRuntimeError::new_err(e.to_string()),
     }
 }
 
@@ -687,7 +689,7 @@ fn sweep<'py>(
         .map(|n| n as usize);
     let threads = whole("threads", threads)? as usize;
     let usage = |m: String| usage(&m);
-    let mut p = Plan::from_source(plan.as_deref(), preset.as_deref()).map_err(usage)?;
+    let mut p = Plan::from_source(plan.as_deref(), preset.as_deref()).map_err(run_error)?;
     if let Some(c) = config {
         p.config = c.inner;
     }
@@ -708,7 +710,7 @@ fn sweep<'py>(
             locate_max_runs,
             locate_estimator,
         })
-        .map_err(usage)?;
+        .map_err(run_error)?;
     let workers =
         jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if workers == 0 {

@@ -41,4 +41,43 @@ pub enum RunError {
         /// The error.
         source: std::io::Error,
     },
+    /// A user's mistake that is not one key's value: flags that exclude
+    /// each other, a configuration or plan file that does not parse, a flag
+    /// that does not apply (exit status 2). The words name the flag or file.
+    #[error("{0}")]
+    Input(String),
+    /// Runs of a sweep failed; each was reported as it failed, and the sweep
+    /// went on with the others (exit status 3 when every one was a numerical
+    /// blow-up, recorded in runs.csv; 1 otherwise).
+    #[error("{failed} run(s) failed{}", if *blow_ups { ", every one a numerical blow-up" } else { "" })]
+    RunsFailed {
+        /// How many.
+        failed: usize,
+        /// Whether every one was a blow-up.
+        blow_ups: bool,
+    },
+}
+
+impl RunError {
+    /// The exit status of the command that returns it: 2 for a user's
+    /// mistake (a bad value, a busy or damaged folder), 3 for a numerical
+    /// blow-up, 1 for a failure to write and for failed runs that were not
+    /// all blow-ups.
+    pub fn exit_status(&self) -> u8 {
+        match self {
+            RunError::Usage(_)
+            | RunError::Busy(_)
+            | RunError::Corrupt { .. }
+            | RunError::Input(_) => 2,
+            RunError::BlowUp(_) => 3,
+            RunError::RunsFailed { blow_ups, .. } => {
+                if *blow_ups {
+                    3
+                } else {
+                    1
+                }
+            }
+            RunError::Io { .. } => 1,
+        }
+    }
 }

@@ -338,21 +338,18 @@ struct RunArgs {
     resume: Option<PathBuf>,
 }
 
-/// A user's mistake: printed, exit status 2.
-struct Usage(String);
-
 /// The configuration of `--config FILE`, or `default` without one.
-fn load_config(config: Option<&PathBuf>, default: Config) -> Result<Config, Usage> {
+fn load_config(config: Option<&PathBuf>, default: Config) -> Result<Config, RunError> {
     match config {
         Some(path) => {
             let text = std::fs::read_to_string(path).map_err(|e| {
-                Usage(format!(
+                RunError::Input(format!(
                     "invalid `--config` = {}: must be a readable TOML file ({e})",
                     path.display()
                 ))
             })?;
             let cfg = Config::from_toml(&text).map_err(|e| {
-                Usage(format!(
+                RunError::Input(format!(
                     "in {}: {}",
                     path.display(),
                     brittle::config::plain_words(&e.to_string())
@@ -377,13 +374,13 @@ fn load_config(config: Option<&PathBuf>, default: Config) -> Result<Config, Usag
 }
 
 /// `cfg` with every `--set KEY=VALUE` applied in order.
-fn apply_sets(mut cfg: Config, sets: &[String]) -> Result<Config, Usage> {
+fn apply_sets(mut cfg: Config, sets: &[String]) -> Result<Config, RunError> {
     for kv in sets {
         let (k, v) = kv
             .split_once('=')
             .filter(|(k, _)| !k.trim().is_empty())
             .ok_or_else(|| {
-                Usage(format!(
+                RunError::Input(format!(
                     "invalid `--set` = {kv}: must be KEY=VALUE, KEY a configuration key"
                 ))
             })?;
@@ -391,9 +388,9 @@ fn apply_sets(mut cfg: Config, sets: &[String]) -> Result<Config, Usage> {
             .parse::<toml::Table>()
             .ok()
             .and_then(|mut t| t.remove("v"))
-            .ok_or_else(|| Usage(format!("invalid `--set {k}` = {v}: must be a TOML value (quote strings: \"timoshenko\")")))?;
+            .ok_or_else(|| RunError::Input(format!("invalid `--set {k}` = {v}: must be a TOML value (quote strings: \"timoshenko\")")))?;
         cfg = cfg.with_key(k.trim(), Some(value)).map_err(|e| {
-            Usage(format!(
+            RunError::Input(format!(
                 "invalid `--set {kv}`: {}",
                 brittle::config::plain_words(e.message())
             ))
@@ -402,7 +399,7 @@ fn apply_sets(mut cfg: Config, sets: &[String]) -> Result<Config, Usage> {
     Ok(cfg)
 }
 
-fn resolve(args: &RunArgs) -> Result<Config, Usage> {
+fn resolve(args: &RunArgs) -> Result<Config, RunError> {
     let mut cfg = apply_sets(
         load_config(args.config.as_ref(), Config::default())?,
         &args.set,
@@ -424,7 +421,7 @@ fn resolve(args: &RunArgs) -> Result<Config, Usage> {
             k @ ("radius" | "energy" | "seed" | "duration") => format!(" (--{k})"),
             _ => String::new(),
         };
-        Usage(format!(
+        RunError::Input(format!(
             "invalid `{}`{flag} = {}: must be {}",
             e.key, e.value, e.allowed
         ))
@@ -465,13 +462,7 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
             (cfg, out, opts)
         }
         None => {
-            let cfg = match resolve(&args) {
-                Ok(c) => c,
-                Err(Usage(m)) => {
-                    complain!("error: {m}");
-                    std::process::exit(2);
-                }
-            };
+            let cfg = resolve(&args)?;
             if args.print_config {
                 say!("{}", cfg.to_toml().trim_end());
                 return Ok(());
@@ -750,9 +741,8 @@ fn cmd_render(args: RenderArgs) -> Result<(), RunError> {
     Ok(())
 }
 
-fn resolve_plan(args: &SweepArgs) -> Result<Plan, Usage> {
-    let mut plan =
-        Plan::from_source(args.plan.as_deref(), args.preset.as_deref()).map_err(Usage)?;
+fn resolve_plan(args: &SweepArgs) -> Result<Plan, RunError> {
+    let mut plan = Plan::from_source(args.plan.as_deref(), args.preset.as_deref())?;
     plan.config = apply_sets(load_config(args.config.as_ref(), plan.config)?, &args.set)?;
     plan.with_changes(&PlanChanges {
         radii: args.radii.clone(),
@@ -769,7 +759,6 @@ fn resolve_plan(args: &SweepArgs) -> Result<Plan, Usage> {
         locate_max_runs: args.locate_max_runs,
         locate_estimator: args.locate_estimator.map(EcArg::estimator),
     })
-    .map_err(Usage)
 }
 
 /// The `sweep --status` report.
@@ -1016,19 +1005,16 @@ fn cmd_locate(
     }
     if !failed.is_empty() {
         // Every failure a locate goes on past is a blow-up (others stop it).
-        std::process::exit(3);
+        return Err(RunError::RunsFailed {
+            failed: failed.len(),
+            blow_ups: true,
+        });
     }
     Ok(())
 }
 
 fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
-    let plan = match resolve_plan(&args) {
-        Ok(p) => p,
-        Err(Usage(m)) => {
-            complain!("error: {m}");
-            std::process::exit(2);
-        }
-    };
+    let plan = resolve_plan(&args)?;
     let mut jobs = plan.jobs();
     if let Some(shard) = args.shard {
         jobs = shard.select(jobs);
@@ -1037,8 +1023,11 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if workers == 0 {
-        complain!("error: invalid `--jobs` = 0: must be at least 1");
-        std::process::exit(2);
+        return Err(RunError::Usage(brittle::config::ConfigError {
+            key: "--jobs".into(),
+            value: "0".into(),
+            allowed: "at least 1".into(),
+        }));
     }
     let run_opts = RunOptions {
         threads: args.threads,
@@ -1046,10 +1035,7 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
         checkpoint_every: args.checkpoint_every,
         ..RunOptions::default()
     };
-    if let Err(e) = run_opts.validate() {
-        complain!("error: {e}");
-        std::process::exit(2);
-    }
+    run_opts.validate()?;
     if plan.locate.is_some() {
         return cmd_locate(&args, &plan, workers, &run_opts);
     }
@@ -1136,7 +1122,10 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
         let blow_ups = failed
             .iter()
             .all(|(_, o)| matches!(o, Outcome::Failed(RunError::BlowUp(_))));
-        std::process::exit(if blow_ups { 3 } else { 1 });
+        return Err(RunError::RunsFailed {
+            failed: failed.len(),
+            blow_ups,
+        });
     }
     Ok(())
 }
@@ -1154,11 +1143,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             complain!("error: {e}");
-            ExitCode::from(match e {
-                RunError::Usage(_) | RunError::Busy(_) | RunError::Corrupt { .. } => 2,
-                RunError::BlowUp(_) => 3,
-                RunError::Io { .. } => 1,
-            })
+            ExitCode::from(e.exit_status())
         }
     }
 }

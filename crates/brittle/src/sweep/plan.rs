@@ -2,6 +2,7 @@
 //! configuration, presets, jobs (one run each) and shards.
 
 use crate::config::{Config, ConfigError, Control};
+use crate::error::RunError;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -242,36 +243,39 @@ impl Plan {
     /// The plan a sweep starts from: a plan file, a named preset, or
     /// neither ([`Plan::bare`]); both is a mistake. The error names the
     /// flag (`--plan`, `--preset`) and what is wrong.
-    pub fn from_source(plan: Option<&Path>, preset: Option<&str>) -> Result<Plan, String> {
+    pub fn from_source(plan: Option<&Path>, preset: Option<&str>) -> Result<Plan, RunError> {
         match (plan, preset) {
-            (Some(_), Some(_)) => {
-                Err("`--plan` and `--preset` exclude each other: give one".into())
-            }
+            (Some(_), Some(_)) => Err(RunError::Input(
+                "`--plan` and `--preset` exclude each other: give one".into(),
+            )),
             (Some(path), None) => Plan::load(path),
             (None, Some(name)) => Plan::preset(name).ok_or_else(|| {
-                format!(
-                    "invalid `--preset` = {name}: must be one of {}",
-                    Plan::PRESETS.join(", ")
-                )
+                RunError::Usage(ConfigError {
+                    key: "--preset".into(),
+                    value: name.into(),
+                    allowed: format!("one of {}", Plan::PRESETS.join(", ")),
+                })
             }),
             (None, None) => Ok(Plan::bare()),
         }
     }
 
     /// A plan file (TOML); the error names the file and what is wrong.
-    pub fn load(path: &Path) -> Result<Plan, String> {
+    pub fn load(path: &Path) -> Result<Plan, RunError> {
         let text = std::fs::read_to_string(path).map_err(|e| {
-            format!(
-                "invalid `--plan` = {}: must be a readable TOML file ({e})",
-                path.display()
-            )
+            RunError::Usage(ConfigError {
+                key: "--plan".into(),
+                value: path.display().to_string(),
+                allowed: format!("a readable TOML file ({e})"),
+            })
         })?;
-        toml::from_str::<Plan>(&text).map_err(|e| format!("in {}: {e}", path.display()))
+        toml::from_str::<Plan>(&text)
+            .map_err(|e| RunError::Input(format!("in {}: {e}", path.display())))
     }
 
     /// The plan with `changes` applied, then checked ([`Plan::validate`]).
     /// The error is a user's mistake, in words that name the flag or key.
-    pub fn with_changes(mut self, changes: &PlanChanges) -> Result<Plan, String> {
+    pub fn with_changes(mut self, changes: &PlanChanges) -> Result<Plan, RunError> {
         let c = changes;
         if !c.radii.is_empty() {
             self.radii = c.radii.clone();
@@ -284,16 +288,16 @@ impl Plan {
         ];
         let given: Vec<&str> = axes.iter().filter(|a| a.1).map(|a| a.0).collect();
         if let [first, second, ..] = given[..] {
-            return Err(format!(
+            return Err(RunError::Input(format!(
                 "invalid `{second}` together with `{first}`: give one of them"
-            ));
+            )));
         }
         // One axis given replaces the plan's, whichever it was.
         if !given.is_empty() {
             (self.energies, self.speeds, self.strain_rates) = (vec![], vec![], vec![]);
         }
         if let Some(r) = &c.energy_range {
-            self.energies = parse_energy_range(r).map_err(|e| e.to_string())?;
+            self.energies = parse_energy_range(r)?;
         }
         if !c.energies.is_empty() {
             self.energies = c.energies.clone();
@@ -306,9 +310,11 @@ impl Plan {
         }
         if let Some(n) = c.seed_count {
             if n == 0 || n > MAX_RUNS as u64 {
-                return Err(format!(
-                    "invalid `--seeds` = {n}: must be from 1 to {MAX_RUNS} (a larger plan is a mistake)"
-                ));
+                return Err(RunError::Usage(ConfigError {
+                    key: "--seeds".into(),
+                    value: n.to_string(),
+                    allowed: format!("from 1 to {MAX_RUNS} (a larger plan is a mistake)"),
+                }));
             }
             self.seeds = (1..=n).collect();
         }
@@ -337,7 +343,7 @@ impl Plan {
                 locate.estimator = e;
             }
         }
-        self.validate().map_err(|e| e.to_string())?;
+        self.validate()?;
         Ok(self)
     }
 }
