@@ -377,17 +377,14 @@ impl Simulation {
     /// The simulation of `cfg` at the moment `saved` was taken from it: the
     /// same next step, bit for bit, as the simulation that was saved. An
     /// error (what does not fit) if `saved` is not of a simulation of `cfg`.
-    pub fn resume(cfg: &Config, saved: SavedSim) -> Result<Simulation, String> {
+    pub fn resume(cfg: &Config, saved: SavedSim) -> Result<Simulation, ResumeError> {
         if saved.integrator != cfg.integrator {
-            return Err(format!(
-                "it was made by integrator = \"{}\" and the configuration asks for \"{}\" \
-                 (their states do not mean the same: set integrator = \"{}\" to go on)",
-                saved.integrator.name(),
-                cfg.integrator.name(),
-                saved.integrator.name()
-            ));
+            return Err(ResumeError::Integrator {
+                saved: saved.integrator.name(),
+                asked: cfg.integrator.name(),
+            });
         }
-        let mut sim = Simulation::new(cfg).map_err(|e| e.to_string())?;
+        let mut sim = Simulation::new(cfg)?;
         let (n, nb) = (sim.bodies.len(), sim.beams.len());
         let fits = saved.r.iter().all(|v| v.len() == 3 * n)
             && saved.intact.len() == nb
@@ -398,9 +395,10 @@ impl Simulation {
                 .all(|e| e.beam < nb && !saved.intact[e.beam])
             && saved.pairs.iter().all(|&(i, j)| i < j && (j as usize) < n);
         if !fits {
-            return Err(format!(
-                "its state is not of this configuration's disc ({n} polygons, {nb} beams)"
-            ));
+            return Err(ResumeError::OtherDisc {
+                polygons: n,
+                beams: nb,
+            });
         }
         sim.gear.r = saved.r;
         sim.beams.intact = saved.intact;
@@ -1151,6 +1149,35 @@ fn predict_bounds(bodies: &Bodies, threads: usize) -> Vec<usize> {
         .map(|w| (w[1] - w[0] + 2) as f64)
         .collect();
     balanced_bounds(&weight, threads)
+}
+
+/// Why a saved state cannot go on under a configuration
+/// ([`Simulation::resume`]).
+#[derive(Debug, thiserror::Error)]
+pub enum ResumeError {
+    /// The state was made by another integrator: its rates do not mean the
+    /// same (Gear's scaled derivatives, Verlet's velocities).
+    #[error(
+        "it was made by integrator = \"{saved}\" and the configuration asks for \"{asked}\" \
+         (their states do not mean the same: set integrator = \"{saved}\" to go on)"
+    )]
+    Integrator {
+        /// The integrator that made it.
+        saved: &'static str,
+        /// The configuration's.
+        asked: &'static str,
+    },
+    /// The configuration itself is invalid.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// The state is of another disc.
+    #[error("its state is not of this configuration's disc ({polygons} polygons, {beams} beams)")]
+    OtherDisc {
+        /// The configuration's disc's polygons.
+        polygons: usize,
+        /// And beams.
+        beams: usize,
+    },
 }
 
 /// A beam's end in the corrected state: centre (cm), angle (rad), velocity

@@ -115,14 +115,25 @@ pub struct Checkpoint {
 
 impl Checkpoint {
     /// The configuration it was taken from.
-    pub fn config(&self) -> Result<Config, String> {
-        Config::from_written_toml(&self.config).map_err(|e| format!("its configuration: {e}"))
+    pub fn config(&self) -> Result<Config, Unusable> {
+        Config::from_written_toml(&self.config).map_err(Unusable::Config)
     }
 
     /// The simulation it holds, ready for its next step.
-    pub fn simulation(&self) -> Result<Simulation, String> {
-        Simulation::resume(&self.config()?, self.sim.clone())
+    pub fn simulation(&self) -> Result<Simulation, Unusable> {
+        Ok(Simulation::resume(&self.config()?, self.sim.clone())?)
     }
+}
+
+/// Why a checkpoint that was read cannot be resumed.
+#[derive(Debug, thiserror::Error)]
+pub enum Unusable {
+    /// Its configuration does not parse.
+    #[error("its configuration: {0}")]
+    Config(toml::de::Error),
+    /// Its state does not go on under its configuration.
+    #[error(transparent)]
+    Resume(#[from] brittle_core::sim::ResumeError),
 }
 
 /// Write `ck` with `header` to `dir/`[`FILE`], atomically.

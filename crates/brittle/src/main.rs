@@ -448,10 +448,10 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
     let (cfg, out, opts) = match &args.resume {
         Some(path) => {
             let (out, ck) = brittle::run::checkpoint_to_resume(path)?;
-            let cfg = ck.config().map_err(|why| RunError::Corrupt {
+            let cfg = ck.config().map_err(|e| RunError::Corrupt {
                 path: path.clone(),
                 line: None,
-                why,
+                why: e.to_string(),
             })?;
             let opts = RunOptions {
                 threads,

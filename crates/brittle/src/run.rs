@@ -455,7 +455,10 @@ pub fn simulate_into(
         Some(ck) => {
             // A write the killed process did not finish.
             checkpoint::remove(dir, false).map_err(io)?;
-            (ck.simulation().map_err(corrupt)?, Some(ck))
+            (
+                ck.simulation().map_err(|e| corrupt(e.to_string()))?,
+                Some(ck),
+            )
         }
         None => (Simulation::new(cfg)?, None),
     };

@@ -112,8 +112,19 @@ fn a_verlet_run_resumes_byte_identical_and_not_as_gear() {
     }
     let err = Simulation::resume(&verlet, sim.save()).err().unwrap();
     assert!(
-        err.contains("integrator = \"gear\"") && err.contains("\"verlet\""),
+        matches!(
+            err,
+            brittle::sim::ResumeError::Integrator {
+                saved: "gear",
+                asked: "verlet"
+            }
+        ),
         "{err}"
+    );
+    let words = err.to_string();
+    assert!(
+        words.contains("integrator = \"gear\"") && words.contains("\"verlet\""),
+        "{words}"
     );
 }
 
