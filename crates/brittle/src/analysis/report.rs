@@ -93,130 +93,151 @@ pub fn report(a: &Analysis) -> String {
     );
     s.push_str("| quantity | R (cm) | paper | measured |\n|---|---|---|---|\n");
     for r in &a.radii {
-        // The paper's numbers are of the projectile.
-        let paper = PAPER
-            .iter()
-            .find(|p| p.radius == r.radius && r.loading == "projectile");
-        let pick = |f: fn(&Paper) -> &'static str| paper.map_or("—", f);
-        let (paper_ec, paper_beta, paper_tau) = (pick(|p| p.ec), pick(|p| p.beta), pick(|p| p.tau));
-        let chosen = |how: EcEstimator| {
-            if how == a.ec_estimator {
-                ", used below"
-            } else {
-                ""
-            }
-        };
-        let edge = r
-            .ec_caveat()
-            .map_or(String::new(), |why| format!(" — {why}"));
-        for (name, est) in [("m_2", r.ec_m2), ("M2/M1", r.ec_mbar)] {
-            for (how, label) in [
-                (EcEstimator::Parabola, "3-point parabola"),
-                (EcEstimator::TopCentre, "centre of the top"),
-                (EcEstimator::Fit, "fit of the top"),
-            ] {
-                let _ = writeln!(
-                    s,
-                    "| E_c (erg), peak of {name}, {label}{} | {} | {paper_ec} | {}{edge} |",
-                    if name == "m_2" { chosen(how) } else { "" },
-                    r.radius,
-                    fmt_interval(est.by(how), 2),
-                );
-            }
-        }
-        let _ = writeln!(
-            s,
-            "| grid energies where m_2 is within one s.e. of its maximum (erg) | {} | — | {} |",
-            r.radius,
-            match r.m2_flat_top() {
-                Some((lo, hi)) =>
-                    format!("{lo:.3e} – {hi:.3e}: a flat top, E_c not pinned closer by m_2"),
-                None => format!("{:.3e} alone", r.m2_top_span.0),
-            }
-        );
-        let _ = writeln!(
-            s,
-            "| E_c/m_tot (erg/g) | {} | {} | {} |",
-            r.radius,
-            pick(|p| p.ec_specific),
-            r.ec_specific.map_or("—".into(), |v| format!("{v:.3e}"))
-        );
-        if let Some(c) = &r.critical_control {
-            let _ = writeln!(
-                s,
-                "| E_c as the {} | {} | — | {} |",
-                c.name,
-                r.radius,
-                fmt_interval(Some(c.value), 3)
-            );
-        }
-        let _ = writeln!(
-            s,
-            "| β | {} | {paper_beta} | {} |",
-            r.radius,
-            match (r.beta, r.ec_beta) {
-                (Some(b), Some(c)) => format!("{} (E_c = {c:.3e})", fmt_plain(Some(b))),
-                _ => format!("— ({})", r.beta_note.unwrap_or("E_c not found")),
-            }
-        );
-        let _ = writeln!(
-            s,
-            "| τ, least squares on F(m) | {} | {paper_tau} | {} |",
-            r.radius,
-            r.tau_lsq.map_or("—".into(), |v| format!("{v:.2}"))
-        );
-        let _ = writeln!(
-            s,
-            "| τ, maximum likelihood | {} | {paper_tau} | {} (x_min = {} g) |",
-            r.radius,
-            fmt_plain(r.tau_mle),
-            r.tau_mle_xmin.map_or("—".into(), |v| format!("{v:.3}"))
-        );
-        let _ = writeln!(
-            s,
-            "| τ, maximum likelihood above x_min = 2ρha² (interval over seeds) | {} | {paper_tau} | {} (x_min = {:.3} g) |",
-            r.radius,
-            fmt_plain(r.tau_mle_fixed),
-            r.tau_lsq_range.0
-        );
+        s.push_str(&summary_rows(a, r));
+    }
+    s.push_str(&per_energy_section(a));
+    s.push_str(&figures_section());
+    s.push_str(&crack_section(a));
+    if let Some(fs) = &a.finite_size {
+        s.push_str(&finite_size_section(fs));
+    }
+    s
+}
 
-        let _ = writeln!(
-            s,
-            "| max E_d/E_0 (at E_0) | {} | {} | {} |",
-            r.radius,
-            paper.map_or("—", |_| "0.42 (at E_c)"),
-            r.max_cracking_efficiency
-                .map_or("—".into(), |(v, e)| format!("{v:.3} (at {e:.2e} erg)"))
-        );
-        let _ = writeln!(
-            s,
-            "| energy ledger, largest \\|error\\|/E_0 of a run | {} | — | {:.1e} |",
-            r.radius, r.max_ledger_error
-        );
-        let (lo, mid, hi) = r.projectile_mass;
-        if r.loading == "projectile" {
+/// The summary table's rows of radius `r`: E_c by each estimator, the flat
+/// top, β, τ three ways, the cracking efficiency, the ledger, the
+/// projectile and the fraction moving forward, beside the paper's numbers.
+fn summary_rows(a: &Analysis, r: &RadiusResult) -> String {
+    let mut s = String::new();
+    // The paper's numbers are of the projectile.
+    let paper = PAPER
+        .iter()
+        .find(|p| p.radius == r.radius && r.loading == "projectile");
+    let pick = |f: fn(&Paper) -> &'static str| paper.map_or("—", f);
+    let (paper_ec, paper_beta, paper_tau) = (pick(|p| p.ec), pick(|p| p.beta), pick(|p| p.tau));
+    let chosen = |how: EcEstimator| {
+        if how == a.ec_estimator {
+            ", used below"
+        } else {
+            ""
+        }
+    };
+    let edge = r
+        .ec_caveat()
+        .map_or(String::new(), |why| format!(" — {why}"));
+    for (name, est) in [("m_2", r.ec_m2), ("M2/M1", r.ec_mbar)] {
+        for (how, label) in [
+            (EcEstimator::Parabola, "3-point parabola"),
+            (EcEstimator::TopCentre, "centre of the top"),
+            (EcEstimator::Fit, "fit of the top"),
+        ] {
             let _ = writeln!(
                 s,
-                "| projectile mass M_p (g), smallest / median / largest of the runs | {} | — | {lo:.1} / {mid:.1} / {hi:.1} |",
-                r.radius
+                "| E_c (erg), peak of {name}, {label}{} | {} | {paper_ec} | {}{edge} |",
+                if name == "m_2" { chosen(how) } else { "" },
+                r.radius,
+                fmt_interval(est.by(how), 2),
             );
         }
-        let frac = r.points.iter().min_by(|x, y| {
-            (x.energy - r.ec.map_or(0.0, |e| e.value))
-                .abs()
-                .total_cmp(&(y.energy - r.ec.map_or(0.0, |e| e.value)).abs())
-        });
+    }
+    let _ = writeln!(
+        s,
+        "| grid energies where m_2 is within one s.e. of its maximum (erg) | {} | — | {} |",
+        r.radius,
+        match r.m2_flat_top() {
+            Some((lo, hi)) =>
+                format!("{lo:.3e} – {hi:.3e}: a flat top, E_c not pinned closer by m_2"),
+            None => format!("{:.3e} alone", r.m2_top_span.0),
+        }
+    );
+    let _ = writeln!(
+        s,
+        "| E_c/m_tot (erg/g) | {} | {} | {} |",
+        r.radius,
+        pick(|p| p.ec_specific),
+        r.ec_specific.map_or("—".into(), |v| format!("{v:.3e}"))
+    );
+    if let Some(c) = &r.critical_control {
         let _ = writeln!(
             s,
-            "| fraction of fragments with v_x > 0 near E_c | {} | {} | {} |",
+            "| E_c as the {} | {} | — | {} |",
+            c.name,
             r.radius,
-            paper.map_or("—", |_| "most"),
-            frac.map_or("—".into(), |p| format!(
-                "{:.2}",
-                p.fraction_vx_positive.mean
-            ))
+            fmt_interval(Some(c.value), 3)
         );
     }
+    let _ = writeln!(
+        s,
+        "| β | {} | {paper_beta} | {} |",
+        r.radius,
+        match (r.beta, r.ec_beta) {
+            (Some(b), Some(c)) => format!("{} (E_c = {c:.3e})", fmt_plain(Some(b))),
+            _ => format!("— ({})", r.beta_note.unwrap_or("E_c not found")),
+        }
+    );
+    let _ = writeln!(
+        s,
+        "| τ, least squares on F(m) | {} | {paper_tau} | {} |",
+        r.radius,
+        r.tau_lsq.map_or("—".into(), |v| format!("{v:.2}"))
+    );
+    let _ = writeln!(
+        s,
+        "| τ, maximum likelihood | {} | {paper_tau} | {} (x_min = {} g) |",
+        r.radius,
+        fmt_plain(r.tau_mle),
+        r.tau_mle_xmin.map_or("—".into(), |v| format!("{v:.3}"))
+    );
+    let _ = writeln!(
+        s,
+        "| τ, maximum likelihood above x_min = 2ρha² (interval over seeds) | {} | {paper_tau} | {} (x_min = {:.3} g) |",
+        r.radius,
+        fmt_plain(r.tau_mle_fixed),
+        r.tau_lsq_range.0
+    );
+
+    let _ = writeln!(
+        s,
+        "| max E_d/E_0 (at E_0) | {} | {} | {} |",
+        r.radius,
+        paper.map_or("—", |_| "0.42 (at E_c)"),
+        r.max_cracking_efficiency
+            .map_or("—".into(), |(v, e)| format!("{v:.3} (at {e:.2e} erg)"))
+    );
+    let _ = writeln!(
+        s,
+        "| energy ledger, largest \\|error\\|/E_0 of a run | {} | — | {:.1e} |",
+        r.radius, r.max_ledger_error
+    );
+    let (lo, mid, hi) = r.projectile_mass;
+    if r.loading == "projectile" {
+        let _ = writeln!(
+            s,
+            "| projectile mass M_p (g), smallest / median / largest of the runs | {} | — | {lo:.1} / {mid:.1} / {hi:.1} |",
+            r.radius
+        );
+    }
+    let frac = r.points.iter().min_by(|x, y| {
+        (x.energy - r.ec.map_or(0.0, |e| e.value))
+            .abs()
+            .total_cmp(&(y.energy - r.ec.map_or(0.0, |e| e.value)).abs())
+    });
+    let _ = writeln!(
+        s,
+        "| fraction of fragments with v_x > 0 near E_c | {} | {} | {} |",
+        r.radius,
+        paper.map_or("—", |_| "most"),
+        frac.map_or("—".into(), |p| format!(
+            "{:.2}",
+            p.fraction_vx_positive.mean
+        ))
+    );
+    s
+}
+
+/// The per-energy table of every radius.
+fn per_energy_section(a: &Analysis) -> String {
+    let mut s = String::new();
     s.push_str("\n## Per energy\n\nτ three ways from the fragments pooled over the energy's runs: maximum likelihood with x_min chosen by the KS distance (CSN), maximum likelihood above a fixed x_min of two cells' mass 2ρha², and least squares on the log-binned density from 2ρha² to 5% of m_tot.\n\n| R (cm) | E_0 (erg) | runs | m_max/m_tot | m_2/m_tot | (M2/M1)/m_tot | fragments | E_d/E_0 | v_x > 0 | τ (MLE) | τ (MLE, x_min 2ρha²) | τ (LSQ) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for r in &a.radii {
         for p in &r.points {
@@ -245,6 +266,11 @@ pub fn report(a: &Analysis) -> String {
             );
         }
     }
+    s
+}
+/// The figures' section: each figure's caption and picture.
+fn figures_section() -> String {
+    let mut s = String::new();
     s.push_str(
         "\n## Figures\n\nEach figure has its numbers beside it in a CSV of the same name.\n\n",
     );
@@ -279,10 +305,6 @@ pub fn report(a: &Analysis) -> String {
         ),
     ] {
         let _ = writeln!(s, "### {cap}\n\n![{cap}]({f}.png)\n");
-    }
-    s.push_str(&crack_section(a));
-    if let Some(fs) = &a.finite_size {
-        s.push_str(&finite_size_section(fs));
     }
     s
 }
