@@ -633,10 +633,25 @@ fn write_finite_size_figures(
     a: &Analysis,
     fs: &scaling::FiniteSize,
 ) -> std::io::Result<()> {
-    let obs = [
+    write_fig10(out, fs)?;
+    write_fig11(out, runs, a, fs)
+}
+
+/// The two observables of the finite-size figures, with their names and
+/// units.
+fn finite_size_observables(
+    fs: &scaling::FiniteSize,
+) -> [(&scaling::ObservableScaling, &'static str, &'static str); 2] {
+    [
         (&fs.m2_frac, "m_2/m_tot", "(1)"),
         (&fs.m2_over_m1, "M2/M1", "(g)"),
-    ];
+    ]
+}
+
+/// Fig. 10: each peak's height, full width at half maximum and position
+/// against R, with their power laws and the collapse's e_c^∞.
+fn write_fig10(out: &Path, fs: &scaling::FiniteSize) -> std::io::Result<()> {
+    let obs = finite_size_observables(fs);
     let law_label = |what: &str, l: &scaling::PowerLaw| {
         format!("{what} ∝ R^s, s = {}", fmt_plain(Some(l.exponent)))
     };
@@ -746,9 +761,18 @@ fn write_finite_size_figures(
         }
     }
     let head10: Vec<&str> = head10.iter().map(String::as_str).collect();
-    write_chart(out, "fig10_finite_size", &panels, 2, &head10, &rows10)?;
+    write_chart(out, "fig10_finite_size", &panels, 2, &head10, &rows10)
+}
 
-    // Fig. 11: raw and collapsed, a row per observable.
+/// Fig. 11: the raw curves against specific energy and the collapsed ones,
+/// a row per observable.
+fn write_fig11(
+    out: &Path,
+    runs: &[Run],
+    a: &Analysis,
+    fs: &scaling::FiniteSize,
+) -> std::io::Result<()> {
+    let obs = finite_size_observables(fs);
     let mut panels = vec![];
     let mut rows11: Vec<Vec<f64>> = vec![];
     // The curves of the radii the scaling used.
