@@ -724,13 +724,25 @@ impl Config {
         toml::to_string(self).expect("a Config always serialises")
     }
 
-    /// Check every value; the first violation is returned.
+    /// Check every value; the first violation is returned (the groups in
+    /// this order, each key in its group's order).
     pub fn validate(&self) -> Result<(), ConfigError> {
         let pos = "a finite number > 0";
-        let nonneg = "a finite number ≥ 0";
         check("radius", self.radius, self.radius > 0.0, pos)?;
         check("energy", self.energy, self.energy > 0.0, pos)?;
         self.validate_loading()?;
+        self.validate_run_length()?;
+        self.validate_material()?;
+        self.validate_lattice()?;
+        self.validate_contacts()?;
+        self.validate_projectile()
+    }
+
+    /// The run's length and step: durations, the time step and its safety,
+    /// the step and energy-error limits.
+    fn validate_run_length(&self) -> Result<(), ConfigError> {
+        let pos = "a finite number > 0";
+        let nonneg = "a finite number ≥ 0";
         if let Some(d) = self.duration {
             check("duration", d, d > 0.0, "a finite number of seconds > 0")?;
         }
@@ -778,6 +790,13 @@ impl Config {
             self.max_energy_error > 0.0,
             pos,
         )?;
+        Ok(())
+    }
+
+    /// The material: density, thickness, moduli, the breaking thresholds,
+    /// the beam's Poisson ratio and shear coefficient.
+    fn validate_material(&self) -> Result<(), ConfigError> {
+        let pos = "a finite number > 0";
         check("density", self.density, self.density > 0.0, pos)?;
         check("thickness", self.thickness, self.thickness > 0.0, pos)?;
         check(
@@ -811,6 +830,13 @@ impl Config {
             self.shear_coefficient > 0.0,
             pos,
         )?;
+        Ok(())
+    }
+
+    /// The lattice: cell size (also against the radius), disorder, and the
+    /// cut of the boundary.
+    fn validate_lattice(&self) -> Result<(), ConfigError> {
+        let pos = "a finite number > 0";
         check("cell_size", self.cell_size, self.cell_size > 0.0, pos)?;
         check(
             "cell_size",
@@ -844,6 +870,13 @@ impl Config {
             self.min_side_fraction > 0.0 && self.min_side_fraction < 0.1,
             "in (0, 0.1)",
         )?;
+        Ok(())
+    }
+
+    /// The contacts: damping, friction, the bonded-side law's tolerance and
+    /// the neighbour skin.
+    fn validate_contacts(&self) -> Result<(), ConfigError> {
+        let nonneg = "a finite number ≥ 0";
         check(
             "damping_ratio",
             self.damping_ratio,
@@ -869,6 +902,11 @@ impl Config {
             self.neighbor_skin > 0.0 && self.neighbor_skin <= self.cell_size,
             "in (0, cell_size] cm",
         )?;
+        Ok(())
+    }
+
+    /// The projectile's mass and shells.
+    fn validate_projectile(&self) -> Result<(), ConfigError> {
         if let ProjectileMass::Grams(m) = self.projectile_mass {
             check("projectile_mass", m, m > 0.0, "a finite mass in g > 0")?;
         }
