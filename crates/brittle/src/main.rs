@@ -445,48 +445,8 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
     let threads = args
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let (cfg, out, opts) = match &args.resume {
-        Some(path) => {
-            let (out, ck) = brittle::run::checkpoint_to_resume(path)?;
-            let cfg = ck.config().map_err(|e| RunError::Corrupt {
-                path: path.clone(),
-                line: None,
-                why: e.to_string(),
-            })?;
-            let opts = RunOptions {
-                threads,
-                checkpoint_every: args.checkpoint_every.or(Some(ck.every)),
-                resume_only: true,
-                ..ck.outputs
-            };
-            (cfg, out, opts)
-        }
-        None => {
-            let cfg = resolve(&args)?;
-            if args.print_config {
-                say!("{}", cfg.to_toml().trim_end());
-                return Ok(());
-            }
-            let out = args.out.clone().unwrap_or_else(|| default_out(&cfg));
-            let opts = RunOptions {
-                threads,
-                snapshots: args.snapshots.clone(),
-                snapshot_every: args.snapshot_every,
-                svg: args.svg,
-                vtk: args.vtk,
-                crack_angle_deg: args.crack_angle_deg,
-                crack_paths: PathOptions {
-                    zone_radius: args.crack_zone,
-                    max_turn_deg: args.crack_turn_deg,
-                    min_length: args.crack_min_length,
-                    direction_length: args.crack_direction_length,
-                },
-                lean: false,
-                checkpoint_every: args.checkpoint_every,
-                resume_only: false,
-            };
-            (cfg, out, opts)
-        }
+    let Some((cfg, out, opts)) = run_inputs(&args, threads)? else {
+        return Ok(());
     };
     let bar = progress_bar(1);
     let start = Instant::now();
@@ -526,7 +486,64 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
     };
     let summary = run(&cfg, &opts, &out, args.force, &mut report);
     bar.finish_and_clear();
-    let s = summary?;
+    print_run_summary(&out, &summary?);
+    Ok(())
+}
+
+/// What `brittle run` runs: the configuration, the folder and the options,
+/// from a checkpoint (`--resume`) or from the flags; `None` when
+/// `--print-config` printed the configuration instead.
+fn run_inputs(
+    args: &RunArgs,
+    threads: usize,
+) -> Result<Option<(Config, PathBuf, RunOptions)>, RunError> {
+    Ok(Some(match &args.resume {
+        Some(path) => {
+            let (out, ck) = brittle::run::checkpoint_to_resume(path)?;
+            let cfg = ck.config().map_err(|e| RunError::Corrupt {
+                path: path.clone(),
+                line: None,
+                why: e.to_string(),
+            })?;
+            let opts = RunOptions {
+                threads,
+                checkpoint_every: args.checkpoint_every.or(Some(ck.every)),
+                resume_only: true,
+                ..ck.outputs
+            };
+            (cfg, out, opts)
+        }
+        None => {
+            let cfg = resolve(args)?;
+            if args.print_config {
+                say!("{}", cfg.to_toml().trim_end());
+                return Ok(None);
+            }
+            let out = args.out.clone().unwrap_or_else(|| default_out(&cfg));
+            let opts = RunOptions {
+                threads,
+                snapshots: args.snapshots.clone(),
+                snapshot_every: args.snapshot_every,
+                svg: args.svg,
+                vtk: args.vtk,
+                crack_angle_deg: args.crack_angle_deg,
+                crack_paths: PathOptions {
+                    zone_radius: args.crack_zone,
+                    max_turn_deg: args.crack_turn_deg,
+                    min_length: args.crack_min_length,
+                    direction_length: args.crack_direction_length,
+                },
+                lean: false,
+                checkpoint_every: args.checkpoint_every,
+                resume_only: false,
+            };
+            (cfg, out, opts)
+        }
+    }))
+}
+
+/// The lines `brittle run` prints of its finished run `s` in `out`.
+fn print_run_summary(out: &Path, s: &brittle::output::Summary) {
     let mt = s.total_mass;
     say!("run folder      {}", out.display());
     say!(
@@ -596,7 +613,6 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
             100.0 * c.clip as f64 / (c.bed + c.clip).max(1) as f64
         );
     }
-    Ok(())
 }
 
 fn cmd_compare(args: CompareArgs) -> Result<(), RunError> {
