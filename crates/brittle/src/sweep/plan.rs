@@ -348,6 +348,15 @@ impl Plan {
     }
 }
 
+/// A plan's error: `key` = `value` is not `allowed`.
+fn bad(key: &str, value: String, allowed: &str) -> ConfigError {
+    ConfigError {
+        key: key.into(),
+        value,
+        allowed: allowed.into(),
+    }
+}
+
 /// An energy range `MIN:MAX:N[:log]` (erg): N values, linear or logarithmic.
 pub fn parse_energy_range(text: &str) -> Result<Vec<f64>, ConfigError> {
     let bad = || ConfigError {
@@ -459,11 +468,20 @@ impl Plan {
 
     /// Check the plan; errors name the key.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let bad = |key: &str, value: String, allowed: &str| ConfigError {
-            key: key.into(),
-            value,
-            allowed: allowed.into(),
-        };
+        self.validate_radii()?;
+        let given = self.validate_axis()?;
+        self.validate_size(given)?;
+        for job in self.jobs() {
+            job.config(&self.config).validate()?;
+        }
+        if let Some(locate) = &self.locate {
+            locate.validate(self)?;
+        }
+        Ok(())
+    }
+
+    /// The radii, the reference radius and the per-radius limits.
+    fn validate_radii(&self) -> Result<(), ConfigError> {
         if self.radii.is_empty() {
             return Err(bad("radii", "[]".into(), "at least one radius (cm)"));
         }
@@ -515,6 +533,13 @@ impl Plan {
                 ));
             }
         }
+        Ok(())
+    }
+
+    /// The one axis the plan varies (energies, speeds or strain rates) and
+    /// its values, against the loading and the energy scaling; returns the
+    /// axis's key.
+    fn validate_axis(&self) -> Result<&'static str, ConfigError> {
         let given: Vec<&str> = [
             ("energies", &self.energies),
             ("speeds", &self.speeds),
@@ -585,6 +610,12 @@ impl Plan {
                 ),
             ));
         }
+        Ok(given[0])
+    }
+
+    /// The plan's size: at most [`MAX_RUNS`] runs, at least one seed.
+    fn validate_size(&self, given: &str) -> Result<(), ConfigError> {
+        let values = self.axis().1;
         let runs = self.radii.len() * values.len() * self.seeds.len();
         if runs > MAX_RUNS {
             return Err(bad(
@@ -593,7 +624,7 @@ impl Plan {
                     "{} radii × {} {} × {} seeds",
                     self.radii.len(),
                     values.len(),
-                    given[0],
+                    given,
                     self.seeds.len()
                 ),
                 &format!("a plan of at most {MAX_RUNS} runs"),
@@ -601,12 +632,6 @@ impl Plan {
         }
         if self.seeds.is_empty() {
             return Err(bad("seeds", "[]".into(), "at least one seed"));
-        }
-        for job in self.jobs() {
-            job.config(&self.config).validate()?;
-        }
-        if let Some(locate) = &self.locate {
-            locate.validate(self)?;
         }
         Ok(())
     }
