@@ -795,24 +795,17 @@ fn tau_mle_above(masses: &[f64], x_min: f64) -> Option<f64> {
     (n >= 20).then(|| stats::power_law_mle(masses, x_min))
 }
 
-fn analyze_radius(
-    radius: f64,
-    runs: &[&Run],
-    cfg: &crate::config::Config,
-    ec_from: EcEstimator,
-) -> RadiusResult {
-    let groups = by_energy(runs);
-    let total_mass = runs.iter().map(|r| r.row.total_mass).sum::<f64>() / runs.len() as f64;
-    // The range of τ's least-squares fit, and the fixed x_min: two cells'
-    // mass to 5% of the disc.
-    let m_cell = cfg.density * cfg.thickness * cfg.cell_size * cfg.cell_size;
-    let tau_lsq_range = (2.0 * m_cell, 0.05 * total_mass);
-    let pooled = |g: &[&Run]| -> Vec<f64> {
-        g.iter()
-            .flat_map(|r| r.frags.iter().map(|f| f.mass))
-            .collect()
-    };
-    let points: Vec<EnergyPoint> = groups
+/// The fragments' masses (g) of `g`'s runs, pooled.
+fn pooled(g: &[&Run]) -> Vec<f64> {
+    g.iter()
+        .flat_map(|r| r.frags.iter().map(|f| f.mass))
+        .collect()
+}
+
+/// Each energy's estimates over its runs, τ three ways from its pooled
+/// fragments (`tau_lsq_range` the least-squares range and fixed x_min, g).
+fn energy_points(groups: &[(f64, Vec<&Run>)], tau_lsq_range: (f64, f64)) -> Vec<EnergyPoint> {
+    groups
         .iter()
         .enumerate()
         .map(|(k, (e, g))| EnergyPoint {
@@ -838,20 +831,27 @@ fn analyze_radius(
             tau_mle_fixed: tau_mle_above(&pooled(g), tau_lsq_range.0),
             tau_lsq: tau_lsq(&pooled(g), tau_lsq_range),
         })
-        .collect();
-    let ec_m2 = peak_with_interval(&groups, &Run::m2_frac, 1);
-    let ec = ec_m2.by(ec_from);
-    let m2_means: Vec<f64> = points.iter().map(|p| p.m_second_frac.mean).collect();
-    let k_max = (0..m2_means.len()).max_by(|&a, &b| m2_means[a].total_cmp(&m2_means[b]));
-    let ec_at_grid_edge = k_max.is_some_and(|k| k == 0 || k + 1 == m2_means.len());
-    let m2_se: Vec<f64> = points.iter().map(|p| p.m_second_frac.stderr).collect();
-    let (top_lo, top_hi) = stats::top_within_errors(&m2_means, &m2_se);
-    let m2_top_span = (points[top_lo].energy, points[top_hi].energy);
-    let ec_mbar = peak_with_interval(&groups, &Run::mbar, 2);
-    let energies: Vec<f64> = points.iter().map(|p| p.energy).collect();
-    let m1: Vec<f64> = points.iter().map(|p| p.m_max_frac.mean).collect();
+        .collect()
+}
+
+/// β with its bootstrap interval (runs resampled within each energy), the
+/// E_c' of its straightest line, the line, or why there is none.
+struct BetaReading {
+    beta: Option<Interval>,
+    ec_beta: Option<f64>,
+    beta_line: Option<BetaLine>,
+    beta_note: Option<&'static str>,
+}
+
+/// β of m_max/m_tot (`m1`, means at `energies`) above `ec` ([`beta_fit`]).
+fn beta_reading(
+    groups: &[(f64, Vec<&Run>)],
+    energies: &[f64],
+    m1: &[f64],
+    ec: Option<Interval>,
+) -> BetaReading {
     let (mut beta, mut ec_beta, mut beta_line, mut beta_note) = (None, None, None, None);
-    match ec.map(|ec| (ec, beta_fit(&energies, &m1, ec.value))) {
+    match ec.map(|ec| (ec, beta_fit(energies, m1, ec.value))) {
         Some((_, Err(miss))) => beta_note = Some(miss.reason()),
         Some((ec, Ok(line))) => {
             ec_beta = Some(line.ec);
@@ -859,17 +859,38 @@ fn analyze_radius(
             beta_line = Some(line);
             // Bootstrap: runs resampled within each energy.
             let mut rng = Stream::new(3, Purpose::Bootstrap);
-            let m1_values = values_of(&groups, Run::m1_frac);
+            let m1_values = values_of(groups, Run::m1_frac);
             let vals = (0..RESAMPLES)
                 .filter_map(|_| {
                     let yb = resampled_means(&m1_values, &mut rng);
-                    beta_fit(&energies, &yb, ec.value).ok().map(|r| r.beta)
+                    beta_fit(energies, &yb, ec.value).ok().map(|r| r.beta)
                 })
                 .collect();
             beta = Some(bootstrap_interval(b, vals));
         }
         None => beta_note = Some("E_c not found"),
     }
+    BetaReading {
+        beta,
+        ec_beta,
+        beta_line,
+        beta_note,
+    }
+}
+
+/// τ at the grid energy nearest E_c: that energy, least squares over
+/// `range`, maximum likelihood with its CSN x_min (g), and above the fixed
+/// x_min = `range.0`, each with its bootstrap interval where it has one.
+struct TauAtEc {
+    energy: Option<f64>,
+    lsq: Option<f64>,
+    mle: Option<Interval>,
+    mle_xmin: Option<f64>,
+    mle_fixed: Option<Interval>,
+}
+
+/// [`TauAtEc`] of the runs `groups` at `ec`.
+fn tau_at_ec(groups: &[(f64, Vec<&Run>)], ec: Option<Interval>, range: (f64, f64)) -> TauAtEc {
     // τ at the grid energy nearest E_c.
     let (mut tau_energy, mut tau_at_ec, mut tau_mle, mut tau_mle_xmin) = (None, None, None, None);
     let mut tau_mle_fixed = None;
@@ -880,11 +901,11 @@ fn analyze_radius(
     {
         tau_energy = Some(*e);
         let masses = pooled(g);
-        tau_at_ec = tau_lsq(&masses, tau_lsq_range);
-        if let Some(t) = tau_mle_above(&masses, tau_lsq_range.0) {
+        tau_at_ec = tau_lsq(&masses, range);
+        if let Some(t) = tau_mle_above(&masses, range.0) {
             // Over the runs: a run's fragments are not independent draws.
             let ci = bootstrap(g, RESAMPLES, 5, 0.025, 0.975, |runs| {
-                tau_mle_above(&pooled(runs), tau_lsq_range.0)
+                tau_mle_above(&pooled(runs), range.0)
             });
             tau_mle_fixed = Some(Interval {
                 value: t,
@@ -904,6 +925,52 @@ fn analyze_radius(
             });
         }
     }
+    TauAtEc {
+        energy: tau_energy,
+        lsq: tau_at_ec,
+        mle: tau_mle,
+        mle_xmin: tau_mle_xmin,
+        mle_fixed: tau_mle_fixed,
+    }
+}
+
+fn analyze_radius(
+    radius: f64,
+    runs: &[&Run],
+    cfg: &crate::config::Config,
+    ec_from: EcEstimator,
+) -> RadiusResult {
+    let groups = by_energy(runs);
+    let total_mass = runs.iter().map(|r| r.row.total_mass).sum::<f64>() / runs.len() as f64;
+    // The range of τ's least-squares fit, and the fixed x_min: two cells'
+    // mass to 5% of the disc.
+    let m_cell = cfg.density * cfg.thickness * cfg.cell_size * cfg.cell_size;
+    let tau_lsq_range = (2.0 * m_cell, 0.05 * total_mass);
+    let points = energy_points(&groups, tau_lsq_range);
+    let ec_m2 = peak_with_interval(&groups, &Run::m2_frac, 1);
+    let ec = ec_m2.by(ec_from);
+    let m2_means: Vec<f64> = points.iter().map(|p| p.m_second_frac.mean).collect();
+    let k_max = (0..m2_means.len()).max_by(|&a, &b| m2_means[a].total_cmp(&m2_means[b]));
+    let ec_at_grid_edge = k_max.is_some_and(|k| k == 0 || k + 1 == m2_means.len());
+    let m2_se: Vec<f64> = points.iter().map(|p| p.m_second_frac.stderr).collect();
+    let (top_lo, top_hi) = stats::top_within_errors(&m2_means, &m2_se);
+    let m2_top_span = (points[top_lo].energy, points[top_hi].energy);
+    let ec_mbar = peak_with_interval(&groups, &Run::mbar, 2);
+    let energies: Vec<f64> = points.iter().map(|p| p.energy).collect();
+    let m1: Vec<f64> = points.iter().map(|p| p.m_max_frac.mean).collect();
+    let BetaReading {
+        beta,
+        ec_beta,
+        beta_line,
+        beta_note,
+    } = beta_reading(&groups, &energies, &m1, ec);
+    let TauAtEc {
+        energy: tau_energy,
+        lsq: tau_at_ec,
+        mle: tau_mle,
+        mle_xmin: tau_mle_xmin,
+        mle_fixed: tau_mle_fixed,
+    } = tau_at_ec(&groups, ec, tau_lsq_range);
     let max_cracking_efficiency = points
         .iter()
         .max_by(|a, b| {
