@@ -101,6 +101,52 @@ pub fn plain_words(message: &str) -> String {
     })
 }
 
+/// Keys whose default changed after builds that did not write them, each
+/// with what a file without it meant (the only choice there was then):
+/// `integrator` (Gear until session 22, TIMESTEP §9) and `bonded_overlap`
+/// (the exact clip until session 23, §11). [`Config::from_written_toml`]
+/// fills them in; input a user writes without them takes today's defaults,
+/// which `brittle run --config` and Python's `Config.from_toml` note.
+pub const DATED_KEYS: [(&str, &str); 2] = [("integrator", "gear"), ("bonded_overlap", "clip")];
+
+/// The [`DATED_KEYS`] that the TOML `text` does not name (none if it does
+/// not parse).
+pub fn undated_keys(text: &str) -> Vec<(&'static str, &'static str)> {
+    match toml::from_str::<toml::Table>(text) {
+        Ok(t) => DATED_KEYS
+            .into_iter()
+            .filter(|(k, _)| !t.contains_key(*k))
+            .collect(),
+        Err(_) => vec![],
+    }
+}
+
+/// The note for input that does not name some [`DATED_KEYS`] (`missing`,
+/// from [`undated_keys`]): it runs under today's defaults, and what a run
+/// made before the switches had; `set` formats one key's setting as the
+/// caller's user types it (`--set k="v"`, `k="v"`). None if nothing misses.
+pub fn dated_keys_note(
+    missing: &[(&str, &str)],
+    set: impl Fn(&str, &str) -> String,
+) -> Option<String> {
+    if missing.is_empty() {
+        return None;
+    }
+    let names: Vec<String> = missing.iter().map(|(k, _)| format!("`{k}`")).collect();
+    let sets: Vec<String> = missing.iter().map(|(k, v)| set(k, v)).collect();
+    Some(format!(
+        "it does not name {}, so it runs under today's defaults; a run made before their \
+         switches (docs/TIMESTEP.md §9, §11) had {}: add {} to repeat it bit for bit",
+        names.join(" or "),
+        missing
+            .iter()
+            .map(|(k, v)| format!("{k} = \"{v}\""))
+            .collect::<Vec<_>>()
+            .join(", "),
+        sets.join(" ")
+    ))
+}
+
 /// Default `max_steps`: 1e8 time steps, 1000× the longest run of the
 /// studies (≈ 6e4 steps at R = 60), an hour per 10 polygons at 3e6
 /// polygon-steps/s.
@@ -123,13 +169,15 @@ pub enum BondedContact {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum BondedOverlap {
-    /// Exact clipping, as for any pair (MODEL §1.7) \[DEFAULT\].
-    #[default]
+    /// Exact clipping, as for any pair (MODEL §1.7): the default until
+    /// session 23, and the only law before session 21.
     Clip,
     /// The bonded-side law: the overlap to first order in the pair's relative
     /// motion, the integral of the penetration along the shared side, while
     /// its bound on the force's relative error stays within
-    /// `bonded_overlap_tolerance`; exact clipping beyond.
+    /// `bonded_overlap_tolerance`; exact clipping beyond \[DEFAULT\], proven
+    /// harmless with Gear and with Verlet (docs/TIMESTEP.md §8, §11).
+    #[default]
     Bed,
 }
 
@@ -496,10 +544,13 @@ pub struct Config {
     /// \[DEFAULT\] was `full`.
     pub bonded_contact: BondedContact,
     /// How the overlap of polygons joined by an intact beam is found:
-    /// `"clip"` (exact, as any pair) \[DEFAULT\] or `"bed"` (the penetration
-    /// integrated along their shared side, first order in their relative
-    /// motion, with the exact clip wherever its error bound exceeds
-    /// `bonded_overlap_tolerance`; docs/TIMESTEP.md §8).
+    /// `"bed"` (the penetration integrated along their shared side, first
+    /// order in their relative motion, with the exact clip wherever its error
+    /// bound exceeds `bonded_overlap_tolerance`; docs/TIMESTEP.md §8)
+    /// \[DEFAULT\] or `"clip"` (exact, as any pair; the default until
+    /// session 23). A config.toml of a run or checkpoint without this key was
+    /// written before it existed, when the clip was the only law, and means
+    /// the clip ([`Config::from_written_toml`]).
     pub bonded_overlap: BondedOverlap,
     /// With `bonded_overlap = "bed"`: the bound on the bed's relative error
     /// in each part of a contact force (1), in (0, 0.05] \[DEFAULT 0.01\].
@@ -569,7 +620,7 @@ impl Default for Config {
             friction: 0.3,
             tangential_damping: 1.0,
             bonded_contact: BondedContact::NoFriction,
-            bonded_overlap: BondedOverlap::Clip,
+            bonded_overlap: BondedOverlap::Bed,
             bonded_overlap_tolerance: DEFAULT_BONDED_OVERLAP_TOLERANCE,
             projectile_mass: ProjectileMass::Fraction,
             projectile_mass_fraction: DEFAULT_PROJECTILE_MASS_FRACTION,
@@ -629,14 +680,17 @@ impl Config {
     }
 
     /// Parse a config.toml that brittle wrote (a run folder's, a
-    /// checkpoint's), like [`Config::from_toml`], with one rule for files
-    /// from before a key existed: no `integrator` means Gear, the only
-    /// integrator then (the default since is Verlet). Input a user writes
-    /// (`--config`, a plan) takes today's defaults instead.
+    /// checkpoint's), like [`Config::from_toml`], with a rule for files from
+    /// before a key existed: no `integrator` means Gear, the only integrator
+    /// then (the default since is Verlet); no `bonded_overlap` means the
+    /// exact clip, the only law then (the default since is the bed). Input a
+    /// user writes (`--config`, a plan) takes today's defaults instead.
     pub fn from_written_toml(text: &str) -> Result<Config, toml::de::Error> {
         let mut table: toml::Table = toml::from_str(text)?;
-        if !table.contains_key("integrator") {
-            table.insert("integrator".into(), Integrator::Gear.name().into());
+        for (key, then) in DATED_KEYS {
+            if !table.contains_key(key) {
+                table.insert(key.into(), then.into());
+            }
         }
         Config::from_table(table)
     }

@@ -198,10 +198,11 @@ impl PyConfig {
     }
 
     /// A configuration from TOML text (a config.toml). Text that does not
-    /// name `integrator` takes today's default, Verlet, with a
-    /// `UserWarning` (a run made before the switch was Gear's, as `brittle
-    /// run --config` notes); with `written`, the text is a run folder's or
-    /// checkpoint's, and no `integrator` there means Gear, silently.
+    /// name `integrator` or `bonded_overlap` takes today's defaults (Verlet,
+    /// the bed) with a `UserWarning` (a run made before the switches was
+    /// Gear's, or the clip's, as `brittle run --config` notes); with
+    /// `written`, the text is a run folder's or checkpoint's, and no key
+    /// there means its choice then (Gear, the clip), silently.
     #[staticmethod]
     #[pyo3(signature = (text, written = false))]
     fn from_toml(py: Python<'_>, text: &str, written: bool) -> PyResult<Self> {
@@ -212,18 +213,15 @@ impl PyConfig {
         };
         let inner = read.map_err(|e| PyValueError::new_err(e.to_string()))?;
         inner.validate().map_err(config_error)?;
-        let names_it =
-            toml::from_str::<toml::Table>(text).is_ok_and(|t| t.contains_key("integrator"));
-        if !names_it && !written {
+        let missing = brittle::config::undated_keys(text);
+        if let Some(note) =
+            brittle::config::dated_keys_note(&missing, |k, v| format!("{k}=\"{v}\""))
+            && !written
+        {
             let warning = py.get_type::<pyo3::exceptions::PyUserWarning>();
-            PyErr::warn(
-                py,
-                &warning,
-                c"this configuration does not name `integrator`, so it runs under today's \
-                  default, \"verlet\"; a run made before the switch to Verlet was Gear's: \
-                  add integrator=\"gear\" to repeat it bit for bit",
-                1,
-            )?;
+            let note = std::ffi::CString::new(format!("this configuration: {note}"))
+                .expect("a note without NUL");
+            PyErr::warn(py, &warning, &note, 1)?;
         }
         Ok(PyConfig { inner })
     }

@@ -53,15 +53,17 @@ def test_config_refuses_what_the_cli_refuses_with_the_same_words(tmp_path, keys,
 
 
 def test_a_config_without_the_integrator_warns_unless_written_by_a_run():
-    with pytest.warns(UserWarning, match="does not name `integrator`"):
+    with pytest.warns(UserWarning, match="does not name `integrator` or `bonded_overlap`"):
         c = brittle.Config.from_toml("radius = 10.0\n")
     assert c.to_dict()["integrator"] == "verlet"
-    # A run folder's config.toml from before the key: Gear, silently.
+    assert c.to_dict()["bonded_overlap"] == "bed"
+    # A run folder's config.toml from before the keys: Gear and the clip, silently.
     import warnings
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         old = brittle.Config.from_toml("radius = 10.0\n", written=True)
         assert old.to_dict()["integrator"] == "gear"
+        assert old.to_dict()["bonded_overlap"] == "clip"
         brittle.Config.from_toml(c.to_toml())
 
 

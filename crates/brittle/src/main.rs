@@ -355,17 +355,13 @@ fn load_config(config: Option<&PathBuf>, default: Config) -> Result<Config, RunE
                     brittle::config::plain_words(&e.to_string())
                 ))
             })?;
-            // A run folder's config.toml from before the integrator key
-            // was Gear's; as input it takes today's default.
-            let names_it =
-                toml::from_str::<toml::Table>(&text).is_ok_and(|t| t.contains_key("integrator"));
-            if !names_it {
-                complain!(
-                    "note: {} does not name `integrator`, so it runs under today's default, \
-                     \"verlet\"; a run made before the switch to Verlet (docs/TIMESTEP.md §9) \
-                     was Gear's: add --set integrator=\"gear\" to repeat it bit for bit",
-                    path.display()
-                );
+            // A run folder's config.toml from before a key existed meant
+            // that key's only choice then; as input it takes today's default.
+            let missing = brittle::config::undated_keys(&text);
+            if let Some(note) =
+                brittle::config::dated_keys_note(&missing, |k, v| format!("--set {k}=\"{v}\""))
+            {
+                complain!("note: {}: {note}", path.display());
             }
             Ok(cfg)
         }

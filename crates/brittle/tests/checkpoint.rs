@@ -32,6 +32,9 @@ fn folder(dir: &Path) -> BTreeMap<String, Vec<u8>> {
                         .remove(key)
                         .expect("a clock field");
                 }
+                for key in crate::common::PROCESS_KEYS {
+                    v.as_object_mut().unwrap().remove(key);
+                }
                 bytes = v.to_string().into_bytes();
             }
             out.insert(rel, bytes);

@@ -331,9 +331,10 @@ fn bad_snapshot_flags_and_render_input() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("snapshots"));
 }
 
-/// A config.toml that does not name the integrator runs under today's
-/// default, Verlet, and a note says how to repeat an old (Gear) run; one
-/// that names it says nothing.
+/// A config.toml that does not name the integrator or the bonded-side law
+/// runs under today's defaults (Verlet, the bed), and a note names the keys
+/// it misses and how to repeat an old run (Gear, the clip); one that names
+/// both says nothing.
 #[test]
 fn a_config_without_the_integrator_is_noted() {
     let dir = tempfile::tempdir().unwrap();
@@ -355,19 +356,34 @@ fn a_config_without_the_integrator_is_noted() {
     };
     std::fs::write(dir.path().join("old.toml"), "energy = 1e6\n").unwrap();
     std::fs::write(
+        dir.path().join("verlet.toml"),
+        "energy = 1e6\nintegrator = \"verlet\"\n",
+    )
+    .unwrap();
+    std::fs::write(
         dir.path().join("new.toml"),
-        "energy = 1e6\nintegrator = \"gear\"\n",
+        "energy = 1e6\nintegrator = \"gear\"\nbonded_overlap = \"clip\"\n",
     )
     .unwrap();
     let old = run("old.toml", "a");
     let err = String::from_utf8_lossy(&old.stderr);
     assert!(old.status.success(), "{err}");
     assert!(
-        err.contains("does not name `integrator`") && err.contains("integrator=\"gear\""),
+        err.contains("does not name `integrator` or `bonded_overlap`")
+            && err.contains("--set integrator=\"gear\" --set bonded_overlap=\"clip\""),
         "{err}"
     );
     let summary = std::fs::read_to_string(dir.path().join("a/summary.json")).unwrap();
     assert!(summary.contains("\"integrator\": \"verlet\""), "{summary}");
+    let config = std::fs::read_to_string(dir.path().join("a/config.toml")).unwrap();
+    assert!(config.contains("bonded_overlap = \"bed\""), "{config}");
+    // A Verlet file of session 20 (no bonded_overlap): that key alone.
+    let verlet = run("verlet.toml", "c");
+    let err = String::from_utf8_lossy(&verlet.stderr);
+    assert!(
+        err.contains("does not name `bonded_overlap`,") && !err.contains("--set integrator"),
+        "{err}"
+    );
     let new = run("new.toml", "b");
     assert!(new.status.success());
     assert!(!String::from_utf8_lossy(&new.stderr).contains("does not name"));

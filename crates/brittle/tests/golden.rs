@@ -10,16 +10,18 @@
 //! anywhere in the step shows in them.
 //!
 //! It runs on one thread and on two (the domain decomposition of the step
-//! must not change a bit either), for each integrator: the default
-//! (Verlet, `tests/golden/R10_E4e7_seed1_verlet`) and the paper's Gear
-//! (`tests/golden/R10_E4e7_seed1`, the committed studies' arithmetic).
+//! must not change a bit either), for three configurations: the default
+//! (Verlet with the bonded-side law, `tests/golden/R10_E4e7_seed1_verlet_bed`),
+//! Verlet with the exact clip (the default of session 22, whose sweeps
+//! are committed, `R10_E4e7_seed1_verlet`) and the paper's Gear with the
+//! clip (`R10_E4e7_seed1`, the arithmetic of the committed studies before).
 //!
 //! A change that fails this on purpose (new physics, a different rounding)
 //! makes the committed study stale: start it again with the new build (see
 //! `docs/study/README.md`), and write new golden files with
 //! `BRITTLE_BLESS=1 cargo test --release golden`.
 
-use brittle::config::{Config, Integrator};
+use brittle::config::{BondedOverlap, Config, Integrator};
 use brittle::output::RunOptions;
 use brittle::run::run;
 use std::path::Path;
@@ -35,14 +37,19 @@ fn summary_without_clock(path: &Path) -> serde_json::Value {
     v
 }
 
-/// Run the golden case with `threads` and `integrator` (at its default
-/// step) and compare it with the committed files of `folder`.
-fn check_golden(threads: usize, integrator: Integrator, folder: &str) {
+/// Run the golden case with `threads`, `integrator` (at its default step)
+/// and `bonded_overlap`, and compare it with the committed files of `folder`.
+fn check_golden(
+    threads: usize,
+    (integrator, bonded_overlap): (Integrator, BondedOverlap),
+    folder: &str,
+) {
     let cfg = Config {
         radius: 10.0,
         energy: 4e7,
         seed: 1,
         integrator,
+        bonded_overlap,
         ..Config::default()
     };
     let dir = tempfile::tempdir().unwrap();
@@ -74,12 +81,19 @@ fn check_golden(threads: usize, integrator: Integrator, folder: &str) {
     );
 }
 
-const GEAR: &str = "R10_E4e7_seed1";
-const VERLET: &str = "R10_E4e7_seed1_verlet";
+const GEAR: (Integrator, BondedOverlap) = (Integrator::Gear, BondedOverlap::Clip);
+const VERLET_CLIP: (Integrator, BondedOverlap) = (Integrator::Verlet, BondedOverlap::Clip);
+const DEFAULT: (Integrator, BondedOverlap) = (Integrator::Verlet, BondedOverlap::Bed);
+
+#[test]
+fn the_default_is_the_golden_default() {
+    let d = Config::default();
+    assert_eq!((d.integrator, d.bonded_overlap), DEFAULT);
+}
 
 #[test]
 fn golden_whole_run_is_bit_identical() {
-    check_golden(1, Integrator::Verlet, VERLET);
+    check_golden(1, DEFAULT, "R10_E4e7_seed1_verlet_bed");
 }
 
 /// The same whole run split into two domains (neighbour-list rebuilds,
@@ -87,16 +101,27 @@ fn golden_whole_run_is_bit_identical() {
 /// sides): the same bits.
 #[test]
 fn golden_whole_run_is_bit_identical_on_two_threads() {
-    check_golden(2, Integrator::Verlet, VERLET);
+    check_golden(2, DEFAULT, "R10_E4e7_seed1_verlet_bed");
+}
+
+/// Verlet with the exact clip, the default of session 22.
+#[test]
+fn golden_verlet_clip_run_is_bit_identical() {
+    check_golden(1, VERLET_CLIP, "R10_E4e7_seed1_verlet");
+}
+
+#[test]
+fn golden_verlet_clip_run_is_bit_identical_on_two_threads() {
+    check_golden(2, VERLET_CLIP, "R10_E4e7_seed1_verlet");
 }
 
 /// The paper's integrator, as the committed studies were run.
 #[test]
 fn golden_gear_run_is_bit_identical() {
-    check_golden(1, Integrator::Gear, GEAR);
+    check_golden(1, GEAR, "R10_E4e7_seed1");
 }
 
 #[test]
 fn golden_gear_run_is_bit_identical_on_two_threads() {
-    check_golden(2, Integrator::Gear, GEAR);
+    check_golden(2, GEAR, "R10_E4e7_seed1");
 }

@@ -76,6 +76,11 @@ pub(super) fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Res
                      the integrator switch of docs/TIMESTEP.md §9): set it in the plan's [config] or with --set to go on with it",
                     m.integrator.name()
                 ),
+                Some(m) if m.bonded_overlap != wanted.bonded_overlap => format!(
+                    "; it was made with bonded_overlap = \"{}\" (the clip was the default before \
+                     the switch of docs/TIMESTEP.md §11): set it in the plan's [config] or with --set to go on with it",
+                    m.bonded_overlap.name()
+                ),
                 _ => String::new(),
             };
             return Err(RunError::Usage(ConfigError {
