@@ -1129,7 +1129,7 @@ pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Ana
         n_planned,
         arithmetic,
         ec_estimator: ec_from,
-        finite_size: finite_size(runs, &results),
+        finite_size: finite_size(runs, &results, ec_from),
         radii: results,
     };
     Ok(analysis)
@@ -1159,8 +1159,18 @@ fn size_curves(
 }
 
 /// Finite-size scaling over the radii with at least three energies, if
-/// there are [`scaling::MIN_RADII`] of them.
-fn finite_size(runs: &[Run], results: &[RadiusResult]) -> Option<scaling::FiniteSize> {
+/// there are [`scaling::MIN_RADII`] of them; each curve's peak located by
+/// the fit of the top when `ec_from` is [`EcEstimator::Fit`], else by the
+/// three-point parabola (the centre of the top has no height).
+fn finite_size(
+    runs: &[Run],
+    results: &[RadiusResult],
+    ec_from: EcEstimator,
+) -> Option<scaling::FiniteSize> {
+    let by = match ec_from {
+        EcEstimator::Fit => scaling::PeakBy::Fit,
+        EcEstimator::Parabola | EcEstimator::TopCentre => scaling::PeakBy::Parabola,
+    };
     let results: Vec<RadiusResult> = results
         .iter()
         .filter(|r| r.points.len() >= 3)
@@ -1171,18 +1181,21 @@ fn finite_size(runs: &[Run], results: &[RadiusResult]) -> Option<scaling::Finite
         &size_curves(runs, &results, Run::m2_frac),
         RESAMPLES / 2,
         5,
+        by,
     )?;
     let m2_over_m1 = scaling::observable_scaling(
         "m2_over_m1",
         &size_curves(runs, &results, Run::mbar),
         RESAMPLES / 2,
         6,
+        by,
     )?;
     let m_max_at_ec = scaling::at_critical(
         &size_curves(runs, &results, Run::m2_frac),
         &size_curves(runs, &results, Run::m1_frac),
         RESAMPLES / 2,
         7,
+        by,
     );
     let tau = results
         .iter()
@@ -1198,6 +1211,7 @@ fn finite_size(runs: &[Run], results: &[RadiusResult]) -> Option<scaling::Finite
         .collect();
     Some(scaling::FiniteSize {
         radii: results.iter().map(|r| r.radius).collect(),
+        peak_by: by,
         m2_frac,
         m2_over_m1,
         m_max_at_ec,

@@ -494,10 +494,17 @@ fn shift_and_class_section(fs: &scaling::FiniteSize) -> String {
 }
 
 fn finite_size_section(fs: &scaling::FiniteSize) -> String {
-    let mut s = String::from(
+    let located = match fs.peak_by {
+        scaling::PeakBy::Parabola => "the three-point parabola",
+        scaling::PeakBy::Fit => {
+            "the fit of the top: the least-squares parabola in ln e through the points \
+             above half the maximum, each weighted by its runs (`--ec fit`)"
+        }
+    };
+    let mut s = format!(
         "\n## Finite-size scaling\n\n\
          Each curve against the specific energy e = E_0/m_tot (erg/g); the peak's \
-         position (the three-point parabola), height (its value there) and full width \
+         position ({located}), height (its value there) and full width \
          at half maximum, each with its 95% bootstrap interval over seeds \
          (docs/SCALING.md says how each is measured).\n\n\
          | R (cm) | e_c by m_2 (erg/g) | peak of m_2/m_tot | FWHM of m_2 (erg/g) \

@@ -147,14 +147,22 @@ pub fn at_critical(
     value: &[SizeCurve],
     resamples: usize,
     seed: u64,
+    by: PeakBy,
 ) -> Option<AtCritical> {
     if peak.len() < MIN_RADII || peak.len() != value.len() {
         return None;
     }
+    let stretches: Vec<(usize, usize)> = peak.iter().map(fit_stretch).collect();
     let read = |p: &[SizeCurve], v: &[SizeCurve]| -> Vec<(f64, f64)> {
         p.iter()
             .zip(v)
-            .map(|(p, v)| (p.radius, v.mean_at(peak_point(&p.e, &p.means().0).0)))
+            .zip(&stretches)
+            .map(|((p, v), &s)| {
+                (
+                    p.radius,
+                    v.mean_at(curve_peak_shape(p, by, Some(s)).position),
+                )
+            })
             .collect()
     };
     let data = read(peak, value);
@@ -209,9 +217,62 @@ pub struct PeakShape {
     pub fwhm: Option<f64>,
 }
 
+/// How a curve's peak is located for the scaling: the vertex of the
+/// parabola through the grid maximum and its neighbours (`analyze`'s
+/// default), or the fit of the top ([`stats::fit_peak_point`]: the
+/// least-squares parabola in ln e through the top above half its maximum,
+/// the points weighted by their runs; `analyze --ec fit`), whose error falls
+/// with runs on the fine grids of a locating sweep.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PeakBy {
+    /// The three-point parabola.
+    Parabola,
+    /// The fit of the top.
+    Fit,
+}
+
+/// The peak of `curve` located as `by` says; for the fit, over `stretch`
+/// (the data's, kept for its bootstrap replicates) or, without one, its
+/// own ([`fit_stretch`]).
+pub fn curve_peak_shape(
+    curve: &SizeCurve,
+    by: PeakBy,
+    stretch: Option<(usize, usize)>,
+) -> PeakShape {
+    let (y, _) = curve.means();
+    match by {
+        PeakBy::Parabola => peak_shape(&curve.e, &y),
+        PeakBy::Fit => {
+            let ln_e: Vec<f64> = curve.e.iter().map(|e| e.ln()).collect();
+            let runs: Vec<f64> = curve.samples.iter().map(|s| s.len() as f64).collect();
+            let (ln_position, height) = stats::fit_peak_point(
+                &ln_e,
+                &y,
+                &runs,
+                stretch.unwrap_or_else(|| fit_stretch(curve)),
+            );
+            shape_at(&curve.e, &y, ln_position.exp(), height)
+        }
+    }
+}
+
+/// The stretch of `curve`'s top the fit takes ([`stats::top_stretch`] at
+/// [`super::FIT_LEVEL`]).
+pub fn fit_stretch(curve: &SizeCurve) -> (usize, usize) {
+    let (y, se) = curve.means();
+    stats::top_stretch(&y, &se, super::FIT_LEVEL)
+}
+
 /// The peak of `y(x)` (x ascending, at least one point).
 pub fn peak_shape(x: &[f64], y: &[f64]) -> PeakShape {
     let (position, height) = peak_point(x, y);
+    shape_at(x, y, position, height)
+}
+
+/// The peak of `y(x)` at `position` with `height`, its full width at half
+/// that height measured on the curve.
+fn shape_at(x: &[f64], y: &[f64], position: f64, height: f64) -> PeakShape {
     let k = (0..y.len())
         .max_by(|&a, &b| y[a].total_cmp(&y[b]))
         .expect("non-empty");
@@ -584,11 +645,18 @@ enum Search {
     From([f64; 3]),
 }
 
-/// The shapes, power laws and the collapse of `curves` (searched as `search` says).
-fn measure(curves: &[SizeCurve], search: Search) -> Measured {
+/// The shapes (located as `by` says, the fit over `stretches`), power laws
+/// and the collapse of `curves` (searched as `search` says).
+fn measure(
+    curves: &[SizeCurve],
+    search: Search,
+    by: PeakBy,
+    stretches: &[(usize, usize)],
+) -> Measured {
     let shapes: Vec<PeakShape> = curves
         .iter()
-        .map(|c| peak_shape(&c.e, &c.means().0))
+        .zip(stretches)
+        .map(|(c, &s)| curve_peak_shape(c, by, Some(s)))
         .collect();
     let radii = curves.iter().map(|c| c.radius);
     let heights: Vec<(f64, f64)> = radii.clone().zip(shapes.iter().map(|s| s.height)).collect();
@@ -639,11 +707,13 @@ pub fn observable_scaling(
     curves: &[SizeCurve],
     resamples: usize,
     seed: u64,
+    by: PeakBy,
 ) -> Option<ObservableScaling> {
     if curves.len() < MIN_RADII || curves.iter().any(|c| c.e.is_empty()) {
         return None;
     }
-    let data = measure(curves, Search::Box);
+    let stretches: Vec<(usize, usize)> = curves.iter().map(fit_stretch).collect();
+    let data = measure(curves, Search::Box, by, &stretches);
     let start = data
         .collapse
         .map_or(Search::Skip, |c| Search::From([c.a, c.b, c.ec]));
@@ -655,7 +725,7 @@ pub fn observable_scaling(
                 Purpose::Bootstrap,
             );
             let rep: Vec<SizeCurve> = curves.iter().map(|c| c.resample(&mut rng)).collect();
-            measure(&rep, start)
+            measure(&rep, start, by, &stretches)
         })
         .collect();
     let per_radius = curves
@@ -726,6 +796,8 @@ pub fn observable_scaling(
 pub struct FiniteSize {
     /// Radii (cm), ascending.
     pub radii: Vec<f64>,
+    /// How each curve's peak is located ([`PeakBy`]).
+    pub peak_by: PeakBy,
     /// m_2/m_tot (1).
     pub m2_frac: ObservableScaling,
     /// M2/M1 (g).
@@ -893,7 +965,7 @@ mod tests {
     fn collapse_recovers_known_exponents_within_its_intervals() {
         let (a, b, ec) = (0.3, 0.5, 1.0);
         let curves = synthetic(a, b, ec, 0.05, 20);
-        let fs = observable_scaling("m2_frac", &curves, 100, 1).unwrap();
+        let fs = observable_scaling("m2_frac", &curves, 100, 1, PeakBy::Parabola).unwrap();
         let c = fs.collapse.unwrap();
         let within = |i: Interval, v: f64| i.lo.unwrap() <= v && v <= i.hi.unwrap();
         assert!(within(c.a, a), "{:?}", c.a);
@@ -918,7 +990,8 @@ mod tests {
             .num_threads(1)
             .build()
             .unwrap();
-        let again = one.install(|| observable_scaling("m2_frac", &curves, 100, 1).unwrap());
+        let again = one
+            .install(|| observable_scaling("m2_frac", &curves, 100, 1, PeakBy::Parabola).unwrap());
         assert_eq!(again, fs);
     }
 
@@ -937,7 +1010,7 @@ mod tests {
                 }
             }
         }
-        let fs = observable_scaling("m2_frac", &curves, 20, 1).unwrap();
+        let fs = observable_scaling("m2_frac", &curves, 20, 1, PeakBy::Parabola).unwrap();
         assert!(fs.collapse.unwrap().spread > 10.0, "{:?}", fs.collapse);
     }
 
@@ -945,6 +1018,20 @@ mod tests {
     /// (1 + B R^{−ω}), width ∝ R^{−1/ν} and height ∝ R^{−a}, at the sizes
     /// of the scaling study to R = 120, with Gaussian noise.
     fn shifting(nu: f64, a: f64, correction: f64, noise: f64, seeds: usize) -> Vec<SizeCurve> {
+        shifting_shaped(nu, a, correction, noise, seeds, false)
+    }
+
+    /// [`shifting`], the bump Gaussian in ln e (a log-normal bump of the same
+    /// centre and relative width) when `in_ln`: the shape the fit of the top
+    /// assumes, and the one nearer the real curves (a fast rise, a slow fall).
+    fn shifting_shaped(
+        nu: f64,
+        a: f64,
+        correction: f64,
+        noise: f64,
+        seeds: usize,
+        in_ln: bool,
+    ) -> Vec<SizeCurve> {
         let (ec, amp, omega) = (1.0, 3.0, 1.0);
         let mut rng = Stream::new(11, Purpose::Bootstrap);
         [10.0, 15.0, 20.0, 30.0, 40.0, 60.0, 80.0, 120.0]
@@ -958,14 +1045,15 @@ mod tests {
                     .map(|k| centre + width * (-3.0 + 0.15 * k as f64))
                     .collect();
                 let (h, noise) = (r.powf(-a), noise * r.powf(-a));
-                gaussian_curve(
-                    r,
-                    e,
-                    |e| h * (-0.5 * ((e - centre) / width).powi(2)).exp(),
-                    noise,
-                    seeds,
-                    &mut rng,
-                )
+                let bump = |e: f64| {
+                    let z = if in_ln {
+                        (e / centre).ln() / (width / centre)
+                    } else {
+                        (e - centre) / width
+                    };
+                    h * (-0.5 * z * z).exp()
+                };
+                gaussian_curve(r, e, bump, noise, seeds, &mut rng)
             })
             .collect()
     }
@@ -989,15 +1077,28 @@ mod tests {
     }
 
     /// ν of 2D Ising and of 2D percolation, each recovered within its
-    /// interval from noisy curves; and with a correction to scaling of 50%
-    /// at R = 10 (B = 5, ω = 1), the fit over every size is pulled, less
-    /// so without the smallest.
+    /// interval from noisy curves, with the peaks located by the
+    /// three-point parabola (bumps Gaussian in e) and by the fit of the top
+    /// (bumps Gaussian in ln e, the shape it assumes); and with a correction
+    /// to scaling of 50% at R = 10 (B = 5, ω = 1), the fit over every size
+    /// is pulled, less so without the smallest. The fit's ν intervals are
+    /// 4–8 × narrower than the parabola's (0.999 [0.980, 1.015] against
+    /// 0.920 [0.853, 1.063] for ν = 1).
+    ///
+    /// The fit on bumps Gaussian in e instead (a shape it does not assume,
+    /// skewed in ln e by an amount that shrinks with size) is biased: ν =
+    /// 1.019 [0.998, 1.037] for 1 and 1.381 [1.339, 1.413] for 4/3, and the
+    /// height's exponent −0.1285 [−0.1322, −0.1263] for −0.125; 3% of each,
+    /// against the 33% between the classes' ν.
     #[test]
     fn shift_law_recovers_nu_from_noisy_curves() {
         let within = |i: Interval, v: f64| i.lo.unwrap() <= v && v <= i.hi.unwrap();
-        for nu in [1.0, 4.0 / 3.0] {
-            let curves = shifting(nu, 0.125, 0.0, 0.05, 20);
-            let fs = observable_scaling("m2_frac", &curves, 100, 3).unwrap();
+        for (nu, by) in [1.0, 4.0 / 3.0]
+            .into_iter()
+            .flat_map(|nu| [(nu, PeakBy::Parabola), (nu, PeakBy::Fit)])
+        {
+            let curves = shifting_shaped(nu, 0.125, 0.0, 0.05, 20, by == PeakBy::Fit);
+            let fs = observable_scaling("m2_frac", &curves, 100, 3, by).unwrap();
             let shift = fs.shift_law.unwrap();
             assert!(within(shift.nu, nu), "ν = {nu}: {:?}", shift.nu);
             assert!(within(shift.e_c_inf, 1.0), "{:?}", shift.e_c_inf);
@@ -1008,7 +1109,18 @@ mod tests {
             assert!(!within(shift.nu, other), "ν = {nu}: {:?}", shift.nu);
             // The width law gives −1/ν, the height law −a.
             assert!(within(fs.width_law.unwrap().exponent, -1.0 / nu));
-            assert!(within(fs.height_law.unwrap().exponent, -0.125));
+            let height = fs.height_law.unwrap().exponent;
+            match by {
+                PeakBy::Parabola => assert!(within(height, -0.125), "{height:?}"),
+                // The fit's height is the fitted parabola's top, a fixed
+                // share of the bump's only where the grid samples every
+                // size alike in ln e (here it is alike in e): −0.1266
+                // [−0.1304, −0.1242] for ν = 1, −0.1284 [−0.1321, −0.1259]
+                // for 4/3, a bias of up to 0.0034 that its interval (4 ×
+                // narrower than the parabola's) shows; far below the 0.02
+                // between the classes' β/ν, so allowed up to 0.005.
+                PeakBy::Fit => assert!((height.value + 0.125).abs() < 0.005, "{height:?}"),
+            }
         }
         let corrected = shifting(1.0, 0.125, 5.0, 0.0, 1);
         let pts = |cs: &[SizeCurve]| -> Vec<(f64, f64)> {
@@ -1052,19 +1164,19 @@ mod tests {
                 }
             })
             .collect();
-        let at = at_critical(&peaks, &values, 100, 2).unwrap();
+        let at = at_critical(&peaks, &values, 100, 2, PeakBy::Parabola).unwrap();
         let s = at.law.unwrap().exponent;
         assert!(
             s.lo.unwrap() <= -beta_nu && -beta_nu <= s.hi.unwrap(),
             "{s:?}"
         );
         assert_eq!(at.per_radius.len(), peaks.len());
-        assert!(at_critical(&peaks[..2], &values[..2], 10, 2).is_none());
+        assert!(at_critical(&peaks[..2], &values[..2], 10, 2, PeakBy::Parabola).is_none());
     }
 
     #[test]
     fn too_few_radii_give_no_scaling() {
         let curves = synthetic(0.3, 0.5, 1.0, 0.05, 5);
-        assert!(observable_scaling("m2_frac", &curves[..2], 10, 1).is_none());
+        assert!(observable_scaling("m2_frac", &curves[..2], 10, 1, PeakBy::Parabola).is_none());
     }
 }

@@ -166,12 +166,20 @@ pub fn top_stretch(y: &[f64], se: &[f64], level: f64) -> (usize, usize) {
 /// Through exactly three points it is [`peak`]'s vertex. On a finely
 /// sampled noisy top its error falls as 1/√(runs in the stretch), where the
 /// three-point vertex's grows as the points close in (σ/h).
-pub fn fit_vertex(x: &[f64], y: &[f64], w: &[f64], (lo, hi): (usize, usize)) -> f64 {
+pub fn fit_vertex(x: &[f64], y: &[f64], w: &[f64], stretch: (usize, usize)) -> f64 {
+    fit_peak_point(x, y, w, stretch).0
+}
+
+/// The top as [`fit_vertex`] locates it, (x, y): the vertex and the fitted
+/// parabola's value there (the top smoothed over the stretch, which can lie
+/// below the largest noisy mean), or the stretch's grid maximum (x_k, y_k)
+/// where [`fit_vertex`] takes it.
+pub fn fit_peak_point(x: &[f64], y: &[f64], w: &[f64], (lo, hi): (usize, usize)) -> (f64, f64) {
     let k = (lo..=hi)
         .max_by(|&a, &b| y[a].total_cmp(&y[b]))
         .expect("non-empty");
     if hi < lo + 2 {
-        return x[k];
+        return (x[k], y[k]);
     }
     // Centred and scaled abscissa u = (x − x̄)/s keeps the normal equations
     // well conditioned whatever the units of x.
@@ -207,11 +215,12 @@ pub fn fit_vertex(x: &[f64], y: &[f64], w: &[f64], (lo, hi): (usize, usize)) -> 
         }
         det3(a) / d
     };
-    let (b, a) = (with(1), with(2));
+    let (c, b, a) = (with(0), with(1), with(2));
     if d == 0.0 || !d.is_finite() || a >= 0.0 || !a.is_finite() || !b.is_finite() {
-        return x[k];
+        return (x[k], y[k]);
     }
-    (xm - s * b / (2.0 * a)).clamp(x[lo], x[hi])
+    let u = (-b / (2.0 * a)).clamp((x[lo] - xm) / s, (x[hi] - xm) / s);
+    (xm + s * u, c + b * u + a * u * u)
 }
 
 /// The stretch of grid points around the maximum of `y` that the maximum
@@ -656,6 +665,8 @@ mod tests {
         for stretch in [(0, 5), (1, 3), (1, 4), (2, 4)] {
             let v = fit_vertex(&x, &y, &w, stretch);
             assert!((v - 1.37).abs() < 1e-10, "{stretch:?}: {v}");
+            let (_, top) = fit_peak_point(&x, &y, &w, stretch);
+            assert!((top - 3.0).abs() < 1e-10, "{stretch:?}: height {top}");
         }
         // Three noisy points: the three-point parabola's vertex, whatever
         // the weights (three points fix a parabola).
