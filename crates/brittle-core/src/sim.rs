@@ -486,6 +486,23 @@ impl Simulation {
     }
 
     /// Advance by one time step Δt.
+    ///
+    /// ```
+    /// use brittle_core::config::Config;
+    /// use brittle_core::sim::Simulation;
+    ///
+    /// // R = 5 cm (≈ 80 polygons) at the paper's specific energy.
+    /// let cfg = Config { radius: 5.0, energy: 1.0e7, ..Config::default() };
+    /// let mut sim = Simulation::new(&cfg).unwrap();
+    /// let dt = sim.time_step();
+    /// for _ in 0..200 {
+    ///     sim.step();
+    /// }
+    /// assert_eq!(sim.steps, 200);
+    /// assert!((sim.time - 200.0 * dt).abs() <= 1e-9 * sim.time);
+    /// // The projectile has struck: beams near the impact point broke.
+    /// assert!(!sim.breaks.is_empty());
+    /// ```
     pub fn step(&mut self) {
         if self.threads == 1 || self.pool.current_thread_index().is_some() {
             self.stages();
