@@ -168,6 +168,7 @@ pub(super) fn write_figures(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
     fig7_velocity_distributions(out, runs, a)?;
     fig8_cracking_efficiency(out, a)?;
     fig9_energy_distribution(out, runs, a)?;
+    fig13_runs_per_energy(out, a)?;
     write_crack_figure(out, a)?;
     match &a.finite_size {
         Some(fs) => write_finite_size_figures(out, runs, a, fs),
@@ -541,6 +542,58 @@ fn fig7_velocity_distributions(out: &Path, runs: &[Run], a: &Analysis) -> std::i
         &panels,
         2, // n(v_x), n(v_y): a row per radius
         &["radius", "energy", "velocity", "n_vx", "n_vy"],
+        &rows,
+    )
+}
+
+/// Fig. 13 (not the paper's): the finished runs at each energy against the
+/// specific energy, a curve per radius, and each radius's E_c (the
+/// estimator analyze uses) as a marker on its curve: where a sweep, a
+/// locating one above all, spent its runs.
+fn fig13_runs_per_energy(out: &Path, a: &Analysis) -> std::io::Result<()> {
+    let (mut series, mut rows) = (vec![], vec![]);
+    for (k, res) in a.radii.iter().enumerate() {
+        let r = res.radius;
+        let points: Vec<(f64, f64)> = res
+            .points
+            .iter()
+            .map(|p| (p.energy / p.total_mass, p.n_runs as f64))
+            .collect();
+        if let Some(ec) = res.ec {
+            let most = points.iter().map(|p| p.1).fold(0.0, f64::max);
+            series.push(Series {
+                label: format!(
+                    "R = {r} cm: E_c/m_tot = {:.3e} erg/g",
+                    ec.value / res.total_mass
+                ),
+                color: palette(k),
+                style: Style::Points,
+                points: vec![(ec.value / res.total_mass, most)],
+                y_err: vec![],
+            });
+        }
+        rows.extend(points.iter().map(|&(e, n)| vec![r, e, n]));
+        series.push(Series {
+            label: format!("R = {r} cm"),
+            color: palette(k),
+            style: Style::LinePoints,
+            points,
+            y_err: vec![],
+        });
+    }
+    write_chart(
+        out,
+        "fig13_runs_per_energy",
+        &[chart(
+            "Runs per energy (markers: E_c, at the curve's most runs)",
+            "specific energy E_0/m_tot (erg/g)",
+            "finished runs",
+            true,
+            false,
+            series,
+        )],
+        1,
+        &["radius", "specific_energy", "runs"],
         &rows,
     )
 }

@@ -303,6 +303,10 @@ fn figures_section() -> String {
             "fig9_energy_distribution",
             "Fig. 9: F(E) of fragment energies, a panel per radius",
         ),
+        (
+            "fig13_runs_per_energy",
+            "Fig. 13 (not the paper's): finished runs per energy against E_0/m_tot, a curve per radius, E_c marked: where the sweep spent its runs",
+        ),
     ] {
         let _ = writeln!(s, "### {cap}\n\n![{cap}]({f}.png)\n");
     }
