@@ -965,6 +965,31 @@ fn finished_runs_of_another_configuration_are_refused_old_files_read_as_they_mea
         out.status.success() && err.contains("already finished"),
         "{err}"
     );
+    // A run written before `bonded_overlap` existed (no key: the exact
+    // clip then) against today's default, the bed: refused naming the key
+    // and its value; naming the clip goes on with it.
+    let clip = dir.path().join("c");
+    let run = |extra: &[&str]| sweep_into("c", extra);
+    let named = ["--set", "bonded_overlap=\"clip\""];
+    assert!(run(&named).status.success());
+    let cfg = clip.join("runs/R4_E1e6_seed1/config.toml");
+    let old: String = std::fs::read_to_string(&cfg)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with("bonded_overlap ="))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&cfg, &old).unwrap();
+    let out = run(&[]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("bonded_overlap = \"clip\""), "{err}");
+    let out = run(&named);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success() && err.contains("already finished"),
+        "{err}"
+    );
 }
 
 /// A full run folder whose summary.json has no crack paths (made before

@@ -640,12 +640,10 @@ pub fn peak_estimates(x: &[f64], values: &[Vec<f64>], seed: u64) -> PeakEstimate
             fit: None,
         };
     }
-    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-    let y: Vec<f64> = values.iter().map(|v| mean(v)).collect();
+    let (y, se): (Vec<f64>, Vec<f64>) = values.iter().map(|v| mean_stderr(v)).unzip();
     let centre = |y: &[f64]| top_centre(x, y, TOP_LEVEL);
     let ln_x: Vec<f64> = x.iter().map(|e| e.ln()).collect();
     let runs: Vec<f64> = values.iter().map(|v| v.len() as f64).collect();
-    let se: Vec<f64> = values.iter().map(|v| mean_stderr(v).1).collect();
     let stretch = stats::top_stretch(&y, &se, FIT_LEVEL);
     let fit = |y: &[f64]| stats::fit_vertex(&ln_x, y, &runs, stretch).exp();
     let mut rng = Stream::new(seed, Purpose::Bootstrap);

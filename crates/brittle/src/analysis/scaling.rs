@@ -157,12 +157,7 @@ pub fn at_critical(
         p.iter()
             .zip(v)
             .zip(&stretches)
-            .map(|((p, v), &s)| {
-                (
-                    p.radius,
-                    v.mean_at(curve_peak_shape(p, by, Some(s)).position),
-                )
-            })
+            .map(|((p, v), &s)| (p.radius, v.mean_at(curve_peak_shape(p, by, s).position)))
             .collect()
     };
     let data = read(peak, value);
@@ -233,25 +228,15 @@ pub enum PeakBy {
 }
 
 /// The peak of `curve` located as `by` says; for the fit, over `stretch`
-/// (the data's, kept for its bootstrap replicates) or, without one, its
-/// own ([`fit_stretch`]).
-pub fn curve_peak_shape(
-    curve: &SizeCurve,
-    by: PeakBy,
-    stretch: Option<(usize, usize)>,
-) -> PeakShape {
+/// (the data's [`fit_stretch`], kept for its bootstrap replicates).
+pub fn curve_peak_shape(curve: &SizeCurve, by: PeakBy, stretch: (usize, usize)) -> PeakShape {
     let (y, _) = curve.means();
     match by {
         PeakBy::Parabola => peak_shape(&curve.e, &y),
         PeakBy::Fit => {
             let ln_e: Vec<f64> = curve.e.iter().map(|e| e.ln()).collect();
             let runs: Vec<f64> = curve.samples.iter().map(|s| s.len() as f64).collect();
-            let (ln_position, height) = stats::fit_peak_point(
-                &ln_e,
-                &y,
-                &runs,
-                stretch.unwrap_or_else(|| fit_stretch(curve)),
-            );
+            let (ln_position, height) = stats::fit_peak_point(&ln_e, &y, &runs, stretch);
             shape_at(&curve.e, &y, ln_position.exp(), height)
         }
     }
@@ -656,7 +641,7 @@ fn measure(
     let shapes: Vec<PeakShape> = curves
         .iter()
         .zip(stretches)
-        .map(|(c, &s)| curve_peak_shape(c, by, Some(s)))
+        .map(|(c, &s)| curve_peak_shape(c, by, s))
         .collect();
     let radii = curves.iter().map(|c| c.radius);
     let heights: Vec<(f64, f64)> = radii.clone().zip(shapes.iter().map(|s| s.height)).collect();

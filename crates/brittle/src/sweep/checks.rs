@@ -68,21 +68,35 @@ pub(super) fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Res
             .and_then(|t| Config::from_written_toml(&t).ok());
         let wanted = job.config(&plan.config).resolved();
         if made_with.as_ref().map(Config::resolved) != Some(wanted.clone()) {
-            // The likeliest cause since Verlet became the default: a sweep of
-            // Gear runs resumed with a plan that does not name its integrator.
-            let hint = match &made_with {
-                Some(m) if m.integrator != wanted.integrator => format!(
-                    "; it was made with integrator = \"{}\" (Gear was the default before \
-                     the integrator switch of docs/TIMESTEP.md §9): set it in the plan's [config] or with --set to go on with it",
-                    m.integrator.name()
-                ),
-                Some(m) if m.bonded_overlap != wanted.bonded_overlap => format!(
-                    "; it was made with bonded_overlap = \"{}\" (the clip was the default before \
-                     the switch of docs/TIMESTEP.md §11): set it in the plan's [config] or with --set to go on with it",
-                    m.bonded_overlap.name()
-                ),
-                _ => String::new(),
-            };
+            // The likeliest cause since a default switched: a sweep of old
+            // runs resumed with a plan that does not name a dated key.
+            let hint = made_with
+                .as_ref()
+                .and_then(|m| {
+                    [
+                        (
+                            "integrator",
+                            m.integrator.name(),
+                            wanted.integrator.name(),
+                            "§9",
+                        ),
+                        (
+                            "bonded_overlap",
+                            m.bonded_overlap.name(),
+                            wanted.bonded_overlap.name(),
+                            "§11",
+                        ),
+                    ]
+                    .into_iter()
+                    .find(|(_, made, want, _)| made != want)
+                })
+                .map_or(String::new(), |(key, made, _, section)| {
+                    format!(
+                        "; it was made with {key} = \"{made}\" (the default before the switch \
+                         of docs/TIMESTEP.md {section}): set it in the plan's [config] or with \
+                         --set to go on with it"
+                    )
+                });
             return Err(RunError::Usage(ConfigError {
                 key: "--out".into(),
                 value: folder.display().to_string(),

@@ -432,26 +432,24 @@ fn runs_for_peak(
 ) -> (String, RoundRuns) {
     let n = x.len();
     let (k, mean, _) = grid_maximum(values);
-    let at = |e: f64| vec![(e, first_seeds.to_vec())];
+    let at = |e: f64| (e, first_seeds.to_vec());
+    // A new energy beyond the grid's lower or upper end, a grid step out.
+    let beyond = |lower: bool| match lower {
+        true => new_energy(x[0] * x[0] / x[1], 0.0, x[0], x),
+        false => new_energy(x[n - 1] * x[n - 1] / x[n - 2], x[n - 1], f64::INFINITY, x),
+    };
     if mean[k] <= 0.0 {
         // Nothing broke off at any energy yet: go up.
-        let e = new_energy(x[n - 1] * x[n - 1] / x[n - 2], x[n - 1], f64::INFINITY, x);
         return (
             "no peak yet: the grid extended upwards".into(),
-            e.map_or(vec![], at),
+            beyond(false).map(at).into_iter().collect(),
         );
     }
     if k == 0 || k + 1 == n {
-        let (edge, inner, lo, hi) = if k == 0 {
-            (x[0], x[1], 0.0, x[0])
-        } else {
-            (x[n - 1], x[n - 2], x[n - 1], f64::INFINITY)
-        };
         let side = if k == 0 { "lower" } else { "upper" };
-        let e = new_energy(edge * edge / inner, lo, hi, x);
         return (
             format!("the peak at the grid's {side} end: the grid extended"),
-            e.map_or(vec![], at),
+            beyond(k == 0).map(at).into_iter().collect(),
         );
     }
     let mut runs: RoundRuns = Vec::new();
@@ -461,19 +459,16 @@ fn runs_for_peak(
         if lo == 0 || hi + 1 == n {
             why = "the top at half maximum reaches the grid's end: the grid extended";
             if lo == 0 {
-                runs.extend(
-                    new_energy(x[0] * x[0] / x[1], 0.0, x[0], x).map(|e| (e, first_seeds.to_vec())),
-                );
+                runs.extend(beyond(true).map(at));
             }
             if hi + 1 == n {
-                let e = new_energy(x[n - 1] * x[n - 1] / x[n - 2], x[n - 1], f64::INFINITY, x);
-                runs.extend(e.map(|e| (e, first_seeds.to_vec())));
+                runs.extend(beyond(false).map(at));
             }
         } else if hi + 1 - lo < FIT_POINTS {
             why = "energies added across the top at half maximum";
             for j in lo - 1..=hi {
                 let (a, b) = (x[j], x[j + 1]);
-                runs.extend(new_energy((a * b).sqrt(), a, b, x).map(|e| (e, first_seeds.to_vec())));
+                runs.extend(new_energy((a * b).sqrt(), a, b, x).map(at));
             }
         }
         if !runs.is_empty() {
@@ -486,7 +481,7 @@ fn runs_for_peak(
         if hi / lo > 1.0 + 2.0 * width
             && let Some(e) = new_energy((lo * hi).sqrt(), lo, hi, x)
         {
-            runs.push((e, first_seeds.to_vec()));
+            runs.push(at(e));
         }
     }
     if !runs.is_empty() {
