@@ -90,17 +90,17 @@ pub fn arithmetic(base: &Config) -> Result<String, ConfigError> {
     }
     let mut h = Fnv::new();
     h.u64(sim.n_polygons() as u64);
-    for derivative in &sim.gear.r {
+    for derivative in &sim.gear().r {
         for &x in derivative {
             h.f64(x);
         }
     }
-    for &intact in &sim.beams.intact {
+    for &intact in &sim.beams().intact {
         h.bytes(&[intact as u8]);
     }
     // Debug formatting of f64 is the shortest text that reads back to the
     // same bits, so it hashes every bit of these.
-    h.bytes(format!("{:?}", sim.breaks).as_bytes());
+    h.bytes(format!("{:?}", sim.breaks()).as_bytes());
     h.bytes(format!("{:?}", sim.energy_balance()).as_bytes());
     for f in sim.fragments().0 {
         h.u64(f.polygons.len() as u64);
@@ -147,7 +147,7 @@ mod tests {
         for _ in 0..STEPS {
             sim.step();
         }
-        let broken = sim.beams.intact.iter().filter(|&&b| !b).count();
+        let broken = sim.beams().intact.iter().filter(|&&b| !b).count();
         // Every stage runs: beams break, polygons touch with friction.
         assert!(broken >= 5, "{broken} beams broke");
         let e = sim.energy_balance();

@@ -30,6 +30,7 @@ mod breaking;
 mod domain;
 mod forces;
 mod ledger;
+mod slots;
 mod stages;
 
 use breaking::test_breaks;
@@ -132,38 +133,43 @@ pub struct BlowUp {
 }
 
 /// A whole simulation.
+///
+/// Its state is read through accessors ([`Self::cfg`], [`Self::bodies`],
+/// [`Self::time`], …) and changed only by the ways in that keep its
+/// invariants: [`Self::new`], [`Self::resume`], [`Self::step`],
+/// [`Self::set_velocities`].
 pub struct Simulation {
     /// The resolved configuration.
-    pub cfg: Config,
+    cfg: Config,
     /// The disc before impact (kept for the outputs).
-    pub lattice: Lattice,
+    lattice: Lattice,
     /// Polygon properties.
-    pub bodies: Bodies,
+    bodies: Bodies,
     /// Beams.
-    pub beams: Beams,
+    beams: Beams,
     /// Gear state of x, y, φ of every polygon.
-    pub gear: Gear,
+    gear: Gear,
     /// What the loading set up: E_0, the projectile's polygons, the
     /// boundary, the control parameters ([`crate::loading`]). Its
     /// `velocities` are in the Gear state, not kept here.
-    pub loading: Setup,
+    loading: Setup,
     /// The force on the plate at every step it was touched (plate loading).
-    pub plate_force: Vec<PlateForce>,
+    plate_force: Vec<PlateForce>,
     /// Simulated time (s).
-    pub time: f64,
+    time: f64,
     /// Steps taken.
-    pub steps: u64,
+    steps: u64,
     /// Broken beams in order of breaking.
-    pub breaks: Vec<BreakEvent>,
+    breaks: Vec<BreakEvent>,
     /// Energy ledger.
-    pub ledger: Ledger,
+    ledger: Ledger,
     /// Initial kinetic energy (erg): E_0 by construction.
-    pub initial_energy: f64,
+    initial_energy: f64,
     /// Candidate contact pairs.
-    pub neighbors: NeighborList,
+    neighbors: NeighborList,
     /// The disc's critical time step ([`crate::timestep`]); the step taken
     /// is `gear.dt`.
-    pub critical: CriticalStep,
+    critical: CriticalStep,
     law: ContactLaw,
     /// For each candidate pair (neighbour-list order), the intact beam that
     /// joins it, or [`NO_BEAM`] (for `bonded_contact = "no-friction"` and
@@ -343,14 +349,26 @@ impl Simulation {
     /// same next step, bit for bit, as the simulation that was saved. An
     /// error (what does not fit) if `saved` is not of a simulation of `cfg`.
     pub fn resume(cfg: &Config, saved: SavedSim) -> Result<Simulation, ResumeError> {
-        if saved.integrator != cfg.integrator {
+        let mut sim = Simulation::new(cfg)?;
+        sim.restore(saved)?;
+        Ok(sim)
+    }
+
+    /// Put this simulation in the state `saved` (of [`Self::save`], perhaps
+    /// changed: a prescribed displacement, beams marked broken): its
+    /// derivatives, beams, clock, breaks, ledger and neighbour list. The
+    /// lattice and configuration stay. An error, and nothing changed, if
+    /// `saved` is of another integrator or does not fit this disc (its
+    /// arrays' lengths, a break of an intact or absent beam, a pair out of
+    /// range).
+    pub fn restore(&mut self, saved: SavedSim) -> Result<(), ResumeError> {
+        if saved.integrator != self.cfg.integrator {
             return Err(ResumeError::Integrator {
                 saved: saved.integrator.name(),
-                asked: cfg.integrator.name(),
+                asked: self.cfg.integrator.name(),
             });
         }
-        let mut sim = Simulation::new(cfg)?;
-        let (n, nb) = (sim.bodies.len(), sim.beams.len());
+        let (n, nb) = (self.bodies.len(), self.beams.len());
         let fits = saved.r.iter().all(|v| v.len() == 3 * n)
             && saved.intact.len() == nb
             && (saved.builds == 0 || saved.anchor.len() == n)
@@ -365,20 +383,92 @@ impl Simulation {
                 beams: nb,
             });
         }
-        sim.gear.r = saved.r;
-        sim.beams.intact = saved.intact;
-        sim.time = saved.time;
-        sim.steps = saved.steps;
-        sim.breaks = saved.breaks;
-        sim.ledger = saved.ledger;
-        sim.plate_force = saved.plate_force;
-        sim.neighbors
+        self.gear.r = saved.r;
+        self.beams.intact = saved.intact;
+        self.time = saved.time;
+        self.steps = saved.steps;
+        self.breaks = saved.breaks;
+        self.ledger = saved.ledger;
+        self.plate_force = saved.plate_force;
+        self.neighbors
             .restore(saved.anchor, saved.pairs, saved.builds);
-        sim.mark_bonded_pairs();
-        for d in &mut sim.domains {
-            d.set_pairs(&sim.neighbors.pairs);
+        self.mark_bonded_pairs();
+        for d in &mut self.domains {
+            d.set_pairs(&self.neighbors.pairs);
         }
-        Ok(sim)
+        Ok(())
+    }
+
+    /// The resolved configuration.
+    pub fn cfg(&self) -> &Config {
+        &self.cfg
+    }
+
+    /// The disc before impact (kept for the outputs).
+    pub fn lattice(&self) -> &Lattice {
+        &self.lattice
+    }
+
+    /// The polygons' properties (masses, inertias, body-frame vertices).
+    pub fn bodies(&self) -> &Bodies {
+        &self.bodies
+    }
+
+    /// The beams, intact and broken.
+    pub fn beams(&self) -> &Beams {
+        &self.beams
+    }
+
+    /// The integrator's state of x, y, φ of every polygon (its `dt` the
+    /// step taken, s).
+    pub fn gear(&self) -> &Gear {
+        &self.gear
+    }
+
+    /// What the loading set up: E_0, the projectile's polygons, the
+    /// boundary, the control parameters ([`crate::loading`]).
+    pub fn loading(&self) -> &Setup {
+        &self.loading
+    }
+
+    /// The force on the plate at every step it was touched (plate loading).
+    pub fn plate_force(&self) -> &[PlateForce] {
+        &self.plate_force
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Broken beams in order of breaking.
+    pub fn breaks(&self) -> &[BreakEvent] {
+        &self.breaks
+    }
+
+    /// The energy ledger.
+    pub fn ledger(&self) -> &Ledger {
+        &self.ledger
+    }
+
+    /// Initial kinetic energy (erg): E_0 by construction.
+    pub fn initial_energy(&self) -> f64 {
+        self.initial_energy
+    }
+
+    /// The candidate contact pairs.
+    pub fn neighbors(&self) -> &NeighborList {
+        &self.neighbors
+    }
+
+    /// The disc's critical time step ([`crate::timestep`]).
+    pub fn critical(&self) -> &CriticalStep {
+        &self.critical
     }
 
     /// Number of polygons.
@@ -463,10 +553,10 @@ impl Simulation {
     /// for _ in 0..200 {
     ///     sim.step();
     /// }
-    /// assert_eq!(sim.steps, 200);
-    /// assert!((sim.time - 200.0 * dt).abs() <= 1e-9 * sim.time);
+    /// assert_eq!(sim.steps(), 200);
+    /// assert!((sim.time() - 200.0 * dt).abs() <= 1e-9 * sim.time());
     /// // The projectile has struck: beams near the impact point broke.
-    /// assert!(!sim.breaks.is_empty());
+    /// assert!(!sim.breaks().is_empty());
     /// ```
     pub fn step(&mut self) {
         if self.threads == 1 || self.pool.current_thread_index().is_some() {

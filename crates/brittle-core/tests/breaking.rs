@@ -14,9 +14,11 @@ fn pair(cfg: &Config, strain: f64, theta: f64) -> Simulation {
         ..cfg.clone()
     };
     let mut sim = Simulation::with_lattice(&cfg, bonded_squares()).unwrap();
-    sim.gear.r[1].fill(0.0);
-    sim.gear.r[0][3] += strain * 1.0;
-    sim.gear.r[0][2] = theta;
+    let mut saved = sim.save();
+    saved.r[1].fill(0.0);
+    saved.r[0][3] += strain * 1.0;
+    saved.r[0][2] = theta;
+    sim.restore(saved).unwrap();
     sim
 }
 
@@ -25,8 +27,8 @@ fn pulled_past_strain_max_breaks_in_that_step() {
     let cfg = Config::default();
     let mut sim = pair(&cfg, 1.02 * cfg.strain_max, 0.0);
     sim.step();
-    assert_eq!(sim.breaks.len(), 1);
-    let e = sim.breaks[0];
+    assert_eq!(sim.breaks().len(), 1);
+    let e = sim.breaks()[0];
     assert_eq!(e.mode, BreakMode::Stretching);
     assert_eq!(e.time, sim.time_step());
     // U_b = ½ (E_b d h / l0) (ε l0)², to the step's tiny motion.
@@ -36,11 +38,11 @@ fn pulled_past_strain_max_breaks_in_that_step() {
         "{} vs {expect}",
         e.energy
     );
-    assert_eq!(sim.ledger.cracking, e.energy);
+    assert_eq!(sim.ledger().cracking, e.energy);
     // Just below the threshold nothing breaks.
     let mut sim = pair(&cfg, 0.98 * cfg.strain_max, 0.0);
     sim.step();
-    assert!(sim.breaks.is_empty());
+    assert!(sim.breaks().is_empty());
 }
 
 #[test]
@@ -48,13 +50,13 @@ fn broken_beam_never_acts_again() {
     let cfg = Config::default();
     let mut sim = pair(&cfg, 1.1 * cfg.strain_max, 0.0);
     sim.step();
-    assert!(!sim.beams.intact[0]);
+    assert!(!sim.beams().intact[0]);
     for _ in 0..100 {
         sim.step();
         // Separated squares, no beam: no force at all, so no acceleration.
-        assert!(sim.gear.r[2].iter().all(|&a| a == 0.0));
+        assert!(sim.gear().r[2].iter().all(|&a| a == 0.0));
     }
-    assert_eq!(sim.breaks.len(), 1);
+    assert_eq!(sim.breaks().len(), 1);
 }
 
 #[test]
@@ -62,11 +64,11 @@ fn bent_past_theta_max_breaks() {
     let cfg = Config::default();
     let mut sim = pair(&cfg, 0.0, 1.05 * cfg.theta_max);
     sim.step();
-    assert_eq!(sim.breaks.len(), 1);
-    assert_eq!(sim.breaks[0].mode, BreakMode::Bending);
+    assert_eq!(sim.breaks().len(), 1);
+    assert_eq!(sim.breaks()[0].mode, BreakMode::Bending);
     let mut sim = pair(&cfg, 0.0, 0.95 * cfg.theta_max);
     sim.step();
-    assert!(sim.breaks.is_empty());
+    assert!(sim.breaks().is_empty());
 }
 
 #[test]
@@ -75,7 +77,7 @@ fn compressed_and_bent_follows_the_chosen_reading() {
     let mut sim = pair(&literal, -0.01, 1.5 * literal.theta_max);
     sim.step();
     assert!(
-        sim.breaks.is_empty(),
+        sim.breaks().is_empty(),
         "reading (a): compressed beams never break"
     );
     let bending = Config {
@@ -84,8 +86,8 @@ fn compressed_and_bent_follows_the_chosen_reading() {
     };
     let mut sim = pair(&bending, -0.01, 1.5 * bending.theta_max);
     sim.step();
-    assert_eq!(sim.breaks.len(), 1);
-    assert_eq!(sim.breaks[0].mode, BreakMode::Bending);
+    assert_eq!(sim.breaks().len(), 1);
+    assert_eq!(sim.breaks()[0].mode, BreakMode::Bending);
 }
 
 #[test]
@@ -96,7 +98,7 @@ fn breaking_off_keeps_every_beam() {
     };
     let mut sim = pair(&cfg, 2.0 * cfg.strain_max, 0.0);
     sim.step();
-    assert!(sim.breaks.is_empty() && sim.beams.intact[0]);
+    assert!(sim.breaks().is_empty() && sim.beams().intact[0]);
 }
 
 /// A beam whose rule crosses 1 inside a step breaks at the step end nearest
@@ -118,10 +120,10 @@ fn a_beam_breaks_at_the_step_end_nearest_its_crossing() {
     for (fraction, breaks_at) in [(0.3, 1), (0.7, 2)] {
         let strain0 = cfg.strain_max - (1.0 + fraction) * per_step;
         let mut sim = pair(&cfg, strain0, 0.0);
-        sim.gear.r[1][0] = -500.0;
-        sim.gear.r[1][3] = 500.0;
+        sim.set_velocities(&[-500.0, 0.0, 0.0, 500.0, 0.0, 0.0])
+            .unwrap();
         let mut step = 0;
-        while sim.breaks.is_empty() {
+        while sim.breaks().is_empty() {
             sim.step();
             step += 1;
             assert!(step < 5, "no break");
@@ -130,6 +132,6 @@ fn a_beam_breaks_at_the_step_end_nearest_its_crossing() {
             step, breaks_at,
             "crossing {fraction} of a step after step 1"
         );
-        assert_eq!(sim.breaks[0].time, breaks_at as f64 * dt);
+        assert_eq!(sim.breaks()[0].time, breaks_at as f64 * dt);
     }
 }

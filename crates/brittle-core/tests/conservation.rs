@@ -34,7 +34,10 @@ fn momentum_is_conserved_with(cfg: Config) {
     for _ in 0..5000 {
         sim.step();
     }
-    assert!(!sim.breaks.is_empty(), "the test wants breaking in the run");
+    assert!(
+        !sim.breaks().is_empty(),
+        "the test wants breaking in the run"
+    );
     let (p, l) = sim.momentum();
     // Forces come in equal and opposite pairs and the Gear update is linear, so
     // P changes only by round-off of the force sums: ~1e-16 per step.
@@ -43,7 +46,7 @@ fn momentum_is_conserved_with(cfg: Config) {
     eprintln!(
         "{:?}: relative change of P {dp:e}, of L {dl:e}, {} broken",
         cfg.bonded_overlap,
-        sim.breaks.len()
+        sim.breaks().len()
     );
     assert!(dp < 1e-12, "relative momentum change {dp:e}");
     // Beam and contact torques balance exactly; L is quadratic in the state, so
@@ -72,7 +75,7 @@ fn energy_is_conserved_without_damping_friction_and_breaking() {
 
 fn energy_is_conserved_with(cfg: Config) {
     let mut sim = Simulation::new(&cfg).unwrap();
-    let e0 = sim.initial_energy;
+    let e0 = sim.initial_energy();
     assert!(
         (e0 - cfg.energy).abs() < 1e-9 * cfg.energy,
         "E_0 given exactly"
@@ -80,7 +83,7 @@ fn energy_is_conserved_with(cfg: Config) {
     let mut worst: f64 = 0.0;
     while !sim.finished() {
         sim.step();
-        if sim.steps.is_multiple_of(100) {
+        if sim.steps().is_multiple_of(100) {
             worst = worst.max(sim.energy_balance().error.abs() / e0);
         }
     }
@@ -114,7 +117,7 @@ fn default_run_closes_its_ledger() {
     let mut sim = Simulation::new(&cfg).unwrap();
     assert_eq!(
         sim.time_step(),
-        sim.critical.time_step * cfg.time_step_safety()
+        sim.critical().time_step * cfg.time_step_safety()
     );
     let (p0, l0) = sim.momentum();
     sim.in_pool(|sim| {
@@ -122,7 +125,7 @@ fn default_run_closes_its_ledger() {
             sim.step();
         }
     });
-    let error = sim.energy_balance().error / sim.initial_energy;
+    let error = sim.energy_balance().error / sim.initial_energy();
     assert!(error.abs() < 5e-3, "ledger error {error:e} E_0");
     let (p, l) = sim.momentum();
     assert!((p - p0).length() < 1e-12 * p0.length(), "P {p} vs {p0}");

@@ -129,14 +129,17 @@ fn check(path: &Path) {
     let mut sim = Simulation::with_lattice(&cfg, lattice(&case)).unwrap();
     let n = sim.n_polygons();
     assert_eq!(n, case.state.moves.len(), "{name}");
-    for r in sim.gear.r.iter_mut().skip(1) {
+    // The case's displacement, the state at rest otherwise.
+    let mut saved = sim.save();
+    for r in saved.r.iter_mut().skip(1) {
         r.fill(0.0);
     }
     for (k, m) in case.state.moves.iter().enumerate() {
         for d in 0..3 {
-            sim.gear.r[0][3 * k + d] += m[d];
+            saved.r[0][3 * k + d] += m[d];
         }
     }
+    sim.restore(saved).unwrap();
     // Relative to the expected energy: an expected 0 must be exactly 0.
     let beam = sim.beam_energy();
     assert!(
@@ -146,14 +149,14 @@ fn check(path: &Path) {
         case.expected.beam_elastic
     );
     sim.step();
-    assert!(sim.breaks.is_empty(), "{name}: a beam broke");
+    assert!(sim.breaks().is_empty(), "{name}: a beam broke");
     let got: Vec<[f64; 3]> = (0..n)
         .map(|k| {
-            let a = &sim.gear.r[2];
+            let a = &sim.gear().r[2];
             [
-                a[3 * k] * sim.bodies.mass[k],
-                a[3 * k + 1] * sim.bodies.mass[k],
-                a[3 * k + 2] * sim.bodies.inertia[k],
+                a[3 * k] * sim.bodies().mass[k],
+                a[3 * k + 1] * sim.bodies().mass[k],
+                a[3 * k + 2] * sim.bodies().inertia[k],
             ]
         })
         .collect();

@@ -29,7 +29,7 @@ fn critical_step_of_two_bonded_squares_is_their_axial_mode() {
     let k_a = cfg.beam_modulus * h;
     let k_c = cfg.grain_modulus * h * std::f64::consts::PI.sqrt();
     let omega = (2.0 * (k_a + k_c) / m).sqrt();
-    let c = sim.critical;
+    let c = sim.critical();
     assert!(
         (c.omega_max - omega).abs() < 1e-9 * omega,
         "ω_max {} vs {omega} by hand",
@@ -52,7 +52,7 @@ fn critical_step_of_two_bonded_squares_is_their_axial_mode() {
     };
     let sim = Simulation::with_lattice(&stiff, bonded_squares()).unwrap();
     let omega4 = (2.0 * (k_a + 4.0 * k_c) / m).sqrt();
-    assert!((sim.critical.omega_max - omega4).abs() < 1e-9 * omega4);
+    assert!((sim.critical().omega_max - omega4).abs() < 1e-9 * omega4);
 }
 
 /// Two bonded squares flying apart at ±v along the beam, no damping: the
@@ -81,19 +81,17 @@ fn a_broken_beam_stops_acting_at_its_break_with(integrator: Integrator) {
         };
         let mut sim = Simulation::with_lattice(&cfg, bonded_squares()).unwrap();
         let v = 500.0;
-        sim.gear.r[1].fill(0.0);
-        sim.gear.r[1][0] = -v;
-        sim.gear.r[1][3] = v;
+        sim.set_velocities(&[-v, 0.0, 0.0, v, 0.0, 0.0]).unwrap();
         let e0 = sim.energy_balance().kinetic;
         let steps = (2e-4 / dt).round() as usize;
         for _ in 0..steps {
             sim.step();
         }
-        assert_eq!(sim.breaks.len(), 1, "the beam breaks once");
+        assert_eq!(sim.breaks().len(), 1, "the beam breaks once");
         let b = sim.energy_balance();
         // The impulse's work scale: F_break × relative speed × Δt.
         let f_break = cfg.beam_modulus * cfg.thickness * cfg.strain_max;
-        let v_rel = (2.0 * (e0 - sim.breaks[0].energy) / (0.5 * 5.0)).sqrt();
+        let v_rel = (2.0 * (e0 - sim.breaks()[0].energy) / (0.5 * 5.0)).sqrt();
         (
             b.kinetic + b.cracking + b.beam_elastic - e0,
             f_break * v_rel * dt,
@@ -134,19 +132,21 @@ fn verlet_books_the_contact_work_its_kicks_do() {
         };
         let omega = Simulation::with_lattice(&base, bonded_squares())
             .unwrap()
-            .critical
+            .critical()
             .omega_max;
         let cfg = Config {
             time_step: TimeStep::Fixed(omega_dt / omega),
             ..base
         };
         let mut sim = Simulation::with_lattice(&cfg, bonded_squares()).unwrap();
-        sim.beams.intact[0] = false;
+        let mut saved = sim.save();
+        saved.intact[0] = false;
+        sim.restore(saved).unwrap();
         let v = 500.0;
         // Square 0 (left) moves right into square 1, which moves left.
         sim.set_velocities(&[v, 0.0, 0.0, -v, 0.0, 0.0]).unwrap();
-        let e0 = sim.initial_energy;
-        while sim.time < 2e-4 {
+        let e0 = sim.initial_energy();
+        while sim.time() < 2e-4 {
             sim.step();
         }
         let b = sim.energy_balance();
@@ -193,14 +193,14 @@ fn verlet_conserves_energy_to_second_order() {
         let (mut sum, mut n) = (0.0, 0);
         while !sim.finished() {
             sim.step();
-            if sim.time >= 5e-4 {
+            if sim.time() >= 5e-4 {
                 sum += sim.energy_balance().error.abs();
                 n += 1;
             }
         }
         let b = sim.energy_balance();
         assert!(b.contact_elastic != 0.0 && b.beam_elastic > 0.0);
-        sum / n as f64 / sim.initial_energy
+        sum / n as f64 / sim.initial_energy()
     };
     let (e1, e2, e3) = (error_at(0.5), error_at(0.25), error_at(0.125));
     eprintln!(
@@ -230,12 +230,12 @@ fn auto_takes_the_integrators_own_bound() {
         .unwrap()
     };
     let (gear, verlet) = (with(Integrator::Gear, None), with(Integrator::Verlet, None));
-    assert_eq!(gear.critical.omega_max, verlet.critical.omega_max);
+    assert_eq!(gear.critical().omega_max, verlet.critical().omega_max);
     let bound = VERLET_STABLE_OMEGA_DT / GEAR6_STABLE_OMEGA_DT;
-    let ratio = verlet.critical.time_step / gear.critical.time_step;
+    let ratio = verlet.critical().time_step / gear.critical().time_step;
     assert!((ratio - bound).abs() < 1e-12);
-    assert_eq!(gear.time_step(), gear.critical.time_step);
-    assert_eq!(verlet.time_step(), 0.25 * verlet.critical.time_step);
+    assert_eq!(gear.time_step(), gear.critical().time_step);
+    assert_eq!(verlet.time_step(), 0.25 * verlet.critical().time_step);
     let same = with(Integrator::Verlet, Some(1.0));
     assert!((same.time_step() / gear.time_step() - bound).abs() < 1e-12);
     // The default is Verlet.

@@ -371,7 +371,7 @@ impl PySimulation {
                             sim.step();
                             k += 1;
                             // As `brittle run`: every REPORT_EVERY steps, and at the end.
-                            let due = sim.steps.is_multiple_of(REPORT_EVERY) || sim.finished();
+                            let due = sim.steps().is_multiple_of(REPORT_EVERY) || sim.finished();
                             if due {
                                 sim.check_health()?;
                             }
@@ -422,13 +422,13 @@ impl PySimulation {
         let s = &self.sim;
         format!(
             "Simulation(R = {} cm, E_0 = {:e} erg, {} polygons, {} of {} beams broken, t = {:.4e} s after {} steps{})",
-            s.cfg.radius,
-            s.loading.energy,
+            s.cfg().radius,
+            s.loading().energy,
             s.n_polygons(),
-            s.breaks.len(),
-            s.beams.len(),
-            s.time,
-            s.steps,
+            s.breaks().len(),
+            s.beams().len(),
+            s.time(),
+            s.steps(),
             if s.finished() { ", finished" } else { "" }
         )
     }
@@ -448,13 +448,13 @@ impl PySimulation {
     /// Simulated time (s).
     #[getter]
     fn time(&self) -> f64 {
-        self.sim.time
+        self.sim.time()
     }
 
     /// Steps taken.
     #[getter]
     fn steps(&self) -> u64 {
-        self.sim.steps
+        self.sim.steps()
     }
 
     /// The time step Δt (s).
@@ -466,7 +466,7 @@ impl PySimulation {
     /// E_0, the energy the loading gave (erg).
     #[getter]
     fn initial_energy(&self) -> f64 {
-        self.sim.initial_energy
+        self.sim.initial_energy()
     }
 
     /// Number of polygons.
@@ -478,19 +478,19 @@ impl PySimulation {
     /// Number of beams (intact or broken).
     #[getter]
     fn n_beams(&self) -> usize {
-        self.sim.beams.len()
+        self.sim.beams().len()
     }
 
     /// Polygon masses (g), shape (n,).
     fn masses<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array1(py, self.sim.bodies.mass.clone())
+        array1(py, self.sim.bodies().mass.clone())
     }
 
     /// Centre x, y (cm) and rotation φ (rad) of every polygon, shape (n, 3):
     /// a copy of the state now.
     fn positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let n = self.sim.n_polygons();
-        Ok(array1(py, self.sim.gear.r[0].clone())
+        Ok(array1(py, self.sim.gear().r[0].clone())
             .reshape([n, 3])?
             .into_any())
     }
@@ -498,7 +498,7 @@ impl PySimulation {
     /// v_x, v_y (cm/s) and ω (rad/s) of every polygon, shape (n, 3): a copy.
     fn velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let n = self.sim.n_polygons();
-        Ok(array1(py, self.sim.gear.r[1].clone())
+        Ok(array1(py, self.sim.gear().r[1].clone())
             .reshape([n, 3])?
             .into_any())
     }
@@ -519,7 +519,7 @@ impl PySimulation {
 
     /// The polygons i, j of every beam, shape (m, 2).
     fn beam_ends<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let b = &self.sim.beams;
+        let b = self.sim.beams();
         let ends: Vec<u64> = (0..b.len())
             .flat_map(|k| [b.i[k] as u64, b.j[k] as u64])
             .collect();
@@ -530,7 +530,7 @@ impl PySimulation {
 
     /// Whether each beam is broken, shape (m,).
     fn broken<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        PyArray1::from_vec(py, self.sim.beams.intact.iter().map(|&i| !i).collect())
+        PyArray1::from_vec(py, self.sim.beams().intact.iter().map(|&i| !i).collect())
     }
 
     /// The break log, in order of breaking: a dict of columns `beam` (id,
@@ -539,7 +539,7 @@ impl PySimulation {
     /// `energy` (the beam's elastic energy released, erg), as beams.csv's
     /// `*_break` columns hold them.
     fn breaks<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let b = &self.sim.breaks;
+        let b = self.sim.breaks();
         let d = PyDict::new(py);
         let col = |f: &dyn Fn(&brittle::sim::BreakEvent) -> f64| -> Vec<f64> {
             b.iter().map(f).collect()
@@ -590,7 +590,7 @@ impl PySimulation {
             array1(py, col(&|f| f.internal_kinetic_energy)),
         )?;
         // A collision's fragments.csv has `disc` (0 or 1): so does this.
-        if let Some(split) = self.sim.loading.parameters.second_disc_from {
+        if let Some(split) = self.sim.loading().parameters.second_disc_from {
             let disc: Vec<u8> = frags
                 .iter()
                 .map(|f| u8::from(f.polygons[0] >= split))
@@ -619,7 +619,7 @@ impl PySimulation {
             ("damping", e.damping),
             ("friction", e.friction),
             ("error", e.error),
-            ("initial", self.sim.initial_energy),
+            ("initial", self.sim.initial_energy()),
         ] {
             d.set_item(k, v)?;
         }

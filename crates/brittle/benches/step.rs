@@ -46,7 +46,8 @@ fn group<'a>(
 /// `intact/R*`: one step of the disc of `cfg` at rest (no projectile speed).
 fn bench_at_rest(group: &mut BenchmarkGroup<'_, WallTime>, cfg: &Config) {
     let mut rest = Simulation::new(cfg).unwrap();
-    rest.gear.r[1].fill(0.0);
+    let n = rest.n_polygons();
+    rest.set_velocities(&vec![0.0; 3 * n]).unwrap();
     group.throughput(Throughput::Elements(rest.n_polygons() as u64));
     group.bench_function(format!("intact/R{}", cfg.radius), |b| {
         b.iter(|| rest.step())
@@ -161,7 +162,7 @@ fn bench_overlap(c: &mut Criterion) {
     for _ in 0..5000 {
         sim.step();
     }
-    let b = &sim.bodies;
+    let b = sim.bodies();
     let world: Vec<Vec<_>> = (0..b.len())
         .map(|k| {
             let (x, phi) = sim.position(k);
@@ -175,7 +176,7 @@ fn bench_overlap(c: &mut Criterion) {
     let tol = TOUCH_FRACTION * cfg.cell_size;
     let mut scratch = OverlapScratch::default();
     let (mut overlapping, mut apart) = (vec![], vec![]);
-    for &(i, j) in &sim.neighbors.pairs {
+    for &(i, j) in &sim.neighbors().pairs {
         let (i, j) = (i as usize, j as usize);
         let reach = b.radius_bound[i] + b.radius_bound[j];
         if sim.position(i).0.distance_squared(sim.position(j).0) >= reach * reach {
@@ -189,7 +190,7 @@ fn bench_overlap(c: &mut Criterion) {
     }
     eprintln!(
         "overlap/R20: {} candidate pairs, {} overlapping, {} apart, the rest beyond reach",
-        sim.neighbors.pairs.len(),
+        sim.neighbors().pairs.len(),
         overlapping.len(),
         apart.len()
     );

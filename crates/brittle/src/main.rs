@@ -450,33 +450,33 @@ fn cmd_run(args: RunArgs) -> Result<(), RunError> {
     let mut report = |sim: &Simulation| {
         if first {
             first = false;
-            steps_before = sim.steps;
+            steps_before = sim.steps();
             for w in sim.warnings() {
                 bar.suspend(|| {
                     complain!("warning: {w}");
                 });
             }
-            if sim.steps > 0 {
+            if sim.steps() > 0 {
                 bar.suspend(|| {
                     complain!(
                         "note: going on from the checkpoint at t = {:.4} ms (step {})",
-                        sim.time * 1e3,
-                        sim.steps
+                        sim.time() * 1e3,
+                        sim.steps()
                     );
                 });
             }
             let planned = (cfg.planned_duration() / sim.time_step()).round() as u64;
             bar.set_length(planned.max(1));
         }
-        if sim.steps > bar.length().unwrap_or(0) {
-            bar.set_length(sim.steps + brittle::run::REPORT_EVERY * 20);
+        if sim.steps() > bar.length().unwrap_or(0) {
+            bar.set_length(sim.steps() + brittle::run::REPORT_EVERY * 20);
         }
-        bar.set_position(sim.steps);
-        let rate = (sim.steps - steps_before) as f64 / start.elapsed().as_secs_f64().max(1e-9);
+        bar.set_position(sim.steps());
+        let rate = (sim.steps() - steps_before) as f64 / start.elapsed().as_secs_f64().max(1e-9);
         bar.set_message(format!(
             "t = {:.3} ms, {} broken, {:.0} steps/s",
-            sim.time * 1e3,
-            sim.breaks.len(),
+            sim.time() * 1e3,
+            sim.breaks().len(),
             rate
         ));
     };

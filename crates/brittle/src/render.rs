@@ -76,7 +76,7 @@ pub fn load(run: &Path) -> Result<(Simulation, Vec<State>), RunError> {
     let sim = Simulation::new(&cfg)?;
     // Break times of the beams.
     let beams_path = run.join("beams.csv");
-    let mut t_break = vec![f64::INFINITY; sim.beams.len()];
+    let mut t_break = vec![f64::INFINITY; sim.beams().len()];
     let mut rd = csv::Reader::from_path(&beams_path).map_err(csv_io(&beams_path))?;
     let h = rd.headers().map_err(csv_io(&beams_path))?.clone();
     let col = |name: &str| h.iter().position(|c| c == name);

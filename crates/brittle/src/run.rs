@@ -492,17 +492,17 @@ pub fn simulate_into(
     sim.in_pool(|sim| -> Result<(), RunError> {
         while !sim.finished() {
             sim.step();
-            if schedule.due(sim.time) {
+            if schedule.due(sim.time()) {
                 states.push(sim.state());
             }
-            if sim.steps.is_multiple_of(REPORT_EVERY) {
+            if sim.steps().is_multiple_of(REPORT_EVERY) {
                 sim.check_health()?;
                 progress(sim);
             }
             if let (Some(every), Some(header)) = (opts.checkpoint_every, &header)
-                && sim.time >= next_at - 0.5 * dt
+                && sim.time() >= next_at - 0.5 * dt
             {
-                while next_at < sim.time + 0.5 * dt {
+                while next_at < sim.time() + 0.5 * dt {
                     next_at += every;
                 }
                 let ck = Checkpoint {

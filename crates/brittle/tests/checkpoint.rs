@@ -166,7 +166,7 @@ fn resumes_byte_identical(cfg: &Config, opts: &RunOptions) {
             ..opts.clone()
         };
         run(&cfg, &opts, &resumed, false, &mut |sim| {
-            first_step.get_or_insert(sim.steps);
+            first_step.get_or_insert(sim.steps());
         })
         .unwrap();
         assert!(first_step.unwrap() > 0, "checkpoint {k} was taken up");
@@ -212,7 +212,7 @@ fn a_checkpoint_of_another_configuration_build_or_format_is_not_taken_up() {
     let dead = plant("fresh", &foreign);
     let mut first_step = None;
     run(&cfg, &opts, &dir.path().join("fresh"), false, &mut |sim| {
-        first_step.get_or_insert(sim.steps);
+        first_step.get_or_insert(sim.steps());
     })
     .unwrap();
     assert_eq!(first_step, Some(0));
@@ -267,7 +267,7 @@ fn a_checkpoint_of_another_configuration_build_or_format_is_not_taken_up() {
         &dir.path().join("other"),
         false,
         &mut |sim| {
-            first_step.get_or_insert(sim.steps);
+            first_step.get_or_insert(sim.steps());
         },
     )
     .unwrap();

@@ -36,13 +36,13 @@ fn an_oblique_plate_impact_keeps_the_momentum_along_the_plate() {
     };
     let mut sim = Simulation::new(&cfg).unwrap();
     let (p0, _) = sim.momentum();
-    let v = sim.loading.parameters.impact_speed.unwrap();
-    let m = sim.bodies.total_mass();
+    let v = sim.loading().parameters.impact_speed.unwrap();
+    let m = sim.bodies().total_mass();
     assert!((p0.y - m * v * 40f64.to_radians().sin()).abs() < 1e-12 * m * v);
-    assert!((sim.initial_energy - cfg.energy).abs() < 1e-12 * cfg.energy);
+    assert!((sim.initial_energy() - cfg.energy).abs() < 1e-12 * cfg.energy);
     run_to_end(&mut sim);
     let (p, _) = sim.momentum();
-    assert!(!sim.breaks.is_empty() && !sim.plate_force.is_empty());
+    assert!(!sim.breaks().is_empty() && !sim.plate_force().is_empty());
     assert!(
         p.x < 0.5 * p0.x,
         "the disc must bounce: P_x {} → {}",
@@ -54,21 +54,21 @@ fn an_oblique_plate_impact_keeps_the_momentum_along_the_plate() {
     // The plate's force is what changed P_x: ∫ F dt over the steps (the
     // recorded force at each step's end, times Δt) against −ΔP_x, to the
     // rectangle rule's error over the contact (a few per cent at most).
-    let impulse: f64 = sim.plate_force.iter().map(|f| f.force).sum::<f64>() * sim.time_step();
+    let impulse: f64 = sim.plate_force().iter().map(|f| f.force).sum::<f64>() * sim.time_step();
     let dp = p0.x - p.x;
     assert!(
         (impulse - dp).abs() < 0.02 * dp,
         "impulse {impulse:e} vs ΔP_x {dp:e}"
     );
     // plate_force.csv's bins keep that impulse, in far fewer rows.
-    let bins = brittle::output::plate_force_bins(&sim.plate_force, sim.time_step());
+    let bins = brittle::output::plate_force_bins(sim.plate_force(), sim.time_step());
     let binned: f64 = bins.iter().map(|b| b.force).sum::<f64>() * brittle::output::PLATE_FORCE_BIN;
     assert!(
         (binned - impulse).abs() < 1e-12 * impulse,
         "{binned:e} vs {impulse:e}"
     );
     assert!(
-        bins.len() * 5 < sim.plate_force.len(),
+        bins.len() * 5 < sim.plate_force().len(),
         "{} bins",
         bins.len()
     );
@@ -96,7 +96,7 @@ fn only_the_normal_speed_sets_a_plate_impact_without_spin() {
     );
     run_to_end(&mut a);
     run_to_end(&mut b);
-    let (na, nb) = (a.breaks.len() as f64, b.breaks.len() as f64);
+    let (na, nb) = (a.breaks().len() as f64, b.breaks().len() as f64);
     assert!(na > 10.0, "{na} breaks");
     assert!((na - nb).abs() <= 0.1 * na, "{na} against {nb} breaks");
 }
@@ -105,29 +105,29 @@ fn only_the_normal_speed_sets_a_plate_impact_without_spin() {
 fn a_head_on_collision_keeps_zero_momentum_and_books_its_energy() {
     let cfg = small(Loading::Collision, 2e-3);
     let mut sim = Simulation::new(&cfg).unwrap();
-    let split = sim.loading.parameters.second_disc_from.unwrap();
+    let split = sim.loading().parameters.second_disc_from.unwrap();
     let n = sim.n_polygons();
     assert!(split > n / 3 && split < 2 * n / 3, "{split} of {n}");
     // No beam joins the two discs.
-    for b in 0..sim.beams.len() {
-        let (i, j) = (sim.beams.i[b] as usize, sim.beams.j[b] as usize);
+    for b in 0..sim.beams().len() {
+        let (i, j) = (sim.beams().i[b] as usize, sim.beams().j[b] as usize);
         assert_eq!(i < split, j < split, "beam {b} joins the discs");
     }
     let scale: f64 = (0..n)
-        .map(|k| sim.bodies.mass[k] * sim.velocity(k).0.length())
+        .map(|k| sim.bodies().mass[k] * sim.velocity(k).0.length())
         .sum();
     let (p0, _) = sim.momentum();
     assert!(p0.length() < 1e-14 * scale, "P = {p0} at t = 0");
     // E_0 = ½ μ V² is the kinetic energy of the two discs.
-    assert!((sim.initial_energy - cfg.energy).abs() < 1e-12 * cfg.energy);
+    assert!((sim.initial_energy() - cfg.energy).abs() < 1e-12 * cfg.energy);
     run_to_end(&mut sim);
-    assert!(!sim.breaks.is_empty());
+    assert!(!sim.breaks().is_empty());
     let (p, _) = sim.momentum();
     assert!(
         p.length() < 1e-12 * scale,
         "P = {p} at the end, scale {scale:e}"
     );
-    let error = sim.energy_balance().error / sim.initial_energy;
+    let error = sim.energy_balance().error / sim.initial_energy();
     assert!(error.abs() < 1e-3, "ledger error {error:e} E_0");
 }
 
@@ -143,14 +143,14 @@ fn the_two_discs_of_a_collision_are_mirror_images_in_their_statistics() {
             ..small(Loading::Collision, 1e-3)
         };
         let mut sim = Simulation::new(&cfg).unwrap();
-        let split = sim.loading.parameters.second_disc_from.unwrap();
+        let split = sim.loading().parameters.second_disc_from.unwrap();
         run_to_end(&mut sim);
         let first = sim
-            .breaks
+            .breaks()
             .iter()
-            .filter(|e| (sim.beams.i[e.beam] as usize) < split)
+            .filter(|e| (sim.beams().i[e.beam] as usize) < split)
             .count() as f64;
-        let second = sim.breaks.len() as f64 - first;
+        let second = sim.breaks().len() as f64 - first;
         assert!(first + second > 20.0, "seed {seed}: {first}, {second}");
         diffs.push((first - second) / (first + second));
     }
@@ -173,14 +173,14 @@ fn the_explosion_books_the_kinetic_energy_of_its_field() {
         ..small(Loading::Explosion, 1e-3)
     };
     let sim = Simulation::new(&cfg).unwrap();
-    let b = &sim.bodies;
+    let b = sim.bodies();
     let m = b.total_mass();
     let c = (0..b.len()).fold(glam::DVec2::ZERO, |s, k| s + b.x0[k] * b.mass[k]) / m;
     let field: f64 = (0..b.len())
         .map(|k| 0.5 * b.mass[k] * (80.0 * b.x0[k].distance(c)).powi(2))
         .sum();
-    assert!((sim.initial_energy - field).abs() < 1e-12 * field);
-    assert!((sim.loading.energy - field).abs() < 1e-12 * field);
+    assert!((sim.initial_energy() - field).abs() < 1e-12 * field);
+    assert!((sim.loading().energy - field).abs() < 1e-12 * field);
     let (p0, _) = sim.momentum();
     assert!(p0.length() < 1e-12 * (2.0 * field * m).sqrt(), "P = {p0}");
     for k in 0..b.len() {
@@ -190,8 +190,8 @@ fn the_explosion_books_the_kinetic_energy_of_its_field() {
     }
     // Given E_0: the ε̇ that carries it.
     let by_energy = Simulation::new(&small(Loading::Explosion, 1e-3)).unwrap();
-    let e = by_energy.initial_energy;
-    assert!((e - by_energy.cfg.energy).abs() < 1e-12 * e);
+    let e = by_energy.initial_energy();
+    assert!((e - by_energy.cfg().energy).abs() < 1e-12 * e);
 }
 
 #[test]
@@ -362,8 +362,8 @@ fn discs_with_an_impact_parameter_start_the_gap_apart_along_their_path() {
         ..small(Loading::Collision, 1e-3)
     };
     let sim = Simulation::new(&cfg).unwrap();
-    let split = sim.loading.parameters.second_disc_from.unwrap();
-    let b = &sim.bodies;
+    let split = sim.loading().parameters.second_disc_from.unwrap();
+    let b = sim.bodies();
     let centre = |r: std::ops::Range<usize>| {
         let m: f64 = b.mass[r.clone()].iter().sum();
         r.fold(glam::DVec2::ZERO, |s, k| s + b.x0[k] * b.mass[k]) / m
@@ -374,6 +374,6 @@ fn discs_with_an_impact_parameter_start_the_gap_apart_along_their_path() {
     // a cell.
     assert!(((c2 - c1).x - along).abs() < 0.2, "{c1} {c2}");
     assert!(((c2 - c1).y - 5.0).abs() < 0.2, "{c1} {c2}");
-    assert!((sim.loading.contact_delay - 1.0 / 400.0).abs() < 1e-15);
-    assert_eq!(sim.loading.max_speed, 400.0);
+    assert!((sim.loading().contact_delay - 1.0 / 400.0).abs() < 1e-15);
+    assert_eq!(sim.loading().max_speed, 400.0);
 }

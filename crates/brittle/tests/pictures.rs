@@ -66,9 +66,10 @@ fn crack_picture_of_an_unbroken_disc() {
 #[test]
 fn crack_picture_with_every_beam_broken() {
     let mut sim = small();
-    for b in 0..sim.beams.len() {
-        sim.beams.intact[b] = false;
-        sim.breaks.push(BreakEvent {
+    let mut saved = sim.save();
+    for b in 0..sim.beams().len() {
+        saved.intact[b] = false;
+        saved.breaks.push(BreakEvent {
             beam: b,
             time: 0.0,
             strain: 0.0,
@@ -77,6 +78,7 @@ fn crack_picture_with_every_beam_broken() {
             energy: 0.0,
         });
     }
+    sim.restore(saved).unwrap();
     let (frags, frag_of) = sim.fragments();
     assert_eq!(frags.len(), sim.n_polygons());
     // Without paths: grey fill and dark cracks, no saturated colours but
@@ -93,7 +95,7 @@ fn crack_picture_with_every_beam_broken() {
     assert!(dark > 0.05, "cracks should cover the disc: {dark}");
     assert_eq!(
         scene.to_svg().matches("<line").count(),
-        sim.beams.len() + 3,
+        sim.beams().len() + 3,
         "a line per broken side and three in the legend"
     );
     // With the paths: their sides take their class's colour.

@@ -159,7 +159,7 @@ mod tests {
     fn projectile_by_mass_is_the_nearest_polygons_up_to_the_target() {
         for seed in 1..=4 {
             let sim = disc(ProjectileMass::Grams(25.0), seed).unwrap();
-            let (b, p) = (&sim.bodies, &sim.loading.projectile);
+            let (b, p) = (sim.bodies(), &sim.loading().projectile);
             let c = b.x0[p[0]];
             let mut member = vec![false; b.len()];
             p.iter().for_each(|&k| member[k] = true);
@@ -175,7 +175,7 @@ mod tests {
             let m: f64 = p.iter().map(|&k| b.mass[k]).sum();
             let half_largest = 0.5 * b.mass.iter().copied().fold(0.0, f64::max);
             assert!((m - 25.0).abs() <= half_largest, "seed {seed}: M_p = {m}");
-            assert_eq!(sim.loading.projectile_mass, m);
+            assert_eq!(sim.loading().projectile_mass, m);
             // The centre first, the rest ascending.
             assert!(p[1..].windows(2).all(|w| w[0] < w[1]));
         }
@@ -186,7 +186,7 @@ mod tests {
         // Without a mass: the centre and exactly the polygons it shares a
         // beam with (one shell, the default).
         let sim = disc(ProjectileMass::Shells, 1).unwrap();
-        let (beams, centre) = (&sim.beams, sim.loading.projectile[0]);
+        let (beams, centre) = (sim.beams(), sim.loading().projectile[0]);
         let mut first_shell: Vec<usize> = (0..beams.len())
             .filter_map(|b| {
                 let (i, j) = (beams.i[b] as usize, beams.j[b] as usize);
@@ -194,8 +194,8 @@ mod tests {
             })
             .collect();
         first_shell.sort_unstable();
-        assert_eq!(sim.loading.projectile[1..], first_shell[..]);
-        let half = 0.5 * sim.bodies.total_mass();
+        assert_eq!(sim.loading().projectile[1..], first_shell[..]);
+        let half = 0.5 * sim.bodies().total_mass();
         let err = disc(ProjectileMass::Grams(half), 1).err().expect("refused");
         assert_eq!(err.key, "projectile_mass");
         assert!(disc(ProjectileMass::Grams(0.99 * half), 1).is_ok());
@@ -214,13 +214,14 @@ mod tests {
         // in grams that the fraction gives for this disc.
         for seed in 1..=3 {
             let sim = disc(ProjectileMass::Fraction, seed).unwrap();
-            let m_tot = sim.bodies.total_mass();
+            let m_tot = sim.bodies().total_mass();
             let target = crate::config::DEFAULT_PROJECTILE_MASS_FRACTION * m_tot;
-            let half_largest = 0.5 * sim.bodies.mass.iter().copied().fold(0.0, f64::max);
-            assert!((sim.loading.projectile_mass - target).abs() <= half_largest);
+            let half_largest = 0.5 * sim.bodies().mass.iter().copied().fold(0.0, f64::max);
+            assert!((sim.loading().projectile_mass - target).abs() <= half_largest);
             let by_grams = disc(ProjectileMass::Grams(target), seed).unwrap();
             assert_eq!(
-                sim.loading.projectile, by_grams.loading.projectile,
+                sim.loading().projectile,
+                by_grams.loading().projectile,
                 "seed {seed}"
             );
         }
@@ -228,9 +229,9 @@ mod tests {
         // docs/projectile (m_tot ≈ ρ h π R² = 6,283 g; the cut disc's within
         // 1%), and M_p is within half a polygon of it.
         let sim = Simulation::new(&Config::default()).unwrap();
-        let target = crate::config::DEFAULT_PROJECTILE_MASS_FRACTION * sim.bodies.total_mass();
+        let target = crate::config::DEFAULT_PROJECTILE_MASS_FRACTION * sim.bodies().total_mass();
         assert!((target - 13.7).abs() < 0.01 * 13.7, "target {target} g");
-        let half_largest = 0.5 * sim.bodies.mass.iter().copied().fold(0.0, f64::max);
-        assert!((sim.loading.projectile_mass - target).abs() <= half_largest);
+        let half_largest = 0.5 * sim.bodies().mass.iter().copied().fold(0.0, f64::max);
+        assert!((sim.loading().projectile_mass - target).abs() <= half_largest);
     }
 }

@@ -20,7 +20,7 @@
 //! (`Simulation::balance_by_time`), which is the one thing here that depends
 //! on the machine.
 
-use super::forces::{BeamSlot, PairSlot};
+use super::slots::{BeamSlot, PairSlot};
 use super::{BreakEvent, Simulation};
 use crate::contact::{ContactPower, PowerParts};
 use crate::geometry::OverlapScratch;

@@ -4,12 +4,12 @@
 //! its polygons in a fixed order — the same sums for any number of domains.
 
 use super::domain::Domain;
+use super::slots::{BeamSlot, PairSlot};
 use crate::beam::{Beams, rule_terms};
 use crate::bed::{Bed, SharedSide};
 use crate::bodies::Bodies;
 use crate::config::{BondedContact, Config, Integrator};
 use crate::contact::{Body, ContactLaw};
-use crate::geometry::NO_HINT;
 use crate::loading::Boundary;
 use glam::DVec2;
 
@@ -250,41 +250,6 @@ impl ForceInputs<'_> {
                 d.boundary.push(c);
                 d.boundary_polygons.push(k as u32);
             }
-        }
-    }
-}
-
-/// What one beam contributes, at the predicted state.
-#[derive(Clone, Copy, Debug, Default)]
-pub(super) struct BeamSlot {
-    /// Force on polygon i (dyne); j receives its opposite.
-    force_i: DVec2,
-    /// End moments [M_i, M_j] (dyne cm): torque −M_i on i, −M_j on j.
-    moments: [f64; 2],
-}
-
-/// What one candidate pair contributes; only read when `in_contact`.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct PairSlot {
-    force_on_j: DVec2,
-    /// Torques on i and j (dyne cm).
-    torques: [f64; 2],
-    /// An edge of j's polygon that last separated the pair (see
-    /// [`crate::geometry::overlap_with`]); it only saves time, never changes a
-    /// result, so it may survive a neighbour-list rebuild that reorders pairs.
-    hint: u8,
-    /// Whether the pair exerts a force this step (the rest is stale if not).
-    in_contact: bool,
-}
-
-impl Default for PairSlot {
-    /// No contact, no hint yet.
-    fn default() -> Self {
-        PairSlot {
-            force_on_j: DVec2::ZERO,
-            torques: [0.0; 2],
-            hint: NO_HINT,
-            in_contact: false,
         }
     }
 }

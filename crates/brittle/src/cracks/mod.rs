@@ -68,16 +68,16 @@ pub struct Crack {
 
 /// The impact point (cm, at t = 0) of the run's loading.
 pub fn impact_point(sim: &Simulation) -> DVec2 {
-    sim.loading.impact_point
+    sim.loading().impact_point
 }
 
 /// The Voronoi sides of a run's broken beams, in order of breaking (the
 /// order of [`cracks`]), for [`paths::crack_paths`].
 pub fn broken_sides(sim: &Simulation) -> Vec<paths::BrokenSide> {
-    sim.breaks
+    sim.breaks()
         .iter()
         .map(|e| {
-            let [a, b] = sim.beams.side[e.beam];
+            let [a, b] = sim.beams().side[e.beam];
             paths::BrokenSide {
                 a,
                 b,
@@ -94,9 +94,9 @@ pub fn crack_input(sim: &Simulation, frag_of: &[usize], frag_sizes: &[usize]) ->
     paths::CrackInput {
         sides: broken_sides(sim),
         impact: impact_point(sim),
-        singles: (0..sim.bodies.len())
+        singles: (0..sim.bodies().len())
             .filter(|&k| frag_sizes[frag_of[k]] == 1)
-            .map(|k| (sim.bodies.x0[k], sim.bodies.mass[k]))
+            .map(|k| (sim.bodies().x0[k], sim.bodies().mass[k]))
             .collect(),
     }
 }
@@ -104,10 +104,10 @@ pub fn crack_input(sim: &Simulation, frag_of: &[usize], frag_sizes: &[usize]) ->
 /// The cracks of a run, in order of breaking.
 pub fn cracks(sim: &Simulation, alpha: f64) -> Vec<Crack> {
     let impact = impact_point(sim);
-    sim.breaks
+    sim.breaks()
         .iter()
         .map(|e| {
-            let [a, b] = sim.beams.side[e.beam];
+            let [a, b] = sim.beams().side[e.beam];
             let (angle, class) = classify(a, b, impact, alpha);
             let m = 0.5 * (a + b);
             Crack {

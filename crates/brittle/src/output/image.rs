@@ -44,7 +44,7 @@ impl View {
     /// The square around the body at t = 0 (one disc, or a collision's
     /// two), widened by `margin` (1: the body's extent).
     fn around(sim: &Simulation, margin: f64, size: u32) -> View {
-        let b = &sim.bodies;
+        let b = sim.bodies();
         let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
         for p in (0..b.len()).flat_map(|k| b.initial_verts(k)) {
             lo = lo.min(p);
@@ -132,12 +132,12 @@ pub fn crack_scene(
 ) -> Scene {
     let view = View::around(sim, 1.04, SIZE);
     let mut scene = Scene::new(SIZE, SIZE);
-    if let Boundary::Plate(p) = sim.loading.boundary {
+    if let Boundary::Plate(p) = sim.loading().boundary {
         scene.shapes.push(view.plate(p.line_x));
     }
     let mut size = vec![0usize; n_fragments];
     frag_of.iter().for_each(|&f| size[f] += 1);
-    let b = &sim.bodies;
+    let b = sim.bodies();
     // Fragments in lighter tints, so the crack paths' colours stand out.
     let tint = |c: Rgb| c.map(|v| (v as u16 + 2 * 255).div_ceil(3) as u8);
     for k in 0..b.len() {
@@ -155,15 +155,15 @@ pub fn crack_scene(
     }
     // Each broken side: the colour of its path's class; dark in the
     // comminution zone and in chains too short to count.
-    let mut color = vec![CRACK; sim.breaks.len()];
+    let mut color = vec![CRACK; sim.breaks().len()];
     for p in &paths.paths {
         p.sides
             .iter()
             .for_each(|&k| color[k] = CLASS_COLORS[p.class as usize]);
     }
-    let width = (0.12 * view.scale * sim.cfg.cell_size).clamp(1.0, 4.0) as f32;
-    for (n, e) in sim.breaks.iter().enumerate() {
-        let [a, c] = sim.beams.side[e.beam];
+    let width = (0.12 * view.scale * sim.cfg().cell_size).clamp(1.0, 4.0) as f32;
+    for (n, e) in sim.breaks().iter().enumerate() {
+        let [a, c] = sim.beams().side[e.beam];
         let on_path = color[n] != CRACK;
         scene.shapes.push(Shape::Line {
             a: view.px(a),
@@ -172,7 +172,7 @@ pub fn crack_scene(
             width: if on_path { 1.5 * width } else { width },
         });
     }
-    if !sim.breaks.is_empty() {
+    if !sim.breaks().is_empty() {
         let legend = [
             (CrackClass::Radial, "radial"),
             (CrackClass::Transverse, "transverse"),
@@ -210,15 +210,18 @@ pub fn crack_scene(
 
 /// The disc at the moment of `state`.
 pub fn snapshot_scene(sim: &Simulation, state: &State) -> Scene {
-    let cfg = &sim.cfg;
+    let cfg = sim.cfg();
     let view = View::around(sim, 1.2, SIZE);
     let mut scene = Scene::new(SIZE + BAR_PANEL, SIZE);
-    if let Boundary::Plate(p) = sim.loading.boundary {
+    if let Boundary::Plate(p) = sim.loading().boundary {
         scene.shapes.push(view.plate(p.line_x));
     }
-    let b = &sim.bodies;
+    let b = sim.bodies();
     let mut is_p = vec![false; b.len()];
-    sim.loading.projectile.iter().for_each(|&k| is_p[k] = true);
+    sim.loading()
+        .projectile
+        .iter()
+        .for_each(|&k| is_p[k] = true);
     for k in 0..b.len() {
         let (s, c) = state.phi[k].sin_cos();
         let pts = polygon_pts(
@@ -235,7 +238,7 @@ pub fn snapshot_scene(sim: &Simulation, state: &State) -> Scene {
         });
     }
     let width = (0.15 * view.scale * cfg.cell_size).clamp(1.0, 5.0) as f32;
-    let bm = &sim.beams;
+    let bm = sim.beams();
     for n in 0..bm.len() {
         if !state.intact[n] {
             continue;
@@ -312,7 +315,7 @@ pub fn snapshot_scene(sim: &Simulation, state: &State) -> Scene {
         text: format!(
             "R = {} cm, E₀ = {:e} erg, seed {}; {}",
             cfg.radius,
-            sim.loading.energy,
+            sim.loading().energy,
             cfg.seed,
             match cfg.loading {
                 Loading::Projectile => "projectile dark".to_string(),

@@ -67,9 +67,9 @@ impl DiscSummary {
             m2,
             vx: mine.iter().map(|f| f.mass * f.v.x).sum::<f64>() / total_mass,
             cracking_energy: sim
-                .breaks
+                .breaks()
                 .iter()
-                .filter(|e| range.contains(&(sim.beams.i[e.beam] as usize)))
+                .filter(|e| range.contains(&(sim.beams().i[e.beam] as usize)))
                 .fold(0.0, |a, e| a + e.energy),
         }
     }
@@ -267,57 +267,57 @@ impl Summary {
         let masses: Vec<f64> = frags.iter().map(|f| f.mass).collect();
         let (m1, m2) = moments(&masses);
         let (p, _) = sim.momentum();
-        let cfg = &sim.cfg;
-        let discarded_mass = sim.lattice.discarded_area * cfg.density * cfg.thickness;
+        let cfg = sim.cfg();
+        let discarded_mass = sim.lattice().discarded_area * cfg.density * cfg.thickness;
         Summary {
             version: crate::VERSION.into(),
             seed: cfg.seed,
             radius: cfg.radius,
-            energy: sim.loading.energy,
+            energy: sim.loading().energy,
             loading: cfg.loading.name().into(),
             control: cfg.control().0,
-            loading_parameters: sim.loading.parameters,
-            impact_point: Some(sim.loading.impact_point.to_array()),
+            loading_parameters: sim.loading().parameters,
+            impact_point: Some(sim.loading().impact_point.to_array()),
             thickness: cfg.thickness,
-            total_mass: sim.bodies.total_mass(),
-            projectile_mass: sim.loading.projectile_mass,
+            total_mass: sim.bodies().total_mass(),
+            projectile_mass: sim.loading().projectile_mass,
             projectile_speed: match cfg.loading {
-                crate::config::Loading::Projectile => sim.loading.max_speed,
+                crate::config::Loading::Projectile => sim.loading().max_speed,
                 _ => 0.0,
             },
-            n_projectile: sim.loading.projectile.len(),
+            n_projectile: sim.loading().projectile.len(),
             n_polygons: sim.n_polygons(),
-            n_beams: sim.beams.len(),
-            n_broken: sim.breaks.len(),
+            n_beams: sim.beams().len(),
+            n_broken: sim.breaks().len(),
             n_fragments: frags.len(),
             m_max: masses.first().copied().unwrap_or(0.0),
             m_second: masses.get(1).copied().unwrap_or(0.0),
             m1,
             m2,
-            cracking_energy: sim.breaks.iter().fold(0.0, |a, b| a + b.energy),
-            duration: sim.time,
-            steps: sim.steps,
+            cracking_energy: sim.breaks().iter().fold(0.0, |a, b| a + b.energy),
+            duration: sim.time(),
+            steps: sim.steps(),
             time_step: sim.time_step(),
-            time_step_critical: sim.critical.time_step,
-            integrator: sim.cfg.integrator,
-            time_step_safety: sim.time_step() / sim.critical.time_step,
+            time_step_critical: sim.critical().time_step,
+            integrator: sim.cfg().integrator,
+            time_step_safety: sim.time_step() / sim.critical().time_step,
             last_break_time: sim.last_break_time(),
             discarded_mass,
             energy_balance: sim.energy_balance(),
             momentum: [p.x, p.y],
-            discs: sim.loading.parameters.second_disc_from.map(|split| {
+            discs: sim.loading().parameters.second_disc_from.map(|split| {
                 let n = sim.n_polygons();
                 vec![
                     DiscSummary::of(sim, frags, 0..split),
                     DiscSummary::of(sim, frags, split..n),
                 ]
             }),
-            neighbor_builds: sim.neighbors.builds,
+            neighbor_builds: sim.neighbors().builds,
             cracks,
             crack_paths: Some(crack_paths),
             n_snapshots,
             wall_seconds,
-            polygon_steps_per_second: sim.n_polygons() as f64 * sim.steps as f64
+            polygon_steps_per_second: sim.n_polygons() as f64 * sim.steps() as f64
                 / wall_seconds.max(1e-9),
             stage_seconds: Some(sim.stage_seconds()),
             bed_counts: sim.bed_counts(),
@@ -749,7 +749,7 @@ pub fn write_run(
         summary,
     } = result;
     let sides = &input.sides;
-    std::fs::write(dir.join("config.toml"), sim.cfg.to_toml())?;
+    std::fs::write(dir.join("config.toml"), sim.cfg().to_toml())?;
     let mut json = serde_json::to_string_pretty(summary).map_err(io::Error::other)?;
     json.push('\n');
     std::fs::write(dir.join("summary.json"), json)?;
@@ -757,10 +757,10 @@ pub fn write_run(
     if opts.lean {
         return Ok(());
     }
-    if matches!(sim.loading.boundary, Boundary::Plate(_)) {
+    if matches!(sim.loading().boundary, Boundary::Plate(_)) {
         write_csv(
             &dir.join("plate_force.csv"),
-            plate_force_bins(&sim.plate_force, sim.time_step()).into_iter(),
+            plate_force_bins(sim.plate_force(), sim.time_step()).into_iter(),
         )?;
     }
     write_polygons_csv(dir, sim, frag_of)?;
@@ -784,7 +784,7 @@ pub fn write_run(
 /// fragments.csv: one row per fragment (mass g, centre cm, velocity cm/s,
 /// energies erg; `disc` for a collision).
 fn write_fragments_csv(dir: &Path, sim: &Simulation, frags: &[Fragment]) -> io::Result<()> {
-    let split = sim.loading.parameters.second_disc_from;
+    let split = sim.loading().parameters.second_disc_from;
     write_csv(
         &dir.join("fragments.csv"),
         frags.iter().enumerate().map(|(id, f)| FragmentRow {
@@ -804,9 +804,12 @@ fn write_fragments_csv(dir: &Path, sim: &Simulation, frags: &[Fragment]) -> io::
 
 /// polygons.csv: one row per polygon, its fragment, place and motion at the end.
 fn write_polygons_csv(dir: &Path, sim: &Simulation, frag_of: &[usize]) -> io::Result<()> {
-    let b = &sim.bodies;
+    let b = sim.bodies();
     let mut is_p = vec![false; b.len()];
-    sim.loading.projectile.iter().for_each(|&k| is_p[k] = true);
+    sim.loading()
+        .projectile
+        .iter()
+        .for_each(|&k| is_p[k] = true);
     write_csv(
         &dir.join("polygons.csv"),
         (0..b.len()).map(|k| {
@@ -834,7 +837,7 @@ fn write_polygons_csv(dir: &Path, sim: &Simulation, frag_of: &[usize]) -> io::Re
 
 /// vertices.csv: every polygon's vertices at t = 0 (cm).
 fn write_vertices_csv(dir: &Path, sim: &Simulation) -> io::Result<()> {
-    let b = &sim.bodies;
+    let b = sim.bodies();
     write_csv(
         &dir.join("vertices.csv"),
         (0..b.len()).flat_map(|k| {
@@ -849,11 +852,11 @@ fn write_vertices_csv(dir: &Path, sim: &Simulation) -> io::Result<()> {
 
 /// beams.csv: one row per beam, with its break (time, strain, angle, energy, mode).
 fn write_beams_csv(dir: &Path, sim: &Simulation) -> io::Result<()> {
-    let mut event = vec![None; sim.beams.len()];
-    for e in &sim.breaks {
+    let mut event = vec![None; sim.beams().len()];
+    for e in sim.breaks() {
         event[e.beam] = Some(*e);
     }
-    let bm = &sim.beams;
+    let bm = sim.beams();
     write_csv(
         &dir.join("beams.csv"),
         (0..bm.len()).map(|k| {
@@ -962,7 +965,7 @@ fn write_crack_lengths(
     sides: &[BrokenSide],
     paths: &Paths,
 ) -> io::Result<()> {
-    let t_end = sim.time.max(sim.time_step());
+    let t_end = sim.time().max(sim.time_step());
     let times: Vec<f64> = (0..=100).map(|k| t_end * k as f64 / 100.0).collect();
     let lengths = cumulative_length(&paths.paths, sides, &times);
     write_csv(

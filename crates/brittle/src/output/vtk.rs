@@ -90,14 +90,14 @@ fn piece(points: &[DVec2], cells: &[Vec<usize>], polys: bool, data: &[Cells]) ->
 
 /// The three `.vtp` texts (polygons, beams, cracks) of one state.
 pub fn state_pieces(sim: &Simulation, state: &State) -> [String; 3] {
-    let b = &sim.bodies;
-    let bm = &sim.beams;
+    let b = sim.bodies();
+    let bm = sim.beams();
     let bonds = (0..bm.len())
         .filter(|&n| state.intact[n])
         .map(|n| (bm.i[n] as usize, bm.j[n] as usize));
     let (_, frag_of) = find_fragments(&b.mass, &b.inertia, &state.x, &state.v, &state.omega, bonds);
     let mut is_p = vec![0u8; b.len()];
-    sim.loading.projectile.iter().for_each(|&k| is_p[k] = 1);
+    sim.loading().projectile.iter().for_each(|&k| is_p[k] = 1);
 
     let mut points = Vec::with_capacity(b.verts.len());
     let mut cells = Vec::with_capacity(b.len());
@@ -147,10 +147,10 @@ pub fn state_pieces(sim: &Simulation, state: &State) -> [String; 3] {
     let mut crack_pts = Vec::new();
     let mut crack_cells = Vec::new();
     let mut t_break = Vec::new();
-    for e in sim.breaks.iter().filter(|e| e.time <= state.time) {
+    for e in sim.breaks().iter().filter(|e| e.time <= state.time) {
         let i = bm.i[e.beam] as usize;
         let (s, c) = state.phi[i].sin_cos();
-        for p in sim.beams.side[e.beam] {
+        for p in sim.beams().side[e.beam] {
             crack_pts.push(to_world(p - b.x0[i], c, s, state.x[i]));
         }
         crack_cells.push(vec![crack_pts.len() - 2, crack_pts.len() - 1]);

@@ -227,7 +227,7 @@ pub(crate) fn run_job(plan: &Plan, job: &Job, runs: &Path, run_opts: &RunOptions
             &out,
             false,
             &mut |sim| {
-                from.get_or_insert((sim.steps, sim.time));
+                from.get_or_insert((sim.steps(), sim.time()));
             },
         );
         // A record of an earlier failure goes when the run
