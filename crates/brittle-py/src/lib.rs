@@ -20,7 +20,7 @@ use brittle::sim::Simulation;
 use brittle::sweep::{Check, Outcome, Plan, PlanChanges};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::create_exception;
-use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyBrokenPipeError, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use std::path::{Path, PathBuf};
@@ -85,6 +85,8 @@ fn run_error(e: RunError) -> PyErr {
         RunError::Io { .. } => PyOSError::new_err(e.to_string()),
         RunError::Input(m) => usage(&m),
         RunError::RunsFailed { .. } => PyRuntimeError::new_err(e.to_string()),
+        // The command line's closed stdout; nothing here prints to it.
+        RunError::StdoutClosed => PyBrokenPipeError::new_err(e.to_string()),
     }
 }
 

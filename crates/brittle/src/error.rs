@@ -41,6 +41,10 @@ pub enum RunError {
         /// The error.
         source: std::io::Error,
     },
+    /// Standard output's reader went away (`brittle analyze DIR | head -1`)
+    /// after the outputs were complete: a quiet end, exit status 0.
+    #[error("standard output was closed")]
+    StdoutClosed,
     /// A user's mistake that is not one key's value: flags that exclude
     /// each other, a configuration or plan file that does not parse, a flag
     /// that does not apply (exit status 2). The words name the flag or file.
@@ -78,6 +82,7 @@ impl RunError {
                 }
             }
             RunError::Io { .. } => 1,
+            RunError::StdoutClosed => 0,
         }
     }
 }

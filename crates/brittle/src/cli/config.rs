@@ -1,0 +1,95 @@
+//! A run's configuration from the command line: `--config FILE`, then each
+//! `--set KEY=VALUE` in order, then the named flags, validated as a whole.
+
+use super::args::RunArgs;
+use brittle::config::Config;
+use brittle::run::RunError;
+use std::io::Write;
+use std::path::PathBuf;
+
+/// The configuration of `--config FILE`, or `default` without one.
+pub(crate) fn load_config(config: Option<&PathBuf>, default: Config) -> Result<Config, RunError> {
+    match config {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                RunError::Input(format!(
+                    "invalid `--config` = {}: must be a readable TOML file ({e})",
+                    path.display()
+                ))
+            })?;
+            let cfg = Config::from_toml(&text).map_err(|e| {
+                RunError::Input(format!(
+                    "in {}: {}",
+                    path.display(),
+                    brittle::config::plain_words(&e.to_string())
+                ))
+            })?;
+            // A run folder's config.toml from before a key existed meant
+            // that key's only choice then; as input it takes today's default.
+            let missing = brittle::config::undated_keys(&text);
+            if let Some(note) =
+                brittle::config::dated_keys_note(&missing, |k, v| format!("--set {k}=\"{v}\""))
+            {
+                complain!("note: {}: {note}", path.display());
+            }
+            Ok(cfg)
+        }
+        None => Ok(default),
+    }
+}
+
+/// `cfg` with every `--set KEY=VALUE` applied in order.
+pub(crate) fn apply_sets(mut cfg: Config, sets: &[String]) -> Result<Config, RunError> {
+    for kv in sets {
+        let (k, v) = kv
+            .split_once('=')
+            .filter(|(k, _)| !k.trim().is_empty())
+            .ok_or_else(|| {
+                RunError::Input(format!(
+                    "invalid `--set` = {kv}: must be KEY=VALUE, KEY a configuration key"
+                ))
+            })?;
+        let value: toml::Value = format!("v = {v}")
+            .parse::<toml::Table>()
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .ok_or_else(|| RunError::Input(format!("invalid `--set {k}` = {v}: must be a TOML value (quote strings: \"timoshenko\")")))?;
+        cfg = cfg.with_key(k.trim(), Some(value)).map_err(|e| {
+            RunError::Input(format!(
+                "invalid `--set {kv}`: {}",
+                brittle::config::plain_words(e.message())
+            ))
+        })?;
+    }
+    Ok(cfg)
+}
+
+pub(crate) fn resolve(args: &RunArgs) -> Result<Config, RunError> {
+    let mut cfg = apply_sets(
+        load_config(args.config.as_ref(), Config::default())?,
+        &args.set,
+    )?;
+    if let Some(v) = args.radius {
+        cfg.radius = v;
+    }
+    if let Some(v) = args.energy {
+        cfg.energy = v;
+    }
+    if let Some(v) = args.seed {
+        cfg.seed = v;
+    }
+    if let Some(v) = args.duration {
+        cfg.duration = Some(v);
+    }
+    cfg.validate().map_err(|e| {
+        let flag = match e.key.as_str() {
+            k @ ("radius" | "energy" | "seed" | "duration") => format!(" (--{k})"),
+            _ => String::new(),
+        };
+        RunError::Input(format!(
+            "invalid `{}`{flag} = {}: must be {}",
+            e.key, e.value, e.allowed
+        ))
+    })?;
+    Ok(cfg)
+}
