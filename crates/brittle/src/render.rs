@@ -156,37 +156,47 @@ pub fn render(run: &Path, opts: &RenderOptions) -> Result<Vec<PathBuf>, RunError
     let (sim, states) = load(run)?;
     let mut written = Vec::new();
     if opts.frames {
+        // Drawn into a temporary folder beside the run's own and swapped in
+        // whole: `frames/` is the old set or the whole new one, never half.
         let dir = run.join("frames");
-        std::fs::create_dir_all(&dir).map_err(io(&dir))?;
-        write_snapshot_images(&dir, &sim, &states, opts.svg).map_err(io(&dir))?;
-        // Snapshot images are named snapshot_NNNN; frames are frame_NNNN.
-        for n in 0..states.len() {
-            for ext in ["png", "svg"] {
-                let from = dir.join(format!("snapshot_{n:04}.{ext}"));
-                if from.exists() {
-                    let to = dir.join(format!("frame_{n:04}.{ext}"));
-                    std::fs::rename(&from, &to).map_err(io(&to))?;
-                    written.push(to);
+        let tmp = run.join(format!(".frames.tmp-{}", std::process::id()));
+        let drawn = (|| {
+            std::fs::create_dir_all(&tmp)?;
+            write_snapshot_images(&tmp, &sim, &states, opts.svg)?;
+            // Snapshot images are named snapshot_NNNN; frames are frame_NNNN.
+            let mut names = Vec::new();
+            for n in 0..states.len() {
+                for ext in ["png", "svg"] {
+                    let from = tmp.join(format!("snapshot_{n:04}.{ext}"));
+                    if from.exists() {
+                        let name = format!("frame_{n:04}.{ext}");
+                        std::fs::rename(&from, tmp.join(&name))?;
+                        names.push(name);
+                    }
                 }
             }
+            crate::files::swap_in(&tmp, &dir)?;
+            Ok(names)
+        })();
+        if drawn.is_err() {
+            let _ = std::fs::remove_dir_all(&tmp);
         }
+        written.extend(drawn.map_err(io(&dir))?.into_iter().map(|n| dir.join(n)));
     }
     if opts.gif {
         let path = run.join("animation.gif");
-        let tmp = run.join("animation.gif.tmp");
-        let file = std::fs::File::create(&tmp).map_err(io(&tmp))?;
         let gif_err = |e: gif::EncodingError| RunError::Io {
-            path: tmp.clone(),
+            path: path.clone(),
             source: std::io::Error::other(e),
         };
-        let mut enc: Option<gif::Encoder<std::fs::File>> = None;
-        let mut file = Some(file);
+        // Encoded in memory, then written through a temporary name
+        // (`files::write_atomic`).
+        let mut enc: Option<gif::Encoder<Vec<u8>>> = None;
         for state in &states {
             let pm = snapshot_scene(&sim, state).to_pixmap();
             let (w, h) = (pm.width() as u16, pm.height() as u16);
             if enc.is_none() {
-                let mut e =
-                    gif::Encoder::new(file.take().expect("file"), w, h, &[]).map_err(gif_err)?;
+                let mut e = gif::Encoder::new(Vec::new(), w, h, &[]).map_err(gif_err)?;
                 e.set_repeat(gif::Repeat::Infinite).map_err(gif_err)?;
                 enc = Some(e);
             }
@@ -199,8 +209,11 @@ pub fn render(run: &Path, opts: &RenderOptions) -> Result<Vec<PathBuf>, RunError
                 .write_frame(&frame)
                 .map_err(gif_err)?;
         }
-        drop(enc);
-        std::fs::rename(&tmp, &path).map_err(io(&path))?;
+        let bytes = match enc {
+            Some(e) => e.into_inner().map_err(gif_err)?,
+            None => Vec::new(),
+        };
+        crate::files::write_atomic(&path, &bytes).map_err(io(&path))?;
         written.push(path);
     }
     Ok(written)

@@ -212,4 +212,18 @@ fn render_makes_frames_and_a_gif() {
         let b = std::fs::read(out.join(format!("snapshots/snapshot_{n:04}.png"))).unwrap();
         assert!(a == b, "frame {n} differs from the snapshot");
     }
+    // Rendered again: the same frames and GIF replace the old ones whole,
+    // and no temporary name is left in the run folder.
+    let frames = brittle::render::RenderOptions { gif: false, ..r };
+    assert_eq!(
+        brittle::render::render(&out, &frames).unwrap(),
+        written[..3]
+    );
+    assert_eq!(std::fs::read(out.join("animation.gif")).unwrap(), gif);
+    let hidden: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(hidden.is_empty(), "left in the run folder: {hidden:?}");
 }
