@@ -10,95 +10,10 @@ use std::path::Path;
 /// refused before anything is allocated or written.
 pub const MAX_RUNS: usize = 1_000_000;
 
-/// One run of a sweep.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Job {
-    /// Disc radius (cm).
-    pub radius: f64,
-    /// What `value` is: E_0, or the loading's speed or strain rate.
-    pub control: Control,
-    /// E_0 (erg), a speed (cm/s) or a strain rate (1/s), as `control` says.
-    pub value: f64,
-    /// Seed.
-    pub seed: u64,
-}
-
-/// The order of runs in `runs.csv` and in the analysis: radius, then the
-/// sweep point (what was given, then its value), then seed. One function
-/// for finished rows ([`RunRow::order`]) and failure records alike.
-pub(crate) fn run_order(
-    (ra, ca, va, sa): (f64, Control, f64, u64),
-    (rb, cb, vb, sb): (f64, Control, f64, u64),
-) -> std::cmp::Ordering {
-    ra.total_cmp(&rb)
-        .then((ca as u8).cmp(&(cb as u8)))
-        .then(va.total_cmp(&vb))
-        .then(sa.cmp(&sb))
-}
-
-/// The tag of a run's name that says what its value is: `E` (erg), `v`
-/// (the plate's speed), `V` (the collision's), `rate` (the strain rate).
-pub(crate) fn name_tag(control: Control) -> &'static str {
-    match control {
-        Control::Energy => "E",
-        Control::ImpactSpeed => "v",
-        Control::CollisionSpeed => "V",
-        Control::StrainRate => "rate",
-    }
-}
-
-/// What a run's folder name (`R20_v1.5e2_seed1`, or a failure record's)
-/// says its value is; `None` for a name of another shape.
-pub(crate) fn control_of_name(name: &str) -> Option<Control> {
-    let (_, rest) = name.strip_prefix('R')?.split_once('_')?;
-    // Longest tag first: "rate" before the one-letter ones.
-    [
-        Control::StrainRate,
-        Control::Energy,
-        Control::ImpactSpeed,
-        Control::CollisionSpeed,
-    ]
-    .into_iter()
-    .find(|&c| {
-        rest.strip_prefix(name_tag(c))
-            .is_some_and(|v| v.starts_with(|ch: char| ch.is_ascii_digit()))
-    })
-}
-
-impl Job {
-    /// Its place in [`run_order`].
-    pub(crate) fn order_key(&self) -> (f64, Control, f64, u64) {
-        (self.radius, self.control, self.value, self.seed)
-    }
-
-    /// An energy sweep's run: E_0 = `energy` (erg).
-    pub fn of_energy(radius: f64, energy: f64, seed: u64) -> Job {
-        Job {
-            radius,
-            control: Control::Energy,
-            value: energy,
-            seed,
-        }
-    }
-
-    /// The run folder's name: `R<radius>_E<energy>_seed<seed>`, with
-    /// `v<speed>` for the plate's impact speed, `V<speed>` for the
-    /// collision's speed, `rate<ε̇>` for the explosion's strain rate in place
-    /// of the energy.
-    pub fn name(&self) -> String {
-        let tag = name_tag(self.control);
-        format!("R{}_{tag}{:e}_seed{}", self.radius, self.value, self.seed)
-    }
-
-    /// The run's configuration: `base` with this radius, control value and seed.
-    pub fn config(&self, base: &Config) -> Config {
-        Config {
-            radius: self.radius,
-            seed: self.seed,
-            ..base.with_control(self.control, self.value)
-        }
-    }
-}
+/// A run's identity and the order of runs live with the study folder that
+/// keeps them ([`crate::study`]); the plan makes them.
+pub use crate::study::Job;
+pub(crate) use crate::study::control_of_name;
 
 /// The relative cost of a run of radius `radius` (cm): R³, its polygon
 /// count (∝ R²) times its duration (∝ R: the waves cross a larger disc
