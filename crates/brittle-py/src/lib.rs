@@ -76,6 +76,13 @@ fn config_error(e: ConfigError) -> PyErr {
     usage(&e.to_string())
 }
 
+/// Columns (a dict of equal-length arrays or lists) as the package's table:
+/// `brittle._table`, a DataFrame with pandas, else a numpy structured array,
+/// the kind `brittle.read_table` gives for a run folder's CSV files.
+fn table<'py>(py: Python<'py>, columns: Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
+    py.import("brittle")?.getattr("_table")?.call1((columns,))
+}
+
 fn run_error(e: RunError) -> PyErr {
     match e {
         RunError::Usage(e) => config_error(e),
@@ -395,18 +402,24 @@ impl PySimulation {
     /// `brittle run --out` does at a run's end (summary.json, fragments.csv,
     /// polygons.csv, beams.csv, the crack picture and paths; only the lean
     /// files with `lean`): refused if `out` exists unless `force`, written
-    /// under a temporary name and renamed. Returns the summary as JSON text.
+    /// under a temporary name and renamed. Returns the folder read back, a
+    /// `brittle.Run`.
     #[pyo3(signature = (out, force = false, lean = false))]
-    fn write(&self, py: Python<'_>, out: PathBuf, force: bool, lean: bool) -> PyResult<String> {
+    fn write<'py>(
+        &self,
+        py: Python<'py>,
+        out: PathBuf,
+        force: bool,
+        lean: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let opts = RunOptions {
             lean,
             ..RunOptions::default()
         };
         let (sim, wall) = (&self.sim, self.wall_seconds);
-        let summary = py
-            .detach(|| brittle::run::write_simulation(sim, &opts, &out, force, wall))
+        py.detach(|| brittle::run::write_simulation(sim, &opts, &out, force, wall))
             .map_err(run_error)?;
-        serde_json::to_string(&summary).map_err(|e| PyValueError::new_err(e.to_string()))
+        py.import("brittle")?.getattr("Run")?.call1((out,))
     }
 
     /// The summary of the simulation as it is now, as summary.json holds it
@@ -535,12 +548,13 @@ impl PySimulation {
         PyArray1::from_vec(py, self.sim.beams().intact.iter().map(|&i| !i).collect())
     }
 
-    /// The break log, in order of breaking: a dict of columns `beam` (id,
-    /// uint64), `time` (s), `strain` (1), `theta` (the end angle of larger
-    /// magnitude, rad), `mode` (`"stretching"` or `"bending"`, a list) and
+    /// The break log, in order of breaking, as a table (`brittle.read_table`'s
+    /// kind: a DataFrame with pandas, else a numpy structured array): `beam`
+    /// (id, uint64), `time` (s), `strain` (1), `theta` (the end angle of
+    /// larger magnitude, rad), `mode` (`"stretching"` or `"bending"`) and
     /// `energy` (the beam's elastic energy released, erg), as beams.csv's
     /// `*_break` columns hold them.
-    fn breaks<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    fn breaks<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let b = self.sim.breaks();
         let d = PyDict::new(py);
         let col = |f: &dyn Fn(&brittle::sim::BreakEvent) -> f64| -> Vec<f64> {
@@ -559,16 +573,16 @@ impl PySimulation {
         };
         d.set_item("mode", b.iter().map(mode).collect::<Vec<_>>())?;
         d.set_item("energy", array1(py, col(&|e| e.energy)))?;
-        Ok(d)
+        table(py, d)
     }
 
-    /// The fragments now (connected components of intact beams): a dict of
-    /// columns as fragments.csv has them (`id`, `n_polygons`, `mass` g, `x`,
-    /// `y` cm, `vx`, `vy` cm/s, `kinetic_energy`, `internal_kinetic_energy`
-    /// erg; `disc`, 0 or 1, for a collision), and `fragment_of`, the
-    /// fragment of every polygon.
-    fn fragments<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let (frags, of) = self.sim.fragments();
+    /// The fragments now (connected components of intact beams), as a table
+    /// of `Run.fragments`'s kind (a DataFrame with pandas, else a numpy
+    /// structured array) with fragments.csv's columns: `id`, `n_polygons`,
+    /// `mass` g, `x`, `y` cm, `vx`, `vy` cm/s, `kinetic_energy`,
+    /// `internal_kinetic_energy` erg; `disc`, 0 or 1, for a collision.
+    fn fragments<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let (frags, _) = self.sim.fragments();
         let d = PyDict::new(py);
         let col = |f: &dyn Fn(&brittle::fragments::Fragment) -> f64| -> Vec<f64> {
             frags.iter().map(f).collect()
@@ -599,11 +613,14 @@ impl PySimulation {
                 .collect();
             d.set_item("disc", PyArray1::from_vec(py, disc))?;
         }
-        d.set_item(
-            "fragment_of",
-            PyArray1::from_vec(py, of.iter().map(|&k| k as u64).collect()),
-        )?;
-        Ok(d)
+        table(py, d)
+    }
+
+    /// The fragment (its `id` in `fragments()`) of every polygon now
+    /// (uint64, n), as polygons.csv's `fragment` column.
+    fn fragment_of<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u64>> {
+        let (_, of) = self.sim.fragments();
+        PyArray1::from_vec(py, of.iter().map(|&k| k as u64).collect())
     }
 
     /// The energy balance now (erg): kinetic (and its rotational part), beam

@@ -133,7 +133,9 @@ def test_stepping_to_the_end_is_the_run():
     for col in ["n_polygons", "mass", "x", "y", "vx", "vy", "kinetic_energy", "internal_kinetic_energy"]:
         assert np.array_equal(f[col], run.fragments[col].to_numpy()), col
     poly = run.polygons
-    assert np.array_equal(f["fragment_of"], poly["fragment"].to_numpy())
+    assert np.array_equal(sim.fragment_of(), poly["fragment"].to_numpy())
+    # The same kind of table as Run.fragments, column for column.
+    assert type(f) is type(run.fragments) and list(f.columns) == list(run.fragments.columns)
     assert sim.broken().sum() == run.summary["n_broken"]
     # The break log without a folder: beams.csv's *_break columns.
     b = sim.breaks()
@@ -157,6 +159,7 @@ def test_a_stepped_simulation_writes_the_run_folder(tmp_path):
     sim = brittle.Simulation(brittle.Config(**SMALL))
     sim.step(to_end=True)
     run = brittle.write(sim, tmp_path / "py")
+    assert isinstance(run, brittle.Run) and run.path == tmp_path / "py"
     cli_files = sorted(p.name for p in (tmp_path / "cli").iterdir())
     assert sorted(p.name for p in (tmp_path / "py").iterdir()) == cli_files
     for name in cli_files:
@@ -171,6 +174,26 @@ def test_a_stepped_simulation_writes_the_run_folder(tmp_path):
     assert now == mine
     with pytest.raises(ValueError, match="force=True"):
         brittle.write(sim, tmp_path / "py")
+
+
+def test_force_replaces_only_a_run_folder(tmp_path):
+    """force=True replaces a run folder, never a folder of the user's own
+    files: refused with a ValueError naming what is there, left as it was."""
+    sim = brittle.Simulation(brittle.Config(**SMALL))
+    sim.step(50)
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("mine")
+    with pytest.raises(ValueError, match="notes.txt"):
+        brittle.write(sim, mine, force=True)
+    with pytest.raises(ValueError, match="notes.txt"):
+        brittle.run(brittle.Config(**SMALL), mine, force=True)
+    assert (mine / "notes.txt").read_text() == "mine"
+    # A run folder is replaced.
+    first = brittle.write(sim, tmp_path / "run")
+    sim.step(50)
+    again = brittle.write(sim, tmp_path / "run", force=True)
+    assert again.summary["steps"] == first.summary["steps"] + 50
 
 
 def test_state_arrays_and_threads():

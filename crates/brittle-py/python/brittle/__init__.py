@@ -103,6 +103,26 @@ def read_table(path: PathLike) -> Any:
     return out
 
 
+def _table(columns: dict[str, Any]) -> Any:
+    """Equal-length columns (arrays or lists) as the kind of table
+    ``read_table`` gives: a pandas DataFrame when pandas is installed, else a
+    numpy structured array (lists of text as str columns). What
+    ``Simulation.fragments()`` and ``Simulation.breaks()`` return."""
+    pd: Optional[ModuleType]
+    try:
+        pd = importlib.import_module("pandas")
+    except ImportError:
+        pd = None
+    if pd is not None:
+        return pd.DataFrame(columns)
+    arrays = {k: np.asarray(v) for k, v in columns.items()}
+    n = len(next(iter(arrays.values()))) if arrays else 0
+    out = np.empty(n, dtype=[(k, a.dtype if a.dtype.kind != "U" else object) for k, a in arrays.items()])
+    for k, a in arrays.items():
+        out[k] = a
+    return out
+
+
 def _column_type(col: list[str]) -> type[Any]:
     def all_parse(conv: Callable[[str], object]) -> bool:
         try:
@@ -150,8 +170,8 @@ def write(sim: Simulation, out: PathLike, *, force: bool = False, lean: bool = F
     """The run folder of ``sim`` as it is now (after your own loop), as
     ``brittle run --out OUT`` writes it at a run's end, read back as a
     ``Run``; ``brittle.analyze`` takes such folders in a sweep's ``runs/``."""
-    sim.write(os.fspath(out), force, lean)
-    return Run(out)
+    run: Run = sim.write(os.fspath(out), force, lean)
+    return run
 
 
 def run(

@@ -13,6 +13,8 @@ from typing import Any, ClassVar, final
 import numpy as np
 from numpy.typing import NDArray
 
+from brittle import Run
+
 __all__ = ["Config", "Simulation", "run", "sweep", "analyze", "Error", "BlowUp", "Busy", "VERSION"]
 
 # What the arguments accept: `PathBuf` takes a str or an os.PathLike (os.fspath), not
@@ -68,8 +70,8 @@ class Simulation:
     def step(self, n: int = 1, to_end: bool = False) -> int:
         """Take `n` steps (fewer if the run ends; `to_end`: until then), the GIL
         released; raises BlowUp. Returns the steps taken."""
-    def write(self, out: _StrPath, force: bool = False, lean: bool = False) -> str:
-        """Write the run folder as it is now to `out`; the summary as JSON text."""
+    def write(self, out: _StrPath, force: bool = False, lean: bool = False) -> Run:
+        """Write the run folder as it is now to `out`; the folder read back, a `brittle.Run`."""
     def summary(self) -> dict[str, Any]:
         """The summary now, as summary.json holds it, without writing a folder."""
     def warnings(self) -> list[str]:
@@ -107,14 +109,17 @@ class Simulation:
         """The polygons i, j of every beam, shape (m, 2)."""
     def broken(self) -> NDArray[np.bool_]:
         """Whether each beam is broken, shape (m,)."""
-    def breaks(self) -> dict[str, Any]:
-        """The break log in order of breaking: `beam` (uint64), `time` (s),
-        `strain`, `theta` (rad), `energy` (erg) as arrays, `mode` a list of
-        "stretching" / "bending"."""
-    def fragments(self) -> dict[str, NDArray[Any]]:
-        """The fragments now, as columns: `id`, `n_polygons`, `fragment_of` (uint64),
-        `mass`, `x`, `y`, `vx`, `vy`, `kinetic_energy`, `internal_kinetic_energy`
-        (float64), and `disc` (uint8) for a collision."""
+    def breaks(self) -> Any:
+        """The break log in order of breaking, as a table (a DataFrame with pandas,
+        else a numpy structured array): `beam` (uint64), `time` (s), `strain`,
+        `theta` (rad), `mode` ("stretching" / "bending"), `energy` (erg)."""
+    def fragments(self) -> Any:
+        """The fragments now as a table (a DataFrame with pandas, else a numpy
+        structured array, as `Run.fragments`): `id`, `n_polygons`, `mass`, `x`, `y`,
+        `vx`, `vy`, `kinetic_energy`, `internal_kinetic_energy`, and `disc` for a
+        collision."""
+    def fragment_of(self) -> NDArray[np.uint64]:
+        """The fragment id of every polygon now (polygons.csv's `fragment`)."""
     def energy_balance(self) -> dict[str, float]:
         """The energy balance now (erg): kinetic, kinetic_rotational, beam_elastic,
         contact_elastic, cracking, damping, friction, error, initial."""
