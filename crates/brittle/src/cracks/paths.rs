@@ -105,6 +105,9 @@ pub struct CrackPath {
     pub end: DVec2,
     /// Its sides (indices into the input), in order along the path.
     pub sides: Vec<usize>,
+    /// Its vertices in order along the path (cm): one more than its sides,
+    /// the first `start`; a closed path ends where it began.
+    pub vertices: Vec<DVec2>,
 }
 
 /// The classifier's result.
@@ -116,6 +119,48 @@ pub struct Paths {
     pub zone: Vec<usize>,
     /// The sides of chains shorter than `min_length`, and sides of no length.
     pub dropped: Vec<usize>,
+}
+
+/// What a broken side belongs to ([`Paths::parts`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SidePart {
+    /// A kept crack path, by its id.
+    Path(usize),
+    /// The comminution zone around the impact point.
+    Zone,
+    /// A chain shorter than `min_length`, or a side of no length.
+    Short,
+}
+
+impl SidePart {
+    /// Its name in crack_sides.csv's `part` column.
+    pub fn name(self) -> &'static str {
+        match self {
+            SidePart::Path(_) => "path",
+            SidePart::Zone => "zone",
+            SidePart::Short => "short",
+        }
+    }
+
+    /// The path's id, if it is one.
+    pub fn path(self) -> Option<usize> {
+        match self {
+            SidePart::Path(id) => Some(id),
+            _ => None,
+        }
+    }
+}
+
+impl Paths {
+    /// What each of the `n` broken sides of the input (in its order) belongs to.
+    pub fn parts(&self, n: usize) -> Vec<SidePart> {
+        let mut part = vec![SidePart::Short; n];
+        self.zone.iter().for_each(|&k| part[k] = SidePart::Zone);
+        for p in &self.paths {
+            p.sides.iter().for_each(|&k| part[k] = SidePart::Path(p.id));
+        }
+        part
+    }
 }
 
 /// Merge endpoints into vertices: each side's two vertex ids, and the
@@ -366,6 +411,7 @@ pub fn crack_paths(sides: &[BrokenSide], impact: DVec2, alpha: f64, opt: &PathOp
             start,
             end,
             sides: chain_sides,
+            vertices: chain_verts.iter().map(|&v| pos[v]).collect(),
         });
     }
     paths.sort_by(|p, q| {

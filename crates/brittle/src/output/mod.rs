@@ -776,7 +776,7 @@ pub fn write_run(
     if opts.vtk {
         let v = dir.join("vtk");
         std::fs::create_dir_all(&v)?;
-        vtk::write_series(&v, sim, states)?;
+        vtk::write_series(&v, sim, states, paths)?;
     }
     Ok(())
 }
@@ -926,18 +926,14 @@ fn write_crack_sides_csv(
     sides: &[BrokenSide],
     paths: &Paths,
 ) -> io::Result<()> {
-    let mut part: Vec<(&'static str, Option<usize>)> = vec![("short", None); sides.len()];
-    paths.zone.iter().for_each(|&k| part[k] = ("zone", None));
-    for p in &paths.paths {
-        p.sides.iter().for_each(|&k| part[k] = ("path", Some(p.id)));
-    }
+    let part = paths.parts(sides.len());
     write_csv(
         &dir.join("crack_sides.csv"),
         crack_list
             .iter()
             .zip(sides)
             .zip(&part)
-            .map(|((c, s), &(part, path))| SideRow {
+            .map(|((c, s), &part)| SideRow {
                 beam: c.beam,
                 time: c.time,
                 x: c.x,
@@ -950,8 +946,8 @@ fn write_crack_sides_csv(
                 y_a: s.a.y,
                 x_b: s.b.x,
                 y_b: s.b.y,
-                part,
-                path,
+                part: part.name(),
+                path: part.path(),
             }),
     )
 }

@@ -2,9 +2,16 @@
 //! files, three parts per snapshot — the polygons (cell data: fragment id,
 //! velocity, angular velocity, projectile flag), the beams as lines between
 //! centres (strain, broken flag), and the cracks as lines (the shared sides of
-//! broken beams, carried with the first polygon). ASCII format, hand-written:
-//! the format is simple and stable, and ParaView, VTK and meshio read it.
+//! broken beams, carried with the first polygon; cell data: break time, the
+//! crack path each belongs to and its class) — and, apart from the series,
+//! `crack_paths.vtp`: the run's crack paths as polylines through the sides'
+//! vertices at t = 0 (cell data: id, class, length, times, bending share).
+//! Classes as integers: 0 radial, 1 transverse, 2 oblique, −1 no path (the
+//! comminution zone, a short chain). ASCII format, hand-written: the format
+//! is simple and stable, and ParaView, VTK and meshio read it.
 
+use crate::cracks::CrackClass;
+use crate::cracks::paths::Paths;
 use crate::fragments::find_fragments;
 use crate::geometry::to_world;
 use crate::sim::{Simulation, State};
@@ -89,7 +96,7 @@ fn piece(points: &[DVec2], cells: &[Vec<usize>], polys: bool, data: &[Cells]) ->
 }
 
 /// The three `.vtp` texts (polygons, beams, cracks) of one state.
-pub fn state_pieces(sim: &Simulation, state: &State) -> [String; 3] {
+pub fn state_pieces(sim: &Simulation, state: &State, paths: &Paths) -> [String; 3] {
     let b = sim.bodies();
     let bm = sim.beams();
     let bonds = (0..bm.len())
@@ -146,8 +153,12 @@ pub fn state_pieces(sim: &Simulation, state: &State) -> [String; 3] {
 
     let mut crack_pts = Vec::new();
     let mut crack_cells = Vec::new();
-    let mut t_break = Vec::new();
-    for e in sim.breaks().iter().filter(|e| e.time <= state.time) {
+    let (mut t_break, mut path, mut class) = (Vec::new(), Vec::new(), Vec::new());
+    let parts = paths.parts(sim.breaks().len());
+    for (e, part) in sim.breaks().iter().zip(&parts) {
+        if e.time > state.time {
+            continue;
+        }
         let i = bm.i[e.beam] as usize;
         let (s, c) = state.phi[i].sin_cos();
         for p in sim.beams().side[e.beam] {
@@ -155,26 +166,81 @@ pub fn state_pieces(sim: &Simulation, state: &State) -> [String; 3] {
         }
         crack_cells.push(vec![crack_pts.len() - 2, crack_pts.len() - 1]);
         t_break.push(e.time);
+        let id = part.path();
+        path.push(id.map_or(-1, |id| id as i64));
+        class.push(id.map_or(-1, |id| class_code(paths.paths[id].class)));
     }
     let cracks = piece(
         &crack_pts,
         &crack_cells,
         false,
-        &[Cells::Float("t_break", t_break)],
+        &[
+            Cells::Float("t_break", t_break),
+            Cells::Int("path", path),
+            Cells::Int("class", class),
+        ],
     );
     [polygons, beams, cracks]
 }
 
+/// A crack class as the integer of the `class` cell data.
+fn class_code(class: CrackClass) -> i64 {
+    match class {
+        CrackClass::Radial => 0,
+        CrackClass::Transverse => 1,
+        CrackClass::Oblique => 2,
+    }
+}
+
+/// The crack paths as polylines through their vertices at t = 0, with
+/// their id, class, length (cm), first, median and last break (s) and the
+/// share of their breaks dominated by bending as cell data.
+fn paths_piece(paths: &Paths) -> String {
+    let mut points = Vec::new();
+    let mut cells = Vec::new();
+    for p in &paths.paths {
+        let first = points.len();
+        points.extend(&p.vertices);
+        cells.push((first..points.len()).collect());
+    }
+    let col = |f: &dyn Fn(&crate::cracks::paths::CrackPath) -> f64| -> Vec<f64> {
+        paths.paths.iter().map(f).collect()
+    };
+    piece(
+        &points,
+        &cells,
+        false,
+        &[
+            Cells::Int("id", paths.paths.iter().map(|p| p.id as i64).collect()),
+            Cells::Int(
+                "class",
+                paths.paths.iter().map(|p| class_code(p.class)).collect(),
+            ),
+            Cells::Float("length", col(&|p| p.length)),
+            Cells::Float("t_first", col(&|p| p.t_first)),
+            Cells::Float("t_median", col(&|p| p.t_median)),
+            Cells::Float("t_last", col(&|p| p.t_last)),
+            Cells::Float("bending_fraction", col(&|p| p.bending_fraction)),
+        ],
+    )
+}
+
 /// Write the series of `states` into the folder `dir` (which must exist):
-/// `series.pvd` plus `polygons_NNNN.vtp`, `beams_NNNN.vtp`, `cracks_NNNN.vtp`.
-pub fn write_series(dir: &Path, sim: &Simulation, states: &[State]) -> io::Result<()> {
+/// `series.pvd` plus `polygons_NNNN.vtp`, `beams_NNNN.vtp`, `cracks_NNNN.vtp`,
+/// and the run's crack `paths` as `crack_paths.vtp`.
+pub fn write_series(
+    dir: &Path,
+    sim: &Simulation,
+    states: &[State],
+    paths: &Paths,
+) -> io::Result<()> {
     let mut pvd = String::from(
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n",
     );
     for (n, state) in states.iter().enumerate() {
         for (part, (name, text)) in ["polygons", "beams", "cracks"]
             .iter()
-            .zip(state_pieces(sim, state))
+            .zip(state_pieces(sim, state, paths))
             .enumerate()
         {
             let file = format!("{name}_{n:04}.vtp");
@@ -187,5 +253,6 @@ pub fn write_series(dir: &Path, sim: &Simulation, states: &[State]) -> io::Resul
         }
     }
     pvd.push_str("</Collection>\n</VTKFile>\n");
+    std::fs::write(dir.join("crack_paths.vtp"), paths_piece(paths))?;
     std::fs::write(dir.join("series.pvd"), pvd)
 }
