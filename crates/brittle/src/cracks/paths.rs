@@ -255,24 +255,16 @@ fn segments(kept: &[usize], ends: &[[usize; 2]], n_verts: usize) -> Vec<Segment>
     out
 }
 
-/// The macroscopic cracks of the broken `sides`, for the impact point
-/// `impact` (cm) and the class half-width `alpha` (rad).
-pub fn crack_paths(sides: &[BrokenSide], impact: DVec2, alpha: f64, opt: &PathOptions) -> Paths {
-    let (ends, pos) = vertices(sides);
-    let mut result = Paths::default();
-    let mut kept = Vec::new();
-    for (k, s) in sides.iter().enumerate() {
-        if ends[k][0] == ends[k][1] {
-            result.dropped.push(k); // a side of no length joins nothing
-            continue;
-        }
-        if (0.5 * (s.a + s.b)).distance(impact) <= opt.zone_radius {
-            result.zone.push(k);
-        } else {
-            kept.push(k);
-        }
-    }
-    let segs = segments(&kept, &ends, pos.len());
+/// Where each segment end continues: at a junction (a vertex of three or
+/// more segment ends), the pairs of ends that turn least are linked, least
+/// turn first, while the turn is at most `max_turn_deg`. `link[g][e]` is
+/// the segment end that end `e` (0 first, 1 last) of segment `g` continues
+/// into, if any.
+fn junction_links(
+    segs: &[Segment],
+    pos: &[DVec2],
+    opt: &PathOptions,
+) -> Vec<[Option<(usize, usize)>; 2]> {
     // The segment ends at each vertex: (segment, 0 for its first vertex, 1 for its last).
     let mut at: BTreeMap<usize, Vec<(usize, usize)>> = BTreeMap::new();
     for (g, seg) in segs.iter().enumerate() {
@@ -326,7 +318,12 @@ pub fn crack_paths(sides: &[BrokenSide], impact: DVec2, alpha: f64, opt: &PathOp
             }
         }
     }
-    // Chains: from each free segment end, then the rings of linked segments.
+    link
+}
+
+/// The chains of linked segments, each its sides and its vertices in order:
+/// first from each free segment end, then the rings of linked segments.
+fn chains(segs: &[Segment], link: &[[Option<(usize, usize)>; 2]]) -> Vec<(Vec<usize>, Vec<usize>)> {
     let mut seen = vec![false; segs.len()];
     let mut chains: Vec<(Vec<usize>, Vec<usize>)> = Vec::new();
     let follow = |g0: usize, e0: usize, seen: &mut Vec<bool>| {
@@ -369,50 +366,86 @@ pub fn crack_paths(sides: &[BrokenSide], impact: DVec2, alpha: f64, opt: &PathOp
             chains.push(follow(g, 0, &mut seen));
         }
     }
+    chains
+}
+
+/// The crack path of one chain (its `chain_sides` and `chain_verts`, ids
+/// into `sides` and `pos`), its id still 0: length, chord, class, times.
+fn path_of_chain(
+    sides: &[BrokenSide],
+    pos: &[DVec2],
+    (chain_sides, chain_verts): (Vec<usize>, Vec<usize>),
+    length: f64,
+    impact: DVec2,
+    alpha: f64,
+) -> CrackPath {
+    let start = pos[chain_verts[0]];
+    let last = *chain_verts.last().expect("a chain has vertices");
+    let end = if last == chain_verts[0] {
+        // A closed chain: its chord is its longest reach from the start.
+        chain_verts
+            .iter()
+            .map(|&v| pos[v])
+            .max_by(|p, q| p.distance(start).total_cmp(&q.distance(start)))
+            .expect("a chain has vertices")
+    } else {
+        pos[last]
+    };
+    let (angle, class) = classify(start, end, impact, alpha);
+    let mut times: Vec<f64> = chain_sides.iter().map(|&k| sides[k].time).collect();
+    times.sort_by(f64::total_cmp);
+    let bending = chain_sides
+        .iter()
+        .filter(|&&k| sides[k].mode == BreakMode::Bending)
+        .count();
+    CrackPath {
+        id: 0,
+        class,
+        length,
+        chord: start.distance(end),
+        angle,
+        t_first: times[0],
+        t_median: times[times.len().div_ceil(2) - 1],
+        t_last: times[times.len() - 1],
+        bending_fraction: bending as f64 / chain_sides.len() as f64,
+        start,
+        end,
+        vertices: chain_verts.iter().map(|&v| pos[v]).collect(),
+        sides: chain_sides,
+    }
+}
+
+/// The macroscopic cracks of the broken `sides`, for the impact point
+/// `impact` (cm) and the class half-width `alpha` (rad).
+pub fn crack_paths(sides: &[BrokenSide], impact: DVec2, alpha: f64, opt: &PathOptions) -> Paths {
+    let (ends, pos) = vertices(sides);
+    let mut result = Paths::default();
+    let mut kept = Vec::new();
+    for (k, s) in sides.iter().enumerate() {
+        if ends[k][0] == ends[k][1] {
+            result.dropped.push(k); // a side of no length joins nothing
+            continue;
+        }
+        if (0.5 * (s.a + s.b)).distance(impact) <= opt.zone_radius {
+            result.zone.push(k);
+        } else {
+            kept.push(k);
+        }
+    }
+    let segs = segments(&kept, &ends, pos.len());
+    let link = junction_links(&segs, &pos, opt);
     let mut paths: Vec<CrackPath> = Vec::new();
-    for (chain_sides, chain_verts) in chains {
-        let length: f64 = chain_sides
+    for chain in chains(&segs, &link) {
+        let length: f64 = chain
+            .0
             .iter()
             .map(|&k| sides[k].a.distance(sides[k].b))
             .sum();
         if length < opt.min_length {
-            result.dropped.extend(chain_sides);
+            result.dropped.extend(chain.0);
             continue;
         }
-        let start = pos[chain_verts[0]];
-        let last = *chain_verts.last().expect("a chain has vertices");
-        let end = if last == chain_verts[0] {
-            // A closed chain: its chord is its longest reach from the start.
-            chain_verts
-                .iter()
-                .map(|&v| pos[v])
-                .max_by(|p, q| p.distance(start).total_cmp(&q.distance(start)))
-                .expect("a chain has vertices")
-        } else {
-            pos[last]
-        };
-        let (angle, class) = classify(start, end, impact, alpha);
-        let mut times: Vec<f64> = chain_sides.iter().map(|&k| sides[k].time).collect();
-        times.sort_by(f64::total_cmp);
-        let bending = chain_sides
-            .iter()
-            .filter(|&&k| sides[k].mode == BreakMode::Bending)
-            .count();
-        paths.push(CrackPath {
-            id: 0,
-            class,
-            length,
-            chord: start.distance(end),
-            angle,
-            t_first: times[0],
-            t_median: times[times.len().div_ceil(2) - 1],
-            t_last: times[times.len() - 1],
-            bending_fraction: bending as f64 / chain_sides.len() as f64,
-            start,
-            end,
-            sides: chain_sides,
-            vertices: chain_verts.iter().map(|&v| pos[v]).collect(),
-        });
+        paths.push(path_of_chain(sides, &pos, chain, length, impact, alpha));
     }
     paths.sort_by(|p, q| {
         p.t_first
