@@ -101,46 +101,100 @@ pub fn plain_words(message: &str) -> String {
     })
 }
 
+/// A key whose default changed after builds that did not write it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DatedKey {
+    /// The key.
+    pub key: &'static str,
+    /// What a file without it meant (the default of the builds that did not
+    /// write it), as TOML: `"gear"`, `0.25`.
+    pub then: &'static str,
+    /// Only for files of this integrator (as they name it, or as dated);
+    /// `None`: every file.
+    pub integrator: Option<&'static str>,
+    /// The section of docs/TIMESTEP.md that made the switch.
+    pub section: &'static str,
+}
+
 /// Keys whose default changed after builds that did not write them, each
-/// with what a file without it meant (the only choice there was then):
-/// `integrator` (Gear until session 22, TIMESTEP §9) and `bonded_overlap`
-/// (the exact clip until session 23, §11). [`Config::from_written_toml`]
-/// fills them in; input a user writes without them takes today's defaults,
-/// which `brittle run --config` and Python's `Config.from_toml` note.
-pub const DATED_KEYS: [(&str, &str); 2] = [("integrator", "gear"), ("bonded_overlap", "clip")];
+/// with what a file without it meant: `integrator` (Gear until session 22,
+/// TIMESTEP §9) and `bonded_overlap` (the exact clip until session 23,
+/// §11). [`Config::from_written_toml`] fills them in; input a user writes
+/// without them takes today's defaults, which `brittle run --config` and
+/// Python's `Config.from_toml` note.
+pub const DATED_KEYS: [DatedKey; 2] = [
+    DatedKey {
+        key: "integrator",
+        then: "\"gear\"",
+        integrator: None,
+        section: "§9",
+    },
+    DatedKey {
+        key: "bonded_overlap",
+        then: "\"clip\"",
+        integrator: None,
+        section: "§11",
+    },
+];
+
+impl DatedKey {
+    /// Its value `then`, as a TOML value.
+    pub fn value(&self) -> toml::Value {
+        format!("v = {}", self.then)
+            .parse::<toml::Table>()
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .expect("a dated key's value is TOML")
+    }
+}
+
+/// The [`DATED_KEYS`] that the TOML table `t` does not name and that apply
+/// to it (its integrator as named, else as dated), in their order.
+fn dated_missing(t: &toml::Table) -> Vec<DatedKey> {
+    let integrator = match t.get("integrator") {
+        Some(v) => v.as_str().unwrap_or_default().to_string(),
+        None => DATED_KEYS
+            .iter()
+            .find(|d| d.key == "integrator")
+            .and_then(|d| d.value().as_str().map(str::to_string))
+            .unwrap_or_default(),
+    };
+    DATED_KEYS
+        .into_iter()
+        .filter(|d| !t.contains_key(d.key))
+        .filter(|d| d.integrator.is_none_or(|i| i == integrator))
+        .collect()
+}
 
 /// The [`DATED_KEYS`] that the TOML `text` does not name (none if it does
 /// not parse).
-pub fn undated_keys(text: &str) -> Vec<(&'static str, &'static str)> {
+pub fn undated_keys(text: &str) -> Vec<DatedKey> {
     match toml::from_str::<toml::Table>(text) {
-        Ok(t) => DATED_KEYS
-            .into_iter()
-            .filter(|(k, _)| !t.contains_key(*k))
-            .collect(),
+        Ok(t) => dated_missing(&t),
         Err(_) => vec![],
     }
 }
 
 /// The note for input that does not name some [`DATED_KEYS`] (`missing`,
 /// from [`undated_keys`]): it runs under today's defaults, and what a run
-/// made before the switches had; `set` formats one key's setting as the
-/// caller's user types it (`--set k="v"`, `k="v"`). None if nothing misses.
-pub fn dated_keys_note(
-    missing: &[(&str, &str)],
-    set: impl Fn(&str, &str) -> String,
-) -> Option<String> {
+/// made before the switches had; `set` formats one key's setting (its key
+/// and its TOML value) as the caller's user types it (`--set k=v`, `k=v`).
+/// None if nothing misses.
+pub fn dated_keys_note(missing: &[DatedKey], set: impl Fn(&str, &str) -> String) -> Option<String> {
     if missing.is_empty() {
         return None;
     }
-    let names: Vec<String> = missing.iter().map(|(k, _)| format!("`{k}`")).collect();
-    let sets: Vec<String> = missing.iter().map(|(k, v)| set(k, v)).collect();
+    let names: Vec<String> = missing.iter().map(|d| format!("`{}`", d.key)).collect();
+    let sections: Vec<&str> = missing.iter().map(|d| d.section).collect();
+    let sets: Vec<String> = missing.iter().map(|d| set(d.key, d.then)).collect();
     Some(format!(
         "it does not name {}, so it runs under today's defaults; a run made before their \
-         switches (docs/TIMESTEP.md §9, §11) had {}: add {} to repeat it bit for bit",
+         switches (docs/TIMESTEP.md {}) had {}: add {} to repeat it bit for bit",
         names.join(" or "),
+        sections.join(", "),
         missing
             .iter()
-            .map(|(k, v)| format!("{k} = \"{v}\""))
+            .map(|d| format!("{} = {}", d.key, d.then))
             .collect::<Vec<_>>()
             .join(", "),
         sets.join(" ")
@@ -687,10 +741,8 @@ impl Config {
     /// user writes (`--config`, a plan) takes today's defaults instead.
     pub fn from_written_toml(text: &str) -> Result<Config, toml::de::Error> {
         let mut table: toml::Table = toml::from_str(text)?;
-        for (key, then) in DATED_KEYS {
-            if !table.contains_key(key) {
-                table.insert(key.into(), then.into());
-            }
+        for d in dated_missing(&table) {
+            table.insert(d.key.into(), d.value());
         }
         Config::from_table(table)
     }

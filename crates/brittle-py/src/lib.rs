@@ -223,8 +223,7 @@ impl PyConfig {
         let inner = read.map_err(|e| PyValueError::new_err(e.to_string()))?;
         inner.validate().map_err(config_error)?;
         let missing = brittle::config::undated_keys(text);
-        if let Some(note) =
-            brittle::config::dated_keys_note(&missing, |k, v| format!("{k}=\"{v}\""))
+        if let Some(note) = brittle::config::dated_keys_note(&missing, |k, v| format!("{k}={v}"))
             && !written
         {
             let warning = py.get_type::<pyo3::exceptions::PyUserWarning>();

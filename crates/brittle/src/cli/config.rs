@@ -28,7 +28,7 @@ pub(crate) fn load_config(config: Option<&PathBuf>, default: Config) -> Result<C
             // that key's only choice then; as input it takes today's default.
             let missing = brittle::config::undated_keys(&text);
             if let Some(note) =
-                brittle::config::dated_keys_note(&missing, |k, v| format!("--set {k}=\"{v}\""))
+                brittle::config::dated_keys_note(&missing, |k, v| format!("--set {k}={v}"))
             {
                 complain!("note: {}: {note}", path.display());
             }

@@ -72,27 +72,10 @@ pub(super) fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Res
             // runs resumed with a plan that does not name a dated key.
             let hint = made_with
                 .as_ref()
-                .and_then(|m| {
-                    [
-                        (
-                            "integrator",
-                            m.integrator.name(),
-                            wanted.integrator.name(),
-                            "§9",
-                        ),
-                        (
-                            "bonded_overlap",
-                            m.bonded_overlap.name(),
-                            wanted.bonded_overlap.name(),
-                            "§11",
-                        ),
-                    ]
-                    .into_iter()
-                    .find(|(_, made, want, _)| made != want)
-                })
-                .map_or(String::new(), |(key, made, _, section)| {
+                .and_then(|m| dated_difference(&m.resolved(), &wanted))
+                .map_or(String::new(), |(key, made, section)| {
                     format!(
-                        "; it was made with {key} = \"{made}\" (the default before the switch \
+                        "; it was made with {key} = {made} (the default before the switch \
                          of docs/TIMESTEP.md {section}): set it in the plan's [config] or with \
                          --set to go on with it"
                     )
@@ -108,6 +91,26 @@ pub(super) fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Res
         }
     }
     Ok(())
+}
+
+/// The first of the [`crate::config::DATED_KEYS`] in which the resolved
+/// configurations `made` and `wanted` differ: its key, `made`'s value (as
+/// TOML) and the switch's section of docs/TIMESTEP.md.
+fn dated_difference(
+    made: &Config,
+    wanted: &Config,
+) -> Option<(&'static str, String, &'static str)> {
+    let (m, w) = (
+        toml::Table::try_from(made).ok()?,
+        toml::Table::try_from(wanted).ok()?,
+    );
+    crate::config::DATED_KEYS
+        .into_iter()
+        .find(|d| m.get(d.key) != w.get(d.key))
+        .map(|d| {
+            let made = m.get(d.key).map_or("(none)".into(), toml::Value::to_string);
+            (d.key, made, d.section)
+        })
 }
 
 /// Compare this build's arithmetic for `plan` with the record in `sweep_dir`.
