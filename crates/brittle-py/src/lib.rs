@@ -740,22 +740,14 @@ fn sweep<'py>(
         ..RunOptions::default()
     };
     run_opts.validate().map_err(config_error)?;
-    let job_list = p.jobs();
-    let result = PyList::empty(py);
+    let report = |job: &brittle::sweep::Job, outcome: &Outcome, done: usize, total: usize| {
+        if progress {
+            eprintln!("[{done}/{total}] {} {}", job.name(), outcome_name(outcome));
+        }
+    };
     if let Some(locate) = &p.locate {
-        let report = |job: &brittle::sweep::Job, outcome: &Outcome, done: usize, total: usize| {
-            if progress {
-                eprintln!("[{done}/{total}] {} {}", job.name(), outcome_name(outcome));
-            }
-        };
         if status {
-            for l in brittle::sweep::locate::locations(&p, locate, &out) {
-                let d = json_loads(py, &serde_json::to_string(&l).expect("serialises"))?;
-                let pending: Vec<String> = l.pending.iter().map(|j| j.name()).collect();
-                d.set_item("pending", pending)?;
-                result.append(d)?;
-            }
-            return Ok(result);
+            return locate_status(py, &p, locate, &out);
         }
         let located = py
             .detach(|| {
@@ -771,33 +763,12 @@ fn sweep<'py>(
                 )
             })
             .map_err(run_error)?;
-        for (job, o) in &located.outcomes {
-            let error = match o {
-                Outcome::Failed(e) => Some(e.to_string()),
-                _ => None,
-            };
-            result.append((job.name(), outcome_name(o), error))?;
-        }
-        return Ok(result);
+        return outcome_list(py, located.outcomes.iter().map(|(j, o)| (j, o)));
     }
+    let job_list = p.jobs();
     if status {
-        for s in brittle::sweep::status(&job_list, &out, Check::Whole) {
-            let d = PyDict::new(py);
-            d.set_item("radius", s.radius)?;
-            d.set_item("planned", s.planned)?;
-            d.set_item("finished", s.finished)?;
-            d.set_item("wall_seconds", s.wall_seconds)?;
-            d.set_item("seconds_left", s.seconds_left)?;
-            d.set_item("damaged", s.damaged)?;
-            result.append(d)?;
-        }
-        return Ok(result);
+        return sweep_status(py, &job_list, &out);
     }
-    let report = |job: &brittle::sweep::Job, outcome: &Outcome, done: usize, total: usize| {
-        if progress {
-            eprintln!("[{done}/{total}] {} {}", job.name(), outcome_name(outcome));
-        }
-    };
     let outcomes = py
         .detach(|| {
             brittle::sweep::sweep(
@@ -811,7 +782,56 @@ fn sweep<'py>(
             )
         })
         .map_err(run_error)?;
-    for (job, o) in job_list.iter().zip(&outcomes) {
+    outcome_list(py, job_list.iter().zip(&outcomes))
+}
+
+/// `sweep(status=True)` of a locate sweep: each radius's location (its
+/// dict as `brittle sweep --locate --status` reads it) with the names of
+/// the runs it will run next (`pending`).
+fn locate_status<'py>(
+    py: Python<'py>,
+    p: &Plan,
+    locate: &brittle::sweep::locate::Locate,
+    out: &std::path::Path,
+) -> PyResult<Bound<'py, PyList>> {
+    let result = PyList::empty(py);
+    for l in brittle::sweep::locate::locations(p, locate, out) {
+        let d = json_loads(py, &serde_json::to_string(&l).expect("serialises"))?;
+        let pending: Vec<String> = l.pending.iter().map(|j| j.name()).collect();
+        d.set_item("pending", pending)?;
+        result.append(d)?;
+    }
+    Ok(result)
+}
+
+/// `sweep(status=True)`: per radius, the runs planned and finished, their
+/// wall time and the estimate of what is left (s), the damaged folders.
+fn sweep_status<'py>(
+    py: Python<'py>,
+    jobs: &[brittle::sweep::Job],
+    out: &std::path::Path,
+) -> PyResult<Bound<'py, PyList>> {
+    let result = PyList::empty(py);
+    for s in brittle::sweep::status(jobs, out, Check::Whole) {
+        let d = PyDict::new(py);
+        d.set_item("radius", s.radius)?;
+        d.set_item("planned", s.planned)?;
+        d.set_item("finished", s.finished)?;
+        d.set_item("wall_seconds", s.wall_seconds)?;
+        d.set_item("seconds_left", s.seconds_left)?;
+        d.set_item("damaged", s.damaged)?;
+        result.append(d)?;
+    }
+    Ok(result)
+}
+
+/// A sweep's outcomes as `(name, outcome, error or None)` tuples.
+fn outcome_list<'py, 'a>(
+    py: Python<'py>,
+    outcomes: impl Iterator<Item = (&'a brittle::sweep::Job, &'a Outcome)>,
+) -> PyResult<Bound<'py, PyList>> {
+    let result = PyList::empty(py);
+    for (job, o) in outcomes {
         let error = match o {
             Outcome::Failed(e) => Some(e.to_string()),
             _ => None,
