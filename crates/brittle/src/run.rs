@@ -331,7 +331,7 @@ fn take_over(
     })?;
     let mut why = Vec::new();
     if !found.is_empty() {
-        let (mine, text, outputs) = (Header::of(cfg)?, cfg.to_toml(), opts.outputs());
+        let (mine, text, outputs) = (Header::of(cfg)?, cfg.resolved().to_toml(), opts.outputs());
         for (dir, read) in found {
             match read {
                 Ok((h, Some(ck))) if h.refusal(&mine).is_none() => {
@@ -486,7 +486,7 @@ pub fn simulate_into(
         Some(_) => Some(Header::of(cfg)?),
         None => None,
     };
-    let text = cfg.to_toml();
+    let text = cfg.resolved().to_toml();
     progress(&sim);
     let start = Instant::now();
     sim.in_pool(|sim| -> Result<(), RunError> {

@@ -253,10 +253,13 @@ fn folder_has_spec_files_that_agree() {
             num(p, "area")
         );
     }
-    // config.toml repeats the run's configuration.
-    let again =
-        Config::from_toml(&std::fs::read_to_string(out.join("config.toml")).unwrap()).unwrap();
-    assert_eq!(again, cfg);
+    // config.toml repeats the run's configuration, resolved: the step's
+    // safety written out, so that it still says what ran when a default
+    // changes.
+    let text = std::fs::read_to_string(out.join("config.toml")).unwrap();
+    let again = Config::from_toml(&text).unwrap();
+    assert_eq!(again, cfg.resolved());
+    assert!(text.contains("time_step_safety"), "{text}");
 }
 
 #[test]

@@ -749,7 +749,10 @@ pub fn write_run(
         summary,
     } = result;
     let sides = &input.sides;
-    std::fs::write(dir.join("config.toml"), sim.cfg().to_toml())?;
+    // Resolved: every default that depends on another key written out
+    // (`time_step_safety`), so that the file says what ran even after a
+    // default changes.
+    std::fs::write(dir.join("config.toml"), sim.cfg().resolved().to_toml())?;
     let mut json = serde_json::to_string_pretty(summary).map_err(io::Error::other)?;
     json.push('\n');
     std::fs::write(dir.join("summary.json"), json)?;
