@@ -38,11 +38,11 @@ pub const CALIBRATED_DAMPING_RATIO: f64 = 0.002;
 /// run by run (docs/TIMESTEP.md §3), in a twelfth of the time.
 pub const DEFAULT_TIME_STEP_SAFETY: f64 = 1.0;
 
-/// Verlet's default `time_step_safety`: ω_max Δt = 0.5, a quarter of its
-/// bound, 1.6 × Gear's default step. At it the paper's study gives the
+/// Verlet's default `time_step_safety`: ω_max Δt = 0.75, 0.375 of its
+/// bound, 2.4 × Gear's default step. At it the paper's study gives the
 /// same results as Gear's at R = 20 and 30 cm within margins fixed before
-/// the runs (docs/TIMESTEP.md §7).
-pub const VERLET_TIME_STEP_SAFETY: f64 = 0.25;
+/// the runs (docs/TIMESTEP.md §12; 0.25 until session 24, §7).
+pub const VERLET_TIME_STEP_SAFETY: f64 = 0.375;
 
 /// The time integrator of translation and rotation (`integrator`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -118,11 +118,12 @@ pub struct DatedKey {
 
 /// Keys whose default changed after builds that did not write them, each
 /// with what a file without it meant: `integrator` (Gear until session 22,
-/// TIMESTEP §9) and `bonded_overlap` (the exact clip until session 23,
-/// §11). [`Config::from_written_toml`] fills them in; input a user writes
+/// TIMESTEP §9), `bonded_overlap` (the exact clip until session 23, §11)
+/// and, for Verlet, `time_step_safety` (0.25 until session 24, §12; run
+/// folders and checkpoints write it since). [`Config::from_written_toml`] fills them in; input a user writes
 /// without them takes today's defaults, which `brittle run --config` and
 /// Python's `Config.from_toml` note.
-pub const DATED_KEYS: [DatedKey; 2] = [
+pub const DATED_KEYS: [DatedKey; 3] = [
     DatedKey {
         key: "integrator",
         then: "\"gear\"",
@@ -134,6 +135,12 @@ pub const DATED_KEYS: [DatedKey; 2] = [
         then: "\"clip\"",
         integrator: None,
         section: "§11",
+    },
+    DatedKey {
+        key: "time_step_safety",
+        then: "0.25",
+        integrator: Some("verlet"),
+        section: "§12",
     },
 ];
 
@@ -1417,7 +1424,7 @@ mod tests {
         let d = Config::default();
         assert_eq!(
             (d.integrator, d.time_step_safety()),
-            (Integrator::Verlet, 0.25)
+            (Integrator::Verlet, 0.375)
         );
         let gear = d.with_key("integrator", Some("gear".into())).unwrap();
         assert_eq!(gear.time_step_safety(), 1.0);
@@ -1448,10 +1455,49 @@ mod tests {
             given
                 .with_key("integrator", Some("verlet".into()))
                 .unwrap()
-                .with_key("time_step_safety", Some(0.25.into()))
+                .with_key("time_step_safety", Some(0.375.into()))
                 .unwrap()
                 .resolved()
         );
         assert_ne!(d.resolved(), gear.resolved());
+    }
+
+    /// A written Verlet file without `time_step_safety` is from before
+    /// session 24, when Verlet's default was 0.25 (TIMESTEP §12); a Gear
+    /// file's step did not change; input a user writes takes today's.
+    #[test]
+    fn a_written_verlet_file_without_its_safety_is_dated() {
+        let verlet = "integrator = \"verlet\"\nbonded_overlap = \"bed\"\n";
+        assert_eq!(
+            Config::from_written_toml(verlet)
+                .unwrap()
+                .time_step_safety(),
+            0.25
+        );
+        assert_eq!(Config::from_toml(verlet).unwrap().time_step_safety(), 0.375);
+        let gear = "integrator = \"gear\"\nbonded_overlap = \"clip\"\n";
+        assert_eq!(
+            Config::from_written_toml(gear).unwrap().time_step_safety(),
+            1.0
+        );
+        assert!(undated_keys(gear).is_empty());
+        let named = "integrator = \"verlet\"\nbonded_overlap = \"bed\"\ntime_step_safety = 0.375\n";
+        assert_eq!(
+            Config::from_written_toml(named).unwrap().time_step_safety(),
+            0.375
+        );
+        let missing: Vec<&str> = undated_keys(verlet).iter().map(|d| d.key).collect();
+        assert_eq!(missing, ["time_step_safety"]);
+        let note = dated_keys_note(&undated_keys(verlet), |k, v| format!("--set {k}={v}")).unwrap();
+        assert!(
+            note.contains("--set time_step_safety=0.25") && note.contains("§12"),
+            "{note}"
+        );
+        // No integrator: Gear, dated, whose step did not change.
+        assert!(
+            !undated_keys("radius = 10.0\n")
+                .iter()
+                .any(|d| d.key == "time_step_safety")
+        );
     }
 }

@@ -51,11 +51,20 @@ fn broken_beam_never_acts_again() {
     let mut sim = pair(&cfg, 1.1 * cfg.strain_max, 0.0);
     sim.step();
     assert!(!sim.beams().intact[0]);
+    // The beam's pull before its break sets the squares moving towards each
+    // other: while their facing sides (unit squares, side by side along x)
+    // are apart, no beam and no contact act, so no acceleration at all.
+    let mut apart = 0;
     for _ in 0..100 {
         sim.step();
-        // Separated squares, no beam: no force at all, so no acceleration.
-        assert!(sim.gear().r[2].iter().all(|&a| a == 0.0));
+        let gap = sim.position(1).0.x - sim.position(0).0.x - 1.0;
+        if gap <= 0.0 {
+            break;
+        }
+        assert!(sim.gear().r[2].iter().all(|&a| a == 0.0), "gap {gap} cm");
+        apart += 1;
     }
+    assert!(apart >= 20, "the squares met after {apart} steps");
     assert_eq!(sim.breaks().len(), 1);
 }
 

@@ -235,10 +235,13 @@ fn auto_takes_the_integrators_own_bound() {
     let ratio = verlet.critical().time_step / gear.critical().time_step;
     assert!((ratio - bound).abs() < 1e-12);
     assert_eq!(gear.time_step(), gear.critical().time_step);
-    assert_eq!(verlet.time_step(), 0.25 * verlet.critical().time_step);
+    assert_eq!(
+        verlet.time_step(),
+        brittle_core::config::VERLET_TIME_STEP_SAFETY * verlet.critical().time_step
+    );
     let same = with(Integrator::Verlet, Some(1.0));
     assert!((same.time_step() / gear.time_step() - bound).abs() < 1e-12);
-    // The default is Verlet.
+    // The default is Verlet, at the step proven for it (TIMESTEP §12).
     assert_eq!(Config::default().integrator, Integrator::Verlet);
-    assert_eq!(Config::default().time_step_safety(), 0.25);
+    assert_eq!(Config::default().time_step_safety(), 0.375);
 }

@@ -10,11 +10,13 @@
 //! anywhere in the step shows in them.
 //!
 //! It runs on one thread and on two (the domain decomposition of the step
-//! must not change a bit either), for three configurations: the default
-//! (Verlet with the bonded-side law, `tests/golden/R10_E4e7_seed1_verlet_bed`),
-//! Verlet with the exact clip (the default of session 22, whose sweeps
-//! are committed, `R10_E4e7_seed1_verlet`) and the paper's Gear with the
-//! clip (`R10_E4e7_seed1`, the arithmetic of the committed studies before).
+//! must not change a bit either), for four configurations: the default
+//! (Verlet at 0.375 with the bonded-side law,
+//! `tests/golden/R10_E4e7_seed1_verlet0375_bed`), Verlet at 0.25 with the
+//! bed (the default of session 23, `R10_E4e7_seed1_verlet_bed`) and with the
+//! exact clip (session 22's, whose sweeps are committed,
+//! `R10_E4e7_seed1_verlet`), and the paper's Gear with the clip
+//! (`R10_E4e7_seed1`, the arithmetic of the committed studies before).
 //!
 //! A change that fails this on purpose (new physics, a different rounding)
 //! makes the committed study stale: start it again with the new build (see
@@ -37,18 +39,16 @@ fn summary_without_clock(path: &Path) -> serde_json::Value {
     v
 }
 
-/// Run the golden case with `threads`, `integrator` (at its default step)
-/// and `bonded_overlap`, and compare it with the committed files of `folder`.
-fn check_golden(
-    threads: usize,
-    (integrator, bonded_overlap): (Integrator, BondedOverlap),
-    folder: &str,
-) {
+/// Run the golden case with `threads`, `integrator` at `time_step_safety`
+/// (`None`: its default) and `bonded_overlap`, and compare it with the
+/// committed files of `folder`.
+fn check_golden(threads: usize, (integrator, safety, bonded_overlap): Case, folder: &str) {
     let cfg = Config {
         radius: 10.0,
         energy: 4e7,
         seed: 1,
         integrator,
+        time_step_safety: safety,
         bonded_overlap,
         ..Config::default()
     };
@@ -81,19 +81,27 @@ fn check_golden(
     );
 }
 
-const GEAR: (Integrator, BondedOverlap) = (Integrator::Gear, BondedOverlap::Clip);
-const VERLET_CLIP: (Integrator, BondedOverlap) = (Integrator::Verlet, BondedOverlap::Clip);
-const DEFAULT: (Integrator, BondedOverlap) = (Integrator::Verlet, BondedOverlap::Bed);
+/// A golden configuration: integrator, `time_step_safety`, bonded-side law.
+type Case = (Integrator, Option<f64>, BondedOverlap);
+
+const GEAR: Case = (Integrator::Gear, None, BondedOverlap::Clip);
+const VERLET_CLIP: Case = (Integrator::Verlet, Some(0.25), BondedOverlap::Clip);
+const VERLET_BED: Case = (Integrator::Verlet, Some(0.25), BondedOverlap::Bed);
+const DEFAULT: Case = (Integrator::Verlet, None, BondedOverlap::Bed);
 
 #[test]
 fn the_default_is_the_golden_default() {
     let d = Config::default();
-    assert_eq!((d.integrator, d.bonded_overlap), DEFAULT);
+    assert_eq!(
+        (d.integrator, d.time_step_safety, d.bonded_overlap),
+        DEFAULT
+    );
+    assert_eq!(d.time_step_safety(), 0.375);
 }
 
 #[test]
 fn golden_whole_run_is_bit_identical() {
-    check_golden(1, DEFAULT, "R10_E4e7_seed1_verlet_bed");
+    check_golden(1, DEFAULT, "R10_E4e7_seed1_verlet0375_bed");
 }
 
 /// The same whole run split into two domains (neighbour-list rebuilds,
@@ -101,7 +109,18 @@ fn golden_whole_run_is_bit_identical() {
 /// sides): the same bits.
 #[test]
 fn golden_whole_run_is_bit_identical_on_two_threads() {
-    check_golden(2, DEFAULT, "R10_E4e7_seed1_verlet_bed");
+    check_golden(2, DEFAULT, "R10_E4e7_seed1_verlet0375_bed");
+}
+
+/// Verlet at 0.25 with the bed, the default of session 23.
+#[test]
+fn golden_verlet_bed_run_is_bit_identical() {
+    check_golden(1, VERLET_BED, "R10_E4e7_seed1_verlet_bed");
+}
+
+#[test]
+fn golden_verlet_bed_run_is_bit_identical_on_two_threads() {
+    check_golden(2, VERLET_BED, "R10_E4e7_seed1_verlet_bed");
 }
 
 /// Verlet with the exact clip, the default of session 22.

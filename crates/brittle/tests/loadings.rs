@@ -67,10 +67,17 @@ fn an_oblique_plate_impact_keeps_the_momentum_along_the_plate() {
         (binned - impulse).abs() < 1e-12 * impulse,
         "{binned:e} vs {impulse:e}"
     );
+    // At most one row per bin width over the recorded span, fewer than the
+    // steps (the step is a fraction of the bin: Δt = 2.9e-6 s at the default
+    // of session 24 against 1e-5 s).
+    let f = sim.plate_force();
+    let span = f[f.len() - 1].time - f[0].time;
+    let most = (span / brittle::output::PLATE_FORCE_BIN).ceil() as usize + 1;
     assert!(
-        bins.len() * 5 < sim.plate_force().len(),
-        "{} bins",
-        bins.len()
+        bins.len() <= most && bins.len() < f.len(),
+        "{} bins for {} steps over {span:e} s",
+        bins.len(),
+        f.len()
     );
     assert!(bins.windows(2).all(|w| w[0].time < w[1].time));
 }

@@ -1229,6 +1229,13 @@ fn a_locate_sweep_on_a_small_disc_adds_rounds_and_shards_reach_the_same() {
             "2",
             "--set",
             "duration=1e-3",
+            // The step this test was written at: at the default 0.375 the
+            // R = 3 disc's grid, extended to 1.25e9 erg (≈ 350 × the
+            // paper's specific E_c, the projectile crossing several cells a
+            // step), blows up, and the blow-up guard refuses it (exit 3) as
+            // it should; this test is about the locate's rounds and shards.
+            "--set",
+            "time_step_safety=0.25",
             "--locate-width",
             "0.25",
             "--locate-max-runs",

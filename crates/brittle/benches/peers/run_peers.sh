@@ -52,7 +52,7 @@ brittle_rate() {   # M polygon-steps/s over the first 3 ms, one thread; extra `r
     python3 -c "import json; d = json.load(open('$work/b/summary.json')); print(d['polygon_steps_per_second'] / 1e6, d['n_polygons'])"
 }
 declare -A b_rate b_x3 b_x2
-for safety in 0.25 1.0; do
+for safety in 0.375 1.0; do
     echo "== brittle, 1 thread, R = 59 cm, E_0 = 1.39e9 erg, time_step_safety = $safety"
     read -r rate polygons < <(brittle_rate --set "time_step_safety=$safety")
     "$bvenv/bin/python" "$here/crossing.py" "time_step_safety=$safety" > "$work/crossing.out"
@@ -63,13 +63,13 @@ for safety in 0.25 1.0; do
 done
 
 python3 - "$lmp_rate" "$lmp_atoms" "$lmp_x3" "$lmp_x2" "$polygons" \
-    "${b_rate[0.25]}" "${b_x3[0.25]}" "${b_x2[0.25]}" "${b_rate[1.0]}" "${b_x3[1.0]}" "${b_x2[1.0]}" <<'PY'
+    "${b_rate[0.375]}" "${b_x3[0.375]}" "${b_x2[0.375]}" "${b_rate[1.0]}" "${b_x3[1.0]}" "${b_x2[1.0]}" <<'PY'
 import sys
 a = [float(x) for x in sys.argv[1:]]
 lmp_rate, atoms, lx3, lx2, polys = a[:5]
 lmp = [lx3 * atoms / (lmp_rate * 1e6), lx2 * atoms / (lmp_rate * 1e6)]
 print(f"\nLAMMPS: {lmp_rate:.3f} M atom-steps/s, {lmp[0]:.2f} / {lmp[1]:.2f} s per crossing (f = 1e-3 / 1e-2)")
-for label, (rate, x3, x2) in (("default, time_step_safety = 0.25 (proven)", a[5:8]),
+for label, (rate, x3, x2) in (("default, time_step_safety = 0.375 (proven, TIMESTEP §12)", a[5:8]),
                               ("time_step_safety = 1.0 (half its blow-up step, not proven)", a[8:11])):
     b = [x3 * polys / (rate * 1e6), x2 * polys / (rate * 1e6)]
     print(f"brittle {label}: {rate:.3f} M polygon-steps/s, {b[0]:.2f} / {b[1]:.2f} s per crossing;"
