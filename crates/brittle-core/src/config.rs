@@ -114,6 +114,11 @@ pub struct DatedKey {
     pub integrator: Option<&'static str>,
     /// The section of docs/TIMESTEP.md that made the switch.
     pub section: &'static str,
+    /// Whether input a user writes without it is noted ([`undated_keys`]).
+    /// Not for `time_step_safety`: today's configurations leave it unset on
+    /// purpose (absent, it follows the integrator), so the note would fire on
+    /// every `Config::to_toml` read back.
+    pub noted: bool,
 }
 
 /// Keys whose default changed after builds that did not write them, each
@@ -129,18 +134,21 @@ pub const DATED_KEYS: [DatedKey; 3] = [
         then: "\"gear\"",
         integrator: None,
         section: "§9",
+        noted: true,
     },
     DatedKey {
         key: "bonded_overlap",
         then: "\"clip\"",
         integrator: None,
         section: "§11",
+        noted: true,
     },
     DatedKey {
         key: "time_step_safety",
         then: "0.25",
         integrator: Some("verlet"),
         section: "§12",
+        noted: false,
     },
 ];
 
@@ -173,11 +181,11 @@ fn dated_missing(t: &toml::Table) -> Vec<DatedKey> {
         .collect()
 }
 
-/// The [`DATED_KEYS`] that the TOML `text` does not name (none if it does
-/// not parse).
+/// The noted [`DATED_KEYS`] that the TOML `text` does not name (none if it
+/// does not parse): what `brittle run --config` and `Config.from_toml` note.
 pub fn undated_keys(text: &str) -> Vec<DatedKey> {
     match toml::from_str::<toml::Table>(text) {
-        Ok(t) => dated_missing(&t),
+        Ok(t) => dated_missing(&t).into_iter().filter(|d| d.noted).collect(),
         Err(_) => vec![],
     }
 }
@@ -1486,18 +1494,8 @@ mod tests {
             Config::from_written_toml(named).unwrap().time_step_safety(),
             0.375
         );
-        let missing: Vec<&str> = undated_keys(verlet).iter().map(|d| d.key).collect();
-        assert_eq!(missing, ["time_step_safety"]);
-        let note = dated_keys_note(&undated_keys(verlet), |k, v| format!("--set {k}={v}")).unwrap();
-        assert!(
-            note.contains("--set time_step_safety=0.25") && note.contains("§12"),
-            "{note}"
-        );
-        // No integrator: Gear, dated, whose step did not change.
-        assert!(
-            !undated_keys("radius = 10.0\n")
-                .iter()
-                .any(|d| d.key == "time_step_safety")
-        );
+        // Not noted for input: a configuration of today leaves it unset.
+        assert!(undated_keys(verlet).is_empty());
+        assert!(undated_keys(&Config::default().to_toml()).is_empty());
     }
 }

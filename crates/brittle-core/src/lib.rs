@@ -7,17 +7,33 @@
 //! Timoshenko) beams along their shared sides. Beams break when stretched or
 //! bent too far; polygons that overlap repel with a force proportional to the
 //! overlap area, with damping and Coulomb friction. A loading ([`loading`]:
-//! projectile, plate, collision, explosion) gives the disc its energy, and a
-//! 6-value Gear predictor–corrector follows every polygon. Fragments are the
+//! projectile, plate, collision, explosion) gives the disc its energy, and
+//! velocity Verlet (the default) or the paper's 6-value Gear
+//! predictor–corrector follows every polygon. Fragments are the
 //! connected components of intact beams. Units are cgs throughout (cm, g, s,
 //! dyne, erg).
 //!
 //! The pipeline, one module each: [`config`] → [`lattice`] → [`bodies`] and
-//! [`beam`] → [`neighbors`] and [`contact`] → [`integrator`] → breaking (in
-//! [`beam`]) → [`fragments`]. [`sim::Simulation::step`] is the time step, as
+//! [`beam`] → [`neighbors`] and [`contact`] (with [`bed`]) → [`integrator`] →
+//! breaking (the rule in [`beam`], the stage in `sim/breaking.rs`) →
+//! [`fragments`]. [`sim::Simulation::step`] is the time step, as
 //! named and timed stages ([`sim::StageSeconds`]): predict → neighbours → beams →
 //! contacts → gather → correct → breaks → ledger. [`timestep`] bounds Δt,
 //! [`fingerprint`] names the build's arithmetic. The physics is `MODEL.md`.
+//!
+//! What a caller needs most is re-exported here:
+//!
+//! ```
+//! use brittle_core::{Config, Simulation};
+//!
+//! let cfg = Config { radius: 5.0, energy: 1.0e7, ..Config::default() };
+//! let mut sim = Simulation::new(&cfg).unwrap();
+//! while !sim.finished() {
+//!     sim.step();
+//! }
+//! let (fragments, _) = sim.fragments();
+//! assert!(fragments.len() > 1 && sim.breaks().len() > 0);
+//! ```
 #![warn(missing_docs)]
 
 pub mod beam;
@@ -35,3 +51,8 @@ pub mod neighbors;
 pub mod rng;
 pub mod sim;
 pub mod timestep;
+
+pub use beam::BreakMode;
+pub use config::{Config, ConfigError, Integrator};
+pub use fragments::Fragment;
+pub use sim::{BlowUp, BreakEvent, EnergyBalance, ResumeError, SavedSim, Simulation, State};

@@ -321,7 +321,7 @@ def test_a_loading_of_ones_own_a_rigid_translation_breaks_nothing():
     sim.set_velocities(v)
     assert sim.initial_energy == pytest.approx(0.5 * m.sum() * 100.0**2, rel=1e-12)
     taken = sim.step(to_end=True)
-    assert taken > 100 and not sim.broken().any()
+    assert taken >= 0.9 * 2e-4 / sim.dt and not sim.broken().any()
     dx = sim.positions() - x0
     assert np.allclose(dx[:, 0], 100.0 * sim.time, rtol=1e-9)
     assert np.abs(dx[:, 1:]).max() < 1e-9

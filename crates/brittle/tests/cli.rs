@@ -377,14 +377,14 @@ fn a_config_without_the_integrator_is_noted() {
     assert!(summary.contains("\"integrator\": \"verlet\""), "{summary}");
     let config = std::fs::read_to_string(dir.path().join("a/config.toml")).unwrap();
     assert!(config.contains("bonded_overlap = \"bed\""), "{config}");
-    // A Verlet file of session 20 (no bonded_overlap, no step): those two,
-    // the step at Verlet's default before session 24 (TIMESTEP §12).
+    // A Verlet file of session 20 (no bonded_overlap): that key alone (its
+    // step, unset, is not noted: today's files leave it unset too).
     let verlet = run("verlet.toml", "c");
     let err = String::from_utf8_lossy(&verlet.stderr);
     assert!(
-        err.contains("does not name `bonded_overlap` or `time_step_safety`,")
-            && err.contains("--set bonded_overlap=\"clip\" --set time_step_safety=0.25")
-            && !err.contains("--set integrator"),
+        err.contains("does not name `bonded_overlap`,")
+            && !err.contains("--set integrator")
+            && !err.contains("time_step_safety"),
         "{err}"
     );
     let new = run("new.toml", "b");
