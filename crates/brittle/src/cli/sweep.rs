@@ -137,8 +137,18 @@ pub(crate) fn print_locate_status(
     for l in locations {
         let round = l.rounds.len() - 1;
         let why = &l.rounds[round].why;
+        // The budget counts whole rounds; the round under way apart.
+        let in_round = l.rounds[round].jobs(l.radius).len();
+        let under_way = if l.pending.is_empty() {
+            String::new()
+        } else {
+            format!(
+                ", this round {} of its {in_round} finished",
+                in_round - l.pending.len()
+            )
+        };
         say!(
-            "{:<16}round {round} ({why}); {} of at most {} runs spent",
+            "{:<16}round {round} ({why}); {} of at most {} runs spent in finished rounds{under_way}",
             format!("R = {} cm", l.radius),
             l.spent,
             l.budget
