@@ -13,7 +13,7 @@
 
 use brittle::analysis::EcEstimator;
 use brittle::config::{Config, ConfigError};
-use brittle::output::RunOptions;
+use brittle::options::RunOptions;
 use brittle::result::RunResult;
 use brittle::run::{REPORT_EVERY, RunError};
 use brittle::sim::Simulation;

@@ -25,7 +25,7 @@
 
 use crate::config::{Config, ConfigError};
 use crate::files::write_atomic;
-use crate::output::{RunOptions, Schedule};
+use crate::options::{RunOptions, Schedule};
 use crate::sim::{SavedSim, Simulation, State};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};

@@ -6,7 +6,8 @@
 use crate::cracks::paths::{CrackInput, Paths};
 use crate::cracks::{Crack, crack_input, cracks, summarize};
 use crate::fragments::Fragment;
-use crate::output::{RunOptions, Summary};
+use crate::options::RunOptions;
+use crate::output::Summary;
 use crate::sim::Simulation;
 
 /// The result of a run: everything its folder's files are written from.

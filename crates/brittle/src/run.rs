@@ -11,7 +11,8 @@
 
 use crate::checkpoint::{self, Checkpoint, Header};
 use crate::config::{Config, ConfigError};
-use crate::output::{RunOptions, Summary, write_run};
+use crate::options::RunOptions;
+use crate::output::{Summary, write_run};
 use crate::result::RunResult;
 use crate::sim::Simulation;
 use std::path::{Path, PathBuf};

@@ -6,7 +6,7 @@
 use crate::common::{brittle, small_impact};
 use brittle::checkpoint::{self, Header};
 use brittle::config::{Config, Integrator};
-use brittle::output::RunOptions;
+use brittle::options::RunOptions;
 use brittle::run::run;
 use brittle::sim::Simulation;
 use std::collections::BTreeMap;

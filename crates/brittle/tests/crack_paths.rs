@@ -14,7 +14,7 @@
 //! not when the ratio moves within [1, 2].
 
 use brittle::config::Config;
-use brittle::output::RunOptions;
+use brittle::options::RunOptions;
 use brittle::run::run;
 
 #[test]

@@ -24,7 +24,7 @@
 //! `BRITTLE_BLESS=1 cargo test --release golden`.
 
 use brittle::config::{BondedOverlap, Config, Integrator};
-use brittle::output::RunOptions;
+use brittle::options::RunOptions;
 use brittle::run::run;
 use std::path::Path;
 

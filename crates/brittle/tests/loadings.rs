@@ -3,7 +3,7 @@
 //! the E_0 it books, its ledger, and bit-identity across thread counts.
 
 use brittle::config::{Config, Loading, TimeStep};
-use brittle::output::RunOptions;
+use brittle::options::RunOptions;
 use brittle::run::run;
 use brittle::sim::Simulation;
 

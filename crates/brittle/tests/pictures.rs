@@ -6,7 +6,7 @@ use brittle::beam::BreakMode;
 use brittle::config::Config;
 use brittle::cracks::paths::{PathOptions, Paths, crack_paths};
 use brittle::cracks::{broken_sides, impact_point};
-use brittle::output::RunOptions;
+use brittle::options::RunOptions;
 use brittle::output::image::{BAR_PANEL, SIZE, crack_scene, snapshot_scene};
 use brittle::run::run;
 use brittle::sim::{BreakEvent, Simulation};

@@ -3,7 +3,7 @@
 
 use crate::common::small_impact;
 use brittle::config::Config;
-use brittle::output::RunOptions;
+use brittle::options::RunOptions;
 use brittle::run::run;
 use std::collections::BTreeMap;
 use std::path::Path;

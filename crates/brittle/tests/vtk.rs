@@ -3,7 +3,7 @@
 
 use crate::common::{python_has, small_impact};
 use brittle::config::Config;
-use brittle::output::RunOptions;
+use brittle::options::RunOptions;
 use brittle::run::run;
 use std::process::Command;
 

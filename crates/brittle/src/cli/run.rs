@@ -5,7 +5,7 @@ use super::args::RunArgs;
 use super::config::resolve;
 use brittle::config::Config;
 use brittle::cracks::paths::PathOptions;
-use brittle::output::RunOptions;
+use brittle::options::RunOptions;
 use brittle::run::{RunError, default_out, run};
 use brittle::sim::Simulation;
 use indicatif::{ProgressBar, ProgressStyle};

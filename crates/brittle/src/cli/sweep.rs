@@ -3,7 +3,7 @@
 
 use super::args::{EcArg, SweepArgs};
 use super::config::{apply_sets, load_config};
-use brittle::output::RunOptions;
+use brittle::options::RunOptions;
 use brittle::run::RunError;
 use brittle::sweep::{Outcome, Plan, PlanChanges, sweep};
 use indicatif::{ProgressBar, ProgressStyle};

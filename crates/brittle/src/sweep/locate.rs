@@ -29,7 +29,7 @@ use crate::analysis::{EcEstimator, FIT_LEVEL, Interval, peak_estimates};
 use crate::config::ConfigError;
 use crate::error::RunError;
 use crate::files::write_atomic;
-use crate::output::RunOptions;
+use crate::options::RunOptions;
 use crate::output::read::read_summary;
 use crate::study::{RunRow, failure_path};
 use serde::{Deserialize, Serialize};

@@ -47,7 +47,7 @@ pub use crate::study::{
 use crate::config::ConfigError;
 use crate::error::RunError;
 use crate::files::write_atomic;
-use crate::output::RunOptions;
+use crate::options::RunOptions;
 use crate::output::read::check_run_folder;
 use crate::run::run;
 use crate::study::*;
