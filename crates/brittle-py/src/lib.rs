@@ -89,7 +89,7 @@ fn run_error(e: RunError) -> PyErr {
         RunError::BlowUp(b) => BlowUp::new_err(b.to_string()),
         RunError::Busy(_) => Busy::new_err(python_words(&e.to_string())),
         RunError::Corrupt { .. } => PyValueError::new_err(e.to_string()),
-        RunError::Io { .. } => PyOSError::new_err(e.to_string()),
+        RunError::Io { .. } | RunError::Read { .. } => PyOSError::new_err(e.to_string()),
         RunError::Input(m) => usage(&m),
         RunError::RunsFailed { .. } => PyRuntimeError::new_err(e.to_string()),
         // The command line's closed stdout; nothing here prints to it.

@@ -24,6 +24,7 @@
 //! that wrote it, and only by a run of the same configuration and outputs.
 
 use crate::config::{Config, ConfigError};
+use crate::error::RunError;
 use crate::files::write_atomic;
 use crate::options::{RunOptions, Schedule};
 use crate::sim::{SavedSim, Simulation, State};
@@ -143,37 +144,19 @@ pub fn write(dir: &Path, header: &Header, ck: &Checkpoint) -> std::io::Result<()
     write_atomic(&dir.join(FILE), &bytes)
 }
 
-/// A checkpoint file that could not be read.
-#[derive(Debug, thiserror::Error)]
-pub enum ReadError {
-    /// Reading the file failed.
-    #[error("reading {path}: {source}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The error.
-        source: std::io::Error,
-    },
-    /// The file is not a checkpoint this build can read.
-    #[error("{path} is not a readable checkpoint: {why}")]
-    Corrupt {
-        /// The file.
-        path: PathBuf,
-        /// What is wrong.
-        why: String,
-    },
-}
-
 /// The header of the checkpoint `path`, and its body if its format is this
 /// build's ([`FORMAT`]; another format's body is not decoded).
-pub fn read(path: &Path) -> Result<(Header, Option<Checkpoint>), ReadError> {
-    let bytes = std::fs::read(path).map_err(|source| ReadError::Io {
+/// A file that cannot be read is [`RunError::Read`], one that is not a
+/// checkpoint [`RunError::Corrupt`].
+pub fn read(path: &Path) -> Result<(Header, Option<Checkpoint>), RunError> {
+    let bytes = std::fs::read(path).map_err(|source| RunError::Read {
         path: path.into(),
         source,
     })?;
-    let corrupt = |why: String| ReadError::Corrupt {
+    let corrupt = |why: String| RunError::Corrupt {
         path: path.into(),
-        why,
+        line: None,
+        why: format!("not a readable checkpoint: {why}"),
     };
     let (header, rest) = postcard::take_from_bytes::<Header>(&bytes)
         .map_err(|e| corrupt(format!("its header does not decode ({e})")))?;
@@ -189,7 +172,7 @@ pub fn read(path: &Path) -> Result<(Header, Option<Checkpoint>), ReadError> {
 }
 
 /// A checkpoint file as read: its header, and its body if of this format.
-pub type Read = Result<(Header, Option<Checkpoint>), ReadError>;
+pub type Read = Result<(Header, Option<Checkpoint>), RunError>;
 
 /// The dead temporaries of run folder `name` in `parent` that hold a
 /// checkpoint, newest state first (most steps; unreadable ones last). The

@@ -33,6 +33,14 @@ pub enum RunError {
         /// What is wrong.
         why: String,
     },
+    /// Reading a file failed (not a parse error: the file system's).
+    #[error("reading {path}: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The error.
+        source: std::io::Error,
+    },
     /// Writing the outputs failed.
     #[error("writing {path}: {source}")]
     Io {
@@ -81,7 +89,7 @@ impl RunError {
                     1
                 }
             }
-            RunError::Io { .. } => 1,
+            RunError::Io { .. } | RunError::Read { .. } => 1,
             RunError::StdoutClosed => 0,
         }
     }

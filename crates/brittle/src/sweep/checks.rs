@@ -17,7 +17,7 @@ use std::path::Path;
 /// at different E_0 as one curve.
 pub(super) fn refuse_another_axis(plan: &Plan, runs: &Path) -> Result<(), RunError> {
     let (mine, _) = plan.axis();
-    let entries = std::fs::read_dir(runs).map_err(|source| RunError::Io {
+    let entries = std::fs::read_dir(runs).map_err(|source| RunError::Read {
         path: runs.into(),
         source,
     })?;
