@@ -152,33 +152,36 @@ pub const DATED_KEYS: [DatedKey; 3] = [
     },
 ];
 
+/// One TOML value written as text (`"gear"`, `0.25`, `[1, 2]`), as a
+/// `--set KEY=VALUE` gives it; `None` if it is not one.
+pub fn toml_value(text: &str) -> Option<toml::Value> {
+    format!("v = {text}")
+        .parse::<toml::Table>()
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+}
+
 impl DatedKey {
     /// Its value `then`, as a TOML value.
     pub fn value(&self) -> toml::Value {
-        format!("v = {}", self.then)
-            .parse::<toml::Table>()
-            .ok()
-            .and_then(|mut t| t.remove("v"))
-            .expect("a dated key's value is TOML")
+        toml_value(self.then).expect("a dated key's value is TOML")
     }
 }
 
 /// The [`DATED_KEYS`] that the TOML table `t` does not name and that apply
-/// to it (its integrator as named, else as dated), in their order.
+/// to it, in their order, each judged with those before it filled in (so
+/// `time_step_safety`'s integrator is the file's, or the dated Gear).
 fn dated_missing(t: &toml::Table) -> Vec<DatedKey> {
-    let integrator = match t.get("integrator") {
-        Some(v) => v.as_str().unwrap_or_default().to_string(),
-        None => DATED_KEYS
-            .iter()
-            .find(|d| d.key == "integrator")
-            .and_then(|d| d.value().as_str().map(str::to_string))
-            .unwrap_or_default(),
-    };
-    DATED_KEYS
-        .into_iter()
-        .filter(|d| !t.contains_key(d.key))
-        .filter(|d| d.integrator.is_none_or(|i| i == integrator))
-        .collect()
+    let mut filled = t.clone();
+    let mut missing = Vec::new();
+    for d in DATED_KEYS {
+        let integrator = filled.get("integrator").and_then(toml::Value::as_str);
+        if !filled.contains_key(d.key) && d.integrator.is_none_or(|i| Some(i) == integrator) {
+            filled.insert(d.key.into(), d.value());
+            missing.push(d);
+        }
+    }
+    missing
 }
 
 /// The noted [`DATED_KEYS`] that the TOML `text` does not name (none if it

@@ -158,8 +158,10 @@ pub fn render(run: &Path, opts: &RenderOptions) -> Result<Vec<PathBuf>, RunError
     if opts.frames {
         // Drawn into a temporary folder beside the run's own and swapped in
         // whole: `frames/` is the old set or the whole new one, never half.
+        // Named as a file being written (`.NAME.part-PID`), so that one left
+        // by a killed render is still the run folder's own (`foreign_entry`).
         let dir = run.join("frames");
-        let tmp = run.join(format!(".frames.tmp-{}", std::process::id()));
+        let tmp = run.join(format!(".frames.part-{}", std::process::id()));
         let drawn = (|| {
             std::fs::create_dir_all(&tmp)?;
             write_snapshot_images(&tmp, &sim, &states, opts.svg)?;

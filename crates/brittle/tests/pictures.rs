@@ -226,4 +226,7 @@ fn render_makes_frames_and_a_gif() {
         .filter(|n| n.starts_with('.'))
         .collect();
     assert!(hidden.is_empty(), "left in the run folder: {hidden:?}");
+    // One a killed render would leave is the run folder's own.
+    std::fs::create_dir(out.join(".frames.part-99")).unwrap();
+    assert_eq!(brittle::output::foreign_entry(&out).unwrap(), None);
 }

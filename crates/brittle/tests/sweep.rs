@@ -940,56 +940,55 @@ fn finished_runs_of_another_configuration_are_refused_old_files_read_as_they_mea
         assert_eq!(out.status.code(), Some(2), "{other:?}: {err}");
         assert!(err.contains("config.toml differs"), "{err}");
     }
-    // A Gear run written before `integrator` existed: no key in its
-    // config.toml (and no time_step_safety). Today's default, Verlet, is
-    // refused with the word to add; naming Gear goes on with it.
-    let gear = dir.path().join("g");
-    let run = |extra: &[&str]| sweep_into("g", extra);
-    let named = ["--set", "integrator=\"gear\""];
-    assert!(run(&named).status.success());
-    let cfg = gear.join("runs/R4_E1e6_seed1/config.toml");
-    let old: String = std::fs::read_to_string(&cfg)
-        .unwrap()
-        .lines()
-        .filter(|l| !l.starts_with("integrator") && !l.starts_with("time_step_safety"))
-        .map(|l| format!("{l}\n"))
-        .collect();
-    std::fs::write(&cfg, &old).unwrap();
-    let out = run(&[]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("integrator = \"gear\""), "{err}");
-    let out = run(&named);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        out.status.success() && err.contains("already finished"),
-        "{err}"
-    );
-    // A run written before `bonded_overlap` existed (no key: the exact
-    // clip then) against today's default, the bed: refused naming the key
-    // and its value; naming the clip goes on with it.
-    let clip = dir.path().join("c");
-    let run = |extra: &[&str]| sweep_into("c", extra);
-    let named = ["--set", "bonded_overlap=\"clip\""];
-    assert!(run(&named).status.success());
-    let cfg = clip.join("runs/R4_E1e6_seed1/config.toml");
-    let old: String = std::fs::read_to_string(&cfg)
-        .unwrap()
-        .lines()
-        .filter(|l| !l.starts_with("bonded_overlap ="))
-        .map(|l| format!("{l}\n"))
-        .collect();
-    std::fs::write(&cfg, &old).unwrap();
-    let out = run(&[]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("bonded_overlap = \"clip\""), "{err}");
-    let out = run(&named);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        out.status.success() && err.contains("already finished"),
-        "{err}"
-    );
+    // Runs written before a default switched (TIMESTEP §9, §11, §12): their
+    // config.toml without the key (a Gear run also without its step). A
+    // sweep at today's defaults is refused naming the key and the value the
+    // run had; naming that value goes on with it.
+    let dated: [(&str, [&str; 2], &[&str], &str); 3] = [
+        (
+            "g",
+            ["--set", "integrator=\"gear\""],
+            &["integrator", "time_step_safety"],
+            "integrator = \"gear\"",
+        ),
+        (
+            "c",
+            ["--set", "bonded_overlap=\"clip\""],
+            &["bonded_overlap ="],
+            "bonded_overlap = \"clip\"",
+        ),
+        (
+            "v",
+            ["--set", "time_step_safety=0.25"],
+            &["time_step_safety"],
+            "time_step_safety = 0.25",
+        ),
+    ];
+    for (folder, named, strip, hint) in dated {
+        let run = |extra: &[&str]| sweep_into(folder, extra);
+        assert!(run(&named).status.success(), "{folder}");
+        let cfg = dir
+            .path()
+            .join(folder)
+            .join("runs/R4_E1e6_seed1/config.toml");
+        let old: String = std::fs::read_to_string(&cfg)
+            .unwrap()
+            .lines()
+            .filter(|l| !strip.iter().any(|k| l.starts_with(k)))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        std::fs::write(&cfg, &old).unwrap();
+        let out = run(&[]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{folder}: {err}");
+        assert!(err.contains(hint), "{folder}: {err}");
+        let out = run(&named);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            out.status.success() && err.contains("already finished"),
+            "{folder}: {err}"
+        );
+    }
 }
 
 /// A full run folder whose summary.json has no crack paths (made before

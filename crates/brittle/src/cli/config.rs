@@ -49,11 +49,11 @@ pub(crate) fn apply_sets(mut cfg: Config, sets: &[String]) -> Result<Config, Run
                     "invalid `--set` = {kv}: must be KEY=VALUE, KEY a configuration key"
                 ))
             })?;
-        let value: toml::Value = format!("v = {v}")
-            .parse::<toml::Table>()
-            .ok()
-            .and_then(|mut t| t.remove("v"))
-            .ok_or_else(|| RunError::Input(format!("invalid `--set {k}` = {v}: must be a TOML value (quote strings: \"timoshenko\")")))?;
+        let value = brittle::config::toml_value(v).ok_or_else(|| {
+            RunError::Input(format!(
+                "invalid `--set {k}` = {v}: must be a TOML value (quote strings: \"timoshenko\")"
+            ))
+        })?;
         cfg = cfg.with_key(k.trim(), Some(value)).map_err(|e| {
             RunError::Input(format!(
                 "invalid `--set {kv}`: {}",
