@@ -744,8 +744,18 @@ fn three_radii_get_finite_size_scaling() {
     let fs = &json["finite_size"];
     assert_eq!(fs["radii"].as_array().unwrap().len(), 3);
     assert_eq!(fs["m2_frac"]["per_radius"].as_array().unwrap().len(), 3);
+    // Each scenario's collapse is tried; two radii are left without the
+    // smallest, too few to scale.
+    assert!(fs["m2_over_m1"]["class_collapses"].is_array());
+    assert!(fs["without_smallest"].is_null());
     let report = std::fs::read_to_string(a.join("report.md")).unwrap();
     assert!(report.contains("## Finite-size scaling"));
+    assert!(
+        report.contains(
+            "| exponent | measured | 2D Ising | 2D percolation | discontinuous (d = 2) |"
+        )
+    );
+    assert!(!report.contains("### Without the smallest radius"));
     // A row per (radius, energy) in Fig. 11's numbers.
     let csv = std::fs::read_to_string(a.join("fig11_collapse.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 3 * 4);

@@ -696,8 +696,8 @@ fn finite_size_observables(
     fs: &scaling::FiniteSize,
 ) -> [(&scaling::ObservableScaling, &'static str, &'static str); 2] {
     [
-        (&fs.m2_frac, "m_2/m_tot", "(1)"),
-        (&fs.m2_over_m1, "M2/M1", "(g)"),
+        (&fs.sizes.m2_frac, "m_2/m_tot", "(1)"),
+        (&fs.sizes.m2_over_m1, "M2/M1", "(g)"),
     ]
 }
 
@@ -725,7 +725,7 @@ fn write_fig10(out: &Path, fs: &scaling::FiniteSize) -> std::io::Result<()> {
             y_err: pts.iter().map(|(i, _)| bar(i)).collect(),
         }
     };
-    let rs: Vec<f64> = fs.radii.clone();
+    let rs: Vec<f64> = fs.sizes.radii.clone();
     let mut panels = vec![];
     for (k, (o, name, unit)) in obs.iter().enumerate() {
         let mut s = vec![peaks(o, palette(k), &format!("{name} at the peak"), |p| {
@@ -799,10 +799,11 @@ fn write_fig10(out: &Path, fs: &scaling::FiniteSize) -> std::io::Result<()> {
         [i(Some(p.position)), i(Some(p.height)), i(p.fwhm)].concat()
     };
     let rows10: Vec<Vec<f64>> = fs
+        .sizes
         .m2_frac
         .per_radius
         .iter()
-        .zip(&fs.m2_over_m1.per_radius)
+        .zip(&fs.sizes.m2_over_m1.per_radius)
         .map(|(m, b)| [vec![m.radius], row(m), row(b)].concat())
         .collect();
     let mut head10 = vec!["radius".to_string()];
@@ -832,7 +833,7 @@ fn write_fig11(
     let used: Vec<RadiusResult> = a
         .radii
         .iter()
-        .filter(|r| fs.radii.contains(&r.radius))
+        .filter(|r| fs.sizes.radii.contains(&r.radius))
         .cloned()
         .collect();
     let fs_curves = [

@@ -1174,27 +1174,18 @@ fn finite_size(
         .filter(|r| r.points.len() >= 3)
         .cloned()
         .collect();
-    let m2_frac = scaling::observable_scaling(
-        "m2_frac",
-        &size_curves(runs, &results, Run::m2_frac),
-        RESAMPLES / 2,
-        5,
-        by,
-    )?;
-    let m2_over_m1 = scaling::observable_scaling(
-        "m2_over_m1",
-        &size_curves(runs, &results, Run::mbar),
-        RESAMPLES / 2,
-        6,
-        by,
-    )?;
-    let m_max_at_ec = scaling::at_critical(
-        &size_curves(runs, &results, Run::m2_frac),
-        &size_curves(runs, &results, Run::m1_frac),
-        RESAMPLES / 2,
-        7,
-        by,
+    let (m2, mbar, m1) = (
+        size_curves(runs, &results, Run::m2_frac),
+        size_curves(runs, &results, Run::mbar),
+        size_curves(runs, &results, Run::m1_frac),
     );
+    let curves = scaling::SweepCurves {
+        m2_frac: &m2,
+        m2_over_m1: &mbar,
+        m1_frac: &m1,
+    };
+    let sizes = scaling::size_scaling(curves, RESAMPLES / 2, by)?;
+    let without_smallest = scaling::size_scaling(curves.without_smallest(), RESAMPLES / 2, by);
     let tau = results
         .iter()
         .filter_map(|r| {
@@ -1208,11 +1199,9 @@ fn finite_size(
         })
         .collect();
     Some(scaling::FiniteSize {
-        radii: results.iter().map(|r| r.radius).collect(),
         peak_by: by,
-        m2_frac,
-        m2_over_m1,
-        m_max_at_ec,
+        sizes,
+        without_smallest,
         tau,
     })
 }

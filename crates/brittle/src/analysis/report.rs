@@ -381,30 +381,24 @@ fn nu_of_width(s: Interval) -> Option<Interval> {
     })
 }
 
-/// The shift of e_c with size, and each exponent against the two classes
-/// the transition could belong to.
-fn shift_and_class_section(fs: &scaling::FiniteSize) -> String {
-    // Each class's ν, β/ν and γ/ν.
-    const CLASSES: [(&str, [f64; 3]); 2] = [
-        ("2D Ising", [1.0, 1.0 / 8.0, 7.0 / 4.0]),
-        ("2D percolation", [4.0 / 3.0, 5.0 / 48.0, 43.0 / 24.0]),
-    ];
-    const NU: usize = 0;
-    const BETA_NU: usize = 1;
-    const GAMMA_NU: usize = 2;
+/// The name of a peaked observable in the report.
+fn observable_label(o: &scaling::ObservableScaling) -> &'static str {
+    if o.name == "m2_frac" {
+        "m_2/m_tot"
+    } else {
+        "M2/M1"
+    }
+}
+
+/// The shift of e_c with size, and each exponent against the scenarios the
+/// transition could follow ([`scaling::CLASSES`]).
+fn shift_and_class_section(fs: &scaling::SizeScaling) -> String {
     let mut s = String::from(
         "\nThe shift of the pseudo-critical point, e_c(R) = e_c^∞ + A R^(−1/ν), fitted \
          with e_c^∞ free (at least four radii; intervals from the same replicates):\n\n\
          | observable | ν from the shift | e_c^∞ (erg/g) | A | ν from the FWHM |\n\
          |---|---|---|---|---|\n",
     );
-    let name = |o: &scaling::ObservableScaling| {
-        if o.name == "m2_frac" {
-            "m_2/m_tot"
-        } else {
-            "M2/M1"
-        }
-    };
     for o in [&fs.m2_frac, &fs.m2_over_m1] {
         let (nu, ec, amp) = match &o.shift_law {
             Some(l) => (
@@ -427,7 +421,11 @@ fn shift_and_class_section(fs: &scaling::FiniteSize) -> String {
             .width_law
             .and_then(|w| nu_of_width(w.exponent))
             .map_or("— (unbounded)".into(), |i| fmt_plain(Some(i)));
-        let _ = writeln!(s, "| {} | {nu} | {ec} | {amp} | {nu_w} |", name(o));
+        let _ = writeln!(
+            s,
+            "| {} | {nu} | {ec} | {amp} | {nu_w} |",
+            observable_label(o)
+        );
     }
     s.push_str(
         "\nEach exponent against the classes (\"inside\": the class's value is inside \
@@ -437,30 +435,32 @@ fn shift_and_class_section(fs: &scaling::FiniteSize) -> String {
          height (M2/M1 in g; in units of the polygon mass or of L = R/a the exponents \
          are the same):\n\n| exponent | measured |",
     );
-    for c in CLASSES {
-        let _ = write!(s, " {} |", c.0);
+    for c in &scaling::CLASSES {
+        let _ = write!(s, " {} |", c.name);
     }
-    s.push_str("\n|---|---|---|---|\n");
+    s.push_str("\n|---|---|---|---|---|\n");
     let negate = |i: Interval| Interval {
         value: -i.value,
         lo: i.hi.map(|x| -x),
         hi: i.lo.map(|x| -x),
     };
-    let rows: [(&str, Option<Interval>, usize); 6] = [
+    // (what, measured, the scenario's value of it)
+    type Row<'a> = (&'a str, Option<Interval>, fn(&scaling::Class) -> f64);
+    let rows: [Row; 6] = [
         (
             "ν (shift of m_2's peak)",
             fs.m2_frac.shift_law.map(|l| l.nu),
-            NU,
+            |c| c.nu,
         ),
         (
             "ν (shift of M2/M1's peak)",
             fs.m2_over_m1.shift_law.map(|l| l.nu),
-            NU,
+            |c| c.nu,
         ),
         (
             "ν (FWHM of m_2)",
             fs.m2_frac.width_law.and_then(|w| nu_of_width(w.exponent)),
-            NU,
+            |c| c.nu,
         ),
         (
             "β/ν (m_max/m_tot at e_c(R))",
@@ -468,23 +468,23 @@ fn shift_and_class_section(fs: &scaling::FiniteSize) -> String {
                 .as_ref()
                 .and_then(|a| a.law)
                 .map(|l| negate(l.exponent)),
-            BETA_NU,
+            |c| c.beta_nu,
         ),
         (
             "β/ν (m_2/m_tot peak height)",
             fs.m2_frac.height_law.map(|h| negate(h.exponent)),
-            BETA_NU,
+            |c| c.beta_nu,
         ),
         (
             "γ/ν (M2/M1 peak height)",
             fs.m2_over_m1.height_law.map(|h| h.exponent),
-            GAMMA_NU,
+            |c| c.gamma_nu,
         ),
     ];
     for (what, measured, exponent) in rows {
         let _ = write!(s, "| {what} | {} |", fmt_plain(measured));
-        for c in &CLASSES {
-            let v = c.1[exponent];
+        for c in &scaling::CLASSES {
+            let v = exponent(c);
             let verdict = match measured.and_then(|i| Some((i.lo?, i.hi?))) {
                 Some((lo, hi)) if lo <= v && v <= hi => format!("{v:.3}: inside"),
                 Some(_) => format!("{v:.3}: **excluded**"),
@@ -497,59 +497,10 @@ fn shift_and_class_section(fs: &scaling::FiniteSize) -> String {
     s
 }
 
-fn finite_size_section(fs: &scaling::FiniteSize) -> String {
-    let located = match fs.peak_by {
-        scaling::PeakBy::Parabola => "the three-point parabola",
-        scaling::PeakBy::Fit => {
-            "the fit of the top: the least-squares parabola in ln e through the points \
-             above half the maximum, each weighted by its runs (`--ec fit`)"
-        }
-    };
-    let mut s = format!(
-        "\n## Finite-size scaling\n\n\
-         Each curve against the specific energy e = E_0/m_tot (erg/g); the peak's \
-         position ({located}), height (its value there) and full width \
-         at half maximum, each with its 95% bootstrap interval over seeds \
-         (docs/SCALING.md says how each is measured).\n\n\
-         | R (cm) | e_c by m_2 (erg/g) | peak of m_2/m_tot | FWHM of m_2 (erg/g) \
-         | e_c by M2/M1 (erg/g) | peak of M2/M1 (g) | FWHM of M2/M1 (erg/g) \
-         | m_max/m_tot at e_c | τ at E_c: MLE / MLE above 2 m_cell / least squares |\n\
-         |---|---|---|---|---|---|---|---|---|\n",
-    );
-    for (i, (m, b)) in fs
-        .m2_frac
-        .per_radius
-        .iter()
-        .zip(&fs.m2_over_m1.per_radius)
-        .enumerate()
-    {
-        let tau = match fs.tau.iter().find(|t| t.radius == m.radius) {
-            Some(t) => format!(
-                "{} / {} / {}",
-                fmt_plain(Some(t.tau)),
-                fmt_plain(t.tau_mle_fixed),
-                t.tau_lsq.map_or("—".into(), |x| format!("{x:.2}"))
-            ),
-            None => "—".into(),
-        };
-        let m_max = fs
-            .m_max_at_ec
-            .as_ref()
-            .and_then(|a| a.per_radius.get(i))
-            .map(|p| p.1);
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {tau} |",
-            m.radius,
-            fmt_interval(Some(m.position), 2),
-            fmt_interval(Some(m.height), 2),
-            fmt_interval(m.fwhm, 2),
-            fmt_interval(Some(b.position), 2),
-            fmt_interval(Some(b.height), 2),
-            fmt_interval(b.fwhm, 2),
-            fmt_plain(m_max),
-        );
-    }
+/// The power laws, the collapse, the shift and each exponent against the
+/// scenarios, over one set of radii.
+fn scaling_section(fs: &scaling::SizeScaling) -> String {
+    let mut s = String::new();
     s.push_str(
         "\nPower laws in R (least squares in log–log; intervals from the same \
          bootstrap replicates):\n\n\
@@ -579,11 +530,7 @@ fn finite_size_section(fs: &scaling::FiniteSize) -> String {
             ),
             None => ("—".into(), "—".into(), "—".into(), "—".into()),
         };
-        let name = if o.name == "m2_frac" {
-            "m_2/m_tot"
-        } else {
-            "M2/M1"
-        };
+        let name = observable_label(o);
         let _ = writeln!(
             s,
             "| {name} | {} | {} | {a} | {b} | {ec} | {spread} |",
@@ -592,6 +539,109 @@ fn finite_size_section(fs: &scaling::FiniteSize) -> String {
         );
     }
     s.push_str(&shift_and_class_section(fs));
+    s.push_str(&class_collapse_section(fs));
+    s
+}
+
+/// The collapse at each scenario's exponents, e_c^∞ alone fitted, against
+/// the free optimum's spread.
+fn class_collapse_section(fs: &scaling::SizeScaling) -> String {
+    let mut s = String::from(
+        "\nThe collapse at each scenario's exponents (a = β/ν for m_2/m_tot, −γ/ν for \
+         M2/M1; b = 1/ν; e_c^∞ alone fitted): its spread against the free optimum's \
+         (a spread several times the optimum's: the scenario's exponents do not \
+         collapse these curves).\n\n| observable | free optimum |",
+    );
+    for c in &scaling::CLASSES {
+        let _ = write!(s, " {} |", c.name);
+    }
+    s.push_str("\n|---|---|---|---|---|\n");
+    for o in [&fs.m2_frac, &fs.m2_over_m1] {
+        let free = o
+            .collapse
+            .as_ref()
+            .map_or("—".into(), |c| format!("{:.2}", c.spread));
+        let _ = write!(s, "| {} | {free} |", observable_label(o));
+        for c in &scaling::CLASSES {
+            match o.class_collapses.iter().find(|k| k.class == c.name) {
+                Some(k) => {
+                    let _ = write!(s, " {:.2} (e_c^∞ {:.3e}) |", k.spread, k.e_c_inf);
+                }
+                None => s.push_str(" — |"),
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+fn finite_size_section(fs: &scaling::FiniteSize) -> String {
+    let located = match fs.peak_by {
+        scaling::PeakBy::Parabola => "the three-point parabola",
+        scaling::PeakBy::Fit => {
+            "the fit of the top: the least-squares parabola in ln e through the points \
+             above half the maximum, each weighted by its runs (`--ec fit`)"
+        }
+    };
+    let mut s = format!(
+        "\n## Finite-size scaling\n\n\
+         Each curve against the specific energy e = E_0/m_tot (erg/g); the peak's \
+         position ({located}), height (its value there) and full width \
+         at half maximum, each with its 95% bootstrap interval over seeds \
+         (docs/SCALING.md says how each is measured).\n\n\
+         | R (cm) | e_c by m_2 (erg/g) | peak of m_2/m_tot | FWHM of m_2 (erg/g) \
+         | e_c by M2/M1 (erg/g) | peak of M2/M1 (g) | FWHM of M2/M1 (erg/g) \
+         | m_max/m_tot at e_c | τ at E_c: MLE / MLE above 2 m_cell / least squares |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
+    );
+    for (i, (m, b)) in fs
+        .sizes
+        .m2_frac
+        .per_radius
+        .iter()
+        .zip(&fs.sizes.m2_over_m1.per_radius)
+        .enumerate()
+    {
+        let tau = match fs.tau.iter().find(|t| t.radius == m.radius) {
+            Some(t) => format!(
+                "{} / {} / {}",
+                fmt_plain(Some(t.tau)),
+                fmt_plain(t.tau_mle_fixed),
+                t.tau_lsq.map_or("—".into(), |x| format!("{x:.2}"))
+            ),
+            None => "—".into(),
+        };
+        let m_max = fs
+            .sizes
+            .m_max_at_ec
+            .as_ref()
+            .and_then(|a| a.per_radius.get(i))
+            .map(|p| p.1);
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {tau} |",
+            m.radius,
+            fmt_interval(Some(m.position), 2),
+            fmt_interval(Some(m.height), 2),
+            fmt_interval(m.fwhm, 2),
+            fmt_interval(Some(b.position), 2),
+            fmt_interval(Some(b.height), 2),
+            fmt_interval(b.fwhm, 2),
+            fmt_plain(m_max),
+        );
+    }
+    s.push_str(&scaling_section(&fs.sizes));
+    if let Some(w) = &fs.without_smallest {
+        let _ = write!(
+            s,
+            "\n### Without the smallest radius (R ≥ {} cm)\n\nThe same fits over {} radii: \
+             where an exponent moves beyond its interval, the smallest disc is outside the \
+             scaling regime (corrections to scaling).\n",
+            w.radii[0],
+            w.radii.len()
+        );
+        s.push_str(&scaling_section(w));
+    }
     s.push_str(
         "\nThe collapse plots y · R^a against (e − e_c^∞) R^b over each curve's points \
          above a quarter of its maximum; its spread is the mean squared distance of a \

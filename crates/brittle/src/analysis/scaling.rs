@@ -349,20 +349,29 @@ pub fn shift_line(points: &[(f64, f64)]) -> Option<(f64, f64, f64, bool)> {
     let best = (0..N)
         .min_by(|&a, &b| fit(at(a)).2.total_cmp(&fit(at(b)).2))
         .expect("a grid");
-    let (mut lo, mut hi) = (at(best.saturating_sub(1)), at((best + 1).min(N - 1)));
+    let theta = golden_min(
+        |t| fit(t).2,
+        at(best.saturating_sub(1)),
+        at((best + 1).min(N - 1)),
+    );
+    let (e_inf, amplitude, _) = fit(theta);
+    let edge = best == 0 || best == N - 1;
+    Some((e_inf, amplitude, theta, edge))
+}
+
+/// The minimum of `f` on [lo, hi] by 60 steps of golden-section search
+/// (the interval shrinks by 0.618 a step: to 3e-13 of its width).
+fn golden_min(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     let g = (5f64.sqrt() - 1.0) / 2.0;
     for _ in 0..60 {
         let (c, d) = (hi - g * (hi - lo), lo + g * (hi - lo));
-        if fit(c).2 <= fit(d).2 {
+        if f(c) <= f(d) {
             hi = d;
         } else {
             lo = c;
         }
     }
-    let theta = 0.5 * (lo + hi);
-    let (e_inf, amplitude, _) = fit(theta);
-    let edge = best == 0 || best == N - 1;
-    Some((e_inf, amplitude, theta, edge))
+    0.5 * (lo + hi)
 }
 
 /// The collapse of the curves y_R(e): y R^a against (e − e_c^∞) R^b.
@@ -530,38 +539,42 @@ fn nelder_mead(
 
 /// The best collapse of `windows` over the box of [`A_MAX`], [`B_MIN`],
 /// [`B_MAX`] and the collapsed energies: (a, b, e_c, spread, terms, at an
-/// edge of the box). From `start` if given (a bootstrap replicate starts
-/// from the data's optimum), otherwise from the best point of a
-/// [`GRID`]³ grid over the box; then Nelder–Mead. `None` if no point tried
-/// overlaps the curves.
-fn best_collapse(windows: &[Window], start: Option<[f64; 3]>) -> Option<Optimum> {
+/// edge of the box). Nelder–Mead from each of `starts` (a bootstrap
+/// replicate starts from the data's optimum; the data also from each
+/// scenario's collapse, [`class_collapse`]) and, when `grid`, from the best
+/// point of a [`GRID`]³ grid over the box; the least spread reached. `None`
+/// if no point tried overlaps the curves.
+fn best_collapse(windows: &[Window], grid: bool, starts: &[[f64; 3]]) -> Option<Optimum> {
     let es = windows.iter().flat_map(|w| w.1.iter().map(|p| p.0));
     let (e_lo, e_hi) = es.fold((f64::MAX, f64::MIN), |(l, h), e| (l.min(e), h.max(e)));
     let full = [(-A_MAX, A_MAX), (B_MIN, B_MAX), (e_lo, e_hi)];
     let f = |p: [f64; 3]| spread(windows, p[0], p[1], p[2]).map(|s| s.0);
-    let x0 = match start {
-        Some(p) => std::array::from_fn(|d| p[d].clamp(full[d].0, full[d].1)),
-        None => {
-            let at = |d: usize, i: usize| {
-                full[d].0 + (full[d].1 - full[d].0) * i as f64 / (GRID - 1) as f64
-            };
-            let mut best: Option<([f64; 3], f64)> = None;
-            for i in 0..GRID {
-                for j in 0..GRID {
-                    for k in 0..GRID {
-                        let p = [at(0, i), at(1, j), at(2, k)];
-                        if let Some(s) = f(p)
-                            && best.is_none_or(|b| s < b.1)
-                        {
-                            best = Some((p, s));
-                        }
+    let mut x0s: Vec<[f64; 3]> = starts
+        .iter()
+        .map(|p| std::array::from_fn(|d| p[d].clamp(full[d].0, full[d].1)))
+        .collect();
+    if grid {
+        let at =
+            |d: usize, i: usize| full[d].0 + (full[d].1 - full[d].0) * i as f64 / (GRID - 1) as f64;
+        let mut best: Option<([f64; 3], f64)> = None;
+        for i in 0..GRID {
+            for j in 0..GRID {
+                for k in 0..GRID {
+                    let p = [at(0, i), at(1, j), at(2, k)];
+                    if let Some(s) = f(p)
+                        && best.is_none_or(|b| s < b.1)
+                    {
+                        best = Some((p, s));
                     }
                 }
             }
-            best?.0
         }
-    };
-    let (p, _) = nelder_mead(&f, x0, full, 0.5 / (GRID - 1) as f64);
+        x0s.extend(best.map(|b| b.0));
+    }
+    let (p, _) = x0s
+        .into_iter()
+        .map(|x0| nelder_mead(&f, x0, full, 0.5 / (GRID - 1) as f64))
+        .min_by(|a, b| a.1.total_cmp(&b.1))?;
     let (s, n) = spread(windows, p[0], p[1], p[2])?;
     let edge = (0..3).any(|d| {
         let tol = 1e-3 * (full[d].1 - full[d].0);
@@ -575,6 +588,153 @@ fn best_collapse(windows: &[Window], start: Option<[f64; 3]>) -> Option<Optimum>
         n_terms: n,
         at_edge: edge,
     })
+}
+
+/// A scenario for the transition in d = 2, by its exponents: the
+/// classes it could belong to, and the discontinuous transition their
+/// finite-size scaling would be told from.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Class {
+    /// Its name.
+    pub name: &'static str,
+    /// ν (1): shift and width of the peak ∝ L^{−1/ν}.
+    pub nu: f64,
+    /// β/ν (1): m_2/m_tot and m_max/m_tot at e_c ∝ L^{−β/ν}.
+    pub beta_nu: f64,
+    /// γ/ν (1): the peak of M2/M1 ∝ L^{γ/ν}.
+    pub gamma_nu: f64,
+}
+
+/// The scenarios every exponent is set against. 2D Ising (ν = 1, β = 1/8,
+/// γ = 7/4) and 2D percolation (ν = 4/3, β = 5/36, γ = 43/18). The third
+/// is a discontinuous transition in d = 2, whose finite-size scaling
+/// (Binder & Landau, Phys. Rev. B 30, 1477 (1984); Challa, Landau &
+/// Binder, Phys. Rev. B 34, 1841 (1986)) has shift and width ∝ L^{−d} (ν
+/// = 1/d), a peak of the susceptibility ∝ L^d (γ/ν = d) and an order
+/// parameter that stays finite (β/ν = 0): here, a second fragment that is
+/// a fixed share of the disc at every size, and M2/M1 ∝ m_tot.
+pub const CLASSES: [Class; 3] = [
+    Class {
+        name: "2D Ising",
+        nu: 1.0,
+        beta_nu: 1.0 / 8.0,
+        gamma_nu: 7.0 / 4.0,
+    },
+    Class {
+        name: "2D percolation",
+        nu: 4.0 / 3.0,
+        beta_nu: 5.0 / 48.0,
+        gamma_nu: 43.0 / 24.0,
+    },
+    Class {
+        name: "discontinuous (d = 2)",
+        nu: 0.5,
+        beta_nu: 0.0,
+        gamma_nu: 2.0,
+    },
+];
+
+/// The two peaked observables of the scaling.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Observable {
+    /// m_2/m_tot (1), whose peak height ∝ L^{−β/ν}.
+    M2Frac,
+    /// M2/M1 (g), whose peak height ∝ L^{γ/ν}.
+    M2OverM1,
+}
+
+impl Observable {
+    /// Its name in summary.json: `m2_frac` or `m2_over_m1`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Observable::M2Frac => "m2_frac",
+            Observable::M2OverM1 => "m2_over_m1",
+        }
+    }
+
+    /// The collapse's (a, b) a class predicts: y L^a against (e − e_c^∞)
+    /// L^b with a = β/ν for m_2/m_tot, −γ/ν for M2/M1, and b = 1/ν.
+    pub fn class_collapse_exponents(self, c: &Class) -> (f64, f64) {
+        let a = match self {
+            Observable::M2Frac => c.beta_nu,
+            Observable::M2OverM1 => -c.gamma_nu,
+        };
+        (a, 1.0 / c.nu)
+    }
+}
+
+/// The collapse at a class's exponents, e_c^∞ alone fitted
+/// ([`class_collapse`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ClassCollapse {
+    /// The class ([`CLASSES`]).
+    pub class: &'static str,
+    /// a (1), fixed by the class.
+    pub a: f64,
+    /// b (1), fixed by the class.
+    pub b: f64,
+    /// The best e_c^∞ at these a, b (erg/g).
+    pub e_c_inf: f64,
+    /// The spread there ([`spread`]): against the free optimum's, how much
+    /// worse the class's exponents collapse the curves.
+    pub spread: f64,
+    /// Point–curve comparisons it averages.
+    pub n_terms: usize,
+}
+
+/// Grid points of e_c^∞ in [`class_collapse`]'s first search.
+const EC_GRID: usize = 200;
+
+/// The least spread of `windows` at fixed a and b over e_c^∞ within the
+/// collapsed energies: a grid of [`EC_GRID`] values, then golden-section
+/// search between the best one's neighbours. (e_c^∞, spread, terms), or
+/// `None` if no e_c^∞ leaves the curves overlapping.
+pub fn class_collapse(windows: &[Window], a: f64, b: f64) -> Option<(f64, f64, usize)> {
+    let es = windows.iter().flat_map(|w| w.1.iter().map(|p| p.0));
+    let (lo, hi) = es.fold((f64::MAX, f64::MIN), |(l, h), e| (l.min(e), h.max(e)));
+    if lo > hi {
+        return None;
+    }
+    let f = |ec: f64| spread(windows, a, b, ec).map_or(f64::INFINITY, |s| s.0);
+    let at = |i: usize| lo + (hi - lo) * i as f64 / (EC_GRID - 1) as f64;
+    let best = (0..EC_GRID)
+        .min_by(|&i, &j| f(at(i)).total_cmp(&f(at(j))))
+        .expect("a grid");
+    let refined = golden_min(
+        f,
+        at(best.saturating_sub(1)),
+        at((best + 1).min(EC_GRID - 1)),
+    );
+    // The refined point, unless the spread's kinks (linear interpolation)
+    // left it worse than the grid's best.
+    let ec = [refined, at(best)]
+        .into_iter()
+        .min_by(|&x, &y| f(x).total_cmp(&f(y)))
+        .expect("two");
+    spread(windows, a, b, ec).map(|(s, n)| (ec, s, n))
+}
+
+/// The collapse of `curves` at each scenario's exponents for `observable`
+/// ([`class_collapse`]), those that leave the curves overlapping.
+fn class_collapses(observable: Observable, curves: &[SizeCurve]) -> Vec<ClassCollapse> {
+    let windows: Vec<Window> = curves
+        .iter()
+        .map(|c| (c.radius, collapse_window(c).1))
+        .collect();
+    CLASSES
+        .iter()
+        .filter_map(|class| {
+            let (a, b) = observable.class_collapse_exponents(class);
+            class_collapse(&windows, a, b).map(|(e_c_inf, spread, n_terms)| ClassCollapse {
+                class: class.name,
+                a,
+                b,
+                e_c_inf,
+                spread,
+                n_terms,
+            })
+        })
+        .collect()
 }
 
 /// The scaling of one observable over the radii.
@@ -593,6 +753,10 @@ pub struct ObservableScaling {
     pub shift_law: Option<ShiftLaw>,
     /// The data collapse.
     pub collapse: Option<Collapse>,
+    /// The collapse at each class's exponents ([`CLASSES`], those that
+    /// leave the curves overlapping), e_c^∞ alone fitted: on the data, no
+    /// bootstrap.
+    pub class_collapses: Vec<ClassCollapse>,
 }
 
 /// The peak of one observable at one radius, with bootstrap intervals.
@@ -621,11 +785,11 @@ struct Measured {
 
 /// Where [`measure`] looks for the collapse.
 #[derive(Clone, Copy)]
-enum Search {
+enum Search<'a> {
     /// Not at all (the data had none).
     Skip,
-    /// Over the whole box ([`best_collapse`] with no start): the data.
-    Box,
+    /// Over the whole box and from these points ([`best_collapse`]): the data.
+    Box(&'a [[f64; 3]]),
     /// From (a, b, e_c): a bootstrap replicate, from the data's optimum.
     From([f64; 3]),
 }
@@ -664,8 +828,8 @@ fn measure(
         shift: shift_line(&positions),
         collapse: match search {
             Search::Skip => None,
-            Search::Box => best_collapse(&windows, None),
-            Search::From(p) => best_collapse(&windows, Some(p)),
+            Search::Box(starts) => best_collapse(&windows, true, starts),
+            Search::From(p) => best_collapse(&windows, false, &[p]),
         },
         shapes,
     }
@@ -688,7 +852,7 @@ fn interval(value: f64, values: impl Iterator<Item = Option<f64>>) -> Interval {
 /// own stream, so the result does not depend on the thread count).
 /// `None` for fewer than [`MIN_RADII`] curves.
 pub fn observable_scaling(
-    name: &'static str,
+    observable: Observable,
     curves: &[SizeCurve],
     resamples: usize,
     seed: u64,
@@ -698,7 +862,12 @@ pub fn observable_scaling(
         return None;
     }
     let stretches: Vec<(usize, usize)> = curves.iter().map(fit_stretch).collect();
-    let data = measure(curves, Search::Box, by, &stretches);
+    let class_collapses = class_collapses(observable, curves);
+    let class_starts: Vec<[f64; 3]> = class_collapses
+        .iter()
+        .map(|k| [k.a, k.b, k.e_c_inf])
+        .collect();
+    let data = measure(curves, Search::Box(&class_starts), by, &stretches);
     let start = data
         .collapse
         .map_or(Search::Skip, |c| Search::From([c.a, c.b, c.ec]));
@@ -767,31 +936,81 @@ pub fn observable_scaling(
         }
     });
     Some(ObservableScaling {
-        name,
+        name: observable.name(),
         per_radius,
         height_law: law(data.height, |m| m.height, curves.len()),
         width_law: law(data.width, |m| m.width, n_widths),
         shift_law,
         collapse,
+        class_collapses,
     })
 }
 
 /// The finite-size scaling of a sweep ([`crate::analysis::Analysis::finite_size`]).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FiniteSize {
-    /// Radii (cm), ascending.
-    pub radii: Vec<f64>,
     /// How each curve's peak is located ([`PeakBy`]).
     pub peak_by: PeakBy,
+    /// Over every radius (its keys at this level of summary.json).
+    #[serde(flatten)]
+    pub sizes: SizeScaling,
+    /// The same without the smallest radius, when at least [`MIN_RADII`]
+    /// are left: where the exponents move when it is dropped, the smallest
+    /// size is outside the scaling regime (corrections to scaling).
+    pub without_smallest: Option<SizeScaling>,
+    /// τ at each radius's E_c (the grid energy nearest it), by each of the
+    /// analysis's three estimators.
+    pub tau: Vec<TauAtSize>,
+}
+
+/// The scaling of both peaked observables and of m_max/m_tot at e_c over
+/// one set of radii.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SizeScaling {
+    /// Radii (cm), ascending.
+    pub radii: Vec<f64>,
     /// m_2/m_tot (1).
     pub m2_frac: ObservableScaling,
     /// M2/M1 (g).
     pub m2_over_m1: ObservableScaling,
     /// m_max/m_tot at each radius's peak of m_2/m_tot, ∝ R^{−β/ν}.
     pub m_max_at_ec: Option<AtCritical>,
-    /// τ at each radius's E_c (the grid energy nearest it), by each of the
-    /// analysis's three estimators.
-    pub tau: Vec<TauAtSize>,
+}
+
+/// The curves of one sweep the scaling reads, one per radius, ascending,
+/// each over the same runs in the same order.
+#[derive(Clone, Copy, Debug)]
+pub struct SweepCurves<'a> {
+    /// m_2/m_tot (1).
+    pub m2_frac: &'a [SizeCurve],
+    /// M2/M1 (g).
+    pub m2_over_m1: &'a [SizeCurve],
+    /// m_max/m_tot (1).
+    pub m1_frac: &'a [SizeCurve],
+}
+
+impl SweepCurves<'_> {
+    /// The same curves without the first (smallest) radius.
+    pub fn without_smallest(&self) -> Self {
+        SweepCurves {
+            m2_frac: self.m2_frac.get(1..).unwrap_or(&[]),
+            m2_over_m1: self.m2_over_m1.get(1..).unwrap_or(&[]),
+            m1_frac: self.m1_frac.get(1..).unwrap_or(&[]),
+        }
+    }
+}
+
+/// The scaling of `curves` ([`observable_scaling`] of each peaked
+/// observable, [`at_critical`] of m_max/m_tot at m_2's peak) with
+/// `resamples` replicates, each quantity from its own stream; `None` for
+/// fewer than [`MIN_RADII`] radii.
+pub fn size_scaling(curves: SweepCurves, resamples: usize, by: PeakBy) -> Option<SizeScaling> {
+    Some(SizeScaling {
+        radii: curves.m2_frac.iter().map(|c| c.radius).collect(),
+        m2_frac: observable_scaling(Observable::M2Frac, curves.m2_frac, resamples, 5, by)?,
+        m2_over_m1: observable_scaling(Observable::M2OverM1, curves.m2_over_m1, resamples, 6, by)?,
+        m_max_at_ec: at_critical(curves.m2_frac, curves.m1_frac, resamples, 7, by),
+    })
 }
 
 /// τ at one radius.
@@ -950,7 +1169,7 @@ mod tests {
     fn collapse_recovers_known_exponents_within_its_intervals() {
         let (a, b, ec) = (0.3, 0.5, 1.0);
         let curves = synthetic(a, b, ec, 0.05, 20);
-        let fs = observable_scaling("m2_frac", &curves, 100, 1, PeakBy::Parabola).unwrap();
+        let fs = observable_scaling(Observable::M2Frac, &curves, 100, 1, PeakBy::Parabola).unwrap();
         let c = fs.collapse.unwrap();
         let within = |i: Interval, v: f64| i.lo.unwrap() <= v && v <= i.hi.unwrap();
         assert!(within(c.a, a), "{:?}", c.a);
@@ -975,8 +1194,9 @@ mod tests {
             .num_threads(1)
             .build()
             .unwrap();
-        let again = one
-            .install(|| observable_scaling("m2_frac", &curves, 100, 1, PeakBy::Parabola).unwrap());
+        let again = one.install(|| {
+            observable_scaling(Observable::M2Frac, &curves, 100, 1, PeakBy::Parabola).unwrap()
+        });
         assert_eq!(again, fs);
     }
 
@@ -995,7 +1215,7 @@ mod tests {
                 }
             }
         }
-        let fs = observable_scaling("m2_frac", &curves, 20, 1, PeakBy::Parabola).unwrap();
+        let fs = observable_scaling(Observable::M2Frac, &curves, 20, 1, PeakBy::Parabola).unwrap();
         assert!(fs.collapse.unwrap().spread > 10.0, "{:?}", fs.collapse);
     }
 
@@ -1083,7 +1303,7 @@ mod tests {
             .flat_map(|nu| [(nu, PeakBy::Parabola), (nu, PeakBy::Fit)])
         {
             let curves = shifting_shaped(nu, 0.125, 0.0, 0.05, 20, by == PeakBy::Fit);
-            let fs = observable_scaling("m2_frac", &curves, 100, 3, by).unwrap();
+            let fs = observable_scaling(Observable::M2Frac, &curves, 100, 3, by).unwrap();
             let shift = fs.shift_law.unwrap();
             assert!(within(shift.nu, nu), "ν = {nu}: {:?}", shift.nu);
             assert!(within(shift.e_c_inf, 1.0), "{:?}", shift.e_c_inf);
@@ -1159,9 +1379,113 @@ mod tests {
         assert!(at_critical(&peaks[..2], &values[..2], 10, 2, PeakBy::Parabola).is_none());
     }
 
+    /// Curves made with each scenario's exponents (the M2/M1 peak ∝
+    /// L^{γ/ν}, shift and width ∝ L^{−1/ν}, noise 5% of the height, 20
+    /// samples per energy, R = 10–120): the collapse at the true scenario's
+    /// exponents is as good as the free optimum (spread ≈ 1, the noise), at
+    /// any other scenario's several times worse; and the analysis gives the
+    /// true ν and γ/ν within their intervals, the discontinuous scenario's
+    /// ν = 1/2 and γ/ν = 2 included.
+    #[test]
+    fn each_scenario_collapses_only_its_own_curves() {
+        let within = |i: Interval, v: f64| i.lo.unwrap() <= v && v <= i.hi.unwrap();
+        for truth in &CLASSES {
+            let curves = shifting(truth.nu, -truth.gamma_nu, 0.0, 0.05, 20);
+            let fs =
+                observable_scaling(Observable::M2OverM1, &curves, 40, 4, PeakBy::Parabola).unwrap();
+            let spread_of = |name: &str| {
+                fs.class_collapses
+                    .iter()
+                    .find(|k| k.class == name)
+                    .map_or(f64::INFINITY, |k| k.spread)
+            };
+            let own = spread_of(truth.name);
+            eprintln!(
+                "DBG {} own {own} free {} all {:?} nu {:?} h {:?}",
+                truth.name,
+                fs.collapse.unwrap().spread,
+                fs.class_collapses
+                    .iter()
+                    .map(|k| k.spread)
+                    .collect::<Vec<_>>(),
+                fs.shift_law.unwrap().nu,
+                fs.height_law.unwrap().exponent
+            );
+            let free = fs.collapse.unwrap().spread;
+            assert!(
+                own < 2.0 && own < 1.5 * free.max(0.5),
+                "{}: own {own}, free {free}",
+                truth.name
+            );
+            for other in CLASSES.iter().filter(|c| c.name != truth.name) {
+                let s = spread_of(other.name);
+                assert!(
+                    s > 3.0 * own,
+                    "{} curves at {}'s exponents: {s} against {own}",
+                    truth.name,
+                    other.name
+                );
+            }
+            let k = fs
+                .class_collapses
+                .iter()
+                .find(|k| k.class == truth.name)
+                .unwrap();
+            assert!(
+                (k.e_c_inf - 1.0).abs() < 0.05,
+                "{}: e_c^∞ {}",
+                truth.name,
+                k.e_c_inf
+            );
+            let shift = fs.shift_law.unwrap();
+            assert!(
+                within(shift.nu, truth.nu),
+                "{}: ν {:?}",
+                truth.name,
+                shift.nu
+            );
+            let h = fs.height_law.unwrap().exponent;
+            assert!(within(h, truth.gamma_nu), "{}: γ/ν {h:?}", truth.name);
+        }
+    }
+
+    /// With a correction to scaling that is 50% of the shift at R = 10
+    /// (B = 5, ω = 1), the fit over every size is pulled and the fit
+    /// without the smallest less so; [`size_scaling`] over
+    /// [`SweepCurves::without_smallest`] drops exactly one radius, and
+    /// gives nothing below [`MIN_RADII`].
+    #[test]
+    fn dropping_the_smallest_radius_reduces_the_correction() {
+        let curves = shifting(1.0, -1.75, 5.0, 0.0, 2);
+        let sweep = SweepCurves {
+            m2_frac: &curves,
+            m2_over_m1: &curves,
+            m1_frac: &curves,
+        };
+        let all = size_scaling(sweep, 4, PeakBy::Parabola).unwrap();
+        let large = size_scaling(sweep.without_smallest(), 4, PeakBy::Parabola).unwrap();
+        assert_eq!(large.radii, all.radii[1..].to_vec());
+        let nu = |s: &SizeScaling| s.m2_over_m1.shift_law.unwrap().nu.value;
+        assert!(
+            (nu(&large) - 1.0).abs() < (nu(&all) - 1.0).abs(),
+            "{} {}",
+            nu(&all),
+            nu(&large)
+        );
+        let three = SweepCurves {
+            m2_frac: &curves[..3],
+            m2_over_m1: &curves[..3],
+            m1_frac: &curves[..3],
+        };
+        assert!(size_scaling(three, 4, PeakBy::Parabola).is_some());
+        assert!(size_scaling(three.without_smallest(), 4, PeakBy::Parabola).is_none());
+    }
+
     #[test]
     fn too_few_radii_give_no_scaling() {
         let curves = synthetic(0.3, 0.5, 1.0, 0.05, 5);
-        assert!(observable_scaling("m2_frac", &curves[..2], 10, 1, PeakBy::Parabola).is_none());
+        assert!(
+            observable_scaling(Observable::M2Frac, &curves[..2], 10, 1, PeakBy::Parabola).is_none()
+        );
     }
 }

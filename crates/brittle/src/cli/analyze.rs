@@ -96,7 +96,10 @@ pub(crate) fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
         );
     }
     if let Some(fs) = &a.finite_size {
-        for (o, name) in [(&fs.m2_frac, "m_2/m_tot"), (&fs.m2_over_m1, "M2/M1")] {
+        for (o, name) in [
+            (&fs.sizes.m2_frac, "m_2/m_tot"),
+            (&fs.sizes.m2_over_m1, "M2/M1"),
+        ] {
             let exp = |l: &Option<brittle::analysis::scaling::PowerLaw>| {
                 l.map_or("—".to_string(), |l| format!("R^{:.2}", l.exponent.value))
             };
