@@ -205,15 +205,21 @@ impl Locate {
                         .into(),
                 });
             }
-            if grid.len() > self.max_runs {
-                return Err(bad(
-                    "max_runs",
-                    self.max_runs.to_string(),
-                    format!(
+            let budget = plan.locate_at(self, radius).max_runs;
+            if grid.len() > budget {
+                let from_limit = budget != self.max_runs;
+                return Err(ConfigError {
+                    key: if from_limit {
+                        "limits.locate_max_runs".into()
+                    } else {
+                        "locate.max_runs".into()
+                    },
+                    value: budget.to_string(),
+                    allowed: format!(
                         "at least the plan's grid of {} runs at R = {radius} cm",
                         grid.len()
                     ),
-                ));
+                });
             }
         }
         Ok(())
@@ -782,7 +788,13 @@ pub fn locations(plan: &Plan, locate: &Locate, sweep_dir: &Path) -> Vec<Location
                 s.dedup();
                 s
             };
-            replay(locate, radius, &grid, &first, &|j| run_state(sweep_dir, j))
+            replay(
+                &plan.locate_at(locate, radius),
+                radius,
+                &grid,
+                &first,
+                &|j| run_state(sweep_dir, j),
+            )
         })
         .collect()
 }
@@ -1302,5 +1314,41 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.to_string().contains("widht"), "{e}");
+    }
+
+    /// A radius's `[[limits]]` `locate_max_runs` replaces `locate.max_runs`
+    /// there and nowhere else: in the plan's check, in the budget its
+    /// rounds are replayed with, and read from a plan file.
+    #[test]
+    fn a_radius_has_its_own_budget() {
+        let text = "radii = [10.0, 20.0]
+energies = [1e8, 2e8, 3e8]
+seeds = [1, 2]
+                    [[limits]]
+radius = 20.0
+locate_max_runs = 6
+                    [locate]
+max_runs = 50
+[config]
+";
+        let plan: Plan = toml::from_str(text).unwrap();
+        plan.validate().unwrap();
+        let locate = plan.locate.clone().unwrap();
+        assert_eq!(plan.locate_at(&locate, 10.0).max_runs, 50);
+        assert_eq!(plan.locate_at(&locate, 20.0).max_runs, 6);
+        let dir = tempfile::tempdir().unwrap();
+        let budgets: Vec<(f64, usize)> = locations(&plan, &locate, dir.path())
+            .iter()
+            .map(|l| (l.radius, l.budget))
+            .collect();
+        assert_eq!(budgets, vec![(10.0, 50), (20.0, 6)]);
+        // Below the radius's grid of 3 × 2 runs: refused, the key named.
+        let mut small = plan.clone();
+        small.limits[0].locate_max_runs = Some(5);
+        let e = small.validate().unwrap_err();
+        assert_eq!(
+            (e.key.as_str(), e.value.as_str()),
+            ("limits.locate_max_runs", "5")
+        );
     }
 }

@@ -634,6 +634,7 @@ mod tests {
                     radius: 40.0,
                     max_seeds: Some(0),
                     energy_window: None,
+                    locate_max_runs: None,
                 },
                 "limits.max_seeds",
             ),
@@ -642,6 +643,7 @@ mod tests {
                     radius: 40.0,
                     max_seeds: None,
                     energy_window: Some([2.0, 1.0]),
+                    locate_max_runs: None,
                 },
                 "limits.energy_window",
             ),
@@ -650,8 +652,19 @@ mod tests {
                     radius: -1.0,
                     max_seeds: None,
                     energy_window: None,
+                    locate_max_runs: None,
                 },
                 "limits.radius",
+            ),
+            (
+                // A budget for a locate the plan does not have.
+                RadiusLimit {
+                    radius: 40.0,
+                    max_seeds: None,
+                    energy_window: None,
+                    locate_max_runs: Some(100),
+                },
+                "limits.locate_max_runs",
             ),
         ] {
             let bad = Plan {

@@ -1,6 +1,7 @@
 //! The plan of a sweep: its radii, sweep points and seeds, the base
 //! configuration, presets, jobs (one run each) and shards.
 
+use super::locate::Locate;
 use crate::config::{Config, ConfigError, Control};
 use crate::error::RunError;
 use serde::{Deserialize, Serialize};
@@ -66,7 +67,7 @@ pub struct Plan {
     /// seeds are added round by round around the peaks until E_c's interval
     /// is as narrow as asked ([`super::locate`]). Absent: run the grid.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub locate: Option<super::locate::Locate>,
+    pub locate: Option<Locate>,
     /// The configuration shared by all runs (radius, energy and seed are set per run).
     #[serde(deserialize_with = "config_from_table")]
     pub config: Config,
@@ -92,6 +93,11 @@ pub struct RadiusLimit {
     /// speeds or strain rates, in their unit).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub energy_window: Option<[f64; 2]>,
+    /// The locate's run budget at this radius, in place of `locate.max_runs`
+    /// (the plan's grid at this radius included): a large disc's runs cost
+    /// (R/20)³ times a small one's, so its budget is set apart.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub locate_max_runs: Option<usize>,
 }
 
 impl RadiusLimit {
@@ -352,11 +358,13 @@ impl Plan {
                         radius: 40.0,
                         max_seeds: Some(10),
                         energy_window: None,
+                        locate_max_runs: None,
                     },
                     RadiusLimit {
                         radius: 60.0,
                         max_seeds: Some(6),
                         energy_window: Some([1.2e8, 2.4e8]),
+                        locate_max_runs: None,
                     },
                 ],
                 locate: None,
@@ -423,6 +431,15 @@ impl Plan {
             }
             if l.max_seeds == Some(0) {
                 return Err(bad("limits.max_seeds", "0".into(), "at least 1 seed"));
+            }
+            if let Some(n) = l.locate_max_runs
+                && self.locate.is_none()
+            {
+                return Err(bad(
+                    "limits.locate_max_runs",
+                    n.to_string(),
+                    "a budget of a plan with [locate] (this plan has none)",
+                ));
             }
             let (control, values) = self.axis();
             if let Some([lo, hi]) = l.energy_window
@@ -564,6 +581,20 @@ impl Plan {
             (of(true).unwrap_or(Control::Energy), &self.strain_rates)
         } else {
             (Control::Energy, &self.energies)
+        }
+    }
+
+    /// `locate` as it applies at `radius`: its run budget replaced by the
+    /// radius's `[[limits]]` `locate_max_runs`, if it has one.
+    pub fn locate_at(&self, locate: &Locate, radius: f64) -> Locate {
+        let budget = self
+            .limits
+            .iter()
+            .find(|l| l.radius == radius)
+            .and_then(|l| l.locate_max_runs);
+        Locate {
+            max_runs: budget.unwrap_or(locate.max_runs),
+            ..locate.clone()
         }
     }
 
