@@ -47,6 +47,7 @@ pub mod geometry;
 pub mod integrator;
 pub mod lattice;
 pub mod loading;
+pub mod material;
 pub mod neighbors;
 pub mod rng;
 pub mod sim;

@@ -37,6 +37,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => cli::sweep::cmd_sweep(args),
         Command::Analyze(args) => cli::analyze::cmd_analyze(args),
         Command::Compare(args) => cli::analyze::cmd_compare(args),
+        Command::Material(args) => cli::material::cmd_material(args),
     };
     match result {
         Ok(()) | Err(RunError::StdoutClosed) => ExitCode::SUCCESS,

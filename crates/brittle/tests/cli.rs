@@ -391,3 +391,42 @@ fn a_config_without_the_integrator_is_noted() {
     assert!(new.status.success());
     assert!(!String::from_utf8_lossy(&new.stderr).contains("does not name"));
 }
+
+/// `brittle material`: bad flags refused (exit 2, the flag named, nothing
+/// written, an existing --json kept); good ones print the table and write
+/// the JSON, each seed's pressed lattice stiffer than its open one.
+#[test]
+fn material_of_the_lattice() {
+    refused(&["material", "--seeds", "0"], "--seeds", &[]);
+    refused(&["material", "--radius", "-2"], "--radius", &[]);
+    refused(
+        &["material", "--seeds", "1", "--json", "m.json"],
+        "--json",
+        &["m.json"],
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let out = brittle(
+        &[
+            "material", "--radius", "5", "--seeds", "2", "--json", "m.json",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("means over seeds"), "{text}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("m.json")).unwrap()).unwrap();
+    let seeds = json["seeds"].as_array().unwrap();
+    assert_eq!(seeds.len(), 2);
+    for s in seeds {
+        let e = |side: &str| s[side]["young"].as_f64().unwrap();
+        assert!(e("pressed") > e("open") && e("open") > 0.0, "{s}");
+        let nu = s["open"]["poisson"].as_f64().unwrap();
+        assert!(nu > -1.0 && nu < 1.0);
+    }
+    assert!(json["open"]["young"]["lo"].as_f64().is_some());
+}

@@ -38,6 +38,36 @@ pub(crate) enum Command {
     /// Pictures from a finished run's snapshots: numbered PNG frames
     /// (`RUN/frames/`, for ffmpeg) and/or an animated GIF (`RUN/animation.gif`).
     Render(RenderArgs),
+    /// The lattice as an elastic material: E, ν, shear and bulk moduli and
+    /// wave speeds in plane stress over seeds, from a static solve of each
+    /// specimen (sides open: beams only, as in tension; pressed: beams and
+    /// contact beds, as in compression), means with 95% bootstrap intervals.
+    Material(MaterialArgs),
+}
+
+#[derive(Args)]
+#[command(allow_negative_numbers = true)]
+pub(crate) struct MaterialArgs {
+    /// TOML configuration (the run's keys; the lattice and material ones
+    /// matter: radius, cell_size, disorder, beam_modulus, grain_modulus,
+    /// density, thickness, beam_model, ...).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) config: Option<PathBuf>,
+    /// The specimen's radius R (cm) [default: the configuration's, 20].
+    #[arg(long, value_name = "CM", allow_hyphen_values = true)]
+    pub(crate) radius: Option<f64>,
+    /// Seeds 1..=N, one specimen each.
+    #[arg(long, value_name = "N", default_value_t = 10)]
+    pub(crate) seeds: u64,
+    /// Override one configuration key (TOML value), repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub(crate) set: Vec<String>,
+    /// Also write the result as JSON to FILE (refused if it exists, unless --force).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) json: Option<PathBuf>,
+    /// Replace an existing --json file.
+    #[arg(long)]
+    pub(crate) force: bool,
 }
 
 #[derive(Args)]

@@ -6,6 +6,7 @@
 pub(crate) mod analyze;
 pub(crate) mod args;
 pub(crate) mod config;
+pub(crate) mod material;
 pub(crate) mod run;
 pub(crate) mod sweep;
 

@@ -1,0 +1,104 @@
+//! `brittle material`: the lattice's elastic constants over seeds, printed
+//! as a table (and written as JSON when asked).
+
+use super::args::MaterialArgs;
+use super::config::{apply_sets, load_config};
+use brittle::analysis::Interval;
+use brittle::config::{Config, ConfigError};
+use brittle::files::write_atomic;
+use brittle::material::{MeanConstants, measure};
+use brittle::run::RunError;
+use std::io::Write;
+
+pub(crate) fn cmd_material(args: MaterialArgs) -> Result<(), RunError> {
+    let mut cfg = apply_sets(
+        load_config(args.config.as_ref(), Config::default())?,
+        &args.set,
+    )?;
+    if let Some(r) = args.radius {
+        cfg.radius = r;
+    }
+    cfg.validate().map_err(|e| {
+        let flag = if e.key == "radius" { " (--radius)" } else { "" };
+        RunError::Input(format!(
+            "invalid `{}`{flag} = {}: must be {}",
+            e.key, e.value, e.allowed
+        ))
+    })?;
+    if args.seeds == 0 {
+        return Err(RunError::Usage(ConfigError {
+            key: "--seeds".into(),
+            value: "0".into(),
+            allowed: "at least 1 seed".into(),
+        }));
+    }
+    if let Some(path) = &args.json
+        && path.exists()
+        && !args.force
+    {
+        return Err(RunError::Usage(ConfigError {
+            key: "--json".into(),
+            value: path.display().to_string(),
+            allowed: "a file that does not exist yet (or --force to replace it)".into(),
+        }));
+    }
+    let seeds: Vec<u64> = (1..=args.seeds).collect();
+    let m = measure(&cfg, &seeds)?;
+    say!(
+        "specimen        disc R = {} cm, a = {} cm, ξ = {}, E_b = {:e} Ba, E_p = {:e} Ba, ρ = {} g/cm³; {} seeds",
+        m.radius,
+        m.cell_size,
+        m.disorder,
+        m.beam_modulus,
+        m.grain_modulus,
+        m.density,
+        m.seeds.len()
+    );
+    say!("seed  polygons  E open (Ba)  ν open   E pressed (Ba)  ν pressed  Zener open");
+    for s in &m.seeds {
+        say!(
+            "{:>4}  {:>8}  {:>11.4e}  {:>6.4}  {:>14.4e}  {:>9.4}  {:>10.4}",
+            s.seed,
+            s.polygons,
+            s.open.young,
+            s.open.poisson,
+            s.pressed.young,
+            s.pressed.poisson,
+            s.open.zener
+        );
+    }
+    let row = |name: &str, m: &MeanConstants| -> Vec<String> {
+        let i = |v: Interval| match (v.lo, v.hi) {
+            (Some(lo), Some(hi)) => format!("{:.4e} [{lo:.4e}, {hi:.4e}]", v.value),
+            _ => format!("{:.4e}", v.value),
+        };
+        vec![
+            format!("{name:<8}E {} Ba", i(m.young)),
+            format!("{:<8}ν {}", "", i(m.poisson)),
+            format!("{:<8}μ {} Ba, K {} Ba", "", i(m.shear), i(m.bulk)),
+            format!(
+                "{:<8}c_p {} cm/s, c_s {} cm/s",
+                "",
+                i(m.p_wave_speed),
+                i(m.s_wave_speed)
+            ),
+            format!("{:<8}Zener ratio {}", "", i(m.zener)),
+        ]
+    };
+    say!("means over seeds, 95% bootstrap intervals (plane stress):");
+    for line in row("open", &m.open)
+        .into_iter()
+        .chain(row("pressed", &m.pressed))
+    {
+        say!("  {line}");
+    }
+    if let Some(path) = &args.json {
+        let text = serde_json::to_string_pretty(&m).expect("a material serialises");
+        write_atomic(path, text.as_bytes()).map_err(|source| RunError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        say!("written         {}", path.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,179 @@
+//! `brittle material`: the lattice of a configuration as an elastic
+//! material, over seeds ([`brittle_core::material`] on each seed's
+//! specimen as built at t = 0), with 95% bootstrap intervals of the mean.
+
+use crate::analysis::Interval;
+use crate::analysis::stats;
+use crate::config::Config;
+use crate::run::RunError;
+use brittle_core::beam::Beams;
+use brittle_core::bodies::Bodies;
+use brittle_core::lattice::Lattice;
+use brittle_core::material::{ElasticConstants, Sides, elastic_constants};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Bootstrap resamples of the seeds for each interval.
+pub const RESAMPLES: usize = 2000;
+
+/// One specimen's constants with its sides open or pressed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Constants {
+    /// Young's modulus E (Ba = dyne/cm²), plane stress.
+    pub young: f64,
+    /// Poisson's ratio ν (1), plane stress.
+    pub poisson: f64,
+    /// Shear modulus μ (Ba).
+    pub shear: f64,
+    /// Area bulk modulus K (Ba).
+    pub bulk: f64,
+    /// Zener ratio 2 C_66/(C_11 − C_12) (1; 1 if isotropic).
+    pub zener: f64,
+    /// |C_11 − C_22|/(C_11 + C_22) (1; 0 if isotropic).
+    pub axial_anisotropy: f64,
+    /// Thin-plate P-wave speed √(E/(ρ(1 − ν²))) (cm/s).
+    pub p_wave_speed: f64,
+    /// S-wave speed √(μ/ρ) (cm/s).
+    pub s_wave_speed: f64,
+    /// C in Voigt form (Ba).
+    pub stiffness: [[f64; 3]; 3],
+}
+
+impl From<ElasticConstants> for Constants {
+    fn from(m: ElasticConstants) -> Constants {
+        Constants {
+            young: m.young,
+            poisson: m.poisson,
+            shear: m.shear,
+            bulk: m.bulk,
+            zener: m.zener,
+            axial_anisotropy: m.axial_anisotropy,
+            p_wave_speed: m.p_wave_speed,
+            s_wave_speed: m.s_wave_speed,
+            stiffness: m.stiffness,
+        }
+    }
+}
+
+/// One seed's specimen.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SeedMaterial {
+    /// The seed.
+    pub seed: u64,
+    /// Polygons.
+    pub polygons: usize,
+    /// Beams.
+    pub beams: usize,
+    /// Beams only (tension, shear).
+    pub open: Constants,
+    /// Beams and every side's contact bed (all-round compression).
+    pub pressed: Constants,
+}
+
+/// The mean over seeds of each constant, with its interval.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MeanConstants {
+    /// E (Ba).
+    pub young: Interval,
+    /// ν (1).
+    pub poisson: Interval,
+    /// μ (Ba).
+    pub shear: Interval,
+    /// K (Ba).
+    pub bulk: Interval,
+    /// Zener ratio (1).
+    pub zener: Interval,
+    /// P-wave speed (cm/s).
+    pub p_wave_speed: Interval,
+    /// S-wave speed (cm/s).
+    pub s_wave_speed: Interval,
+}
+
+/// The material of a configuration over seeds (`material.json`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Material {
+    /// The specimen's radius R (cm).
+    pub radius: f64,
+    /// Cell size a (cm).
+    pub cell_size: f64,
+    /// Disorder ξ (1).
+    pub disorder: f64,
+    /// Beam modulus E_b (Ba).
+    pub beam_modulus: f64,
+    /// Contact modulus E_p (Ba).
+    pub grain_modulus: f64,
+    /// Density ρ (g/cm³).
+    pub density: f64,
+    /// Per seed.
+    pub seeds: Vec<SeedMaterial>,
+    /// Means over seeds, sides open.
+    pub open: MeanConstants,
+    /// Means over seeds, sides pressed.
+    pub pressed: MeanConstants,
+}
+
+/// The mean of `f` over `seeds` with its 95% bootstrap interval.
+fn mean_of(seeds: &[SeedMaterial], f: impl Fn(&SeedMaterial) -> f64) -> Interval {
+    let values: Vec<f64> = seeds.iter().map(&f).collect();
+    let (mean, _) = stats::mean_stderr(&values);
+    let ci = stats::bootstrap(&values, RESAMPLES, 17, 0.025, 0.975, |s| {
+        Some(stats::mean_stderr(s).0)
+    });
+    Interval {
+        value: mean,
+        lo: ci.map(|c| c.0),
+        hi: ci.map(|c| c.1),
+    }
+}
+
+fn means(seeds: &[SeedMaterial], side: fn(&SeedMaterial) -> &Constants) -> MeanConstants {
+    MeanConstants {
+        young: mean_of(seeds, |s| side(s).young),
+        poisson: mean_of(seeds, |s| side(s).poisson),
+        shear: mean_of(seeds, |s| side(s).shear),
+        bulk: mean_of(seeds, |s| side(s).bulk),
+        zener: mean_of(seeds, |s| side(s).zener),
+        p_wave_speed: mean_of(seeds, |s| side(s).p_wave_speed),
+        s_wave_speed: mean_of(seeds, |s| side(s).s_wave_speed),
+    }
+}
+
+/// The material of `cfg` (validated) over `seeds`, each seed's specimen
+/// solved on its own (in parallel, collected in seed order).
+pub fn measure(cfg: &Config, seeds: &[u64]) -> Result<Material, RunError> {
+    let per_seed: Vec<SeedMaterial> = seeds
+        .par_iter()
+        .map(|&seed| {
+            let cfg = Config {
+                seed,
+                ..cfg.clone()
+            };
+            let lattice = Lattice::generate(&cfg);
+            let bodies = Bodies::from_lattice(&lattice, &cfg);
+            let beams = Beams::from_lattice(&lattice, &cfg);
+            let solve = |sides| {
+                elastic_constants(&bodies, &beams, &cfg, sides)
+                    .map(Constants::from)
+                    .map_err(|e| RunError::Input(format!("seed {seed}: {e}")))
+            };
+            Ok(SeedMaterial {
+                seed,
+                polygons: bodies.len(),
+                beams: beams.len(),
+                open: solve(Sides::Open)?,
+                pressed: solve(Sides::Pressed)?,
+            })
+        })
+        .collect::<Result<_, RunError>>()?;
+    Ok(Material {
+        radius: cfg.radius,
+        cell_size: cfg.cell_size,
+        disorder: cfg.disorder,
+        beam_modulus: cfg.beam_modulus,
+        grain_modulus: cfg.grain_modulus,
+        density: cfg.density,
+        open: means(&per_seed, |s| &s.open),
+        pressed: means(&per_seed, |s| &s.pressed),
+        seeds: per_seed,
+    })
+}
