@@ -348,6 +348,42 @@ pub enum ProjectileBeams {
     Cut,
 }
 
+/// The specimen's shape, cut from the random lattice with a smooth
+/// boundary (MODEL §1.3): each crossing cell is clipped by the boundary.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Specimen {
+    /// The paper's disc of radius `radius`, cut by the inscribed N_c-gon
+    /// \[DEFAULT\].
+    #[default]
+    Disc,
+    /// A ring: the disc of radius `radius` with a concentric hole of radius
+    /// `inner_radius`, each cell crossing the hole's circle cut by the chord
+    /// between its crossings (the hole is faceted at the cell scale: a
+    /// sagitta of at most a²/(8 r_in)).
+    Ring,
+    /// A `width` × `height` rectangle centred on the origin, sides along
+    /// x and y, cut exactly by its four sides.
+    Rectangle,
+}
+
+impl Specimen {
+    /// The name used in TOML and messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Specimen::Disc => "disc",
+            Specimen::Ring => "ring",
+            Specimen::Rectangle => "rectangle",
+        }
+    }
+
+    /// Whether it is the default disc (not written to a configuration
+    /// file, so that every disc's file reads as before the key existed).
+    pub fn is_disc(&self) -> bool {
+        *self == Specimen::Disc
+    }
+}
+
 /// How the energy E_0 enters the body (MODEL §1.9, §1.15). Each loading's
 /// set-up and boundary are one module of [`crate::loading`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -492,8 +528,22 @@ impl fmt::Display for TimeStep {
 pub struct Config {
     /// Random seed: lattice points and disc offset derive from it.
     pub seed: u64,
-    /// Disc radius R (cm). Paper: 20 and 30.
+    /// Disc radius R (cm), the ring's outer radius. Paper: 20 and 30. Not
+    /// used by a rectangle.
     pub radius: f64,
+    /// The specimen: `"disc"` \[DEFAULT\], `"ring"` (keys `radius`,
+    /// `inner_radius`) or `"rectangle"` (`width`, `height`).
+    #[serde(skip_serializing_if = "Specimen::is_disc")]
+    pub specimen: Specimen,
+    /// Ring: the hole's radius r_in (cm), in [2a, R − 2a].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inner_radius: Option<f64>,
+    /// Rectangle: its width along x (cm), at least 2a.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub width: Option<f64>,
+    /// Rectangle: its height along y (cm), at least 2a.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub height: Option<f64>,
     /// Input kinetic energy E_0 (erg): the projectile's, the flying disc's
     /// (½ m_tot v²), the two discs' in their centre-of-mass frame, or the
     /// expansion field's. Paper's E_c for R = 20: 1.6e8. A loading's speed
@@ -655,6 +705,10 @@ impl Default for Config {
         Config {
             seed: 1,
             radius: 20.0,
+            specimen: Specimen::Disc,
+            inner_radius: None,
+            width: None,
+            height: None,
             energy: 1.6e8,
             loading: Loading::Projectile,
             impact_speed: None,
@@ -854,12 +908,96 @@ impl Config {
         let pos = "a finite number > 0";
         check("radius", self.radius, self.radius > 0.0, pos)?;
         check("energy", self.energy, self.energy > 0.0, pos)?;
+        self.validate_specimen()?;
         self.validate_loading()?;
         self.validate_run_length()?;
         self.validate_material()?;
         self.validate_lattice()?;
         self.validate_contacts()?;
         self.validate_projectile()
+    }
+
+    /// The specimen's keys: each shape's own given (and positive, at least
+    /// two cells across), no other shape's; a collision only of discs.
+    fn validate_specimen(&self) -> Result<(), ConfigError> {
+        let a = self.cell_size;
+        let foreign = |key: &str, value: f64, of: &str| ConfigError {
+            key: key.into(),
+            value: value.to_string(),
+            allowed: format!(
+                "unset for specimen = \"{}\" (a key of specimen = \"{of}\")",
+                self.specimen.name()
+            ),
+        };
+        let missing = |key: &str, allowed: String| ConfigError {
+            key: key.into(),
+            value: "unset".into(),
+            allowed,
+        };
+        if self.specimen != Specimen::Ring
+            && let Some(r) = self.inner_radius
+        {
+            return Err(foreign("inner_radius", r, "ring"));
+        }
+        if self.specimen != Specimen::Rectangle {
+            for (key, v) in [("width", self.width), ("height", self.height)] {
+                if let Some(v) = v {
+                    return Err(foreign(key, v, "rectangle"));
+                }
+            }
+        }
+        match self.specimen {
+            Specimen::Disc => {}
+            Specimen::Ring => {
+                let allowed = format!(
+                    "a hole's radius in [2 cell_size, radius − 2 cell_size] = [{}, {}] cm",
+                    2.0 * a,
+                    self.radius - 2.0 * a
+                );
+                let r = self
+                    .inner_radius
+                    .ok_or_else(|| missing("inner_radius", allowed.clone()))?;
+                check(
+                    "inner_radius",
+                    r,
+                    r >= 2.0 * a && r <= self.radius - 2.0 * a,
+                    &allowed,
+                )?;
+            }
+            Specimen::Rectangle => {
+                for (key, v) in [("width", self.width), ("height", self.height)] {
+                    let allowed = format!(
+                        "a length in [2 cell_size, 4000 cell_size] = [{}, {}] cm",
+                        2.0 * a,
+                        4000.0 * a
+                    );
+                    let v = v.ok_or_else(|| missing(key, allowed.clone()))?;
+                    check(key, v, v >= 2.0 * a && v <= 4000.0 * a, &allowed)?;
+                }
+            }
+        }
+        if self.specimen != Specimen::Disc && self.loading == Loading::Collision {
+            return Err(ConfigError {
+                key: "specimen".into(),
+                value: format!("\"{}\"", self.specimen.name()),
+                allowed: "\"disc\" with loading = \"collision\" (two discs collide)".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// The specimen's extent (cm): the radius of the smallest circle about
+    /// the origin that holds it (a disc's and a ring's R, a rectangle's half
+    /// diagonal). The lattice is generated over it, and a run's shortest
+    /// duration is `min_duration_per_radius` × it.
+    pub fn extent(&self) -> f64 {
+        match self.specimen {
+            Specimen::Disc | Specimen::Ring => self.radius,
+            Specimen::Rectangle => {
+                let (w, h) = (self.width.unwrap_or(0.0), self.height.unwrap_or(0.0));
+                0.5 * (w * w + h * h).sqrt()
+            }
+        }
     }
 
     /// The run's length and step: durations, the time step and its safety,
@@ -962,12 +1100,14 @@ impl Config {
     fn validate_lattice(&self) -> Result<(), ConfigError> {
         let pos = "a finite number > 0";
         check("cell_size", self.cell_size, self.cell_size > 0.0, pos)?;
-        check(
-            "cell_size",
-            self.cell_size,
-            self.radius / self.cell_size >= 2.0 && self.radius / self.cell_size <= 2000.0,
-            "between radius/2000 and radius/2",
-        )?;
+        if self.specimen != Specimen::Rectangle {
+            check(
+                "cell_size",
+                self.cell_size,
+                self.radius / self.cell_size >= 2.0 && self.radius / self.cell_size <= 2000.0,
+                "between radius/2000 and radius/2",
+            )?;
+        }
         check(
             "disorder",
             self.disorder,
@@ -1272,6 +1412,96 @@ mod tests {
                 ..Config::default()
             };
             assert_eq!(Config::from_toml(&c.to_toml()).unwrap(), c);
+        }
+    }
+
+    /// A disc's file names no specimen key (so runs made before them match
+    /// their sweep's configuration byte for byte); a ring's and a
+    /// rectangle's round-trip; each shape needs its keys, refuses another
+    /// shape's and a collision, naming the key.
+    #[test]
+    fn specimens_and_their_keys() {
+        let text = Config::default().to_toml();
+        for key in ["specimen", "inner_radius", "width", "height"] {
+            assert!(!text.contains(key), "{key} in {text}");
+        }
+        let ring = Config {
+            specimen: Specimen::Ring,
+            inner_radius: Some(5.0),
+            ..Config::default()
+        };
+        let rectangle = Config {
+            specimen: Specimen::Rectangle,
+            width: Some(30.0),
+            height: Some(10.0),
+            ..Config::default()
+        };
+        for c in [&ring, &rectangle] {
+            c.validate().unwrap();
+            assert_eq!(&Config::from_toml(&c.to_toml()).unwrap(), c);
+        }
+        assert_eq!(rectangle.extent(), 0.5 * 1000f64.sqrt());
+        assert_eq!(ring.extent(), ring.radius);
+        let refused = [
+            (
+                Config {
+                    inner_radius: None,
+                    ..ring.clone()
+                },
+                "inner_radius",
+            ),
+            (
+                Config {
+                    inner_radius: Some(19.5),
+                    ..ring.clone()
+                },
+                "inner_radius",
+            ),
+            (
+                Config {
+                    inner_radius: Some(1.0),
+                    ..ring.clone()
+                },
+                "inner_radius",
+            ),
+            (
+                Config {
+                    height: None,
+                    ..rectangle.clone()
+                },
+                "height",
+            ),
+            (
+                Config {
+                    width: Some(1.0),
+                    ..rectangle.clone()
+                },
+                "width",
+            ),
+            (
+                Config {
+                    width: Some(3.0),
+                    ..Config::default()
+                },
+                "width",
+            ),
+            (
+                Config {
+                    inner_radius: Some(3.0),
+                    ..rectangle.clone()
+                },
+                "inner_radius",
+            ),
+            (
+                Config {
+                    loading: Loading::Collision,
+                    ..ring.clone()
+                },
+                "specimen",
+            ),
+        ];
+        for (c, key) in refused {
+            assert_eq!(c.validate().unwrap_err().key, key, "{c:?}");
         }
     }
 

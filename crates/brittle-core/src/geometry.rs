@@ -123,6 +123,79 @@ impl LabeledPolygon {
         self.labels = labels;
     }
 
+    /// Cut away the hole |x − `centre`| < `r` (cm): where the polygon's
+    /// boundary runs into the hole and out again, the part beyond the chord
+    /// between the two crossings goes (the chord labelled `label`, the cut
+    /// edges keep theirs), so the polygon stays convex and the hole is
+    /// faceted by chords (each within its sagitta, ≤ s²/(8r) for a chord of
+    /// length s, of the circle). A polygon with every vertex in the hole
+    /// lies in it (both are convex) and is emptied; an edge whose ends are
+    /// both outside is kept whole, however far it dips in.
+    pub fn cut_hole(&mut self, centre: DVec2, r: f64, label: u32) {
+        let m = self.verts.len();
+        let in_hole: Vec<bool> = self
+            .verts
+            .iter()
+            .map(|v| v.distance_squared(centre) < r * r)
+            .collect();
+        if !in_hole.contains(&true) {
+            return;
+        }
+        if !in_hole.contains(&false) {
+            self.verts.clear();
+            self.labels.clear();
+            return;
+        }
+        // The crossing of edge a → b with the circle, a and b on either side.
+        let crossing = |a: DVec2, b: DVec2, entering: bool| {
+            let d = b - a;
+            let (qa, qb, qc) = (
+                d.dot(d),
+                2.0 * d.dot(a - centre),
+                (a - centre).length_squared() - r * r,
+            );
+            let root = (qb * qb - 4.0 * qa * qc).max(0.0).sqrt();
+            let t = if entering {
+                (-qb - root) / (2.0 * qa)
+            } else {
+                (-qb + root) / (2.0 * qa)
+            };
+            a + d * t.clamp(0.0, 1.0)
+        };
+        // Chords: each way in (an edge from outside to inside) with the next
+        // way out, and a vertex of the hole between them.
+        let start = (0..m)
+            .find(|&k| !in_hole[k] && in_hole[(k + 1) % m])
+            .expect("a vertex in and one out");
+        let mut chords = Vec::new();
+        let mut k = start;
+        loop {
+            let k1 = (k + 1) % m;
+            if !in_hole[k] && in_hole[k1] {
+                let into = crossing(self.verts[k], self.verts[k1], true);
+                let mut j = k1;
+                while in_hole[(j + 1) % m] {
+                    j = (j + 1) % m;
+                }
+                let out = crossing(self.verts[j], self.verts[(j + 1) % m], false);
+                chords.push((into, out, self.verts[k1]));
+                k = j;
+            } else {
+                k = k1;
+            }
+            if k == start {
+                break;
+            }
+        }
+        for (into, out, hole_vertex) in chords {
+            let mut n = (out - into).perp();
+            if n.dot(hole_vertex - into) < 0.0 {
+                n = -n;
+            }
+            self.clip(n, n.dot(into), label);
+        }
+    }
+
     /// Remove edges shorter than `tol` (cm): the previous edge is extended over
     /// the removed one. Leaves an empty polygon if fewer than 3 vertices remain.
     pub fn drop_short_edges(&mut self, tol: f64) {
@@ -447,6 +520,34 @@ pub fn to_world(body: DVec2, cos: f64, sin: f64, x: DVec2) -> DVec2 {
 pub(crate) mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    /// A hole cuts a unit square along the chord between its crossings: a
+    /// circle of radius 2.3 about (−2, 0.5) crosses y = 0 and y = 1 at
+    /// x = √(2.3² − 0.5²) − 2, so the square keeps [x, 1] × [0, 1], the
+    /// chord labelled as asked and the cut sides keeping theirs; a square
+    /// wholly in the hole is emptied, one wholly out (or with an edge that
+    /// only dips in) kept.
+    #[test]
+    fn a_hole_cuts_along_its_chord() {
+        let mut p = LabeledPolygon::rectangle(DVec2::ZERO, DVec2::ONE, 7);
+        p.cut_hole(DVec2::new(-2.0, 0.5), 2.3, 99);
+        let x = (2.3f64 * 2.3 - 0.25).sqrt() - 2.0;
+        assert!((area(&p.verts) - (1.0 - x)).abs() < 1e-12, "{:?}", p.verts);
+        assert_eq!(p.verts.len(), 4);
+        assert_eq!(p.labels.iter().filter(|&&l| l == 99).count(), 1);
+        assert!(p.verts.iter().all(|v| v.x >= x - 1e-12));
+        let mut inside = LabeledPolygon::rectangle(DVec2::ZERO, DVec2::ONE, 7);
+        inside.cut_hole(DVec2::splat(0.5), 2.0, 99);
+        assert!(inside.verts.is_empty());
+        let mut outside = LabeledPolygon::rectangle(DVec2::ZERO, DVec2::ONE, 7);
+        outside.cut_hole(DVec2::new(5.0, 5.0), 1.0, 99);
+        assert_eq!(outside.verts.len(), 4);
+        // The circle about (0.5, −0.9) of radius 1 dips 0.1 into the bottom
+        // edge without reaching a vertex: the edge is kept whole.
+        let mut dipped = LabeledPolygon::rectangle(DVec2::ZERO, DVec2::ONE, 7);
+        dipped.cut_hole(DVec2::new(0.5, -0.9), 1.0, 99);
+        assert!((area(&dipped.verts) - 1.0).abs() < 1e-15);
+    }
 
     /// The axis-aligned square of side `s` (cm) centred on `c`, CCW.
     pub(crate) fn square(c: DVec2, s: f64) -> Vec<DVec2> {

@@ -8,7 +8,7 @@
 //! no exact-predicate machinery (every site is confined to its own square), and
 //! labels every edge with the site that made it, which gives the beams directly.
 
-use crate::config::Config;
+use crate::config::{Config, Specimen};
 use crate::geometry::{LabeledPolygon, area_centroid};
 use crate::rng::{Purpose, Stream};
 use glam::DVec2;
@@ -92,6 +92,21 @@ pub fn surface_polygon(cfg: &Config) -> Vec<DVec2> {
         .collect()
 }
 
+/// The corners of the rectangle specimen, counter-clockwise from (−w/2, −h/2).
+pub fn rectangle_corners(cfg: &Config) -> [DVec2; 4] {
+    let (w, h) = (
+        cfg.width.expect("a validated rectangle has its width"),
+        cfg.height.expect("a validated rectangle has its height"),
+    );
+    let (x, y) = (0.5 * w, 0.5 * h);
+    [
+        DVec2::new(-x, -y),
+        DVec2::new(x, -y),
+        DVec2::new(x, y),
+        DVec2::new(-x, y),
+    ]
+}
+
 /// Voronoi cell of `sites[c]` on a square lattice of `n × n` squares of side `a`
 /// whose site `(i, j)` has index `i * n + j`, clipped by the stencil's bisectors.
 /// Edge labels are site indices.
@@ -125,7 +140,7 @@ impl Lattice {
     pub fn generate_keyed(cfg: &Config, points: Purpose, offset: Purpose) -> Lattice {
         let a = cfg.cell_size;
         // Lattice squares covering a box of side ≥ 2R + 8a around the disc.
-        let n = ((2.0 * cfg.radius) / a).ceil() as i64 + 8;
+        let n = ((2.0 * cfg.extent()) / a).ceil() as i64 + 8;
         let mut offset_rng = Stream::new(cfg.seed, offset);
         let shift = DVec2::new(offset_rng.uniform(), offset_rng.uniform()) * a;
         // Disc centre at the origin, placed at a random position within a square.
@@ -146,7 +161,10 @@ impl Lattice {
                 );
             }
         }
-        let surface = surface_polygon(cfg);
+        let surface = match cfg.specimen {
+            Specimen::Disc | Specimen::Ring => surface_polygon(cfg),
+            Specimen::Rectangle => rectangle_corners(cfg).to_vec(),
+        };
         let nc = surface.len();
         // Cells wholly inside the inscribed circle of the N_c-gon need no cut.
         let r_in = cfg.radius * libm::cos(std::f64::consts::PI / nc as f64);
@@ -156,11 +174,25 @@ impl Lattice {
         for i in 2..n - 2 {
             for j in 2..n - 2 {
                 let centre = origin + DVec2::new(i as f64 + 0.5, j as f64 + 0.5) * a;
-                if centre.length() > cfg.radius + 4.0 * a {
+                let far = match cfg.specimen {
+                    Specimen::Disc | Specimen::Ring => centre.length() > cfg.radius + 4.0 * a,
+                    Specimen::Rectangle => {
+                        let corner = surface[2];
+                        centre.x.abs() > corner.x + 4.0 * a || centre.y.abs() > corner.y + 4.0 * a
+                    }
+                };
+                if far {
                     continue;
                 }
                 let mut poly = voronoi_cell(&sites, n, a, origin, i, j);
-                if poly.verts.iter().any(|v| v.length() > r_in) {
+                // The convex outline (the disc's N_c-gon, the rectangle):
+                // clipped by each side's half-plane where a vertex may be
+                // outside.
+                let inscribed = match cfg.specimen {
+                    Specimen::Disc | Specimen::Ring => poly.verts.iter().any(|v| v.length() > r_in),
+                    Specimen::Rectangle => true,
+                };
+                if inscribed {
                     for k in 0..nc {
                         let (p, q) = (surface[k], surface[(k + 1) % nc]);
                         // Keep the left of each CCW edge: n = (q − p) rotated −90°.
@@ -170,6 +202,10 @@ impl Lattice {
                             break;
                         }
                     }
+                }
+                if cfg.specimen == Specimen::Ring {
+                    let hole = cfg.inner_radius.expect("a validated ring has its hole");
+                    poly.cut_hole(DVec2::ZERO, hole, SURFACE);
                 }
                 poly.drop_short_edges(tol);
                 if !poly.verts.is_empty() {
@@ -262,6 +298,66 @@ mod tests {
             seed,
             ..Config::default()
         }
+    }
+
+    /// A rectangle is cut exactly by its four sides: the cells and the
+    /// slivers tile it, every vertex inside it.
+    #[test]
+    fn cells_tile_the_cut_rectangle() {
+        let c = Config {
+            specimen: Specimen::Rectangle,
+            width: Some(13.0),
+            height: Some(5.5),
+            ..cfg(20.0, 4)
+        };
+        c.validate().unwrap();
+        let lat = Lattice::generate(&c);
+        let total: f64 = lat.cells.iter().map(|c| c.area).sum::<f64>() + lat.discarded_area;
+        assert!((total / (13.0 * 5.5) - 1.0).abs() < 1e-9, "{total}");
+        let eps = 1e-9;
+        for v in lat.cells.iter().flat_map(|c| &c.polygon.verts) {
+            assert!(v.x.abs() <= 6.5 + eps && v.y.abs() <= 2.75 + eps, "{v}");
+        }
+    }
+
+    /// A ring: the outer N_c-gon as the disc's, the hole faceted by chords.
+    /// Cells and slivers tile the N_c-gon minus the hole to within the
+    /// circular segments the chords leave: chords of length s ≤ 2a over the
+    /// hole's perimeter leave segments of area ≈ s³/(12 r) each, at most
+    /// π (2a)²/6 in all; edges that only dip into the hole add at most as
+    /// much again. No vertex lies farther into the hole than a chord's
+    /// sagitta (2a)²/(8r).
+    #[test]
+    fn cells_tile_the_ring_to_the_chords_segments() {
+        let (r_out, r_in, a) = (10.0, 4.0, 1.0);
+        let c = Config {
+            specimen: Specimen::Ring,
+            inner_radius: Some(r_in),
+            ..cfg(r_out, 5)
+        };
+        c.validate().unwrap();
+        let lat = Lattice::generate(&c);
+        let total: f64 = lat.cells.iter().map(|c| c.area).sum::<f64>() + lat.discarded_area;
+        let exact = area(&lat.surface) - std::f64::consts::PI * r_in * r_in;
+        let bound = 2.0 * std::f64::consts::PI * (2.0 * a) * (2.0 * a) / 6.0;
+        assert!(
+            total >= exact - 1e-9 && total <= exact + bound,
+            "{total} against {exact} + [0, {bound}]"
+        );
+        let sagitta = (2.0 * a) * (2.0 * a) / (8.0 * r_in);
+        for v in lat.cells.iter().flat_map(|c| &c.polygon.verts) {
+            assert!(v.length() >= r_in - sagitta, "{v}: {}", v.length());
+        }
+        // The inner surface is surface: polygons there are marked so.
+        let inner = lat
+            .cells
+            .iter()
+            .filter(|c| c.on_surface() && c.centroid.length() < 0.5 * (r_in + r_out))
+            .count();
+        assert!(
+            inner as f64 > 2.0 * std::f64::consts::PI * r_in / (2.0 * a),
+            "{inner}"
+        );
     }
 
     #[test]

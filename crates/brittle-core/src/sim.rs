@@ -878,7 +878,7 @@ impl Simulation {
                 let t0 = self.loading.contact_delay;
                 let quiet =
                     self.time - self.last_break_time().unwrap_or(0.0).max(t0) >= c.quiet_time - eps;
-                self.time >= t0 + c.min_duration_per_radius * c.radius - eps && quiet
+                self.time >= t0 + c.min_duration_per_radius * c.extent() - eps && quiet
             }
         }
     }

@@ -8,5 +8,6 @@ mod breaking;
 mod conservation;
 mod overlap;
 mod reference;
+mod specimens;
 mod timestep;
 mod voronoi;

@@ -4,7 +4,7 @@
 
 use crate::analysis::Interval;
 use crate::analysis::stats;
-use crate::config::Config;
+use crate::config::{Config, ConfigError, Specimen};
 use crate::run::RunError;
 use brittle_core::beam::Beams;
 use brittle_core::bodies::Bodies;
@@ -92,8 +92,10 @@ pub struct MeanConstants {
 /// The material of a configuration over seeds (`material.json`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Material {
-    /// The specimen's radius R (cm).
-    pub radius: f64,
+    /// The specimen: `disc` or `rectangle`.
+    pub specimen: &'static str,
+    /// The disc's radius R (cm), or the rectangle's width and height.
+    pub size: Vec<f64>,
     /// Cell size a (cm).
     pub cell_size: f64,
     /// Disorder ξ (1).
@@ -141,6 +143,15 @@ fn means(seeds: &[SeedMaterial], side: fn(&SeedMaterial) -> &Constants) -> MeanC
 /// The material of `cfg` (validated) over `seeds`, each seed's specimen
 /// solved on its own (in parallel, collected in seed order).
 pub fn measure(cfg: &Config, seeds: &[u64]) -> Result<Material, RunError> {
+    if cfg.specimen == Specimen::Ring {
+        // The stress is averaged over the hull of the surface polygons,
+        // which holds the hole: the area of a convex specimen only.
+        return Err(RunError::Usage(ConfigError {
+            key: "specimen".into(),
+            value: "\"ring\"".into(),
+            allowed: "a convex specimen (\"disc\" or \"rectangle\") for the static solve".into(),
+        }));
+    }
     let per_seed: Vec<SeedMaterial> = seeds
         .par_iter()
         .map(|&seed| {
@@ -166,7 +177,11 @@ pub fn measure(cfg: &Config, seeds: &[u64]) -> Result<Material, RunError> {
         })
         .collect::<Result<_, RunError>>()?;
     Ok(Material {
-        radius: cfg.radius,
+        specimen: cfg.specimen.name(),
+        size: match cfg.specimen {
+            Specimen::Rectangle => vec![cfg.width.unwrap_or(0.0), cfg.height.unwrap_or(0.0)],
+            _ => vec![cfg.radius],
+        },
         cell_size: cfg.cell_size,
         disorder: cfg.disorder,
         beam_modulus: cfg.beam_modulus,

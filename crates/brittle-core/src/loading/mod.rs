@@ -19,7 +19,7 @@ pub mod projectile;
 
 use crate::beam::Beams;
 use crate::bodies::Bodies;
-use crate::config::{Config, ConfigError, Loading};
+use crate::config::{Config, ConfigError, Loading, Specimen};
 use crate::lattice::Lattice;
 use glam::DVec2;
 
@@ -131,6 +131,27 @@ pub fn set_up(
         Loading::Plate => Ok(plate::set_up(cfg, bodies)),
         Loading::Collision => collision::set_up(cfg, lattice, bodies),
         Loading::Explosion => Ok(explosion::set_up(cfg, bodies)),
+    }
+}
+
+/// Where the specimen is struck: the projectile's centre polygon and the
+/// plate's impact point. A disc's and a ring's [`outermost_polygon`]; a
+/// rectangle's surface polygon nearest the middle of its +x side (its
+/// largest-x polygon would be anywhere along that flat side; ties: the
+/// lowest id).
+pub fn struck_polygon(bodies: &Bodies, cfg: &Config) -> usize {
+    match cfg.specimen {
+        Specimen::Disc | Specimen::Ring => outermost_polygon(bodies),
+        Specimen::Rectangle => {
+            let middle = DVec2::new(0.5 * cfg.width.expect("a validated rectangle"), 0.0);
+            (0..bodies.len())
+                .filter(|&k| bodies.on_surface[k])
+                .min_by(|&a, &b| {
+                    let d = |k: usize| bodies.x0[k].distance_squared(middle);
+                    d(a).total_cmp(&d(b)).then(a.cmp(&b))
+                })
+                .expect("a specimen has surface polygons")
+        }
     }
 }
 

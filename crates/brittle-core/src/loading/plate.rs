@@ -14,7 +14,7 @@
 //! polygon on the plate's line), the sum clipped at zero, along −x̂, and no
 //! friction. So momentum along the plate is conserved exactly.
 
-use super::{Boundary, Parameters, Setup, outermost_polygon};
+use super::{Boundary, Parameters, Setup, struck_polygon};
 use crate::bodies::Bodies;
 use crate::config::Config;
 use crate::contact::{Body, ContactLaw, ContactPower, PowerParts};
@@ -113,7 +113,7 @@ pub fn set_up(cfg: &Config, bodies: &Bodies) -> Setup {
         projectile_mass: 0.0,
         max_speed: v,
         contact_delay: cfg.plate_offset / velocity.x,
-        impact_point: bodies.x0[outermost_polygon(bodies)],
+        impact_point: bodies.x0[struck_polygon(bodies, cfg)],
         boundary: Boundary::Plate(Plate { line_x }),
         parameters: Parameters {
             impact_speed: Some(v),

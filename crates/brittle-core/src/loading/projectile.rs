@@ -4,7 +4,7 @@
 //! `projectile_shells` shells of its beam neighbours, all given the speed
 //! v₀ = √(2E_0/M_p) so that their kinetic energy is exactly E_0.
 
-use super::{Boundary, Parameters, Setup, outermost_polygon};
+use super::{Boundary, Parameters, Setup, struck_polygon};
 use crate::beam::Beams;
 use crate::bodies::Bodies;
 use crate::config::{Config, ConfigError, ProjectileBeams, ProjectileVelocity};
@@ -44,7 +44,7 @@ pub fn projectile_polygons(
     beams: &Beams,
     cfg: &Config,
 ) -> Result<Vec<usize>, ConfigError> {
-    let centre = outermost_polygon(bodies);
+    let centre = struck_polygon(bodies, cfg);
     let total = bodies.total_mass();
     let member = match cfg
         .projectile_mass

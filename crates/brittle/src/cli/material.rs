@@ -44,9 +44,14 @@ pub(crate) fn cmd_material(args: MaterialArgs) -> Result<(), RunError> {
     }
     let seeds: Vec<u64> = (1..=args.seeds).collect();
     let m = measure(&cfg, &seeds)?;
+    let size = match m.size.as_slice() {
+        [w, h] => format!("{w} × {h} cm"),
+        [r] => format!("R = {r} cm"),
+        _ => String::new(),
+    };
     say!(
-        "specimen        disc R = {} cm, a = {} cm, ξ = {}, E_b = {:e} Ba, E_p = {:e} Ba, ρ = {} g/cm³; {} seeds",
-        m.radius,
+        "specimen        {} {size}, a = {} cm, ξ = {}, E_b = {:e} Ba, E_p = {:e} Ba, ρ = {} g/cm³; {} seeds",
+        m.specimen,
         m.cell_size,
         m.disorder,
         m.beam_modulus,
