@@ -430,3 +430,51 @@ fn material_of_the_lattice() {
     }
     assert!(json["open"]["young"]["lo"].as_f64().is_some());
 }
+
+/// The inverse of `brittle material`: the moduli it prints for a target
+/// E give that E when run again (C is proportional to E_b and E_p at a
+/// fixed ratio, so to round-off); a target ≤ 0 is refused.
+#[test]
+fn material_inverse_gives_its_target() {
+    refused(
+        &["material", "--seeds", "1", "--target-young", "-1"],
+        "--target-young",
+        &[],
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let run = |args: &[&str]| -> String {
+        let out = brittle(args, dir.path());
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let base = ["material", "--radius", "5", "--seeds", "2"];
+    let text = run(&[&base[..], &["--target-young", "3e10"]].concat());
+    let line = text.lines().find(|l| l.starts_with("inverse")).unwrap();
+    let value = |key: &str| -> String {
+        let rest = &line[line.find(key).unwrap() + key.len()..];
+        rest.split_whitespace().next().unwrap().to_string()
+    };
+    let (eb, ep) = (value("beam_modulus = "), value("grain_modulus = "));
+    let json = dir.path().join("m.json");
+    run(&[
+        &base[..],
+        &[
+            "--set",
+            &format!("beam_modulus={eb}"),
+            "--set",
+            &format!("grain_modulus={ep}"),
+            "--json",
+            json.to_str().unwrap(),
+        ],
+    ]
+    .concat());
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let e = m["open"]["young"]["value"].as_f64().unwrap();
+    // The printed moduli carry 5 significant digits.
+    assert!((e / 3e10 - 1.0).abs() < 1e-4, "{e}");
+}

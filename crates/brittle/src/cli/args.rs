@@ -68,6 +68,12 @@ pub(crate) struct MaterialArgs {
     /// Replace an existing --json file.
     #[arg(long)]
     pub(crate) force: bool,
+    /// The inverse: the beam modulus E_b (and the contact modulus E_p, by
+    /// the same factor) that give this Young's modulus E in tension (Ba).
+    /// The lattice's C is proportional to the moduli at a fixed E_p/E_b, so
+    /// ν and the pressed/open ratio stay as measured.
+    #[arg(long, value_name = "BA")]
+    pub(crate) target_young: Option<f64>,
 }
 
 #[derive(Args)]

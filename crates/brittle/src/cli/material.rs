@@ -42,6 +42,15 @@ pub(crate) fn cmd_material(args: MaterialArgs) -> Result<(), RunError> {
             allowed: "a file that does not exist yet (or --force to replace it)".into(),
         }));
     }
+    if let Some(e) = args.target_young
+        && !(e.is_finite() && e > 0.0)
+    {
+        return Err(RunError::Usage(ConfigError {
+            key: "--target-young".into(),
+            value: e.to_string(),
+            allowed: "a finite modulus > 0 (Ba)".into(),
+        }));
+    }
     let seeds: Vec<u64> = (1..=args.seeds).collect();
     let m = measure(&cfg, &seeds)?;
     let size = match m.size.as_slice() {
@@ -96,6 +105,17 @@ pub(crate) fn cmd_material(args: MaterialArgs) -> Result<(), RunError> {
         .chain(row("pressed", &m.pressed))
     {
         say!("  {line}");
+    }
+    if let Some(target) = args.target_young {
+        // C ∝ (E_b, E_p) at a fixed ratio: one factor on both.
+        let factor = target / m.open.young.value;
+        say!(
+            "inverse         E = {target:e} Ba in tension: beam_modulus = {:.4e} Ba, grain_modulus = {:.4e} Ba (× {factor:.4e}; ν open {:.4}, E pressed {:.4e} Ba)",
+            m.beam_modulus * factor,
+            m.grain_modulus * factor,
+            m.open.poisson.value,
+            m.pressed.young.value * factor
+        );
     }
     if let Some(path) = &args.json {
         let text = serde_json::to_string_pretty(&m).expect("a material serialises");
