@@ -24,7 +24,7 @@
 //! not reach (a beam model or a rule the configuration does not select is not
 //! run, and it does not reach the stop rule); it costs ~0.2 s.
 
-use crate::config::{Config, ConfigError};
+use crate::config::{Config, ConfigError, Specimen};
 use crate::sim::Simulation;
 
 /// Radius of the reference disc in cells (`radius = RADIUS_IN_CELLS · cell_size`).
@@ -57,10 +57,14 @@ impl Fnv {
     }
 }
 
-/// The configuration of the reference run for a sweep whose runs share `base`.
+/// The configuration of the reference run for a sweep whose runs share `base`:
+/// a disc of [`RADIUS_IN_CELLS`] cells whatever the specimen (a ring's hole
+/// or a rectangle would not fit in it; the step's arithmetic is the same on
+/// every shape, and the disc's cut is the reference's), lengths scaled from
+/// the specimen's extent.
 pub fn reference_config(base: &Config) -> Config {
     let radius = RADIUS_IN_CELLS * base.cell_size;
-    let scale = radius / base.radius;
+    let scale = radius / base.extent();
     // The loadings' lengths scale with the disc; a strain rate by 1/scale
     // keeps the field's speeds, and so its specific energy (speeds given
     // directly keep it as they are).
@@ -76,6 +80,10 @@ pub fn reference_config(base: &Config) -> Config {
         collision_gap: base.collision_gap * scale,
         plate_offset: base.plate_offset * scale,
         strain_rate: base.strain_rate.map(|r| r / scale),
+        specimen: Specimen::Disc,
+        inner_radius: None,
+        width: None,
+        height: None,
         ..base.clone()
     }
 }
@@ -152,6 +160,34 @@ mod tests {
         assert!(broken >= 5, "{broken} beams broke");
         let e = sim.energy_balance();
         assert!(e.friction > 0.0 && e.damping > 0.0 && e.cracking > 0.0);
+    }
+
+    /// A ring's and a rectangle's runs are fingerprinted on the reference
+    /// disc with their other keys: the same as a disc's sweep of the same
+    /// settings.
+    #[test]
+    fn other_specimens_share_the_discs_reference() {
+        let disc = Config {
+            loading: crate::config::Loading::Explosion,
+            strain_rate: Some(20.0),
+            ..Config::default()
+        };
+        let ring = Config {
+            specimen: Specimen::Ring,
+            inner_radius: Some(15.0),
+            ..disc.clone()
+        };
+        ring.validate().unwrap();
+        assert_eq!(reference_config(&ring), reference_config(&disc));
+        assert_eq!(arithmetic(&ring).unwrap(), arithmetic(&disc).unwrap());
+        let rectangle = Config {
+            specimen: Specimen::Rectangle,
+            width: Some(24.0),
+            height: Some(32.0),
+            ..disc.clone()
+        };
+        // The extent (half diagonal) is the disc's R here: 20 cm.
+        assert_eq!(reference_config(&rectangle), reference_config(&disc));
     }
 
     #[test]
