@@ -365,6 +365,10 @@ pub enum Specimen {
     /// A `width` × `height` rectangle centred on the origin, sides along
     /// x and y, cut exactly by its four sides.
     Rectangle,
+    /// Any outline with holes and notches (`outline`), cut as
+    /// [`crate::outline`] says: exactly along straight sides and convex
+    /// corners, by chords at reflex corners.
+    Polygon,
 }
 
 impl Specimen {
@@ -374,6 +378,7 @@ impl Specimen {
             Specimen::Disc => "disc",
             Specimen::Ring => "ring",
             Specimen::Rectangle => "rectangle",
+            Specimen::Polygon => "polygon",
         }
     }
 
@@ -544,6 +549,12 @@ pub struct Config {
     /// Rectangle: its height along y (cm), at least 2a.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub height: Option<f64>,
+    /// Polygon: the outline's rings of vertices [[x, y], …] (cm), the outer
+    /// boundary first, then the holes, either orientation (`brittle run
+    /// --outline FILE` reads them from GeoJSON). The lattice is generated
+    /// about the origin: keep the outline near it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub outline: Option<Vec<Vec<[f64; 2]>>>,
     /// Input kinetic energy E_0 (erg): the projectile's, the flying disc's
     /// (½ m_tot v²), the two discs' in their centre-of-mass frame, or the
     /// expansion field's. Paper's E_c for R = 20: 1.6e8. A loading's speed
@@ -709,6 +720,7 @@ impl Default for Config {
             inner_radius: None,
             width: None,
             height: None,
+            outline: None,
             energy: 1.6e8,
             loading: Loading::Projectile,
             impact_speed: None,
@@ -946,8 +958,42 @@ impl Config {
                 }
             }
         }
+        if self.specimen != Specimen::Polygon && self.outline.is_some() {
+            return Err(ConfigError {
+                key: "outline".into(),
+                value: "given".into(),
+                allowed: format!(
+                    "unset for specimen = \"{}\" (a key of specimen = \"polygon\")",
+                    self.specimen.name()
+                ),
+            });
+        }
         match self.specimen {
             Specimen::Disc => {}
+            Specimen::Polygon => {
+                let rings = self.outline.as_ref().ok_or_else(|| {
+                    missing(
+                        "outline",
+                        "rings of vertices [[x, y], …] (cm), the outer one first".into(),
+                    )
+                })?;
+                let outline = crate::outline::Outline::new(rings).map_err(|why| ConfigError {
+                    key: "outline".into(),
+                    value: format!("{} rings", rings.len()),
+                    allowed: why,
+                })?;
+                let (lo, hi) = outline.bounds();
+                let size = (hi - lo).min_element();
+                check(
+                    "outline",
+                    size,
+                    size >= 2.0 * a && outline.extent() <= 2000.0 * a,
+                    &format!(
+                        "an outline at least 2 cell sizes across ({} cm) and within 2000 of them of the origin",
+                        2.0 * a
+                    ),
+                )?;
+            }
             Specimen::Ring => {
                 let allowed = format!(
                     "a hole's radius in [2 cell_size, radius − 2 cell_size] = [{}, {}] cm",
@@ -997,6 +1043,14 @@ impl Config {
                 let (w, h) = (self.width.unwrap_or(0.0), self.height.unwrap_or(0.0));
                 0.5 * (w * w + h * h).sqrt()
             }
+            Specimen::Polygon => self.outline.as_ref().map_or(0.0, |rings| {
+                rings
+                    .first()
+                    .into_iter()
+                    .flatten()
+                    .map(|p| p[0].hypot(p[1]))
+                    .fold(0.0, f64::max)
+            }),
         }
     }
 
@@ -1100,7 +1154,7 @@ impl Config {
     fn validate_lattice(&self) -> Result<(), ConfigError> {
         let pos = "a finite number > 0";
         check("cell_size", self.cell_size, self.cell_size > 0.0, pos)?;
-        if self.specimen != Specimen::Rectangle {
+        if matches!(self.specimen, Specimen::Disc | Specimen::Ring) {
             check(
                 "cell_size",
                 self.cell_size,
@@ -1502,6 +1556,33 @@ mod tests {
         ];
         for (c, key) in refused {
             assert_eq!(c.validate().unwrap_err().key, key, "{c:?}");
+        }
+        // A polygon: its rings round-trip through TOML; none, a crossing
+        // ring, or rings on a disc are refused naming `outline`.
+        let square = vec![[-5.0, -5.0], [5.0, -5.0], [5.0, 5.0], [-5.0, 5.0]];
+        let polygon = Config {
+            specimen: Specimen::Polygon,
+            outline: Some(vec![square.clone()]),
+            ..Config::default()
+        };
+        polygon.validate().unwrap();
+        assert_eq!(Config::from_toml(&polygon.to_toml()).unwrap(), polygon);
+        assert!((polygon.extent() - 50f64.sqrt()).abs() < 1e-12);
+        for c in [
+            Config {
+                outline: None,
+                ..polygon.clone()
+            },
+            Config {
+                outline: Some(vec![vec![[0.0, 0.0], [4.0, 2.0], [4.0, 0.0], [0.0, 3.0]]]),
+                ..polygon.clone()
+            },
+            Config {
+                outline: Some(vec![square]),
+                ..Config::default()
+            },
+        ] {
+            assert_eq!(c.validate().unwrap_err().key, "outline", "{c:?}");
         }
     }
 

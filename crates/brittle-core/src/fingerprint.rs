@@ -84,6 +84,7 @@ pub fn reference_config(base: &Config) -> Config {
         inner_radius: None,
         width: None,
         height: None,
+        outline: None,
         ..base.clone()
     }
 }

@@ -10,6 +10,7 @@
 
 use crate::config::{Config, Specimen};
 use crate::geometry::{LabeledPolygon, area_centroid};
+use crate::outline::Outline;
 use crate::rng::{Purpose, Stream};
 use glam::DVec2;
 
@@ -161,10 +162,20 @@ impl Lattice {
                 );
             }
         }
-        let surface = match cfg.specimen {
-            Specimen::Disc | Specimen::Ring => surface_polygon(cfg),
-            Specimen::Rectangle => rectangle_corners(cfg).to_vec(),
+        let outline = (cfg.specimen == Specimen::Polygon).then(|| {
+            Outline::new(
+                cfg.outline
+                    .as_deref()
+                    .expect("a validated polygon has its outline"),
+            )
+            .expect("a validated outline")
+        });
+        let surface = match (cfg.specimen, &outline) {
+            (Specimen::Disc | Specimen::Ring, _) => surface_polygon(cfg),
+            (Specimen::Rectangle, _) => rectangle_corners(cfg).to_vec(),
+            (Specimen::Polygon, o) => o.as_ref().expect("built above").rings[0].clone(),
         };
+        let bounds = outline.as_ref().map(Outline::bounds);
         let nc = surface.len();
         // Cells wholly inside the inscribed circle of the N_c-gon need no cut.
         let r_in = cfg.radius * libm::cos(std::f64::consts::PI / nc as f64);
@@ -180,6 +191,11 @@ impl Lattice {
                         let corner = surface[2];
                         centre.x.abs() > corner.x + 4.0 * a || centre.y.abs() > corner.y + 4.0 * a
                     }
+                    Specimen::Polygon => {
+                        let (lo, hi) = bounds.expect("built above");
+                        let margin = DVec2::splat(4.0 * a);
+                        centre.cmplt(lo - margin).any() || centre.cmpgt(hi + margin).any()
+                    }
                 };
                 if far {
                     continue;
@@ -191,6 +207,7 @@ impl Lattice {
                 let inscribed = match cfg.specimen {
                     Specimen::Disc | Specimen::Ring => poly.verts.iter().any(|v| v.length() > r_in),
                     Specimen::Rectangle => true,
+                    Specimen::Polygon => false,
                 };
                 if inscribed {
                     for k in 0..nc {
@@ -206,6 +223,9 @@ impl Lattice {
                 if cfg.specimen == Specimen::Ring {
                     let hole = cfg.inner_radius.expect("a validated ring has its hole");
                     poly.cut_hole(DVec2::ZERO, hole, SURFACE);
+                }
+                if let Some(o) = &outline {
+                    o.cut(&mut poly, SURFACE);
                 }
                 poly.drop_short_edges(tol);
                 if !poly.verts.is_empty() {
@@ -358,6 +378,52 @@ mod tests {
             inner as f64 > 2.0 * std::f64::consts::PI * r_in / (2.0 * a),
             "{inner}"
         );
+    }
+
+    /// An outline from a file's rings: an L (20 × 20 cm less its upper
+    /// right quarter) with a 3 × 3 cm square hole. Straight sides and convex
+    /// corners are cut exactly, so the cells and slivers tile the region but
+    /// at its five reflex corners (the L's inner corner, the hole's four),
+    /// where each crossing cell keeps at most its share of the corner's
+    /// wedge beyond the chord, ≤ (2a)²/2 each.
+    #[test]
+    fn cells_tile_an_outline_with_a_hole_to_its_reflex_corners() {
+        let l = vec![
+            [-10.0, -10.0],
+            [10.0, -10.0],
+            [10.0, 0.0],
+            [0.0, 0.0],
+            [0.0, 10.0],
+            [-10.0, 10.0],
+        ];
+        let hole = vec![[-6.5, -6.5], [-3.5, -6.5], [-3.5, -3.5], [-6.5, -3.5]];
+        let c = Config {
+            specimen: Specimen::Polygon,
+            outline: Some(vec![l, hole]),
+            ..cfg(20.0, 6)
+        };
+        c.validate().unwrap();
+        let lat = Lattice::generate(&c);
+        let total: f64 = lat.cells.iter().map(|c| c.area).sum::<f64>() + lat.discarded_area;
+        let exact = 300.0 - 9.0;
+        let bound = 5.0 * 4.0 / 2.0;
+        assert!(
+            total >= exact - 1e-9 && total <= exact + bound,
+            "{total} against {exact} + [0, {bound}]"
+        );
+        // Every vertex inside the L's box, none deep in the hole.
+        let eps = 1e-9;
+        for v in lat.cells.iter().flat_map(|c| &c.polygon.verts) {
+            assert!(v.x.abs() <= 10.0 + eps && v.y.abs() <= 10.0 + eps, "{v}");
+            assert!(
+                !(v.x > 0.0 + 2.0 && v.y > 0.0 + 2.0),
+                "{v} in the L's missing quarter"
+            );
+            assert!(
+                (v + DVec2::splat(5.0)).abs().max_element() >= 1.5 - 1.0,
+                "{v} deep in the hole"
+            );
+        }
     }
 
     #[test]

@@ -49,6 +49,7 @@ pub mod lattice;
 pub mod loading;
 pub mod material;
 pub mod neighbors;
+pub mod outline;
 pub mod rng;
 pub mod sim;
 pub mod timestep;

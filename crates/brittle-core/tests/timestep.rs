@@ -41,7 +41,7 @@ fn critical_step_of_two_bonded_squares_is_their_axial_mode() {
     let auto = Config {
         time_step: TimeStep::Auto,
         time_step_safety: Some(0.7),
-        ..cfg
+        ..cfg.clone()
     };
     let sim = Simulation::with_lattice(&auto, bonded_squares()).unwrap();
     assert_eq!(sim.time_step(), 0.7 * c.time_step);

@@ -478,3 +478,61 @@ fn material_inverse_gives_its_target() {
     // The printed moduli carry 5 significant digits.
     assert!((e / 3e10 - 1.0).abs() < 1e-4, "{e}");
 }
+
+/// `brittle run --outline FILE`: a GeoJSON Feature of a notched, holed
+/// polygon runs as specimen = "polygon" and its config.toml holds the
+/// rings (the run is a function of its folder's configuration alone); a
+/// file that is not a Polygon is refused naming it, a crossing ring naming
+/// `outline`.
+#[test]
+fn a_specimen_outline_from_geojson() {
+    let dir = tempfile::tempdir().unwrap();
+    let feature = r#"{"type": "Feature", "properties": {}, "geometry": {"type": "Polygon",
+        "coordinates": [[[-8, -3], [8, -3], [8, 3], [1, 3], [0, 1], [-1, 3], [-8, 3], [-8, -3]],
+                        [[-5, -1], [-5, 1], [-3, 1], [-3, -1], [-5, -1]]]}}"#;
+    std::fs::write(dir.path().join("shape.geojson"), feature).unwrap();
+    let out = brittle(
+        &[
+            "run",
+            "--outline",
+            "shape.geojson",
+            "--energy",
+            "1e6",
+            "--duration",
+            "1e-4",
+            "--out",
+            "r",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let cfg = std::fs::read_to_string(dir.path().join("r/config.toml")).unwrap();
+    assert!(
+        cfg.contains("specimen = \"polygon\"") && cfg.contains("outline"),
+        "{cfg}"
+    );
+    let point = r#"{"type": "Point", "coordinates": [0, 0]}"#;
+    let bow = r#"{"type": "Polygon", "coordinates": [[[0, 0], [4, 2], [4, 0], [0, 3]]]}"#;
+    for (name, text, key) in [
+        ("p.geojson", point, "p.geojson"),
+        ("b.geojson", bow, "outline"),
+    ] {
+        refused_with_file(name, text, key);
+    }
+}
+
+/// `brittle run --outline NAME` with NAME holding `text`: exit 2, `key`
+/// named, no run folder.
+fn refused_with_file(name: &str, text: &str, key: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join(name), text).unwrap();
+    let out = brittle(&["run", "--outline", name, "--out", "r"], dir.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains(key), "{err}");
+    assert!(!dir.path().join("r").exists());
+}

@@ -141,7 +141,7 @@ pub fn set_up(
 /// lowest id).
 pub fn struck_polygon(bodies: &Bodies, cfg: &Config) -> usize {
     match cfg.specimen {
-        Specimen::Disc | Specimen::Ring => outermost_polygon(bodies),
+        Specimen::Disc | Specimen::Ring | Specimen::Polygon => outermost_polygon(bodies),
         Specimen::Rectangle => {
             let middle = DVec2::new(0.5 * cfg.width.expect("a validated rectangle"), 0.0);
             (0..bodies.len())

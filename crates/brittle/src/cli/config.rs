@@ -81,6 +81,10 @@ pub(crate) fn resolve(args: &RunArgs) -> Result<Config, RunError> {
     if let Some(v) = args.duration {
         cfg.duration = Some(v);
     }
+    if let Some(path) = &args.outline {
+        cfg.outline = Some(read_geojson_outline(path)?);
+        cfg.specimen = brittle::config::Specimen::Polygon;
+    }
     cfg.validate().map_err(|e| {
         let flag = match e.key.as_str() {
             k @ ("radius" | "energy" | "seed" | "duration") => format!(" (--{k})"),
@@ -92,4 +96,62 @@ pub(crate) fn resolve(args: &RunArgs) -> Result<Config, RunError> {
         ))
     })?;
     Ok(cfg)
+}
+
+/// The rings of a GeoJSON Polygon (RFC 7946's structure, read as plane
+/// coordinates in cm): a Polygon geometry, or a Feature or a
+/// FeatureCollection holding exactly one.
+pub(crate) fn read_geojson_outline(path: &std::path::Path) -> Result<Vec<Vec<[f64; 2]>>, RunError> {
+    let bad = |why: String| RunError::Corrupt {
+        path: path.to_path_buf(),
+        line: None,
+        why,
+    };
+    let text = std::fs::read_to_string(path).map_err(|source| RunError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let value: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| bad(format!("not JSON: {e}")))?;
+    let mut geometry = &value;
+    loop {
+        match geometry["type"].as_str() {
+            Some("Polygon") => break,
+            Some("Feature") => geometry = &geometry["geometry"],
+            Some("FeatureCollection") => match geometry["features"].as_array().map(Vec::as_slice) {
+                Some([one]) => geometry = one,
+                _ => {
+                    return Err(bad(
+                        "a FeatureCollection of exactly one Polygon feature".into()
+                    ));
+                }
+            },
+            other => {
+                return Err(bad(format!(
+                    "a GeoJSON Polygon (or a Feature of one), not type {}",
+                    other.map_or("(none)".to_string(), |t| format!("\"{t}\""))
+                )));
+            }
+        }
+    }
+    let rings = geometry["coordinates"]
+        .as_array()
+        .ok_or_else(|| bad("a Polygon's \"coordinates\": an array of rings".into()))?;
+    rings
+        .iter()
+        .enumerate()
+        .map(|(r, ring)| {
+            ring.as_array()
+                .ok_or_else(|| bad(format!("ring {r}: an array of [x, y] positions")))?
+                .iter()
+                .map(|p| match p.as_array().map(Vec::as_slice) {
+                    Some([x, y, ..]) => match (x.as_f64(), y.as_f64()) {
+                        (Some(x), Some(y)) => Ok([x, y]),
+                        _ => Err(bad(format!("ring {r}: numeric positions [x, y] (cm)"))),
+                    },
+                    _ => Err(bad(format!("ring {r}: positions [x, y] (cm)"))),
+                })
+                .collect()
+        })
+        .collect()
 }
