@@ -132,7 +132,6 @@ impl LabeledPolygon {
     /// lies in it (both are convex) and is emptied; an edge whose ends are
     /// both outside is kept whole, however far it dips in.
     pub fn cut_hole(&mut self, centre: DVec2, r: f64, label: u32) {
-        let m = self.verts.len();
         let in_hole: Vec<bool> = self
             .verts
             .iter()
@@ -162,23 +161,37 @@ impl LabeledPolygon {
             };
             a + d * t.clamp(0.0, 1.0)
         };
-        // Chords: each way in (an edge from outside to inside) with the next
-        // way out, and a vertex of the hole between them.
+        self.cut_by_chords(&in_hole, crossing, label);
+    }
+
+    /// Cut away, for each run of vertices marked `gone`, the part beyond the
+    /// chord from where the boundary leaves the kept region to where it
+    /// comes back: `crossing(a, b, leaving)` is that boundary's crossing of
+    /// the edge a → b (leaving: a kept, b gone; else a gone, b kept). The
+    /// chords are labelled `label`; the polygon stays convex. Needs at least
+    /// one vertex kept and one gone.
+    pub fn cut_by_chords(
+        &mut self,
+        gone: &[bool],
+        crossing: impl Fn(DVec2, DVec2, bool) -> DVec2,
+        label: u32,
+    ) {
+        let m = self.verts.len();
         let start = (0..m)
-            .find(|&k| !in_hole[k] && in_hole[(k + 1) % m])
-            .expect("a vertex in and one out");
+            .find(|&k| !gone[k] && gone[(k + 1) % m])
+            .expect("a vertex kept and one gone");
         let mut chords = Vec::new();
         let mut k = start;
         loop {
             let k1 = (k + 1) % m;
-            if !in_hole[k] && in_hole[k1] {
-                let into = crossing(self.verts[k], self.verts[k1], true);
+            if !gone[k] && gone[k1] {
+                let leave = crossing(self.verts[k], self.verts[k1], true);
                 let mut j = k1;
-                while in_hole[(j + 1) % m] {
+                while gone[(j + 1) % m] {
                     j = (j + 1) % m;
                 }
-                let out = crossing(self.verts[j], self.verts[(j + 1) % m], false);
-                chords.push((into, out, self.verts[k1]));
+                let back = crossing(self.verts[j], self.verts[(j + 1) % m], false);
+                chords.push((leave, back, self.verts[k1]));
                 k = j;
             } else {
                 k = k1;
@@ -187,12 +200,15 @@ impl LabeledPolygon {
                 break;
             }
         }
-        for (into, out, hole_vertex) in chords {
-            let mut n = (out - into).perp();
-            if n.dot(hole_vertex - into) < 0.0 {
+        for (leave, back, gone_vertex) in chords {
+            if leave.distance(back) == 0.0 {
+                continue;
+            }
+            let mut n = (back - leave).perp();
+            if n.dot(gone_vertex - leave) < 0.0 {
                 n = -n;
             }
-            self.clip(n, n.dot(into), label);
+            self.clip(n, n.dot(leave), label);
         }
     }
 

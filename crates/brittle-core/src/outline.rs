@@ -221,7 +221,6 @@ impl Outline {
     /// The chord cut: for each run of vertices outside the region, clip by
     /// the line through the cell boundary's crossings into and out of it.
     fn cut_by_chords(&self, poly: &mut LabeledPolygon, inside: &[bool], label: u32) {
-        let m = poly.verts.len();
         // The first point where segment a → b meets the outline, from a
         // (for a leaving) or the last (for b entering).
         let meet = |a: DVec2, b: DVec2, first: bool| -> DVec2 {
@@ -244,39 +243,8 @@ impl Outline {
             }
             a + (b - a) * best.unwrap_or(0.5)
         };
-        let start = (0..m)
-            .find(|&k| inside[k] && !inside[(k + 1) % m])
-            .expect("a vertex in and one out");
-        let mut chords = Vec::new();
-        let mut k = start;
-        loop {
-            let k1 = (k + 1) % m;
-            if inside[k] && !inside[k1] {
-                let out = meet(poly.verts[k], poly.verts[k1], true);
-                let mut j = k1;
-                while !inside[(j + 1) % m] {
-                    j = (j + 1) % m;
-                }
-                let back = meet(poly.verts[j], poly.verts[(j + 1) % m], false);
-                chords.push((out, back, poly.verts[k1]));
-                k = j;
-            } else {
-                k = k1;
-            }
-            if k == start {
-                break;
-            }
-        }
-        for (out, back, outside) in chords {
-            if out.distance(back) == 0.0 {
-                continue;
-            }
-            let mut n = (back - out).perp();
-            if n.dot(outside - out) < 0.0 {
-                n = -n;
-            }
-            poly.clip(n, n.dot(out), label);
-        }
+        let gone: Vec<bool> = inside.iter().map(|i| !i).collect();
+        poly.cut_by_chords(&gone, meet, label);
     }
 }
 
