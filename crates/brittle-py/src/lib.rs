@@ -877,6 +877,25 @@ fn analyze(py: Python<'_>, dir: PathBuf, ec: &str) -> PyResult<PathBuf> {
     Ok(dir.join("analysis").join("summary.json"))
 }
 
+/// `brittle material`: the lattice of `config` as an elastic material over
+/// seeds 1..=`seeds` (material.json's content as a dict).
+#[pyfunction]
+#[pyo3(signature = (config, seeds = 10))]
+fn material<'py>(py: Python<'py>, config: &PyConfig, seeds: u64) -> PyResult<Bound<'py, PyAny>> {
+    if seeds == 0 {
+        return Err(PyValueError::new_err(
+            "invalid `seeds` = 0: must be at least 1 seed",
+        ));
+    }
+    let list: Vec<u64> = (1..=seeds).collect();
+    let cfg = config.inner.clone();
+    let m = py
+        .detach(|| brittle::material::measure(&cfg, &list))
+        .map_err(run_error)?;
+    let text = serde_json::to_string(&m).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (text,))
+}
+
 /// The compiled module.
 #[pymodule]
 fn _brittle(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -885,6 +904,7 @@ fn _brittle(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(analyze, m)?)?;
+    m.add_function(wrap_pyfunction!(material, m)?)?;
     m.add("Error", m.py().get_type::<Error>())?;
     m.add("BlowUp", m.py().get_type::<BlowUp>())?;
     m.add("Busy", m.py().get_type::<Busy>())?;

@@ -405,3 +405,20 @@ def test_to_dict_lists_every_key():
     out = cli("run", "--print-config")
     keys = {line.split("=")[0].strip() for line in out.stdout.splitlines() if "=" in line and not line.startswith("[")}
     assert keys <= set(d), keys - set(d)
+
+
+def test_material_of_the_lattice() -> None:
+    """`brittle.material` gives what `brittle material` does: per seed and
+    means with intervals; the pressed lattice stiffer than the open one;
+    E proportional to the beam and contact moduli together."""
+    cfg = brittle.Config(radius=5.0)
+    m = brittle.material(cfg, seeds=2)
+    assert len(m["seeds"]) == 2
+    e_open = m["open"]["young"]["value"]
+    assert m["pressed"]["young"]["value"] > e_open > 0
+    assert m["open"]["young"]["lo"] <= e_open <= m["open"]["young"]["hi"]
+    stiff = brittle.material(cfg.replace(beam_modulus=2e9, grain_modulus=2e10), seeds=2)
+    assert abs(stiff["open"]["young"]["value"] / e_open - 2.0) < 1e-9
+    ring = cfg.replace(specimen="ring", inner_radius=2.0)
+    with pytest.raises(ValueError, match="specimen"):
+        brittle.material(ring, seeds=1)

@@ -53,6 +53,7 @@ __all__ = [
     "Run",
     "Simulation",
     "analyze",
+    "material",
     "read_table",
     "run",
     "sweep",
@@ -292,3 +293,14 @@ def analyze(dir: PathLike, ec: str = "parabola") -> dict[str, Any]:
     with open(path) as f:
         summary: dict[str, Any] = json.load(f)
     return summary
+
+
+def material(config: Optional[Config] = None, seeds: int = 10) -> dict[str, Any]:
+    """``brittle material``: the lattice of ``config`` (default: the
+    defaults) as an elastic material in plane stress over seeds 1..seeds, as
+    a dict: per seed (``"seeds"``) and as means with 95% bootstrap intervals
+    (``"open"``: beams only, tension; ``"pressed"``: beams and contact beds,
+    compression) of E and μ, K (Ba), ν, the Zener ratio and the wave speeds
+    c_p, c_s (cm/s). docs/MATERIAL.md says how."""
+    result: dict[str, Any] = _brittle.material(config if config is not None else Config(), seeds)
+    return result

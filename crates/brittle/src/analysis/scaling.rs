@@ -686,7 +686,7 @@ pub struct ClassCollapse {
 const EC_GRID: usize = 200;
 
 /// The least spread of `windows` at fixed a and b over e_c^∞ within the
-/// collapsed energies: a grid of [`EC_GRID`] values, then golden-section
+/// collapsed energies: a grid of 200 values (`EC_GRID`), then golden-section
 /// search between the best one's neighbours. (e_c^∞, spread, terms), or
 /// `None` if no e_c^∞ leaves the curves overlapping.
 pub fn class_collapse(windows: &[Window], a: f64, b: f64) -> Option<(f64, f64, usize)> {
