@@ -1048,7 +1048,7 @@ impl Config {
                     .first()
                     .into_iter()
                     .flatten()
-                    .map(|p| p[0].hypot(p[1]))
+                    .map(|p| (p[0] * p[0] + p[1] * p[1]).sqrt())
                     .fold(0.0, f64::max)
             }),
         }

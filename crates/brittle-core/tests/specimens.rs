@@ -77,3 +77,30 @@ fn a_ring_is_struck_on_its_outer_surface() {
     let at = sim.loading().impact_point;
     assert!(at.length() > 8.0 - 1.0 && at.x > 0.0, "{at}");
 }
+
+/// An outline is struck at the middle of its +x end: an L's right side
+/// (x = 10, y from −10 to 0) at y ≈ −5, not wherever a polygon juts out
+/// most.
+#[test]
+fn an_outline_is_struck_at_the_middle_of_its_right_side() {
+    let l = vec![
+        [-10.0, -10.0],
+        [10.0, -10.0],
+        [10.0, 0.0],
+        [0.0, 0.0],
+        [0.0, 10.0],
+        [-10.0, 10.0],
+    ];
+    let cfg = Config {
+        specimen: Specimen::Polygon,
+        outline: Some(vec![l]),
+        energy: 5e6,
+        ..Config::default()
+    };
+    let sim = Simulation::new(&cfg).unwrap();
+    let at = sim.loading().impact_point;
+    assert!(
+        (at.x - 10.0).abs() < 1.0 && (at.y + 5.0).abs() < 1.0,
+        "{at}"
+    );
+}

@@ -136,21 +136,34 @@ pub fn set_up(
 
 /// Where the specimen is struck: the projectile's centre polygon and the
 /// plate's impact point. A disc's and a ring's [`outermost_polygon`]; a
-/// rectangle's surface polygon nearest the middle of its +x side (its
-/// largest-x polygon would be anywhere along that flat side; ties: the
-/// lowest id).
+/// rectangle's surface polygon nearest the middle of its +x side, and an
+/// outline's nearest the middle of its +x end (the y range of its vertices
+/// within a cell of its largest x): the largest-x polygon would be anywhere
+/// along a flat side (ties: the lowest id).
 pub fn struck_polygon(bodies: &Bodies, cfg: &Config) -> usize {
+    let nearest = |target: DVec2| {
+        (0..bodies.len())
+            .filter(|&k| bodies.on_surface[k])
+            .min_by(|&a, &b| {
+                let d = |k: usize| bodies.x0[k].distance_squared(target);
+                d(a).total_cmp(&d(b)).then(a.cmp(&b))
+            })
+            .expect("a specimen has surface polygons")
+    };
     match cfg.specimen {
-        Specimen::Disc | Specimen::Ring | Specimen::Polygon => outermost_polygon(bodies),
-        Specimen::Rectangle => {
-            let middle = DVec2::new(0.5 * cfg.width.expect("a validated rectangle"), 0.0);
-            (0..bodies.len())
-                .filter(|&k| bodies.on_surface[k])
-                .min_by(|&a, &b| {
-                    let d = |k: usize| bodies.x0[k].distance_squared(middle);
-                    d(a).total_cmp(&d(b)).then(a.cmp(&b))
-                })
-                .expect("a specimen has surface polygons")
+        Specimen::Disc | Specimen::Ring => outermost_polygon(bodies),
+        Specimen::Rectangle => nearest(DVec2::new(
+            0.5 * cfg.width.expect("a validated rectangle"),
+            0.0,
+        )),
+        Specimen::Polygon => {
+            // The middle of the outline's +x end: of its vertices within a
+            // cell of the largest x, the middle of their y.
+            let outer = &cfg.outline.as_deref().expect("a validated outline")[0];
+            let x = outer.iter().map(|p| p[0]).fold(f64::MIN, f64::max);
+            let end = outer.iter().filter(|p| p[0] >= x - cfg.cell_size);
+            let (lo, hi) = end.fold((f64::MAX, f64::MIN), |(l, h), p| (l.min(p[1]), h.max(p[1])));
+            nearest(DVec2::new(x, 0.5 * (lo + hi)))
         }
     }
 }
