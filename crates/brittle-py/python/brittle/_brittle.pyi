@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from brittle import Run
 
-__all__ = ["Config", "Simulation", "run", "sweep", "analyze", "Error", "BlowUp", "Busy", "VERSION"]
+__all__ = ["Config", "Simulation", "run", "sweep", "analyze", "material", "Error", "BlowUp", "Busy", "VERSION"]
 
 # What the arguments accept: `PathBuf` takes a str or an os.PathLike (os.fspath), not
 # bytes; `Vec<f64>` / `Vec<u64>` take any sequence (a list, a tuple, a numpy array).
