@@ -359,8 +359,9 @@ pub enum Specimen {
     Disc,
     /// A ring: the disc of radius `radius` with a concentric hole of radius
     /// `inner_radius`, each cell crossing the hole's circle cut by the chord
-    /// between its crossings (the hole is faceted at the cell scale: a
-    /// sagitta of at most a²/(8 r_in)).
+    /// between its crossings (the hole is faceted at the cell scale: a chord
+    /// of length s, about a and at most about 2a, within s²/(8 r_in) of the
+    /// circle).
     Ring,
     /// A `width` × `height` rectangle centred on the origin, sides along
     /// x and y, cut exactly by its four sides.
@@ -920,11 +921,12 @@ impl Config {
         let pos = "a finite number > 0";
         check("radius", self.radius, self.radius > 0.0, pos)?;
         check("energy", self.energy, self.energy > 0.0, pos)?;
-        self.validate_specimen()?;
         self.validate_loading()?;
         self.validate_run_length()?;
         self.validate_material()?;
         self.validate_lattice()?;
+        // After the lattice's: the shapes' bounds are in cell sizes.
+        self.validate_specimen()?;
         self.validate_contacts()?;
         self.validate_projectile()
     }
@@ -1417,7 +1419,7 @@ impl Config {
     /// rule's minimum. For progress estimates.
     pub fn planned_duration(&self) -> f64 {
         self.duration.unwrap_or(
-            (self.min_duration_per_radius * self.radius)
+            (self.min_duration_per_radius * self.extent())
                 .max(self.quiet_time)
                 .min(self.max_duration),
         )

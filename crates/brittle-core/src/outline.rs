@@ -105,6 +105,13 @@ impl Outline {
             if !Outline::in_ring(&outline.rings[0], hole[0]) {
                 return Err(format!("ring {r}: a hole inside the outer ring (ring 0)"));
             }
+            if let Some(q) = (1..outline.rings.len())
+                .find(|&q| q != r && Outline::in_ring(&outline.rings[q], hole[0]))
+            {
+                return Err(format!(
+                    "ring {r}: a hole outside every other hole (it lies in ring {q})"
+                ));
+            }
         }
         Ok(outline)
     }
@@ -157,6 +164,11 @@ impl Outline {
         )
     }
 
+    /// Whether the region is convex: one ring, turning left at every vertex.
+    pub fn is_convex(&self) -> bool {
+        self.rings.len() == 1 && (0..self.rings[0].len()).all(|k| self.convex(0, k))
+    }
+
     /// Whether the vertex `k` of ring `r` is convex for the region (the
     /// boundary turns left there).
     fn convex(&self, r: usize, k: usize) -> bool {
@@ -194,7 +206,11 @@ impl Outline {
             .enumerate()
             .any(|(r, ring)| (0..ring.len()).any(|k| !self.convex(r, k) && within(ring[k])));
         if !reflex_inside {
-            // Every edge of the outline that meets the cell bounds it there.
+            // Every edge of the outline that meets the cell bounds it there,
+            // where the region in the cell is the common part of their
+            // half-planes: then no vertex of the region is cut away. A slot
+            // narrower than the cell, or a reflex vertex just outside it,
+            // would cut away region on one side: the chords instead.
             let crossing: Vec<(DVec2, DVec2)> = self
                 .edges()
                 .filter(|&(_, _, a, b)| {
@@ -205,15 +221,24 @@ impl Outline {
                 })
                 .map(|(_, _, a, b)| (a, b))
                 .collect();
-            for (a, b) in crossing {
-                // The region is left of a → b: keep (b − a).perp()·(x − a) ≥ 0.
-                let n = -(b - a).perp();
-                poly.clip(n, n.dot(a), label);
-                if poly.verts.is_empty() {
-                    return;
+            // The region is left of a → b: keep (b − a).perp()·(x − a) ≥ 0,
+            // i.e. n·x ≤ n·a with n = −(b − a).perp().
+            let keeps_region = poly.verts.iter().zip(&inside).all(|(v, &i)| {
+                !i || crossing.iter().all(|&(a, b)| {
+                    let n = -(b - a).perp();
+                    n.dot(*v - a) <= 1e-12 * (b - a).length() * (v.length() + 1.0)
+                })
+            });
+            if keeps_region {
+                for (a, b) in crossing {
+                    let n = -(b - a).perp();
+                    poly.clip(n, n.dot(a), label);
+                    if poly.verts.is_empty() {
+                        return;
+                    }
                 }
+                return;
             }
-            return;
         }
         self.cut_by_chords(poly, &inside, label);
     }
@@ -329,5 +354,81 @@ mod tests {
         let mut outside = cell([3.0, 3.0], 0.5);
         o.cut(&mut outside, 9);
         assert!(outside.verts.is_empty());
+    }
+
+    /// A slot narrower than a cell (0.4 wide, its tip outside the cell)
+    /// must not delete the cell: the half-planes of its two sides have no
+    /// common part, so the cell is cut by the chord instead and keeps its
+    /// bank on the side of its vertices in the region. A nested hole is
+    /// refused; a convex outline is known as one.
+    #[test]
+    fn a_slot_narrower_than_a_cell_keeps_its_banks() {
+        // The square [0, 10]² with a slot x ∈ [4.8, 5.2] from y = 5 up to the top.
+        let ring = vec![
+            [0.0, 0.0],
+            [10.0, 0.0],
+            [10.0, 10.0],
+            [5.2, 10.0],
+            [5.2, 5.0],
+            [4.8, 5.0],
+            [4.8, 10.0],
+            [0.0, 10.0],
+        ];
+        let o = Outline::new(&[ring]).unwrap();
+        assert!(!o.is_convex());
+        // A cell [4.3, 5.3] × [7, 8]: its vertices at x = 4.3 are in the
+        // region, those at x = 5.3 too, none in the slot; the slot's two
+        // sides cross it. Kept whole (a slot with no vertex in it is not
+        // resolved).
+        let mut p = LabeledPolygon::rectangle(DVec2::new(4.3, 7.0), DVec2::new(5.3, 8.0), 1);
+        o.cut(&mut p, 9);
+        assert!((area(&p.verts) - 1.0).abs() < 1e-12, "{}", area(&p.verts));
+        // A cell [4.5, 5.0] × [7, 8]: two vertices in the slot, two on the
+        // left bank: it keeps the bank, x ≤ 4.8 (0.3 of its 0.5 width).
+        let mut p = LabeledPolygon::rectangle(DVec2::new(4.5, 7.0), DVec2::new(5.0, 8.0), 1);
+        o.cut(&mut p, 9);
+        assert!((area(&p.verts) - 0.3).abs() < 1e-12, "{}", area(&p.verts));
+        // A cell [4.7, 5.3] × [7, 8] with vertices on both banks and none
+        // in the slot: kept whole, not deleted.
+        let mut p = LabeledPolygon::rectangle(DVec2::new(4.7, 7.0), DVec2::new(5.3, 8.0), 1);
+        o.cut(&mut p, 9);
+        assert!(area(&p.verts) > 0.5, "{}", area(&p.verts));
+        // A cell with a vertex in the slot and both slot sides across it: the
+        // sides' half-planes (x ≤ 4.8, x ≥ 5.2) have no common part, which
+        // once emptied the cell; the chord from (5.2, 8.25) to (4.8, 7.75)
+        // cuts away only the tip in the slot.
+        let mut p = LabeledPolygon {
+            verts: vec![
+                DVec2::new(4.6, 7.0),
+                DVec2::new(5.4, 7.0),
+                DVec2::new(5.4, 8.0),
+                DVec2::new(5.0, 8.5),
+            ],
+            labels: vec![1; 4],
+        };
+        let whole = area(&p.verts);
+        let tip = area(&[
+            DVec2::new(4.8, 7.75),
+            DVec2::new(5.2, 8.25),
+            DVec2::new(5.0, 8.5),
+        ]);
+        o.cut(&mut p, 9);
+        assert!(
+            (area(&p.verts) - (whole - tip)).abs() < 1e-12,
+            "{} {}",
+            area(&p.verts),
+            whole - tip
+        );
+        let nested = Outline::new(&[
+            square([0.0, 0.0], 10.0),
+            square([0.0, 0.0], 4.0),
+            square([0.0, 0.0], 1.0),
+        ]);
+        assert!(nested.unwrap_err().contains("outside every other hole"));
+        assert!(
+            Outline::new(&[square([0.0, 0.0], 2.0)])
+                .unwrap()
+                .is_convex()
+        );
     }
 }

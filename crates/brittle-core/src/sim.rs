@@ -222,9 +222,14 @@ impl Simulation {
     /// disc, or a hand-built set of cells in tests), with the loading of `cfg`.
     pub fn with_lattice(cfg: &Config, lattice: Lattice) -> Result<Simulation, ConfigError> {
         if lattice.cells.len() < 2 {
+            let key = match cfg.specimen {
+                crate::config::Specimen::Disc | crate::config::Specimen::Ring => "radius",
+                crate::config::Specimen::Rectangle => "width",
+                crate::config::Specimen::Polygon => "outline",
+            };
             return Err(ConfigError {
-                key: "radius".into(),
-                value: cfg.radius.to_string(),
+                key: key.into(),
+                value: format!("a specimen of extent {} cm", cfg.extent()),
                 allowed: "large enough for at least two polygons of cell_size".into(),
             });
         }

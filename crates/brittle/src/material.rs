@@ -92,9 +92,10 @@ pub struct MeanConstants {
 /// The material of a configuration over seeds (`material.json`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Material {
-    /// The specimen: `disc` or `rectangle`.
+    /// The specimen: `disc`, `rectangle` or `polygon` (a convex one).
     pub specimen: &'static str,
-    /// The disc's radius R (cm), or the rectangle's width and height.
+    /// The disc's radius R (cm), the rectangle's width and height, nothing
+    /// for a polygon (its outline is the configuration's).
     pub size: Vec<f64>,
     /// Cell size a (cm).
     pub cell_size: f64,
@@ -143,13 +144,18 @@ fn means(seeds: &[SeedMaterial], side: fn(&SeedMaterial) -> &Constants) -> MeanC
 /// The material of `cfg` (validated) over `seeds`, each seed's specimen
 /// solved on its own (in parallel, collected in seed order).
 pub fn measure(cfg: &Config, seeds: &[u64]) -> Result<Material, RunError> {
-    if cfg.specimen == Specimen::Ring {
+    let convex_outline = cfg.outline.as_deref().is_none_or(|rings| {
+        brittle_core::outline::Outline::new(rings).is_ok_and(|o| o.is_convex())
+    });
+    if cfg.specimen == Specimen::Ring || !convex_outline {
         // The stress is averaged over the hull of the surface polygons,
         // which holds the hole: the area of a convex specimen only.
         return Err(RunError::Usage(ConfigError {
             key: "specimen".into(),
-            value: "\"ring\"".into(),
-            allowed: "a convex specimen (\"disc\" or \"rectangle\") for the static solve".into(),
+            value: format!("\"{}\"", cfg.specimen.name()),
+            allowed: "a convex specimen (\"disc\", \"rectangle\", or \"polygon\" with a convex \
+                      outline and no hole) for the static solve"
+                .into(),
         }));
     }
     let per_seed: Vec<SeedMaterial> = seeds
@@ -180,6 +186,7 @@ pub fn measure(cfg: &Config, seeds: &[u64]) -> Result<Material, RunError> {
         specimen: cfg.specimen.name(),
         size: match cfg.specimen {
             Specimen::Rectangle => vec![cfg.width.unwrap_or(0.0), cfg.height.unwrap_or(0.0)],
+            Specimen::Polygon => vec![],
             _ => vec![cfg.radius],
         },
         cell_size: cfg.cell_size,

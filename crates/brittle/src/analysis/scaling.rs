@@ -1400,17 +1400,6 @@ mod tests {
                     .map_or(f64::INFINITY, |k| k.spread)
             };
             let own = spread_of(truth.name);
-            eprintln!(
-                "DBG {} own {own} free {} all {:?} nu {:?} h {:?}",
-                truth.name,
-                fs.collapse.unwrap().spread,
-                fs.class_collapses
-                    .iter()
-                    .map(|k| k.spread)
-                    .collect::<Vec<_>>(),
-                fs.shift_law.unwrap().nu,
-                fs.height_law.unwrap().exponent
-            );
             let free = fs.collapse.unwrap().spread;
             assert!(
                 own < 2.0 && own < 1.5 * free.max(0.5),

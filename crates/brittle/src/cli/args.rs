@@ -277,12 +277,12 @@ pub(crate) struct RunArgs {
     /// a run does not write, a file of yours, a sweep's runs/, is refused).
     #[arg(long)]
     pub(crate) force: bool,
-    /// Override any configuration key, e.g. `--set damping_ratio=0.3 --set beam_model="timoshenko"` (TOML values).
     /// The specimen's outline from a GeoJSON file (a Polygon geometry, or a
     /// Feature or a FeatureCollection of one, coordinates in cm: the outer
     /// ring, then its holes): sets specimen = "polygon" and `outline`.
     #[arg(long, value_name = "FILE")]
     pub(crate) outline: Option<PathBuf>,
+    /// Override any configuration key, e.g. `--set damping_ratio=0.3 --set beam_model="timoshenko"` (TOML values).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub(crate) set: Vec<String>,
     /// Print the fully resolved configuration (every key, its value) and exit.

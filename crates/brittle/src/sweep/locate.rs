@@ -207,7 +207,10 @@ impl Locate {
             }
             let budget = plan.locate_at(self, radius).max_runs;
             if grid.len() > budget {
-                let from_limit = budget != self.max_runs;
+                let from_limit = plan
+                    .limits
+                    .iter()
+                    .any(|l| l.radius == radius && l.locate_max_runs.is_some());
                 return Err(ConfigError {
                     key: if from_limit {
                         "limits.locate_max_runs".into()
