@@ -16,6 +16,16 @@ pub(crate) fn cmd_material(args: MaterialArgs) -> Result<(), RunError> {
         &args.set,
     )?;
     if let Some(r) = args.radius {
+        if !matches!(cfg.specimen, brittle::config::Specimen::Disc) {
+            return Err(RunError::Usage(ConfigError {
+                key: "--radius".into(),
+                value: r.to_string(),
+                allowed: format!(
+                    "no --radius for specimen = \"{}\" (its size is its own keys)",
+                    cfg.specimen.name()
+                ),
+            }));
+        }
         cfg.radius = r;
     }
     cfg.validate().map_err(|e| {

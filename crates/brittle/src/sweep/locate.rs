@@ -1319,6 +1319,25 @@ mod tests {
         assert!(e.to_string().contains("widht"), "{e}");
     }
 
+    /// A rectangle's size is its own keys': a plan of several radii for it
+    /// is refused naming `radii`; a ring's thickness follows its radius, so
+    /// its radii are a sweep.
+    #[test]
+    fn radii_are_sizes_only_of_discs_and_rings() {
+        let text = "radii = [10.0, 20.0]\nenergies = [1e8]\nseeds = [1]\n[config]\n\
+                    specimen = \"rectangle\"\nwidth = 10.0\nheight = 5.0\n";
+        let plan: Plan = toml::from_str(text).unwrap();
+        assert_eq!(plan.validate().unwrap_err().key, "radii");
+        let one = Plan {
+            radii: vec![10.0],
+            ..plan
+        };
+        one.validate().unwrap();
+        let ring = "radii = [8.0, 10.0]\nenergies = [1e8]\nseeds = [1]\n[config]\n\
+                    specimen = \"ring\"\ninner_radius = 4.0\n";
+        toml::from_str::<Plan>(ring).unwrap().validate().unwrap();
+    }
+
     /// A radius's `[[limits]]` `locate_max_runs` replaces `locate.max_runs`
     /// there and nowhere else: in the plan's check, in the budget its
     /// rounds are replayed with, and read from a plan file.

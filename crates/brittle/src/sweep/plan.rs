@@ -411,6 +411,22 @@ impl Plan {
         if let Some(r) = self.radii.iter().find(|r| !(r.is_finite() && **r > 0.0)) {
             return Err(bad("radii", r.to_string(), "finite radii > 0 cm"));
         }
+        // A rectangle's or an outline's size is its own keys': radii would
+        // run the same specimen again under other names.
+        let sized_by_radius = matches!(
+            self.config.specimen,
+            crate::config::Specimen::Disc | crate::config::Specimen::Ring
+        );
+        if !sized_by_radius && self.radii.len() > 1 {
+            return Err(bad(
+                "radii",
+                format!("{} radii", self.radii.len()),
+                &format!(
+                    "one radius for specimen = \"{}\" (its size is its own keys'; a sweep of sizes is one plan per size)",
+                    self.config.specimen.name()
+                ),
+            ));
+        }
         if let Some(r) = self
             .reference_radius
             .filter(|r| !(r.is_finite() && *r > 0.0))
