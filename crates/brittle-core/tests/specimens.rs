@@ -104,3 +104,29 @@ fn an_outline_is_struck_at_the_middle_of_its_right_side() {
         "{at}"
     );
 }
+
+/// The radial projectile aims at an outline's centre of mass, not at the
+/// origin: a square outline off the origin (x in [20, 40], y in [10, 30],
+/// centre (30, 20)) is struck at about (40, 20) towards (30, 20), along −x;
+/// towards the origin it would have v_y/v_x = 0.5.
+#[test]
+fn the_radial_projectile_aims_at_an_outlines_centre_of_mass() {
+    let square = vec![[20.0, 10.0], [40.0, 10.0], [40.0, 30.0], [20.0, 30.0]];
+    let cfg = Config {
+        specimen: Specimen::Polygon,
+        outline: Some(vec![square]),
+        energy: 5e6,
+        projectile_velocity: brittle_core::config::ProjectileVelocity::Radial,
+        ..Config::default()
+    };
+    let sim = Simulation::new(&cfg).unwrap();
+    let k = sim.loading().projectile[0];
+    let (v, _) = sim.velocity(k);
+    let at = sim.loading().impact_point;
+    assert!(
+        (at.x - 40.0).abs() < 1.0 && (at.y - 20.0).abs() < 1.0,
+        "{at}"
+    );
+    // Towards (30, 20) from about (40, 20): within a few degrees of −x.
+    assert!(v.x < 0.0 && (v.y / v.x).abs() < 0.2, "{v}");
+}

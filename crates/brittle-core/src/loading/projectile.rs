@@ -7,7 +7,7 @@
 use super::{Boundary, Parameters, Setup, struck_polygon};
 use crate::beam::Beams;
 use crate::bodies::Bodies;
-use crate::config::{Config, ConfigError, ProjectileBeams, ProjectileVelocity};
+use crate::config::{Config, ConfigError, ProjectileBeams, ProjectileVelocity, Specimen};
 use glam::DVec2;
 
 /// The projectile's polygons and velocities; with `projectile_beams =
@@ -119,8 +119,10 @@ fn by_mass(centre: usize, bodies: &Bodies, target: f64) -> Vec<bool> {
     member
 }
 
-/// Initial velocities (cm/s) of all polygons: v₀ along −x (or towards the disc
-/// centre) for the projectile, zero elsewhere. Returns them with v₀ and M_p (g).
+/// Initial velocities (cm/s) of all polygons: v₀ along −x (or towards the
+/// centre: a disc's or a ring's at the origin, another specimen's centre of
+/// mass, which an outline need not have at the origin) for the projectile,
+/// zero elsewhere. Returns them with v₀ and M_p (g).
 fn initial_velocities(
     bodies: &Bodies,
     projectile: &[usize],
@@ -128,11 +130,15 @@ fn initial_velocities(
 ) -> (Vec<DVec2>, f64, f64) {
     let mass: f64 = projectile.iter().map(|&k| bodies.mass[k]).sum();
     let v0 = (2.0 * cfg.energy / mass).sqrt();
+    let centre = match cfg.specimen {
+        Specimen::Disc | Specimen::Ring => DVec2::ZERO,
+        Specimen::Rectangle | Specimen::Polygon => super::centre_of_mass(bodies, 0..bodies.len()),
+    };
     let mut v = vec![DVec2::ZERO; bodies.len()];
     for &k in projectile {
         v[k] = match cfg.projectile_velocity {
             ProjectileVelocity::Parallel => DVec2::new(-v0, 0.0),
-            ProjectileVelocity::Radial => -bodies.x0[k].normalize() * v0,
+            ProjectileVelocity::Radial => -(bodies.x0[k] - centre).normalize() * v0,
         };
     }
     (v, v0, mass)
