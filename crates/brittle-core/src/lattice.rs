@@ -93,6 +93,33 @@ pub fn surface_polygon(cfg: &Config) -> Vec<DVec2> {
         .collect()
 }
 
+/// The sides `cells` share (their edges labelled with cell indices): an
+/// edge of i labelled j matched by an edge of j labelled i, one per pair,
+/// sorted by (i, j).
+pub fn shared_sides(cells: &[Cell]) -> Vec<Side> {
+    let mut sides = Vec::new();
+    for (i, cell) in cells.iter().enumerate() {
+        let m = cell.polygon.verts.len();
+        for k in 0..m {
+            let j = cell.polygon.labels[k];
+            if j == SURFACE || (j as usize) <= i {
+                continue;
+            }
+            if cells[j as usize].polygon.labels.contains(&(i as u32)) {
+                let (pa, pb) = (cell.polygon.verts[k], cell.polygon.verts[(k + 1) % m]);
+                sides.push(Side {
+                    i,
+                    j: j as usize,
+                    a: pa,
+                    b: pb,
+                });
+            }
+        }
+    }
+    sides.sort_by_key(|s| (s.i, s.j));
+    sides
+}
+
 /// The corners of the rectangle specimen, counter-clockwise from (−w/2, −h/2).
 pub fn rectangle_corners(cfg: &Config) -> [DVec2; 4] {
     let (w, h) = (
@@ -263,27 +290,7 @@ impl Lattice {
                 }
             }
         }
-        // Shared sides: an edge of i labelled j matched by an edge of j labelled i.
-        let mut sides = Vec::new();
-        for (i, cell) in cells.iter().enumerate() {
-            let m = cell.polygon.verts.len();
-            for k in 0..m {
-                let j = cell.polygon.labels[k];
-                if j == SURFACE || (j as usize) <= i {
-                    continue;
-                }
-                if cells[j as usize].polygon.labels.contains(&(i as u32)) {
-                    let (pa, pb) = (cell.polygon.verts[k], cell.polygon.verts[(k + 1) % m]);
-                    sides.push(Side {
-                        i,
-                        j: j as usize,
-                        a: pa,
-                        b: pb,
-                    });
-                }
-            }
-        }
-        sides.sort_by_key(|s| (s.i, s.j));
+        let sides = shared_sides(&cells);
         let cells_len = cells.len();
         Lattice {
             cells,

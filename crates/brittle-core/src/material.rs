@@ -36,7 +36,7 @@
 use crate::beam::Beams;
 use crate::bodies::Bodies;
 use crate::config::Config;
-use crate::timestep::{Stiffness, beam_stiffness, side_contact_stiffness};
+use crate::timestep::{Stiffness, side_stiffness};
 use glam::DVec2;
 
 /// Which sides of the lattice resist.
@@ -89,7 +89,7 @@ impl std::error::Error for SolveError {}
 pub const CG_TOLERANCE: f64 = 1e-12;
 
 /// The elastic constants of a specimen in plane stress.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct ElasticConstants {
     /// C in Voigt form (Ba): (σ_xx, σ_yy, σ_xy) = C (ε_xx, ε_yy, γ_xy).
     pub stiffness: [[f64; 3]; 3],
@@ -152,15 +152,7 @@ impl Assembly {
         let elements = (0..beams.len())
             .filter(|&b| beams.intact[b])
             .map(|b| {
-                let mut k = beam_stiffness(beams, b);
-                if sides == Sides::Pressed {
-                    let bed = side_contact_stiffness(bodies, beams, b, cfg);
-                    for (row, add) in k.iter_mut().zip(&bed) {
-                        for (x, y) in row.iter_mut().zip(add) {
-                            *x += y;
-                        }
-                    }
-                }
+                let k = side_stiffness(bodies, beams, b, cfg, sides == Sides::Pressed);
                 (beams.i[b] as usize, beams.j[b] as usize, k)
             })
             .collect();
@@ -360,7 +352,7 @@ pub fn elastic_constants(
 mod tests {
     use super::*;
     use crate::geometry::{LabeledPolygon, area_centroid};
-    use crate::lattice::{Cell, Lattice, SURFACE, Side};
+    use crate::lattice::{Cell, Lattice, SURFACE, shared_sides};
 
     /// An n × n block of unit squares (side `a`) centred on the origin, as
     /// a lattice: every shared side a beam.
@@ -392,22 +384,7 @@ mod tests {
                 });
             }
         }
-        let mut sides = Vec::new();
-        for (i, cell) in cells.iter().enumerate() {
-            let m = cell.polygon.verts.len();
-            for k in 0..m {
-                let j = cell.polygon.labels[k];
-                if j != SURFACE && j as usize > i {
-                    sides.push(Side {
-                        i,
-                        j: j as usize,
-                        a: cell.polygon.verts[k],
-                        b: cell.polygon.verts[(k + 1) % m],
-                    });
-                }
-            }
-        }
-        sides.sort_by_key(|s| (s.i, s.j));
+        let sides = shared_sides(&cells);
         let len = cells.len();
         Lattice {
             cells,

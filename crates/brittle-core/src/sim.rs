@@ -182,6 +182,10 @@ pub struct Simulation {
     bonded_sides: Vec<Option<SharedSide>>,
     /// What the bed decided in the steps this process took.
     bed_counts: BedCounts,
+    /// The stop rule's shortest run (s): `min_duration_per_radius` × the
+    /// specimen's extent, once (an outline's extent is a pass over its
+    /// vertices, not for every step).
+    min_duration: f64,
     /// Worker threads of the step (results do not depend on their number).
     threads: usize,
     /// Their pool; unused with one thread, which runs the step on the caller.
@@ -297,6 +301,7 @@ impl Simulation {
         let mut sim = Simulation {
             cfg: cfg.clone(),
             lattice,
+            min_duration: cfg.min_duration_per_radius * cfg.extent(),
             threads: 1,
             pool: Arc::new(pool(1)),
             domains: Vec::new(),
@@ -883,7 +888,7 @@ impl Simulation {
                 let t0 = self.loading.contact_delay;
                 let quiet =
                     self.time - self.last_break_time().unwrap_or(0.0).max(t0) >= c.quiet_time - eps;
-                self.time >= t0 + c.min_duration_per_radius * c.extent() - eps && quiet
+                self.time >= t0 + self.min_duration - eps && quiet
             }
         }
     }

@@ -113,13 +113,7 @@ impl MassStiffness {
             .collect();
         let elements = (0..beams.len())
             .map(|b| {
-                let mut k = beam_stiffness(beams, b);
-                let contact = side_contact_stiffness(bodies, beams, b, cfg);
-                for (row, add) in k.iter_mut().zip(&contact) {
-                    for (x, y) in row.iter_mut().zip(add) {
-                        *x += y;
-                    }
-                }
+                let k = side_stiffness(bodies, beams, b, cfg, true);
                 (beams.i[b] as usize, beams.j[b] as usize, k)
             })
             .collect();
@@ -204,11 +198,32 @@ impl MassStiffness {
 /// A 6 × 6 stiffness matrix over (x_i, y_i, φ_i, x_j, y_j, φ_j).
 pub(crate) type Stiffness = [[f64; 6]; 6];
 
+/// The element of shared side `b`: its beam's frame element, plus its
+/// contact bed when the side is `pressed`.
+pub(crate) fn side_stiffness(
+    bodies: &Bodies,
+    beams: &Beams,
+    b: usize,
+    cfg: &Config,
+    pressed: bool,
+) -> Stiffness {
+    let mut k = beam_stiffness(beams, b);
+    if pressed {
+        let bed = side_contact_stiffness(bodies, beams, b, cfg);
+        for (row, add) in k.iter_mut().zip(&bed) {
+            for (x, y) in row.iter_mut().zip(add) {
+                *x += y;
+            }
+        }
+    }
+    k
+}
+
 /// The beam's frame element in world axes (dyne/cm, dyne, dyne cm): in its
 /// own axes (u along e_0, v across, θ) the axial block k_a[1 −1; −1 1] on u
 /// and k_b [12/l², 6/l, −12/l², 6/l; 6/l, 4+Φ, −6/l, 2−Φ; …] on (v_i, θ_i,
 /// v_j, θ_j), the second derivatives of U_b of [`Beams::energy`].
-pub(crate) fn beam_stiffness(beams: &Beams, b: usize) -> Stiffness {
+fn beam_stiffness(beams: &Beams, b: usize) -> Stiffness {
     let (l, ka, kb, phi) = (beams.l0[b], beams.k_axial[b], beams.k_bend[b], beams.phi[b]);
     let (e, n) = (beams.e0[b], beams.e0[b].perp());
     // Local (u_i, v_i, θ_i, u_j, v_j, θ_j).
@@ -250,12 +265,7 @@ pub(crate) fn beam_stiffness(beams: &Beams, b: usize) -> Stiffness {
 /// linearised: normal springs of E_p h/L_c per unit length over the side,
 /// L_c = 2 r_i r_j/(r_i + r_j) (MODEL §1.7). K = (E_p h/L_c) ∫ g gᵀ ds, where
 /// g·(dofs) is the normal approach of the two faces at the side's point s.
-pub(crate) fn side_contact_stiffness(
-    bodies: &Bodies,
-    beams: &Beams,
-    b: usize,
-    cfg: &Config,
-) -> Stiffness {
+fn side_contact_stiffness(bodies: &Bodies, beams: &Beams, b: usize, cfg: &Config) -> Stiffness {
     let (i, j) = (beams.i[b] as usize, beams.j[b] as usize);
     let [a, c] = beams.side[b];
     let (ri, rj) = (bodies.radius_eq[i], bodies.radius_eq[j]);

@@ -16,45 +16,6 @@ use serde::Serialize;
 /// Bootstrap resamples of the seeds for each interval.
 pub const RESAMPLES: usize = 2000;
 
-/// One specimen's constants with its sides open or pressed.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Constants {
-    /// Young's modulus E (Ba = dyne/cm²), plane stress.
-    pub young: f64,
-    /// Poisson's ratio ν (1), plane stress.
-    pub poisson: f64,
-    /// Shear modulus μ (Ba).
-    pub shear: f64,
-    /// Area bulk modulus K (Ba).
-    pub bulk: f64,
-    /// Zener ratio 2 C_66/(C_11 − C_12) (1; 1 if isotropic).
-    pub zener: f64,
-    /// |C_11 − C_22|/(C_11 + C_22) (1; 0 if isotropic).
-    pub axial_anisotropy: f64,
-    /// Thin-plate P-wave speed √(E/(ρ(1 − ν²))) (cm/s).
-    pub p_wave_speed: f64,
-    /// S-wave speed √(μ/ρ) (cm/s).
-    pub s_wave_speed: f64,
-    /// C in Voigt form (Ba).
-    pub stiffness: [[f64; 3]; 3],
-}
-
-impl From<ElasticConstants> for Constants {
-    fn from(m: ElasticConstants) -> Constants {
-        Constants {
-            young: m.young,
-            poisson: m.poisson,
-            shear: m.shear,
-            bulk: m.bulk,
-            zener: m.zener,
-            axial_anisotropy: m.axial_anisotropy,
-            p_wave_speed: m.p_wave_speed,
-            s_wave_speed: m.s_wave_speed,
-            stiffness: m.stiffness,
-        }
-    }
-}
-
 /// One seed's specimen.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SeedMaterial {
@@ -65,9 +26,9 @@ pub struct SeedMaterial {
     /// Beams.
     pub beams: usize,
     /// Beams only (tension, shear).
-    pub open: Constants,
+    pub open: ElasticConstants,
     /// Beams and every side's contact bed (all-round compression).
-    pub pressed: Constants,
+    pub pressed: ElasticConstants,
 }
 
 /// The mean over seeds of each constant, with its interval.
@@ -129,7 +90,7 @@ fn mean_of(seeds: &[SeedMaterial], f: impl Fn(&SeedMaterial) -> f64) -> Interval
     }
 }
 
-fn means(seeds: &[SeedMaterial], side: fn(&SeedMaterial) -> &Constants) -> MeanConstants {
+fn means(seeds: &[SeedMaterial], side: fn(&SeedMaterial) -> &ElasticConstants) -> MeanConstants {
     MeanConstants {
         young: mean_of(seeds, |s| side(s).young),
         poisson: mean_of(seeds, |s| side(s).poisson),
@@ -170,7 +131,6 @@ pub fn measure(cfg: &Config, seeds: &[u64]) -> Result<Material, RunError> {
             let beams = Beams::from_lattice(&lattice, &cfg);
             let solve = |sides| {
                 elastic_constants(&bodies, &beams, &cfg, sides)
-                    .map(Constants::from)
                     .map_err(|e| RunError::Input(format!("seed {seed}: {e}")))
             };
             Ok(SeedMaterial {
