@@ -798,19 +798,38 @@ impl Simulation {
     }
 
     /// Find the intact beam joining each candidate pair, from the beams of
-    /// their first polygon (a handful each): done only when the list or the
-    /// beams change, not per pair per step.
+    /// their first polygon (a handful each): done only when the list
+    /// changes, not per pair per step.
     fn mark_bonded_pairs(&mut self) {
-        let (beams, beam_adj) = (&self.beams, &self.beam_adj);
-        let joining = |i: u32, j: u32| {
-            beam_adj
-                .of(i as usize)
-                .find(|&(b, _)| beams.intact[b] && (beams.i[b] == j || beams.j[b] == j))
-                .map_or(NO_BEAM, |(b, _)| b as u32)
-        };
         self.pair_beam.clear();
-        self.pair_beam
-            .extend(self.neighbors.pairs.iter().map(|&(i, j)| joining(i, j)));
+        for &(i, j) in &self.neighbors.pairs {
+            self.pair_beam.push(self.beam_joining(i, j));
+        }
+    }
+
+    /// After breaks, the pairs whose beam broke: the next intact beam
+    /// joining them, if any. What [`Self::mark_bonded_pairs`] would give,
+    /// since beams only break: a pair's first intact beam that is still
+    /// intact is still its first. One pass over the marks instead of a
+    /// search of every pair's beams (≈ 15% of a step with breaks).
+    fn unmark_broken_pairs(&mut self) {
+        for n in 0..self.pair_beam.len() {
+            let b = self.pair_beam[n];
+            if b != NO_BEAM && !self.beams.intact[b as usize] {
+                let (i, j) = self.neighbors.pairs[n];
+                self.pair_beam[n] = self.beam_joining(i, j);
+            }
+        }
+    }
+
+    /// The first intact beam (by polygon `i`'s beams) joining `i` and `j`,
+    /// or [`NO_BEAM`].
+    fn beam_joining(&self, i: u32, j: u32) -> u32 {
+        let beams = &self.beams;
+        self.beam_adj
+            .of(i as usize)
+            .find(|&(b, _)| beams.intact[b] && (beams.i[b] == j || beams.j[b] == j))
+            .map_or(NO_BEAM, |(b, _)| b as u32)
     }
 
     /// Give every polygon a new velocity, as a loading does at t = 0: `v`
@@ -1126,6 +1145,30 @@ mod tests {
         assert_eq!(one.breaks, seven.breaks);
         assert_eq!(one.ledger, seven.ledger);
         assert_eq!(one.bed_counts(), seven.bed_counts());
+    }
+
+    /// After every step with breaks, the pairs' marks kept by
+    /// [`Simulation::unmark_broken_pairs`] are those a full
+    /// [`Simulation::mark_bonded_pairs`] gives, through a violent impact.
+    #[test]
+    fn unmarking_broken_pairs_is_a_full_mark() {
+        let cfg = Config {
+            energy: 4.0 * small_disc().energy,
+            ..small_disc()
+        };
+        let mut sim = Simulation::new(&cfg).unwrap();
+        let mut steps_with_breaks = 0;
+        for _ in 0..2500 {
+            let before = sim.breaks.len();
+            sim.step();
+            if sim.breaks.len() > before {
+                steps_with_breaks += 1;
+                let kept = sim.pair_beam.clone();
+                sim.mark_bonded_pairs();
+                assert_eq!(kept, sim.pair_beam, "step {}", sim.steps);
+            }
+        }
+        assert!(steps_with_breaks > 20, "{steps_with_breaks}");
     }
 
     /// The stage timers cover the step: with one thread their sum is the

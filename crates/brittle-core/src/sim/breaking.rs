@@ -53,7 +53,7 @@ impl Simulation {
         }
         self.breaks.extend_from_slice(&self.new_breaks);
         if !self.new_breaks.is_empty() {
-            self.mark_bonded_pairs();
+            self.unmark_broken_pairs();
         }
     }
 
