@@ -219,6 +219,14 @@ pub fn dated_keys_note(missing: &[DatedKey], set: impl Fn(&str, &str) -> String)
     ))
 }
 
+/// Default `platen_speed` (cm/s): each platen at 10 cm/s closes a 40 cm
+/// disc at a mean strain rate of 0.5 /s, ≈ 30 wave crossings to the
+/// Brazilian peak of the paper's material (docs/MATERIAL.md).
+pub const DEFAULT_PLATEN_SPEED: f64 = 10.0;
+
+/// Default `platen_stop_fraction` (1).
+pub const DEFAULT_PLATEN_STOP_FRACTION: f64 = 0.5;
+
 /// Default `max_steps`: 1e8 time steps, 1000× the longest run of the
 /// studies (≈ 6e4 steps at R = 60), an hour per 10 polygons at 3e6
 /// polygon-steps/s.
@@ -407,6 +415,11 @@ pub enum Loading {
     /// Every polygon starts with the velocity ε̇ (X − X_c) of a uniform
     /// expansion about the disc's centre of mass: strain rate `strain_rate`.
     Explosion,
+    /// A displacement-controlled test between two rigid frictionless
+    /// platens, the half-planes left and right of the specimen, which start
+    /// on its extreme vertices and close at `platen_speed` each: the
+    /// Brazilian test of a disc, the uniaxial compression of a rectangle.
+    Platens,
 }
 
 impl Loading {
@@ -417,6 +430,7 @@ impl Loading {
             Loading::Plate => "plate",
             Loading::Collision => "collision",
             Loading::Explosion => "explosion",
+            Loading::Platens => "platens",
         }
     }
 }
@@ -562,8 +576,9 @@ pub struct Config {
     /// key (`impact_speed`, `collision_speed`, `strain_rate`), when given,
     /// sets E_0 instead, and this key is then not used.
     pub energy: f64,
-    /// How E_0 enters: `"projectile"` \[DEFAULT\], `"plate"`, `"collision"`
-    /// or `"explosion"` (MODEL §1.15). Each has its keys below; setting one
+    /// How E_0 enters: `"projectile"` \[DEFAULT\], `"plate"`, `"collision"`,
+    /// `"explosion"` (MODEL §1.15) or `"platens"` (a quasi-static test: E_0
+    /// is the platens' work so far). Each has its keys below; setting one
     /// of another loading's keys is an error.
     pub loading: Loading,
     /// Plate: the disc's speed v (cm/s). Absent: from E_0 = ½ m_tot v².
@@ -592,6 +607,15 @@ pub struct Config {
     /// v = ε̇ (X − X_c). Absent: from E_0 = ½ ε̇² Σ m |X − X_c|².
     #[serde(skip_serializing_if = "Option::is_none")]
     pub strain_rate: Option<f64>,
+    /// Platens: the speed (cm/s) at which each platen moves towards the
+    /// other, > 0. Absent: [`DEFAULT_PLATEN_SPEED`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub platen_speed: Option<f64>,
+    /// Platens: the test ends once the platens' mean force has stayed below
+    /// this fraction of its peak for `quiet_time`, after a beam broke, in
+    /// (0, 1). Absent: [`DEFAULT_PLATEN_STOP_FRACTION`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub platen_stop_fraction: Option<f64>,
     /// Simulated time (s). Absent: the stop rule (`min_duration_per_radius`,
     /// `quiet_time`, `max_duration`).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -731,6 +755,8 @@ impl Default for Config {
             impact_parameter: 0.0,
             collision_gap: 0.0,
             strain_rate: None,
+            platen_speed: None,
+            platen_stop_fraction: None,
             duration: None,
             min_duration_per_radius: 5e-4,
             quiet_time: 4e-3,
@@ -1258,6 +1284,17 @@ impl Config {
         Ok(())
     }
 
+    /// Each platen's speed (cm/s): `platen_speed` or its default.
+    pub fn platen_speed(&self) -> f64 {
+        self.platen_speed.unwrap_or(DEFAULT_PLATEN_SPEED)
+    }
+
+    /// `platen_stop_fraction` or its default (1).
+    pub fn platen_stop_fraction(&self) -> f64 {
+        self.platen_stop_fraction
+            .unwrap_or(DEFAULT_PLATEN_STOP_FRACTION)
+    }
+
     /// What this configuration gives its input by, with the value: `energy`,
     /// or the loading's speed key when it is set (it, not `energy`, then
     /// sets E_0).
@@ -1266,7 +1303,7 @@ impl Config {
             Loading::Plate => self.impact_speed.map(|v| (Control::ImpactSpeed, v)),
             Loading::Collision => self.collision_speed.map(|v| (Control::CollisionSpeed, v)),
             Loading::Explosion => self.strain_rate.map(|v| (Control::StrainRate, v)),
-            Loading::Projectile => None,
+            Loading::Projectile | Loading::Platens => None,
         };
         given.unwrap_or((Control::Energy, self.energy))
     }
@@ -1288,7 +1325,17 @@ impl Config {
     /// (a key is set when it differs from its default).
     fn validate_loading(&self) -> Result<(), ConfigError> {
         let d = Config::default();
-        let owned: [(&str, Loading, bool); 12] = [
+        let owned: [(&str, Loading, bool); 14] = [
+            (
+                "platen_speed",
+                Loading::Platens,
+                self.platen_speed.is_some(),
+            ),
+            (
+                "platen_stop_fraction",
+                Loading::Platens,
+                self.platen_stop_fraction.is_some(),
+            ),
             ("impact_speed", Loading::Plate, self.impact_speed.is_some()),
             (
                 "impact_angle_deg",
@@ -1391,6 +1438,17 @@ impl Config {
         }
         if let Some(v) = self.strain_rate {
             check("strain_rate", v, v > 0.0, "a finite strain rate in 1/s > 0")?;
+        }
+        if let Some(v) = self.platen_speed {
+            check("platen_speed", v, v > 0.0, speed)?;
+        }
+        if let Some(v) = self.platen_stop_fraction {
+            check(
+                "platen_stop_fraction",
+                v,
+                v > 0.0 && v < 1.0,
+                "a fraction in (0, 1)",
+            )?;
         }
         let a = self.impact_angle_deg;
         check(

@@ -483,13 +483,20 @@ pub fn overlap_with(
 /// polygon into the plate) and its contact line is the chord of `p` on the
 /// line. `None` if less than `min_area` (cm²) lies beyond.
 pub fn plate_overlap(p: &[DVec2], line_x: f64, min_area: f64) -> Option<Overlap> {
+    wall_overlap(p, line_x, 1.0, min_area)
+}
+
+/// [`plate_overlap`] with a wall that fills x ≥ `line_x` (`facing` = 1) or
+/// x ≤ `line_x` (`facing` = −1): the normal is `facing` x̂. With `facing` =
+/// 1 every product by it is exact, so the plate's overlap is unchanged.
+pub fn wall_overlap(p: &[DVec2], line_x: f64, facing: f64, min_area: f64) -> Option<Overlap> {
     let n = p.len();
     let mut out = [DVec2::ZERO; MAX_VERTS + 1];
     let (mut m, mut chord) = (0, [DVec2::ZERO; 2]);
     let mut crossings = 0;
     for k in 0..n {
         let (a, b) = (p[k], p[(k + 1) % n]);
-        let (da, db) = (a.x - line_x, b.x - line_x);
+        let (da, db) = (facing * (a.x - line_x), facing * (b.x - line_x));
         if da >= 0.0 {
             out[m] = a;
             m += 1;
@@ -513,7 +520,7 @@ pub fn plate_overlap(p: &[DVec2], line_x: f64, min_area: f64) -> Option<Overlap>
     (area >= min_area).then(|| Overlap {
         area,
         centroid,
-        normal: DVec2::X,
+        normal: DVec2::new(facing, 0.0),
         line_length: if crossings == 2 {
             chord[0].distance(chord[1])
         } else {

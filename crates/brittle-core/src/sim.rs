@@ -7,7 +7,7 @@
 use crate::beam::{Beams, BreakMode, breaks};
 use crate::bed::{BedCounts, SharedSide};
 use crate::bodies::Bodies;
-use crate::config::{BondedOverlap, Config, ConfigError, Integrator, TimeStep};
+use crate::config::{BondedOverlap, Config, ConfigError, Integrator, Loading, TimeStep};
 use crate::contact::{ContactLaw, ContactPower, MIN_AREA_FRACTION, TOUCH_FRACTION};
 use crate::fragments::{Fragment, find_fragments};
 use crate::geometry::{cross, to_world};
@@ -17,6 +17,7 @@ use crate::integrator::{
 };
 use crate::lattice::Lattice;
 use crate::loading::plate::PlateForce;
+use crate::loading::platens::{PlatenForce, PlatenProgress, PlatenResult, PlatenRow};
 use crate::loading::{Boundary, Setup};
 use crate::neighbors::NeighborList;
 use crate::timestep::{CriticalStep, critical_step};
@@ -104,6 +105,10 @@ pub struct SavedSim {
     pub builds: u64,
     /// The force on the plate so far (plate loading; empty otherwise).
     pub plate_force: Vec<PlateForce>,
+    /// The force on the platens so far (platens loading; empty otherwise,
+    /// and in states saved before the loading existed).
+    #[serde(default)]
+    pub platen_force: Vec<PlatenForce>,
 }
 
 /// A run that went numerically wrong ([`Simulation::check_health`]).
@@ -155,6 +160,11 @@ pub struct Simulation {
     loading: Setup,
     /// The force on the plate at every step it was touched (plate loading).
     plate_force: Vec<PlateForce>,
+    /// The force on the platens at every step (platens loading).
+    platen_force: Vec<PlatenForce>,
+    /// The platen test's peak so far and its stretch below the stop
+    /// fraction ([`PlatenProgress::of`] the record).
+    platen_progress: PlatenProgress,
     /// Simulated time (s).
     time: f64,
     /// Steps taken.
@@ -317,6 +327,8 @@ impl Simulation {
             gear,
             loading,
             plate_force: Vec::new(),
+            platen_force: Vec::new(),
+            platen_progress: PlatenProgress::default(),
             time: 0.0,
             steps: 0,
             breaks: Vec::new(),
@@ -352,6 +364,7 @@ impl Simulation {
             pairs: self.neighbors.pairs.clone(),
             builds: self.neighbors.builds,
             plate_force: self.plate_force.clone(),
+            platen_force: self.platen_force.clone(),
         }
     }
 
@@ -400,6 +413,9 @@ impl Simulation {
         self.breaks = saved.breaks;
         self.ledger = saved.ledger;
         self.plate_force = saved.plate_force;
+        self.platen_progress =
+            PlatenProgress::of(&saved.platen_force, self.cfg.platen_stop_fraction());
+        self.platen_force = saved.platen_force;
         self.neighbors
             .restore(saved.anchor, saved.pairs, saved.builds);
         self.mark_bonded_pairs();
@@ -446,6 +462,29 @@ impl Simulation {
         &self.plate_force
     }
 
+    /// The force on the platens at every step (platens loading).
+    pub fn platen_force(&self) -> &[PlatenForce] {
+        &self.platen_force
+    }
+
+    /// A platen test's record in bins and what it measured (platens
+    /// loading; `None` otherwise). It failed if the stop rule ended it.
+    pub fn platen_test(&self) -> Option<(Vec<PlatenRow>, PlatenResult)> {
+        if self.cfg.loading != Loading::Platens {
+            return None;
+        }
+        let rows = crate::loading::platens::bins(
+            &self.platen_force,
+            self.gear.dt,
+            self.cfg.platen_speed(),
+        );
+        let failed = self.cfg.duration.is_none()
+            && self.finished()
+            && self.time < self.cfg.max_duration - 0.5 * self.gear.dt;
+        let result = PlatenResult::of(&rows, &self.cfg, failed);
+        Some((rows, result))
+    }
+
     /// Simulated time (s).
     pub fn time(&self) -> f64 {
         self.time
@@ -469,6 +508,12 @@ impl Simulation {
     /// Initial kinetic energy (erg): E_0 by construction.
     pub fn initial_energy(&self) -> f64 {
         self.initial_energy
+    }
+
+    /// The energy put in so far (erg): E_0, plus the work of driven
+    /// platens ([`crate::loading::platens`]), which is all of it there.
+    pub fn input_energy(&self) -> f64 {
+        self.initial_energy + self.ledger.platen_work
     }
 
     /// The candidate contact pairs.
@@ -645,7 +690,7 @@ impl Simulation {
         let power = self.contact_power();
         self.time = self.end_of_step();
         self.steps += 1;
-        self.record_plate_force();
+        self.record_wall_force();
         if self.domains.len() > 1 && self.steps.is_multiple_of(BALANCE_EVERY) {
             self.balance_by_time();
         }
@@ -733,6 +778,7 @@ impl Simulation {
             pair_beam: &self.pair_beam,
             bonded_sides: &self.bonded_sides,
             boundary: &self.loading.boundary,
+            time: self.end_of_step(),
         };
         let (dt, c, inv_mass) = (self.gear.dt, &self.gear.c, &self.gear.inv_mass[..]);
         let time = self.end_of_step();
@@ -776,24 +822,48 @@ impl Simulation {
     }
 
     /// The force on the plate in this step (its contacts in polygon
-    /// order), kept if it was touched.
-    fn record_plate_force(&mut self) {
-        if !matches!(self.loading.boundary, Boundary::Plate(_)) {
+    /// order), kept if it was touched; or on each platen, kept every step,
+    /// and the platens' work.
+    fn record_wall_force(&mut self) {
+        let walls = self.loading.boundary.walls();
+        if walls.is_empty() {
             return;
         }
-        let (mut force, mut contacts) = (DVec2::ZERO, 0);
+        // Per wall: the force on it (minus its forces on the polygons), in
+        // polygon order; and the power of its forces on them, F · u.
+        let (mut force, mut power, mut contacts) = ([DVec2::ZERO; 2], 0.0, 0);
         for d in &self.domains {
             for c in &d.boundary {
-                force -= c.force;
+                force[c.wall as usize] -= c.force;
+                power += c.force.x * walls[c.wall as usize].velocity;
                 contacts += 1;
             }
         }
-        if contacts > 0 {
-            self.plate_force.push(PlateForce {
-                time: self.time,
-                force: force.x,
-                contacts,
-            });
+        match self.loading.boundary {
+            Boundary::Plate(_) => {
+                if contacts > 0 {
+                    self.plate_force.push(PlateForce {
+                        time: self.time,
+                        force: force[0].x,
+                        contacts,
+                    });
+                }
+            }
+            Boundary::Platens(_) => {
+                let f = PlatenForce {
+                    time: self.time,
+                    left: -force[0].x,
+                    right: force[1].x,
+                    contacts,
+                };
+                self.platen_progress
+                    .record(&f, self.cfg.platen_stop_fraction());
+                self.platen_force.push(f);
+                let l = &mut self.ledger;
+                l.platen_work += 0.5 * self.gear.dt * (l.last_platen_power + power);
+                l.last_platen_power = power;
+            }
+            Boundary::Free => {}
         }
     }
 
@@ -902,6 +972,13 @@ impl Simulation {
                 if self.time >= c.max_duration - eps {
                     return true;
                 }
+                if c.loading == Loading::Platens {
+                    // Failed: a beam broke and the load has stayed below
+                    // the stop fraction of its peak for quiet_time.
+                    let below = self.platen_progress.below_since;
+                    return !self.breaks.is_empty()
+                        && below.is_some_and(|t| self.time - t >= c.quiet_time - eps);
+                }
                 // From the moment the impact can begin (0 but for a gap
                 // to close: the plate's offset, the discs' gap).
                 let t0 = self.loading.contact_delay;
@@ -948,7 +1025,7 @@ impl Simulation {
                 (worst, worst_kinetic) = (k, kinetic);
             }
         }
-        let (e0, tol) = (self.initial_energy, self.cfg.max_energy_error);
+        let (e0, tol) = (self.input_energy(), self.cfg.max_energy_error);
         let error = self.energy_balance().error;
         if !error.is_finite() || error.abs() > tol * e0 {
             return blow_up(

@@ -7,6 +7,7 @@ mod common;
 mod breaking;
 mod conservation;
 mod overlap;
+mod platens;
 mod reference;
 mod specimens;
 mod timestep;

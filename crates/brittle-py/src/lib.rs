@@ -248,7 +248,8 @@ impl PyConfig {
     }
 
     /// Every key and its value; the optional keys left unset (`duration`,
-    /// `impact_speed`, `collision_speed`, `strain_rate`) are `None`.
+    /// `impact_speed`, `collision_speed`, `strain_rate`, `platen_speed`,
+    /// `platen_stop_fraction`) are `None`.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let text =
             serde_json::to_string(&self.inner).map_err(|e| PyValueError::new_err(e.to_string()))?;
@@ -259,6 +260,8 @@ impl PyConfig {
             ("impact_speed", c.impact_speed),
             ("collision_speed", c.collision_speed),
             ("strain_rate", c.strain_rate),
+            ("platen_speed", c.platen_speed),
+            ("platen_stop_fraction", c.platen_stop_fraction),
         ] {
             if value.is_none() {
                 d.set_item(key, py.None())?;
@@ -481,6 +484,12 @@ impl PySimulation {
     #[getter]
     fn initial_energy(&self) -> f64 {
         self.sim.initial_energy()
+    }
+
+    /// The energy put in so far (erg): E_0, plus a platen test's work.
+    #[getter]
+    fn input_energy(&self) -> f64 {
+        self.sim.input_energy()
     }
 
     /// Number of polygons.

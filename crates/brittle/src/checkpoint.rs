@@ -259,6 +259,12 @@ mod tests {
                     force: 2.5e7,
                     contacts: 3,
                 }],
+                platen_force: vec![crate::loading::platens::PlatenForce {
+                    time: 2e-6,
+                    left: 1.5e7,
+                    right: 1.25e7,
+                    contacts: 4,
+                }],
             },
             states: vec![],
             schedule: opts.schedule(1e-6),

@@ -96,6 +96,20 @@ fn a_plate_run_resumed_from_any_checkpoint_is_byte_identical() {
     resumes_byte_identical(&cfg, &opts);
 }
 
+/// The platens: their force record and the work they did are part of the
+/// state (platens.csv and the ledger of the resumed run must be the whole
+/// run's).
+#[test]
+fn a_platen_run_resumed_from_any_checkpoint_is_byte_identical() {
+    let (cfg, opts) = case();
+    let cfg = Config {
+        loading: brittle::config::Loading::Platens,
+        platen_speed: Some(40.0),
+        ..cfg
+    };
+    resumes_byte_identical(&cfg, &opts);
+}
+
 /// Velocity Verlet: its state (x, v, a) resumes as exactly as Gear's, and
 /// a state made by one integrator is refused by the other, naming both.
 #[test]

@@ -236,9 +236,64 @@ fn every_loading_closes_its_ledger_and_is_bit_identical_on_two_threads() {
     }
 }
 
+/// A Brazilian test (R = 6 cm) to its end, on one and two threads: the
+/// ledger closes on the platens' work (the summary's E_0), the result is in
+/// summary.json, and platens.csv is bit-identical.
+#[test]
+fn a_platen_test_closes_its_ledger_and_is_bit_identical_on_two_threads() {
+    let cfg = Config {
+        duration: None,
+        ..small(Loading::Platens, 0.0)
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let mut outs = Vec::new();
+    for threads in [1, 2] {
+        let out = dir.path().join(format!("t{threads}"));
+        let opts = RunOptions {
+            threads,
+            ..RunOptions::default()
+        };
+        let s = run(&cfg, &opts, &out, false, &mut |_| {}).unwrap();
+        let error = s.energy_balance.error / s.energy;
+        assert!(
+            s.energy > 0.0 && error.abs() < 1e-3,
+            "ledger error {error:e}"
+        );
+        let p = s.platens.as_ref().unwrap();
+        assert!(p.failed && p.strength.unwrap() > 0.0 && s.n_broken > 0);
+        let csv = std::fs::read_to_string(out.join("platens.csv")).unwrap();
+        assert!(csv.starts_with("time,closure,force_left,force_right,force,contacts\n"));
+        outs.push(out);
+    }
+    for f in ["platens.csv", "fragments.csv"] {
+        let read = |o: &std::path::PathBuf| std::fs::read(o.join(f)).unwrap();
+        assert!(
+            read(&outs[0]) == read(&outs[1]),
+            "{f} differs between 1 and 2 threads"
+        );
+    }
+    // The summary but for the wall-clock figures, which differ run to run.
+    let summary = |o: &std::path::PathBuf| {
+        let text = std::fs::read_to_string(o.join("summary.json")).unwrap();
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        for key in ["wall_seconds", "polygon_steps_per_second", "stage_seconds"] {
+            v.as_object_mut().unwrap().remove(key);
+        }
+        v
+    };
+    assert_eq!(summary(&outs[0]), summary(&outs[1]));
+}
+
 #[test]
 fn a_loadings_keys_are_refused_under_another_loading() {
-    let cases: [(&str, Config); 4] = [
+    let cases: [(&str, Config); 5] = [
+        (
+            "platen_speed",
+            Config {
+                platen_speed: Some(5.0),
+                ..Config::default()
+            },
+        ),
         (
             "impact_speed",
             Config {

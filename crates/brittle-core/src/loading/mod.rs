@@ -11,10 +11,12 @@
 //! | `plate` | the disc flies onto a rigid plate at x = const ([`plate`]) | ½ m_tot v² | `impact_speed` |
 //! | `collision` | two discs fly at each other ([`collision`]) | ½ μ V² | `collision_speed` |
 //! | `explosion` | v = ε̇ (X − X_c) ([`explosion`]) | Σ ½ m v² | `strain_rate` |
+//! | `platens` | at rest between two rigid platens closing at u each ([`platens`]) | their work so far | `platen_speed` |
 
 pub mod collision;
 pub mod explosion;
 pub mod plate;
+pub mod platens;
 pub mod projectile;
 
 use crate::beam::Beams;
@@ -83,6 +85,9 @@ pub struct Parameters {
     /// Explosion: the strain rate ε̇ (1/s).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub strain_rate: Option<f64>,
+    /// Platens: each platen's speed u (cm/s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub platen_speed: Option<f64>,
 }
 
 impl Parameters {
@@ -94,6 +99,8 @@ impl Parameters {
             Loading::Collision
         } else if self.strain_rate.is_some() {
             Loading::Explosion
+        } else if self.platen_speed.is_some() {
+            Loading::Platens
         } else {
             Loading::Projectile
         }
@@ -107,6 +114,19 @@ pub enum Boundary {
     Free,
     /// The rigid frictionless plate.
     Plate(plate::Plate),
+    /// The two platens, left then right.
+    Platens([plate::Plate; 2]),
+}
+
+impl Boundary {
+    /// Its rigid walls: none, the plate, or the two platens (left, right).
+    pub fn walls(&self) -> &[plate::Plate] {
+        match self {
+            Boundary::Free => &[],
+            Boundary::Plate(p) => std::slice::from_ref(p),
+            Boundary::Platens(p) => p,
+        }
+    }
 }
 
 /// The body of the loading: the disc of `cfg`, or for a collision the two
@@ -131,6 +151,7 @@ pub fn set_up(
         Loading::Plate => Ok(plate::set_up(cfg, bodies)),
         Loading::Collision => collision::set_up(cfg, lattice, bodies),
         Loading::Explosion => Ok(explosion::set_up(cfg, bodies)),
+        Loading::Platens => Ok(platens::set_up(cfg, bodies)),
     }
 }
 

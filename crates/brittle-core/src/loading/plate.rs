@@ -18,14 +18,36 @@ use super::{Boundary, Parameters, Setup, struck_polygon};
 use crate::bodies::Bodies;
 use crate::config::Config;
 use crate::contact::{Body, ContactLaw, ContactPower, PowerParts};
-use crate::geometry::{cross, plate_overlap};
+use crate::geometry::{cross, wall_overlap};
 use glam::DVec2;
 
-/// The plate: the half-plane x ≥ `line_x`.
+/// The plate: the half-plane x ≥ `line_x`; or a platen
+/// ([`crate::loading::platens`]), either half-plane, moving along x.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Plate {
-    /// Its surface, the line x = `line_x` (cm).
+    /// Its surface at t = 0, the line x = `line_x` (cm).
     pub line_x: f64,
+    /// 1: it fills x ≥ its line (the plate, the right platen); −1: x ≤ its
+    /// line (the left platen).
+    pub facing: f64,
+    /// Its velocity along x (cm/s): 0 for the plate.
+    pub velocity: f64,
+}
+
+impl Plate {
+    /// The fixed plate filling x ≥ `line_x` (cm).
+    pub fn fixed(line_x: f64) -> Plate {
+        Plate {
+            line_x,
+            facing: 1.0,
+            velocity: 0.0,
+        }
+    }
+
+    /// Its surface at time `t` (s): x = `line_x` + `velocity` t (cm).
+    pub fn line_at(&self, t: f64) -> f64 {
+        self.line_x + self.velocity * t
+    }
 }
 
 /// One polygon's contact with the plate.
@@ -35,11 +57,13 @@ pub struct PlateContact {
     pub force: DVec2,
     /// Torque on it about its centre of mass (dyne cm).
     pub torque: f64,
-    /// Power of the force's parts on the polygon (erg/s): the plate is at
-    /// rest, so this is the pair law's F·(v_j − v_i).
+    /// Power of the force's parts on the polygon (erg/s): the pair law's
+    /// F·(v_j − v_i), the plate as j at its velocity.
     pub power: ContactPower,
-    /// Its parts, the polygon as i and the plate (at rest) as j.
+    /// Its parts, the polygon as i and the plate as j.
     pub parts: PowerParts,
+    /// Which of the boundary's walls ([`crate::loading::Boundary::walls`]).
+    pub wall: u8,
 }
 
 /// The force on the plate at the end of one step that touched it.
@@ -55,17 +79,17 @@ pub struct PlateForce {
 }
 
 impl Plate {
-    /// The force of the plate on polygon `body`, or `None` without overlap
-    /// (at least `law.min_area`).
-    pub fn contact(&self, law: &ContactLaw, body: &Body) -> Option<PlateContact> {
-        let ov = plate_overlap(body.verts, self.line_x, law.min_area)?;
+    /// The force of the plate on polygon `body` with the plate's surface at
+    /// `line` (cm), or `None` without overlap (at least `law.min_area`).
+    pub fn contact(&self, law: &ContactLaw, body: &Body, line: f64) -> Option<PlateContact> {
+        let ov = wall_overlap(body.verts, line, self.facing, law.min_area)?;
         let l_c = 2.0 * body.radius_eq;
         let f_el = law.modulus_thickness * ov.area / l_c;
         let r = ov.centroid - body.x;
         // Normal velocity of the plate relative to the polygon's contact
-        // point, along the normal from polygon to plate (+x̂): negative
-        // while the polygon approaches.
-        let vn = -(body.v + r.perp() * body.omega).x;
+        // point, along the normal from polygon to plate (facing x̂):
+        // negative while they approach.
+        let vn = self.facing * (self.velocity - (body.v + r.perp() * body.omega).x);
         let contact_len = if ov.line_length > 0.0 {
             ov.line_length
         } else {
@@ -74,9 +98,9 @@ impl Plate {
         let k_c = law.modulus_thickness * contact_len / l_c;
         let gamma_n = 2.0 * law.damping_ratio * (k_c / body.mass).sqrt();
         let f_n = (f_el - gamma_n * body.mass * vn).max(0.0);
-        let force = DVec2::new(-f_n, 0.0);
+        let force = DVec2::new(-self.facing * f_n, 0.0);
         let parts = PowerParts {
-            normal: DVec2::X,
+            normal: ov.normal,
             elastic: f_el,
             damping: f_n - f_el,
             friction: 0.0,
@@ -88,6 +112,7 @@ impl Plate {
             torque: cross(r, force),
             power: parts.power_at(vn, 0.0),
             parts,
+            wall: 0,
         })
     }
 }
@@ -114,7 +139,7 @@ pub fn set_up(cfg: &Config, bodies: &Bodies) -> Setup {
         max_speed: v,
         contact_delay: cfg.plate_offset / velocity.x,
         impact_point: bodies.x0[struck_polygon(bodies, cfg)],
-        boundary: Boundary::Plate(Plate { line_x }),
+        boundary: Boundary::Plate(Plate::fixed(line_x)),
         parameters: Parameters {
             impact_speed: Some(v),
             normal_speed: Some(velocity.x),
@@ -150,9 +175,7 @@ mod tests {
         let x = DVec2::new(3.0, 1.0);
         let verts = square(x, s);
         let r = (s * s / std::f64::consts::PI).sqrt();
-        let plate = Plate {
-            line_x: x.x + 0.5 * s - d,
-        };
+        let plate = Plate::fixed(x.x + 0.5 * s - d);
         let body = Body {
             verts: &verts,
             x,
@@ -161,7 +184,7 @@ mod tests {
             mass: 5.0,
             radius_eq: r,
         };
-        let c = plate.contact(&law(0.1), &body).unwrap();
+        let c = plate.contact(&law(0.1), &body, plate.line_x).unwrap();
         let by_hand = 1e10 * s * d / (2.0 * r);
         assert!((c.force.x + by_hand).abs() <= 1e-12 * by_hand, "{c:?}");
         assert_eq!(c.force.y, 0.0);
@@ -174,22 +197,20 @@ mod tests {
             v: DVec2::new(u, 40.0),
             ..body
         };
-        let c = plate.contact(&law(0.1), &moving).unwrap();
+        let c = plate.contact(&law(0.1), &moving, plate.line_x).unwrap();
         let gamma = 2.0 * 0.1 * (1e10 * s / (2.0 * r) / 5.0).sqrt();
         let total = by_hand + gamma * 5.0 * u;
         assert!((c.force.x + total).abs() <= 1e-12 * total, "{c:?}");
         assert!((c.power.elastic + by_hand * u).abs() <= 1e-12 * by_hand * u);
         assert!((c.power.damping + gamma * 5.0 * u * u).abs() <= 1e-9 * gamma * 5.0 * u * u);
         // Off the plate's line: nothing; leaving it fast: clipped at zero.
-        let clear = Plate {
-            line_x: x.x + 0.5 * s + 1e-3,
-        };
-        assert!(clear.contact(&law(0.1), &body).is_none());
+        let clear = Plate::fixed(x.x + 0.5 * s + 1e-3);
+        assert!(clear.contact(&law(0.1), &body, clear.line_x).is_none());
         let leaving = Body {
             v: DVec2::new(-1e6, 0.0),
             ..body
         };
-        let c = plate.contact(&law(0.1), &leaving).unwrap();
+        let c = plate.contact(&law(0.1), &leaving, plate.line_x).unwrap();
         assert_eq!(c.force, DVec2::ZERO);
     }
 
@@ -203,7 +224,7 @@ mod tests {
             .map(|p| DVec2::new(p.x + 0.1 * p.y, p.y))
             .collect();
         // Lower-right corner at (0.45, −0.5), upper-right at (0.55, 0.5).
-        let plate = Plate { line_x: 0.5 };
+        let plate = Plate::fixed(0.5);
         let body = Body {
             verts: &verts,
             x,
@@ -212,7 +233,7 @@ mod tests {
             mass: 5.0,
             radius_eq: 0.56,
         };
-        let c = plate.contact(&law(0.0), &body).unwrap();
+        let c = plate.contact(&law(0.0), &body, plate.line_x).unwrap();
         // Centroid above the centre, force along −x: r × F = −r_y F_x > 0.
         assert!(c.force.x < 0.0 && c.torque > 0.0, "{c:?}");
     }

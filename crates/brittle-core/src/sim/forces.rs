@@ -40,6 +40,8 @@ pub(super) struct ForceInputs<'a> {
     /// otherwise.
     pub(super) bonded_sides: &'a [Option<SharedSide>],
     pub(super) boundary: &'a Boundary,
+    /// The time of the predicted state (s): where moving walls stand.
+    pub(super) time: f64,
 }
 
 impl ForceInputs<'_> {
@@ -219,36 +221,41 @@ impl ForceInputs<'_> {
 impl ForceInputs<'_> {
     /// The loading's boundary force on each of the domain's polygons, added
     /// after its beams and pairs (so in the same order for any number of
-    /// domains); the contacts kept in polygon order for the power and the
-    /// plate's force.
+    /// domains), wall by wall; the contacts kept in polygon order for the
+    /// power and the walls' force.
     #[inline(never)] // a stage of the step: keep it visible in profiles
     pub(super) fn boundary_forces(&self, d: &mut Domain) {
         d.boundary.clear();
         d.boundary_polygons.clear();
-        let Boundary::Plate(plate) = self.boundary else {
+        let walls = self.boundary.walls();
+        if walls.is_empty() {
             return;
-        };
+        }
         let (b, pos, r1) = (self.bodies, self.pos, self.rate);
         for k in d.lo..d.hi {
-            if pos[k].x + b.radius_bound[k] <= plate.line_x {
-                continue;
-            }
-            let q = &r1[3 * k..3 * k + 3];
-            let body = Body {
-                verts: &self.world[b.start[k]..b.start[k + 1]],
-                x: pos[k],
-                v: DVec2::new(q[0], q[1]),
-                omega: q[2],
-                mass: b.mass[k],
-                radius_eq: b.radius_eq[k],
-            };
-            if let Some(c) = plate.contact(self.law, &body) {
-                let f = &mut d.force[3 * (k - d.lo)..3 * (k - d.lo) + 3];
-                f[0] += c.force.x;
-                f[1] += c.force.y;
-                f[2] += c.torque;
-                d.boundary.push(c);
-                d.boundary_polygons.push(k as u32);
+            for (w, wall) in walls.iter().enumerate() {
+                let line = wall.line_at(self.time);
+                if wall.facing * (pos[k].x - line) + b.radius_bound[k] <= 0.0 {
+                    continue;
+                }
+                let q = &r1[3 * k..3 * k + 3];
+                let body = Body {
+                    verts: &self.world[b.start[k]..b.start[k + 1]],
+                    x: pos[k],
+                    v: DVec2::new(q[0], q[1]),
+                    omega: q[2],
+                    mass: b.mass[k],
+                    radius_eq: b.radius_eq[k],
+                };
+                if let Some(mut c) = wall.contact(self.law, &body, line) {
+                    c.wall = w as u8;
+                    let f = &mut d.force[3 * (k - d.lo)..3 * (k - d.lo) + 3];
+                    f[0] += c.force.x;
+                    f[1] += c.force.y;
+                    f[2] += c.torque;
+                    d.boundary.push(c);
+                    d.boundary_polygons.push(k as u32);
+                }
             }
         }
     }

@@ -19,8 +19,16 @@ pub struct Ledger {
     pub friction: f64,
     /// E_d, the sum of U_b of broken beams.
     pub cracking: f64,
+    /// The work of driven platens on the polygons, ∫ Σ F · u dt by the
+    /// trapezoid rule (erg): input energy, beside E_0 (0 for the other
+    /// loadings, and in ledgers saved before the platens existed).
+    #[serde(default)]
+    pub platen_work: f64,
     /// Contact power of the previous step, for the trapezoid rule.
     last_power: ContactPower,
+    /// The platens' power of the previous step (erg/s).
+    #[serde(default)]
+    pub(super) last_platen_power: f64,
 }
 
 /// The energy balance at one moment (erg).
@@ -41,7 +49,8 @@ pub struct EnergyBalance {
     pub damping: f64,
     /// The friction part of `damping`.
     pub friction: f64,
-    /// Sum of the above minus E_0 (should stay near 0).
+    /// Sum of the above minus the input energy, E_0 and the platens' work
+    /// (should stay near 0).
     pub error: f64,
 }
 
@@ -86,6 +95,7 @@ impl Simulation {
     fn contact_power_at_step_end(&self) -> ContactPower {
         let r1 = &self.gear.r[1];
         let rate = |k: usize| centre_in(r1, k);
+        let walls = self.loading.boundary.walls();
         let mut power = ContactPower::default();
         for d in &self.domains {
             for &(i, j, parts) in &d.owned_parts {
@@ -96,7 +106,8 @@ impl Simulation {
         for d in &self.domains {
             for (n, c) in d.boundary.iter().enumerate() {
                 let (v, w) = rate(d.boundary_polygons[n] as usize);
-                power += c.parts.power(v, w, DVec2::ZERO, 0.0);
+                let u = walls[c.wall as usize].velocity;
+                power += c.parts.power(v, w, DVec2::new(u, 0.0), 0.0);
             }
         }
         power
@@ -145,7 +156,7 @@ impl Simulation {
             damping: l.damping + l.friction,
             friction: l.friction,
             error: kinetic + beam_elastic + l.contact_elastic + l.cracking + l.damping + l.friction
-                - self.initial_energy,
+                - self.input_energy(),
         }
     }
 

@@ -92,6 +92,9 @@ class Simulation:
     def initial_energy(self) -> float:
         """E_0, the energy the loading gave (erg)."""
     @property
+    def input_energy(self) -> float:
+        """The energy put in so far (erg): E_0, plus a platen test's work."""
+    @property
     def n_polygons(self) -> int:
         """Number of polygons."""
     @property

@@ -337,7 +337,7 @@ impl CriticalControl {
                     p.collision_speed
                 }),
                 Loading::Explosion => ("strain rate ε̇ (1/s)", |p| p.strain_rate),
-                Loading::Projectile => return None,
+                Loading::Projectile | Loading::Platens => return None,
             };
         let ratios: Vec<f64> = runs
             .iter()

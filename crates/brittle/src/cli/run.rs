@@ -175,6 +175,25 @@ pub(crate) fn print_run_summary(out: &Path, s: &brittle::output::Summary) -> Res
             p.zone.n_sides
         );
     }
+    if let Some(p) = &s.platens {
+        let strength = match (p.strength, p.strength_formula.as_deref()) {
+            (Some(v), Some(f)) => format!("; {f} strength {v:.3e} Ba"),
+            _ => String::new(),
+        };
+        let modulus = p
+            .modulus
+            .map_or(String::new(), |e| format!("; E from the slope {e:.3e} Ba"));
+        say!(
+            "platens         peak {:.3e} dyne at a closure of {:.3e} cm ({}){strength}{modulus}",
+            p.peak_force,
+            p.closure_at_peak,
+            if p.failed {
+                "failed"
+            } else {
+                "not failed: the run ended first"
+            }
+        );
+    }
     say!(
         "wall time       {:.1} s ({:.2e} polygon-steps/s)",
         s.wall_seconds,

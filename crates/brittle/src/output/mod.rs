@@ -135,7 +135,8 @@ pub struct Summary {
     /// Disc radius R (cm).
     pub radius: f64,
     /// Input energy E_0 (erg): `energy`, or what the loading's speed key
-    /// gave ([`crate::loading::Setup::energy`]).
+    /// gave ([`crate::loading::Setup::energy`]); for a platen test, the
+    /// platens' work over the test.
     pub energy: f64,
     /// The loading: `"projectile"`, `"plate"`, `"collision"` or
     /// `"explosion"` (summaries written before loadings: the projectile).
@@ -234,6 +235,9 @@ pub struct Summary {
     /// before it. Like `wall_seconds`, not a result: it differs run to run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stage_seconds: Option<StageSeconds>,
+    /// A platen test's result (`loading = "platens"`; absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub platens: Option<crate::loading::platens::PlatenResult>,
     /// With `bonded_overlap = "bed"`: the bonded pairs within reach, summed
     /// over the steps, that the bed decided (`bed`) and that it left to the
     /// exact clip (`clip`), in the steps of the process that finished the
@@ -274,7 +278,12 @@ impl Summary {
             version: crate::VERSION.into(),
             seed: cfg.seed,
             radius: cfg.radius,
-            energy: sim.loading().energy,
+            // A platen test's input is the platens' work, which the setup
+            // cannot know.
+            energy: match cfg.loading {
+                crate::config::Loading::Platens => sim.input_energy(),
+                _ => sim.loading().energy,
+            },
             loading: cfg.loading.name().into(),
             control: cfg.control().0,
             loading_parameters: sim.loading().parameters,
@@ -322,6 +331,7 @@ impl Summary {
                 / wall_seconds.max(1e-9),
             stage_seconds: Some(sim.stage_seconds()),
             bed_counts: sim.bed_counts(),
+            platens: sim.platen_test().map(|(_, r)| r),
         }
     }
 }
@@ -454,11 +464,12 @@ pub const LEAN_FILES: [&str; 3] = ["config.toml", "summary.json", "fragments.csv
 /// writes, what `brittle render` adds (`frames/`, `animation.gif`), and the
 /// checkpoint of a run under way. `--force` replaces a folder only if it holds
 /// nothing else ([`foreign_entry`]).
-pub const RUN_FOLDER_NAMES: [&str; 20] = [
+pub const RUN_FOLDER_NAMES: [&str; 21] = [
     "config.toml",
     "summary.json",
     "fragments.csv",
     "plate_force.csv",
+    "platens.csv",
     "polygons.csv",
     "vertices.csv",
     "beams.csv",
@@ -568,6 +579,9 @@ pub fn write_run(
             &dir.join("plate_force.csv"),
             plate_force_bins(sim.plate_force(), sim.time_step()).into_iter(),
         )?;
+    }
+    if let Some((rows, _)) = sim.platen_test() {
+        write_csv(&dir.join("platens.csv"), rows.into_iter())?;
     }
     write_polygons_csv(dir, sim, frag_of)?;
     write_vertices_csv(dir, sim)?;

@@ -1,0 +1,325 @@
+//! A displacement-controlled test between two rigid platens,
+//! `loading = "platens"`: the Brazilian test of a disc (diametral
+//! compression), the uniaxial compression of a rectangle, or the
+//! compression of any specimen across x.
+//!
+//! The platens are the rigid frictionless half-planes x ≤ x_L(t) and
+//! x ≥ x_R(t), each the plate's wall ([`super::plate::Plate`], the same
+//! contact law, MODEL §1.15), starting on the specimen's extreme vertices
+//! (x_L(0) = min x, x_R(0) = max x) and closing at `platen_speed` u each:
+//! x_L = x_L(0) + u t, x_R = x_R(0) − u t, so the closure is δ = 2 u t. The
+//! specimen starts at rest. The platens are driven, not free: their work
+//! W = ∫ Σ F_k · u_k dt (F_k the force of a platen on polygon k, u_k the
+//! platen's velocity) is the test's input energy, which the ledger balances
+//! as E_0 ([`crate::sim::Simulation::input_energy`]).
+//!
+//! The force on each platen is recorded every step ([`PlatenForce`]); the
+//! test ends once their mean has stayed below `platen_stop_fraction` of its
+//! peak for `quiet_time`, after a beam broke (or at `max_duration`).
+
+use super::plate::Plate;
+use super::{Boundary, Parameters, Setup, struck_polygon};
+use crate::bodies::Bodies;
+use crate::config::{Config, Specimen};
+use glam::DVec2;
+
+/// The force on the two platens at the end of one step (dyne), each along
+/// its own outward normal, so both are positive in compression: the left
+/// platen's along −x, the right's along +x.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PlatenForce {
+    /// Simulated time (s).
+    pub time: f64,
+    /// On the left platen (dyne).
+    pub left: f64,
+    /// On the right platen (dyne).
+    pub right: f64,
+    /// Polygons touching either.
+    pub contacts: u32,
+}
+
+impl PlatenForce {
+    /// The mean of the two (dyne): the load of a quasi-static test.
+    pub fn mean(&self) -> f64 {
+        0.5 * (self.left + self.right)
+    }
+}
+
+/// Where a platen test stands: the peak of the mean force so far and since
+/// when it has stayed below the stop fraction of it (the stop rule's
+/// state, a function of the force record: [`Self::of`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PlatenProgress {
+    /// The largest mean force so far (dyne).
+    pub peak: f64,
+    /// The time of the first step of the current stretch below
+    /// `fraction` × peak (s), if the last step was below it.
+    pub below_since: Option<f64>,
+}
+
+impl PlatenProgress {
+    /// After the step whose force is `f`, with the stop fraction `fraction`.
+    pub fn record(&mut self, f: &PlatenForce, fraction: f64) {
+        let mean = f.mean();
+        self.peak = self.peak.max(mean);
+        if mean < fraction * self.peak {
+            self.below_since.get_or_insert(f.time);
+        } else {
+            self.below_since = None;
+        }
+    }
+
+    /// The progress after the steps `record`, as [`Self::record`] left it.
+    pub fn of(record: &[PlatenForce], fraction: f64) -> PlatenProgress {
+        let mut p = PlatenProgress::default();
+        for f in record {
+            p.record(f, fraction);
+        }
+        p
+    }
+}
+
+/// The specimen at rest between the two platens on its extreme vertices.
+pub fn set_up(cfg: &Config, bodies: &Bodies) -> Setup {
+    let u = cfg.platen_speed();
+    let xs = (0..bodies.len()).flat_map(|k| bodies.initial_verts(k).map(|p| p.x));
+    let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+        (l.min(x), h.max(x))
+    });
+    let left = Plate {
+        line_x: lo,
+        facing: -1.0,
+        velocity: u,
+    };
+    let right = Plate {
+        line_x: hi,
+        facing: 1.0,
+        velocity: -u,
+    };
+    Setup {
+        velocities: vec![DVec2::ZERO; bodies.len()],
+        energy: 0.0,
+        projectile: Vec::new(),
+        projectile_mass: 0.0,
+        max_speed: u,
+        contact_delay: 0.0,
+        impact_point: bodies.x0[struck_polygon(bodies, cfg)],
+        boundary: Boundary::Platens([left, right]),
+        parameters: Parameters {
+            platen_speed: Some(u),
+            ..Parameters::default()
+        },
+    }
+}
+
+/// Width of the time bins of `platens.csv` and of the test's result (s):
+/// 10 µs, a tenth of a wave's crossing of a 10 cm specimen, ≈ 1,000 rows
+/// per 10 ms of test.
+pub const PLATEN_FORCE_BIN: f64 = 1e-5;
+
+/// One row of `platens.csv`: the platens' forces over one bin.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct PlatenRow {
+    /// Start of the bin (s).
+    pub time: f64,
+    /// The closure δ = 2 u t at the bin's middle (cm).
+    pub closure: f64,
+    /// Mean force on the left platen over the bin (dyne, compressive > 0).
+    pub force_left: f64,
+    /// Mean force on the right platen over the bin (dyne).
+    pub force_right: f64,
+    /// Their mean (dyne): the load.
+    pub force: f64,
+    /// The most polygons touching the platens at once in the bin.
+    pub contacts: u32,
+}
+
+/// The record of the steps (`dt` s each) in bins of [`PLATEN_FORCE_BIN`],
+/// each force the impulse of its steps over the bin (Σ F Δt / bin).
+pub fn bins(record: &[PlatenForce], dt: f64, speed: f64) -> Vec<PlatenRow> {
+    let mut rows: Vec<(u64, PlatenRow)> = Vec::new();
+    for f in record {
+        // The step ending at `time` covers (time − dt, time]: its bin is
+        // that of its middle.
+        let k = ((f.time - 0.5 * dt) / PLATEN_FORCE_BIN).floor() as u64;
+        let w = dt / PLATEN_FORCE_BIN;
+        match rows.last_mut() {
+            Some((last, row)) if *last == k => {
+                row.force_left += f.left * w;
+                row.force_right += f.right * w;
+                row.contacts = row.contacts.max(f.contacts);
+            }
+            _ => {
+                let time = k as f64 * PLATEN_FORCE_BIN;
+                rows.push((
+                    k,
+                    PlatenRow {
+                        time,
+                        closure: 2.0 * speed * (time + 0.5 * PLATEN_FORCE_BIN),
+                        force_left: f.left * w,
+                        force_right: f.right * w,
+                        force: 0.0,
+                        contacts: f.contacts,
+                    },
+                ))
+            }
+        }
+    }
+    rows.into_iter()
+        .map(|(_, mut r)| {
+            r.force = 0.5 * (r.force_left + r.force_right);
+            r
+        })
+        .collect()
+}
+
+/// What a platen test measured (summary.json's `platens`). Units: cgs.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PlatenResult {
+    /// Each platen's speed u (cm/s).
+    pub speed: f64,
+    /// The peak of the binned load (dyne).
+    pub peak_force: f64,
+    /// When it was reached (s, the bin's middle) and the closure then (cm).
+    pub time_at_peak: f64,
+    /// The closure δ = 2 u t at the peak (cm).
+    pub closure_at_peak: f64,
+    /// Whether the test failed: the load fell below `platen_stop_fraction`
+    /// of its peak for `quiet_time` after breaks (else it ran out of
+    /// `max_duration` or `duration`, and the peak is a lower bound).
+    pub failed: bool,
+    /// How far the test is from quasi-static: the root mean square of the
+    /// two platens' difference F_L − F_R over the bins up to the peak, over
+    /// the peak load (1). Their difference is the specimen's m a; 0 in
+    /// equilibrium.
+    pub force_imbalance: f64,
+    /// The strength by the specimen's standard formula (Ba = dyne/cm²):
+    /// a disc's Brazilian tensile strength σ_t = 2 F/(π D h), a rectangle's
+    /// uniaxial compressive strength σ_c = F/(H h) (H its height, across
+    /// the load); absent for rings and outlines, which have none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strength: Option<f64>,
+    /// Which formula: `"brazilian"` or `"uniaxial"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strength_formula: Option<String>,
+    /// The slope dF/dδ of the load against the closure (dyne/cm), least
+    /// squares over the bins before the peak whose load is within 10–50%
+    /// of it; absent with fewer than three such bins.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<f64>,
+    /// A rectangle's Young's modulus from that slope (Ba):
+    /// E = (dF/dδ) W/(H h), W its width along the load: plane stress
+    /// between frictionless platens, to compare with `brittle material`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modulus: Option<f64>,
+}
+
+/// Fraction of the peak load between which [`PlatenResult::stiffness`] is
+/// fitted: above the seating of the first contacts, below the damage
+/// before the peak.
+pub const STIFFNESS_RANGE: (f64, f64) = (0.1, 0.5);
+
+impl PlatenResult {
+    /// The result of the binned record `rows` of a test of `cfg`, which
+    /// `failed` or not.
+    pub fn of(rows: &[PlatenRow], cfg: &Config, failed: bool) -> PlatenResult {
+        let speed = cfg.platen_speed();
+        let peak = rows
+            .iter()
+            .copied()
+            .reduce(|best, r| if r.force > best.force { r } else { best });
+        let (peak_force, time_at_peak) =
+            peak.map_or((0.0, 0.0), |r| (r.force, r.time + 0.5 * PLATEN_FORCE_BIN));
+        let before: Vec<&PlatenRow> = rows.iter().filter(|r| r.time < time_at_peak).collect();
+        let force_imbalance = if before.is_empty() || peak_force <= 0.0 {
+            0.0
+        } else {
+            let sum: f64 = before
+                .iter()
+                .map(|r| (r.force_left - r.force_right) * (r.force_left - r.force_right))
+                .sum();
+            (sum / before.len() as f64).sqrt() / peak_force
+        };
+        let h = cfg.thickness;
+        let (strength, formula) = match cfg.specimen {
+            Specimen::Disc => (
+                Some(2.0 * peak_force / (std::f64::consts::PI * 2.0 * cfg.radius * h)),
+                Some("brazilian"),
+            ),
+            Specimen::Rectangle => (
+                cfg.height.map(|height| peak_force / (height * h)),
+                Some("uniaxial"),
+            ),
+            Specimen::Ring | Specimen::Polygon => (None, None),
+        };
+        let (lo, hi) = STIFFNESS_RANGE;
+        let fit: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| {
+                r.time < time_at_peak && r.force >= lo * peak_force && r.force <= hi * peak_force
+            })
+            .map(|r| (r.closure, r.force))
+            .collect();
+        let stiffness = (fit.len() >= 3).then(|| slope(&fit)).flatten();
+        let modulus = match (cfg.specimen, cfg.width, cfg.height) {
+            (Specimen::Rectangle, Some(w), Some(height)) => stiffness.map(|k| k * w / (height * h)),
+            _ => None,
+        };
+        PlatenResult {
+            speed,
+            peak_force,
+            time_at_peak,
+            closure_at_peak: 2.0 * speed * time_at_peak,
+            failed,
+            force_imbalance,
+            strength,
+            strength_formula: formula.map(str::to_string),
+            stiffness,
+            modulus,
+        }
+    }
+}
+
+/// The least-squares slope of y on x over `points` (None if x does not
+/// vary).
+fn slope(points: &[(f64, f64)]) -> Option<f64> {
+    let n = points.len() as f64;
+    let (mx, my) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), &(x, y)| (a + x / n, b + y / n));
+    let (sxy, sxx) = points.iter().fold((0.0, 0.0), |(a, b), &(x, y)| {
+        (a + (x - mx) * (y - my), b + (x - mx) * (x - mx))
+    });
+    (sxx > 0.0).then(|| sxy / sxx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn progress_tracks_the_peak_and_the_stretch_below_it() {
+        let f = |time: f64, mean: f64| PlatenForce {
+            time,
+            left: mean,
+            right: mean,
+            contacts: 1,
+        };
+        let record = [
+            f(1.0, 1.0),
+            f(2.0, 4.0),
+            f(3.0, 3.0),
+            f(4.0, 1.5),
+            f(5.0, 1.0),
+        ];
+        let p = PlatenProgress::of(&record, 0.5);
+        assert_eq!(p.peak, 4.0);
+        assert_eq!(p.below_since, Some(4.0));
+        // Back above the fraction: the stretch starts again.
+        let mut q = p;
+        q.record(&f(6.0, 2.5), 0.5);
+        assert_eq!(q.below_since, None);
+        q.record(&f(7.0, 0.1), 0.5);
+        assert_eq!((q.peak, q.below_since), (4.0, Some(7.0)));
+    }
+}

@@ -1,0 +1,135 @@
+//! The platen test (`loading = "platens"`): a Brazilian test of a small
+//! disc run to its end. The ledger balances with the platens' work as its
+//! input, the two platens carry the same load while the test is
+//! quasi-static, the stop rule ends it after the load has fallen, and the
+//! strength is the Brazilian formula of the peak.
+
+use brittle_core::config::{Config, Loading, Specimen};
+use brittle_core::sim::Simulation;
+
+fn brazilian(radius: f64) -> Config {
+    Config {
+        radius,
+        loading: Loading::Platens,
+        ..Config::default()
+    }
+}
+
+fn run_to_end(sim: &mut Simulation) {
+    let mut n = 0;
+    while !sim.finished() {
+        sim.step();
+        n += 1;
+        if n % 500 == 0 {
+            sim.check_health().unwrap();
+        }
+    }
+}
+
+#[test]
+fn a_brazilian_test_balances_the_platens_work_and_fails_at_its_peak() {
+    let cfg = brazilian(6.0);
+    cfg.validate().unwrap();
+    let mut sim = Simulation::new(&cfg).unwrap();
+    assert_eq!(sim.initial_energy(), 0.0, "the specimen starts at rest");
+    run_to_end(&mut sim);
+    let (rows, result) = sim.platen_test().unwrap();
+    // The platens' work is the whole input; the ledger closes on it as on
+    // E_0 for the other loadings (same bound as tests/loadings.rs there).
+    let input = sim.input_energy();
+    assert!(input > 0.0 && sim.ledger().platen_work == input);
+    let error = sim.energy_balance().error / input;
+    assert!(error.abs() < 1e-3, "ledger error {error:e} of the work");
+    // Failed by the stop rule, before max_duration, after breaks: the last
+    // bin's load below the stop fraction of the peak.
+    assert!(result.failed && !sim.breaks().is_empty());
+    assert!(sim.time() < cfg.max_duration);
+    let last = rows.last().unwrap();
+    assert!(last.force < cfg.platen_stop_fraction() * result.peak_force);
+    // Quasi-static up to the peak: the two platens' loads agree (their
+    // difference is the specimen's inertia, m a, which a quasi-static test
+    // keeps small): in the root mean square over the bins to the peak,
+    // 3.2% of the peak here at 10 cm/s (it grows with the speed; a platen
+    // that did not push would make it ~50%).
+    assert!(result.force_imbalance < 0.05, "{}", result.force_imbalance);
+    // σ_t = 2 F/(π D h) of the peak; the closure δ = 2 u t.
+    let sigma = 2.0 * result.peak_force / (std::f64::consts::PI * 2.0 * cfg.radius * cfg.thickness);
+    assert_eq!(result.strength, Some(sigma));
+    assert_eq!(result.strength_formula.as_deref(), Some("brazilian"));
+    assert!(
+        (result.closure_at_peak - 2.0 * cfg.platen_speed() * result.time_at_peak).abs()
+            < 1e-12 * result.closure_at_peak
+    );
+    // The peak is a bin's load, and the load rose to it from zero.
+    assert!(rows.iter().any(|r| r.force == result.peak_force));
+    assert!(rows[0].force < 0.01 * result.peak_force);
+}
+
+/// The platens press from both sides: the specimen's momentum stays the
+/// impulse of the difference of their loads to round-off (each platen's
+/// force is the sum of its contacts'), by Verlet's half kicks the
+/// trapezoid Σ ½ Δt (F_n + F_{n+1}) from F_0 = 0: the steps' sum less half
+/// the last step's.
+#[test]
+fn the_specimen_takes_the_difference_of_the_platens_impulses() {
+    let cfg = Config {
+        duration: Some(2e-3),
+        ..brazilian(5.0)
+    };
+    let mut sim = Simulation::new(&cfg).unwrap();
+    run_to_end(&mut sim);
+    let dt = sim.time_step();
+    let net = |f: &brittle_core::loading::platens::PlatenForce| f.left - f.right;
+    let record = sim.platen_force();
+    let impulse: f64 =
+        record.iter().map(|f| net(f) * dt).sum::<f64>() - 0.5 * dt * net(record.last().unwrap());
+    let (p, _) = sim.momentum();
+    let scale: f64 = sim.platen_force().iter().map(|f| f.left.abs() * dt).sum();
+    assert!(scale > 0.0);
+    assert!((p.x - impulse).abs() < 1e-9 * scale, "{} vs {impulse}", p.x);
+    assert!(
+        p.y.abs() < 1e-9 * scale,
+        "frictionless platens: P_y = {}",
+        p.y
+    );
+}
+
+/// A rectangle between the platens: its uniaxial strength and a Young's
+/// modulus from the slope, which lies between the lattice's open (beams
+/// only) and pressed (every bed) moduli, as a uniaxial compression presses
+/// some sides and opens others.
+#[test]
+fn a_rectangle_under_the_platens_has_a_modulus_between_open_and_pressed() {
+    let cfg = Config {
+        specimen: Specimen::Rectangle,
+        width: Some(12.0),
+        height: Some(8.0),
+        loading: Loading::Platens,
+        ..Config::default()
+    };
+    let mut sim = Simulation::new(&cfg).unwrap();
+    run_to_end(&mut sim);
+    let (_, r) = sim.platen_test().unwrap();
+    assert!(r.failed);
+    assert_eq!(r.strength, Some(r.peak_force / (8.0 * cfg.thickness)));
+    let e = r.modulus.unwrap();
+    let constants = |sides| {
+        brittle_core::material::elastic_constants(
+            sim.bodies(),
+            &{
+                let mut b = sim.beams().clone();
+                b.intact.iter_mut().for_each(|i| *i = true);
+                b
+            },
+            &cfg,
+            sides,
+        )
+        .unwrap()
+        .young
+    };
+    let (open, pressed) = (
+        constants(brittle_core::material::Sides::Open),
+        constants(brittle_core::material::Sides::Pressed),
+    );
+    assert!(open < e && e < pressed, "{open:e} < {e:e} < {pressed:e}");
+}
