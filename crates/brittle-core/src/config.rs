@@ -220,8 +220,9 @@ pub fn dated_keys_note(missing: &[DatedKey], set: impl Fn(&str, &str) -> String)
 }
 
 /// Default `platen_speed` (cm/s): each platen at 10 cm/s closes a 40 cm
-/// disc at a mean strain rate of 0.5 /s, ≈ 30 wave crossings to the
-/// Brazilian peak of the paper's material (docs/MATERIAL.md).
+/// disc at a mean strain rate of 0.5 /s, ≈ 20 P-wave crossings to the
+/// Brazilian peak of the paper's material (15 ms); halving it moves σ_t by
+/// −0.4% [−4.5%, +5.0%] (docs/MATERIAL.md).
 pub const DEFAULT_PLATEN_SPEED: f64 = 10.0;
 
 /// Default `platen_stop_fraction` (1).
@@ -1427,6 +1428,16 @@ impl Config {
                 allowed: format!(
                     "left at its default when {key} is given (E_0 follows from {key})"
                 ),
+            });
+        }
+        // A platen test's input is the platens' work, not a given E_0.
+        if self.loading == Loading::Platens && self.energy != d.energy {
+            return Err(ConfigError {
+                key: "energy".into(),
+                value: self.energy.to_string(),
+                allowed: "left at its default under loading = \"platens\" (the input is the \
+                          platens' work; platen_speed sets the test)"
+                    .into(),
             });
         }
         let speed = "a finite speed in cm/s > 0";

@@ -243,6 +243,7 @@ fn every_loading_closes_its_ledger_and_is_bit_identical_on_two_threads() {
 fn a_platen_test_closes_its_ledger_and_is_bit_identical_on_two_threads() {
     let cfg = Config {
         duration: None,
+        energy: Config::default().energy, // refused otherwise: the input is the platens' work
         ..small(Loading::Platens, 0.0)
     };
     let dir = tempfile::tempdir().unwrap();
@@ -351,6 +352,13 @@ fn a_loadings_keys_are_refused_under_another_loading() {
     }
     .validate()
     .unwrap();
+    // A platen test has no E_0 to give: energy is refused there.
+    let energy = Config {
+        loading: Loading::Platens,
+        energy: 5e7,
+        ..Config::default()
+    };
+    assert_eq!(energy.validate().unwrap_err().key, "energy");
     // A sweep's fingerprint runs a small disc of the same loading: its
     // lengths scale with it (b = 15 cm is valid at R = 20, not at R = 5).
     let offset = Config {
