@@ -436,6 +436,29 @@ impl Loading {
     }
 }
 
+/// How the platens load the specimen (`platen_mode`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlatenMode {
+    /// The platens press on the specimen from both sides \[DEFAULT\].
+    #[default]
+    Compression,
+    /// The platens hold the polygons of the specimen's two ends (every
+    /// polygon with a vertex on its extreme x, glued along x, free across
+    /// and in rotation: frictionless grips) and pull them apart.
+    Tension,
+}
+
+impl PlatenMode {
+    /// The name used in TOML and messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlatenMode::Compression => "compression",
+            PlatenMode::Tension => "tension",
+        }
+    }
+}
+
 /// What a run is given its input by, and what a sweep varies: E_0 itself
 /// (`energy`, erg), or the loading's own control parameter, from which E_0
 /// follows run by run (the plate's `impact_speed` and the collision's
@@ -617,6 +640,11 @@ pub struct Config {
     /// (0, 1). Absent: [`DEFAULT_PLATEN_STOP_FRACTION`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub platen_stop_fraction: Option<f64>,
+    /// Platens: `"compression"` (they press, \[DEFAULT\]) or `"tension"`
+    /// (they grip the specimen's end polygons and pull; a rectangle or an
+    /// outline, whose ends are flat). Absent: compression.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub platen_mode: Option<PlatenMode>,
     /// Simulated time (s). Absent: the stop rule (`min_duration_per_radius`,
     /// `quiet_time`, `max_duration`).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -758,6 +786,7 @@ impl Default for Config {
             strain_rate: None,
             platen_speed: None,
             platen_stop_fraction: None,
+            platen_mode: None,
             duration: None,
             min_duration_per_radius: 5e-4,
             quiet_time: 4e-3,
@@ -1290,6 +1319,11 @@ impl Config {
         self.platen_speed.unwrap_or(DEFAULT_PLATEN_SPEED)
     }
 
+    /// `platen_mode` or its default, compression.
+    pub fn platen_mode(&self) -> PlatenMode {
+        self.platen_mode.unwrap_or_default()
+    }
+
     /// `platen_stop_fraction` or its default (1).
     pub fn platen_stop_fraction(&self) -> f64 {
         self.platen_stop_fraction
@@ -1326,7 +1360,8 @@ impl Config {
     /// (a key is set when it differs from its default).
     fn validate_loading(&self) -> Result<(), ConfigError> {
         let d = Config::default();
-        let owned: [(&str, Loading, bool); 14] = [
+        let owned: [(&str, Loading, bool); 15] = [
+            ("platen_mode", Loading::Platens, self.platen_mode.is_some()),
             (
                 "platen_speed",
                 Loading::Platens,
@@ -1438,6 +1473,19 @@ impl Config {
                 allowed: "left at its default under loading = \"platens\" (the input is the \
                           platens' work; platen_speed sets the test)"
                     .into(),
+            });
+        }
+        if self.platen_mode() == PlatenMode::Tension
+            && matches!(self.specimen, Specimen::Disc | Specimen::Ring)
+        {
+            return Err(ConfigError {
+                key: "platen_mode".into(),
+                value: "\"tension\"".into(),
+                allowed: format!(
+                    "\"compression\" for a {} (its ends are single polygons: grips need the flat \
+                     ends of a rectangle or an outline)",
+                    self.specimen.name()
+                ),
             });
         }
         let speed = "a finite speed in cm/s > 0";

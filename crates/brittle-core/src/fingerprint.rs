@@ -68,13 +68,17 @@ pub fn reference_config(base: &Config) -> Config {
     // The loadings' lengths scale with the disc; a strain rate by 1/scale
     // keeps the field's speeds, and so its specific energy (speeds given
     // directly keep it as they are).
+    let platens = base.loading == crate::config::Loading::Platens;
     Config {
         radius,
-        energy: if !base.control().0.is_energy() {
+        // A platen test's energy is not a key (its input is the platens'
+        // work); its reference presses the disc (grips need flat ends).
+        energy: if !base.control().0.is_energy() || platens {
             base.energy
         } else {
             base.energy * scale * scale
         },
+        platen_mode: if platens { None } else { base.platen_mode },
         seed: 1,
         impact_parameter: base.impact_parameter * scale,
         collision_gap: base.collision_gap * scale,

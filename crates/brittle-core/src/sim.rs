@@ -264,6 +264,11 @@ impl Simulation {
                 1.0 / bodies.inertia[k],
             ]);
         }
+        // A tension test's grips drive their polygons' x: infinite mass
+        // along it, so no force changes their velocity.
+        for &k in loading.grips.iter().flatten() {
+            inv[3 * k] = 0.0;
+        }
         let critical = critical_step(&bodies, &beams, cfg);
         let dt = match cfg.time_step {
             TimeStep::Fixed(dt) => dt,
@@ -825,6 +830,10 @@ impl Simulation {
     /// order), kept if it was touched; or on each platen, kept every step,
     /// and the platens' work.
     fn record_wall_force(&mut self) {
+        if !self.loading.grips[0].is_empty() {
+            self.record_grip_force();
+            return;
+        }
         let walls = self.loading.boundary.walls();
         if walls.is_empty() {
             return;
@@ -865,6 +874,37 @@ impl Simulation {
             }
             Boundary::Free => {}
         }
+    }
+
+    /// A tension test's grips: the force on each (dyne, positive in
+    /// tension) is what its polygons' beams and contacts pull them back
+    /// with along x, summed in polygon order; the grips' work is the force
+    /// they apply, minus that, times their polygons' velocity (∓u).
+    fn record_grip_force(&mut self) {
+        let u = self.cfg.platen_speed();
+        let force_x = |k: usize| {
+            let d = self
+                .domains
+                .iter()
+                .find(|d| (d.lo..d.hi).contains(&k))
+                .expect("every polygon is in a domain");
+            d.force[3 * (k - d.lo)]
+        };
+        let sum = |end: &[usize]| end.iter().fold(0.0, |s, &k| s + force_x(k));
+        let (left, right) = (sum(&self.loading.grips[0]), -sum(&self.loading.grips[1]));
+        let f = PlatenForce {
+            time: self.time,
+            left,
+            right,
+            contacts: (self.loading.grips[0].len() + self.loading.grips[1].len()) as u32,
+        };
+        self.platen_progress
+            .record(&f, self.cfg.platen_stop_fraction());
+        self.platen_force.push(f);
+        let power = u * (left + right);
+        let l = &mut self.ledger;
+        l.platen_work += 0.5 * self.gear.dt * (l.last_platen_power + power);
+        l.last_platen_power = power;
     }
 
     /// Find the intact beam joining each candidate pair, from the beams of

@@ -133,3 +133,51 @@ fn a_rectangle_under_the_platens_has_a_modulus_between_open_and_pressed() {
     );
     assert!(open < e && e < pressed, "{open:e} < {e:e} < {pressed:e}");
 }
+
+/// A rectangle pulled by frictionless grips on its end polygons: the
+/// tension opens the sides (beams only), so the slope's modulus is the
+/// static solve's open E of the same specimen (`material`): the
+/// quasi-static test against the static one. At 2.5 cm/s the slope's E is
+/// 0.97, 0.98 and 0.84 of the static one over seeds 1–3 (10 cm/s: 0.93,
+/// 0.93, 0.78, so part of the gap is the test's rate, the rest the damage
+/// before the peak within the fitted 10–50% of it); the static solve's
+/// kinematic boundary stiffens a surface layer by ≈ a/H (+6–10% at these
+/// sizes, docs/MATERIAL.md), so the two agree within that layer and the
+/// rate, and a factor of the formula (W/H = 2) or a pressed lattice
+/// (13 ×) would be far outside.
+#[test]
+fn a_tension_test_has_the_static_open_modulus() {
+    let mut ratios = Vec::new();
+    for seed in 1..=3 {
+        let cfg = Config {
+            seed,
+            specimen: Specimen::Rectangle,
+            width: Some(16.0),
+            height: Some(8.0),
+            loading: Loading::Platens,
+            platen_mode: Some(brittle_core::config::PlatenMode::Tension),
+            platen_speed: Some(2.5),
+            ..Config::default()
+        };
+        let mut sim = Simulation::new(&cfg).unwrap();
+        let open = brittle_core::material::elastic_constants(
+            sim.bodies(),
+            sim.beams(),
+            &cfg,
+            brittle_core::material::Sides::Open,
+        )
+        .unwrap();
+        run_to_end(&mut sim);
+        let (_, r) = sim.platen_test().unwrap();
+        assert!(r.failed && r.strength_formula.as_deref() == Some("tensile"));
+        let error = sim.energy_balance().error / sim.input_energy();
+        assert!(error.abs() < 1e-3, "seed {seed}: ledger error {error:e}");
+        ratios.push(r.modulus.unwrap() / open.young);
+    }
+    let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
+    assert!(
+        ratios.iter().all(|&q| (0.8..1.05).contains(&q)),
+        "{ratios:?}"
+    );
+    assert!((0.88..1.02).contains(&mean), "{ratios:?}");
+}

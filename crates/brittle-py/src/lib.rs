@@ -249,7 +249,7 @@ impl PyConfig {
 
     /// Every key and its value; the optional keys left unset (`duration`,
     /// `impact_speed`, `collision_speed`, `strain_rate`, `platen_speed`,
-    /// `platen_stop_fraction`) are `None`.
+    /// `platen_stop_fraction`, `platen_mode`) are `None`.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let text =
             serde_json::to_string(&self.inner).map_err(|e| PyValueError::new_err(e.to_string()))?;
@@ -266,6 +266,9 @@ impl PyConfig {
             if value.is_none() {
                 d.set_item(key, py.None())?;
             }
+        }
+        if c.platen_mode.is_none() {
+            d.set_item("platen_mode", py.None())?;
         }
         Ok(d)
     }

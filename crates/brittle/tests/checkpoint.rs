@@ -105,6 +105,7 @@ fn a_platen_run_resumed_from_any_checkpoint_is_byte_identical() {
     let cfg = Config {
         loading: brittle::config::Loading::Platens,
         platen_speed: Some(40.0),
+        energy: Config::default().energy, // the input is the platens' work
         ..cfg
     };
     resumes_byte_identical(&cfg, &opts);

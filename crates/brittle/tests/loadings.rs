@@ -352,6 +352,13 @@ fn a_loadings_keys_are_refused_under_another_loading() {
     }
     .validate()
     .unwrap();
+    // Grips need flat ends: tension is refused on a disc, naming the key.
+    let grips = Config {
+        loading: Loading::Platens,
+        platen_mode: Some(brittle::config::PlatenMode::Tension),
+        ..Config::default()
+    };
+    assert_eq!(grips.validate().unwrap_err().key, "platen_mode");
     // A platen test has no E_0 to give: energy is refused there.
     let energy = Config {
         loading: Loading::Platens,

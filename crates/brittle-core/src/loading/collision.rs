@@ -115,6 +115,7 @@ pub fn set_up(cfg: &Config, lattice: &Lattice, bodies: &Bodies) -> Result<Setup,
         contact_delay: cfg.collision_gap / speed,
         impact_point,
         boundary: Boundary::Free,
+        grips: Default::default(),
         parameters: Parameters {
             collision_speed: Some(speed),
             impact_parameter: Some(cfg.impact_parameter),

@@ -34,6 +34,7 @@ pub fn set_up(cfg: &Config, bodies: &Bodies) -> Setup {
         contact_delay: 0.0,
         impact_point: centre,
         boundary: Boundary::Free,
+        grips: Default::default(),
         parameters: Parameters {
             strain_rate: Some(rate),
             ..Parameters::default()

@@ -52,6 +52,10 @@ pub struct Setup {
     pub impact_point: DVec2,
     /// The boundary the step applies.
     pub boundary: Boundary,
+    /// Polygons whose x is driven at their initial velocity (infinite mass
+    /// along x): a tension test's grips, the left end's then the right
+    /// end's, ascending (empty for every other loading).
+    pub grips: [Vec<usize>; 2],
     /// The loading's resolved control parameters, for summary.json.
     pub parameters: Parameters,
 }

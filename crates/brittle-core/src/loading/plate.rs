@@ -140,6 +140,7 @@ pub fn set_up(cfg: &Config, bodies: &Bodies) -> Setup {
         contact_delay: cfg.plate_offset / velocity.x,
         impact_point: bodies.x0[struck_polygon(bodies, cfg)],
         boundary: Boundary::Plate(Plate::fixed(line_x)),
+        grips: Default::default(),
         parameters: Parameters {
             impact_speed: Some(v),
             normal_speed: Some(velocity.x),

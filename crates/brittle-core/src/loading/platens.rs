@@ -13,6 +13,13 @@
 //! platen's velocity) is the test's input energy, which the ledger balances
 //! as E_0 ([`crate::sim::Simulation::input_energy`]).
 //!
+//! Under `platen_mode = "tension"` there are no walls: the platens are
+//! grips, which hold every polygon with a vertex on the specimen's extreme
+//! x (its end faces) along x and leave it free across x and in rotation
+//! (frictionless grips), and pull the two ends apart at u each (infinite
+//! mass along x: the step keeps their x velocity ∓u). A grip's force is
+//! what its polygons' beams and contacts pull them back with.
+//!
 //! The force on each platen is recorded every step ([`PlatenForce`]); the
 //! test ends once their mean has stayed below `platen_stop_fraction` of its
 //! peak for `quiet_time`, after a beam broke (or at `max_duration`).
@@ -20,12 +27,13 @@
 use super::plate::Plate;
 use super::{Boundary, Parameters, Setup, struck_polygon};
 use crate::bodies::Bodies;
-use crate::config::{Config, Specimen};
+use crate::config::{Config, PlatenMode, Specimen};
 use glam::DVec2;
 
 /// The force on the two platens at the end of one step (dyne), each along
-/// its own outward normal, so both are positive in compression: the left
-/// platen's along −x, the right's along +x.
+/// its own outward normal, so both are positive in compression (the left
+/// platen's along −x, the right's along +x); under tension, along the
+/// inward normal, so both are positive in tension.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PlatenForce {
     /// Simulated time (s).
@@ -79,32 +87,61 @@ impl PlatenProgress {
     }
 }
 
-/// The specimen at rest between the two platens on its extreme vertices.
+/// Tolerance (× `cell_size`) within which a vertex is on the specimen's
+/// extreme x, for the grips: the cut puts the end faces' vertices on it to
+/// round-off.
+pub const GRIP_TOLERANCE: f64 = 1e-6;
+
+/// The specimen at rest between the two platens on its extreme vertices;
+/// under tension, its end polygons gripped and moving apart.
 pub fn set_up(cfg: &Config, bodies: &Bodies) -> Setup {
     let u = cfg.platen_speed();
     let xs = (0..bodies.len()).flat_map(|k| bodies.initial_verts(k).map(|p| p.x));
     let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
         (l.min(x), h.max(x))
     });
-    let left = Plate {
-        line_x: lo,
-        facing: -1.0,
-        velocity: u,
-    };
-    let right = Plate {
-        line_x: hi,
-        facing: 1.0,
-        velocity: -u,
+    let mut velocities = vec![DVec2::ZERO; bodies.len()];
+    let (boundary, grips) = match cfg.platen_mode() {
+        PlatenMode::Compression => {
+            let left = Plate {
+                line_x: lo,
+                facing: -1.0,
+                velocity: u,
+            };
+            let right = Plate {
+                line_x: hi,
+                facing: 1.0,
+                velocity: -u,
+            };
+            (Boundary::Platens([left, right]), Default::default())
+        }
+        PlatenMode::Tension => {
+            let tol = GRIP_TOLERANCE * cfg.cell_size;
+            let end = |x: f64| -> Vec<usize> {
+                (0..bodies.len())
+                    .filter(|&k| bodies.initial_verts(k).any(|p| (p.x - x).abs() <= tol))
+                    .collect()
+            };
+            let grips = [end(lo), end(hi)];
+            for &k in &grips[0] {
+                velocities[k].x = -u;
+            }
+            for &k in &grips[1] {
+                velocities[k].x = u;
+            }
+            (Boundary::Free, grips)
+        }
     };
     Setup {
-        velocities: vec![DVec2::ZERO; bodies.len()],
+        velocities,
         energy: 0.0,
         projectile: Vec::new(),
         projectile_mass: 0.0,
         max_speed: u,
         contact_delay: 0.0,
         impact_point: bodies.x0[struck_polygon(bodies, cfg)],
-        boundary: Boundary::Platens([left, right]),
+        boundary,
+        grips,
         parameters: Parameters {
             platen_speed: Some(u),
             ..Parameters::default()
@@ -176,13 +213,16 @@ pub fn bins(record: &[PlatenForce], dt: f64, speed: f64) -> Vec<PlatenRow> {
 /// What a platen test measured (summary.json's `platens`). Units: cgs.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PlatenResult {
+    /// `"compression"` or `"tension"` (`platen_mode`).
+    pub mode: String,
     /// Each platen's speed u (cm/s).
     pub speed: f64,
     /// The peak of the binned load (dyne).
     pub peak_force: f64,
     /// When it was reached (s, the bin's middle) and the closure then (cm).
     pub time_at_peak: f64,
-    /// The closure δ = 2 u t at the peak (cm).
+    /// The closure δ = 2 u t at the peak (cm): under tension, the
+    /// extension.
     pub closure_at_peak: f64,
     /// Whether the test failed: the load fell below `platen_stop_fraction`
     /// of its peak for `quiet_time` after breaks (else it ran out of
@@ -196,10 +236,11 @@ pub struct PlatenResult {
     /// The strength by the specimen's standard formula (Ba = dyne/cm²):
     /// a disc's Brazilian tensile strength σ_t = 2 F/(π D h), a rectangle's
     /// uniaxial compressive strength σ_c = F/(H h) (H its height, across
-    /// the load); absent for rings and outlines, which have none.
+    /// the load), or under tension its tensile strength F/(H h); absent for
+    /// rings and outlines, which have none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub strength: Option<f64>,
-    /// Which formula: `"brazilian"` or `"uniaxial"`.
+    /// Which formula: `"brazilian"`, `"uniaxial"` or `"tensile"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub strength_formula: Option<String>,
     /// The slope dF/dδ of the load against the closure (dyne/cm), least
@@ -248,7 +289,10 @@ impl PlatenResult {
             ),
             Specimen::Rectangle => (
                 cfg.height.map(|height| peak_force / (height * h)),
-                Some("uniaxial"),
+                Some(match cfg.platen_mode() {
+                    PlatenMode::Compression => "uniaxial",
+                    PlatenMode::Tension => "tensile",
+                }),
             ),
             Specimen::Ring | Specimen::Polygon => (None, None),
         };
@@ -266,6 +310,7 @@ impl PlatenResult {
             _ => None,
         };
         PlatenResult {
+            mode: cfg.platen_mode().name().to_string(),
             speed,
             peak_force,
             time_at_peak,

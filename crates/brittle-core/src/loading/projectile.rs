@@ -32,6 +32,7 @@ pub fn set_up(cfg: &Config, bodies: &Bodies, beams: &mut Beams) -> Result<Setup,
         max_speed: v0,
         contact_delay: 0.0,
         boundary: Boundary::Free,
+        grips: Default::default(),
         parameters: Parameters::default(),
     })
 }

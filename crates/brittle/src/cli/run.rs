@@ -183,8 +183,12 @@ pub(crate) fn print_run_summary(out: &Path, s: &brittle::output::Summary) -> Res
         let modulus = p
             .modulus
             .map_or(String::new(), |e| format!("; E from the slope {e:.3e} Ba"));
+        let stroke = match p.mode.as_str() {
+            "tension" => "an extension",
+            _ => "a closure",
+        };
         say!(
-            "platens         peak {:.3e} dyne at a closure of {:.3e} cm ({}){strength}{modulus}",
+            "platens         peak {:.3e} dyne at {stroke} of {:.3e} cm ({}){strength}{modulus}",
             p.peak_force,
             p.closure_at_peak,
             if p.failed {
