@@ -38,9 +38,10 @@ pub const FILE: &str = ".checkpoint";
 /// change to what [`Checkpoint`] serialises (its fields, or those of
 /// [`SavedSim`], [`State`], [`RunOptions`], [`Schedule`] and what they hold)
 /// must raise it: `tests::the_layout_is_pinned` fails until it is. Formats 1
-/// (before the crack-path options), 2 (before the plate's force record) and
-/// 3 (before the integrator was recorded) are refused.
-pub const FORMAT: u32 = 4;
+/// (before the crack-path options), 2 (before the plate's force record), 3
+/// (before the integrator was recorded) and 4 (before the platens' force
+/// record and work) are refused.
+pub const FORMAT: u32 = 5;
 
 /// What says whether this build may go on from a checkpoint.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -285,7 +286,7 @@ mod tests {
         });
         assert_eq!(
             (FORMAT, bytes.len(), hash),
-            (4, 356, 0xd219_3599_6711_f72c),
+            (5, 398, 0x2990_93ab_a901_6f25),
             "{hash:#x}"
         );
     }
