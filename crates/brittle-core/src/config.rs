@@ -1356,9 +1356,15 @@ impl Config {
         cfg
     }
 
-    /// The loading's own keys: in range, and none of another loading's set
-    /// (a key is set when it differs from its default).
+    /// The loading's own keys: none of another loading's set, and in range.
     fn validate_loading(&self) -> Result<(), ConfigError> {
+        self.refuse_other_loadings_keys()?;
+        self.check_loading_values()
+    }
+
+    /// None of another loading's keys is set (a key is set when it differs
+    /// from its default).
+    fn refuse_other_loadings_keys(&self) -> Result<(), ConfigError> {
         let d = Config::default();
         let owned: [(&str, Loading, bool); 15] = [
             ("platen_mode", Loading::Platens, self.platen_mode.is_some()),
@@ -1453,6 +1459,13 @@ impl Config {
                 ),
             });
         }
+        Ok(())
+    }
+
+    /// `energy` where the loading takes its input otherwise, and the
+    /// loading's values in range.
+    fn check_loading_values(&self) -> Result<(), ConfigError> {
+        let d = Config::default();
         // A speed key sets E_0: `energy` then stays at its default, unused.
         let (control, _) = self.control();
         if !control.is_energy() && self.energy != d.energy {
