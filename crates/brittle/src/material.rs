@@ -79,8 +79,13 @@ pub struct Material {
 /// The mean of `f` over `seeds` with its 95% bootstrap interval.
 fn mean_of(seeds: &[SeedMaterial], f: impl Fn(&SeedMaterial) -> f64) -> Interval {
     let values: Vec<f64> = seeds.iter().map(&f).collect();
-    let (mean, _) = stats::mean_stderr(&values);
-    let ci = stats::bootstrap(&values, RESAMPLES, 17, 0.025, 0.975, |s| {
+    mean_interval(&values)
+}
+
+/// The mean of `values` with its 95% bootstrap interval.
+fn mean_interval(values: &[f64]) -> Interval {
+    let (mean, _) = stats::mean_stderr(values);
+    let ci = stats::bootstrap(values, RESAMPLES, 17, 0.025, 0.975, |s| {
         Some(stats::mean_stderr(s).0)
     });
     Interval {
@@ -157,5 +162,84 @@ pub fn measure(cfg: &Config, seeds: &[u64]) -> Result<Material, RunError> {
         open: means(&per_seed, |s| &s.open),
         pressed: means(&per_seed, |s| &s.pressed),
         seeds: per_seed,
+    })
+}
+
+/// The direct tensile strength of the lattice over seeds, from tension
+/// tests ([`brittle_core::loading::platens`], `platen_mode = "tension"`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TensileStrength {
+    /// The rectangle pulled: width along the load, height (cm).
+    pub size: [f64; 2],
+    /// Each grip's speed (cm/s).
+    pub speed: f64,
+    /// σ_t = F/(H h) of each seed (Ba), in seed order.
+    pub per_seed: Vec<f64>,
+    /// Their mean (Ba), with its interval.
+    pub strength: Interval,
+}
+
+/// The grips' speed of [`tensile_strength`] when the configuration does not
+/// set `platen_speed` (cm/s): halving it from here moves σ_t by −0.9%
+/// [−1.9%, +0.1%] (docs/MATERIAL.md).
+pub const STRENGTH_SPEED: f64 = 5.0;
+
+/// The rectangle of [`tensile_strength`] when the configuration's specimen
+/// is not one (width, height in cm): docs/MATERIAL.md's.
+pub const STRENGTH_RECTANGLE: [f64; 2] = [20.0, 10.0];
+
+/// The direct tensile strength of the material of `cfg` (validated) over
+/// `seeds`: a tension test of its rectangle (or of a
+/// [`STRENGTH_RECTANGLE`] of its lattice), each seed run to failure on one
+/// thread, the seeds in parallel. An error if a seed's test does not fail
+/// within `max_duration` (raise it, or the speed).
+pub fn tensile_strength(cfg: &Config, seeds: &[u64]) -> Result<TensileStrength, RunError> {
+    let [width, height] = match (cfg.specimen, cfg.width, cfg.height) {
+        (Specimen::Rectangle, Some(w), Some(h)) => [w, h],
+        _ => STRENGTH_RECTANGLE,
+    };
+    let speed = cfg.platen_speed.unwrap_or(STRENGTH_SPEED);
+    let test = Config {
+        specimen: Specimen::Rectangle,
+        width: Some(width),
+        height: Some(height),
+        radius: Config::default().radius,
+        inner_radius: None,
+        outline: None,
+        loading: crate::config::Loading::Platens,
+        platen_mode: Some(crate::config::PlatenMode::Tension),
+        platen_speed: Some(speed),
+        energy: Config::default().energy,
+        duration: None,
+        ..cfg.clone()
+    };
+    test.validate().map_err(RunError::Usage)?;
+    let per_seed: Vec<f64> = seeds
+        .par_iter()
+        .map(|&seed| {
+            let cfg = Config {
+                seed,
+                ..test.clone()
+            };
+            let mut sim = brittle_core::sim::Simulation::new(&cfg).map_err(RunError::Usage)?;
+            while !sim.finished() {
+                sim.step();
+            }
+            let (_, r) = sim.platen_test().expect("a platen test");
+            match (r.failed, r.strength) {
+                (true, Some(s)) => Ok(s),
+                _ => Err(RunError::Input(format!(
+                    "seed {seed}: the tension test did not fail within max_duration = {} s \
+                     (raise it, or platen_speed)",
+                    cfg.max_duration
+                ))),
+            }
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(TensileStrength {
+        size: [width, height],
+        speed,
+        strength: mean_interval(&per_seed),
+        per_seed,
     })
 }

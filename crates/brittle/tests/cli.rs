@@ -479,6 +479,75 @@ fn material_inverse_gives_its_target() {
     assert!((e / 3e10 - 1.0).abs() < 1e-4, "{e}");
 }
 
+/// `brittle material --target-strength`: the thresholds it prints give the
+/// target σ_t when the tension tests are run again with them, within 4%:
+/// σ_t is proportional to ε_max and θ_max scaled together (the breaking
+/// rule is homogeneous in the strains and angles, and the response linear
+/// to ~1%: × 0.5 gave 0.508 [0.502, 0.513] over 10 seeds,
+/// docs/MATERIAL.md), and the printed thresholds carry 5 digits. A small
+/// rectangle (12 × 6 cm), three seeds; a target ≤ 0 is refused.
+#[test]
+fn material_strength_inverse_gives_its_target() {
+    refused(
+        &["material", "--seeds", "1", "--target-strength", "0"],
+        "--target-strength",
+        &[],
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let run = |args: &[&str]| -> String {
+        let out = brittle(args, dir.path());
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let base = [
+        "material",
+        "--seeds",
+        "3",
+        "--set",
+        "specimen=\"rectangle\"",
+        "--set",
+        "width=12",
+        "--set",
+        "height=6",
+    ];
+    let target = 7e6;
+    let text = run(&[&base[..], &["--target-strength", "7e6"]].concat());
+    let value = |text: &str, start: &str, key: &str| -> String {
+        let line = text.lines().find(|l| l.starts_with(start)).unwrap();
+        let rest = &line[line.find(key).unwrap() + key.len()..];
+        rest.split_whitespace()
+            .next()
+            .unwrap()
+            .trim_end_matches(',')
+            .to_string()
+    };
+    let (eps, theta) = (
+        value(&text, "inverse", "strain_max = "),
+        value(&text, "inverse", "theta_max = "),
+    );
+    let again = run(&[
+        &base[..],
+        &[
+            "--set",
+            &format!("strain_max={eps}"),
+            "--set",
+            &format!("theta_max={theta}"),
+            "--target-strength",
+            "7e6",
+        ],
+    ]
+    .concat());
+    let sigma: f64 = value(&again, "tension", "σ_t = ").parse().unwrap();
+    assert!(
+        (sigma / target - 1.0).abs() < 0.04,
+        "{sigma:e} against {target:e}"
+    );
+}
+
 /// `brittle run --outline FILE`: a GeoJSON Feature of a notched, holed
 /// polygon runs as specimen = "polygon" and its config.toml holds the
 /// rings (the run is a function of its folder's configuration alone); a

@@ -74,6 +74,14 @@ pub(crate) struct MaterialArgs {
     /// ν and the pressed/open ratio stay as measured.
     #[arg(long, value_name = "BA")]
     pub(crate) target_young: Option<f64>,
+    /// The inverse of the strength: strain_max and theta_max, scaled
+    /// together, that give this direct tensile strength σ_t (Ba), measured
+    /// by a tension test of each seed (the configuration's rectangle, or a
+    /// 20 × 10 cm one; grips at platen_speed, or 5 cm/s). σ_t is
+    /// proportional to the two thresholds together (docs/MATERIAL.md); with
+    /// --target-young too, at the moduli that give that E.
+    #[arg(long, value_name = "BA")]
+    pub(crate) target_strength: Option<f64>,
 }
 
 #[derive(Args)]

@@ -6,7 +6,7 @@ use super::config::{apply_sets, load_config};
 use brittle::analysis::Interval;
 use brittle::config::{Config, ConfigError};
 use brittle::files::write_atomic;
-use brittle::material::{MeanConstants, measure};
+use brittle::material::{MeanConstants, measure, tensile_strength};
 use brittle::run::RunError;
 use std::io::Write;
 
@@ -59,6 +59,15 @@ pub(crate) fn cmd_material(args: MaterialArgs) -> Result<(), RunError> {
             key: "--target-young".into(),
             value: e.to_string(),
             allowed: "a finite modulus > 0 (Ba)".into(),
+        }));
+    }
+    if let Some(s) = args.target_strength
+        && !(s.is_finite() && s > 0.0)
+    {
+        return Err(RunError::Usage(ConfigError {
+            key: "--target-strength".into(),
+            value: s.to_string(),
+            allowed: "a finite strength > 0 (Ba)".into(),
         }));
     }
     let seeds: Vec<u64> = (1..=args.seeds).collect();
@@ -127,8 +136,52 @@ pub(crate) fn cmd_material(args: MaterialArgs) -> Result<(), RunError> {
             m.pressed.young.value * factor
         );
     }
+    let strength = match args.target_strength {
+        Some(target) => Some((target, tensile_strength(&cfg, &seeds)?)),
+        None => None,
+    };
+    if let Some((target, t)) = &strength {
+        let i = &t.strength;
+        // σ_t ∝ the moduli (stresses at fixed strains) and ∝ ε_max, θ_max
+        // together (the rule is homogeneous in the strains and angles).
+        let moduli = args.target_young.map_or(1.0, |e| e / m.open.young.value);
+        let scale = target / (moduli * i.value);
+        let range = match (i.lo, i.hi) {
+            (Some(lo), Some(hi)) => format!(" [{lo:.4e}, {hi:.4e}]"),
+            _ => String::new(),
+        };
+        say!(
+            "tension         σ_t = {:.4e}{range} Ba (rectangle {} × {} cm, grips at {} cm/s, {} seeds){}",
+            i.value,
+            t.size[0],
+            t.size[1],
+            t.speed,
+            t.per_seed.len(),
+            if moduli != 1.0 {
+                format!("; × {moduli:.4e} at the moduli of --target-young")
+            } else {
+                String::new()
+            }
+        );
+        say!(
+            "inverse         σ_t = {target:e} Ba: strain_max = {:.4e}, theta_max = {:.4e} rad (× {scale:.4e} both)",
+            cfg.strain_max * scale,
+            cfg.theta_max * scale
+        );
+    }
     if let Some(path) = &args.json {
-        let text = serde_json::to_string_pretty(&m).expect("a material serialises");
+        #[derive(serde::Serialize)]
+        struct WithStrength<'a> {
+            #[serde(flatten)]
+            material: &'a brittle::material::Material,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            tensile_strength: Option<&'a brittle::material::TensileStrength>,
+        }
+        let out = WithStrength {
+            material: &m,
+            tensile_strength: strength.as_ref().map(|(_, t)| t),
+        };
+        let text = serde_json::to_string_pretty(&out).expect("a material serialises");
         write_atomic(path, text.as_bytes()).map_err(|source| RunError::Io {
             path: path.clone(),
             source,
