@@ -3,6 +3,7 @@ configuration, the same files of a run, the same state from stepping.
 Needs the `brittle` binary (BRITTLE, or the workspace's target/release)."""
 
 import json
+import math
 import os
 import subprocess
 import sys
@@ -422,3 +423,21 @@ def test_material_of_the_lattice() -> None:
     ring = cfg.replace(specimen="ring", inner_radius=2.0)
     with pytest.raises(ValueError, match="specimen"):
         brittle.material(ring, seeds=1)
+
+
+def test_a_brazilian_test_from_python() -> None:
+    """A platen test stepped from Python: it fails by the stop rule, its
+    summary has the Brazilian strength 2F/(pi D h) of its peak, and the
+    ledger closes on the platens' work (`input_energy`, the specimen starts
+    at rest); tension on a disc is refused naming `platen_mode`."""
+    cfg = brittle.Config(radius=5.0, loading="platens")
+    sim = brittle.Simulation(cfg, threads=1)
+    assert sim.initial_energy == 0.0
+    sim.step(to_end=True)
+    p = sim.summary()["platens"]
+    assert p["failed"] and p["strength_formula"] == "brazilian"
+    assert p["strength"] == pytest.approx(2 * p["peak_force"] / (math.pi * 10.0 * 1.0), rel=1e-12)
+    e = sim.energy_balance()
+    assert sim.input_energy > 0 and abs(e["error"]) < 1e-3 * sim.input_energy
+    with pytest.raises(ValueError, match="platen_mode"):
+        brittle.Config(loading="platens", platen_mode="tension")
