@@ -17,7 +17,9 @@ use crate::integrator::{
 };
 use crate::lattice::Lattice;
 use crate::loading::plate::PlateForce;
-use crate::loading::platens::{PlatenForce, PlatenProgress, PlatenResult, PlatenRow};
+use crate::loading::platens::{
+    ENERGY_EVERY, PlatenEnergy, PlatenForce, PlatenProgress, PlatenResult, PlatenRow,
+};
 use crate::loading::{Boundary, Setup};
 use crate::neighbors::NeighborList;
 use crate::timestep::{CriticalStep, critical_step};
@@ -109,6 +111,9 @@ pub struct SavedSim {
     /// and in states saved before the loading existed).
     #[serde(default)]
     pub platen_force: Vec<PlatenForce>,
+    /// The platen test's energy samples so far (empty otherwise).
+    #[serde(default)]
+    pub platen_energy: Vec<PlatenEnergy>,
 }
 
 /// A run that went numerically wrong ([`Simulation::check_health`]).
@@ -162,6 +167,8 @@ pub struct Simulation {
     plate_force: Vec<PlateForce>,
     /// The force on the platens at every step (platens loading).
     platen_force: Vec<PlatenForce>,
+    /// The platen test's energies every [`ENERGY_EVERY`] steps.
+    platen_energy: Vec<PlatenEnergy>,
     /// The platen test's peak so far and its stretch below the stop
     /// fraction ([`PlatenProgress::of`] the record).
     platen_progress: PlatenProgress,
@@ -333,6 +340,7 @@ impl Simulation {
             loading,
             plate_force: Vec::new(),
             platen_force: Vec::new(),
+            platen_energy: Vec::new(),
             platen_progress: PlatenProgress::default(),
             time: 0.0,
             steps: 0,
@@ -370,6 +378,7 @@ impl Simulation {
             builds: self.neighbors.builds,
             plate_force: self.plate_force.clone(),
             platen_force: self.platen_force.clone(),
+            platen_energy: self.platen_energy.clone(),
         }
     }
 
@@ -421,6 +430,7 @@ impl Simulation {
         self.platen_progress =
             PlatenProgress::of(&saved.platen_force, self.cfg.platen_stop_fraction());
         self.platen_force = saved.platen_force;
+        self.platen_energy = saved.platen_energy;
         self.neighbors
             .restore(saved.anchor, saved.pairs, saved.builds);
         self.mark_bonded_pairs();
@@ -486,7 +496,7 @@ impl Simulation {
         let failed = self.cfg.duration.is_none()
             && self.finished()
             && self.time < self.cfg.max_duration - 0.5 * self.gear.dt;
-        let result = PlatenResult::of(&rows, &self.cfg, failed);
+        let result = PlatenResult::of(&rows, &self.platen_energy, &self.cfg, failed);
         Some((rows, result))
     }
 
@@ -830,6 +840,9 @@ impl Simulation {
     /// order), kept if it was touched; or on each platen, kept every step,
     /// and the platens' work.
     fn record_wall_force(&mut self) {
+        if self.cfg.loading == Loading::Platens && self.steps.is_multiple_of(ENERGY_EVERY) {
+            self.record_platen_energy();
+        }
         if !self.loading.grips[0].is_empty() {
             self.record_grip_force();
             return;
@@ -874,6 +887,24 @@ impl Simulation {
             }
             Boundary::Free => {}
         }
+    }
+
+    /// A platen test's energies now ([`PlatenEnergy`]).
+    fn record_platen_energy(&mut self) {
+        let e = self.energy_balance();
+        let u = self.cfg.platen_speed();
+        let grips: f64 = self
+            .loading
+            .grips
+            .iter()
+            .flatten()
+            .map(|&k| 0.5 * self.bodies.mass[k] * u * u)
+            .sum();
+        self.platen_energy.push(PlatenEnergy {
+            time: self.time,
+            kinetic: e.kinetic - grips,
+            elastic: e.beam_elastic + e.contact_elastic,
+        });
     }
 
     /// A tension test's grips: the force on each (dyne, positive in

@@ -52,6 +52,13 @@ fn a_brazilian_test_balances_the_platens_work_and_fails_at_its_peak() {
     // 3.2% of the peak here at 10 cm/s (it grows with the speed; a platen
     // that did not push would make it ~50%).
     assert!(result.force_imbalance < 0.05, "{}", result.force_imbalance);
+    // And the kinetic energy a small fraction of the stored one on the way
+    // to the peak (sampled every 100 steps, from 10% of the peak load).
+    assert!(
+        result.kinetic_fraction > 0.0 && result.kinetic_fraction < 0.05,
+        "{}",
+        result.kinetic_fraction
+    );
     // σ_t = 2 F/(π D h) of the peak; the closure δ = 2 u t.
     let sigma = 2.0 * result.peak_force / (std::f64::consts::PI * 2.0 * cfg.radius * cfg.thickness);
     assert_eq!(result.strength, Some(sigma));

@@ -40,7 +40,7 @@ pub const FILE: &str = ".checkpoint";
 /// must raise it: `tests::the_layout_is_pinned` fails until it is. Formats 1
 /// (before the crack-path options), 2 (before the plate's force record), 3
 /// (before the integrator was recorded) and 4 (before the platens' force
-/// record and work) are refused.
+/// record, work and energy samples) are refused.
 pub const FORMAT: u32 = 5;
 
 /// What says whether this build may go on from a checkpoint.
@@ -266,6 +266,11 @@ mod tests {
                     right: 1.25e7,
                     contacts: 4,
                 }],
+                platen_energy: vec![crate::loading::platens::PlatenEnergy {
+                    time: 2e-6,
+                    kinetic: 3.0,
+                    elastic: 40.0,
+                }],
             },
             states: vec![],
             schedule: opts.schedule(1e-6),
@@ -286,7 +291,7 @@ mod tests {
         });
         assert_eq!(
             (FORMAT, bytes.len(), hash),
-            (5, 398, 0x2990_93ab_a901_6f25),
+            (5, 423, 0x7a1f_a5c9_1e4e_ccda),
             "{hash:#x}"
         );
     }

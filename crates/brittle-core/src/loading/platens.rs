@@ -53,6 +53,23 @@ impl PlatenForce {
     }
 }
 
+/// A platen test's energies at one moment (erg), sampled every
+/// [`ENERGY_EVERY`] steps for the quasi-static check.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PlatenEnergy {
+    /// Simulated time (s).
+    pub time: f64,
+    /// The polygons' kinetic energy but for the grips' own motion (their
+    /// x velocity is ∓u by construction): what the test sets moving.
+    pub kinetic: f64,
+    /// Σ U_b of the intact beams plus the contacts' elastic term (minus
+    /// the work of their elastic forces): the energy the specimen stores.
+    pub elastic: f64,
+}
+
+/// Steps between two [`PlatenEnergy`] samples (a pass over the beams each).
+pub const ENERGY_EVERY: u64 = 100;
+
 /// Where a platen test stands: the peak of the mean force so far and since
 /// when it has stayed below the stop fraction of it (the stop rule's
 /// state, a function of the force record: [`Self::of`]).
@@ -233,6 +250,10 @@ pub struct PlatenResult {
     /// the peak load (1). Their difference is the specimen's m a; 0 in
     /// equilibrium.
     pub force_imbalance: f64,
+    /// The other check: the largest kinetic over elastic energy
+    /// ([`PlatenEnergy`]) of the samples before the peak whose load is at
+    /// least 10% of it (1); 0 without such samples.
+    pub kinetic_fraction: f64,
     /// The strength by the specimen's standard formula (Ba = dyne/cm²):
     /// a disc's Brazilian tensile strength σ_t = 2 F/(π D h), a rectangle's
     /// uniaxial compressive strength σ_c = F/(H h) (H its height, across
@@ -261,9 +282,14 @@ pub struct PlatenResult {
 pub const STIFFNESS_RANGE: (f64, f64) = (0.1, 0.5);
 
 impl PlatenResult {
-    /// The result of the binned record `rows` of a test of `cfg`, which
-    /// `failed` or not.
-    pub fn of(rows: &[PlatenRow], cfg: &Config, failed: bool) -> PlatenResult {
+    /// The result of the binned record `rows` and the energy samples
+    /// `energy` of a test of `cfg`, which `failed` or not.
+    pub fn of(
+        rows: &[PlatenRow],
+        energy: &[PlatenEnergy],
+        cfg: &Config,
+        failed: bool,
+    ) -> PlatenResult {
         let speed = cfg.platen_speed();
         let peak = rows
             .iter()
@@ -281,6 +307,19 @@ impl PlatenResult {
                 .sum();
             (sum / before.len() as f64).sqrt() / peak_force
         };
+        // The load at a sample's time: its bin's.
+        let load_at = |t: f64| {
+            let k = (t / PLATEN_FORCE_BIN).floor();
+            rows.iter()
+                .find(|r| (r.time / PLATEN_FORCE_BIN).round() == k)
+                .map_or(0.0, |r| r.force)
+        };
+        let kinetic_fraction = energy
+            .iter()
+            .filter(|e| e.time < time_at_peak && load_at(e.time) >= 0.1 * peak_force)
+            .filter(|e| e.elastic > 0.0)
+            .map(|e| e.kinetic / e.elastic)
+            .fold(0.0, f64::max);
         let h = cfg.thickness;
         let (strength, formula) = match cfg.specimen {
             Specimen::Disc => (
@@ -317,6 +356,7 @@ impl PlatenResult {
             closure_at_peak: 2.0 * speed * time_at_peak,
             failed,
             force_imbalance,
+            kinetic_fraction,
             strength,
             strength_formula: formula.map(str::to_string),
             stiffness,
