@@ -496,7 +496,19 @@ impl Simulation {
         let failed = self.cfg.duration.is_none()
             && self.finished()
             && self.time < self.cfg.max_duration - 0.5 * self.gear.dt;
-        let result = PlatenResult::of(&rows, &self.platen_energy, &self.cfg, failed);
+        // The length the closure strains: between the platens, the
+        // specimen's extent along x; between grips, their rows' centroids.
+        let row_x = |row: &[usize]| {
+            row.iter().map(|&k| self.bodies.x0[k].x).sum::<f64>() / row.len() as f64
+        };
+        let gauge = match &self.loading.grips {
+            [left, right] if !left.is_empty() && !right.is_empty() => row_x(right) - row_x(left),
+            _ => match self.loading.boundary {
+                Boundary::Platens([l, r]) => r.line_x - l.line_x,
+                _ => 0.0,
+            },
+        };
+        let result = PlatenResult::of(&rows, &self.platen_energy, &self.cfg, gauge, failed);
         Some((rows, result))
     }
 
@@ -909,10 +921,10 @@ impl Simulation {
 
     /// A tension test's grips: the force on each (dyne, positive in
     /// tension) is what its polygons' beams and contacts pull them back
-    /// with along x, summed in polygon order; the grips' work is the force
-    /// they apply, minus that, times their polygons' velocity (∓u).
+    /// with along x, summed in polygon order; the grips' power is the force
+    /// they apply, minus that, times their polygons' x velocity (∓u, unless
+    /// a caller set it otherwise).
     fn record_grip_force(&mut self) {
-        let u = self.cfg.platen_speed();
         let force_x = |k: usize| {
             let d = self
                 .domains
@@ -932,7 +944,13 @@ impl Simulation {
         self.platen_progress
             .record(&f, self.cfg.platen_stop_fraction());
         self.platen_force.push(f);
-        let power = u * (left + right);
+        let r1 = &self.gear.r[1];
+        let power = self
+            .loading
+            .grips
+            .iter()
+            .flatten()
+            .fold(0.0, |p, &k| p - force_x(k) * r1[3 * k]);
         let l = &mut self.ledger;
         l.platen_work += 0.5 * self.gear.dt * (l.last_platen_power + power);
         l.last_platen_power = power;

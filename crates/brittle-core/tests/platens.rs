@@ -142,16 +142,14 @@ fn a_rectangle_under_the_platens_has_a_modulus_between_open_and_pressed() {
 }
 
 /// A rectangle pulled by frictionless grips on its end polygons: the
-/// tension opens the sides (beams only), so the slope's modulus is the
-/// static solve's open E of the same specimen (`material`): the
-/// quasi-static test against the static one. At 2.5 cm/s the slope's E is
-/// 0.97, 0.98 and 0.84 of the static one over seeds 1–3 (10 cm/s: 0.93,
-/// 0.93, 0.78, so part of the gap is the test's rate, the rest the damage
-/// before the peak within the fitted 10–50% of it); the static solve's
-/// kinematic boundary stiffens a surface layer by ≈ a/H (+6–10% at these
-/// sizes, docs/MATERIAL.md), so the two agree within that layer and the
-/// rate, and a factor of the formula (W/H = 2) or a pressed lattice
-/// (13 ×) would be far outside.
+/// tension opens the sides (beams only), so the slope's modulus, over the
+/// gauge length between the gripped rows' centroids, is the static solve's
+/// open E of the same specimen (`material`): the quasi-static test against
+/// the static one. At 2.5 cm/s: 1.009, 1.009 and 0.978 of it over seeds
+/// 1–3. Bounds ±10% each and ±5% for the mean: the static solve's
+/// kinematic boundary and the test's rate each move it by a few percent
+/// (docs/MATERIAL.md), while the width W for the gauge (+6% here), a
+/// factor of the formula or a pressed lattice (13 ×) would be outside.
 #[test]
 fn a_tension_test_has_the_static_open_modulus() {
     let mut ratios = Vec::new();

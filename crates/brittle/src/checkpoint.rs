@@ -39,9 +39,10 @@ pub const FILE: &str = ".checkpoint";
 /// [`SavedSim`], [`State`], [`RunOptions`], [`Schedule`] and what they hold)
 /// must raise it: `tests::the_layout_is_pinned` fails until it is. Formats 1
 /// (before the crack-path options), 2 (before the plate's force record), 3
-/// (before the integrator was recorded) and 4 (before the platens' force
-/// record, work and energy samples) are refused.
-pub const FORMAT: u32 = 5;
+/// (before the integrator was recorded), 4 (before the platens' force
+/// record and work) and 5 (before their energy samples: a development
+/// build's, never released) are refused.
+pub const FORMAT: u32 = 6;
 
 /// What says whether this build may go on from a checkpoint.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -291,7 +292,7 @@ mod tests {
         });
         assert_eq!(
             (FORMAT, bytes.len(), hash),
-            (5, 423, 0x7a1f_a5c9_1e4e_ccda),
+            (6, 423, 0x7a1f_a5c9_1e4e_ccda),
             "{hash:#x}"
         );
     }

@@ -199,7 +199,23 @@ pub fn tensile_strength(cfg: &Config, seeds: &[u64]) -> Result<TensileStrength, 
         _ => STRENGTH_RECTANGLE,
     };
     let speed = cfg.platen_speed.unwrap_or(STRENGTH_SPEED);
+    // The material's keys from `cfg`; every loading's own keys at their
+    // defaults (the test is not the configuration's impact).
+    let d = Config::default();
     let test = Config {
+        impact_speed: None,
+        impact_angle_deg: d.impact_angle_deg,
+        plate_offset: d.plate_offset,
+        collision_speed: None,
+        impact_parameter: d.impact_parameter,
+        collision_gap: d.collision_gap,
+        strain_rate: None,
+        projectile_mass: d.projectile_mass.clone(),
+        projectile_mass_fraction: d.projectile_mass_fraction,
+        projectile_shells: d.projectile_shells,
+        projectile_velocity: d.projectile_velocity,
+        projectile_beams: d.projectile_beams,
+        platen_stop_fraction: cfg.platen_stop_fraction,
         specimen: Specimen::Rectangle,
         width: Some(width),
         height: Some(height),

@@ -155,7 +155,7 @@ pub fn set_up(
         Loading::Plate => Ok(plate::set_up(cfg, bodies)),
         Loading::Collision => collision::set_up(cfg, lattice, bodies),
         Loading::Explosion => Ok(explosion::set_up(cfg, bodies)),
-        Loading::Platens => Ok(platens::set_up(cfg, bodies)),
+        Loading::Platens => platens::set_up(cfg, bodies),
     }
 }
 

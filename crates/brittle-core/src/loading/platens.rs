@@ -27,7 +27,7 @@
 use super::plate::Plate;
 use super::{Boundary, Parameters, Setup, struck_polygon};
 use crate::bodies::Bodies;
-use crate::config::{Config, PlatenMode, Specimen};
+use crate::config::{Config, ConfigError, PlatenMode, Specimen};
 use glam::DVec2;
 
 /// The force on the two platens at the end of one step (dyne), each along
@@ -110,8 +110,9 @@ impl PlatenProgress {
 pub const GRIP_TOLERANCE: f64 = 1e-6;
 
 /// The specimen at rest between the two platens on its extreme vertices;
-/// under tension, its end polygons gripped and moving apart.
-pub fn set_up(cfg: &Config, bodies: &Bodies) -> Setup {
+/// under tension, its end polygons gripped and moving apart (an error if a
+/// polygon touches both ends: the specimen is too narrow to grip).
+pub fn set_up(cfg: &Config, bodies: &Bodies) -> Result<Setup, ConfigError> {
     let u = cfg.platen_speed();
     let xs = (0..bodies.len()).flat_map(|k| bodies.initial_verts(k).map(|p| p.x));
     let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
@@ -140,6 +141,16 @@ pub fn set_up(cfg: &Config, bodies: &Bodies) -> Setup {
                     .collect()
             };
             let grips = [end(lo), end(hi)];
+            if let Some(k) = grips[0].iter().find(|k| grips[1].contains(k)) {
+                return Err(ConfigError {
+                    key: "width".into(),
+                    value: format!("{} cm", hi - lo),
+                    allowed: format!(
+                        "a specimen whose two ends no polygon touches both of (polygon {k} \
+                         does): wider than two cells for platen_mode = \"tension\""
+                    ),
+                });
+            }
             for &k in &grips[0] {
                 velocities[k].x = -u;
             }
@@ -149,7 +160,7 @@ pub fn set_up(cfg: &Config, bodies: &Bodies) -> Setup {
             (Boundary::Free, grips)
         }
     };
-    Setup {
+    Ok(Setup {
         velocities,
         energy: 0.0,
         projectile: Vec::new(),
@@ -163,7 +174,7 @@ pub fn set_up(cfg: &Config, bodies: &Bodies) -> Setup {
             platen_speed: Some(u),
             ..Parameters::default()
         },
-    }
+    })
 }
 
 /// Width of the time bins of `platens.csv` and of the test's result (s):
@@ -189,29 +200,32 @@ pub struct PlatenRow {
 }
 
 /// The record of the steps (`dt` s each) in bins of [`PLATEN_FORCE_BIN`],
-/// each force the impulse of its steps over the bin (Σ F Δt / bin).
+/// each force the mean over the steps in the bin. (Not Σ F Δt / bin: unless
+/// Δt divides the bin, bins hold n or n + 1 steps, and that estimate would
+/// swing by ±Δt/bin, ±18% at the default run's Δt, and bias the peak up.)
 pub fn bins(record: &[PlatenForce], dt: f64, speed: f64) -> Vec<PlatenRow> {
-    let mut rows: Vec<(u64, PlatenRow)> = Vec::new();
+    let mut rows: Vec<(u64, u32, PlatenRow)> = Vec::new();
     for f in record {
         // The step ending at `time` covers (time − dt, time]: its bin is
         // that of its middle.
         let k = ((f.time - 0.5 * dt) / PLATEN_FORCE_BIN).floor() as u64;
-        let w = dt / PLATEN_FORCE_BIN;
         match rows.last_mut() {
-            Some((last, row)) if *last == k => {
-                row.force_left += f.left * w;
-                row.force_right += f.right * w;
+            Some((last, n, row)) if *last == k => {
+                row.force_left += f.left;
+                row.force_right += f.right;
                 row.contacts = row.contacts.max(f.contacts);
+                *n += 1;
             }
             _ => {
                 let time = k as f64 * PLATEN_FORCE_BIN;
                 rows.push((
                     k,
+                    1,
                     PlatenRow {
                         time,
                         closure: 2.0 * speed * (time + 0.5 * PLATEN_FORCE_BIN),
-                        force_left: f.left * w,
-                        force_right: f.right * w,
+                        force_left: f.left,
+                        force_right: f.right,
                         force: 0.0,
                         contacts: f.contacts,
                     },
@@ -220,7 +234,9 @@ pub fn bins(record: &[PlatenForce], dt: f64, speed: f64) -> Vec<PlatenRow> {
         }
     }
     rows.into_iter()
-        .map(|(_, mut r)| {
+        .map(|(_, n, mut r)| {
+            r.force_left /= n as f64;
+            r.force_right /= n as f64;
             r.force = 0.5 * (r.force_left + r.force_right);
             r
         })
@@ -269,9 +285,14 @@ pub struct PlatenResult {
     /// of it; absent with fewer than three such bins.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stiffness: Option<f64>,
-    /// A rectangle's Young's modulus from that slope (Ba):
-    /// E = (dF/dδ) W/(H h), W its width along the load: plane stress
-    /// between frictionless platens, to compare with `brittle material`.
+    /// The length L the closure strains (cm): between platens, the
+    /// specimen's extent along the load (a rectangle's width W); between
+    /// grips, which move their polygons' centroids rigidly, the distance
+    /// between the two gripped rows' mean centroids (≈ W − a).
+    pub gauge_length: f64,
+    /// A rectangle's Young's modulus from the slope (Ba): E = (dF/dδ)
+    /// L/(H h), plane stress between frictionless platens or grips, to
+    /// compare with `brittle material`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub modulus: Option<f64>,
 }
@@ -284,10 +305,12 @@ pub const STIFFNESS_RANGE: (f64, f64) = (0.1, 0.5);
 impl PlatenResult {
     /// The result of the binned record `rows` and the energy samples
     /// `energy` of a test of `cfg`, which `failed` or not.
+    /// `gauge` is [`Self::gauge_length`] (cm).
     pub fn of(
         rows: &[PlatenRow],
         energy: &[PlatenEnergy],
         cfg: &Config,
+        gauge: f64,
         failed: bool,
     ) -> PlatenResult {
         let speed = cfg.platen_speed();
@@ -344,8 +367,8 @@ impl PlatenResult {
             .map(|r| (r.closure, r.force))
             .collect();
         let stiffness = (fit.len() >= 3).then(|| slope(&fit)).flatten();
-        let modulus = match (cfg.specimen, cfg.width, cfg.height) {
-            (Specimen::Rectangle, Some(w), Some(height)) => stiffness.map(|k| k * w / (height * h)),
+        let modulus = match (cfg.specimen, cfg.height) {
+            (Specimen::Rectangle, Some(height)) => stiffness.map(|k| k * gauge / (height * h)),
             _ => None,
         };
         PlatenResult {
@@ -360,6 +383,7 @@ impl PlatenResult {
             strength,
             strength_formula: formula.map(str::to_string),
             stiffness,
+            gauge_length: gauge,
             modulus,
         }
     }
