@@ -181,8 +181,8 @@ fn a_tension_test_has_the_static_open_modulus() {
     }
     let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
     assert!(
-        ratios.iter().all(|&q| (0.8..1.05).contains(&q)),
+        ratios.iter().all(|&q| (0.9..1.1).contains(&q)),
         "{ratios:?}"
     );
-    assert!((0.88..1.02).contains(&mean), "{ratios:?}");
+    assert!((0.95..1.05).contains(&mean), "{ratios:?}");
 }
