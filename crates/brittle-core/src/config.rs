@@ -222,7 +222,7 @@ pub fn dated_keys_note(missing: &[DatedKey], set: impl Fn(&str, &str) -> String)
 /// Default `platen_speed` (cm/s): each platen at 10 cm/s closes a 40 cm
 /// disc at a mean strain rate of 0.5 /s, ≈ 20 P-wave crossings to the
 /// Brazilian peak of the paper's material (15 ms); halving it moves σ_t by
-/// −0.4% [−4.5%, +5.0%] (docs/MATERIAL.md).
+/// −0.5% [−4.5%, +4.7%] (docs/MATERIAL.md).
 pub const DEFAULT_PLATEN_SPEED: f64 = 10.0;
 
 /// Default `platen_stop_fraction` (1).
