@@ -725,6 +725,11 @@ impl Simulation {
         self.break_beams();
         clock.lap(&mut self.stage_seconds.breaks);
         self.account(power);
+        // A platen test's energies, once the step's breaks and contact work
+        // are booked.
+        if self.cfg.loading == Loading::Platens && self.steps.is_multiple_of(ENERGY_EVERY) {
+            self.record_platen_energy();
+        }
         clock.lap(&mut self.stage_seconds.ledger);
         self.stage_seconds.steps += 1;
     }
@@ -852,9 +857,6 @@ impl Simulation {
     /// order), kept if it was touched; or on each platen, kept every step,
     /// and the platens' work.
     fn record_wall_force(&mut self) {
-        if self.cfg.loading == Loading::Platens && self.steps.is_multiple_of(ENERGY_EVERY) {
-            self.record_platen_energy();
-        }
         if !self.loading.grips[0].is_empty() {
             self.record_grip_force();
             return;
