@@ -431,6 +431,17 @@ fn material_of_the_lattice() {
     assert!(json["open"]["young"]["lo"].as_f64().is_some());
 }
 
+/// `brittle ARGS` in `dir`, which must succeed: its standard output.
+fn succeeds(args: &[&str], dir: &std::path::Path) -> String {
+    let out = brittle(args, dir);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
 /// The inverse of `brittle material`: the moduli it prints for a target
 /// E give that E when run again (C is proportional to E_b and E_p at a
 /// fixed ratio, so to round-off); a target ≤ 0 is refused.
@@ -442,15 +453,7 @@ fn material_inverse_gives_its_target() {
         &[],
     );
     let dir = tempfile::tempdir().unwrap();
-    let run = |args: &[&str]| -> String {
-        let out = brittle(args, dir.path());
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        String::from_utf8_lossy(&out.stdout).into_owned()
-    };
+    let run = |args: &[&str]| succeeds(args, dir.path());
     let base = ["material", "--radius", "5", "--seeds", "2"];
     let text = run(&[&base[..], &["--target-young", "3e10"]].concat());
     let line = text.lines().find(|l| l.starts_with("inverse")).unwrap();
@@ -494,15 +497,7 @@ fn material_strength_inverse_gives_its_target() {
         &[],
     );
     let dir = tempfile::tempdir().unwrap();
-    let run = |args: &[&str]| -> String {
-        let out = brittle(args, dir.path());
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        String::from_utf8_lossy(&out.stdout).into_owned()
-    };
+    let run = |args: &[&str]| succeeds(args, dir.path());
     let base = [
         "material",
         "--seeds",

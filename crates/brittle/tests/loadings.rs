@@ -20,6 +20,22 @@ fn small(loading: Loading, duration: f64) -> Config {
     }
 }
 
+/// The run of `cfg` on `threads` threads into `dir`/t`threads`: its
+/// summary and folder.
+fn run_on(
+    cfg: &Config,
+    dir: &std::path::Path,
+    threads: usize,
+) -> (brittle::output::Summary, std::path::PathBuf) {
+    let out = dir.join(format!("t{threads}"));
+    let opts = RunOptions {
+        threads,
+        ..RunOptions::default()
+    };
+    let s = run(cfg, &opts, &out, false, &mut |_| {}).unwrap();
+    (s, out)
+}
+
 fn run_to_end(sim: &mut Simulation) {
     while !sim.finished() {
         sim.step();
@@ -208,12 +224,7 @@ fn every_loading_closes_its_ledger_and_is_bit_identical_on_two_threads() {
         let dir = tempfile::tempdir().unwrap();
         let mut outs = Vec::new();
         for threads in [1, 2] {
-            let out = dir.path().join(format!("t{threads}"));
-            let opts = RunOptions {
-                threads,
-                ..RunOptions::default()
-            };
-            let s = run(&cfg, &opts, &out, false, &mut |_| {}).unwrap();
+            let (s, out) = run_on(&cfg, dir.path(), threads);
             assert!(s.n_broken > 0, "{loading:?}: no break");
             let error = s.energy_balance.error / s.energy;
             assert!(
@@ -249,12 +260,7 @@ fn a_platen_test_closes_its_ledger_and_is_bit_identical_on_two_threads() {
     let dir = tempfile::tempdir().unwrap();
     let mut outs = Vec::new();
     for threads in [1, 2] {
-        let out = dir.path().join(format!("t{threads}"));
-        let opts = RunOptions {
-            threads,
-            ..RunOptions::default()
-        };
-        let s = run(&cfg, &opts, &out, false, &mut |_| {}).unwrap();
+        let (s, out) = run_on(&cfg, dir.path(), threads);
         let error = s.energy_balance.error / s.energy;
         assert!(
             s.energy > 0.0 && error.abs() < 1e-3,
