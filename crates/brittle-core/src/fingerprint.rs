@@ -78,7 +78,7 @@ pub fn reference_config(base: &Config) -> Config {
         } else {
             base.energy * scale * scale
         },
-        platen_mode: if platens { None } else { base.platen_mode },
+        platen_mode: None,
         seed: 1,
         impact_parameter: base.impact_parameter * scale,
         collision_gap: base.collision_gap * scale,

@@ -892,12 +892,7 @@ impl Simulation {
                     right: force[1].x,
                     contacts,
                 };
-                self.platen_progress
-                    .record(&f, self.cfg.platen_stop_fraction());
-                self.platen_force.push(f);
-                let l = &mut self.ledger;
-                l.platen_work += 0.5 * self.gear.dt * (l.last_platen_power + power);
-                l.last_platen_power = power;
+                self.record_platen(f, power);
             }
             Boundary::Free => {}
         }
@@ -943,9 +938,6 @@ impl Simulation {
             right,
             contacts: (self.loading.grips[0].len() + self.loading.grips[1].len()) as u32,
         };
-        self.platen_progress
-            .record(&f, self.cfg.platen_stop_fraction());
-        self.platen_force.push(f);
         let r1 = &self.gear.r[1];
         let power = self
             .loading
@@ -953,6 +945,16 @@ impl Simulation {
             .iter()
             .flatten()
             .fold(0.0, |p, &k| p - force_x(k) * r1[3 * k]);
+        self.record_platen(f, power);
+    }
+
+    /// A platen test's step: its force record, the stop rule's progress,
+    /// and the platens' (or grips') power `power` (erg/s) into their work
+    /// by the trapezoid rule.
+    fn record_platen(&mut self, f: PlatenForce, power: f64) {
+        self.platen_progress
+            .record(&f, self.cfg.platen_stop_fraction());
+        self.platen_force.push(f);
         let l = &mut self.ledger;
         l.platen_work += 0.5 * self.gear.dt * (l.last_platen_power + power);
         l.last_platen_power = power;

@@ -24,6 +24,8 @@ pub struct RunResult {
     pub crack_input: CrackInput,
     /// The crack paths.
     pub paths: Paths,
+    /// A platen test's binned record (platens.csv); `None` otherwise.
+    pub platen_rows: Option<Vec<crate::loading::platens::PlatenRow>>,
     /// summary.json.
     pub summary: Summary,
 }
@@ -42,7 +44,8 @@ impl RunResult {
         let sizes: Vec<usize> = fragments.iter().map(|f| f.polygons.len()).collect();
         let input = crack_input(sim, &fragment_of, &sizes);
         let paths = input.paths(opts.crack_angle_deg, &opts.crack_paths);
-        let summary = Summary::of(
+        let (platen_rows, platens) = sim.platen_test().unzip();
+        let mut summary = Summary::of(
             sim,
             &fragments,
             summarize(&crack_list, opts.crack_angle_deg),
@@ -50,12 +53,14 @@ impl RunResult {
             n_snapshots,
             wall_seconds,
         );
+        summary.platens = platens;
         RunResult {
             fragments,
             fragment_of,
             cracks: crack_list,
             crack_input: input,
             paths,
+            platen_rows,
             summary,
         }
     }

@@ -330,12 +330,11 @@ impl PlatenResult {
                 .sum();
             (sum / before.len() as f64).sqrt() / peak_force
         };
-        // The load at a sample's time: its bin's.
+        // The load at a sample's time: that of the last bin starting by
+        // then (the rows ascend).
         let load_at = |t: f64| {
-            let k = (t / PLATEN_FORCE_BIN).floor();
-            rows.iter()
-                .find(|r| (r.time / PLATEN_FORCE_BIN).round() == k)
-                .map_or(0.0, |r| r.force)
+            let n = rows.partition_point(|r| r.time <= t);
+            n.checked_sub(1).map_or(0.0, |i| rows[i].force)
         };
         let kinetic_fraction = energy
             .iter()

@@ -232,9 +232,11 @@ impl ForceInputs<'_> {
             return;
         }
         let (b, pos, r1) = (self.bodies, self.pos, self.rate);
+        // Where each wall stands at the predicted state (at most two).
+        let lines = [0, 1].map(|w| walls.get(w).map_or(0.0, |p| p.line_at(self.time)));
         for k in d.lo..d.hi {
             for (w, wall) in walls.iter().enumerate() {
-                let line = wall.line_at(self.time);
+                let line = lines[w];
                 if wall.facing * (pos[k].x - line) + b.radius_bound[k] <= 0.0 {
                     continue;
                 }

@@ -260,7 +260,9 @@ impl Summary {
         .unwrap_or(f64::NAN)
     }
 
-    /// The summary of a finished simulation that took `wall_seconds`.
+    /// The summary of a finished simulation that took `wall_seconds`,
+    /// but for a platen test's `platens`, which [`crate::result::RunResult::of`]
+    /// fills in with the binned record it is measured from.
     pub fn of(
         sim: &Simulation,
         frags: &[Fragment],
@@ -331,7 +333,9 @@ impl Summary {
                 / wall_seconds.max(1e-9),
             stage_seconds: Some(sim.stage_seconds()),
             bed_counts: sim.bed_counts(),
-            platens: sim.platen_test().map(|(_, r)| r),
+            // The platen test's result: RunResult::of sets it, with the
+            // binned record it is measured from.
+            platens: None,
         }
     }
 }
@@ -560,6 +564,7 @@ pub fn write_run(
         cracks: crack_list,
         crack_input: input,
         paths,
+        platen_rows,
         summary,
     } = result;
     let sides = &input.sides;
@@ -580,8 +585,8 @@ pub fn write_run(
             plate_force_bins(sim.plate_force(), sim.time_step()).into_iter(),
         )?;
     }
-    if let Some((rows, _)) = sim.platen_test() {
-        write_csv(&dir.join("platens.csv"), rows.into_iter())?;
+    if let Some(rows) = platen_rows {
+        write_csv(&dir.join("platens.csv"), rows.iter())?;
     }
     write_polygons_csv(dir, sim, frag_of)?;
     write_vertices_csv(dir, sim)?;
