@@ -6,11 +6,36 @@ use super::config::{apply_sets, load_config};
 use brittle::analysis::Interval;
 use brittle::config::{Config, ConfigError};
 use brittle::files::write_atomic;
-use brittle::material::{MeanConstants, measure, tensile_strength};
+use brittle::material::{Material, MeanConstants, TensileStrength, measure, tensile_strength};
 use brittle::run::RunError;
 use std::io::Write;
 
+/// `brittle material`: measure, print, and write the JSON when asked.
 pub(crate) fn cmd_material(args: MaterialArgs) -> Result<(), RunError> {
+    let cfg = material_config(&args)?;
+    check_flags(&args)?;
+    let seeds: Vec<u64> = (1..=args.seeds).collect();
+    let m = measure(&cfg, &seeds)?;
+    print_constants(&m)?;
+    if let Some(target) = args.target_young {
+        print_young_inverse(&m, target)?;
+    }
+    let strength = match args.target_strength {
+        Some(target) => Some((target, tensile_strength(&cfg, &seeds)?)),
+        None => None,
+    };
+    if let Some((target, t)) = &strength {
+        print_strength(&cfg, &m, args.target_young, *target, t)?;
+    }
+    if let Some(path) = &args.json {
+        write_json(path, &m, strength.as_ref().map(|(_, t)| t))?;
+    }
+    Ok(())
+}
+
+/// The configuration measured: the file's, the `--set`s, and `--radius`
+/// (a disc's only), validated with the flag named.
+fn material_config(args: &MaterialArgs) -> Result<Config, RunError> {
     let mut cfg = apply_sets(
         load_config(args.config.as_ref(), Config::default())?,
         &args.set,
@@ -35,43 +60,51 @@ pub(crate) fn cmd_material(args: MaterialArgs) -> Result<(), RunError> {
             e.key, e.value, e.allowed
         ))
     })?;
+    Ok(cfg)
+}
+
+/// The flags' own values: at least one seed, a `--json` that would not
+/// replace a file unasked, positive finite targets.
+fn check_flags(args: &MaterialArgs) -> Result<(), RunError> {
+    let refuse = |key: &str, value: String, allowed: &str| {
+        Err(RunError::Usage(ConfigError {
+            key: key.into(),
+            value,
+            allowed: allowed.into(),
+        }))
+    };
     if args.seeds == 0 {
-        return Err(RunError::Usage(ConfigError {
-            key: "--seeds".into(),
-            value: "0".into(),
-            allowed: "at least 1 seed".into(),
-        }));
+        return refuse("--seeds", "0".into(), "at least 1 seed");
     }
     if let Some(path) = &args.json
         && path.exists()
         && !args.force
     {
-        return Err(RunError::Usage(ConfigError {
-            key: "--json".into(),
-            value: path.display().to_string(),
-            allowed: "a file that does not exist yet (or --force to replace it)".into(),
-        }));
+        return refuse(
+            "--json",
+            path.display().to_string(),
+            "a file that does not exist yet (or --force to replace it)",
+        );
     }
     if let Some(e) = args.target_young
         && !(e.is_finite() && e > 0.0)
     {
-        return Err(RunError::Usage(ConfigError {
-            key: "--target-young".into(),
-            value: e.to_string(),
-            allowed: "a finite modulus > 0 (Ba)".into(),
-        }));
+        return refuse("--target-young", e.to_string(), "a finite modulus > 0 (Ba)");
     }
     if let Some(s) = args.target_strength
         && !(s.is_finite() && s > 0.0)
     {
-        return Err(RunError::Usage(ConfigError {
-            key: "--target-strength".into(),
-            value: s.to_string(),
-            allowed: "a finite strength > 0 (Ba)".into(),
-        }));
+        return refuse(
+            "--target-strength",
+            s.to_string(),
+            "a finite strength > 0 (Ba)",
+        );
     }
-    let seeds: Vec<u64> = (1..=args.seeds).collect();
-    let m = measure(&cfg, &seeds)?;
+    Ok(())
+}
+
+/// The specimen, each seed's constants, and their means with intervals.
+fn print_constants(m: &Material) -> Result<(), RunError> {
     let size = match m.size.as_slice() {
         [w, h] => format!("{w} × {h} cm"),
         [r] => format!("R = {r} cm"),
@@ -125,68 +158,85 @@ pub(crate) fn cmd_material(args: MaterialArgs) -> Result<(), RunError> {
     {
         say!("  {line}");
     }
-    if let Some(target) = args.target_young {
-        // C ∝ (E_b, E_p) at a fixed ratio: one factor on both.
-        let factor = target / m.open.young.value;
-        say!(
-            "inverse         E = {target:e} Ba in tension: beam_modulus = {:.4e} Ba, grain_modulus = {:.4e} Ba (× {factor:.4e}; ν open {:.4}, E pressed {:.4e} Ba)",
-            m.beam_modulus * factor,
-            m.grain_modulus * factor,
-            m.open.poisson.value,
-            m.pressed.young.value * factor
-        );
-    }
-    let strength = match args.target_strength {
-        Some(target) => Some((target, tensile_strength(&cfg, &seeds)?)),
-        None => None,
+    Ok(())
+}
+
+/// The moduli that give Young's modulus `target` (Ba) in tension: C ∝
+/// (E_b, E_p) at a fixed ratio, so one factor on both.
+fn print_young_inverse(m: &Material, target: f64) -> Result<(), RunError> {
+    let factor = target / m.open.young.value;
+    say!(
+        "inverse         E = {target:e} Ba in tension: beam_modulus = {:.4e} Ba, grain_modulus = {:.4e} Ba (× {factor:.4e}; ν open {:.4}, E pressed {:.4e} Ba)",
+        m.beam_modulus * factor,
+        m.grain_modulus * factor,
+        m.open.poisson.value,
+        m.pressed.young.value * factor
+    );
+    Ok(())
+}
+
+/// The measured tensile strength and the thresholds that give `target`
+/// (Ba), at the moduli of `--target-young` when it is given.
+fn print_strength(
+    cfg: &Config,
+    m: &Material,
+    target_young: Option<f64>,
+    target: f64,
+    t: &TensileStrength,
+) -> Result<(), RunError> {
+    let i = &t.strength;
+    // σ_t ∝ the moduli (stresses at fixed strains) and ∝ ε_max, θ_max
+    // together (the rule is homogeneous in the strains and angles).
+    let moduli = target_young.map_or(1.0, |e| e / m.open.young.value);
+    let scale = target / (moduli * i.value);
+    let range = match (i.lo, i.hi) {
+        (Some(lo), Some(hi)) => format!(" [{lo:.4e}, {hi:.4e}]"),
+        _ => String::new(),
     };
-    if let Some((target, t)) = &strength {
-        let i = &t.strength;
-        // σ_t ∝ the moduli (stresses at fixed strains) and ∝ ε_max, θ_max
-        // together (the rule is homogeneous in the strains and angles).
-        let moduli = args.target_young.map_or(1.0, |e| e / m.open.young.value);
-        let scale = target / (moduli * i.value);
-        let range = match (i.lo, i.hi) {
-            (Some(lo), Some(hi)) => format!(" [{lo:.4e}, {hi:.4e}]"),
-            _ => String::new(),
-        };
-        say!(
-            "tension         σ_t = {:.4e}{range} Ba (rectangle {} × {} cm, grips at {} cm/s, {} seeds){}",
-            i.value,
-            t.size[0],
-            t.size[1],
-            t.speed,
-            t.per_seed.len(),
-            if moduli != 1.0 {
-                format!("; × {moduli:.4e} at the moduli of --target-young")
-            } else {
-                String::new()
-            }
-        );
-        say!(
-            "inverse         σ_t = {target:e} Ba: strain_max = {:.4e}, theta_max = {:.4e} rad (× {scale:.4e} both)",
-            cfg.strain_max * scale,
-            cfg.theta_max * scale
-        );
-    }
-    if let Some(path) = &args.json {
-        #[derive(serde::Serialize)]
-        struct WithStrength<'a> {
-            #[serde(flatten)]
-            material: &'a brittle::material::Material,
-            #[serde(skip_serializing_if = "Option::is_none")]
-            tensile_strength: Option<&'a brittle::material::TensileStrength>,
+    say!(
+        "tension         σ_t = {:.4e}{range} Ba (rectangle {} × {} cm, grips at {} cm/s, {} seeds){}",
+        i.value,
+        t.size[0],
+        t.size[1],
+        t.speed,
+        t.per_seed.len(),
+        if moduli != 1.0 {
+            format!("; × {moduli:.4e} at the moduli of --target-young")
+        } else {
+            String::new()
         }
-        let out = WithStrength {
-            material: &m,
-            tensile_strength: strength.as_ref().map(|(_, t)| t),
-        };
-        let text = serde_json::to_string_pretty(&out).expect("a material serialises");
-        write_atomic(path, text.as_bytes()).map_err(|source| RunError::Io {
-            path: path.clone(),
-            source,
-        })?;
-        say!("written         {}", path.display());
+    );
+    say!(
+        "inverse         σ_t = {target:e} Ba: strain_max = {:.4e}, theta_max = {:.4e} rad (× {scale:.4e} both)",
+        cfg.strain_max * scale,
+        cfg.theta_max * scale
+    );
+    Ok(())
+}
+
+/// `--json`: the material and, when measured, the tensile strength, one
+/// object, written atomically.
+fn write_json(
+    path: &std::path::Path,
+    m: &Material,
+    strength: Option<&TensileStrength>,
+) -> Result<(), RunError> {
+    #[derive(serde::Serialize)]
+    struct WithStrength<'a> {
+        #[serde(flatten)]
+        material: &'a Material,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        tensile_strength: Option<&'a TensileStrength>,
     }
+    let out = WithStrength {
+        material: m,
+        tensile_strength: strength,
+    };
+    let text = serde_json::to_string_pretty(&out).expect("a material serialises");
+    write_atomic(path, text.as_bytes()).map_err(|source| RunError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    say!("written         {}", path.display());
     Ok(())
 }
