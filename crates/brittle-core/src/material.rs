@@ -348,6 +348,94 @@ pub fn elastic_constants(
     })
 }
 
+/// The static response of a specimen to prescribed degrees of freedom.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StaticSolution {
+    /// x, y (cm) and φ (rad) of every polygon's displacement, 3 per polygon:
+    /// the prescribed values where fixed, the solve's elsewhere.
+    pub displacements: Vec<f64>,
+    /// K u (dyne, dyne and dyne·cm per polygon): the reactions on the fixed
+    /// degrees of freedom; within the solve's tolerance of 0 elsewhere.
+    pub reactions: Vec<f64>,
+    /// Conjugate-gradient iterations.
+    pub iterations: usize,
+}
+
+/// The linear static response of the specimen `bodies` joined by its intact
+/// `beams` (the elements of [`elastic_constants`], with `sides`): the
+/// degrees of freedom where `fixed` (3 per polygon: x, y, φ) take
+/// `prescribed` (cm, rad), the others are solved for, K_ff u_f = −K_fp u_p.
+/// A load case [`elastic_constants`] does not cover: a notched or holed
+/// specimen, a grip that leaves a side free.
+pub fn static_solve(
+    bodies: &Bodies,
+    beams: &Beams,
+    cfg: &Config,
+    sides: Sides,
+    fixed: &[bool],
+    prescribed: &[f64],
+) -> Result<StaticSolution, SolveError> {
+    let assembly = Assembly::new(bodies, beams, cfg, sides);
+    assert!(
+        fixed.len() == assembly.n_dofs && prescribed.len() == assembly.n_dofs,
+        "3 degrees of freedom per polygon"
+    );
+    if fixed.iter().all(|&f| f) {
+        return Err(SolveError::NoInterior);
+    }
+    let (displacements, iterations) = assembly.solve(fixed, prescribed)?;
+    let mut reactions = vec![0.0; assembly.n_dofs];
+    assembly.apply(&displacements, &mut reactions);
+    Ok(StaticSolution {
+        displacements,
+        reactions,
+        iterations,
+    })
+}
+
+/// Each polygon's mean stress (σ_xx, σ_yy, σ_xy in Ba) under the
+/// displacements `u` (cm, rad; 3 per polygon), from the forces its
+/// elements (as [`static_solve`]'s, with `sides`) exert on it, each at the
+/// middle of its shared side (Love–Weber, symmetrised):
+///
+/// σ_p = (1/(A_p h)) Σ_sides sym((c_s − X_p) ⊗ f_s),
+///
+/// A_p the polygon's area (cm²), h the thickness, c_s the side's middle at
+/// t = 0, X_p the polygon's centroid. The polygon's average of the stress
+/// field in equilibrium; a polygon that a prescribed degree of freedom
+/// holds carries its reaction besides, which this does not count.
+pub fn polygon_stresses(
+    bodies: &Bodies,
+    beams: &Beams,
+    cfg: &Config,
+    sides: Sides,
+    u: &[f64],
+) -> Vec<[f64; 3]> {
+    let n = bodies.len();
+    let mut sigma = vec![[0.0; 3]; n];
+    for b in (0..beams.len()).filter(|&b| beams.intact[b]) {
+        let (i, j) = (beams.i[b] as usize, beams.j[b] as usize);
+        let k = side_stiffness(bodies, beams, b, cfg, sides == Sides::Pressed);
+        let ue = Assembly::dofs(i, j).map(|d| u[d]);
+        let middle = 0.5 * (beams.side[b][0] + beams.side[b][1]);
+        for (end, p) in [(0, i), (1, j)] {
+            // K u is the force that holds the element's end; the side
+            // exerts its opposite on the polygon.
+            let row = |r: usize| -(0..6).map(|q| k[3 * end + r][q] * ue[q]).sum::<f64>();
+            let (f, r) = (DVec2::new(row(0), row(1)), middle - bodies.x0[p]);
+            let s = &mut sigma[p];
+            s[0] += r.x * f.x;
+            s[1] += r.y * f.y;
+            s[2] += 0.5 * (r.x * f.y + r.y * f.x);
+        }
+    }
+    for (s, a) in sigma.iter_mut().zip(&bodies.area) {
+        let volume = a * cfg.thickness;
+        s.iter_mut().for_each(|v| *v /= volume);
+    }
+    sigma
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -518,5 +606,49 @@ mod tests {
             elastic_constants(&bodies, &beams, &cfg, Sides::Open),
             Err(SolveError::NoInterior)
         );
+    }
+
+    /// A homogeneous strain is the square lattice's exact equilibrium: each
+    /// interior square's stress is that of its four beams, σ_xx = E_b ε_xx
+    /// and σ_xy = E_b γ/(2(1 + Φ)) (one beam of axial stiffness E_b h
+    /// through each side, the shear 12 k_b/l² = E_b h/(1 + Φ)), σ_yy = 0;
+    /// [`static_solve`] holds only the surface, and its interior reactions
+    /// vanish.
+    #[test]
+    fn polygon_stresses_of_a_square_lattice_under_a_homogeneous_strain() {
+        let (n, a) = (7usize, 1.0);
+        let cfg = Config::default();
+        let lat = square_lattice(n, a);
+        let bodies = Bodies::from_lattice(&lat, &cfg);
+        let beams = Beams::from_lattice(&lat, &cfg);
+        let phi = beams.phi[0];
+        let fixed: Vec<bool> = (0..3 * bodies.len())
+            .map(|d| bodies.on_surface[d / 3])
+            .collect();
+        for (exx, gxy) in [(1e-3, 0.0), (0.0, 2e-3)] {
+            let mut prescribed = vec![0.0; 3 * bodies.len()];
+            for k in (0..bodies.len()).filter(|&k| bodies.on_surface[k]) {
+                let x = bodies.x0[k];
+                prescribed[3 * k] = exx * x.x + 0.5 * gxy * x.y;
+                prescribed[3 * k + 1] = 0.5 * gxy * x.x;
+            }
+            let sol =
+                static_solve(&bodies, &beams, &cfg, Sides::Open, &fixed, &prescribed).unwrap();
+            let sigma = polygon_stresses(&bodies, &beams, &cfg, Sides::Open, &sol.displacements);
+            let e_b = cfg.beam_modulus;
+            let want = [e_b * exx, 0.0, e_b * gxy / (2.0 * (1.0 + phi))];
+            let scale = e_b * 1e-3;
+            for k in (0..bodies.len()).filter(|&k| !bodies.on_surface[k]) {
+                for (c, (s, w)) in sigma[k].iter().zip(want).enumerate() {
+                    assert!(
+                        (s - w).abs() < 1e-8 * scale,
+                        "polygon {k}, component {c}: {s:e} against {w:e}"
+                    );
+                }
+                for r in &sol.reactions[3 * k..3 * k + 3] {
+                    assert!(r.abs() < 1e-8 * scale, "interior reaction {r:e}");
+                }
+            }
+        }
     }
 }

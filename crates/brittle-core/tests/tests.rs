@@ -6,6 +6,7 @@ mod common;
 
 mod breaking;
 mod conservation;
+mod material;
 mod overlap;
 mod platens;
 mod reference;
