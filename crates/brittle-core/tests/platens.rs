@@ -186,3 +186,57 @@ fn a_tension_test_has_the_static_open_modulus() {
     );
     assert!((0.95..1.05).contains(&mean), "{ratios:?}");
 }
+
+/// The Brazilian strength is repeatable over seeds and does not depend on
+/// the platens' speed in the quasi-static range: an R = 12 cm disc, seeds
+/// 1–4, at 10 and 5 cm/s. Measured: σ_t at 5 cm/s 5.67, 4.68, 6.55, 5.61
+/// MBa (mean 5.63, coefficient of variation 14%), kinetic fractions 1–4%
+/// (mean 2.1%); the ratio 5 over 10 cm/s 1.04, 0.98, 1.05, 0.94 (mean
+/// 1.003, sd 0.047). Bounds: the mean ratio within ±8% of 1 (3.4 standard
+/// errors of four pairs; docs/MATERIAL.md finds −0.5% [−4.5, +4.7] over
+/// ten seeds at R = 20), a coefficient of variation over seeds ≤ 25% (the
+/// disorder's scatter, 10% over ten seeds at R = 20; a strength read from
+/// a spurious early peak or a run that did not fail would scatter far
+/// more), every test failed, and the slower test quasi-static (its mean
+/// kinetic fraction ≤ 5%).
+#[test]
+fn the_brazilian_strength_is_repeatable_and_does_not_depend_on_a_slow_speed() {
+    let (mut slow, mut ratios, mut kinetic) = (vec![], vec![], vec![]);
+    for seed in 1..=4 {
+        let mut strength = vec![];
+        for speed in [10.0, 5.0] {
+            let cfg = Config {
+                seed,
+                platen_speed: Some(speed),
+                ..brazilian(12.0)
+            };
+            let mut sim = Simulation::new(&cfg).unwrap();
+            run_to_end(&mut sim);
+            let (_, r) = sim.platen_test().unwrap();
+            assert!(r.failed, "seed {seed} at {speed} cm/s did not fail");
+            strength.push(r.strength.unwrap());
+            if speed == 5.0 {
+                kinetic.push(r.kinetic_fraction);
+            }
+        }
+        slow.push(strength[1]);
+        ratios.push(strength[1] / strength[0]);
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let sd = |v: &[f64]| {
+        let m = mean(v);
+        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
+    };
+    eprintln!("σ_t at 5 cm/s {slow:?} Ba; 5 over 10 cm/s {ratios:?}; kinetic {kinetic:?}");
+    let ratio = mean(&ratios);
+    assert!(
+        (0.92..=1.08).contains(&ratio),
+        "halving the speed: × {ratio:.3} ({ratios:?})"
+    );
+    let cv = sd(&slow) / mean(&slow);
+    assert!(
+        cv <= 0.25,
+        "σ_t over seeds {slow:?}: coefficient of variation {cv:.3}"
+    );
+    assert!(mean(&kinetic) <= 0.05, "kinetic fractions {kinetic:?}");
+}
