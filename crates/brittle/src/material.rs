@@ -165,44 +165,107 @@ pub fn measure(cfg: &Config, seeds: &[u64]) -> Result<Material, RunError> {
     })
 }
 
-/// The direct tensile strength of the lattice over seeds, from tension
-/// tests ([`brittle_core::loading::platens`], `platen_mode = "tension"`).
+/// A laboratory strength test of the lattice (`loading = "platens"`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StrengthTest {
+    /// Direct tension of a rectangle by grips on its end polygons
+    /// (`platen_mode = "tension"`): σ_t = F/(H h).
+    Tension,
+    /// Uniaxial compression of a rectangle between platens: σ_c = F/(H h).
+    Compression,
+    /// Diametral compression of a disc between platens: σ_t = 2F/(π D h).
+    Brazilian,
+}
+
+impl StrengthTest {
+    /// The three, in the order they are reported.
+    pub const ALL: [StrengthTest; 3] = [
+        StrengthTest::Tension,
+        StrengthTest::Brazilian,
+        StrengthTest::Compression,
+    ];
+
+    /// Its name in messages and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            StrengthTest::Tension => "tension",
+            StrengthTest::Compression => "compression",
+            StrengthTest::Brazilian => "brazilian",
+        }
+    }
+}
+
+/// A strength of the lattice over seeds, from one kind of platen test
+/// ([`brittle_core::loading::platens`]).
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct TensileStrength {
-    /// The rectangle pulled: width along the load, height (cm).
-    pub size: [f64; 2],
-    /// Each grip's speed (cm/s).
+pub struct Strength {
+    /// Which test.
+    pub test: StrengthTest,
+    /// The specimen tested (cm): a rectangle's width along the load and
+    /// height, or a disc's radius.
+    pub size: Vec<f64>,
+    /// Each platen's or grip's speed (cm/s).
     pub speed: f64,
-    /// σ_t = F/(H h) of each seed (Ba), in seed order.
+    /// The strength of each seed by the test's formula (Ba), in seed order.
     pub per_seed: Vec<f64>,
     /// Their mean (Ba), with its interval.
     pub strength: Interval,
 }
 
-/// The grips' speed of [`tensile_strength`] when the configuration does not
-/// set `platen_speed` (cm/s): halving it from here moves σ_t by −0.9%
-/// [−1.9%, +0.1%] (docs/MATERIAL.md).
+/// The direct tensile strength (a [`Strength`] of [`StrengthTest::Tension`]).
+pub type TensileStrength = Strength;
+
+/// The platens' or grips' speed of [`strength`] when the configuration does
+/// not set `platen_speed` (cm/s): halving it from here moves σ_t in
+/// tension by −0.9% [−1.9%, +0.1%] (docs/MATERIAL.md).
 pub const STRENGTH_SPEED: f64 = 5.0;
 
-/// The rectangle of [`tensile_strength`] when the configuration's specimen
-/// is not one (width, height in cm): docs/MATERIAL.md's.
+/// The rectangle of the tension and compression tests when the
+/// configuration's specimen is not one (width, height in cm):
+/// docs/MATERIAL.md's.
 pub const STRENGTH_RECTANGLE: [f64; 2] = [20.0, 10.0];
 
-/// The direct tensile strength of the material of `cfg` (validated) over
-/// `seeds`: a tension test of its rectangle (or of a
-/// [`STRENGTH_RECTANGLE`] of its lattice), each seed run to failure on one
-/// thread, the seeds in parallel. An error if a seed's test does not fail
-/// within `max_duration` (raise it, or the speed).
-pub fn tensile_strength(cfg: &Config, seeds: &[u64]) -> Result<TensileStrength, RunError> {
-    let [width, height] = match (cfg.specimen, cfg.width, cfg.height) {
-        (Specimen::Rectangle, Some(w), Some(h)) => [w, h],
-        _ => STRENGTH_RECTANGLE,
+/// The strength of the material of `cfg` (validated) over `seeds` by the
+/// test `test`: tension and compression of its rectangle (or of a
+/// [`STRENGTH_RECTANGLE`] of its lattice), the Brazilian test of its disc
+/// (or of a disc of the default radius), platens or grips at
+/// `platen_speed` or [`STRENGTH_SPEED`]; each seed run to failure on one
+/// thread, the seeds in parallel, `done` called as each finishes. An error
+/// if a seed's test does not fail within `max_duration` (raise it, or the
+/// speed).
+pub fn strength(
+    cfg: &Config,
+    seeds: &[u64],
+    test: StrengthTest,
+    done: &(dyn Fn() + Sync),
+) -> Result<Strength, RunError> {
+    let d = Config::default();
+    let (specimen, width, height, radius, size) = match test {
+        StrengthTest::Brazilian => {
+            let r = if cfg.specimen == Specimen::Disc {
+                cfg.radius
+            } else {
+                d.radius
+            };
+            (Specimen::Disc, None, None, r, vec![r])
+        }
+        _ => {
+            let [w, h] = match (cfg.specimen, cfg.width, cfg.height) {
+                (Specimen::Rectangle, Some(w), Some(h)) => [w, h],
+                _ => STRENGTH_RECTANGLE,
+            };
+            (Specimen::Rectangle, Some(w), Some(h), d.radius, vec![w, h])
+        }
+    };
+    let mode = match test {
+        StrengthTest::Tension => crate::config::PlatenMode::Tension,
+        _ => crate::config::PlatenMode::Compression,
     };
     let speed = cfg.platen_speed.unwrap_or(STRENGTH_SPEED);
     // The material's keys from `cfg`; every loading's own keys at their
     // defaults (the test is not the configuration's impact).
-    let d = Config::default();
-    let test = Config {
+    let test_cfg = Config {
         impact_speed: None,
         impact_angle_deg: d.impact_angle_deg,
         plate_offset: d.plate_offset,
@@ -216,46 +279,55 @@ pub fn tensile_strength(cfg: &Config, seeds: &[u64]) -> Result<TensileStrength, 
         projectile_velocity: d.projectile_velocity,
         projectile_beams: d.projectile_beams,
         platen_stop_fraction: cfg.platen_stop_fraction,
-        specimen: Specimen::Rectangle,
-        width: Some(width),
-        height: Some(height),
-        radius: Config::default().radius,
+        specimen,
+        width,
+        height,
+        radius,
         inner_radius: None,
         outline: None,
         loading: crate::config::Loading::Platens,
-        platen_mode: Some(crate::config::PlatenMode::Tension),
+        platen_mode: Some(mode),
         platen_speed: Some(speed),
-        energy: Config::default().energy,
+        energy: d.energy,
         duration: None,
         ..cfg.clone()
     };
-    test.validate().map_err(RunError::Usage)?;
+    test_cfg.validate().map_err(RunError::Usage)?;
     let per_seed: Vec<f64> = seeds
         .par_iter()
         .map(|&seed| {
             let cfg = Config {
                 seed,
-                ..test.clone()
+                ..test_cfg.clone()
             };
             let mut sim = brittle_core::sim::Simulation::new(&cfg).map_err(RunError::Usage)?;
             while !sim.finished() {
                 sim.step();
             }
+            done();
             let (_, r) = sim.platen_test().expect("a platen test");
             match (r.failed, r.strength) {
                 (true, Some(s)) => Ok(s),
                 _ => Err(RunError::Input(format!(
-                    "seed {seed}: the tension test did not fail within max_duration = {} s \
+                    "seed {seed}: the {} test did not fail within max_duration = {} s \
                      (raise it, or platen_speed)",
+                    test.name(),
                     cfg.max_duration
                 ))),
             }
         })
         .collect::<Result<_, _>>()?;
-    Ok(TensileStrength {
-        size: [width, height],
+    Ok(Strength {
+        test,
+        size,
         speed,
         strength: mean_interval(&per_seed),
         per_seed,
     })
+}
+
+/// The direct tensile strength of the material of `cfg` over `seeds`
+/// ([`strength`] of [`StrengthTest::Tension`]).
+pub fn tensile_strength(cfg: &Config, seeds: &[u64]) -> Result<TensileStrength, RunError> {
+    strength(cfg, seeds, StrengthTest::Tension, &|| {})
 }

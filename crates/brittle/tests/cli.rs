@@ -543,6 +543,61 @@ fn material_strength_inverse_gives_its_target() {
     );
 }
 
+/// `brittle material --strengths`: the three platen tests over the seeds,
+/// each seed's strength in the JSON and their mean in the table. An R = 6
+/// cm disc (and the 20 × 10 cm rectangle of a disc's lattice), two seeds. Their
+/// order is the lattice's (docs/MATERIAL.md at R = 20 and 20 × 10 cm,
+/// ten seeds: compression 4.5e7, direct tension 1.1e7, Brazilian 5.7e6
+/// Ba): the compressive strength several times the tensile ones (a
+/// lattice whose contacts did not resist would not have it), the
+/// Brazilian below the direct (its first breaks start at the platens).
+#[test]
+fn material_strengths_by_three_platen_tests() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("s.json");
+    let text = succeeds(
+        &[
+            "material",
+            "--seeds",
+            "2",
+            "--radius",
+            "6",
+            "--strengths",
+            "--json",
+            json.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    for what in ["tension", "Brazilian", "compression"] {
+        assert!(
+            text.lines().any(|l| l.trim_start().starts_with(what)),
+            "{what} missing:\n{text}"
+        );
+    }
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert!(
+        m.get("tensile_strength").is_none(),
+        "only with --target-strength"
+    );
+    let by = |test: &str| -> f64 {
+        let s = m["strengths"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|s| s["test"] == test)
+            .unwrap_or_else(|| panic!("{test} in {m}"));
+        let per_seed = s["per_seed"].as_array().unwrap();
+        assert_eq!(per_seed.len(), 2);
+        s["strength"]["value"].as_f64().unwrap()
+    };
+    let (tension, brazilian, compression) = (by("tension"), by("brazilian"), by("compression"));
+    assert!(
+        compression > 2.0 * tension && tension > brazilian && brazilian > 0.0,
+        "σ_c {compression:e}, σ_t {tension:e}, Brazilian {brazilian:e}"
+    );
+}
+
 /// `brittle run --outline FILE`: a GeoJSON Feature of a notched, holed
 /// polygon runs as specimen = "polygon" and its config.toml holds the
 /// rings (the run is a function of its folder's configuration alone); a

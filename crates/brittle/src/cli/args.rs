@@ -82,6 +82,14 @@ pub(crate) struct MaterialArgs {
     /// --target-young too, at the moduli that give that E.
     #[arg(long, value_name = "BA")]
     pub(crate) target_strength: Option<f64>,
+    /// Also measure the strengths (Ba) by platen tests of each seed, run to
+    /// failure: direct tension and uniaxial compression of the
+    /// configuration's rectangle (or a 20 × 10 cm one of its lattice), and
+    /// the Brazilian test of its disc (or of an R = 20 cm one); platens or
+    /// grips at platen_speed, or 5 cm/s. Tens of seconds a seed for the
+    /// Brazilian test of an R = 20 cm disc.
+    #[arg(long)]
+    pub(crate) strengths: bool,
 }
 
 #[derive(Args)]

@@ -6,7 +6,9 @@ use super::config::{apply_sets, load_config};
 use brittle::analysis::Interval;
 use brittle::config::{Config, ConfigError};
 use brittle::files::write_atomic;
-use brittle::material::{Material, MeanConstants, TensileStrength, measure, tensile_strength};
+use brittle::material::{
+    Material, MeanConstants, Strength, StrengthTest, TensileStrength, measure, strength,
+};
 use brittle::run::RunError;
 use std::io::Write;
 
@@ -20,15 +22,71 @@ pub(crate) fn cmd_material(args: MaterialArgs) -> Result<(), RunError> {
     if let Some(target) = args.target_young {
         print_young_inverse(&m, target)?;
     }
-    let strength = match args.target_strength {
-        Some(target) => Some((target, tensile_strength(&cfg, &seeds)?)),
-        None => None,
+    let strengths = if args.strengths {
+        measure_strengths(&cfg, &seeds, &StrengthTest::ALL)?
+    } else if args.target_strength.is_some() {
+        measure_strengths(&cfg, &seeds, &[StrengthTest::Tension])?
+    } else {
+        vec![]
     };
-    if let Some((target, t)) = &strength {
-        print_strength(&cfg, &m, args.target_young, *target, t)?;
+    if args.strengths {
+        print_strengths(&strengths)?;
+    }
+    let tension = strengths.iter().find(|s| s.test == StrengthTest::Tension);
+    if let (Some(target), Some(t)) = (args.target_strength, tension) {
+        print_strength(&cfg, &m, args.target_young, target, t)?;
     }
     if let Some(path) = &args.json {
-        write_json(path, &m, strength.as_ref().map(|(_, t)| t))?;
+        let tension = tension.filter(|_| args.target_strength.is_some());
+        write_json(path, &m, tension, args.strengths.then_some(&strengths[..]))?;
+    }
+    Ok(())
+}
+
+/// The strengths of `tests` over `seeds`, with a progress bar over every
+/// seed's test (on a terminal).
+fn measure_strengths(
+    cfg: &Config,
+    seeds: &[u64],
+    tests: &[StrengthTest],
+) -> Result<Vec<Strength>, RunError> {
+    let bar = super::run::progress_bar((seeds.len() * tests.len()) as u64);
+    let out = tests
+        .iter()
+        .map(|&test| {
+            bar.set_message(format!("{} tests", test.name()));
+            strength(cfg, seeds, test, &|| bar.inc(1))
+        })
+        .collect();
+    bar.finish_and_clear();
+    out
+}
+
+/// Each strength's mean over seeds with its interval.
+fn print_strengths(strengths: &[Strength]) -> Result<(), RunError> {
+    say!("strengths       mean over seeds, 95% bootstrap interval:");
+    for s in strengths {
+        let (what, formula) = match s.test {
+            StrengthTest::Tension => ("tension", "σ_t = F/(H h)"),
+            StrengthTest::Brazilian => ("Brazilian", "σ_t = 2F/(π D h)"),
+            StrengthTest::Compression => ("compression", "σ_c = F/(H h)"),
+        };
+        let specimen = match s.size.as_slice() {
+            [r] => format!("disc R = {r} cm"),
+            [w, h] => format!("rectangle {w} × {h} cm"),
+            _ => String::new(),
+        };
+        let i = &s.strength;
+        let range = match (i.lo, i.hi) {
+            (Some(lo), Some(hi)) => format!(" [{lo:.4e}, {hi:.4e}]"),
+            _ => String::new(),
+        };
+        say!(
+            "  {what:<12}{formula:<17}{:.4e}{range} Ba ({specimen}, {} cm/s, {} seeds)",
+            i.value,
+            s.speed,
+            s.per_seed.len()
+        );
     }
     Ok(())
 }
@@ -214,12 +272,14 @@ fn print_strength(
     Ok(())
 }
 
-/// `--json`: the material and, when measured, the tensile strength, one
-/// object, written atomically.
+/// `--json`: the material and, when asked, the tensile strength of
+/// `--target-strength` and the strengths of `--strengths`, one object,
+/// written atomically.
 fn write_json(
     path: &std::path::Path,
     m: &Material,
-    strength: Option<&TensileStrength>,
+    tensile: Option<&TensileStrength>,
+    strengths: Option<&[Strength]>,
 ) -> Result<(), RunError> {
     #[derive(serde::Serialize)]
     struct WithStrength<'a> {
@@ -227,10 +287,13 @@ fn write_json(
         material: &'a Material,
         #[serde(skip_serializing_if = "Option::is_none")]
         tensile_strength: Option<&'a TensileStrength>,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        strengths: Option<&'a [Strength]>,
     }
     let out = WithStrength {
         material: m,
-        tensile_strength: strength,
+        tensile_strength: tensile,
+        strengths,
     };
     let text = serde_json::to_string_pretty(&out).expect("a material serialises");
     write_atomic(path, text.as_bytes()).map_err(|source| RunError::Io {
