@@ -7,12 +7,42 @@ use brittle_core::config::{Config, Specimen};
 use brittle_core::material::{Sides, polygon_stresses, static_solve};
 use std::f64::consts::PI;
 
-/// σ_xx/σ_∞ of an infinite plate under uniaxial tension σ_∞ along x with a
-/// hole of radius `a` centred on the origin, on the y axis at height y ≥ a
-/// (Kirsch): 1 + a²/(2y²) + 3a⁴/(2y⁴), 3 at the hole's edge.
-fn kirsch_on_the_axis(a: f64, y: f64) -> f64 {
-    let q = (a / y).powi(2);
-    1.0 + 0.5 * q + 1.5 * q * q
+/// σ_xx/σ_∞ at `p` (cm) of an infinite plate under uniaxial tension σ_∞
+/// along x with a hole of radius `a` (cm) centred on the origin (Kirsch),
+/// with θ from the x axis and q = a²/r²:
+///
+/// σ_rr = ½(1 − q) + ½(1 − 4q + 3q²) cos 2θ,
+/// σ_θθ = ½(1 + q) − ½(1 + 3q²) cos 2θ,
+/// σ_rθ = −½(1 + 2q − 3q²) sin 2θ,
+///
+/// turned to x: σ_rr cos²θ + σ_θθ sin²θ − σ_rθ sin 2θ. On the y axis 1 +
+/// q/2 + 3q²/2, 3 at the hole's edge. A centroid inside r = a (the
+/// outline's 64-gon is inscribed) is read at the edge.
+fn kirsch_sigma_xx(a: f64, p: glam::DVec2) -> f64 {
+    let r = p.length().max(a);
+    let t = p.y.atan2(p.x);
+    let q = (a / r).powi(2);
+    let (c2, s2) = ((2.0 * t).cos(), (2.0 * t).sin());
+    let rr = 0.5 * (1.0 - q) + 0.5 * (1.0 - 4.0 * q + 3.0 * q * q) * c2;
+    let tt = 0.5 * (1.0 + q) - 0.5 * (1.0 + 3.0 * q * q) * c2;
+    let rt = -0.5 * (1.0 + 2.0 * q - 3.0 * q * q) * s2;
+    rr * t.cos().powi(2) + tt * t.sin().powi(2) - rt * s2
+}
+
+/// Kirsch's field: 3 at the edge across the load, 0 at the edge along it
+/// (the free surface's normal stress), 1 far away, and σ_xx on the y axis
+/// 1 + q/2 + 3q²/2.
+#[test]
+fn kirschs_field_has_its_known_values() {
+    let a = 2.0;
+    let y = |v: f64| glam::DVec2::new(0.0, v);
+    assert!((kirsch_sigma_xx(a, y(a)) - 3.0).abs() < 1e-12);
+    assert!(kirsch_sigma_xx(a, glam::DVec2::new(a, 0.0)).abs() < 1e-12);
+    assert!((kirsch_sigma_xx(a, glam::DVec2::new(1e4, 3e3)) - 1.0).abs() < 1e-6);
+    for v in [2.5, 3.0, 5.0] {
+        let q = (a / v).powi(2);
+        assert!((kirsch_sigma_xx(a, y(v)) - (1.0 + 0.5 * q + 1.5 * q * q)).abs() < 1e-12);
+    }
 }
 
 /// A `side` × `side` square (cm) with a hole of radius `hole` (cm, a
@@ -90,25 +120,25 @@ const RINGS: [(f64, f64); 6] = [
 
 /// A square of side 90 cm with a hole of radius 6 cm (≈ 8,000 polygons),
 /// pulled along x, static solve of the open lattice: the polygons'
-/// σ_xx/σ_∞ on the y axis (|x| < 2 cm) against Kirsch's infinite plate at
-/// the same centroids, pooled over seeds 1–4, ring by ring of r − a.
-/// Measured (lattice / Kirsch, outwards): 0.961, 0.946, 0.994, 1.002,
-/// 1.012, 1.007; the first ring 2.51 σ_∞.
+/// σ_xx/σ_∞ on the strip |x| < 2 cm across the load against Kirsch's
+/// infinite plate at the same centroids ([`kirsch_sigma_xx`]), pooled over
+/// seeds 1–4, ring by ring of r − a. Measured (lattice / Kirsch,
+/// outwards): 1.042, 0.995, 1.009, 1.001, 1.011, 1.006; the first ring
+/// 2.51 σ_∞ (Kirsch's 2.41 at its centroids, 3 at the edge).
 ///
-/// The bounds. From two cells out (r − a ≥ 2 cm), ±5%: a ring's pooled
-/// mean scatters by ≤ 1% (one polygon's σ_xx by 7–9% over 65–460
+/// The bounds. From one cell out (r − a ≥ 1 cm), ±5%: a ring's pooled
+/// mean scatters by ≤ 1.5% (one polygon's σ_xx by 7–9% over 27–460
 /// polygons; the disorder), the plate's finite width (d/W = 0.13) raises
 /// the field by up to ≈ 2% (Heywood: K_t = 3.06 instead of 3), and a
 /// polygon's stress is the mean over its cell of a field whose curvature
-/// moves it from the centroid's value by < 1%. Within two cells of the
-/// edge, [0.85, 1.05]: the cells the hole cuts and their neighbours have
-/// fewer or shorter beams, so the lattice's surface layer is softer than
-/// the continuum and passes a few percent of the load outwards (the rings
-/// beyond carry 1–1.2% more); the first ring must still carry ≥ 2.3 σ_∞,
-/// the concentration of 3 seen through cells of 1 cm over which the field
-/// falls by a third. A lattice without the concentration (1), a stress
-/// that lost a factor (the Love–Weber sum's ½), or an anisotropic lattice
-/// (K_t = 1 + √(2(√(E_1/E_2) − ν_12) + E_1/G_12) ≠ 3) is outside.
+/// moves it above the centroid's value by < 1% there. The first ring, the
+/// cells the hole cuts, [0.95, 1.10]: the field falls by a third across a
+/// cell there and its curvature lifts a cell's mean above its centroid's
+/// value by ≈ 2%, with the width's 2% and a scatter of 1.4%; and it must
+/// carry ≥ 2.3 σ_∞, the concentration of 3 seen through cells of 1 cm. A
+/// lattice without the concentration (1), a stress that lost a factor (the
+/// Love–Weber sum's ½), or an anisotropic lattice (K_t = 1 + √(2(√(E_1/E_2)
+/// − ν_12) + E_1/G_12) ≠ 3) is outside.
 #[test]
 fn the_stress_at_a_hole_is_kirschs() {
     let (side, hole) = (90.0, 6.0);
@@ -123,7 +153,7 @@ fn the_stress_at_a_hole_is_kirschs() {
             if let Some(k) = RINGS.iter().position(|&(lo, hi)| r >= lo && r < hi) {
                 let ring = &mut sums[k];
                 ring[0] += s;
-                ring[1] += kirsch_on_the_axis(hole, x.y.abs().max(hole));
+                ring[1] += kirsch_sigma_xx(hole, x);
                 ring[2] += s * s;
                 ring[3] += 1.0;
             }
@@ -186,13 +216,16 @@ fn pulse_arrival(radius: f64) -> (f64, f64) {
 /// of the open one (4 times slower): the speed over the difference of the
 /// paths across R = 10 and 20 cm (which cancels the contact's onset)
 /// against the static c_p = √(E/(ρ(1 − ν²))) of the R = 20 disc. Measured
-/// 1.09 c_p (docs/MATERIAL.md: 5.64e4 against 5.18e4 cm/s). Bounds [0.95,
+/// 1.08 c_p (5.62e4 against 5.20e4 cm/s; docs/MATERIAL.md). Bounds [1.0,
 /// 1.15]: the lattice disperses, so a front that broadens as it travels
 /// crosses a fixed small threshold early, which biases the speed up by
 /// 5–9% (lower with the threshold and the path, MATERIAL.md), and the
-/// static c_p of the finite disc is ≈ 1% above the bulk's; the open
-/// lattice's c_p (0.26 of the pressed) or a mass or stiffness off by a
-/// fifth (c ∝ √(E/ρ): ±10%) would be outside.
+/// static c_p of the finite disc is ≈ 1% above the bulk's. Outside: the
+/// open lattice's c_p (0.26 of the pressed), and an error of the dynamics
+/// alone (the masses, inertias or the integrator's forces; the static
+/// solve shares the stiffness, so an error there moves both) that slows
+/// the pulse by more than 7% (masses 17% too large) or speeds it by more
+/// than 6%.
 #[test]
 fn a_pulse_crosses_the_disc_at_the_pressed_wave_speed() {
     let (d10, t10) = pulse_arrival(10.0);
@@ -216,7 +249,7 @@ fn a_pulse_crosses_the_disc_at_the_pressed_wave_speed() {
     );
     let ratio = speed / pressed;
     assert!(
-        (0.95..=1.15).contains(&ratio),
+        (1.0..=1.15).contains(&ratio),
         "{speed:e} cm/s is {ratio:.3} of c_p {pressed:e}"
     );
 }

@@ -195,7 +195,7 @@ fn a_tension_test_has_the_static_open_modulus() {
 /// 1.003, sd 0.047). Bounds: the mean ratio within ±8% of 1 (3.4 standard
 /// errors of four pairs; docs/MATERIAL.md finds −0.5% [−4.5, +4.7] over
 /// ten seeds at R = 20), a coefficient of variation over seeds ≤ 25% (the
-/// disorder's scatter, 10% over ten seeds at R = 20; a strength read from
+/// disorder's scatter, 11% over ten seeds at R = 20; a strength read from
 /// a spurious early peak or a run that did not fail would scatter far
 /// more), every test failed, and the slower test quasi-static (its mean
 /// kinetic fraction ≤ 5%).
