@@ -634,24 +634,68 @@ fn a_specimen_outline_from_geojson() {
         cfg.contains("specimen = \"polygon\"") && cfg.contains("outline"),
         "{cfg}"
     );
+    // The same rings written in a configuration file: the same lattice.
+    let rings = "[[[-8, -3], [8, -3], [8, 3], [1, 3], [0, 1], [-1, 3], [-8, 3]], \
+                 [[-5, -1], [-5, 1], [-3, 1], [-3, -1]]]";
+    std::fs::write(
+        dir.path().join("shape.toml"),
+        format!("specimen = \"polygon\"\noutline = {rings}\n"),
+    )
+    .unwrap();
+    let out = brittle(
+        &[
+            "run",
+            "--config",
+            "shape.toml",
+            "--energy",
+            "1e6",
+            "--duration",
+            "1e-4",
+            "--out",
+            "t",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for file in ["polygons.csv", "beams.csv", "fragments.csv"] {
+        let read = |run: &str| std::fs::read(dir.path().join(run).join(file)).unwrap();
+        assert!(
+            read("r") == read("t"),
+            "{file} differs between the file and the configuration"
+        );
+    }
     let point = r#"{"type": "Point", "coordinates": [0, 0]}"#;
-    let bow = r#"{"type": "Polygon", "coordinates": [[[0, 0], [4, 2], [4, 0], [0, 3]]]}"#;
-    for (name, text, key) in [
-        ("p.geojson", point, "p.geojson"),
-        ("b.geojson", bow, "outline"),
+    let bow = r#"{"type": "Polygon", "coordinates": [[[0, 0], [4, 2], [4, 0], [0, 3], [0, 0]]]}"#;
+    let open = r#"{"type": "Polygon", "coordinates": [[[0, 0], [8, 0], [8, 6], [0, 6]]]}"#;
+    let outside = r#"{"type": "Polygon", "coordinates": [[[0, 0], [8, 0], [8, 6], [0, 6], [0, 0]],
+        [[20, 1], [22, 1], [22, 3], [20, 1]]]}"#;
+    // Metres for centimetres: an 8 × 6 cm plate drawn as 0.08 × 0.06.
+    let metres = r#"{"type": "Polygon", "coordinates": [[[0, 0], [0.08, 0], [0.08, 0.06], [0, 0.06], [0, 0]]]}"#;
+    for (name, text, words) in [
+        ("p.geojson", point, &["p.geojson", "Polygon"][..]),
+        ("b.geojson", bow, &["b.geojson", "cross"]),
+        ("o.geojson", open, &["o.geojson", "not closed"]),
+        ("h.geojson", outside, &["h.geojson", "hole"]),
+        ("m.geojson", metres, &["m.geojson", "outline", "cm"]),
     ] {
-        refused_with_file(name, text, key);
+        refused_with_file(name, text, words);
     }
 }
 
-/// `brittle run --outline NAME` with NAME holding `text`: exit 2, `key`
-/// named, no run folder.
-fn refused_with_file(name: &str, text: &str, key: &str) {
+/// `brittle run --outline NAME` with NAME holding `text`: exit 2, each of
+/// `words` (the file, what is wrong) in the message, no run folder.
+fn refused_with_file(name: &str, text: &str, words: &[&str]) {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join(name), text).unwrap();
     let out = brittle(&["run", "--outline", name, "--out", "r"], dir.path());
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains(key), "{err}");
+    for w in words {
+        assert!(err.contains(w), "{w:?} not in {err}");
+    }
     assert!(!dir.path().join("r").exists());
 }

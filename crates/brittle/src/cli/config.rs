@@ -86,8 +86,9 @@ pub(crate) fn resolve(args: &RunArgs) -> Result<Config, RunError> {
         cfg.specimen = brittle::config::Specimen::Polygon;
     }
     cfg.validate().map_err(|e| {
-        let flag = match e.key.as_str() {
-            k @ ("radius" | "energy" | "seed" | "duration") => format!(" (--{k})"),
+        let flag = match (e.key.as_str(), &args.outline) {
+            (k @ ("radius" | "energy" | "seed" | "duration"), _) => format!(" (--{k})"),
+            ("outline", Some(path)) => format!(" (--outline {})", path.display()),
             _ => String::new(),
         };
         RunError::Input(format!(
@@ -100,7 +101,10 @@ pub(crate) fn resolve(args: &RunArgs) -> Result<Config, RunError> {
 
 /// The rings of a GeoJSON Polygon (RFC 7946's structure, read as plane
 /// coordinates in cm): a Polygon geometry, or a Feature or a
-/// FeatureCollection holding exactly one.
+/// FeatureCollection holding exactly one; each ring closed (its last
+/// position its first, as RFC 7946 §3.1.6 asks), and the rings an outline
+/// ([`brittle_core::outline::Outline::new`]: no ring crossing itself or
+/// another, the holes inside the outer ring), each refusal naming the file.
 pub(crate) fn read_geojson_outline(path: &std::path::Path) -> Result<Vec<Vec<[f64; 2]>>, RunError> {
     let bad = |why: String| RunError::Corrupt {
         path: path.to_path_buf(),
@@ -137,7 +141,7 @@ pub(crate) fn read_geojson_outline(path: &std::path::Path) -> Result<Vec<Vec<[f6
     let rings = geometry["coordinates"]
         .as_array()
         .ok_or_else(|| bad("a Polygon's \"coordinates\": an array of rings".into()))?;
-    rings
+    let rings: Vec<Vec<[f64; 2]>> = rings
         .iter()
         .enumerate()
         .map(|(r, ring)| {
@@ -153,5 +157,15 @@ pub(crate) fn read_geojson_outline(path: &std::path::Path) -> Result<Vec<Vec<[f6
                 })
                 .collect()
         })
-        .collect()
+        .collect::<Result<_, _>>()?;
+    for (r, ring) in rings.iter().enumerate() {
+        if ring.len() < 4 || ring.first() != ring.last() {
+            return Err(bad(format!(
+                "ring {r} is not closed: a GeoJSON ring has at least 4 positions and ends at its \
+                 first (RFC 7946 §3.1.6)"
+            )));
+        }
+    }
+    brittle_core::outline::Outline::new(&rings).map_err(bad)?;
+    Ok(rings)
 }
