@@ -9,6 +9,25 @@
 //! or of the polygon that meets the plate, where two discs first touch, or
 //! the centre of an explosion. The paper's claims to check: radial cracks form first,
 //! transverse ones later, and transverse ones appear only near E_c.
+//!
+//! **On other specimens** the classes keep this definition, relative to the
+//! impact point, and mean what they mean near it. On a disc the line from
+//! the impact point through the centre is a diameter, so a radial crack
+//! runs towards the far side and a transverse one along the circle of
+//! constant distance from the impact, the shape of the compressive front.
+//! On a rectangle struck at the middle of its +x end (or an outline at the
+//! middle of its right side), a radial crack is one that fans out from the
+//! struck point, a transverse one runs parallel to the front that the
+//! impact sends in: near the struck end, across the specimen (parallel to
+//! the struck side); far from it, wherever the circle about the impact
+//! point runs there. Neither refers to the specimen's own axes: a crack
+//! along the rectangle's length is radial only on the line through the
+//! struck point. On a ring the impact point is on the outer edge, as on a
+//! disc; the hole does not change the classes. Under the platens the
+//! impact point is where the right platen or grip first holds the
+//! specimen (the polygon an impact would strike), so a Brazilian test's
+//! splitting crack along the loaded diameter is radial, and the crack
+//! across a tension test's gauge length is transverse.
 
 pub mod paths;
 
