@@ -890,10 +890,17 @@ fn analyze(py: Python<'_>, dir: PathBuf, ec: &str) -> PyResult<PathBuf> {
 }
 
 /// `brittle material`: the lattice of `config` as an elastic material over
-/// seeds 1..=`seeds` (material.json's content as a dict).
+/// seeds 1..=`seeds` (material.json's content as a dict); with `strengths`,
+/// also the three platen tests' strengths (`brittle material --strengths`,
+/// its `strengths` list).
 #[pyfunction]
-#[pyo3(signature = (config, seeds = 10))]
-fn material<'py>(py: Python<'py>, config: &PyConfig, seeds: u64) -> PyResult<Bound<'py, PyAny>> {
+#[pyo3(signature = (config, seeds = 10, strengths = false))]
+fn material<'py>(
+    py: Python<'py>,
+    config: &PyConfig,
+    seeds: u64,
+    strengths: bool,
+) -> PyResult<Bound<'py, PyAny>> {
     if seeds == 0 {
         return Err(PyValueError::new_err(
             "invalid `seeds` = 0: must be at least 1 seed",
@@ -901,11 +908,28 @@ fn material<'py>(py: Python<'py>, config: &PyConfig, seeds: u64) -> PyResult<Bou
     }
     let list: Vec<u64> = (1..=seeds).collect();
     let cfg = config.inner.clone();
-    let m = py
-        .detach(|| brittle::material::measure(&cfg, &list))
+    let (m, measured) = py
+        .detach(|| -> Result<_, RunError> {
+            let m = brittle::material::measure(&cfg, &list)?;
+            let tests: &[brittle::material::StrengthTest] = if strengths {
+                &brittle::material::StrengthTest::ALL
+            } else {
+                &[]
+            };
+            let measured = tests
+                .iter()
+                .map(|&t| brittle::material::strength(&cfg, &list, t, &|| {}))
+                .collect::<Result<Vec<_>, _>>()?;
+            Ok((m, measured))
+        })
         .map_err(run_error)?;
-    let text = serde_json::to_string(&m).map_err(|e| PyValueError::new_err(e.to_string()))?;
-    py.import("json")?.call_method1("loads", (text,))
+    let mut value = serde_json::to_value(&m).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    if strengths {
+        value["strengths"] =
+            serde_json::to_value(&measured).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    }
+    py.import("json")?
+        .call_method1("loads", (value.to_string(),))
 }
 
 /// The compiled module.

@@ -425,6 +425,19 @@ def test_material_of_the_lattice() -> None:
         brittle.material(ring, seeds=1)
 
 
+def test_material_strengths_from_python() -> None:
+    """`brittle.material(strengths=True)` gives the three platen tests'
+    strengths as `brittle material --strengths` does: one per seed, the
+    compressive above the direct tensile above the Brazilian."""
+    m = brittle.material(brittle.Config(radius=6.0), seeds=2, strengths=True)
+    by = {s["test"]: s for s in m["strengths"]}
+    assert set(by) == {"tension", "brazilian", "compression"}
+    assert all(len(s["per_seed"]) == 2 for s in by.values())
+    value = {t: s["strength"]["value"] for t, s in by.items()}
+    assert value["compression"] > value["tension"] > value["brazilian"] > 0
+    assert "strengths" not in brittle.material(brittle.Config(radius=5.0), seeds=1)
+
+
 def test_a_brazilian_test_from_python() -> None:
     """A platen test stepped from Python: it fails by the stop rule, its
     summary has the Brazilian strength 2F/(pi D h) of its peak, and the

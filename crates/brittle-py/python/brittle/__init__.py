@@ -295,12 +295,17 @@ def analyze(dir: PathLike, ec: str = "parabola") -> dict[str, Any]:
     return summary
 
 
-def material(config: Optional[Config] = None, seeds: int = 10) -> dict[str, Any]:
+def material(config: Optional[Config] = None, seeds: int = 10, strengths: bool = False) -> dict[str, Any]:
     """``brittle material``: the lattice of ``config`` (default: the
     defaults) as an elastic material in plane stress over seeds 1..seeds, as
     a dict: per seed (``"seeds"``) and as means with 95% bootstrap intervals
     (``"open"``: beams only, tension; ``"pressed"``: beams and contact beds,
     compression) of E and μ, K (Ba), ν, the Zener ratio and the wave speeds
-    c_p, c_s (cm/s). docs/MATERIAL.md says how."""
-    result: dict[str, Any] = _brittle.material(config if config is not None else Config(), seeds)
+    c_p, c_s (cm/s). With ``strengths=True`` (``brittle material
+    --strengths``), also ``"strengths"``: the direct tension, Brazilian and
+    uniaxial compression strengths (Ba) over the seeds from platen tests run
+    to failure, each with ``test``, ``size`` (cm), ``speed`` (cm/s),
+    ``per_seed`` and ``strength`` (mean, lo, hi); tens of seconds a seed for
+    an R = 20 cm disc. docs/MATERIAL.md says how."""
+    result: dict[str, Any] = _brittle.material(config if config is not None else Config(), seeds, strengths)
     return result

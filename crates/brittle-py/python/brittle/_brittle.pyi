@@ -171,5 +171,5 @@ def sweep(
 ) -> list[Any]: ...
 def analyze(dir: _StrPath, ec: str = "parabola") -> Path:
     """`brittle analyze DIR`: writes DIR/analysis/ and returns the path of its summary.json."""
-def material(config: Config, seeds: int = 10) -> dict[str, Any]:
-    """`brittle material`: the lattice of `config` as an elastic material over seeds 1..=seeds (material.json as a dict)."""
+def material(config: Config, seeds: int = 10, strengths: bool = False) -> dict[str, Any]:
+    """`brittle material`: the lattice of `config` as an elastic material over seeds 1..=seeds (material.json as a dict); with `strengths`, the platen tests' strengths too."""
