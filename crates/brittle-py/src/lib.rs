@@ -108,6 +108,40 @@ fn whole(name: &str, v: i64) -> PyResult<u64> {
     })
 }
 
+/// A list of numbers from Python (a list, tuple or array of int or float),
+/// refused in the user's words: a str (`radii="20"`) or a lone number is
+/// not a list (pyo3 alone says "Can't extract `str` to `Vec`").
+fn numbers(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    if obj.is_instance_of::<PyString>()
+        || obj.is_instance_of::<PyFloat>()
+        || obj.is_instance_of::<PyInt>()
+    {
+        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "a list of numbers, not the {} {}",
+            obj.get_type().name()?,
+            obj.repr()?
+        )));
+    }
+    obj.extract::<Vec<f64>>()
+        .map_err(|_| pyo3::exceptions::PyTypeError::new_err("a list of numbers (int or float)"))
+}
+
+/// A list of whole numbers from Python, refused as [`numbers`] refuses.
+fn whole_numbers(obj: &Bound<'_, PyAny>) -> PyResult<Vec<i64>> {
+    if obj.is_instance_of::<PyString>()
+        || obj.is_instance_of::<PyFloat>()
+        || obj.is_instance_of::<PyInt>()
+    {
+        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "a list of whole numbers, not the {} {}",
+            obj.get_type().name()?,
+            obj.repr()?
+        )));
+    }
+    obj.extract::<Vec<i64>>()
+        .map_err(|_| pyo3::exceptions::PyTypeError::new_err("a list of whole numbers"))
+}
+
 /// `threads` as the command line allows it (1 to 1024), not a panic later.
 fn check_threads(threads: usize) -> PyResult<()> {
     RunOptions {
@@ -678,13 +712,13 @@ fn sweep<'py>(
     plan: Option<PathBuf>,
     config: Option<PyConfig>,
     set: Option<&Bound<'py, PyDict>>,
-    radii: Vec<f64>,
-    energies: Vec<f64>,
+    #[pyo3(from_py_with = numbers)] radii: Vec<f64>,
+    #[pyo3(from_py_with = numbers)] energies: Vec<f64>,
     energy_range: Option<String>,
-    speeds: Vec<f64>,
-    strain_rates: Vec<f64>,
+    #[pyo3(from_py_with = numbers)] speeds: Vec<f64>,
+    #[pyo3(from_py_with = numbers)] strain_rates: Vec<f64>,
     seeds: Option<i64>,
-    seed_list: Vec<i64>,
+    #[pyo3(from_py_with = whole_numbers)] seed_list: Vec<i64>,
     scale_energy_with_mass: bool,
     reference_radius: Option<f64>,
     jobs: Option<i64>,

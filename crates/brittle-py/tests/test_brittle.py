@@ -398,6 +398,22 @@ def test_messages_are_in_python_words():
         brittle.Simulation(brittle.Config(**SMALL)).step(-5)
 
 
+def test_list_arguments_are_refused_in_python_words(tmp_path):
+    """A str or a lone number where `sweep` takes a list: the argument
+    named, no Rust type words."""
+    for kw, value, words in [
+        ("radii", "20", "argument 'radii': a list of numbers, not the str '20'"),
+        ("energies", 1e8, "argument 'energies': a list of numbers, not the float 100000000.0"),
+        ("speeds", ["fast"], "argument 'speeds': a list of numbers (int or float)"),
+        ("seed_list", 3, "argument 'seed_list': a list of whole numbers, not the int 3"),
+    ]:
+        with pytest.raises(TypeError) as e:
+            brittle.sweep(tmp_path / "s", **{kw: value})
+        assert words in str(e.value) and "Vec" not in str(e.value), str(e.value)
+    # Tuples are lists here.
+    brittle.sweep(tmp_path / "t", preset="quick", radii=(10,), seed_list=(1,), status=True)
+
+
 def test_to_dict_lists_every_key():
     d = brittle.Config().to_dict()
     assert d["duration"] is None and d["impact_speed"] is None
