@@ -600,9 +600,10 @@ fn material_strengths_by_three_platen_tests() {
 
 /// `brittle run --outline FILE`: a GeoJSON Feature of a notched, holed
 /// polygon runs as specimen = "polygon" and its config.toml holds the
-/// rings (the run is a function of its folder's configuration alone); a
-/// file that is not a Polygon is refused naming it, a crossing ring naming
-/// `outline`.
+/// rings (the run is a function of its folder's configuration alone), the
+/// same lattice as the same rings in a config.toml; a file that is not a
+/// Polygon, an open or crossing ring, a hole outside its shell and a
+/// metre-scale outline are refused naming the file.
 #[test]
 fn a_specimen_outline_from_geojson() {
     let dir = tempfile::tempdir().unwrap();

@@ -305,7 +305,7 @@ def material(config: Optional[Config] = None, seeds: int = 10, strengths: bool =
     --strengths``), also ``"strengths"``: the direct tension, Brazilian and
     uniaxial compression strengths (Ba) over the seeds from platen tests run
     to failure, each with ``test``, ``size`` (cm), ``speed`` (cm/s),
-    ``per_seed`` and ``strength`` (mean, lo, hi); tens of seconds a seed for
+    ``per_seed`` and ``strength`` (``value``: the mean, ``lo``, ``hi``); tens of seconds a seed for
     an R = 20 cm disc. docs/MATERIAL.md says how."""
     result: dict[str, Any] = _brittle.material(config if config is not None else Config(), seeds, strengths)
     return result

@@ -295,7 +295,8 @@ pub(crate) struct RunArgs {
     pub(crate) force: bool,
     /// The specimen's outline from a GeoJSON file (a Polygon geometry, or a
     /// Feature or a FeatureCollection of one, coordinates in cm: the outer
-    /// ring, then its holes): sets specimen = "polygon" and `outline`.
+    /// ring, then its holes, each closed as RFC 7946 asks): sets specimen =
+    /// "polygon" and `outline`.
     #[arg(long, value_name = "FILE")]
     pub(crate) outline: Option<PathBuf>,
     /// Override any configuration key, e.g. `--set damping_ratio=0.3 --set beam_model="timoshenko"` (TOML values).

@@ -16,18 +16,22 @@
 //! runs towards the far side and a transverse one along the circle of
 //! constant distance from the impact, the shape of the compressive front.
 //! On a rectangle struck at the middle of its +x end (or an outline at the
-//! middle of its right side), a radial crack is one that fans out from the
-//! struck point, a transverse one runs parallel to the front that the
-//! impact sends in: near the struck end, across the specimen (parallel to
-//! the struck side); far from it, wherever the circle about the impact
-//! point runs there. Neither refers to the specimen's own axes: a crack
-//! along the rectangle's length is radial only on the line through the
-//! struck point. On a ring the impact point is on the outer edge, as on a
-//! disc; the hole does not change the classes. Under the platens the
-//! impact point is where the right platen or grip first holds the
-//! specimen (the polygon an impact would strike), so a Brazilian test's
-//! splitting crack along the loaded diameter is radial, and the crack
-//! across a tension test's gauge length is transverse.
+//! middle of its right side), the classes are still about the line to the
+//! struck point P. Near P they fan: a radial crack points at P, a
+//! transverse one runs around it (along the struck side itself that is
+//! along x). Far from P (distance d ≫ the height) the lines to P are
+//! nearly along x, so a crack along the specimen's length is radial where
+//! |y| ≤ d tan α (at α = 30° most of the far half of a 2:1 rectangle) and
+//! one across it transverse. Neither class refers to the specimen's own
+//! axes, nor to the shape of a front: under a plate or platens the whole
+//! face is loaded, but the classes still measure from P. On a ring the
+//! impact point is on the outer edge, as on a disc; the hole does not
+//! change the classes. Under the platens P is the polygon the right platen
+//! or grip first holds (the one an impact would strike), so a Brazilian
+//! test's splitting crack along the loaded diameter is radial, and a crack
+//! across a tension test's gauge length is transverse where |y| ≤ d tan α,
+//! d its distance from P along x (all of it at the middle of a 20 × 10 cm
+//! specimen, d = 10 cm; only its middle next to the right grip).
 
 pub mod paths;
 
