@@ -198,7 +198,9 @@ fn a_tension_test_has_the_static_open_modulus() {
 /// disorder's scatter, 11% over ten seeds at R = 20; a strength read from
 /// a spurious early peak or a run that did not fail would scatter far
 /// more), every test failed, and the slower test quasi-static (its mean
-/// kinetic fraction ≤ 5%).
+/// kinetic fraction ≤ 5%). What it can see: four pairs with sd 0.047 detect
+/// a speed effect above ≈ 10% (80% power), not a smaller one; the ten seeds
+/// of docs/MATERIAL.md at R = 20 see ≈ 7%.
 #[test]
 fn the_brazilian_strength_is_repeatable_and_does_not_depend_on_a_slow_speed() {
     let (mut slow, mut ratios, mut kinetic) = (vec![], vec![], vec![]);

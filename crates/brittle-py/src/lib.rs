@@ -108,38 +108,36 @@ fn whole(name: &str, v: i64) -> PyResult<u64> {
     })
 }
 
-/// A list of numbers from Python (a list, tuple or array of int or float),
-/// refused in the user's words: a str (`radii="20"`) or a lone number is
-/// not a list (pyo3 alone says "Can't extract `str` to `Vec`").
-fn numbers(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+/// A list of `what` from Python (a list, tuple or array), refused in the
+/// user's words: a str (`radii="20"`) or a lone number is not a list (pyo3
+/// alone says "Can't extract `str` to `Vec`"); a list whose items are not
+/// `items`, as such.
+fn list_of<T>(obj: &Bound<'_, PyAny>, what: &str, items: &str) -> PyResult<Vec<T>>
+where
+    for<'a, 'py> Vec<T>: FromPyObject<'a, 'py>,
+{
     if obj.is_instance_of::<PyString>()
         || obj.is_instance_of::<PyFloat>()
         || obj.is_instance_of::<PyInt>()
     {
         return Err(pyo3::exceptions::PyTypeError::new_err(format!(
-            "a list of numbers, not the {} {}",
+            "a list of {what}, not the {} {}",
             obj.get_type().name()?,
             obj.repr()?
         )));
     }
-    obj.extract::<Vec<f64>>()
-        .map_err(|_| pyo3::exceptions::PyTypeError::new_err("a list of numbers (int or float)"))
+    obj.extract::<Vec<T>>()
+        .map_err(|_| pyo3::exceptions::PyTypeError::new_err(format!("a list of {items}")))
 }
 
-/// A list of whole numbers from Python, refused as [`numbers`] refuses.
+/// A list of numbers (int or float), for `from_py_with`.
+fn numbers(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    list_of(obj, "numbers", "numbers (int or float)")
+}
+
+/// A list of whole numbers, for `from_py_with`.
 fn whole_numbers(obj: &Bound<'_, PyAny>) -> PyResult<Vec<i64>> {
-    if obj.is_instance_of::<PyString>()
-        || obj.is_instance_of::<PyFloat>()
-        || obj.is_instance_of::<PyInt>()
-    {
-        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
-            "a list of whole numbers, not the {} {}",
-            obj.get_type().name()?,
-            obj.repr()?
-        )));
-    }
-    obj.extract::<Vec<i64>>()
-        .map_err(|_| pyo3::exceptions::PyTypeError::new_err("a list of whole numbers"))
+    list_of(obj, "whole numbers", "whole numbers")
 }
 
 /// `threads` as the command line allows it (1 to 1024), not a panic later.

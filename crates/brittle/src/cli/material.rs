@@ -76,14 +76,9 @@ fn print_strengths(strengths: &[Strength]) -> Result<(), RunError> {
             [w, h] => format!("rectangle {w} × {h} cm"),
             _ => String::new(),
         };
-        let i = &s.strength;
-        let range = match (i.lo, i.hi) {
-            (Some(lo), Some(hi)) => format!(" [{lo:.4e}, {hi:.4e}]"),
-            _ => String::new(),
-        };
         say!(
-            "  {what:<12}{formula:<17}{:.4e}{range} Ba ({specimen}, {} cm/s, {} seeds)",
-            i.value,
+            "  {what:<12}{formula:<17}{} Ba ({specimen}, {} cm/s, {} seeds)",
+            with_interval(s.strength),
             s.speed,
             s.per_seed.len()
         );
@@ -192,10 +187,7 @@ fn print_constants(m: &Material) -> Result<(), RunError> {
         );
     }
     let row = |name: &str, m: &MeanConstants| -> Vec<String> {
-        let i = |v: Interval| match (v.lo, v.hi) {
-            (Some(lo), Some(hi)) => format!("{:.4e} [{lo:.4e}, {hi:.4e}]", v.value),
-            _ => format!("{:.4e}", v.value),
-        };
+        let i = with_interval;
         vec![
             format!("{name:<8}E {} Ba", i(m.young)),
             format!("{:<8}ν {}", "", i(m.poisson)),
@@ -247,13 +239,9 @@ fn print_strength(
     // together (the rule is homogeneous in the strains and angles).
     let moduli = target_young.map_or(1.0, |e| e / m.open.young.value);
     let scale = target / (moduli * i.value);
-    let range = match (i.lo, i.hi) {
-        (Some(lo), Some(hi)) => format!(" [{lo:.4e}, {hi:.4e}]"),
-        _ => String::new(),
-    };
     say!(
-        "tension         σ_t = {:.4e}{range} Ba (rectangle {} × {} cm, grips at {} cm/s, {} seeds){}",
-        i.value,
+        "tension         σ_t = {} Ba (rectangle {} × {} cm, grips at {} cm/s, {} seeds){}",
+        with_interval(*i),
         t.size[0],
         t.size[1],
         t.speed,
@@ -302,4 +290,12 @@ fn write_json(
     })?;
     say!("written         {}", path.display());
     Ok(())
+}
+
+/// A mean and, when it has one, its interval: "v [lo, hi]", 5 digits.
+fn with_interval(v: Interval) -> String {
+    match (v.lo, v.hi) {
+        (Some(lo), Some(hi)) => format!("{:.4e} [{lo:.4e}, {hi:.4e}]", v.value),
+        _ => format!("{:.4e}", v.value),
+    }
 }
