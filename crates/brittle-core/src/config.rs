@@ -26,6 +26,39 @@ pub enum CompressionBreaking {
     Bending,
 }
 
+/// When, within a step, a beam whose rule is crossed breaks (`break_moment`,
+/// MODEL §1.6; [`crate::sim`]'s breaking stage).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum BreakMoment {
+    /// At the step end nearest the crossing t_c: the beam acts until then,
+    /// its energy at that step end is booked as cracking. The moment is off
+    /// by up to ±Δt/2 with zero mean; the booked energy's bias is second
+    /// order in Δt (+0.0022 in E_d/E_0 with Verlet at `time_step_safety` =
+    /// 0.5, docs/TIMESTEP.md §7) \[DEFAULT\].
+    #[default]
+    StepEnd,
+    /// At t_c itself, found by bisection along the ends' rates and
+    /// accelerations within the half step on either side of the step end: the beam's impulse over
+    /// [t_c, step end] (the trapezoid of its load now and at t_c, its torque
+    /// balanced about the polygons' centres now) is taken back from, or for
+    /// t_c after the step end added to, the two polygons' velocities, and
+    /// the beam's energy less the kinetic energy that impulse changed is
+    /// booked as cracking: the energy at t_c to second order, and the
+    /// ledger exact. Velocity Verlet only (docs/TIMESTEP.md §14).
+    Crossing,
+}
+
+impl BreakMoment {
+    /// The name used in config files.
+    pub fn name(self) -> &'static str {
+        match self {
+            BreakMoment::StepEnd => "step-end",
+            BreakMoment::Crossing => "crossing",
+        }
+    }
+}
+
 /// Default normal damping ζ_n: the value that puts E_c(R = 20 cm) within 10%
 /// of the paper's 1.6·10⁸ erg with `bonded_contact = "no-friction"` (the
 /// five-seed sweeps of docs/CALIBRATION.md). MODEL.md's \[DEFAULT\] was 0.1,
@@ -666,7 +699,7 @@ pub struct Config {
     pub time_step: TimeStep,
     /// With `time_step = "auto"`: Δt as a multiple of Δt_crit (1), in (0, 4];
     /// absent, the integrator's own ([`Integrator::default_safety`]: 1 for
-    /// Gear, 0.25 for Verlet). Above 1 the step exceeds the linear stability
+    /// Gear, 0.375 for Verlet). Above 1 the step exceeds the linear stability
     /// bound of the lattice with every side pressed (a warning says so);
     /// contacts press only where a compressive wave passes, so such steps
     /// can still run. Read it with [`Config::time_step_safety`].
@@ -702,6 +735,10 @@ pub struct Config {
     pub theta_max: f64,
     /// Reading of "ε ≥ 0" in the breaking rule [DEFAULT never].
     pub compression_breaking: CompressionBreaking,
+    /// When a beam breaks within its step: `"step-end"` (the step end
+    /// nearest the rule's crossing) \[DEFAULT\] or `"crossing"` (at the
+    /// crossing, its impulse and energy corrected to it; Verlet only).
+    pub break_moment: BreakMoment,
     /// Beam element [DEFAULT euler-bernoulli].
     pub beam_model: BeamModel,
     /// Poisson ratio ν of the beam material, Timoshenko only (1) [DEFAULT 0.25].
@@ -803,6 +840,7 @@ impl Default for Config {
             strain_max: 0.03,
             theta_max: 1f64.to_radians(),
             compression_breaking: CompressionBreaking::Never,
+            break_moment: BreakMoment::StepEnd,
             beam_model: BeamModel::EulerBernoulli,
             poisson_ratio: 0.25,
             shear_coefficient: 5.0 / 6.0,
@@ -1164,6 +1202,16 @@ impl Config {
             self.max_energy_error > 0.0,
             pos,
         )?;
+        if self.break_moment == BreakMoment::Crossing && self.integrator != Integrator::Verlet {
+            return Err(ConfigError {
+                key: "break_moment".into(),
+                value: "\"crossing\"".into(),
+                allowed: format!(
+                    "\"step-end\" with integrator = \"{}\" (\"crossing\" is for \"verlet\")",
+                    self.integrator.name()
+                ),
+            });
+        }
         Ok(())
     }
 
@@ -1873,6 +1921,28 @@ mod tests {
     /// Verlet is the default, at its own safety; Gear named alone takes
     /// Gear's; a written config.toml without `integrator` (every file from
     /// before it existed) is Gear's, one a user writes today's default.
+    #[test]
+    fn break_moment_crossing_is_for_verlet() {
+        let d = Config::default();
+        assert_eq!(d.break_moment, BreakMoment::StepEnd);
+        let crossing = d.with_key("break_moment", Some("crossing".into())).unwrap();
+        assert_eq!(crossing.break_moment, BreakMoment::Crossing);
+        assert!(crossing.validate().is_ok());
+        let gear = crossing
+            .with_key("integrator", Some("gear".into()))
+            .unwrap();
+        let e = gear.validate().unwrap_err();
+        assert_eq!(e.key, "break_moment");
+        assert!(e.allowed.contains("\"verlet\""), "{e}");
+        // Absent from a written file (every one before it existed): the
+        // step end, what those runs did.
+        let old = "integrator = \"verlet\"\n";
+        assert_eq!(
+            Config::from_written_toml(old).unwrap().break_moment,
+            BreakMoment::StepEnd
+        );
+    }
+
     #[test]
     fn the_integrator_and_its_default_step() {
         let d = Config::default();

@@ -7,7 +7,9 @@
 use crate::beam::{Beams, BreakMode, breaks};
 use crate::bed::{BedCounts, SharedSide};
 use crate::bodies::Bodies;
-use crate::config::{BondedOverlap, Config, ConfigError, Integrator, Loading, TimeStep};
+use crate::config::{
+    BondedOverlap, BreakMoment, Config, ConfigError, Integrator, Loading, TimeStep,
+};
 use crate::contact::{ContactLaw, ContactPower, MIN_AREA_FRACTION, TOUCH_FRACTION};
 use crate::fragments::{Fragment, find_fragments};
 use crate::geometry::{cross, to_world};
@@ -843,7 +845,7 @@ impl Simulation {
             d.breaks.clear();
             d.across.clear();
             if breaking {
-                test_breaks(&inputs, d, (&r[0][..], &r[1][..]), dt, time);
+                test_breaks(&inputs, d, [&r[0][..], &r[1][..], &r[2][..]], dt, time);
             }
             clock.lap(&mut t.breaks);
             d.stage_seconds.add_times(&t);
@@ -1399,12 +1401,12 @@ mod tests {
                 sim.collect_breaks();
             });
             let time = sim.end_of_step();
-            let (r0, r1) = (&sim.gear.r[0][..], &sim.gear.r[1][..]);
+            let r = [&sim.gear.r[0][..], &sim.gear.r[1][..], &sim.gear.r[2][..]];
             let full: Vec<usize> = (0..sim.beams.len())
                 .filter(|&b| sim.beams.intact[b])
                 .filter(|&b| {
                     let (i, j) = (sim.beams.i[b] as usize, sim.beams.j[b] as usize);
-                    let (ei, ej) = (End::of(r0, r1, i), End::of(r0, r1, j));
+                    let (ei, ej) = (End::of(r, i), End::of(r, j));
                     break_test(&sim.beams, &sim.cfg, b, ei, ej, sim.gear.dt, time).is_some()
                 })
                 .collect();

@@ -1,9 +1,9 @@
 //! The breaking rule inside the time step (MODEL §1.6), on two bonded squares.
 
-use crate::common::bonded_squares;
+use crate::common::{bonded_squares, small_impact};
 use brittle_core::beam::BreakMode;
-use brittle_core::config::{CompressionBreaking, Config, ProjectileMass};
-use brittle_core::sim::Simulation;
+use brittle_core::config::{BreakMoment, CompressionBreaking, Config, ProjectileMass};
+use brittle_core::sim::{BreakEvent, Simulation};
 
 /// Two bonded squares at rest, with polygon 1 displaced along the beam by
 /// `strain`·l_0 and polygon 0 turned by `theta`.
@@ -143,4 +143,99 @@ fn a_beam_breaks_at_the_step_end_nearest_its_crossing() {
         );
         assert_eq!(sim.breaks()[0].time, breaks_at as f64 * dt);
     }
+}
+
+/// Under `break_moment = "crossing"` the beam breaks at the rule's crossing
+/// itself, and books the energy it holds there. Two unit squares (5 g each,
+/// axial stiffness E_b d h / l_0 = 1e9 dyn/cm, ω = √(k/μ) = 2e4 rad/s) part
+/// from a strain just below ε_max at 1000 cm/s: their extension is
+/// δ(t) = δ_0 cos ωt + (v/ω) sin ωt, so t_c solves δ(t_c) = ε_max l_0 and the
+/// energy there is ½ k (ε_max l_0)². The bisection follows the step end's
+/// rates and accelerations, so t_c is found to O(u³) (|u| ≤ Δt/2, ω Δt =
+/// 0.02) beside Verlet's own trajectory error (measured 1.3e-4 Δt), and the
+/// energy booked is the one at t_c to O((ω u)³) ≈ 1e-6 (measured 2e-7). The
+/// nearest step end is off by 0.3 Δt and 2% in energy; following the rates
+/// alone, by 6e-3 Δt and 4e-5 (the ½ J²/m of the impulse): both rejected.
+#[test]
+fn under_crossing_a_beam_breaks_at_its_crossing_with_its_energy_there() {
+    let dt = 1e-6;
+    let cfg = Config {
+        damping_ratio: 0.0,
+        time_step: brittle_core::config::TimeStep::Fixed(dt),
+        break_moment: BreakMoment::Crossing,
+        ..Config::default()
+    };
+    let (k, mu, v) = (cfg.beam_modulus, 2.5, 1000.0);
+    let omega: f64 = (k / mu).sqrt();
+    let per_step = v * dt;
+    let threshold_energy = 0.5 * k * cfg.strain_max.powi(2);
+    for fraction in [0.3, 0.7] {
+        let strain0 = cfg.strain_max - (1.0 + fraction) * per_step;
+        let amplitude = strain0.hypot(v / omega);
+        let phase = (v / omega).atan2(strain0);
+        let t_c = (phase - (cfg.strain_max / amplitude).acos()) / omega;
+        let mut sim = pair(&cfg, strain0, 0.0);
+        // Parting at ±v/2, with the beam's pull k δ_0 as Verlet's a_0 (the
+        // fixture's r2 is the unstrained pair's zero, a half kick lost).
+        let mut saved = sim.save();
+        let pull = k * strain0 / 5.0;
+        (saved.r[1][0], saved.r[1][3]) = (-0.5 * v, 0.5 * v);
+        (saved.r[2][0], saved.r[2][3]) = (pull, -pull);
+        sim.restore(saved).unwrap();
+        let e0 = sim.energy_balance().kinetic + sim.energy_balance().beam_elastic;
+        for _ in 0..4 {
+            sim.step();
+        }
+        assert_eq!(sim.breaks().len(), 1, "crossing {fraction}");
+        let e = sim.breaks()[0];
+        eprintln!(
+            "crossing {fraction}: t {:e} s vs {t_c:e}; energy {:e} vs {threshold_energy:e}",
+            e.time, e.energy
+        );
+        assert!((e.time - t_c).abs() < 1e-3 * dt, "{} vs {t_c}", e.time);
+        assert!((e.strain - cfg.strain_max).abs() < 1e-6 * cfg.strain_max);
+        assert!(
+            (e.energy - threshold_energy).abs() < 1e-5 * threshold_energy,
+            "{} vs {threshold_energy}",
+            e.energy
+        );
+        // The impulse back to t_c and the energy booked balance exactly: what
+        // is left is Verlet's own energy error while the beam acted, within
+        // (ω Δt)²/4 of the energy (the modified energy of the harmonic
+        // oscillator). The energy at t_c booked without the impulse would
+        // miss k ε_max v u ≈ 9e3 erg, 50 × that.
+        let b = sim.energy_balance();
+        let error = b.kinetic + b.beam_elastic + b.cracking - e0;
+        assert!(
+            error.abs() < 0.25 * (omega * dt).powi(2) * e0,
+            "ledger error {error} erg of {e0}"
+        );
+    }
+}
+
+/// Under `break_moment = "crossing"` an impact (R = 6 cm, 1,500 steps at
+/// the default step, dozens of breaks) is bit-identical on one and two
+/// threads: the crossings are found beam by beam in the parallel region and
+/// the impulses applied in id order after it.
+#[test]
+fn crossing_is_bit_identical_on_two_threads() {
+    let cfg = Config {
+        break_moment: BreakMoment::Crossing,
+        ..small_impact()
+    };
+    let run = |threads: usize| {
+        let mut sim = Simulation::new(&cfg).unwrap();
+        sim.set_threads(threads);
+        for _ in 0..1500 {
+            sim.step();
+        }
+        (sim.state(), sim.breaks().to_vec(), sim.ledger().cracking)
+    };
+    let (one, two) = (run(1), run(2));
+    assert!(one.1.len() > 20, "{} breaks", one.1.len());
+    // Some crossings fall on either side of their step end.
+    let dt = Simulation::new(&cfg).unwrap().time_step();
+    let off = |e: &&BreakEvent| (e.time / dt - (e.time / dt).round()).abs() > 1e-6;
+    assert!(one.1.iter().filter(off).count() > one.1.len() / 2);
+    assert!(one == two, "1 and 2 threads differ");
 }

@@ -1,7 +1,7 @@
 //! Conservation laws in impact runs.
 
 use crate::common::small_impact;
-use brittle_core::config::{BondedOverlap, Config, TimeStep};
+use brittle_core::config::{BondedOverlap, BreakMoment, Config, TimeStep};
 use brittle_core::sim::Simulation;
 
 /// At the paper's Δt = 1e-7 s, where Gear's truncation error is below
@@ -14,7 +14,9 @@ fn paper_step() -> Config {
 }
 
 /// With either overlap of bonded pairs (the bed's forces come in pairs at
-/// one point as the clip's do).
+/// one point as the clip's do), and with breaks at their crossing (the
+/// impulse back to it comes in pairs, its torque balanced about the
+/// polygons' centres).
 #[test]
 fn momentum_is_conserved_in_an_impact() {
     for bonded_overlap in [BondedOverlap::Clip, BondedOverlap::Bed] {
@@ -23,6 +25,10 @@ fn momentum_is_conserved_in_an_impact() {
             ..paper_step()
         });
     }
+    momentum_is_conserved_with(Config {
+        break_moment: BreakMoment::Crossing,
+        ..paper_step()
+    });
 }
 
 fn momentum_is_conserved_with(cfg: Config) {
@@ -44,8 +50,9 @@ fn momentum_is_conserved_with(cfg: Config) {
     let dp = (p - p0).length() / scale_p;
     let dl = (l - l0).abs() / scale_l;
     eprintln!(
-        "{:?}: relative change of P {dp:e}, of L {dl:e}, {} broken",
+        "{:?}, {:?}: relative change of P {dp:e}, of L {dl:e}, {} broken",
         cfg.bonded_overlap,
+        cfg.break_moment,
         sim.breaks().len()
     );
     assert!(dp < 1e-12, "relative momentum change {dp:e}");

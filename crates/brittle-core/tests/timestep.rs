@@ -5,7 +5,7 @@
 //! line are `brittle`'s tests.
 
 use crate::common::bonded_squares;
-use brittle_core::config::{Config, Integrator, ProjectileMass, TimeStep};
+use brittle_core::config::{BreakMoment, Config, Integrator, ProjectileMass, TimeStep};
 use brittle_core::sim::Simulation;
 use brittle_core::timestep::{GEAR6_STABLE_OMEGA_DT, VERLET_STABLE_OMEGA_DT};
 
@@ -63,15 +63,20 @@ fn critical_step_of_two_bonded_squares_is_their_axial_mode() {
 /// below that impulse's work.
 #[test]
 fn a_broken_beam_stops_acting_at_its_break() {
-    for integrator in [Integrator::Gear, Integrator::Verlet] {
-        a_broken_beam_stops_acting_at_its_break_with(integrator);
+    for (integrator, break_moment) in [
+        (Integrator::Gear, BreakMoment::StepEnd),
+        (Integrator::Verlet, BreakMoment::StepEnd),
+        (Integrator::Verlet, BreakMoment::Crossing),
+    ] {
+        a_broken_beam_stops_acting_at_its_break_with(integrator, break_moment);
     }
 }
 
-fn a_broken_beam_stops_acting_at_its_break_with(integrator: Integrator) {
+fn a_broken_beam_stops_acting_at_its_break_with(integrator: Integrator, break_moment: BreakMoment) {
     let error_at = |dt: f64| {
         let cfg = Config {
             integrator,
+            break_moment,
             projectile_mass: ProjectileMass::Shells,
             projectile_shells: 0,
             damping_ratio: 0.0,
@@ -100,7 +105,7 @@ fn a_broken_beam_stops_acting_at_its_break_with(integrator: Integrator) {
     let (e1, scale1) = error_at(4e-7);
     let (e2, _) = error_at(2e-7);
     eprintln!(
-        "{integrator:?}: ledger error {e1} erg at 4e-7 s, {e2} at 2e-7 s; impulse work {scale1}"
+        "{integrator:?}, {break_moment:?}: ledger error {e1} erg at 4e-7 s, {e2} at 2e-7 s; impulse work {scale1}"
     );
     // Before: −0.50 of the impulse work, halved with Δt. Now 1.4e-3 of
     // it, divided by 4 with Δt: second order.
