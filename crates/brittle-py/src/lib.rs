@@ -252,7 +252,8 @@ impl PyConfig {
         } else {
             Config::from_toml(text)
         };
-        let inner = read.map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let inner =
+            read.map_err(|e| PyValueError::new_err(brittle::config::plain_words(&e.to_string())))?;
         inner.validate().map_err(config_error)?;
         let missing = brittle::config::undated_keys(text);
         if let Some(note) = brittle::config::dated_keys_note(&missing, |k, v| format!("{k}={v}"))

@@ -72,6 +72,10 @@ def test_config_round_trips_and_reads_like_a_config_toml():
     c = brittle.Config(**SMALL)
     assert c["radius"] == 8.0 and c["energy"] == 2e7 and c["duration"] == 1e-3
     assert brittle.Config.from_toml(c.to_toml()) == c
+    # A value of the wrong type in a file: said in words, not Rust's.
+    with pytest.raises(ValueError, match="expected a number") as bad:
+        brittle.Config.from_toml('radius = "big"\n', written=True)
+    assert "f64" not in str(bad.value)
     assert c.replace(duration=None) == brittle.Config(radius=8.0, energy=2e7)
     assert brittle.Config().to_dict()["duration"] is None  # unset keys are listed, as None
     # None is the key's default, the projectile's reading too.
@@ -150,6 +154,11 @@ def test_stepping_to_the_end_is_the_run():
     e = sim.energy_balance()
     assert abs(e["error"]) < 1e-2 * e["initial"]
     assert e["initial"] == pytest.approx(2e7, rel=1e-12)
+    # The temporary folder is gone; its crack tables and pictures stay.
+    assert run.path is None
+    assert len(run.crack_sides["beam"]) == run.summary["n_broken"]
+    assert len(run.cracks["class"]) >= 1
+    assert run.pictures["crack.png"][:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_a_stepped_simulation_writes_the_run_folder(tmp_path):

@@ -5,7 +5,7 @@
 //! old paths (`brittle::sim`, `brittle::config`, …).
 //!
 //! The pipeline: [`lattice`] → [`bodies`] and [`beam`] → [`neighbors`] and
-//! [`contact`] → [`integrator`] → breaking (in [`beam`]) → [`fragments`] (all
+//! [`contact`] → [`integrator`] → breaking ([`beam`]'s rule, [`sim`]'s stage) → [`fragments`] (all
 //! in `brittle-core`) → [`cracks`] → [`output`], [`analysis`]. [`run`] is one
 //! run with its folder, [`checkpoint`] its exact restart, [`sweep`] many runs.
 //! Units are cgs throughout (cm, g, s, dyne, erg).

@@ -147,9 +147,16 @@ class Run:
     tables read from the folder's CSV files, as DataFrames with pandas or
     numpy structured arrays without: ``fragments`` (fragments.csv: one row
     per fragment, mass g, centre cm, velocity cm/s, energies erg),
-    ``polygons`` (polygons.csv) and ``beams`` (beams.csv); the last two are
-    ``None`` for a lean run. ``path`` is the run folder, ``None`` once a
-    temporary one is gone."""
+    ``polygons`` (polygons.csv), ``beams`` (beams.csv), ``cracks``
+    (cracks.csv: one row per crack path, its class, length cm, times s) and
+    ``crack_sides`` (crack_sides.csv: one row per broken beam, its time s,
+    side cm, class, mode, energy erg); these four are ``None`` for a lean
+    run. ``pictures``
+    maps each picture's file name (``crack.png``, ``cracks_time.png``) to its
+    PNG bytes, so that a run without a folder keeps them:
+    ``IPython.display.Image(run.pictures["crack.png"])`` shows the cracks,
+    ``Path("crack.png").write_bytes(...)`` saves them. ``path`` is the run
+    folder, ``None`` once a temporary one is gone."""
 
     def __init__(self, folder: PathLike, keep: bool = True) -> None:
         folder = Path(folder)
@@ -157,8 +164,17 @@ class Run:
             self.summary: dict[str, Any] = json.load(f)
         self.config: Config = Config.from_toml((folder / "config.toml").read_text(), written=True)
         self.fragments: Any = read_table(folder / "fragments.csv")
-        self.polygons: Any = read_table(folder / "polygons.csv") if (folder / "polygons.csv").exists() else None
-        self.beams: Any = read_table(folder / "beams.csv") if (folder / "beams.csv").exists() else None
+
+        def table(name: str) -> Any:
+            return read_table(folder / name) if (folder / name).exists() else None
+
+        self.polygons: Any = table("polygons.csv")
+        self.beams: Any = table("beams.csv")
+        self.cracks: Any = table("cracks.csv")
+        self.crack_sides: Any = table("crack_sides.csv")
+        self.pictures: dict[str, bytes] = {
+            p.name: p.read_bytes() for p in sorted(folder.glob("*.png"))
+        }
         self.path: Optional[Path] = folder if keep else None
 
     def __repr__(self) -> str:
@@ -188,7 +204,9 @@ def run(
     """Run ``config`` (the default run without one) to its end, as ``brittle
     run --out OUT``. With ``out``, its folder stays there (an existing one is
     refused unless ``force``); without, the run goes to a temporary folder
-    that is read back and removed. ``threads`` changes no bit of the result.
+    that is read back and removed: its tables and pictures stay in the
+    ``Run`` (``pictures["crack.png"]``), its VTK files and checkpoints do not
+    (give ``out`` for those). ``threads`` changes no bit of the result.
     Raises ``ValueError`` for a bad option, ``BlowUp`` for a numerical
     blow-up, ``Busy`` if another process writes ``out``."""
     config = Config() if config is None else config
