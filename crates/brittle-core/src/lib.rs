@@ -58,3 +58,37 @@ pub use beam::BreakMode;
 pub use config::{Config, ConfigError, Integrator};
 pub use fragments::Fragment;
 pub use sim::{BlowUp, BreakEvent, EnergyBalance, ResumeError, SavedSim, Simulation, State};
+
+/// Any error of the core, for a caller that wants one type. Each function
+/// returns its own, precise one (a configuration can only be refused, a
+/// step can only blow up, a checkpoint can only not fit), and `?` turns it
+/// into this. An outline's fault ([`outline::OutlineError`]) reaches a
+/// caller inside the [`ConfigError`] that names its key.
+///
+/// ```
+/// use brittle_core::{Config, Error, Simulation};
+///
+/// fn steps(cfg: &Config) -> Result<u64, Error> {
+///     let mut sim = Simulation::new(cfg)?;
+///     sim.step();
+///     sim.check_health()?;
+///     Ok(sim.steps())
+/// }
+/// let bad = Config { radius: -1.0, ..Config::default() };
+/// assert!(matches!(steps(&bad), Err(Error::Config(e)) if e.key == "radius"));
+/// ```
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A key's value is not allowed ([`Config::validate`]).
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// The run became numerically unstable ([`Simulation::check_health`]).
+    #[error(transparent)]
+    BlowUp(#[from] BlowUp),
+    /// A saved state does not fit the simulation it is restored into.
+    #[error(transparent)]
+    Resume(#[from] ResumeError),
+    /// A static solve of the lattice failed ([`material::static_solve`]).
+    #[error(transparent)]
+    Solve(#[from] material::SolveError),
+}
