@@ -704,6 +704,13 @@ fn finite_size_observables(
 /// Fig. 10: each peak's height, full width at half maximum and position
 /// against R, with their power laws and the collapse's e_c^∞.
 fn write_fig10(out: &Path, fs: &scaling::FiniteSize) -> std::io::Result<()> {
+    let (head, rows) = fig10_table(fs);
+    let head: Vec<&str> = head.iter().map(String::as_str).collect();
+    write_chart(out, "fig10_finite_size", &fig10_panels(fs), 2, &head, &rows)
+}
+
+/// Fig. 10's panels: the two peak heights, the widths, the positions.
+fn fig10_panels(fs: &scaling::FiniteSize) -> Vec<LineChart> {
     let obs = finite_size_observables(fs);
     let law_label = |what: &str, l: &scaling::PowerLaw| {
         format!("{what} ∝ R^s, s = {}", fmt_plain(Some(l.exponent)))
@@ -788,6 +795,12 @@ fn write_fig10(out: &Path, fs: &scaling::FiniteSize) -> std::io::Result<()> {
         false,
         positions,
     ));
+    panels
+}
+
+/// Fig. 10's numbers: a row per radius, each observable's peak position,
+/// height and width with their intervals.
+fn fig10_table(fs: &scaling::FiniteSize) -> (Vec<String>, Vec<Vec<f64>>) {
     let row = |p: &scaling::RadiusPeak| {
         let i = |v: Option<Interval>| {
             [
@@ -814,8 +827,7 @@ fn write_fig10(out: &Path, fs: &scaling::FiniteSize) -> std::io::Result<()> {
             }
         }
     }
-    let head10: Vec<&str> = head10.iter().map(String::as_str).collect();
-    write_chart(out, "fig10_finite_size", &panels, 2, &head10, &rows10)
+    (head10, rows10)
 }
 
 /// Fig. 11: the raw curves against specific energy and the collapsed ones,
@@ -846,57 +858,7 @@ fn write_fig11(
         .map(|((o, _, _), cs)| o.collapse.map(|c| scaling::collapsed(cs, &c)))
         .collect();
     for (k, (o, name, unit)) in obs.iter().enumerate() {
-        let cs = &fs_curves[k];
-        let raw: Vec<Series> = cs
-            .iter()
-            .enumerate()
-            .map(|(j, c)| {
-                let (m, se) = c.means();
-                Series {
-                    label: format!("R = {} cm", c.radius),
-                    color: energy_color(j),
-                    style: Style::LinePoints,
-                    points: c.e.iter().copied().zip(m).collect(),
-                    y_err: se,
-                }
-            })
-            .collect();
-        panels.push(chart(
-            &format!("{name} against specific energy (mean ± s.e.)"),
-            "e = E_0/m_tot (erg/g)",
-            &format!("{name} {unit}"),
-            true,
-            false,
-            raw,
-        ));
-        let title = match &o.collapse {
-            Some(c) => format!(
-                "Collapse: a = {:.2}, b = {:.2}, e_c^∞ = {:.3e} erg/g, spread {:.2}",
-                c.a.value, c.b.value, c.e_c_inf.value, c.spread
-            ),
-            None => "No collapse found".into(),
-        };
-        let series = collapsed[k]
-            .iter()
-            .flatten()
-            .zip(cs)
-            .enumerate()
-            .map(|(j, (pts, c))| Series {
-                label: format!("R = {} cm", c.radius),
-                color: energy_color(j),
-                style: Style::LinePoints,
-                points: pts.iter().flatten().copied().collect(),
-                y_err: vec![],
-            })
-            .collect();
-        panels.push(chart(
-            &title,
-            "(e − e_c^∞) R^b",
-            &format!("{name} · R^a"),
-            false,
-            false,
-            series,
-        ));
+        panels.extend(fig11_row(o, name, unit, &fs_curves[k], &collapsed[k]));
     }
     // The CSV: a row per (radius, energy), both observables (the same runs).
     for (j, c) in fs_curves[0].iter().enumerate() {
@@ -932,6 +894,69 @@ fn write_fig11(
         ],
         &rows11,
     )
+}
+
+/// A row of Fig. 11 for one observable: its raw curves against specific
+/// energy, and the same collapsed (or a panel saying no collapse was found).
+fn fig11_row(
+    o: &scaling::ObservableScaling,
+    name: &str,
+    unit: &str,
+    cs: &[scaling::SizeCurve],
+    collapsed: &Option<scaling::Collapsed>,
+) -> [LineChart; 2] {
+    let raw: Vec<Series> = cs
+        .iter()
+        .enumerate()
+        .map(|(j, c)| {
+            let (m, se) = c.means();
+            Series {
+                label: format!("R = {} cm", c.radius),
+                color: energy_color(j),
+                style: Style::LinePoints,
+                points: c.e.iter().copied().zip(m).collect(),
+                y_err: se,
+            }
+        })
+        .collect();
+    let title = match &o.collapse {
+        Some(c) => format!(
+            "Collapse: a = {:.2}, b = {:.2}, e_c^∞ = {:.3e} erg/g, spread {:.2}",
+            c.a.value, c.b.value, c.e_c_inf.value, c.spread
+        ),
+        None => "No collapse found".into(),
+    };
+    let series = collapsed
+        .iter()
+        .flatten()
+        .zip(cs)
+        .enumerate()
+        .map(|(j, (pts, c))| Series {
+            label: format!("R = {} cm", c.radius),
+            color: energy_color(j),
+            style: Style::LinePoints,
+            points: pts.iter().flatten().copied().collect(),
+            y_err: vec![],
+        })
+        .collect();
+    [
+        chart(
+            &format!("{name} against specific energy (mean ± s.e.)"),
+            "e = E_0/m_tot (erg/g)",
+            &format!("{name} {unit}"),
+            true,
+            false,
+            raw,
+        ),
+        chart(
+            &title,
+            "(e − e_c^∞) R^b",
+            &format!("{name} · R^a"),
+            false,
+            false,
+            series,
+        ),
+    ]
 }
 
 /// A class's value at an energy (mean, s.e.), if it has one: the `usize`
