@@ -108,13 +108,24 @@ pub fn report(a: &Analysis) -> String {
 /// top, β, τ three ways, the cracking efficiency, the ledger, the
 /// projectile and the fraction moving forward, beside the paper's numbers.
 fn summary_rows(a: &Analysis, r: &RadiusResult) -> String {
-    let mut s = String::new();
     // The paper's numbers are of the projectile.
     let paper = PAPER
         .iter()
         .find(|p| p.radius == r.radius && r.loading == "projectile");
+    [
+        ec_rows(a, r, paper),
+        exponent_rows(r, paper),
+        run_rows(r, paper),
+    ]
+    .concat()
+}
+
+/// The summary's E_c rows: each estimator on each observable, the flat top,
+/// E_c/m_tot, and E_c of the control for a sweep of another control.
+fn ec_rows(a: &Analysis, r: &RadiusResult, paper: Option<&Paper>) -> String {
+    let mut s = String::new();
     let pick = |f: fn(&Paper) -> &'static str| paper.map_or("—", f);
-    let (paper_ec, paper_beta, paper_tau) = (pick(|p| p.ec), pick(|p| p.beta), pick(|p| p.tau));
+    let paper_ec = pick(|p| p.ec);
     let chosen = |how: EcEstimator| {
         if how == a.ec_estimator {
             ", used below"
@@ -166,6 +177,14 @@ fn summary_rows(a: &Analysis, r: &RadiusResult) -> String {
             fmt_interval(Some(c.value), 3)
         );
     }
+    s
+}
+
+/// The summary's exponent rows: β and τ by its three estimators.
+fn exponent_rows(r: &RadiusResult, paper: Option<&Paper>) -> String {
+    let mut s = String::new();
+    let pick = |f: fn(&Paper) -> &'static str| paper.map_or("—", f);
+    let (paper_beta, paper_tau) = (pick(|p| p.beta), pick(|p| p.tau));
     let _ = writeln!(
         s,
         "| β | {} | {paper_beta} | {} |",
@@ -195,7 +214,13 @@ fn summary_rows(a: &Analysis, r: &RadiusResult) -> String {
         fmt_plain(r.tau_mle_fixed),
         r.tau_lsq_range.0
     );
+    s
+}
 
+/// The summary's rows about the runs themselves: E_d/E_0, the ledger, the
+/// projectile's mass, the fragments flying on.
+fn run_rows(r: &RadiusResult, paper: Option<&Paper>) -> String {
+    let mut s = String::new();
     let _ = writeln!(
         s,
         "| max E_d/E_0 (at E_0) | {} | {} | {} |",
