@@ -412,6 +412,86 @@ fn paired_tests(
         .collect()
 }
 
+/// The two-sample KS test of the fragment masses of `pairs` (reference,
+/// other), pooled over their runs, at one sweep point.
+fn ks_test(
+    o_dir: &Path,
+    radius: f64,
+    (control, value): (Control, f64),
+    pairs: &[(&Run, &Run)],
+) -> Test {
+    let masses = |side: usize| -> Vec<f64> {
+        pairs
+            .iter()
+            .flat_map(|p| {
+                if side == 0 { p.0 } else { p.1 }
+                    .frags
+                    .iter()
+                    .map(|f| f.mass)
+            })
+            .collect()
+    };
+    let (a, b) = (masses(0), masses(1));
+    let (d, p) = ks_two_sample(&a, &b);
+    Test {
+        sweep: o_dir.display().to_string(),
+        radius,
+        energy: Some(point_energy(control, value, pairs)),
+        control: control.key(),
+        control_value: Some(value),
+        observable: "fragment_mass",
+        test: "ks-two-sample",
+        n: a.len().min(b.len()),
+        mean_reference: mean(&a),
+        mean_other: mean(&b),
+        statistic: d,
+        p,
+        p_holm: f64::NAN,
+        difference: f64::NAN,
+        difference_low: f64::NAN,
+        difference_high: f64::NAN,
+        detectable_shift: f64::NAN,
+    }
+}
+
+/// Per radius: the pairs, the wall times, E_c, β and τ of both sweeps side
+/// by side, and their largest ledger errors. `per_radius` maps a radius's
+/// bits to (pairs, reference wall seconds, other wall seconds).
+fn radius_comparisons(
+    per_radius: &BTreeMap<u64, (usize, f64, f64)>,
+    r_analysis: &Analysis,
+    o_analysis: &Analysis,
+) -> Vec<RadiusComparison> {
+    per_radius
+        .iter()
+        .map(|(&bits, &(pairs, r_wall, o_wall))| {
+            let radius = f64::from_bits(bits);
+            let find = |a: &Analysis| a.radii.iter().find(|x| x.radius == radius).cloned();
+            let (ra, oa) = (find(r_analysis), find(o_analysis));
+            let q = |name, f: fn(&super::RadiusResult) -> Option<Interval>| Pair {
+                name,
+                reference: ra.as_ref().and_then(f),
+                other: oa.as_ref().and_then(f),
+            };
+            RadiusComparison {
+                radius,
+                pairs,
+                quantities: vec![
+                    q("E_c, peak of m_2 (erg)", |r| r.ec),
+                    q("E_c, peak of M2/M1 (erg)", |r| r.ec_mbar.parabola),
+                    q("β", |r| r.beta),
+                    q("τ (maximum likelihood)", |r| r.tau_mle),
+                ],
+                max_ledger_error: (
+                    ra.map_or(f64::NAN, |r| r.max_ledger_error),
+                    oa.map_or(f64::NAN, |r| r.max_ledger_error),
+                ),
+                wall_seconds: (r_wall, o_wall),
+            }
+        })
+        .collect()
+}
+
 fn compare_two(
     r_dir: &Path,
     r_runs: &[Run],
@@ -443,38 +523,7 @@ fn compare_two(
         e.1 += pairs.iter().map(|p| p.0.row.wall_seconds).sum::<f64>();
         e.2 += pairs.iter().map(|p| p.1.row.wall_seconds).sum::<f64>();
         tests.extend(paired_tests(o_dir, radius, (control, Some(value)), &pairs));
-        let masses = |side: usize| -> Vec<f64> {
-            pairs
-                .iter()
-                .flat_map(|p| {
-                    if side == 0 { p.0 } else { p.1 }
-                        .frags
-                        .iter()
-                        .map(|f| f.mass)
-                })
-                .collect()
-        };
-        let (a, b) = (masses(0), masses(1));
-        let (d, p) = ks_two_sample(&a, &b);
-        tests.push(Test {
-            sweep: o_dir.display().to_string(),
-            radius,
-            energy: Some(point_energy(control, value, &pairs)),
-            control: control.key(),
-            control_value: Some(value),
-            observable: "fragment_mass",
-            test: "ks-two-sample",
-            n: a.len().min(b.len()),
-            mean_reference: mean(&a),
-            mean_other: mean(&b),
-            statistic: d,
-            p,
-            p_holm: f64::NAN,
-            difference: f64::NAN,
-            difference_low: f64::NAN,
-            difference_high: f64::NAN,
-            detectable_shift: f64::NAN,
-        });
+        tests.push(ks_test(o_dir, radius, (control, value), &pairs));
     }
     // Pooled over the energies of each radius.
     for &bits in per_radius.keys() {
@@ -500,34 +549,7 @@ fn compare_two(
         t.p_holm = a;
     }
     let rejected = tests.iter().filter(|t| t.p_holm <= alpha).count();
-    let radii = per_radius
-        .iter()
-        .map(|(&bits, &(pairs, r_wall, o_wall))| {
-            let radius = f64::from_bits(bits);
-            let find = |a: &Analysis| a.radii.iter().find(|x| x.radius == radius).cloned();
-            let (ra, oa) = (find(r_analysis), find(o_analysis));
-            let q = |name, f: fn(&super::RadiusResult) -> Option<Interval>| Pair {
-                name,
-                reference: ra.as_ref().and_then(f),
-                other: oa.as_ref().and_then(f),
-            };
-            RadiusComparison {
-                radius,
-                pairs,
-                quantities: vec![
-                    q("E_c, peak of m_2 (erg)", |r| r.ec),
-                    q("E_c, peak of M2/M1 (erg)", |r| r.ec_mbar.parabola),
-                    q("β", |r| r.beta),
-                    q("τ (maximum likelihood)", |r| r.tau_mle),
-                ],
-                max_ledger_error: (
-                    ra.map_or(f64::NAN, |r| r.max_ledger_error),
-                    oa.map_or(f64::NAN, |r| r.max_ledger_error),
-                ),
-                wall_seconds: (r_wall, o_wall),
-            }
-        })
-        .collect();
+    let radii = radius_comparisons(&per_radius, r_analysis, o_analysis);
     let oblique = r_runs
         .iter()
         .chain(o_runs)
