@@ -963,16 +963,100 @@ fn fig11_row(
 /// is the class, 0 radial, 1 transverse, 2 oblique.
 type ClassValue<'a> = &'a dyn Fn(&CrackPoint, usize) -> Option<(f64, f64)>;
 
+/// The crack classes of Fig. 12, in the order of [`crack_length`] and
+/// [`crack_time`].
+const CRACK_CLASSES: [(&str, RGBColor); 3] = [
+    ("radial", RGBColor(200, 30, 30)),
+    ("transverse", RGBColor(30, 60, 200)),
+    ("oblique", RGBColor(20, 150, 60)),
+];
+
+/// The total length of class `k`'s paths per run (cm).
+fn crack_length(c: &CrackPoint, k: usize) -> Estimate {
+    [c.radial_length, c.transverse_length, c.oblique_length][k]
+}
+
+/// The median formation time of class `k`'s paths (s) and how many runs have one.
+fn crack_time(c: &CrackPoint, k: usize) -> (Estimate, usize) {
+    [c.radial_time, c.transverse_time, c.oblique_time][k]
+}
+
+/// Fig. 12's two panels of one radius: the classes' lengths and their
+/// formation times against E_0.
+fn crack_panels(radius: f64, pts: &[(f64, &CrackPoint)]) -> [LineChart; 2] {
+    let series = |f: ClassValue, scale: f64| {
+        CRACK_CLASSES
+            .iter()
+            .enumerate()
+            .map(|(k, (name, color))| {
+                let (points, y_err): (Vec<(f64, f64)>, Vec<f64>) = pts
+                    .iter()
+                    .filter_map(|(e, c)| f(c, k).map(|(m, se)| ((*e, m * scale), se * scale)))
+                    .unzip();
+                Series {
+                    label: (*name).into(),
+                    color: *color,
+                    style: Style::LinePoints,
+                    points,
+                    y_err,
+                }
+            })
+            .collect::<Vec<_>>()
+    };
+    let title = |t: &str| format!("{t}, R = {radius} cm (mean ± s.e. over seeds)");
+    [
+        chart(
+            &title("Crack paths: length per run"),
+            "input energy E_0 (erg)",
+            "total length of the class's paths (cm)",
+            false,
+            false,
+            series(
+                &|c, k| Some((crack_length(c, k).mean, crack_length(c, k).stderr)),
+                1.0,
+            ),
+        ),
+        chart(
+            &title("Crack paths: formation time"),
+            "input energy E_0 (erg)",
+            "median break time of the class's paths (ms)",
+            false,
+            false,
+            series(
+                &|c, k| {
+                    let (t, n) = crack_time(c, k);
+                    (n > 0).then_some((t.mean, t.stderr))
+                },
+                1e3,
+            ),
+        ),
+    ]
+}
+
+/// Fig. 12's CSV row of one radius and energy.
+fn crack_row(radius: f64, e: f64, c: &CrackPoint) -> Vec<f64> {
+    let ratio = c.radial_to_transverse;
+    let mut row = vec![radius, e, c.n_runs as f64];
+    for k in 0..3 {
+        row.extend([crack_length(c, k).mean, crack_length(c, k).stderr]);
+    }
+    row.extend([
+        ratio.map_or(f64::NAN, |r| r.value),
+        ratio.and_then(|r| r.lo).unwrap_or(f64::NAN),
+        ratio.and_then(|r| r.hi).unwrap_or(f64::NAN),
+    ]);
+    for k in 0..3 {
+        let (t, n) = crack_time(c, k);
+        row.extend([t.mean, t.stderr, n as f64]);
+    }
+    row
+}
+
 /// Fig. 12 (issue 21), for the radii whose runs record crack paths: per
 /// radius, the total length of the radial, transverse and oblique paths of
 /// a run against E_0, and their median formation time against E_0 (mean ±
 /// s.e. over seeds). Not written when no run records crack paths.
 fn write_crack_figure(out: &Path, a: &Analysis) -> std::io::Result<()> {
-    const CLASSES: [(&str, RGBColor); 3] = [
-        ("radial", RGBColor(200, 30, 30)),
-        ("transverse", RGBColor(30, 60, 200)),
-        ("oblique", RGBColor(20, 150, 60)),
-    ];
     let (mut panels, mut rows) = (Vec::new(), Vec::new());
     for res in &a.radii {
         let pts: Vec<(f64, &CrackPoint)> = res
@@ -983,65 +1067,8 @@ fn write_crack_figure(out: &Path, a: &Analysis) -> std::io::Result<()> {
         if pts.is_empty() {
             continue;
         }
-        let length =
-            |c: &CrackPoint, k: usize| [c.radial_length, c.transverse_length, c.oblique_length][k];
-        let time = |c: &CrackPoint, k: usize| [c.radial_time, c.transverse_time, c.oblique_time][k];
-        let series = |f: ClassValue, scale: f64| {
-            CLASSES
-                .iter()
-                .enumerate()
-                .map(|(k, (name, color))| {
-                    let (points, y_err): (Vec<(f64, f64)>, Vec<f64>) = pts
-                        .iter()
-                        .filter_map(|(e, c)| f(c, k).map(|(m, se)| ((*e, m * scale), se * scale)))
-                        .unzip();
-                    Series {
-                        label: (*name).into(),
-                        color: *color,
-                        style: Style::LinePoints,
-                        points,
-                        y_err,
-                    }
-                })
-                .collect::<Vec<_>>()
-        };
-        let title = |t: &str| format!("{t}, R = {} cm (mean ± s.e. over seeds)", res.radius);
-        panels.push(chart(
-            &title("Crack paths: length per run"),
-            "input energy E_0 (erg)",
-            "total length of the class's paths (cm)",
-            false,
-            false,
-            series(&|c, k| Some((length(c, k).mean, length(c, k).stderr)), 1.0),
-        ));
-        panels.push(chart(
-            &title("Crack paths: formation time"),
-            "input energy E_0 (erg)",
-            "median break time of the class's paths (ms)",
-            false,
-            false,
-            series(
-                &|c, k| (time(c, k).1 > 0).then(|| (time(c, k).0.mean, time(c, k).0.stderr)),
-                1e3,
-            ),
-        ));
-        for (e, c) in &pts {
-            let ratio = c.radial_to_transverse;
-            let mut row = vec![res.radius, *e, c.n_runs as f64];
-            for k in 0..3 {
-                row.extend([length(c, k).mean, length(c, k).stderr]);
-            }
-            row.extend([
-                ratio.map_or(f64::NAN, |r| r.value),
-                ratio.and_then(|r| r.lo).unwrap_or(f64::NAN),
-                ratio.and_then(|r| r.hi).unwrap_or(f64::NAN),
-            ]);
-            for k in 0..3 {
-                let (t, n) = time(c, k);
-                row.extend([t.mean, t.stderr, n as f64]);
-            }
-            rows.push(row);
-        }
+        panels.extend(crack_panels(res.radius, &pts));
+        rows.extend(pts.iter().map(|(e, c)| crack_row(res.radius, *e, c)));
     }
     if panels.is_empty() {
         return Ok(());

@@ -452,7 +452,13 @@ fn shift_and_class_section(fs: &scaling::SizeScaling) -> String {
             observable_label(o)
         );
     }
-    s.push_str(
+    s + &class_section(fs)
+}
+
+/// Each exponent against the universality classes: inside or outside its
+/// interval.
+fn class_section(fs: &scaling::SizeScaling) -> String {
+    let mut s = String::from(
         "\nEach exponent against the classes (\"inside\": the class's value is inside \
          the 95% interval; the data exclude a class only where it is outside). \
          β/ν is −s of m_max/m_tot at e_c(R) ∝ R^s (read on the mean curve at the \
