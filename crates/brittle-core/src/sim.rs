@@ -244,73 +244,15 @@ impl Simulation {
     /// A simulation of the polygons and shared sides of `lattice` (a generated
     /// disc, or a hand-built set of cells in tests), with the loading of `cfg`.
     pub fn with_lattice(cfg: &Config, lattice: Lattice) -> Result<Simulation, ConfigError> {
-        if lattice.cells.len() < 2 {
-            let key = match cfg.specimen {
-                crate::config::Specimen::Disc | crate::config::Specimen::Ring => "radius",
-                crate::config::Specimen::Rectangle => "width",
-                crate::config::Specimen::Polygon => "outline",
-            };
-            return Err(ConfigError {
-                key: key.into(),
-                value: format!("a specimen of extent {} cm", cfg.extent()),
-                allowed: "large enough for at least two polygons of cell_size".into(),
-            });
-        }
+        enough_polygons(cfg, &lattice)?;
         let bodies = Bodies::from_lattice(&lattice, cfg);
         let mut beams = Beams::from_lattice(&lattice, cfg);
         let mut loading = crate::loading::set_up(cfg, &lattice, &bodies, &mut beams)?;
         let v = std::mem::take(&mut loading.velocities);
         let n = bodies.len();
-        let mut x = Vec::with_capacity(3 * n);
-        let mut vel = Vec::with_capacity(3 * n);
-        let mut inv = Vec::with_capacity(3 * n);
-        for k in 0..n {
-            x.extend([bodies.x0[k].x, bodies.x0[k].y, 0.0]);
-            vel.extend([v[k].x, v[k].y, 0.0]);
-            inv.extend([
-                1.0 / bodies.mass[k],
-                1.0 / bodies.mass[k],
-                1.0 / bodies.inertia[k],
-            ]);
-        }
-        // A tension test's grips drive their polygons' x: infinite mass
-        // along it, so no force changes their velocity.
-        for &k in loading.grips.iter().flatten() {
-            inv[3 * k] = 0.0;
-        }
+        let (x, vel, inv) = initial_dofs(&bodies, &v, loading.grips.iter().flatten().copied());
         let critical = critical_step(&bodies, &beams, cfg);
-        let dt = match cfg.time_step {
-            TimeStep::Fixed(dt) => dt,
-            TimeStep::Auto => cfg.time_step_safety() * critical.time_step,
-        };
-        // A set of polygons with no beam (a hand-built one; a generated disc
-        // always has beams) has no ω_max, so no automatic step.
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(ConfigError {
-                key: "time_step".into(),
-                value: "\"auto\"".into(),
-                allowed: format!(
-                    "a fixed step in s here: the automatic one is {dt:e} s (no beam to bound it)"
-                ),
-            });
-        }
-        let longest = cfg.duration.unwrap_or(cfg.max_duration);
-        let steps = (longest / dt).ceil();
-        if steps > cfg.max_steps {
-            return Err(ConfigError {
-                key: "time_step".into(),
-                value: match cfg.time_step {
-                    TimeStep::Auto => format!("\"auto\" ({dt:e} s)"),
-                    TimeStep::Fixed(_) => format!("{dt:e}"),
-                },
-                allowed: format!(
-                    "a step for which the run's {longest:e} s (duration or max_duration) takes \
-                     at most max_steps = {:e} steps; this one takes {steps:e} (Δt_crit = {:e} s \
-                     follows density, the moduli and cell_size; raise max_steps to run it anyway)",
-                    cfg.max_steps, critical.time_step
-                ),
-            });
-        }
+        let dt = chosen_time_step(cfg, &critical)?;
         let gear = Gear::new(x, vel, inv, dt, GEAR_VELOCITY_DEPENDENT);
         let law = ContactLaw {
             modulus_thickness: cfg.grain_modulus * cfg.thickness,
@@ -1196,6 +1138,91 @@ fn update_world(
 #[inline]
 fn centre_in(r0: &[f64], k: usize) -> (DVec2, f64) {
     (DVec2::new(r0[3 * k], r0[3 * k + 1]), r0[3 * k + 2])
+}
+
+/// A specimen too small for two polygons of `cell_size` is refused, naming
+/// its size key.
+fn enough_polygons(cfg: &Config, lattice: &Lattice) -> Result<(), ConfigError> {
+    if lattice.cells.len() >= 2 {
+        return Ok(());
+    }
+    let key = match cfg.specimen {
+        crate::config::Specimen::Disc | crate::config::Specimen::Ring => "radius",
+        crate::config::Specimen::Rectangle => "width",
+        crate::config::Specimen::Polygon => "outline",
+    };
+    Err(ConfigError {
+        key: key.into(),
+        value: format!("a specimen of extent {} cm", cfg.extent()),
+        allowed: "large enough for at least two polygons of cell_size".into(),
+    })
+}
+
+/// The integrator's degrees of freedom at t = 0, x, y, φ per polygon: the
+/// positions, the velocities `v` (cm/s, no rotation) and 1/m, 1/m, 1/J. A
+/// tension test's `grips` drive their polygons' x: infinite mass along it,
+/// so no force changes their velocity.
+fn initial_dofs(
+    bodies: &Bodies,
+    v: &[DVec2],
+    grips: impl Iterator<Item = usize>,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let n = bodies.len();
+    let mut x = Vec::with_capacity(3 * n);
+    let mut vel = Vec::with_capacity(3 * n);
+    let mut inv = Vec::with_capacity(3 * n);
+    for k in 0..n {
+        x.extend([bodies.x0[k].x, bodies.x0[k].y, 0.0]);
+        vel.extend([v[k].x, v[k].y, 0.0]);
+        inv.extend([
+            1.0 / bodies.mass[k],
+            1.0 / bodies.mass[k],
+            1.0 / bodies.inertia[k],
+        ]);
+    }
+    for k in grips {
+        inv[3 * k] = 0.0;
+    }
+    (x, vel, inv)
+}
+
+/// Δt (s): the fixed one, or `time_step_safety` × Δt_crit; refused when
+/// there is none (no beam bounds it) or when the run would take more than
+/// `max_steps` steps.
+fn chosen_time_step(cfg: &Config, critical: &CriticalStep) -> Result<f64, ConfigError> {
+    let dt = match cfg.time_step {
+        TimeStep::Fixed(dt) => dt,
+        TimeStep::Auto => cfg.time_step_safety() * critical.time_step,
+    };
+    // A set of polygons with no beam (a hand-built one; a generated disc
+    // always has beams) has no ω_max, so no automatic step.
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(ConfigError {
+            key: "time_step".into(),
+            value: "\"auto\"".into(),
+            allowed: format!(
+                "a fixed step in s here: the automatic one is {dt:e} s (no beam to bound it)"
+            ),
+        });
+    }
+    let longest = cfg.duration.unwrap_or(cfg.max_duration);
+    let steps = (longest / dt).ceil();
+    if steps > cfg.max_steps {
+        return Err(ConfigError {
+            key: "time_step".into(),
+            value: match cfg.time_step {
+                TimeStep::Auto => format!("\"auto\" ({dt:e} s)"),
+                TimeStep::Fixed(_) => format!("{dt:e}"),
+            },
+            allowed: format!(
+                "a step for which the run's {longest:e} s (duration or max_duration) takes \
+                 at most max_steps = {:e} steps; this one takes {steps:e} (Δt_crit = {:e} s \
+                 follows density, the moduli and cell_size; raise max_steps to run it anyway)",
+                cfg.max_steps, critical.time_step
+            ),
+        });
+    }
+    Ok(dt)
 }
 
 /// Polygon ranges for the predictor, one per thread, with about the same
