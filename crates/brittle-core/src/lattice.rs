@@ -173,22 +173,7 @@ impl Lattice {
         let shift = DVec2::new(offset_rng.uniform(), offset_rng.uniform()) * a;
         // Disc centre at the origin, placed at a random position within a square.
         let origin = DVec2::splat(-(n as f64) * a * 0.5) - shift;
-        let mut rng = Stream::new(cfg.seed, points);
-        let xi = cfg.disorder;
-        let mut sites = Vec::with_capacity((n * n) as usize);
-        for i in 0..n {
-            for j in 0..n {
-                let u = rng.uniform();
-                let w = rng.uniform();
-                sites.push(
-                    origin
-                        + DVec2::new(
-                            i as f64 + 0.5 + xi * (u - 0.5),
-                            j as f64 + 0.5 + xi * (w - 0.5),
-                        ) * a,
-                );
-            }
-        }
+        let sites = disordered_sites(cfg, n, origin, points);
         let outline = (cfg.specimen == Specimen::Polygon).then(|| {
             Outline::new(
                 cfg.outline
@@ -261,35 +246,7 @@ impl Lattice {
             }
         }
         // Pass 2: keep non-slivers, renumber, relabel edges by cell index.
-        let mut cell_of_site = vec![u32::MAX; (n * n) as usize];
-        let mut cells = Vec::new();
-        let (mut discarded_area, mut discarded) = (0.0, 0);
-        for (s, poly) in by_site.iter().enumerate() {
-            if let Some(poly) = poly {
-                let (area, centroid) = area_centroid(&poly.verts);
-                if area < cfg.sliver_fraction * a * a {
-                    discarded_area += area;
-                    discarded += 1;
-                    continue;
-                }
-                cell_of_site[s] = cells.len() as u32;
-                cells.push(Cell {
-                    generator: sites[s],
-                    polygon: poly.clone(),
-                    area,
-                    centroid,
-                });
-            }
-        }
-        for cell in &mut cells {
-            for l in &mut cell.polygon.labels {
-                if *l != SURFACE {
-                    // A neighbour that was discarded, or never built, leaves a free side.
-                    let c = cell_of_site[*l as usize];
-                    *l = if c == u32::MAX { SURFACE } else { c };
-                }
-            }
-        }
+        let (cells, discarded_area, discarded) = kept_cells(cfg, &sites, &by_site);
         let sides = shared_sides(&cells);
         let cells_len = cells.len();
         Lattice {
@@ -312,6 +269,71 @@ impl Lattice {
         }
         nb
     }
+}
+
+/// The generators of the lattice's n × n squares of side `cell_size` from
+/// `origin` (cm): each square's centre moved by ξ (u − ½, w − ½) a, `disorder`
+/// ξ, u and w uniform from the seed's `points` stream, row by row.
+fn disordered_sites(cfg: &Config, n: i64, origin: DVec2, points: Purpose) -> Vec<DVec2> {
+    let (a, xi) = (cfg.cell_size, cfg.disorder);
+    let mut rng = Stream::new(cfg.seed, points);
+    let mut sites = Vec::with_capacity((n * n) as usize);
+    for i in 0..n {
+        for j in 0..n {
+            let u = rng.uniform();
+            let w = rng.uniform();
+            sites.push(
+                origin
+                    + DVec2::new(
+                        i as f64 + 0.5 + xi * (u - 0.5),
+                        j as f64 + 0.5 + xi * (w - 0.5),
+                    ) * a,
+            );
+        }
+    }
+    sites
+}
+
+/// The cut cells that are not slivers (area ≥ `sliver_fraction` a²), in
+/// site order, their sides labelled by the kept neighbour's index (or
+/// [`SURFACE`] where it was discarded or never built), with the discarded
+/// slivers' total area (cm²) and count.
+fn kept_cells(
+    cfg: &Config,
+    sites: &[DVec2],
+    by_site: &[Option<LabeledPolygon>],
+) -> (Vec<Cell>, f64, usize) {
+    let a = cfg.cell_size;
+    let mut cell_of_site = vec![u32::MAX; by_site.len()];
+    let mut cells = Vec::new();
+    let (mut discarded_area, mut discarded) = (0.0, 0);
+    for (s, poly) in by_site.iter().enumerate() {
+        if let Some(poly) = poly {
+            let (area, centroid) = area_centroid(&poly.verts);
+            if area < cfg.sliver_fraction * a * a {
+                discarded_area += area;
+                discarded += 1;
+                continue;
+            }
+            cell_of_site[s] = cells.len() as u32;
+            cells.push(Cell {
+                generator: sites[s],
+                polygon: poly.clone(),
+                area,
+                centroid,
+            });
+        }
+    }
+    for cell in &mut cells {
+        for l in &mut cell.polygon.labels {
+            if *l != SURFACE {
+                // A neighbour that was discarded, or never built, leaves a free side.
+                let c = cell_of_site[*l as usize];
+                *l = if c == u32::MAX { SURFACE } else { c };
+            }
+        }
+    }
+    (cells, discarded_area, discarded)
 }
 
 #[cfg(test)]
