@@ -299,12 +299,8 @@ pub(crate) fn cmd_locate(
     Ok(())
 }
 
-pub(crate) fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
-    let plan = resolve_plan(&args)?;
-    let mut jobs = plan.jobs();
-    if let Some(shard) = args.shard {
-        jobs = shard.select(jobs);
-    }
+/// How many runs at once: `--jobs`, or every core; 0 is refused.
+fn workers(args: &SweepArgs) -> Result<usize, RunError> {
     let workers = args
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -315,6 +311,16 @@ pub(crate) fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
             allowed: "at least 1".into(),
         }));
     }
+    Ok(workers)
+}
+
+pub(crate) fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
+    let plan = resolve_plan(&args)?;
+    let mut jobs = plan.jobs();
+    if let Some(shard) = args.shard {
+        jobs = shard.select(jobs);
+    }
+    let workers = workers(&args)?;
     let run_opts = RunOptions {
         threads: args.threads,
         lean: args.lean,
@@ -378,9 +384,20 @@ pub(crate) fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
         &report,
     )?;
     bar.finish_and_clear();
+    summarize_sweep(&args, &jobs, &outcomes)
+}
+
+/// What a sweep did, said at its end (its folder, how many runs ran, were
+/// finished, were another process's, failed, and each failure), and the
+/// error that gives its exit status: 3 when every failure was a blow-up.
+fn summarize_sweep(
+    args: &SweepArgs,
+    jobs: &[brittle::sweep::Job],
+    outcomes: &[Outcome],
+) -> Result<(), RunError> {
     let failed: Vec<_> = jobs
         .iter()
-        .zip(&outcomes)
+        .zip(outcomes)
         .filter(|(_, o)| matches!(o, Outcome::Failed(_)))
         .collect();
     let count = |f: fn(&Outcome) -> bool| outcomes.iter().filter(|o| f(o)).count();

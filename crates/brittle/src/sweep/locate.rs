@@ -839,6 +839,71 @@ fn all_jobs(locations: &[Location]) -> Vec<Job> {
         .collect()
 }
 
+/// What a locate's workers share that does not change: the plan, its
+/// locate table, the folder, the run folders found at the start, this
+/// process's shard.
+struct Context<'a> {
+    plan: &'a Plan,
+    locate: &'a Locate,
+    sweep_dir: &'a Path,
+    runs: &'a Path,
+    shard: Option<Shard>,
+}
+
+/// A worker's next step.
+enum WorkerStep {
+    /// Run this job; the jobs pending besides it.
+    Run(Job, usize),
+    /// Every pending job is running or held elsewhere: look again shortly.
+    Wait,
+    /// Nothing pending and nothing running, or a failure stops the locate.
+    Done,
+}
+
+/// The next job for a worker, decided under the shared state's lock from
+/// the runs folder as it is now: the rounds reached (new ones checked as a
+/// sweep's runs are, recorded, and told to `on_round`), then the first
+/// pending job that no worker runs and no other process held within
+/// [`WAIT`], this shard's part first.
+fn next_job(st: &mut Shared, ctx: &Context, on_round: &(dyn Fn(&[Location]) + Sync)) -> WorkerStep {
+    if st.error.is_some() {
+        return WorkerStep::Done;
+    }
+    let now = locations(ctx.plan, ctx.locate, ctx.sweep_dir);
+    let rounds: usize = now.iter().map(|l| l.rounds.len()).sum();
+    if rounds > st.rounds {
+        // New rounds: their runs' folders are checked as a sweep's are, and
+        // the record written.
+        st.rounds = rounds;
+        let checked = super::checks::refuse_foreign_runs(ctx.plan, &all_jobs(&now), ctx.runs)
+            .and_then(|()| write_record(ctx.sweep_dir, &now));
+        if let Err(e) = checked {
+            st.error = Some(e);
+            return WorkerStep::Done;
+        }
+        on_round(&now);
+    }
+    let t = std::time::Instant::now();
+    st.busy.retain(|(_, at)| t.duration_since(*at) < WAIT);
+    let all: Vec<Job> = now.iter().flat_map(|l| l.pending.clone()).collect();
+    let mine = ctx.shard.map_or_else(Vec::new, |sh| sh.select(all.clone()));
+    let mut free: Vec<Job> = all
+        .iter()
+        .filter(|j| !st.running.contains(j) && !st.busy.iter().any(|(b, _)| b == *j))
+        .cloned()
+        .collect();
+    // This shard's part first; the order within each part kept.
+    free.sort_by_key(|j| ctx.shard.is_some() && !mine.contains(j));
+    match free.into_iter().next() {
+        Some(job) => {
+            st.running.push(job.clone());
+            WorkerStep::Run(job, all.len())
+        }
+        None if all.is_empty() && st.running.is_empty() => WorkerStep::Done,
+        None => WorkerStep::Wait,
+    }
+}
+
 /// What the workers of one [`locate_sweep`] share.
 struct Shared {
     /// Jobs a worker of this process is running.
@@ -895,55 +960,28 @@ pub fn locate_sweep(
         error: None,
     });
     let lock = || shared.lock().expect("no worker panicked");
+    let ctx = Context {
+        plan,
+        locate: &locate,
+        sweep_dir,
+        runs: &runs,
+        shard,
+    };
     std::thread::scope(|s| {
         for _ in 0..workers.max(1) {
             s.spawn(|| {
                 loop {
-                    let (job, left) = {
+                    let next = {
                         let mut st = lock();
-                        if st.error.is_some() {
-                            return;
+                        next_job(&mut st, &ctx, on_round)
+                    };
+                    let (job, left) = match next {
+                        WorkerStep::Run(job, left) => (job, left),
+                        WorkerStep::Wait => {
+                            std::thread::sleep(std::time::Duration::from_secs(2));
+                            continue;
                         }
-                        let now = locations(plan, &locate, sweep_dir);
-                        let rounds: usize = now.iter().map(|l| l.rounds.len()).sum();
-                        if rounds > st.rounds {
-                            // New rounds: their runs' folders are checked as
-                            // a sweep's are, and the record written.
-                            st.rounds = rounds;
-                            let checked =
-                                super::checks::refuse_foreign_runs(plan, &all_jobs(&now), &runs)
-                                    .and_then(|()| write_record(sweep_dir, &now));
-                            if let Err(e) = checked {
-                                st.error = Some(e);
-                                return;
-                            }
-                            on_round(&now);
-                        }
-                        let t = std::time::Instant::now();
-                        st.busy.retain(|(_, at)| t.duration_since(*at) < WAIT);
-                        let all: Vec<Job> = now.iter().flat_map(|l| l.pending.clone()).collect();
-                        let mine = shard.map_or_else(Vec::new, |sh| sh.select(all.clone()));
-                        let mut free: Vec<Job> = all
-                            .iter()
-                            .filter(|j| {
-                                !st.running.contains(j) && !st.busy.iter().any(|(b, _)| b == *j)
-                            })
-                            .cloned()
-                            .collect();
-                        // This shard's part first; the order within each part kept.
-                        free.sort_by_key(|j| shard.is_some() && !mine.contains(j));
-                        match free.into_iter().next() {
-                            Some(job) => {
-                                st.running.push(job.clone());
-                                (job, all.len())
-                            }
-                            None if all.is_empty() && st.running.is_empty() => return,
-                            None => {
-                                drop(st);
-                                std::thread::sleep(std::time::Duration::from_secs(2));
-                                continue;
-                            }
-                        }
+                        WorkerStep::Done => return,
                     };
                     let outcome = super::run_job(plan, &job, &runs, run_opts);
                     let mut st = lock();
