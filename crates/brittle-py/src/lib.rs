@@ -218,7 +218,8 @@ fn json_loads<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
 }
 
 /// A configuration of a run, checked exactly as the command line checks
-/// `--config` and `--set`.
+/// `--config` and `--set`. `Config.keys()` lists every key with its unit
+/// (cgs), default and meaning; `Config.help("radius")` says one.
 #[pyclass(name = "Config", module = "brittle", frozen, eq)]
 #[derive(Clone, PartialEq)]
 struct PyConfig {
@@ -267,6 +268,42 @@ impl PyConfig {
         Ok(PyConfig { inner })
     }
 
+    /// Every key of a configuration, in the README's order: a dict from the
+    /// key to its `unit` (cgs; empty for a word or a count), `default` and
+    /// `meaning`, as README.md's table gives them.
+    #[staticmethod]
+    fn keys<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let out = PyDict::new(py);
+        for d in brittle::keys::key_docs() {
+            let row = PyDict::new(py);
+            row.set_item("unit", d.unit)?;
+            row.set_item("default", d.default)?;
+            row.set_item("meaning", d.meaning)?;
+            out.set_item(d.key, row)?;
+        }
+        Ok(out)
+    }
+
+    /// One key's unit, default and meaning as a line of text; an unknown key
+    /// raises `ValueError` naming it.
+    #[staticmethod]
+    fn help(key: &str) -> PyResult<String> {
+        brittle::keys::key_docs()
+            .into_iter()
+            .find(|d| d.key == key)
+            .map(|d| {
+                let unit = if d.unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({})", d.unit)
+                };
+                format!("{}{unit}, default {}: {}", d.key, d.default, d.meaning)
+            })
+            .ok_or_else(|| {
+                PyValueError::new_err(format!("invalid key `{key}`: must be one of Config.keys()"))
+            })
+    }
+
     /// A copy with these keys changed (`None`: back to the default).
     #[pyo3(signature = (**keys))]
     fn replace(&self, keys: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
@@ -281,27 +318,19 @@ impl PyConfig {
     }
 
     /// Every key and its value; the optional keys left unset (`duration`,
-    /// `impact_speed`, `collision_speed`, `strain_rate`, `platen_speed`,
-    /// `platen_stop_fraction`, `platen_mode`) are `None`.
+    /// `impact_speed`, `width`, `time_step_safety`, a disc's `specimen`, …)
+    /// are `None`, each key's default.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let text =
             serde_json::to_string(&self.inner).map_err(|e| PyValueError::new_err(e.to_string()))?;
         let d = json_loads(py, &text)?;
-        let c = &self.inner;
-        for (key, value) in [
-            ("duration", c.duration),
-            ("impact_speed", c.impact_speed),
-            ("collision_speed", c.collision_speed),
-            ("strain_rate", c.strain_rate),
-            ("platen_speed", c.platen_speed),
-            ("platen_stop_fraction", c.platen_stop_fraction),
-        ] {
-            if value.is_none() {
-                d.set_item(key, py.None())?;
+        // The keys a configuration leaves unwritten when unset (`duration`,
+        // `width`, a disc's `specimen`, …): every key the README documents
+        // is listed, these as None.
+        for doc in brittle::keys::key_docs() {
+            if !d.contains(&doc.key)? {
+                d.set_item(&doc.key, py.None())?;
             }
-        }
-        if c.platen_mode.is_none() {
-            d.set_item("platen_mode", py.None())?;
         }
         Ok(d)
     }

@@ -68,6 +68,17 @@ def test_a_config_without_the_integrator_warns_unless_written_by_a_run():
         brittle.Config.from_toml(c.to_toml())
 
 
+def test_config_lists_its_keys_with_units_and_defaults():
+    keys = brittle.Config.keys()
+    # Every key a configuration has, and no other.
+    assert set(keys) == set(brittle.Config().to_dict())
+    assert keys["radius"]["unit"] == "cm" and keys["radius"]["default"] == "20"
+    assert keys["beam_modulus"]["unit"] == "dyne/cm²"
+    assert "radius (cm), default 20" in brittle.Config.help("radius")
+    with pytest.raises(ValueError, match="radus"):
+        brittle.Config.help("radus")
+
+
 def test_config_round_trips_and_reads_like_a_config_toml():
     c = brittle.Config(**SMALL)
     assert c["radius"] == 8.0 and c["energy"] == 2e7 and c["duration"] == 1e-3

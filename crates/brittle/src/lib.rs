@@ -21,6 +21,7 @@ pub mod checkpoint;
 pub mod cracks;
 pub mod error;
 pub mod files;
+pub mod keys;
 pub mod material;
 pub mod options;
 pub mod output;

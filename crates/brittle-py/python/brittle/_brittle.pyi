@@ -38,7 +38,8 @@ class Busy(Error):
 @final
 class Config:
     """A configuration of a run, checked exactly as the command line checks
-    `--config` and `--set`."""
+    `--config` and `--set`. `Config.keys()` lists every key with its unit
+    (cgs), default and meaning; `Config.help("radius")` says one."""
 
     # `eq` without `hash`: Python sets __hash__ to None.
     __hash__: ClassVar[None]  # type: ignore[assignment]
@@ -48,6 +49,12 @@ class Config:
     @staticmethod
     def from_toml(text: str, written: bool = False) -> Config:
         """A configuration from TOML text (a config.toml); without `integrator` it warns and takes Verlet, unless `written` (a run folder's file: Gear)."""
+    @staticmethod
+    def keys() -> dict[str, dict[str, str]]:
+        """Every key: its `unit` (cgs), `default` and `meaning`, as README.md's table gives them."""
+    @staticmethod
+    def help(key: str) -> str:
+        """One key's unit, default and meaning; an unknown key raises ValueError."""
     def replace(self, **keys: Any) -> Config:
         """A copy with these keys changed (`None`: back to the default)."""
     def to_toml(self) -> str:
