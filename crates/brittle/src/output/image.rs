@@ -208,6 +208,53 @@ pub fn crack_scene(
     scene
 }
 
+/// The snapshot's colour bar of beam strain, ±`strain_max` (1), with its
+/// ticks, unit and which colour is which, right of the picture.
+fn push_strain_bar(shapes: &mut Vec<Shape>, strain_max: f64) {
+    let (x0, y0, bw, bh) = (SIZE as f32 + 40.0, 140.0f32, 28.0f32, SIZE as f32 - 280.0);
+    let strips = 120;
+    for k in 0..strips {
+        let s = 1.0 - 2.0 * (k as f64 + 0.5) / strips as f64;
+        let y = y0 + bh * k as f32 / strips as f32;
+        shapes.push(Shape::Rect {
+            xywh: (x0, y, bw, bh / strips as f32 + 0.5),
+            fill: diverging(s),
+        });
+    }
+    let black = [0, 0, 0];
+    for (s, label) in [
+        (1.0, format!("+{:.3}", strain_max)),
+        (0.0, "0".into()),
+        (-1.0, format!("−{:.3}", strain_max)),
+    ] {
+        let y = y0 + bh * (1.0 - s as f32) / 2.0;
+        shapes.push(Shape::Line {
+            a: (x0 + bw, y),
+            b: (x0 + bw + 6.0, y),
+            color: black,
+            width: 1.5,
+        });
+        shapes.push(Shape::Text {
+            at: (x0 + bw + 10.0, y + 6.0),
+            size: 17.0,
+            anchor: Anchor::Left,
+            color: black,
+            text: label,
+        });
+    }
+    let title = |y: f32, text: &str| Shape::Text {
+        at: (x0 + bw / 2.0, y),
+        size: 18.0,
+        anchor: Anchor::Center,
+        color: black,
+        text: text.into(),
+    };
+    shapes.push(title(y0 - 40.0, "beam strain ε"));
+    shapes.push(title(y0 - 16.0, "(dimensionless)"));
+    shapes.push(title(y0 + bh + 30.0, "tension: red"));
+    shapes.push(title(y0 + bh + 52.0, "compression: blue"));
+}
+
 /// The disc at the moment of `state`.
 pub fn snapshot_scene(sim: &Simulation, state: &State) -> Scene {
     let cfg = sim.cfg();
@@ -255,51 +302,8 @@ pub fn snapshot_scene(sim: &Simulation, state: &State) -> Scene {
             width,
         });
     }
-    // Colour bar with its unit.
-    let (x0, y0, bw, bh) = (SIZE as f32 + 40.0, 140.0f32, 28.0f32, SIZE as f32 - 280.0);
-    let strips = 120;
-    for k in 0..strips {
-        let s = 1.0 - 2.0 * (k as f64 + 0.5) / strips as f64;
-        let y = y0 + bh * k as f32 / strips as f32;
-        scene.shapes.push(Shape::Rect {
-            xywh: (x0, y, bw, bh / strips as f32 + 0.5),
-            fill: diverging(s),
-        });
-    }
+    push_strain_bar(&mut scene.shapes, cfg.strain_max);
     let black = [0, 0, 0];
-    for (s, label) in [
-        (1.0, format!("+{:.3}", cfg.strain_max)),
-        (0.0, "0".into()),
-        (-1.0, format!("−{:.3}", cfg.strain_max)),
-    ] {
-        let y = y0 + bh * (1.0 - s as f32) / 2.0;
-        scene.shapes.push(Shape::Line {
-            a: (x0 + bw, y),
-            b: (x0 + bw + 6.0, y),
-            color: black,
-            width: 1.5,
-        });
-        scene.shapes.push(Shape::Text {
-            at: (x0 + bw + 10.0, y + 6.0),
-            size: 17.0,
-            anchor: Anchor::Left,
-            color: black,
-            text: label,
-        });
-    }
-    let title = |y: f32, text: &str| Shape::Text {
-        at: (x0 + bw / 2.0, y),
-        size: 18.0,
-        anchor: Anchor::Center,
-        color: black,
-        text: text.into(),
-    };
-    scene.shapes.push(title(y0 - 40.0, "beam strain ε"));
-    scene.shapes.push(title(y0 - 16.0, "(dimensionless)"));
-    scene.shapes.push(title(y0 + bh + 30.0, "tension: red"));
-    scene
-        .shapes
-        .push(title(y0 + bh + 52.0, "compression: blue"));
     scene.shapes.push(Shape::Text {
         at: (20.0, 36.0),
         size: 26.0,
