@@ -671,7 +671,7 @@ fn bar(i: &Interval) -> f64 {
     lo.max(hi).max(0.0)
 }
 
-/// The line c R^s over the radii `rs` (cm).
+/// The line c L^s over the sizes `rs` (L = R/a).
 fn power_law_points(law: &scaling::PowerLaw, rs: &[f64]) -> Curve {
     rs.iter()
         .map(|&r| (r, law.prefactor * r.powf(law.exponent.value)))
@@ -697,7 +697,7 @@ fn finite_size_observables(
 ) -> [(&scaling::ObservableScaling, &'static str, &'static str); 2] {
     [
         (&fs.sizes.m2_frac, "m_2/m_tot", "(1)"),
-        (&fs.sizes.m2_over_m1, "M2/M1", "(g)"),
+        (&fs.sizes.m2_over_m1, "M2/M1", "(cell masses ρha²)"),
     ]
 }
 
@@ -713,7 +713,7 @@ fn write_fig10(out: &Path, fs: &scaling::FiniteSize) -> std::io::Result<()> {
 fn fig10_panels(fs: &scaling::FiniteSize) -> Vec<LineChart> {
     let obs = finite_size_observables(fs);
     let law_label = |what: &str, l: &scaling::PowerLaw| {
-        format!("{what} ∝ R^s, s = {}", fmt_plain(Some(l.exponent)))
+        format!("{what} ∝ L^s, s = {}", fmt_plain(Some(l.exponent)))
     };
     let peaks = |o: &scaling::ObservableScaling,
                  color: RGBColor,
@@ -722,7 +722,7 @@ fn fig10_panels(fs: &scaling::FiniteSize) -> Vec<LineChart> {
         let pts: Vec<(Interval, f64)> = o
             .per_radius
             .iter()
-            .filter_map(|p| f(p).map(|i| (i, p.radius)))
+            .filter_map(|p| f(p).map(|i| (i, p.size)))
             .collect();
         Series {
             label: label.into(),
@@ -732,7 +732,7 @@ fn fig10_panels(fs: &scaling::FiniteSize) -> Vec<LineChart> {
             y_err: pts.iter().map(|(i, _)| bar(i)).collect(),
         }
     };
-    let rs: Vec<f64> = fs.sizes.radii.clone();
+    let rs: Vec<f64> = fs.sizes.sizes.clone();
     let mut panels = vec![];
     for (k, (o, name, unit)) in obs.iter().enumerate() {
         let mut s = vec![peaks(o, palette(k), &format!("{name} at the peak"), |p| {
@@ -747,7 +747,7 @@ fn fig10_panels(fs: &scaling::FiniteSize) -> Vec<LineChart> {
         }
         panels.push(chart(
             &format!("Peak height of {name} (bars: 95% bootstrap interval)"),
-            "disc radius R (cm)",
+            "linear size L = R/a (cells)",
             &format!("peak of {name} {unit}"),
             true,
             true,
@@ -781,15 +781,15 @@ fn fig10_panels(fs: &scaling::FiniteSize) -> Vec<LineChart> {
     }
     panels.push(chart(
         "Full width at half maximum",
-        "disc radius R (cm)",
+        "linear size L = R/a (cells)",
         "FWHM in E_0/m_tot (erg/g)",
         true,
         true,
         widths,
     ));
     panels.push(chart(
-        "Peak position e_c(R)",
-        "disc radius R (cm)",
+        "Peak position e_c(L)",
+        "linear size L = R/a (cells)",
         "e_c = E_0/m_tot at the peak (erg/g)",
         true,
         false,
@@ -817,10 +817,10 @@ fn fig10_table(fs: &scaling::FiniteSize) -> (Vec<String>, Vec<Vec<f64>>) {
         .per_radius
         .iter()
         .zip(&fs.sizes.m2_over_m1.per_radius)
-        .map(|(m, b)| [vec![m.radius], row(m), row(b)].concat())
+        .map(|(m, b)| [vec![m.radius, m.size], row(m), row(b)].concat())
         .collect();
-    let mut head10 = vec!["radius".to_string()];
-    for o in ["m2_frac", "mbar"] {
+    let mut head10 = vec!["radius".to_string(), "size".to_string()];
+    for o in ["m2_frac", "mbar_cells"] {
         for q in ["position", "height", "fwhm"] {
             for e in ["", "_lo", "_hi"] {
                 head10.push(format!("{o}_{q}{e}"));
@@ -849,8 +849,8 @@ fn write_fig11(
         .cloned()
         .collect();
     let fs_curves = [
-        size_curves(runs, &used, Run::m2_frac),
-        size_curves(runs, &used, Run::mbar),
+        size_curves(runs, &used, Run::m2_frac, RadiusResult::one),
+        size_curves(runs, &used, Run::mbar, RadiusResult::in_cells),
     ];
     let collapsed: Vec<Option<scaling::Collapsed>> = obs
         .iter()
@@ -887,10 +887,10 @@ fn write_fig11(
             "m2_frac_se",
             "m2_frac_collapsed_x",
             "m2_frac_collapsed_y",
-            "mbar",
-            "mbar_se",
-            "mbar_collapsed_x",
-            "mbar_collapsed_y",
+            "mbar_cells",
+            "mbar_cells_se",
+            "mbar_cells_collapsed_x",
+            "mbar_cells_collapsed_y",
         ],
         &rows11,
     )
@@ -950,8 +950,8 @@ fn fig11_row(
         ),
         chart(
             &title,
-            "(e − e_c^∞) R^b",
-            &format!("{name} · R^a"),
+            "(e − e_c^∞) L^b",
+            &format!("{name} · L^a"),
             false,
             false,
             series,

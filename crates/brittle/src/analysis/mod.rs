@@ -361,6 +361,11 @@ impl CriticalControl {
 pub struct RadiusResult {
     /// R (cm).
     pub radius: f64,
+    /// The lattice's cell size a (cm): the unit of the linear size L = R/a.
+    pub cell_size: f64,
+    /// A cell's mass ρ h a² (g), the mean mass of a polygon inside the disc:
+    /// the unit M2/M1 takes in the finite-size scaling.
+    pub cell_mass: f64,
     /// Mean m_tot (g).
     pub total_mass: f64,
     /// Per energy, ascending.
@@ -432,6 +437,18 @@ pub struct RadiusResult {
     /// source of scatter between seeds (docs/CALIBRATION.md); with a
     /// fraction or a mass it is within half a polygon of its target.
     pub projectile_mass: (f64, f64, f64),
+}
+
+impl RadiusResult {
+    /// The unit of a fraction (1).
+    fn one(&self) -> f64 {
+        1.0
+    }
+
+    /// The unit of M2/M1 in the finite-size scaling: a cell's mass (g).
+    fn in_cells(&self) -> f64 {
+        self.cell_mass
+    }
 }
 
 impl RadiusResult {
@@ -998,6 +1015,8 @@ fn analyze_radius(
     RadiusResult {
         ec_note: ec_caveat(points.len(), ec_at_grid_edge),
         radius,
+        cell_size: cfg.cell_size,
+        cell_mass: m_cell,
         total_mass,
         ec_specific: ec.map(|e| e.value / total_mass),
         loading: runs
@@ -1133,23 +1152,28 @@ pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Ana
     Ok(analysis)
 }
 
-/// The curves of `f` against specific energy, one per radius of `results`.
+/// The curves of `f` against specific energy, one per radius of `results`,
+/// each at its linear size L = R/a, and in `unit` (of the radius: 1, or a
+/// cell's mass for M2/M1).
 fn size_curves(
     runs: &[Run],
     results: &[RadiusResult],
     f: fn(&Run) -> f64,
+    unit: fn(&RadiusResult) -> f64,
 ) -> Vec<scaling::SizeCurve> {
     results
         .iter()
         .map(|res| {
             let rs: Vec<&Run> = runs.iter().filter(|r| r.row.radius == res.radius).collect();
             let groups = by_energy(&rs);
+            let u = unit(res);
             scaling::SizeCurve {
                 radius: res.radius,
+                size: res.radius / res.cell_size,
                 e: groups.iter().map(|g| g.0 / res.total_mass).collect(),
                 samples: groups
                     .iter()
-                    .map(|g| g.1.iter().map(|r| f(r)).collect())
+                    .map(|g| g.1.iter().map(|r| f(r) / u).collect())
                     .collect(),
             }
         })
@@ -1175,9 +1199,9 @@ fn finite_size(
         .cloned()
         .collect();
     let (m2, mbar, m1) = (
-        size_curves(runs, &results, Run::m2_frac),
-        size_curves(runs, &results, Run::mbar),
-        size_curves(runs, &results, Run::m1_frac),
+        size_curves(runs, &results, Run::m2_frac, RadiusResult::one),
+        size_curves(runs, &results, Run::mbar, RadiusResult::in_cells),
+        size_curves(runs, &results, Run::m1_frac, RadiusResult::one),
     );
     let curves = scaling::SweepCurves {
         m2_frac: &m2,

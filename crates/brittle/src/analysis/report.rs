@@ -419,7 +419,7 @@ fn observable_label(o: &scaling::ObservableScaling) -> &'static str {
 /// transition could follow ([`scaling::CLASSES`]).
 fn shift_and_class_section(fs: &scaling::SizeScaling) -> String {
     let mut s = String::from(
-        "\nThe shift of the pseudo-critical point, e_c(R) = e_c^∞ + A R^(−1/ν), fitted \
+        "\nThe shift of the pseudo-critical point, e_c(L) = e_c^∞ + A L^(−1/ν), fitted \
          with e_c^∞ free (at least four radii; intervals from the same replicates):\n\n\
          | observable | ν from the shift | e_c^∞ (erg/g) | A | ν from the FWHM |\n\
          |---|---|---|---|---|\n",
@@ -461,9 +461,9 @@ fn class_section(fs: &scaling::SizeScaling) -> String {
     let mut s = String::from(
         "\nEach exponent against the classes (\"inside\": the class's value is inside \
          the 95% interval; the data exclude a class only where it is outside). \
-         β/ν is −s of m_max/m_tot at e_c(R) ∝ R^s (read on the mean curve at the \
+         β/ν is −s of m_max/m_tot at e_c(L) ∝ L^s (read on the mean curve at the \
          peak of m_2) and of the m_2/m_tot peak height, γ/ν the s of the M2/M1 peak \
-         height (M2/M1 in g; in units of the polygon mass or of L = R/a the exponents \
+         height (M2/M1 in cell masses ρha², L = R/a; in grams and R the exponents \
          are the same):\n\n| exponent | measured |",
     );
     for c in &scaling::CLASSES {
@@ -494,7 +494,7 @@ fn class_section(fs: &scaling::SizeScaling) -> String {
             |c| c.nu,
         ),
         (
-            "β/ν (m_max/m_tot at e_c(R))",
+            "β/ν (m_max/m_tot at e_c(L))",
             fs.m_max_at_ec
                 .as_ref()
                 .and_then(|a| a.law)
@@ -533,9 +533,9 @@ fn class_section(fs: &scaling::SizeScaling) -> String {
 fn scaling_section(fs: &scaling::SizeScaling) -> String {
     let mut s = String::new();
     s.push_str(
-        "\nPower laws in R (least squares in log–log; intervals from the same \
-         bootstrap replicates):\n\n\
-         | observable | height ∝ R^s | FWHM ∝ R^s | collapse a | collapse b | e_c^∞ (erg/g) | spread |\n\
+        "\nPower laws in the linear size L = R/a (least squares in log–log; intervals \
+         from the same bootstrap replicates):\n\n\
+         | observable | height ∝ L^s | FWHM ∝ L^s | collapse a | collapse b | e_c^∞ (erg/g) | spread |\n\
          |---|---|---|---|---|---|---|\n",
     );
     for o in [&fs.m2_frac, &fs.m2_over_m1] {
@@ -620,10 +620,10 @@ fn finite_size_section(fs: &scaling::FiniteSize) -> String {
          position ({located}), height (its value there) and full width \
          at half maximum, each with its 95% bootstrap interval over seeds \
          (docs/SCALING.md says how each is measured).\n\n\
-         | R (cm) | e_c by m_2 (erg/g) | peak of m_2/m_tot | FWHM of m_2 (erg/g) \
-         | e_c by M2/M1 (erg/g) | peak of M2/M1 (g) | FWHM of M2/M1 (erg/g) \
+         | R (cm) | L = R/a | e_c by m_2 (erg/g) | peak of m_2/m_tot | FWHM of m_2 (erg/g) \
+         | e_c by M2/M1 (erg/g) | peak of M2/M1 (ρha²) | FWHM of M2/M1 (erg/g) \
          | m_max/m_tot at e_c | τ at E_c: MLE / MLE above 2 m_cell / least squares |\n\
-         |---|---|---|---|---|---|---|---|---|\n",
+         |---|---|---|---|---|---|---|---|---|---|\n",
     );
     for (i, (m, b)) in fs
         .sizes
@@ -650,8 +650,9 @@ fn finite_size_section(fs: &scaling::FiniteSize) -> String {
             .map(|p| p.1);
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {tau} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {tau} |",
             m.radius,
+            m.size,
             fmt_interval(Some(m.position), 2),
             fmt_interval(Some(m.height), 2),
             fmt_interval(m.fwhm, 2),
@@ -674,7 +675,7 @@ fn finite_size_section(fs: &scaling::FiniteSize) -> String {
         s.push_str(&scaling_section(w));
     }
     s.push_str(
-        "\nThe collapse plots y · R^a against (e − e_c^∞) R^b over each curve's points \
+        "\nThe collapse plots y · L^a against (e − e_c^∞) L^b over each curve's points \
          above a quarter of its maximum; its spread is the mean squared distance of a \
          point from the other curves in units of their combined standard error \
          (about 1: one curve within the errors).\n\n",
@@ -682,7 +683,7 @@ fn finite_size_section(fs: &scaling::FiniteSize) -> String {
     for (f, cap) in [
         (
             "fig10_finite_size",
-            "Fig. 10: peak heights, widths and positions against R, log-log, with the fits",
+            "Fig. 10: peak heights, widths and positions against L = R/a, log-log, with the fits",
         ),
         (
             "fig11_collapse",

@@ -9,6 +9,12 @@
 //! make the curves y_R(e) R^a against (e − e_c^∞) R^b one curve
 //! ([`observable_scaling`]), by minimising their spread ([`spread`]).
 //!
+//! The size is the linear size L = R/a in cells ([`SizeCurve::size`]), and
+//! the analysis feeds M2/M1 in units of a cell's mass ρ h a²
+//! (`RadiusResult::cell_mass`): the standard variables, in which the
+//! exponents are those of grams and R (constant factors), so R below reads
+//! as L.
+//!
 //! Every interval is a bootstrap over seeds: at each radius and energy the
 //! runs are drawn with replacement, and every quantity (shapes, both power
 //! laws, the collapse) is measured again on the same replicate, so the
@@ -50,8 +56,11 @@ const NM_TOL: f64 = 1e-9;
 /// One observable against specific energy at one radius.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SizeCurve {
-    /// R (cm).
+    /// R (cm): which disc.
     pub radius: f64,
+    /// L = R/a (1), the disc's linear size in cells: the size every power
+    /// law, collapse and shift below is taken in.
+    pub size: f64,
     /// Specific energies e = E_0/m̄_tot (erg/g), ascending.
     pub e: Vec<f64>,
     /// The runs' values at each energy (one per seed).
@@ -130,9 +139,9 @@ impl SizeCurve {
 /// power law in R: m_max/m_tot at e_c(R) ∝ R^{−β/ν}.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct AtCritical {
-    /// Per radius, ascending: (R in cm, the value with its interval).
+    /// Per radius, ascending: (L = R/a, the value with its interval).
     pub per_radius: Vec<(f64, Interval)>,
-    /// value ∝ R^s.
+    /// value ∝ L^s.
     pub law: Option<PowerLaw>,
 }
 
@@ -157,7 +166,7 @@ pub fn at_critical(
         p.iter()
             .zip(v)
             .zip(&stretches)
-            .map(|((p, v), &s)| (p.radius, v.mean_at(curve_peak_shape(p, by, s).position)))
+            .map(|((p, v), &s)| (p.size, v.mean_at(curve_peak_shape(p, by, s).position)))
             .collect()
     };
     let data = read(peak, value);
@@ -719,7 +728,7 @@ pub fn class_collapse(windows: &[Window], a: f64, b: f64) -> Option<(f64, f64, u
 fn class_collapses(observable: Observable, curves: &[SizeCurve]) -> Vec<ClassCollapse> {
     let windows: Vec<Window> = curves
         .iter()
-        .map(|c| (c.radius, collapse_window(c).1))
+        .map(|c| (c.size, collapse_window(c).1))
         .collect();
     CLASSES
         .iter()
@@ -764,6 +773,8 @@ pub struct ObservableScaling {
 pub struct RadiusPeak {
     /// R (cm).
     pub radius: f64,
+    /// L = R/a (1).
+    pub size: f64,
     /// e_c(R), the peak's position (erg/g).
     pub position: Interval,
     /// Its height (the observable's unit).
@@ -807,7 +818,7 @@ fn measure(
         .zip(stretches)
         .map(|(c, &s)| curve_peak_shape(c, by, s))
         .collect();
-    let radii = curves.iter().map(|c| c.radius);
+    let radii = curves.iter().map(|c| c.size);
     let heights: Vec<(f64, f64)> = radii.clone().zip(shapes.iter().map(|s| s.height)).collect();
     let widths: Vec<(f64, f64)> = radii
         .zip(shapes.iter())
@@ -815,12 +826,12 @@ fn measure(
         .collect();
     let windows: Vec<_> = curves
         .iter()
-        .map(|c| (c.radius, collapse_window(c).1))
+        .map(|c| (c.size, collapse_window(c).1))
         .collect();
     let positions: Vec<(f64, f64)> = curves
         .iter()
         .zip(&shapes)
-        .map(|(c, s)| (c.radius, s.position))
+        .map(|(c, s)| (c.size, s.position))
         .collect();
     Measured {
         height: power_law_line(&heights),
@@ -889,6 +900,7 @@ pub fn observable_scaling(
             let s = data.shapes[i];
             RadiusPeak {
                 radius: c.radius,
+                size: c.size,
                 position: interval(
                     s.position,
                     replicates.iter().map(|m| Some(m.shapes[i].position)),
@@ -969,6 +981,8 @@ pub struct FiniteSize {
 pub struct SizeScaling {
     /// Radii (cm), ascending.
     pub radii: Vec<f64>,
+    /// Their linear sizes L = R/a (1).
+    pub sizes: Vec<f64>,
     /// m_2/m_tot (1).
     pub m2_frac: ObservableScaling,
     /// M2/M1 (g).
@@ -1007,6 +1021,7 @@ impl SweepCurves<'_> {
 pub fn size_scaling(curves: SweepCurves, resamples: usize, by: PeakBy) -> Option<SizeScaling> {
     Some(SizeScaling {
         radii: curves.m2_frac.iter().map(|c| c.radius).collect(),
+        sizes: curves.m2_frac.iter().map(|c| c.size).collect(),
         m2_frac: observable_scaling(Observable::M2Frac, curves.m2_frac, resamples, 5, by)?,
         m2_over_m1: observable_scaling(Observable::M2OverM1, curves.m2_over_m1, resamples, 6, by)?,
         m_max_at_ec: at_critical(curves.m2_frac, curves.m1_frac, resamples, 7, by),
@@ -1033,14 +1048,14 @@ pub struct TauAtSize {
 pub type Collapsed = Vec<Vec<Option<(f64, f64)>>>;
 
 /// The collapsed points of `curves` at the collapse `c`: per curve and per
-/// grid point, (X, Y) = ((e − e_c^∞) R^b, mean R^a) inside the stretch the
+/// grid point, (X, Y) = ((e − e_c^∞) L^b, mean L^a) inside the stretch the
 /// fit used ([`collapse_window`]), `None` outside it.
 pub fn collapsed(curves: &[SizeCurve], c: &Collapse) -> Collapsed {
     curves
         .iter()
         .map(|curve| {
             let window = collapse_window(curve).0;
-            let (ra, rb) = (curve.radius.powf(c.a.value), curve.radius.powf(c.b.value));
+            let (ra, rb) = (curve.size.powf(c.a.value), curve.size.powf(c.b.value));
             let (m, _) = curve.means();
             curve
                 .e
@@ -1086,6 +1101,7 @@ mod tests {
             .collect();
         SizeCurve {
             radius: r,
+            size: r,
             e,
             samples,
         }
