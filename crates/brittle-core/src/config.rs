@@ -44,8 +44,10 @@ pub enum BreakMoment {
     /// balanced about the polygons' centres now) is taken back from, or for
     /// t_c after the step end added to, the two polygons' velocities, and
     /// the beam's energy less the kinetic energy that impulse changed is
-    /// booked as cracking: the energy at t_c to second order, and the
-    /// ledger exact. Velocity Verlet only (docs/TIMESTEP.md §14).
+    /// booked as cracking: the energy at t_c to second order (an error of
+    /// third order in the offset), and the ledger closed. Velocity Verlet
+    /// only, and not in a tension test (its grips have no mass to take the
+    /// impulse); docs/TIMESTEP.md §14.
     Crossing,
 }
 
@@ -1202,6 +1204,19 @@ impl Config {
             self.max_energy_error > 0.0,
             pos,
         )?;
+        if self.break_moment == BreakMoment::Crossing
+            && self.loading == Loading::Platens
+            && self.platen_mode == Some(PlatenMode::Tension)
+        {
+            // A grip's x has no mass to take the impulse back to t_c.
+            return Err(ConfigError {
+                key: "break_moment".into(),
+                value: "\"crossing\"".into(),
+                allowed: "\"step-end\" in a tension test (platen_mode = \"tension\": its grips \
+                          drive their polygons)"
+                    .into(),
+            });
+        }
         if self.break_moment == BreakMoment::Crossing && self.integrator != Integrator::Verlet {
             return Err(ConfigError {
                 key: "break_moment".into(),
@@ -1918,9 +1933,8 @@ mod tests {
         assert!((phi - 1.0).abs() < 0.05, "{phi}");
     }
 
-    /// Verlet is the default, at its own safety; Gear named alone takes
-    /// Gear's; a written config.toml without `integrator` (every file from
-    /// before it existed) is Gear's, one a user writes today's default.
+    /// `"crossing"` is Verlet's alone, and not for a tension test's grips;
+    /// a file without the key means the step end.
     #[test]
     fn break_moment_crossing_is_for_verlet() {
         let d = Config::default();
@@ -1941,8 +1955,26 @@ mod tests {
             Config::from_written_toml(old).unwrap().break_moment,
             BreakMoment::StepEnd
         );
+        let tension = crossing
+            .with_key("loading", Some("platens".into()))
+            .and_then(|c| c.with_key("platen_mode", Some("tension".into())))
+            .and_then(|c| c.with_key("specimen", Some("rectangle".into())))
+            .and_then(|c| c.with_key("width", Some(20.0.into())))
+            .and_then(|c| c.with_key("height", Some(10.0.into())))
+            .unwrap();
+        assert!(
+            tension
+                .with_key("break_moment", None)
+                .unwrap()
+                .validate()
+                .is_ok()
+        );
+        assert_eq!(tension.validate().unwrap_err().key, "break_moment");
     }
 
+    /// Verlet is the default, at its own safety; Gear named alone takes
+    /// Gear's; a written config.toml without `integrator` (every file from
+    /// before it existed) is Gear's, one a user writes today's default.
     #[test]
     fn the_integrator_and_its_default_step() {
         let d = Config::default();

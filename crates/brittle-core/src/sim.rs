@@ -48,7 +48,9 @@ pub use stages::StageSeconds;
 pub struct BreakEvent {
     /// Beam id.
     pub beam: usize,
-    /// Simulated time of the break (s).
+    /// Simulated time of the break (s): the end of the step that removed
+    /// the beam, or under `break_moment = "crossing"` the rule's crossing,
+    /// within half a step of it.
     pub time: f64,
     /// Strain ε at the break (1).
     pub strain: f64,
@@ -56,7 +58,9 @@ pub struct BreakEvent {
     pub theta: f64,
     /// Which term of the rule dominated.
     pub mode: BreakMode,
-    /// Elastic energy U_b released (erg).
+    /// Elastic energy U_b released (erg): the beam's at its removal, or
+    /// under `"crossing"` that less the kinetic energy of the impulse back to
+    /// the crossing (the energy at the crossing).
     pub energy: f64,
 }
 
@@ -669,6 +673,13 @@ impl Simulation {
         self.break_beams();
         clock.lap(&mut self.stage_seconds.breaks);
         self.account(power);
+        if self.cfg.break_moment == BreakMoment::Crossing && !self.new_breaks.is_empty() {
+            // The impulses back to the crossings changed the step-end
+            // velocities between Verlet's two half kicks: this step's half of
+            // the contacts' trapezoid is at the velocities before them (the
+            // first half kick's), the next step's at those after (its own).
+            self.ledger.last_power = self.contact_power_at_step_end();
+        }
         // A platen test's energies, once the step's breaks and contact work
         // are booked.
         if self.cfg.loading == Loading::Platens && self.steps.is_multiple_of(ENERGY_EVERY) {

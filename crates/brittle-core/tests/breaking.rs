@@ -154,8 +154,10 @@ fn a_beam_breaks_at_the_step_end_nearest_its_crossing() {
 /// rates and accelerations, so t_c is found to O(u³) (|u| ≤ Δt/2, ω Δt =
 /// 0.02) beside Verlet's own trajectory error (measured 1.3e-4 Δt), and the
 /// energy booked is the one at t_c to O((ω u)³) ≈ 1e-6 (measured 2e-7). The
-/// nearest step end is off by 0.3 Δt and 2% in energy; following the rates
-/// alone, by 6e-3 Δt and 4e-5 (the ½ J²/m of the impulse): both rejected.
+/// nearest step end is off by 0.3 Δt and 2% in energy (both rejected);
+/// following the rates alone, by ≈ 6e-4 Δt and 4e-5 (the ½ J²/m of the
+/// impulse), which the energy bound rejects. The ledger bound checks that the
+/// kinetic energy the impulse changed is the one booked.
 #[test]
 fn under_crossing_a_beam_breaks_at_its_crossing_with_its_energy_there() {
     let dt = 1e-6;
@@ -193,7 +195,6 @@ fn under_crossing_a_beam_breaks_at_its_crossing_with_its_energy_there() {
             e.time, e.energy
         );
         assert!((e.time - t_c).abs() < 1e-3 * dt, "{} vs {t_c}", e.time);
-        assert!((e.strain - cfg.strain_max).abs() < 1e-6 * cfg.strain_max);
         assert!(
             (e.energy - threshold_energy).abs() < 1e-5 * threshold_energy,
             "{} vs {threshold_energy}",

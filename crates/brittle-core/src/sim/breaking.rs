@@ -93,7 +93,7 @@ impl Simulation {
     /// this step's end (negative: before it), at the rule's crossing t_c.
     /// The beam's impulse over that interval, the trapezoid (u/2)(F(0) +
     /// F(u)) of its load now and at the state moved on by u = `delay` at the
-    /// ends' rates, is added to the two polygons' velocities (for u < 0
+    /// ends' rates and accelerations, is added to the two polygons' velocities (for u < 0
     /// taken back), its net torque about their centres now removed half from
     /// each end's moment so that L is kept as the beam's own load keeps it.
     /// Returns the kinetic energy (erg) this changed: the beam's energy now
@@ -207,7 +207,8 @@ impl End {
 
 /// The breaking rule (MODEL §1.6) applied to beam `b` with ends `i` and `j`
 /// of the corrected state at `time` (s), the end of a step of `dt` (s): the
-/// break at `time` if the rule holds now or half a step on.
+/// break, at `time` (under `"crossing"` at the crossing, within half a step
+/// of it), if the rule holds now or half a step on.
 ///
 /// The rule is a threshold crossed at some moment t_c inside a step. Testing
 /// it only at the step's end breaks the beam at the first step end after

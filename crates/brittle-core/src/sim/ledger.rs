@@ -25,7 +25,7 @@ pub struct Ledger {
     #[serde(default)]
     pub platen_work: f64,
     /// Contact power of the previous step, for the trapezoid rule.
-    last_power: ContactPower,
+    pub(super) last_power: ContactPower,
     /// The platens' power of the previous step (erg/s).
     #[serde(default)]
     pub(super) last_platen_power: f64,
@@ -92,7 +92,7 @@ impl Simulation {
 
     /// [`Self::contact_power`] at the corrected velocities, in the same
     /// order (pairs in list order, then the boundary's in polygon order).
-    fn contact_power_at_step_end(&self) -> ContactPower {
+    pub(super) fn contact_power_at_step_end(&self) -> ContactPower {
         let r1 = &self.gear.r[1];
         let rate = |k: usize| centre_in(r1, k);
         let walls = self.loading.boundary.walls();

@@ -156,7 +156,9 @@ pub fn state_pieces(sim: &Simulation, state: &State, paths: &Paths) -> [String; 
     let (mut t_break, mut path, mut class) = (Vec::new(), Vec::new(), Vec::new());
     let parts = paths.parts(sim.breaks().len());
     for (e, part) in sim.breaks().iter().zip(&parts) {
-        if e.time > state.time {
+        // Broken by this state's moment (a break at its crossing can be
+        // timed a little after the step end that removed it).
+        if state.intact[e.beam] {
             continue;
         }
         let i = bm.i[e.beam] as usize;
