@@ -240,3 +240,44 @@ fn crossing_is_bit_identical_on_two_threads() {
     assert!(one.1.iter().filter(off).count() > one.1.len() / 2);
     assert!(one == two, "1 and 2 threads differ");
 }
+
+/// Under `"crossing"` a beam that breaks while its polygons press each
+/// other (two bonded squares 0.004 cm into each other, polygon 0 turning
+/// past θ_max in the third step; `compression_breaking = "bending"`): the
+/// impulse back to the crossing changes the velocities between Verlet's two
+/// half kicks, and the contact's work must be booked at the velocities each
+/// half kick saw. The ledger's error then grows smoothly through the break:
+/// its per-step increments (1.7, 6.9, 11.8, 16.3, 20.4 erg, the contact
+/// law's own drift at this step) have a second difference of ≈ 0.2 erg at the
+/// break. Booked at the velocities before the impulse alone, the step after
+/// the break jumped by 18.6 erg (30.4 instead of 11.8); the bound is a tenth
+/// of that.
+#[test]
+fn crossing_books_the_contact_work_beside_a_break() {
+    let dt = 1e-6;
+    let cfg = Config {
+        damping_ratio: 0.0,
+        friction: 0.0,
+        compression_breaking: CompressionBreaking::Bending,
+        time_step: brittle_core::config::TimeStep::Fixed(dt),
+        break_moment: BreakMoment::Crossing,
+        ..Config::default()
+    };
+    let mut sim = pair(&cfg, -0.004, 0.975 * cfg.theta_max);
+    let mut saved = sim.save();
+    saved.r[1][2] = 0.01 * cfg.theta_max / dt;
+    sim.restore(saved).unwrap();
+    let mut errors = vec![sim.energy_balance().error];
+    for _ in 0..6 {
+        sim.step();
+        errors.push(sim.energy_balance().error);
+    }
+    assert_eq!(sim.breaks().len(), 1);
+    let step = (sim.breaks()[0].time / dt).round() as usize; // the step that removed it
+    assert_eq!(step, 3, "{:?}", sim.breaks()[0]);
+    let inc: Vec<f64> = errors.windows(2).map(|w| w[1] - w[0]).collect();
+    // inc[k] is step k + 1's; the step after the break is inc[step].
+    let kink = inc[step] - 0.5 * (inc[step - 1] + inc[step + 1]);
+    eprintln!("ledger increments {inc:?} erg; kink after the break {kink} erg");
+    assert!(kink.abs() < 1.86, "kink {kink} erg");
+}
