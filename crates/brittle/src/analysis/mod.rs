@@ -449,9 +449,7 @@ impl RadiusResult {
     fn in_cells(&self) -> f64 {
         self.cell_mass
     }
-}
 
-impl RadiusResult {
     /// The span of m_2's top (erg) if it is more than the maximum alone: a
     /// flat top over which the m_2 points do not pin E_c.
     pub fn m2_flat_top(&self) -> Option<(f64, f64)> {
