@@ -48,8 +48,12 @@ pub(super) struct Domain {
     pub pairs: Vec<u32>,
     /// Where the owned pairs start in `pairs`.
     pub owned_from: usize,
-    /// Their results, by position in `pairs`.
+    /// Their results, by position in `pairs`; only those listed in
+    /// `touching` are of this step.
     pub pair_slots: Vec<PairSlot>,
+    /// Positions in `pairs` of the pairs in contact this step, ascending
+    /// (written by the contact pass, read by the gather).
+    pub touching: Vec<u32>,
     /// Clipping buffers.
     pub scratch: OverlapScratch,
     /// Forces and torques on the range's polygons (x, y, φ per polygon).
@@ -103,6 +107,7 @@ impl Domain {
             pairs: Vec::new(),
             owned_from: 0,
             pair_slots: Vec::new(),
+            touching: Vec::new(),
             scratch: OverlapScratch::default(),
             force: vec![0.0; 3 * (hi - lo)],
             near_breaking: Vec::new(),

@@ -80,6 +80,7 @@ impl ForceInputs<'_> {
         let (scratch, owned_from) = (&mut d.scratch, d.owned_from);
         d.owned_power.clear();
         d.owned_parts.clear();
+        d.touching.clear();
         let book_parts = self.cfg.integrator == Integrator::Verlet;
         let bed_tolerance = self.cfg.bonded_overlap_tolerance;
         for (n, (slot, &p)) in d.pair_slots.iter_mut().zip(&d.pairs).enumerate() {
@@ -87,9 +88,7 @@ impl ForceInputs<'_> {
             let (i, j) = self.pairs[p];
             let (i, j) = (i as usize, j as usize);
             // The slot keeps its separating-edge hint. Only slots in
-            // contact are read (gather, power): clearing the flag is
-            // enough.
-            slot.in_contact = false;
+            // contact are read (gather): listing them is enough.
             let mut hint = slot.hint;
             let reach = b.radius_bound[i] + b.radius_bound[j];
             if pos[i].distance_squared(pos[j]) >= reach * reach {
@@ -148,8 +147,8 @@ impl ForceInputs<'_> {
                     force_on_j: f.force_on_j,
                     torques: [f.torque_i, f.torque_j],
                     hint,
-                    in_contact: true,
                 };
+                d.touching.push(n as u32);
                 if n >= owned_from {
                     // Verlet books the power later, at the step's end
                     // velocities, from the parts; Gear takes it now.
@@ -167,14 +166,14 @@ impl ForceInputs<'_> {
     /// pair slots (by list position) into its `force`, in that fixed order.
     ///
     /// The beams are gathered per polygon. The pairs are added by one pass
-    /// over the domain's pairs in list order, skipping those without
-    /// contact: each polygon still receives its pairs in ascending position,
-    /// after its beams, so the sums are those a per-polygon gather of every
-    /// pair slot would give. Skipping is exact: a pair without contact
-    /// exerts ±0, and a running sum that starts at +0 is never −0 (x + ±0 =
-    /// x for x ≠ −0). So such slots are only flagged (`in_contact`), not
-    /// cleared. A fifth or fewer of the listed pairs touch (1 in 8 early in
-    /// the paper run), so this reads that share of the pair slots.
+    /// over the domain's pairs in contact (`touching`, in list order): each
+    /// polygon still receives its pairs in ascending position, after its
+    /// beams, so the sums are those a per-polygon gather of every pair slot
+    /// would give. Skipping the rest is exact: a pair without contact exerts
+    /// ±0, and a running sum that starts at +0 is never −0 (x + ±0 = x for
+    /// x ≠ −0). So such slots are not cleared, only left out of `touching`.
+    /// A fifth or fewer of the listed pairs touch (1 in 8 early in the paper
+    /// run), so this reads that share of the pair slots, and no other.
     #[inline(never)] // a stage of the step: keep it visible in profiles
     pub(super) fn gather_forces(&self, d: &mut Domain) {
         let (lo, bs) = (d.lo, &d.beam_slots);
@@ -197,22 +196,21 @@ impl ForceInputs<'_> {
             f[2] = t;
         }
         let (force, hi) = (&mut d.force, d.hi);
-        for (s, &p) in d.pair_slots.iter().zip(&d.pairs) {
-            if s.in_contact {
-                let (i, j) = self.pairs[p as usize];
-                let (i, j) = (i as usize, j as usize);
-                if (lo..hi).contains(&i) {
-                    let i = 3 * (i - lo);
-                    force[i] -= s.force_on_j.x;
-                    force[i + 1] -= s.force_on_j.y;
-                    force[i + 2] += s.torques[0];
-                }
-                if (lo..hi).contains(&j) {
-                    let j = 3 * (j - lo);
-                    force[j] += s.force_on_j.x;
-                    force[j + 1] += s.force_on_j.y;
-                    force[j + 2] += s.torques[1];
-                }
+        for &n in &d.touching {
+            let (s, p) = (&d.pair_slots[n as usize], d.pairs[n as usize]);
+            let (i, j) = self.pairs[p as usize];
+            let (i, j) = (i as usize, j as usize);
+            if (lo..hi).contains(&i) {
+                let i = 3 * (i - lo);
+                force[i] -= s.force_on_j.x;
+                force[i + 1] -= s.force_on_j.y;
+                force[i + 2] += s.torques[0];
+            }
+            if (lo..hi).contains(&j) {
+                let j = 3 * (j - lo);
+                force[j] += s.force_on_j.x;
+                force[j + 1] += s.force_on_j.y;
+                force[j + 2] += s.torques[1];
             }
         }
     }

@@ -15,7 +15,8 @@ pub(super) struct BeamSlot {
     pub(super) moments: [f64; 2],
 }
 
-/// What one candidate pair contributes; only read when `in_contact`.
+/// What one candidate pair contributes; only read when the pair is in
+/// contact (listed in its domain's `touching`).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct PairSlot {
     /// Force on polygon j (dyne); i receives its opposite.
@@ -26,8 +27,6 @@ pub(super) struct PairSlot {
     /// [`crate::geometry::overlap_with`]); it only saves time, never changes a
     /// result, so it may survive a neighbour-list rebuild that reorders pairs.
     pub(super) hint: u8,
-    /// Whether the pair exerts a force this step (the rest is stale if not).
-    pub(super) in_contact: bool,
 }
 
 impl Default for PairSlot {
@@ -37,7 +36,6 @@ impl Default for PairSlot {
             force_on_j: DVec2::ZERO,
             torques: [0.0; 2],
             hint: NO_HINT,
-            in_contact: false,
         }
     }
 }
