@@ -538,6 +538,17 @@ impl Simulation {
                 c.strain_max * c.cell_size
             ));
         }
+        let least = self.loading.contact_delay + self.min_duration;
+        if c.duration.is_none() && c.loading != Loading::Platens && least >= c.max_duration {
+            w.push(format!(
+                "the stop rule's least duration here ({least:e} s: min_duration_per_radius × \
+                 the specimen's extent, from the impact) is not below max_duration = {:e} s, \
+                 so the run stops at max_duration whether or not it is still breaking; \
+                 raise max_duration (e.g. to {:e} s)",
+                c.max_duration,
+                2.5 * least
+            ));
+        }
         w
     }
 
@@ -1355,6 +1366,51 @@ mod tests {
         assert_eq!(one.breaks, seven.breaks);
         assert_eq!(one.ledger, seven.ledger);
         assert_eq!(one.bed_counts(), seven.bed_counts());
+    }
+
+    /// The stop rule's cap acts only in [`Simulation::finished`]: a run
+    /// that ends by the quiet rule before either of two caps takes the same
+    /// steps under both, bit for bit (what a sweep relies on when it counts
+    /// such a run for a radius given a cap of its own).
+    #[test]
+    fn a_cap_the_run_ends_before_changes_no_bit() {
+        let run = |max_duration: f64| {
+            let mut sim = Simulation::new(&Config {
+                max_duration,
+                ..small_disc()
+            })
+            .unwrap();
+            while !sim.finished() {
+                sim.step();
+            }
+            sim
+        };
+        let (short, long) = (run(0.05), run(0.5));
+        assert!(
+            short.time() < 0.05 - short.time_step() && !short.breaks.is_empty(),
+            "ended by the quiet rule at {} s",
+            short.time()
+        );
+        assert_eq!((short.steps(), short.time()), (long.steps(), long.time()));
+        assert_eq!(short.state(), long.state());
+        assert_eq!(short.breaks, long.breaks);
+        assert_eq!(short.ledger, long.ledger);
+        // A cap it reaches stops it there.
+        let capped = run(0.5 * short.time());
+        assert!(capped.time() < short.time() && capped.steps() < short.steps());
+        // A cap at or below the rule's least duration (3 ms at R = 6 cm) is
+        // said when the run starts.
+        let cut_short = |max_duration| {
+            Simulation::new(&Config {
+                max_duration,
+                ..small_disc()
+            })
+            .unwrap()
+            .warnings()
+            .iter()
+            .any(|w| w.contains("least duration"))
+        };
+        assert!(cut_short(3e-3) && !cut_short(0.05));
     }
 
     /// After every step with breaks, the pairs' marks kept by

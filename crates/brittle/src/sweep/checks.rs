@@ -52,34 +52,62 @@ pub(super) fn refuse_another_axis(plan: &Plan, runs: &Path) -> Result<(), RunErr
 /// A finished run counts for a job only if it was made with the job's resolved
 /// configuration: a folder of the same name from another configuration (an
 /// earlier sweep with other `--set` values into the same `--out`) is refused
-/// before anything runs, rather than silently reused.
+/// before anything runs, rather than silently reused. One difference is no
+/// difference: a run the stop rule's cap did not stop
+/// ([`the_cap_did_not_act`]) is the run any other cap it ends before would
+/// make, step for step.
 pub(super) fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Result<(), RunError> {
     for job in jobs {
         let folder = runs.join(job.name());
         // A damaged folder is not a run of either configuration: the sweep
         // runs it again.
-        if !folder.exists() || check_run_folder(&folder).is_err() {
+        let Ok((summary, _)) = check_run_folder(&folder) else {
             continue;
-        }
+        };
         // Compared as configurations, not as text: a config.toml written
         // before a key existed means what it meant (Config::from_toml).
         let made_with = std::fs::read_to_string(folder.join("config.toml"))
             .ok()
             .and_then(|t| Config::from_written_toml(&t).ok());
-        let wanted = job.config(&plan.config).resolved();
-        if made_with.as_ref().map(Config::resolved) != Some(wanted.clone()) {
+        let wanted = plan.config_of(job).resolved();
+        let same = made_with.as_ref().is_some_and(|made| {
+            let made = made.resolved();
+            made == wanted || the_cap_did_not_act(&made, &wanted, &summary)
+        });
+        if !same {
             // The likeliest cause since a default switched: a sweep of old
             // runs resumed with a plan that does not name a dated key.
-            let hint = made_with
+            let dated = made_with
                 .as_ref()
                 .and_then(|m| dated_difference(&m.resolved(), &wanted))
-                .map_or(String::new(), |(key, made, section)| {
+                .map(|(key, made, section)| {
                     format!(
                         "; it was made with {key} = {made} (the default before the switch \
                          of docs/TIMESTEP.md {section}): set it in the plan's [config] or with \
                          --set to go on with it"
                     )
                 });
+            let capped = made_with.as_ref().and_then(|m| {
+                let m = m.resolved();
+                (m.max_duration != wanted.max_duration
+                    && Config {
+                        max_duration: wanted.max_duration,
+                        ..m.clone()
+                    } == wanted)
+                    .then(|| {
+                        let why = if summary.duration < m.max_duration - summary.time_step {
+                            format!("it ran to {} s", summary.duration)
+                        } else {
+                            format!("it was stopped at its max_duration = {} s", m.max_duration)
+                        };
+                        format!(
+                            "; {why}, and this radius's max_duration is {} s: remove it to \
+                             make it again with that cap",
+                            wanted.max_duration
+                        )
+                    })
+            });
+            let hint = dated.or(capped).unwrap_or_default();
             return Err(RunError::Usage(ConfigError {
                 key: "--out".into(),
                 value: folder.display().to_string(),
@@ -91,6 +119,21 @@ pub(super) fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Res
         }
     }
     Ok(())
+}
+
+/// Whether a finished run (its resolved configuration `made`, its
+/// `summary`) is the run `wanted` would make although the two differ in
+/// `max_duration`: they differ in nothing else, and the run ended (by the
+/// quiet rule, or at its fixed `duration`) a step or more before either cap.
+/// The cap acts only in the stop rule (a run is over at `max_duration`), so
+/// until then the two runs take the same steps, bit for bit.
+fn the_cap_did_not_act(made: &Config, wanted: &Config, summary: &crate::output::Summary) -> bool {
+    let cap = made.max_duration.min(wanted.max_duration);
+    let same_otherwise = Config {
+        max_duration: wanted.max_duration,
+        ..made.clone()
+    } == *wanted;
+    same_otherwise && (made.duration.is_some() || summary.duration < cap - summary.time_step)
 }
 
 /// The first of the [`crate::config::DATED_KEYS`] in which the resolved

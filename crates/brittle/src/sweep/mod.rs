@@ -221,15 +221,9 @@ pub(crate) fn run_job(plan: &Plan, job: &Job, runs: &Path, run_opts: &RunOptions
     } else {
         let record = failure_path(runs, job);
         let mut from = None;
-        let result = run(
-            &job.config(&plan.config),
-            run_opts,
-            &out,
-            false,
-            &mut |sim| {
-                from.get_or_insert((sim.steps(), sim.time()));
-            },
-        );
+        let result = run(&plan.config_of(job), run_opts, &out, false, &mut |sim| {
+            from.get_or_insert((sim.steps(), sim.time()));
+        });
         // A record of an earlier failure goes when the run
         // finishes; a blow-up (not an I/O or usage error,
         // which says nothing about the run) writes one.
@@ -283,6 +277,80 @@ mod tests {
         std::fs::write(run.join("summary.json"), summary.to_string()).unwrap();
         std::fs::copy(golden.join("fragments.csv"), run.join("fragments.csv")).unwrap();
         std::fs::write(run.join("config.toml"), Config::default().to_toml()).unwrap();
+    }
+
+    #[test]
+    fn a_run_the_cap_did_not_stop_counts_under_another_cap() {
+        // One run at R = 10 cm made under the default cap (0.05 s), which
+        // it ended at `duration`; the plan now gives R = 10 its own cap.
+        let tmp = tempfile::tempdir().unwrap();
+        let job = Job::of_energy(10.0, 4e7, 1);
+        let with_cap = |cap: Option<f64>| Plan {
+            radii: vec![10.0],
+            energies: vec![4e7],
+            seeds: vec![1],
+            scale_energy_with_mass: false,
+            limits: cap
+                .map(|t| RadiusLimit {
+                    radius: 10.0,
+                    max_seeds: None,
+                    energy_window: None,
+                    locate_max_runs: None,
+                    max_duration: Some(t),
+                })
+                .into_iter()
+                .collect(),
+            ..plan()
+        };
+        let made = |duration: f64, friction: f64| {
+            finished_folder(tmp.path(), &job, 1.0);
+            let run = tmp.path().join("runs").join(job.name());
+            let text = std::fs::read_to_string(run.join("summary.json")).unwrap();
+            let mut summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+            summary["duration"] = duration.into();
+            std::fs::write(run.join("summary.json"), summary.to_string()).unwrap();
+            let cfg = Config {
+                friction,
+                ..with_cap(None).config_of(&job).resolved()
+            };
+            assert_eq!(cfg.max_duration, 0.05);
+            std::fs::write(run.join("config.toml"), cfg.to_toml()).unwrap();
+        };
+        let check = |cap: Option<f64>| {
+            let plan = with_cap(cap);
+            assert_eq!(plan.config_of(&job).max_duration, cap.unwrap_or(0.05));
+            refuse_foreign_runs(&plan, std::slice::from_ref(&job), &tmp.path().join("runs"))
+        };
+        let friction = Config::default().friction;
+        // Ended at 0.02 s by the quiet rule: the same run under any cap
+        // above that, not under one it would have reached.
+        made(0.02, friction);
+        check(None).unwrap();
+        check(Some(0.1)).unwrap();
+        check(Some(0.03)).unwrap();
+        let e = check(Some(0.015)).unwrap_err().to_string();
+        assert!(
+            e.contains("it ran to 0.02 s") && e.contains("0.015 s"),
+            "{e}"
+        );
+        // Stopped by its cap: under a larger one it would have gone on.
+        made(0.05, friction);
+        check(None).unwrap();
+        let e = check(Some(0.1)).unwrap_err().to_string();
+        assert!(
+            e.contains("--out") && e.contains("stopped at its max_duration = 0.05 s"),
+            "{e}"
+        );
+        // The plan says where its cap cuts every run short.
+        assert_eq!(with_cap(Some(0.1)).cut_short(), vec![]);
+        assert_eq!(with_cap(Some(4e-3)).cut_short(), vec![(10.0, 5e-3, 4e-3)]);
+        // Another difference besides the cap is a foreign run.
+        made(0.02, 2.0 * friction);
+        let e = check(Some(0.1)).unwrap_err().to_string();
+        assert!(
+            e.contains("config.toml differs") && !e.contains("stopped at"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -635,6 +703,7 @@ mod tests {
                     max_seeds: Some(0),
                     energy_window: None,
                     locate_max_runs: None,
+                    max_duration: None,
                 },
                 "limits.max_seeds",
             ),
@@ -644,6 +713,7 @@ mod tests {
                     max_seeds: None,
                     energy_window: Some([2.0, 1.0]),
                     locate_max_runs: None,
+                    max_duration: None,
                 },
                 "limits.energy_window",
             ),
@@ -653,6 +723,7 @@ mod tests {
                     max_seeds: None,
                     energy_window: None,
                     locate_max_runs: None,
+                    max_duration: None,
                 },
                 "limits.radius",
             ),
@@ -663,8 +734,19 @@ mod tests {
                     max_seeds: None,
                     energy_window: None,
                     locate_max_runs: Some(100),
+                    max_duration: None,
                 },
                 "limits.locate_max_runs",
+            ),
+            (
+                RadiusLimit {
+                    radius: 40.0,
+                    max_seeds: None,
+                    energy_window: None,
+                    locate_max_runs: None,
+                    max_duration: Some(0.0),
+                },
+                "limits.max_duration",
             ),
         ] {
             let bad = Plan {

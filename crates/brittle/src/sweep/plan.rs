@@ -98,6 +98,12 @@ pub struct RadiusLimit {
     /// (R/20)³ times a small one's, so its budget is set apart.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub locate_max_runs: Option<usize>,
+    /// The stop rule's longest run at this radius (s), in place of
+    /// `[config]`'s `max_duration`: the rule's least duration grows with the
+    /// radius (`min_duration_per_radius` × R), so a cap fit for small discs
+    /// cuts large ones short while they still break.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_duration: Option<f64>,
 }
 
 impl RadiusLimit {
@@ -359,12 +365,14 @@ impl Plan {
                         max_seeds: Some(10),
                         energy_window: None,
                         locate_max_runs: None,
+                        max_duration: None,
                     },
                     RadiusLimit {
                         radius: 60.0,
                         max_seeds: Some(6),
                         energy_window: Some([1.2e8, 2.4e8]),
                         locate_max_runs: None,
+                        max_duration: None,
                     },
                 ],
                 locate: None,
@@ -395,7 +403,7 @@ impl Plan {
         let given = self.validate_axis()?;
         self.validate_size(given)?;
         for job in self.jobs() {
-            job.config(&self.config).validate()?;
+            self.config_of(&job).validate()?;
         }
         if let Some(locate) = &self.locate {
             locate.validate(self)?;
@@ -447,6 +455,13 @@ impl Plan {
             }
             if l.max_seeds == Some(0) {
                 return Err(bad("limits.max_seeds", "0".into(), "at least 1 seed"));
+            }
+            if let Some(t) = l.max_duration.filter(|t| !(t.is_finite() && *t > 0.0)) {
+                return Err(bad(
+                    "limits.max_duration",
+                    t.to_string(),
+                    "a finite duration > 0 s",
+                ));
             }
             if let Some(n) = l.locate_max_runs
                 && self.locate.is_none()
@@ -598,6 +613,39 @@ impl Plan {
         } else {
             (Control::Energy, &self.energies)
         }
+    }
+
+    /// The configuration of `job`: [`Job::config`] of the plan's `[config]`,
+    /// with its radius's `[[limits]]` `max_duration` if it has one. Every
+    /// run of the plan is made with this, and checked against it.
+    pub fn config_of(&self, job: &Job) -> Config {
+        let mut cfg = job.config(&self.config);
+        if let Some(t) = self
+            .limits
+            .iter()
+            .find(|l| l.radius == job.radius)
+            .and_then(|l| l.max_duration)
+        {
+            cfg.max_duration = t;
+        }
+        cfg
+    }
+
+    /// The radii at which the stop rule cannot end a run before its cap: its
+    /// least duration, `min_duration_per_radius` × the specimen's extent, is
+    /// not below `max_duration` (radius cm, least duration s, cap s). Runs
+    /// there all stop at the cap, breaking or not.
+    pub fn cut_short(&self) -> Vec<(f64, f64, f64)> {
+        let mut out: Vec<(f64, f64, f64)> = Vec::new();
+        for job in self.jobs() {
+            let cfg = self.config_of(&job);
+            let least = cfg.min_duration_per_radius * cfg.extent();
+            let rule = cfg.duration.is_none() && cfg.loading != crate::config::Loading::Platens;
+            if rule && least >= cfg.max_duration && out.last().is_none_or(|l| l.0 != job.radius) {
+                out.push((job.radius, least, cfg.max_duration));
+            }
+        }
+        out
     }
 
     /// `locate` as it applies at `radius`: its run budget replaced by the
