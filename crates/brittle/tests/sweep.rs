@@ -761,6 +761,52 @@ fn three_radii_get_finite_size_scaling() {
     assert_eq!(csv.lines().count(), 1 + 3 * 4);
 }
 
+/// A cap at or below the stop rule's least duration (1.5 ms at R = 3 cm)
+/// is warned of when the sweep starts, and the analysis counts the runs it
+/// stopped; runs of a fixed duration are never counted.
+#[test]
+fn runs_the_cap_stopped_are_warned_of_and_counted() {
+    let dir = tempfile::tempdir().unwrap();
+    let count = |extra: &[&str], name: &str| {
+        let out = dir.path().join(name);
+        let ok = Command::new(env!("CARGO_BIN_EXE_brittle"))
+            .args(["sweep", "--out"])
+            .arg(&out)
+            .args([
+                "--radii",
+                "3",
+                "--energies",
+                "5e6,1e7",
+                "--seeds",
+                "2",
+                "--lean",
+            ])
+            .args(extra)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&ok.stderr).to_string();
+        assert!(ok.status.success(), "{err}");
+        let an = Command::new(env!("CARGO_BIN_EXE_brittle"))
+            .arg("analyze")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(
+            an.status.success(),
+            "{}",
+            String::from_utf8_lossy(&an.stderr)
+        );
+        let json: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join("analysis/summary.json")).unwrap(),
+        )
+        .unwrap();
+        let n = json["radii"][0]["stopped_at_cap"].as_u64().unwrap();
+        (n, err.contains("stop rule's least duration"))
+    };
+    assert_eq!(count(&["--set", "max_duration=1e-3"], "capped"), (4, true));
+    assert_eq!(count(&["--set", "duration=1e-3"], "fixed"), (0, false));
+}
+
 #[test]
 fn damaged_run_folders_are_named_and_run_again() {
     let dir = tempfile::tempdir().unwrap();

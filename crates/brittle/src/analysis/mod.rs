@@ -431,6 +431,11 @@ pub struct RadiusResult {
     /// The largest |energy-ledger error|/E_0 of any run at this radius (1):
     /// how well each run's energy balance closes (MODEL §1.6).
     pub max_ledger_error: f64,
+    /// Runs at this radius that the stop rule's cap stopped (their duration
+    /// reached their own `max_duration`, so the quiet rule did not end them:
+    /// they may still have been breaking); runs of a fixed `duration` are not
+    /// counted.
+    pub stopped_at_cap: usize,
     /// The projectile mass M_p over the runs (g): smallest, median (nearest
     /// rank), largest.
     /// With `projectile_mass = "shells"` it follows each seed's lattice, a
@@ -1039,6 +1044,7 @@ fn analyze_radius(
         tau_mle_fixed,
         max_cracking_efficiency,
         max_ledger_error,
+        stopped_at_cap: 0,
         projectile_mass,
         tau_note,
     }
@@ -1127,7 +1133,14 @@ pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Ana
         .iter()
         .map(|&radius| {
             let rs: Vec<&Run> = runs.iter().filter(|r| r.row.radius == radius).collect();
-            analyze_radius(radius, &rs, &cfg_of(rs[0]), ec_from)
+            let capped = |r: &&&Run| {
+                let cfg = cfg_of(r);
+                cfg.duration.is_none() && r.row.duration >= cfg.max_duration - r.row.time_step
+            };
+            RadiusResult {
+                stopped_at_cap: rs.iter().filter(capped).count(),
+                ..analyze_radius(radius, &rs, &cfg_of(rs[0]), ec_from)
+            }
         })
         .collect();
     // The whole plan, not a shard of it: shards write the same plan.toml.

@@ -234,6 +234,13 @@ fn run_rows(r: &RadiusResult, paper: Option<&Paper>) -> String {
         "| energy ledger, largest \\|error\\|/E_0 of a run | {} | — | {:.1e} |",
         r.radius, r.max_ledger_error
     );
+    let _ = writeln!(
+        s,
+        "| runs stopped at their max_duration, not by the quiet rule | {} | — | {} of {} |",
+        r.radius,
+        r.stopped_at_cap,
+        r.points.iter().map(|p| p.n_runs).sum::<usize>()
+    );
     let (lo, mid, hi) = r.projectile_mass;
     if r.loading == "projectile" {
         let _ = writeln!(
