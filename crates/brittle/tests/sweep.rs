@@ -804,7 +804,14 @@ fn runs_the_cap_stopped_are_warned_of_and_counted() {
         (n, err.contains("stop rule's least duration"))
     };
     assert_eq!(count(&["--set", "max_duration=1e-3"], "capped"), (4, true));
-    assert_eq!(count(&["--set", "duration=1e-3"], "fixed"), (0, false));
+    // A fixed duration over the cap: no rule, no cap, nothing counted.
+    assert_eq!(
+        count(
+            &["--set", "duration=1e-3", "--set", "max_duration=1e-3"],
+            "fixed"
+        ),
+        (0, false)
+    );
 }
 
 #[test]

@@ -432,9 +432,9 @@ pub struct RadiusResult {
     /// how well each run's energy balance closes (MODEL §1.6).
     pub max_ledger_error: f64,
     /// Runs at this radius that the stop rule's cap stopped (their duration
-    /// reached their own `max_duration`, so the quiet rule did not end them:
-    /// they may still have been breaking); runs of a fixed `duration` are not
-    /// counted.
+    /// reached their own `max_duration`, by the rule's test, so the quiet rule
+    /// did not end them: they may still have been breaking); runs of a fixed
+    /// `duration` are not counted, nor runs without a readable config.toml.
     pub stopped_at_cap: usize,
     /// The projectile mass M_p over the runs (g): smallest, median (nearest
     /// rank), largest.
@@ -1123,19 +1123,29 @@ pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Ana
     let mut radii: Vec<f64> = runs.iter().map(|r| r.row.radius).collect();
     radii.sort_by(f64::total_cmp);
     radii.dedup();
-    let cfg_of = |r: &Run| {
+    let read_cfg = |r: &Run| {
         std::fs::read_to_string(dir.join(&r.row.dir).join("config.toml"))
             .ok()
             .and_then(|t| crate::config::Config::from_written_toml(&t).ok())
-            .unwrap_or_default()
     };
+    let cfg_of = |r: &Run| read_cfg(r).unwrap_or_default();
     let results: Vec<RadiusResult> = radii
         .iter()
         .map(|&radius| {
             let rs: Vec<&Run> = runs.iter().filter(|r| r.row.radius == radius).collect();
+            // The stop rule's own test (Simulation::finished): over at
+            // max_duration − Δt/2; for runs from before their summary gave Δt,
+            // within 1e-4 of the cap (their steps were ≥ 1e4 to a run).
             let capped = |r: &&&Run| {
-                let cfg = cfg_of(r);
-                cfg.duration.is_none() && r.row.duration >= cfg.max_duration - r.row.time_step
+                let Some(cfg) = read_cfg(r) else {
+                    return false;
+                };
+                let half_step = if r.row.time_step > 0.0 {
+                    0.5 * r.row.time_step
+                } else {
+                    1e-4 * cfg.max_duration
+                };
+                cfg.duration.is_none() && r.row.duration >= cfg.max_duration - half_step
             };
             RadiusResult {
                 stopped_at_cap: rs.iter().filter(capped).count(),

@@ -319,7 +319,7 @@ pub(crate) fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
     for (radius, least, cap) in plan.cut_short() {
         complain!(
             "warning: at R = {radius} cm the stop rule's least duration ({least:e} s, \
-             min_duration_per_radius × R) is not below max_duration = {cap:e} s: every run \
+             min_duration_per_radius × the specimen's extent, from the impact) is not below max_duration = {cap:e} s: every run \
              there stops at max_duration, breaking or not; give the radius a cap of its own \
              ([[limits]] max_duration in the plan, e.g. {:e} s)",
             2.5 * least

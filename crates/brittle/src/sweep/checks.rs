@@ -95,7 +95,10 @@ pub(super) fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Res
                         ..m.clone()
                     } == wanted)
                     .then(|| {
-                        let why = if summary.duration < m.max_duration - summary.time_step {
+                        // The stop rule's own test (Simulation::finished):
+                        // over at max_duration − Δt/2.
+                        let stopped = summary.duration >= m.max_duration - 0.5 * step_of(&summary);
+                        let why = if !stopped {
                             format!("it ran to {} s", summary.duration)
                         } else {
                             format!("it was stopped at its max_duration = {} s", m.max_duration)
@@ -126,14 +129,25 @@ pub(super) fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Res
 /// `max_duration`: they differ in nothing else, and the run ended (by the
 /// quiet rule, or at its fixed `duration`) a step or more before either cap.
 /// The cap acts only in the stop rule (a run is over at `max_duration`), so
-/// until then the two runs take the same steps, bit for bit.
+/// until then the two runs take the same steps, bit for bit; only the run's
+/// config.toml still names the cap it was made with.
 fn the_cap_did_not_act(made: &Config, wanted: &Config, summary: &crate::output::Summary) -> bool {
     let cap = made.max_duration.min(wanted.max_duration);
     let same_otherwise = Config {
         max_duration: wanted.max_duration,
         ..made.clone()
     } == *wanted;
-    same_otherwise && (made.duration.is_some() || summary.duration < cap - summary.time_step)
+    same_otherwise && (made.duration.is_some() || summary.duration < cap - step_of(summary))
+}
+
+/// The run's time step Δt (s): its summary's, or for a summary from before
+/// that field its duration over its steps.
+fn step_of(summary: &crate::output::Summary) -> f64 {
+    if summary.time_step > 0.0 {
+        summary.time_step
+    } else {
+        summary.duration / summary.steps.max(1) as f64
+    }
 }
 
 /// The first of the [`crate::config::DATED_KEYS`] in which the resolved

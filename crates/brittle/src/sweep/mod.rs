@@ -302,12 +302,16 @@ mod tests {
                 .collect(),
             ..plan()
         };
-        let made = |duration: f64, friction: f64| {
+        // A run that ended at `duration` (s) after 1,000 steps, its summary
+        // with or without its time step.
+        let made_as = |duration: f64, friction: f64, with_step: bool| {
             finished_folder(tmp.path(), &job, 1.0);
             let run = tmp.path().join("runs").join(job.name());
             let text = std::fs::read_to_string(run.join("summary.json")).unwrap();
             let mut summary: serde_json::Value = serde_json::from_str(&text).unwrap();
             summary["duration"] = duration.into();
+            summary["steps"] = 1000.into();
+            summary["time_step"] = if with_step { duration / 1000.0 } else { 0.0 }.into();
             std::fs::write(run.join("summary.json"), summary.to_string()).unwrap();
             let cfg = Config {
                 friction,
@@ -316,6 +320,7 @@ mod tests {
             assert_eq!(cfg.max_duration, 0.05);
             std::fs::write(run.join("config.toml"), cfg.to_toml()).unwrap();
         };
+        let made = |duration, friction| made_as(duration, friction, true);
         let check = |cap: Option<f64>| {
             let plan = with_cap(cap);
             assert_eq!(plan.config_of(&job).max_duration, cap.unwrap_or(0.05));
@@ -341,6 +346,14 @@ mod tests {
             e.contains("--out") && e.contains("stopped at its max_duration = 0.05 s"),
             "{e}"
         );
+        // Stopped by its cap a fifth of a step before it (Δt = 5e-5 s):
+        // refused, also when its summary has no time step (then Δt is its
+        // duration over its steps).
+        for with_step in [true, false] {
+            made_as(0.05 - 1e-5, friction, with_step);
+            let e = check(Some(0.1)).unwrap_err().to_string();
+            assert!(e.contains("stopped at its max_duration"), "{e}");
+        }
         // The plan says where its cap cuts every run short.
         assert_eq!(with_cap(Some(0.1)).cut_short(), vec![]);
         assert_eq!(with_cap(Some(4e-3)).cut_short(), vec![(10.0, 5e-3, 4e-3)]);

@@ -634,7 +634,9 @@ impl Plan {
     /// The radii at which the stop rule cannot end a run before its cap: its
     /// least duration, `min_duration_per_radius` × the specimen's extent, is
     /// not below `max_duration` (radius cm, least duration s, cap s). Runs
-    /// there all stop at the cap, breaking or not.
+    /// there all stop at the cap, breaking or not. A lower bound of the
+    /// runs' own least duration, which starts at the impact (later for a
+    /// plate's offset or a collision's gap).
     pub fn cut_short(&self) -> Vec<(f64, f64, f64)> {
         let mut out: Vec<(f64, f64, f64)> = Vec::new();
         for job in self.jobs() {
