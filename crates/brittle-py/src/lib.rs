@@ -814,6 +814,9 @@ fn sweep<'py>(
         ..RunOptions::default()
     };
     run_opts.validate().map_err(config_error)?;
+    for w in p.cut_short_warnings() {
+        eprintln!("warning: {w}");
+    }
     let report = |job: &brittle::sweep::Job, outcome: &Outcome, done: usize, total: usize| {
         if progress {
             eprintln!("[{done}/{total}] {} {}", job.name(), outcome_name(outcome));

@@ -316,14 +316,8 @@ fn workers(args: &SweepArgs) -> Result<usize, RunError> {
 
 pub(crate) fn cmd_sweep(args: SweepArgs) -> Result<(), RunError> {
     let plan = resolve_plan(&args)?;
-    for (radius, least, cap) in plan.cut_short() {
-        complain!(
-            "warning: at R = {radius} cm the stop rule's least duration ({least:e} s, \
-             min_duration_per_radius × the specimen's extent, from the impact) is not below max_duration = {cap:e} s: every run \
-             there stops at max_duration, breaking or not; give the radius a cap of its own \
-             ([[limits]] max_duration in the plan, e.g. {:e} s)",
-            2.5 * least
-        );
+    for w in plan.cut_short_warnings() {
+        complain!("warning: {w}");
     }
     let mut jobs = plan.jobs();
     if let Some(shard) = args.shard {

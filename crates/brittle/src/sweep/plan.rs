@@ -650,6 +650,24 @@ impl Plan {
         out
     }
 
+    /// What a sweep of this plan says of each radius in [`Plan::cut_short`]
+    /// before it starts (the CLI and Python alike).
+    pub fn cut_short_warnings(&self) -> Vec<String> {
+        self.cut_short()
+            .into_iter()
+            .map(|(radius, least, cap)| {
+                format!(
+                    "at R = {radius} cm the stop rule's least duration ({least:e} s, \
+                     min_duration_per_radius × the specimen's extent, from the impact) is not \
+                     below max_duration = {cap:e} s: every run there stops at max_duration, \
+                     breaking or not; give the radius a cap of its own ([[limits]] \
+                     max_duration in the plan, e.g. {:e} s)",
+                    2.5 * least
+                )
+            })
+            .collect()
+    }
+
     /// `locate` as it applies at `radius`: its run budget replaced by the
     /// radius's `[[limits]]` `locate_max_runs`, if it has one.
     pub fn locate_at(&self, locate: &Locate, radius: f64) -> Locate {
