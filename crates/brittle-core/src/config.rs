@@ -1608,11 +1608,25 @@ impl Config {
         )
     }
 
+    /// The stop rule's least duration (s): `min_duration_per_radius` × the
+    /// specimen's extent, counted from the moment the impact can begin.
+    pub fn least_duration(&self) -> f64 {
+        self.min_duration_per_radius * self.extent()
+    }
+
+    /// Whether a run of this configuration at `time` (s), stepping by `dt`
+    /// (s), is over by the stop rule's cap: at `max_duration` − Δt/2, the
+    /// test [`crate::sim::Simulation::finished`] makes (never under a fixed
+    /// `duration`).
+    pub fn reached_cap(&self, time: f64, dt: f64) -> bool {
+        self.duration.is_none() && time >= self.max_duration - 0.5 * dt
+    }
+
     /// Simulated time the run will last at least (s): `duration`, or the stop
     /// rule's minimum. For progress estimates.
     pub fn planned_duration(&self) -> f64 {
         self.duration.unwrap_or(
-            (self.min_duration_per_radius * self.extent())
+            self.least_duration()
                 .max(self.quiet_time)
                 .min(self.max_duration),
         )

@@ -271,7 +271,7 @@ impl Simulation {
         let mut sim = Simulation {
             cfg: cfg.clone(),
             lattice,
-            min_duration: cfg.min_duration_per_radius * cfg.extent(),
+            min_duration: cfg.least_duration(),
             threads: 1,
             pool: Arc::new(pool(1)),
             domains: Vec::new(),
@@ -1028,7 +1028,7 @@ impl Simulation {
         match c.duration {
             Some(d) => self.time >= d - eps,
             None => {
-                if self.time >= c.max_duration - eps {
+                if c.reached_cap(self.time, self.gear.dt) {
                     return true;
                 }
                 if c.loading == Loading::Platens {

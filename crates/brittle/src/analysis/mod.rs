@@ -956,6 +956,7 @@ fn analyze_radius(
     radius: f64,
     runs: &[&Run],
     cfg: &crate::config::Config,
+    stopped_at_cap: usize,
     ec_from: EcEstimator,
 ) -> RadiusResult {
     let groups = by_energy(runs);
@@ -1044,7 +1045,7 @@ fn analyze_radius(
         tau_mle_fixed,
         max_cracking_efficiency,
         max_ledger_error,
-        stopped_at_cap: 0,
+        stopped_at_cap,
         projectile_mass,
         tau_note,
     }
@@ -1133,24 +1134,20 @@ pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Ana
         .iter()
         .map(|&radius| {
             let rs: Vec<&Run> = runs.iter().filter(|r| r.row.radius == radius).collect();
-            // The stop rule's own test (Simulation::finished): over at
-            // max_duration − Δt/2; for runs from before their summary gave Δt,
-            // within 1e-4 of the cap (their steps were ≥ 1e4 to a run).
+            // The stop rule's own test; for runs from before their summary
+            // gave Δt, within 1e-4 of the cap (their steps were ≥ 1e4 to a run).
             let capped = |r: &&&Run| {
-                let Some(cfg) = read_cfg(r) else {
-                    return false;
-                };
-                let half_step = if r.row.time_step > 0.0 {
-                    0.5 * r.row.time_step
-                } else {
-                    1e-4 * cfg.max_duration
-                };
-                cfg.duration.is_none() && r.row.duration >= cfg.max_duration - half_step
+                read_cfg(r).is_some_and(|cfg| {
+                    let dt = if r.row.time_step > 0.0 {
+                        r.row.time_step
+                    } else {
+                        2e-4 * cfg.max_duration
+                    };
+                    cfg.reached_cap(r.row.duration, dt)
+                })
             };
-            RadiusResult {
-                stopped_at_cap: rs.iter().filter(capped).count(),
-                ..analyze_radius(radius, &rs, &cfg_of(rs[0]), ec_from)
-            }
+            let stopped_at_cap = rs.iter().filter(capped).count();
+            analyze_radius(radius, &rs, &cfg_of(rs[0]), stopped_at_cap, ec_from)
         })
         .collect();
     // The whole plan, not a shard of it: shards write the same plan.toml.

@@ -89,16 +89,9 @@ pub(super) fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Res
                 });
             let capped = made_with.as_ref().and_then(|m| {
                 let m = m.resolved();
-                (m.max_duration != wanted.max_duration
-                    && Config {
-                        max_duration: wanted.max_duration,
-                        ..m.clone()
-                    } == wanted)
-                    .then(|| {
-                        // The stop rule's own test (Simulation::finished):
-                        // over at max_duration − Δt/2.
-                        let stopped = summary.duration >= m.max_duration - 0.5 * step_of(&summary);
-                        let why = if !stopped {
+                (m.max_duration != wanted.max_duration && differs_only_in_cap(&m, &wanted)).then(
+                    || {
+                        let why = if !m.reached_cap(summary.duration, step_of(&summary)) {
                             format!("it ran to {} s", summary.duration)
                         } else {
                             format!("it was stopped at its max_duration = {} s", m.max_duration)
@@ -108,7 +101,8 @@ pub(super) fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Res
                              make it again with that cap",
                             wanted.max_duration
                         )
-                    })
+                    },
+                )
             });
             let hint = dated.or(capped).unwrap_or_default();
             return Err(RunError::Usage(ConfigError {
@@ -133,11 +127,17 @@ pub(super) fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Res
 /// config.toml still names the cap it was made with.
 fn the_cap_did_not_act(made: &Config, wanted: &Config, summary: &crate::output::Summary) -> bool {
     let cap = made.max_duration.min(wanted.max_duration);
-    let same_otherwise = Config {
+    differs_only_in_cap(made, wanted)
+        && (made.duration.is_some() || summary.duration < cap - step_of(summary))
+}
+
+/// Whether the configurations `made` and `wanted` are equal but for
+/// `max_duration`.
+fn differs_only_in_cap(made: &Config, wanted: &Config) -> bool {
+    Config {
         max_duration: wanted.max_duration,
         ..made.clone()
-    } == *wanted;
-    same_otherwise && (made.duration.is_some() || summary.duration < cap - step_of(summary))
+    } == *wanted
 }
 
 /// The run's time step Δt (s): its summary's, or for a summary from before

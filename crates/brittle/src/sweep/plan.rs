@@ -641,7 +641,7 @@ impl Plan {
         let mut out: Vec<(f64, f64, f64)> = Vec::new();
         for job in self.jobs() {
             let cfg = self.config_of(&job);
-            let least = cfg.min_duration_per_radius * cfg.extent();
+            let least = cfg.least_duration();
             let rule = cfg.duration.is_none() && cfg.loading != crate::config::Loading::Platens;
             if rule && least >= cfg.max_duration && out.last().is_none_or(|l| l.0 != job.radius) {
                 out.push((job.radius, least, cfg.max_duration));
