@@ -684,6 +684,19 @@ pub struct Config {
     /// `quiet_time`, `max_duration`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub duration: Option<f64>,
+    /// Simulated time as a multiple of the specimen's extent R (s/cm): the
+    /// run lasts this × R from t = 0, in place of the stop rule, so every
+    /// size is read at the same time in units of R (docs/SCALING.md, "One
+    /// end at every size"). Not with `duration`. Read the resolved length
+    /// with [`Config::fixed_duration`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub duration_per_radius: Option<f64>,
+    /// Times at which the run also counts its fragments, as multiples of the
+    /// specimen's extent R (s/cm), ascending: summary.json's `observations`
+    /// (the fragments at t = each × R, from the beams intact then). A read
+    /// of the run, not a change to it; times after the run's end are left out.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub observe_per_radius: Vec<f64>,
     /// Stop rule: the run lasts at least this × R (s/cm); 5e-4 gives 10 ms at
     /// R = 20 cm and 15 ms at R = 30 cm \[DEFAULT\].
     pub min_duration_per_radius: f64,
@@ -827,6 +840,8 @@ impl Default for Config {
             platen_stop_fraction: None,
             platen_mode: None,
             duration: None,
+            duration_per_radius: None,
+            observe_per_radius: Vec::new(),
             min_duration_per_radius: 5e-4,
             quiet_time: 4e-3,
             max_duration: 0.05,
@@ -1159,6 +1174,31 @@ impl Config {
         let nonneg = "a finite number ≥ 0";
         if let Some(d) = self.duration {
             check("duration", d, d > 0.0, "a finite number of seconds > 0")?;
+        }
+        if let Some(k) = self.duration_per_radius {
+            check(
+                "duration_per_radius",
+                k,
+                k > 0.0,
+                "a finite number of seconds per cm > 0",
+            )?;
+            if self.duration.is_some() {
+                return Err(ConfigError {
+                    key: "duration_per_radius".into(),
+                    value: k.to_string(),
+                    allowed: "absent when `duration` is given (the run's length is one or the \
+                              other)"
+                        .into(),
+                });
+            }
+        }
+        for (n, &k) in self.observe_per_radius.iter().enumerate() {
+            check(
+                "observe_per_radius",
+                k,
+                k > 0.0 && (n == 0 || k > self.observe_per_radius[n - 1]),
+                "finite times per cm > 0 (s/cm), ascending",
+            )?;
         }
         check(
             "min_duration_per_radius",
@@ -1619,13 +1659,29 @@ impl Config {
     /// test [`crate::sim::Simulation::finished`] makes (never under a fixed
     /// `duration`).
     pub fn reached_cap(&self, time: f64, dt: f64) -> bool {
-        self.duration.is_none() && time >= self.max_duration - 0.5 * dt
+        self.fixed_duration().is_none() && time >= self.max_duration - 0.5 * dt
+    }
+
+    /// The run's fixed length (s), if it has one: `duration`, or
+    /// `duration_per_radius` × the specimen's extent; `None` under the stop
+    /// rule.
+    pub fn fixed_duration(&self) -> Option<f64> {
+        self.duration
+            .or(self.duration_per_radius.map(|k| k * self.extent()))
+    }
+
+    /// The times (s) of `observe_per_radius`: each × the specimen's extent.
+    pub fn observation_times(&self) -> Vec<f64> {
+        self.observe_per_radius
+            .iter()
+            .map(|k| k * self.extent())
+            .collect()
     }
 
     /// Simulated time the run will last at least (s): `duration`, or the stop
     /// rule's minimum. For progress estimates.
     pub fn planned_duration(&self) -> f64 {
-        self.duration.unwrap_or(
+        self.fixed_duration().unwrap_or(
             self.least_duration()
                 .max(self.quiet_time)
                 .min(self.max_duration),

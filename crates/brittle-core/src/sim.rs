@@ -11,7 +11,7 @@ use crate::config::{
     BondedOverlap, BreakMoment, Config, ConfigError, Integrator, Loading, TimeStep,
 };
 use crate::contact::{ContactLaw, ContactPower, MIN_AREA_FRACTION, TOUCH_FRACTION};
-use crate::fragments::{Fragment, find_fragments};
+use crate::fragments::{Fragment, UnionFind, find_fragments};
 use crate::geometry::{cross, to_world};
 use crate::integrator::{
     Derivatives, GEAR_VELOCITY_DEPENDENT, Gear, correct_dofs, predict_dofs, split_derivatives,
@@ -441,7 +441,7 @@ impl Simulation {
             self.gear.dt,
             self.cfg.platen_speed(),
         );
-        let failed = self.cfg.duration.is_none()
+        let failed = self.cfg.fixed_duration().is_none()
             && self.finished()
             && self.time < self.cfg.max_duration - 0.5 * self.gear.dt;
         // The length the closure strains: between the platens, the
@@ -539,7 +539,8 @@ impl Simulation {
             ));
         }
         let least = self.loading.contact_delay + self.min_duration;
-        if c.duration.is_none() && c.loading != Loading::Platens && least >= c.max_duration {
+        if c.fixed_duration().is_none() && c.loading != Loading::Platens && least >= c.max_duration
+        {
             w.push(format!(
                 "the stop rule's least duration here ({least:e} s: min_duration_per_radius × \
                  the specimen's extent, from the impact) is not below max_duration = {:e} s, \
@@ -1025,7 +1026,7 @@ impl Simulation {
     pub fn finished(&self) -> bool {
         let c = &self.cfg;
         let eps = 0.5 * self.gear.dt;
-        match c.duration {
+        match c.fixed_duration() {
             Some(d) => self.time >= d - eps,
             None => {
                 if c.reached_cap(self.time, self.gear.dt) {
@@ -1128,6 +1129,38 @@ impl Simulation {
             .map(|b| (self.beams.i[b] as usize, self.beams.j[b] as usize));
         find_fragments(&self.bodies.mass, &self.bodies.inertia, &x, &v, &w, bonds)
     }
+
+    /// The fragment masses (g, largest first) at an earlier time `t` (s):
+    /// the components of the beams intact then, those intact now and those
+    /// that broke after the step that reached `t` (a break within half a
+    /// step of `t` counts as before it, as [`Simulation::finished`] ends a
+    /// run of `duration = t` there). At `t` = now, the masses of
+    /// [`Simulation::fragments`]. Beams never mend, so the past is the
+    /// present with the later breaks undone.
+    pub fn fragment_masses_at(&self, t: f64) -> Vec<f64> {
+        let n = self.bodies.len();
+        let mut intact_then = self.beams.intact.clone();
+        let until = t + 0.5 * self.gear.dt;
+        for b in self.breaks.iter().filter(|b| b.time > until) {
+            intact_then[b.beam] = true;
+        }
+        let mut uf = UnionFind::new(n);
+        for b in (0..self.beams.len()).filter(|&b| intact_then[b]) {
+            uf.union(self.beams.i[b] as usize, self.beams.j[b] as usize);
+        }
+        let mut mass = vec![0.0; n];
+        for k in 0..n {
+            let root = uf.find(k);
+            mass[root] += self.bodies.mass[k];
+        }
+        // Summed in polygon order per component, as `find_fragments` does.
+        let mut masses: Vec<f64> = (0..n)
+            .filter(|&k| uf.find(k) == k)
+            .map(|k| mass[k])
+            .collect();
+        masses.sort_by(|a, b| b.total_cmp(a));
+        masses
+    }
 }
 
 /// World vertices and centres of polygons `lo..` from their (predicted)
@@ -1227,7 +1260,7 @@ fn chosen_time_step(cfg: &Config, critical: &CriticalStep) -> Result<f64, Config
             ),
         });
     }
-    let longest = cfg.duration.unwrap_or(cfg.max_duration);
+    let longest = cfg.fixed_duration().unwrap_or(cfg.max_duration);
     let steps = (longest / dt).ceil();
     if steps > cfg.max_steps {
         return Err(ConfigError {
@@ -1411,6 +1444,101 @@ mod tests {
             .any(|w| w.contains("least duration"))
         };
         assert!(cut_short(3e-3) && !cut_short(0.05));
+    }
+
+    /// `duration_per_radius` is `duration` = it × R, step for step; and the
+    /// fragments an observation reads at an earlier time are those of a run
+    /// that ended then (a different path: the state's intact beams there
+    /// against the later breaks undone here).
+    #[test]
+    fn the_fragments_at_an_earlier_time_are_those_of_a_run_that_ended_then() {
+        let run = |cfg: Config| {
+            let mut sim = Simulation::new(&cfg).unwrap();
+            while !sim.finished() {
+                sim.step();
+            }
+            sim
+        };
+        let masses =
+            |sim: &Simulation| -> Vec<f64> { sim.fragments().0.iter().map(|f| f.mass).collect() };
+        // 0.5 ms/cm × 6 cm = 3 ms; half of it, 1.5 ms.
+        let long = run(Config {
+            duration_per_radius: Some(5e-4),
+            ..small_disc()
+        });
+        let same = run(Config {
+            duration: Some(3e-3),
+            ..small_disc()
+        });
+        assert_eq!((long.steps(), long.time()), (same.steps(), same.time()));
+        assert_eq!(long.breaks, same.breaks);
+        let short = run(Config {
+            duration: Some(1.5e-3),
+            ..small_disc()
+        });
+        let later = long.breaks.iter().filter(|b| b.time > short.time()).count();
+        let (then, now) = (masses(&short), masses(&long));
+        assert!(
+            later > 0 && !short.breaks.is_empty() && then != now,
+            "{later} breaks after {} s; fragments {} then, {} now",
+            short.time(),
+            then.len(),
+            now.len()
+        );
+        assert_eq!(long.fragment_masses_at(short.time()), then);
+        assert_eq!(long.fragment_masses_at(long.time()), now);
+        // Before the first break, the whole lattice (less what is not
+        // joined to it) is as it was: the masses of t = 0.
+        let first = long.breaks[0].time;
+        let start = run(Config {
+            duration: Some(0.5 * first),
+            ..small_disc()
+        });
+        assert_eq!(long.fragment_masses_at(0.5 * first), masses(&start));
+    }
+
+    /// `duration_per_radius` is refused with `duration`, and when not > 0;
+    /// `observe_per_radius` when not ascending.
+    #[test]
+    fn the_run_length_per_radius_is_one_way_to_set_the_length() {
+        let refused = |cfg: Config| cfg.validate().err().map(|e| e.key);
+        assert_eq!(
+            refused(Config {
+                duration: Some(1e-3),
+                duration_per_radius: Some(1e-3),
+                ..small_disc()
+            }),
+            Some("duration_per_radius".into())
+        );
+        for k in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+            assert_eq!(
+                refused(Config {
+                    duration_per_radius: Some(k),
+                    ..small_disc()
+                }),
+                Some("duration_per_radius".into()),
+                "{k}"
+            );
+        }
+        for list in [vec![1e-3, 5e-4], vec![0.0], vec![1e-3, 1e-3]] {
+            assert_eq!(
+                refused(Config {
+                    observe_per_radius: list.clone(),
+                    ..small_disc()
+                }),
+                Some("observe_per_radius".into()),
+                "{list:?}"
+            );
+        }
+        let fine = Config {
+            duration_per_radius: Some(1e-3),
+            observe_per_radius: vec![2.5e-4, 5e-4],
+            ..small_disc()
+        };
+        assert_eq!(refused(fine.clone()), None);
+        assert_eq!(fine.fixed_duration(), Some(1e-3 * 6.0));
+        assert_eq!(fine.observation_times(), vec![2.5e-4 * 6.0, 5e-4 * 6.0]);
+        assert!(!fine.reached_cap(1.0, 1e-7));
     }
 
     /// After every step with breaks, the pairs' marks kept by

@@ -216,6 +216,10 @@ pub struct Summary {
     /// other loadings.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub discs: Option<Vec<DiscSummary>>,
+    /// The fragments at the times of `observe_per_radius` (× R) the run
+    /// reached, earliest first; absent without that key.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub observations: Vec<Observation>,
     /// Neighbour-list rebuilds.
     pub neighbor_builds: u64,
     /// Crack classes, modes and timing, per broken side.
@@ -244,6 +248,63 @@ pub struct Summary {
     /// run; absent under `"clip"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bed_counts: Option<BedCounts>,
+}
+
+/// The fragments at one earlier time of a run (`observe_per_radius`): what
+/// summary.json's scalars would have been had the run ended then (a run of
+/// `duration` = `time` breaks the same beams up to it).
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
+pub struct Observation {
+    /// The time (s): `observe_per_radius` × the specimen's extent.
+    pub time: f64,
+    /// The same in units of the extent (s/cm): the `observe_per_radius` entry.
+    pub time_per_radius: f64,
+    /// Beams broken by then.
+    pub n_broken: usize,
+    /// Fragments then (single polygons included).
+    pub n_fragments: usize,
+    /// Largest fragment mass then (g).
+    pub m_max: f64,
+    /// Second-largest fragment mass then (g); 0 with one fragment.
+    pub m_second: f64,
+    /// M1 = Σ m_i − m_max then (g).
+    #[serde(rename = "M1")]
+    pub m1: f64,
+    /// M2 = Σ m_i² − m_max² then (g²).
+    #[serde(rename = "M2")]
+    pub m2: f64,
+}
+
+impl Observation {
+    /// The run's observations: one per `observe_per_radius` time it reached
+    /// (within half a step of its end).
+    pub fn all_of(sim: &Simulation) -> Vec<Observation> {
+        let cfg = sim.cfg();
+        let until = sim.time() + 0.5 * sim.time_step();
+        let per_radius = cfg.observe_per_radius.iter();
+        per_radius
+            .zip(cfg.observation_times())
+            .filter(|&(_, t)| t <= until)
+            .map(|(&k, t)| {
+                let masses = sim.fragment_masses_at(t);
+                let (m1, m2) = moments(&masses);
+                Observation {
+                    time: t,
+                    time_per_radius: k,
+                    n_broken: sim
+                        .breaks()
+                        .iter()
+                        .filter(|b| b.time <= t + 0.5 * sim.time_step())
+                        .count(),
+                    n_fragments: masses.len(),
+                    m_max: masses.first().copied().unwrap_or(0.0),
+                    m_second: masses.get(1).copied().unwrap_or(0.0),
+                    m1,
+                    m2,
+                }
+            })
+            .collect()
+    }
 }
 
 impl Summary {
@@ -324,6 +385,7 @@ impl Summary {
                     DiscSummary::of(sim, frags, split..n),
                 ]
             }),
+            observations: Observation::all_of(sim),
             neighbor_builds: sim.neighbors().builds,
             cracks,
             crack_paths: Some(crack_paths),

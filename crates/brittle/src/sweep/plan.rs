@@ -642,7 +642,8 @@ impl Plan {
         for job in self.jobs() {
             let cfg = self.config_of(&job);
             let least = cfg.least_duration();
-            let rule = cfg.duration.is_none() && cfg.loading != crate::config::Loading::Platens;
+            let rule =
+                cfg.fixed_duration().is_none() && cfg.loading != crate::config::Loading::Platens;
             if rule && least >= cfg.max_duration && out.last().is_none_or(|l| l.0 != job.radius) {
                 out.push((job.radius, least, cfg.max_duration));
             }
