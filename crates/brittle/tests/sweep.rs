@@ -1378,3 +1378,101 @@ fn a_locate_sweep_on_a_small_disc_adds_rounds_and_shards_reach_the_same() {
     assert_eq!(r4(&runs_csv(&both)), r4(&csv));
     assert!(runs_csv(&both).lines().any(|l| l.starts_with("3.0,")));
 }
+
+/// A sweep read by `--observed-at` at the time its runs end is its own
+/// analysis (the observation's fragments against the end's, by another
+/// path: the beams intact then, fragments.csv's rows); read earlier it
+/// differs; a time the runs did not observe is refused, naming the flag.
+#[test]
+fn a_sweep_observed_at_its_end_is_its_analysis() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    let made = Command::new(env!("CARGO_BIN_EXE_brittle"))
+        .args(["sweep", "--out"])
+        .arg(&out)
+        .args([
+            "--radii",
+            "3",
+            "--energies",
+            "5e6,1e7,2e7",
+            "--seeds",
+            "3",
+            "--lean",
+            "--set",
+            "duration_per_radius=1e-3",
+            "--set",
+            "observe_per_radius=[2e-4,1e-3]",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        made.status.success(),
+        "{}",
+        String::from_utf8_lossy(&made.stderr)
+    );
+    let analyse = |extra: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_brittle"))
+            .arg("analyze")
+            .arg(&out)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let read = |sub: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out.join(sub).join("summary.json")).unwrap())
+            .unwrap()
+    };
+    for extra in [
+        &[][..],
+        &["--observed-at", "1e-3"],
+        &["--observed-at", "2e-4"],
+    ] {
+        let o = analyse(extra);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let (end, at_end, early) = (
+        read("analysis"),
+        read("analysis-at-1e-3"),
+        read("analysis-at-2e-4"),
+    );
+    let fields = |a: &serde_json::Value| -> Vec<serde_json::Value> {
+        let r = &a["radii"][0];
+        let mut v: Vec<serde_json::Value> = ["ec_m2", "ec_mbar", "beta", "tau_mle", "tau_lsq"]
+            .iter()
+            .map(|k| r[k].clone())
+            .collect();
+        for p in r["points"].as_array().unwrap() {
+            for k in [
+                "m_max_frac",
+                "m_second_frac",
+                "m2_over_m1",
+                "n_fragments",
+                "cracking_efficiency",
+                "tau_mle",
+                "tau_lsq",
+            ] {
+                v.push(p[k].clone());
+            }
+        }
+        v
+    };
+    assert_eq!(fields(&end), fields(&at_end));
+    assert_ne!(fields(&end), fields(&early));
+    // Earlier, fewer beams had broken: less cracking energy at every point.
+    let ed = |a: &serde_json::Value| -> Vec<f64> {
+        a["radii"][0]["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["cracking_efficiency"]["mean"].as_f64().unwrap())
+            .collect()
+    };
+    assert!(ed(&early).iter().zip(ed(&end)).all(|(a, b)| *a <= b));
+    let refused = analyse(&["--observed-at", "5e-4"]);
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert_eq!(refused.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--observed-at") && err.contains("0.0002, 0.001"),
+        "{err}"
+    );
+}

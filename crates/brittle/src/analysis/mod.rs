@@ -143,7 +143,12 @@ impl Run {
     fn ed_frac(&self) -> f64 {
         self.row.cracking_energy / self.row.energy
     }
+    /// NaN for fragments read at an earlier time ([`observed_at`]), whose
+    /// velocities are not kept.
     fn vx_pos_frac(&self) -> f64 {
+        if self.frags.iter().any(|f| f.vx.is_nan()) {
+            return f64::NAN;
+        }
         self.frags.iter().filter(|f| f.vx > 0.0).count() as f64 / self.frags.len().max(1) as f64
     }
 }
@@ -1113,6 +1118,162 @@ pub fn analyze(dir: &Path, ec_from: EcEstimator) -> Result<Analysis, RunError> {
     }
     written.map_err(|source| RunError::Io { path: out, source })?;
     Ok(analysis)
+}
+
+/// The runs `runs` of the sweep folder `dir` as they were at
+/// `time_per_radius` × R (s/cm), one of the times of their
+/// `observe_per_radius`: each row's fragment scalars, broken beams, E_d and
+/// duration replaced by its summary.json observation then, its fragments by
+/// observations.csv's masses then (their velocities and energies unknown:
+/// NaN), its crack paths (the end's) dropped. A run without that
+/// observation, or a collision (whose observations are the two discs'
+/// together), is refused, naming it.
+pub fn observed_at(dir: &Path, runs: Vec<Run>, time_per_radius: f64) -> Result<Vec<Run>, RunError> {
+    let usage = |value: String, allowed: String| {
+        RunError::Usage(crate::config::ConfigError {
+            key: "--observed-at".into(),
+            value,
+            allowed,
+        })
+    };
+    if !(time_per_radius.is_finite() && time_per_radius > 0.0) {
+        return Err(usage(
+            time_per_radius.to_string(),
+            "a time per radius > 0 s/cm".into(),
+        ));
+    }
+    runs.into_iter()
+        .map(|run| {
+            let folder = dir.join(&run.row.dir);
+            if run.whole.is_some() {
+                return Err(usage(
+                    time_per_radius.to_string(),
+                    format!(
+                        "runs of one disc ({} is a collision: its observations are both discs')",
+                        run.row.dir
+                    ),
+                ));
+            }
+            let summary = crate::output::read::read_summary(&folder)?;
+            let Some(o) = summary
+                .observations
+                .iter()
+                .find(|o| o.time_per_radius == time_per_radius)
+            else {
+                let had: Vec<String> = summary
+                    .observations
+                    .iter()
+                    .map(|o| o.time_per_radius.to_string())
+                    .collect();
+                return Err(usage(
+                    time_per_radius.to_string(),
+                    format!(
+                        "a time of every run's observe_per_radius (s/cm); {} has {}",
+                        run.row.dir,
+                        if had.is_empty() {
+                            "none".to_string()
+                        } else {
+                            had.join(", ")
+                        }
+                    ),
+                ));
+            };
+            let masses = crate::output::read::read_observed_masses(&folder, time_per_radius)?;
+            if masses.len() != o.n_fragments {
+                return Err(RunError::Corrupt {
+                    path: folder.join("observations.csv"),
+                    line: None,
+                    why: format!(
+                        "{} fragments at {time_per_radius} s/cm, where summary.json says {}",
+                        masses.len(),
+                        o.n_fragments
+                    ),
+                });
+            }
+            let row = RunRow {
+                n_fragments: o.n_fragments,
+                m_max: o.m_max,
+                m_second: o.m_second,
+                m1: o.m1,
+                m2: o.m2,
+                n_broken: o.n_broken,
+                cracking_energy: o.cracking_energy,
+                duration: o.time,
+                ..run.row
+            };
+            let frags = masses
+                .into_iter()
+                .map(|mass| Frag {
+                    mass,
+                    vx: f64::NAN,
+                    vy: f64::NAN,
+                    energy: f64::NAN,
+                    disc: None,
+                })
+                .collect();
+            Ok(Run {
+                row,
+                frags,
+                crack_paths: None,
+                ..run
+            })
+        })
+        .collect()
+}
+
+/// [`analyze`] of the runs as they were at `time_per_radius` × R (s/cm,
+/// [`observed_at`]), written to `dir/analysis-at-K/` (K as given) the same
+/// way: its summary.json and report.md, without figures (the fragments'
+/// velocities and energies then are not kept). runs.csv is not rewritten.
+pub fn analyze_at(
+    dir: &Path,
+    ec_from: EcEstimator,
+    time_per_radius: f64,
+) -> Result<(Analysis, std::path::PathBuf), RunError> {
+    let runs = read_runs(dir)?;
+    if runs.is_empty() {
+        return Err(not_a_sweep(dir));
+    }
+    let runs = observed_at(dir, runs, time_per_radius)?;
+    let analysis = analysis_of(dir, &runs, ec_from)?;
+    let out = dir.join(format!("analysis-at-{time_per_radius:e}"));
+    if out.exists() && !out.is_dir() {
+        return Err(RunError::Usage(crate::config::ConfigError {
+            key: "DIR".into(),
+            value: dir.display().to_string(),
+            allowed: format!(
+                "a sweep folder whose {} is the folder of an earlier analysis or absent \
+                 (it is a file: move it to analyse here)",
+                out.display()
+            ),
+        }));
+    }
+    let tmp = dir.join(format!(".analysis-at.tmp-{}", std::process::id()));
+    let written = (|| {
+        let _ = std::fs::remove_dir_all(&tmp);
+        std::fs::create_dir(&tmp)?;
+        let mut json = serde_json::to_string_pretty(&analysis).expect("serialises");
+        json.push('\n');
+        write_atomic(&tmp.join("summary.json"), json.as_bytes())?;
+        let note = format!(
+            "> Read at t = {time_per_radius:e} s/cm × R, from each run's observation then \
+             (`observe_per_radius`); fragment velocities and energies, crack paths and the \
+             energy ledger are the runs' ends', not shown here.\n\n"
+        );
+        write_atomic(
+            &tmp.join("report.md"),
+            (note + &report(&analysis)).as_bytes(),
+        )?;
+        crate::files::swap_in(&tmp, &out)
+    })();
+    if written.is_err() {
+        let _ = std::fs::remove_dir_all(&tmp);
+    }
+    written.map_err(|source| RunError::Io {
+        path: out.clone(),
+        source,
+    })?;
+    Ok((analysis, out))
 }
 
 /// The analysis of the runs `runs` loaded from the sweep folder `dir`

@@ -58,15 +58,24 @@ pub(crate) fn cmd_compare(args: CompareArgs) -> Result<(), RunError> {
 
 pub(crate) fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
     let ec_from = args.ec.estimator();
-    let a = brittle::analysis::analyze(&args.dir, ec_from)?;
+    let (a, out) = match args.observed_at {
+        Some(k) => brittle::analysis::analyze_at(&args.dir, ec_from, k)?,
+        None => (
+            brittle::analysis::analyze(&args.dir, ec_from)?,
+            args.dir.join("analysis"),
+        ),
+    };
     let planned = match a.n_planned {
         Some(n) if n > a.n_runs => format!(" of {n} planned (unfinished sweep: interim figures)"),
         _ => String::new(),
     };
+    let at = args.observed_at.map_or(String::new(), |k| {
+        format!(" as they were at {k:e} s/cm × R")
+    });
     say!(
-        "analysed        {} runs{planned}; {}",
+        "analysed        {} runs{at}{planned}; {}",
         a.n_runs,
-        args.dir.join("analysis").display()
+        out.display()
     );
     for r in &a.radii {
         let erg = |i: Option<brittle::analysis::Interval>| {

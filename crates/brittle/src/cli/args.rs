@@ -212,6 +212,13 @@ pub(crate) struct AnalyzeArgs {
     /// that narrows on a fine grid of many runs). All three are reported.
     #[arg(long, value_enum, default_value_t = EcArg::Parabola)]
     pub(crate) ec: EcArg,
+    /// Analyse the runs as they were at K × R (s/cm), one of the times of
+    /// their `observe_per_radius`, not at their ends: written to
+    /// DIR/analysis-at-K/ (summary.json, report.md; no figures, as the
+    /// fragments' velocities then are not kept). A run without that
+    /// observation is refused, naming it.
+    #[arg(long, value_name = "K")]
+    pub(crate) observed_at: Option<f64>,
 }
 
 #[derive(Args)]

@@ -273,6 +273,21 @@ pub struct Observation {
     /// M2 = Σ m_i² − m_max² then (g²).
     #[serde(rename = "M2")]
     pub m2: f64,
+    /// E_d then: Σ energy_break of the beams broken by then (erg).
+    pub cracking_energy: f64,
+    /// The fragment masses then (g), largest first: observations.csv's rows,
+    /// not summary.json's.
+    #[serde(skip)]
+    pub masses: Vec<f64>,
+}
+
+/// One row of observations.csv: a fragment at one observation time.
+#[derive(Serialize)]
+struct ObservationRow {
+    time_per_radius: f64,
+    time: f64,
+    rank: usize,
+    mass: f64,
 }
 
 impl Observation {
@@ -288,19 +303,22 @@ impl Observation {
             .map(|(&k, t)| {
                 let masses = sim.fragment_masses_at(t);
                 let (m1, m2) = moments(&masses);
+                // The breaks up to t, as fragment_masses_at counts them.
+                let before = sim
+                    .breaks()
+                    .iter()
+                    .filter(|b| b.time <= t + 0.5 * sim.time_step());
                 Observation {
                     time: t,
                     time_per_radius: k,
-                    n_broken: sim
-                        .breaks()
-                        .iter()
-                        .filter(|b| b.time <= t + 0.5 * sim.time_step())
-                        .count(),
+                    n_broken: before.clone().count(),
                     n_fragments: masses.len(),
                     m_max: masses.first().copied().unwrap_or(0.0),
                     m_second: masses.get(1).copied().unwrap_or(0.0),
                     m1,
                     m2,
+                    cracking_energy: before.fold(0.0, |a, b| a + b.energy),
+                    masses,
                 }
             })
             .collect()
@@ -524,16 +542,19 @@ fn write_csv<T: Serialize>(path: &Path, rows: impl Iterator<Item = T>) -> io::Re
 }
 
 /// The files of a lean run folder: all that `brittle analyze` reads.
+/// (With `observe_per_radius`, `observations.csv` too: it is written before
+/// the lean folder's end.)
 pub const LEAN_FILES: [&str; 3] = ["config.toml", "summary.json", "fragments.csv"];
 
 /// Every name a run folder may hold: the files and folders [`write_run`]
 /// writes, what `brittle render` adds (`frames/`, `animation.gif`), and the
 /// checkpoint of a run under way. `--force` replaces a folder only if it holds
 /// nothing else ([`foreign_entry`]).
-pub const RUN_FOLDER_NAMES: [&str; 21] = [
+pub const RUN_FOLDER_NAMES: [&str; 22] = [
     "config.toml",
     "summary.json",
     "fragments.csv",
+    "observations.csv",
     "plate_force.csv",
     "platens.csv",
     "polygons.csv",
@@ -638,6 +659,9 @@ pub fn write_run(
     json.push('\n');
     std::fs::write(dir.join("summary.json"), json)?;
     write_fragments_csv(dir, sim, frags)?;
+    if !summary.observations.is_empty() {
+        write_observations_csv(dir, &summary.observations)?;
+    }
     if opts.lean {
         return Ok(());
     }
@@ -685,6 +709,26 @@ fn write_fragments_csv(dir: &Path, sim: &Simulation, frags: &[Fragment]) -> io::
             kinetic_energy: f.kinetic_energy,
             internal_kinetic_energy: f.internal_kinetic_energy,
             disc: split.map(|s| u8::from(f.polygons[0] >= s)),
+        }),
+    )
+}
+
+/// observations.csv: one row per fragment per observation time
+/// (`observe_per_radius`): `time_per_radius` (s/cm), `time` (s), `rank`
+/// (0 = the largest then) and `mass` (g).
+fn write_observations_csv(dir: &Path, observations: &[Observation]) -> io::Result<()> {
+    write_csv(
+        &dir.join("observations.csv"),
+        observations.iter().flat_map(|o| {
+            o.masses
+                .iter()
+                .enumerate()
+                .map(|(rank, &mass)| ObservationRow {
+                    time_per_radius: o.time_per_radius,
+                    time: o.time,
+                    rank,
+                    mass,
+                })
         }),
     )
 }

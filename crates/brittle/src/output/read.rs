@@ -48,6 +48,46 @@ pub fn read_summary(dir: &Path) -> Result<Summary, RunError> {
     })
 }
 
+/// The fragment masses (g, largest first) of the run folder `dir`'s
+/// `observations.csv` at `time_per_radius` (s/cm, the value its
+/// summary.json's observation names), each finite and > 0; empty if the
+/// file has no rows at that time.
+pub fn read_observed_masses(dir: &Path, time_per_radius: f64) -> Result<Vec<f64>, RunError> {
+    let path = dir.join("observations.csv");
+    let csv_err = |e: csv::Error| {
+        let line = e.position().map(|p| p.line());
+        corrupt(&path, line, e.to_string())
+    };
+    let mut rd = csv::Reader::from_path(&path).map_err(csv_err)?;
+    let h = rd.headers().map_err(csv_err)?.clone();
+    let col = |n: &str| {
+        h.iter()
+            .position(|c| c == n)
+            .ok_or_else(|| corrupt(&path, Some(1), format!("no column `{n}`")))
+    };
+    let (ck, cm) = (col("time_per_radius")?, col("mass")?);
+    let mut masses = Vec::new();
+    for rec in rd.records() {
+        let rec = rec.map_err(csv_err)?;
+        let line = rec.position().map(|p| p.line());
+        let field = |k: usize| rec.get(k).and_then(|v| v.trim().parse::<f64>().ok());
+        let (Some(k), Some(m)) = (field(ck), field(cm)) else {
+            return Err(corrupt(&path, line, "a time or mass that is not a number"));
+        };
+        if k == time_per_radius {
+            if !(m.is_finite() && m > 0.0) {
+                return Err(corrupt(
+                    &path,
+                    line,
+                    format!("mass {m}: not a finite mass > 0 g"),
+                ));
+            }
+            masses.push(m);
+        }
+    }
+    Ok(masses)
+}
+
 /// The run folder `dir`'s `fragments.csv`: at least one fragment (a run
 /// always has one, the disc itself), every mass finite and > 0, every
 /// velocity and energy finite.
