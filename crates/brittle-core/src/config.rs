@@ -219,6 +219,16 @@ fn dated_missing(t: &toml::Table) -> Vec<DatedKey> {
     missing
 }
 
+/// Every [`DATED_KEYS`] entry that a config.toml brittle wrote (`text`)
+/// does not name, noted or not: what [`Config::from_written_toml`] fills in
+/// (none if it does not parse).
+pub fn dated_in_written(text: &str) -> Vec<DatedKey> {
+    match toml::from_str::<toml::Table>(text) {
+        Ok(t) => dated_missing(&t),
+        Err(_) => vec![],
+    }
+}
+
 /// The noted [`DATED_KEYS`] that the TOML `text` does not name (none if it
 /// does not parse): what `brittle run --config` and `Config.from_toml` note.
 pub fn undated_keys(text: &str) -> Vec<DatedKey> {

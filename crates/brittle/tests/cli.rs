@@ -392,6 +392,55 @@ fn a_config_without_the_integrator_is_noted() {
     assert!(!String::from_utf8_lossy(&new.stderr).contains("does not name"));
 }
 
+/// A run folder's own config.toml is the run it made: one written before
+/// `time_step_safety` (session 24) or `integrator` existed is read as it
+/// was made (0.25 Δt_crit, Gear), with a note, so `brittle run --config
+/// DIR/config.toml` repeats it; the same file copied out of its folder is
+/// input, under today's defaults.
+#[test]
+fn a_run_folders_config_repeats_the_run_it_made() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |args: &[&str]| crate::common::brittle(args, dir.path());
+    let small = ["--radius", "4", "--duration", "1e-5"];
+    let made = run(&[&["run", "--out", "made"][..], &small].concat());
+    assert!(made.status.success());
+    // As a build before session 24 wrote it: no time_step_safety.
+    let path = dir.path().join("made/config.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("time_step_safety = 0.375"), "{text}");
+    let old: String = text
+        .lines()
+        .filter(|l| !l.starts_with("time_step_safety"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&path, &old).unwrap();
+    std::fs::write(dir.path().join("copy.toml"), &old).unwrap();
+    let again = run(&["run", "--config", "made/config.toml", "--out", "again"]);
+    let err = String::from_utf8_lossy(&again.stderr);
+    assert!(again.status.success(), "{err}");
+    assert!(
+        err.contains("read as it was made") && err.contains("time_step_safety = 0.25"),
+        "{err}"
+    );
+    let written = std::fs::read_to_string(dir.path().join("again/config.toml")).unwrap();
+    assert!(written.contains("time_step_safety = 0.25"), "{written}");
+    let copied = run(&["run", "--config", "copy.toml", "--out", "copied"]);
+    assert!(copied.status.success());
+    let written = std::fs::read_to_string(dir.path().join("copied/config.toml")).unwrap();
+    assert!(written.contains("time_step_safety = 0.375"), "{written}");
+    // Without `integrator` too: Gear, as every build before it.
+    let older: String = old
+        .lines()
+        .filter(|l| !l.starts_with("integrator"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&path, older).unwrap();
+    let gear = run(&["run", "--config", "made/config.toml", "--out", "gear"]);
+    assert!(gear.status.success());
+    let summary = std::fs::read_to_string(dir.path().join("gear/summary.json")).unwrap();
+    assert!(summary.contains("\"integrator\": \"gear\""), "{summary}");
+}
+
 /// `brittle material`: bad flags refused (exit 2, the flag named, nothing
 /// written, an existing --json kept); good ones print the table and write
 /// the JSON, each seed's pressed lattice stiffer than its open one.

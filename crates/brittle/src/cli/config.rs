@@ -17,15 +17,47 @@ pub(crate) fn load_config(config: Option<&PathBuf>, default: Config) -> Result<C
                     path.display()
                 ))
             })?;
-            let cfg = Config::from_toml(&text).map_err(|e| {
+            // A run folder's own config.toml (its summary.json beside it) is
+            // the run it made: keys it does not name mean what they meant
+            // when it was written (Config::from_written_toml), so that
+            // `--config DIR/config.toml` repeats the run, old or new.
+            let written = path
+                .parent()
+                .is_some_and(|d| d.join("summary.json").is_file());
+            let parse = if written {
+                Config::from_written_toml
+            } else {
+                Config::from_toml
+            };
+            let cfg = parse(&text).map_err(|e| {
                 RunError::Input(format!(
                     "in {}: {}",
                     path.display(),
                     brittle::config::plain_words(&e.to_string())
                 ))
             })?;
-            // A run folder's config.toml from before a key existed meant
-            // that key's only choice then; as input it takes today's default.
+            if written {
+                let dated = brittle::config::dated_in_written(&text);
+                if !dated.is_empty() {
+                    complain!(
+                        "note: {}: a run folder's config.toml from before {} existed, read as \
+                         it was made: {}",
+                        path.display(),
+                        dated
+                            .iter()
+                            .map(|d| format!("`{}`", d.key))
+                            .collect::<Vec<_>>()
+                            .join(" and "),
+                        dated
+                            .iter()
+                            .map(|d| format!("{} = {}", d.key, d.then))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    );
+                }
+                return Ok(cfg);
+            }
+            // Input a user wrote without a dated key takes today's default.
             let missing = brittle::config::undated_keys(&text);
             if let Some(note) =
                 brittle::config::dated_keys_note(&missing, |k, v| format!("--set {k}={v}"))
