@@ -1210,6 +1210,20 @@ impl Config {
                 "finite times per cm > 0 (s/cm), ascending",
             )?;
         }
+        // A fixed length is known now: an observation after it would be
+        // left out of every run.
+        if let (Some(d), Some(&k)) = (self.fixed_duration(), self.observe_per_radius.last())
+            && k * self.extent() > d * (1.0 + 1e-12)
+        {
+            return Err(ConfigError {
+                key: "observe_per_radius".into(),
+                value: k.to_string(),
+                allowed: format!(
+                    "times within the run: at most its length over the extent, {:e} s/cm",
+                    d / self.extent()
+                ),
+            });
+        }
         check(
             "min_duration_per_radius",
             self.min_duration_per_radius,

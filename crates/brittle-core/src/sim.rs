@@ -1130,6 +1130,19 @@ impl Simulation {
         find_fragments(&self.bodies.mass, &self.bodies.inertia, &x, &v, &w, bonds)
     }
 
+    /// The breaks up to the step that reached `t` (s), in the order they
+    /// came: those before t + Δt/2, which a run of `duration = t` takes
+    /// (it ends at the first step at or past t − Δt/2). Under
+    /// `break_moment = "crossing"` a break's time is its crossing, within
+    /// half a step of the step that removed it, so a break of that last
+    /// step can fall on either side.
+    pub fn broken_by(&self, t: f64) -> impl Iterator<Item = &BreakEvent> + Clone {
+        let until = t + 0.5 * self.gear.dt;
+        // Filtered, not cut: under "crossing" one step's crossings are not
+        // in time order.
+        self.breaks.iter().filter(move |b| b.time < until)
+    }
+
     /// The fragment masses (g, largest first) at an earlier time `t` (s):
     /// the components of the beams intact then, those intact now and those
     /// that broke after the step that reached `t` (a break within half a
@@ -1141,7 +1154,8 @@ impl Simulation {
         let n = self.bodies.len();
         let mut intact_then = self.beams.intact.clone();
         let until = t + 0.5 * self.gear.dt;
-        for b in self.breaks.iter().filter(|b| b.time > until) {
+        // The complement of broken_by(t): the breaks after it, undone.
+        for b in self.breaks.iter().filter(|b| b.time >= until) {
             intact_then[b.beam] = true;
         }
         let mut uf = UnionFind::new(n);
@@ -1486,7 +1500,13 @@ mod tests {
             now.len()
         );
         assert_eq!(long.fragment_masses_at(short.time()), then);
+        // At t itself, off the step grid, as observe_per_radius asks.
+        assert_ne!(short.time(), 1.5e-3);
+        assert_eq!(long.fragment_masses_at(1.5e-3), then);
         assert_eq!(long.fragment_masses_at(long.time()), now);
+        // The breaks by then are the shorter run's, energies and all.
+        let by: Vec<&BreakEvent> = long.broken_by(1.5e-3).collect();
+        assert_eq!(by, short.breaks.iter().collect::<Vec<_>>());
         // Before the first break, the whole lattice (less what is not
         // joined to it) is as it was: the masses of t = 0.
         let first = long.breaks[0].time;
@@ -1530,14 +1550,26 @@ mod tests {
                 "{list:?}"
             );
         }
+        // After a fixed end: it would be left out of every run.
+        assert_eq!(
+            refused(Config {
+                duration_per_radius: Some(1e-3),
+                observe_per_radius: vec![5e-4, 1.5e-3],
+                ..small_disc()
+            }),
+            Some("observe_per_radius".into())
+        );
         let fine = Config {
             duration_per_radius: Some(1e-3),
-            observe_per_radius: vec![2.5e-4, 5e-4],
+            observe_per_radius: vec![2.5e-4, 5e-4, 1e-3],
             ..small_disc()
         };
         assert_eq!(refused(fine.clone()), None);
         assert_eq!(fine.fixed_duration(), Some(1e-3 * 6.0));
-        assert_eq!(fine.observation_times(), vec![2.5e-4 * 6.0, 5e-4 * 6.0]);
+        assert_eq!(
+            fine.observation_times(),
+            vec![2.5e-4 * 6.0, 5e-4 * 6.0, 1e-3 * 6.0]
+        );
         assert!(!fine.reached_cap(1.0, 1e-7));
     }
 

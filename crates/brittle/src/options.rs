@@ -93,7 +93,7 @@ impl RunOptions {
             return Err(bad(
                 "--lean",
                 "with snapshots or --vtk".into(),
-                "a run without snapshots (a lean folder keeps only config.toml, summary.json and fragments.csv)",
+                "a run without snapshots (a lean folder keeps only config.toml, summary.json and fragments.csv, and observations.csv with observe_per_radius)",
             ));
         }
         if !(self.crack_angle_deg > 0.0 && self.crack_angle_deg <= 45.0) {

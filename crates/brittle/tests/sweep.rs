@@ -1475,4 +1475,21 @@ fn a_sweep_observed_at_its_end_is_its_analysis() {
         err.contains("--observed-at") && err.contains("0.0002, 0.001"),
         "{err}"
     );
+    assert_eq!(early["observed_at"], 2e-4);
+    assert!(end.get("observed_at").is_none());
+    let report = std::fs::read_to_string(out.join("analysis-at-2e-4/report.md")).unwrap();
+    assert!(report.contains("Read at t = 2e-4 s/cm × R"), "{report}");
+    // A folder that lost its observations.csv is damaged, named.
+    let run = std::fs::read_dir(out.join("runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.join("observations.csv").is_file())
+        .unwrap();
+    std::fs::remove_file(run.join("observations.csv")).unwrap();
+    let damaged = analyse(&[]);
+    let err = String::from_utf8_lossy(&damaged.stderr);
+    assert!(
+        !damaged.status.success() && err.contains("observations.csv"),
+        "{err}"
+    );
 }

@@ -1133,6 +1133,7 @@ mod tests {
 
     fn empty() -> Analysis {
         Analysis {
+            observed_at: None,
             version: String::new(),
             n_runs: 0,
             n_planned: None,

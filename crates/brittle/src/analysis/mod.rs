@@ -1072,6 +1072,10 @@ pub struct Analysis {
     pub arithmetic: Vec<String>,
     /// The E_c estimator that β, τ and the figures at E_c use.
     pub ec_estimator: EcEstimator,
+    /// With `--observed-at`: the time per radius (s/cm) the runs were read
+    /// at ([`analyze_at`]); absent for the runs' ends.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub observed_at: Option<f64>,
     /// One entry per radius, ascending.
     pub radii: Vec<RadiusResult>,
     /// Finite-size scaling of the transition, for three or more radii
@@ -1122,8 +1126,9 @@ pub fn analyze(dir: &Path, ec_from: EcEstimator) -> Result<Analysis, RunError> {
 
 /// The runs `runs` of the sweep folder `dir` as they were at
 /// `time_per_radius` × R (s/cm), one of the times of their
-/// `observe_per_radius`: each row's fragment scalars, broken beams, E_d and
-/// duration replaced by its summary.json observation then, its fragments by
+/// `observe_per_radius`: each row's fragment scalars, broken beams and E_d
+/// replaced by its summary.json observation then (its duration, energy
+/// ledger and projectile stay the end's), its fragments by
 /// observations.csv's masses then (their velocities and energies unknown:
 /// NaN), its crack paths (the end's) dropped. A run without that
 /// observation, or a collision (whose observations are the two discs'
@@ -1155,11 +1160,9 @@ pub fn observed_at(dir: &Path, runs: Vec<Run>, time_per_radius: f64) -> Result<V
                 ));
             }
             let summary = crate::output::read::read_summary(&folder)?;
-            let Some(o) = summary
-                .observations
-                .iter()
-                .find(|o| o.time_per_radius == time_per_radius)
-            else {
+            let Some(o) = summary.observations.iter().find(|o| {
+                crate::output::read::same_observation(o.time_per_radius, time_per_radius)
+            }) else {
                 let had: Vec<String> = summary
                     .observations
                     .iter()
@@ -1178,18 +1181,8 @@ pub fn observed_at(dir: &Path, runs: Vec<Run>, time_per_radius: f64) -> Result<V
                     ),
                 ));
             };
-            let masses = crate::output::read::read_observed_masses(&folder, time_per_radius)?;
-            if masses.len() != o.n_fragments {
-                return Err(RunError::Corrupt {
-                    path: folder.join("observations.csv"),
-                    line: None,
-                    why: format!(
-                        "{} fragments at {time_per_radius} s/cm, where summary.json says {}",
-                        masses.len(),
-                        o.n_fragments
-                    ),
-                });
-            }
+            // Checked against the summary's count by read_runs.
+            let masses = crate::output::read::read_observed_masses(&folder, o.time_per_radius)?;
             let row = RunRow {
                 n_fragments: o.n_fragments,
                 m_max: o.m_max,
@@ -1198,7 +1191,6 @@ pub fn observed_at(dir: &Path, runs: Vec<Run>, time_per_radius: f64) -> Result<V
                 m2: o.m2,
                 n_broken: o.n_broken,
                 cracking_energy: o.cracking_energy,
-                duration: o.time,
                 ..run.row
             };
             let frags = masses
@@ -1235,7 +1227,10 @@ pub fn analyze_at(
         return Err(not_a_sweep(dir));
     }
     let runs = observed_at(dir, runs, time_per_radius)?;
-    let analysis = analysis_of(dir, &runs, ec_from)?;
+    let analysis = Analysis {
+        observed_at: Some(time_per_radius),
+        ..analysis_of(dir, &runs, ec_from)?
+    };
     let out = dir.join(format!("analysis-at-{time_per_radius:e}"));
     if out.exists() && !out.is_dir() {
         return Err(RunError::Usage(crate::config::ConfigError {
@@ -1255,15 +1250,7 @@ pub fn analyze_at(
         let mut json = serde_json::to_string_pretty(&analysis).expect("serialises");
         json.push('\n');
         write_atomic(&tmp.join("summary.json"), json.as_bytes())?;
-        let note = format!(
-            "> Read at t = {time_per_radius:e} s/cm × R, from each run's observation then \
-             (`observe_per_radius`); fragment velocities and energies, crack paths and the \
-             energy ledger are the runs' ends', not shown here.\n\n"
-        );
-        write_atomic(
-            &tmp.join("report.md"),
-            (note + &report(&analysis)).as_bytes(),
-        )?;
+        write_atomic(&tmp.join("report.md"), report(&analysis).as_bytes())?;
         crate::files::swap_in(&tmp, &out)
     })();
     if written.is_err() {
@@ -1325,6 +1312,7 @@ pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Ana
         n_planned,
         arithmetic,
         ec_estimator: ec_from,
+        observed_at: None,
         finite_size: finite_size(runs, &results, ec_from),
         radii: results,
     };

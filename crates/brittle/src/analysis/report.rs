@@ -56,6 +56,17 @@ const PAPER: [Paper; 2] = [
 /// `analysis/report.md`: the figures and the table quantity | paper | measured.
 pub fn report(a: &Analysis) -> String {
     let mut s = String::from("# brittle: analysis of a sweep\n\n");
+    if let Some(k) = a.observed_at {
+        let _ = writeln!(
+            s,
+            "> **Read at t = {k:e} s/cm × R**, from each run's observation then \
+             (`observe_per_radius`, `brittle analyze --observed-at`): fragments, m_max, m_2, \
+             M1, M2, broken beams and E_d are those of that time. The fragments' velocities \
+             then are not kept (the v_x > 0 fraction is NaN), nor are the crack paths (no \
+             crack section, no figures); the energy-ledger error, the runs the cap stopped and \
+             the projectile are the runs' ends'.\n"
+        );
+    }
     let planned = match a.n_planned {
         Some(n) if n > a.n_runs => format!(
             " of the {n} the plan lists: **the sweep is unfinished**, and these are interim \
@@ -96,8 +107,10 @@ pub fn report(a: &Analysis) -> String {
         s.push_str(&summary_rows(a, r));
     }
     s.push_str(&per_energy_section(a));
-    s.push_str(&figures_section());
-    s.push_str(&crack_section(a));
+    if a.observed_at.is_none() {
+        s.push_str(&figures_section());
+        s.push_str(&crack_section(a));
+    }
     if let Some(fs) = &a.finite_size {
         s.push_str(&finite_size_section(fs));
     }

@@ -303,11 +303,7 @@ impl Observation {
             .map(|(&k, t)| {
                 let masses = sim.fragment_masses_at(t);
                 let (m1, m2) = moments(&masses);
-                // The breaks up to t, as fragment_masses_at counts them.
-                let before = sim
-                    .breaks()
-                    .iter()
-                    .filter(|b| b.time <= t + 0.5 * sim.time_step());
+                let before = sim.broken_by(t);
                 Observation {
                     time: t,
                     time_per_radius: k,
@@ -542,8 +538,9 @@ fn write_csv<T: Serialize>(path: &Path, rows: impl Iterator<Item = T>) -> io::Re
 }
 
 /// The files of a lean run folder: all that `brittle analyze` reads.
-/// (With `observe_per_radius`, `observations.csv` too: it is written before
-/// the lean folder's end.)
+/// With `observe_per_radius`, `observations.csv` too, which is written
+/// before the lean folder's end and checked by
+/// [`read::check_run_folder`].
 pub const LEAN_FILES: [&str; 3] = ["config.toml", "summary.json", "fragments.csv"];
 
 /// Every name a run folder may hold: the files and folders [`write_run`]

@@ -48,6 +48,13 @@ pub fn read_summary(dir: &Path) -> Result<Summary, RunError> {
     })
 }
 
+/// Whether two observation times per radius (s/cm) are the same one: a
+/// value read back from summary.json and from observations.csv, or typed
+/// as `--observed-at`, may differ from the written one in its last digit.
+pub fn same_observation(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
+}
+
 /// The fragment masses (g, largest first) of the run folder `dir`'s
 /// `observations.csv` at `time_per_radius` (s/cm, the value its
 /// summary.json's observation names), each finite and > 0; empty if the
@@ -74,7 +81,7 @@ pub fn read_observed_masses(dir: &Path, time_per_radius: f64) -> Result<Vec<f64>
         let (Some(k), Some(m)) = (field(ck), field(cm)) else {
             return Err(corrupt(&path, line, "a time or mass that is not a number"));
         };
-        if k == time_per_radius {
+        if same_observation(k, time_per_radius) {
             if !(m.is_finite() && m > 0.0) {
                 return Err(corrupt(
                     &path,
@@ -167,7 +174,8 @@ pub fn read_fragments(dir: &Path) -> Result<Vec<Frag>, RunError> {
 
 /// Check a run folder for what `brittle analyze` reads: its summary and
 /// configuration parse, and `fragments.csv` reads ([`read_fragments`])
-/// with as many fragments as the summary counts. Returns the summary and
+/// with as many fragments as the summary counts, and so does
+/// `observations.csv` at each of the summary's observations, if it has any. Returns the summary and
 /// the fragments.
 pub fn check_run_folder(dir: &Path) -> Result<(Summary, Vec<Frag>), RunError> {
     let summary = read_summary(dir)?;
@@ -179,6 +187,21 @@ pub fn check_run_folder(dir: &Path) -> Result<(Summary, Vec<Frag>), RunError> {
             .map(|s| 1 + text[..s.start].matches('\n').count() as u64);
         corrupt(&cfg, line, e.message())
     })?;
+    for o in &summary.observations {
+        let masses = read_observed_masses(dir, o.time_per_radius)?;
+        if masses.len() != o.n_fragments {
+            return Err(corrupt(
+                &dir.join("observations.csv"),
+                None,
+                format!(
+                    "{} fragments at {} s/cm, but summary.json counts {}",
+                    masses.len(),
+                    o.time_per_radius,
+                    o.n_fragments
+                ),
+            ));
+        }
+    }
     let frags = read_fragments(dir)?;
     if frags.len() != summary.n_fragments {
         return Err(corrupt(

@@ -121,14 +121,14 @@ pub(super) fn refuse_foreign_runs(plan: &Plan, jobs: &[Job], runs: &Path) -> Res
 /// Whether a finished run (its resolved configuration `made`, its
 /// `summary`) is the run `wanted` would make although the two differ in
 /// `max_duration`: they differ in nothing else, and the run ended (by the
-/// quiet rule, or at its fixed `duration`) a step or more before either cap.
+/// quiet rule, or at its fixed `duration` or `duration_per_radius`) a step or more before either cap.
 /// The cap acts only in the stop rule (a run is over at `max_duration`), so
 /// until then the two runs take the same steps, bit for bit; only the run's
 /// config.toml still names the cap it was made with.
 fn the_cap_did_not_act(made: &Config, wanted: &Config, summary: &crate::output::Summary) -> bool {
     let cap = made.max_duration.min(wanted.max_duration);
     differs_only_in_cap(made, wanted)
-        && (made.duration.is_some() || summary.duration < cap - step_of(summary))
+        && (made.fixed_duration().is_some() || summary.duration < cap - step_of(summary))
 }
 
 /// Whether the configurations `made` and `wanted` are equal but for
