@@ -942,16 +942,20 @@ fn estimator(key: &str, name: &str) -> PyResult<EcEstimator> {
     }
 }
 
-/// `brittle analyze DIR`: writes DIR/analysis/ and returns the path of its
-/// summary.json.
+/// `brittle analyze DIR [--observed-at K]`: writes DIR/analysis/ (or
+/// DIR/analysis-at-K/) and returns the path of its summary.json.
 #[pyfunction]
-#[pyo3(signature = (dir, ec = "parabola"))]
-fn analyze(py: Python<'_>, dir: PathBuf, ec: &str) -> PyResult<PathBuf> {
+#[pyo3(signature = (dir, ec = "parabola", observed_at = None))]
+fn analyze(py: Python<'_>, dir: PathBuf, ec: &str, observed_at: Option<f64>) -> PyResult<PathBuf> {
     let ec_from = estimator("ec", ec)?;
     let d: &Path = &dir;
-    py.detach(|| brittle::analysis::analyze(d, ec_from))
+    let out = py
+        .detach(|| match observed_at {
+            Some(k) => brittle::analysis::analyze_at(d, ec_from, k).map(|(_, out)| out),
+            None => brittle::analysis::analyze(d, ec_from).map(|_| d.join("analysis")),
+        })
         .map_err(run_error)?;
-    Ok(dir.join("analysis").join("summary.json"))
+    Ok(out.join("summary.json"))
 }
 
 /// `brittle material`: the lattice of `config` as an elastic material over

@@ -326,6 +326,26 @@ def test_sweep_status_and_analyze_mirror_the_cli(tmp_path):
         brittle.sweep(tmp_path / "t", preset="nope")
     with pytest.raises(ValueError, match="ec"):
         brittle.analyze(tmp_path / "s", ec="middle")
+    # These runs observed nothing: a time they did not observe is refused.
+    with pytest.raises(ValueError, match="observed_at.*observe_per_radius"):
+        brittle.analyze(tmp_path / "s", observed_at=5e-4)
+
+
+def test_analyze_observed_at_reads_the_runs_earlier(tmp_path):
+    """Runs of 1 ms/cm × R observed at 0.2 and 1 ms/cm: read at their end,
+    the analysis is the end's; earlier, fewer beams had broken."""
+    opts = dict(radii=[3.0], energies=[5e6, 1e7, 2e7], seeds=2, jobs=2, lean=True,
+                set=dict(duration_per_radius=1e-3, observe_per_radius=[2e-4, 1e-3]))
+    brittle.sweep(tmp_path / "s", **opts)
+    end = brittle.analyze(tmp_path / "s")
+    at_end = brittle.analyze(tmp_path / "s", observed_at=1e-3)
+    early = brittle.analyze(tmp_path / "s", observed_at=2e-4)
+    assert (tmp_path / "s" / "analysis-at-2e-4" / "report.md").exists()
+    assert early["observed_at"] == 2e-4 and "observed_at" not in end
+    frac = lambda a: [p["m_max_frac"]["mean"] for p in a["radii"][0]["points"]]
+    assert frac(at_end) == frac(end)
+    ed = lambda a: [p["cracking_efficiency"]["mean"] for p in a["radii"][0]["points"]]
+    assert all(x <= y for x, y in zip(ed(early), ed(end))) and ed(early) != ed(end)
 
 
 def test_a_loading_of_ones_own_a_rigid_translation_breaks_nothing():

@@ -303,11 +303,14 @@ def sweep(
     )
 
 
-def analyze(dir: PathLike, ec: str = "parabola") -> dict[str, Any]:
+def analyze(dir: PathLike, ec: str = "parabola", observed_at: Optional[float] = None) -> dict[str, Any]:
     """``brittle analyze DIR``: the figures, report.md and summary.json of a
     sweep folder, written to ``DIR/analysis``; returns that summary.json as a
-    dict. ``ec`` is the estimator of E_c: "parabola", "top-centre" or "fit"."""
-    path = _brittle.analyze(os.fspath(dir), ec)
+    dict. ``ec`` is the estimator of E_c: "parabola", "top-centre" or "fit".
+    With ``observed_at`` (s/cm), the runs as they were at that time × R, one
+    of their ``observe_per_radius`` (``--observed-at``), written to
+    ``DIR/analysis-at-K`` without figures."""
+    path = _brittle.analyze(os.fspath(dir), ec, observed_at)
     with open(path) as f:
         summary: dict[str, Any] = json.load(f)
     return summary
