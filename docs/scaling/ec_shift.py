@@ -1,0 +1,216 @@
+#!/usr/bin/env python3
+"""How far E_c moves between two times of looking, or between two radii.
+
+`brittle analyze --ec fit` gives E_c per radius (and `--observed-at K` per
+time) each with its own bootstrap interval over seeds. A difference needs
+its own interval:
+
+* `times RUNS K1 K2`: the same runs read at two times. Each energy's runs
+  are resampled once and both times read from the same resample (paired),
+  so the shift's interval is much narrower than the two intervals' overlap
+  suggests. Printed per radius: ln E_c(K2) − ln E_c(K1) as a percentage.
+* `radii RUNS R1 R2 K`: two radii's runs (independent), resampled apart;
+  the shift of the specific energy e_c = E_c/m_tot (erg/g) from R1 to R2,
+  read at K (the question of the paper's "E_c/m_tot falls by ≈ 9% from
+  R = 20 to 30").
+
+E_c is the fit of the top as `brittle analyze --ec fit` has it: the
+least-squares parabola in ln E_0 through the top of m_2/m_tot at half
+maximum, the stretch found on the means and kept for the resamples, the
+vertex clamped to the stretch; the script reproduces analyze's values.
+Intervals are 95% percentile intervals. K is in s/cm as in
+`observe_per_radius`; a K at the run's end (within 0.1%) reads the run's
+end (summary.json's own m_second). Standard library only.
+
+Usage:
+    python3 ec_shift.py times RUNS_DIR K1 K2 [RESAMPLES]
+    python3 ec_shift.py radii RUNS_DIR R1 R2 K [RESAMPLES]
+"""
+
+import glob
+import json
+import math
+import os
+import random
+import sys
+from collections import defaultdict
+
+
+def m2_frac_at(summary, k):
+    """m_2/m_tot of one run as it was at k × R (s/cm)."""
+    for o in summary["observations"]:
+        if abs(o["time_per_radius"] - k) < 1e-12:
+            return o["m_second"] / summary["total_mass"]
+    if abs(k * summary["radius"] - summary["duration"]) <= 1e-3 * summary["duration"]:
+        return summary["m_second"] / summary["total_mass"]
+    raise SystemExit(f"error: run seed {summary['seed']} E {summary['energy']} has no observation at {k} s/cm")
+
+
+def top_stretch(y, se, level=0.5):
+    """brittle's stats::top_stretch: the stretch above level × max, bridging one point within its error."""
+    k = max(range(len(y)), key=lambda i: y[i])
+    h = level * y[k]
+    above = lambda i: y[i] > h  # noqa: E731
+    lo = hi = k
+    while lo > 0:
+        if above(lo - 1):
+            lo -= 1
+        elif y[lo - 1] + se[lo - 1] > h and lo >= 2 and above(lo - 2):
+            lo -= 2
+        else:
+            break
+    n = len(y)
+    while hi + 1 < n:
+        if above(hi + 1):
+            hi += 1
+        elif y[hi + 1] + se[hi + 1] > h and hi + 2 < n and above(hi + 2):
+            hi += 2
+        else:
+            break
+    while hi - lo < 2 and hi - lo + 1 < n:
+        left = y[lo - 1] if lo > 0 else -math.inf
+        right = y[hi + 1] if hi + 1 < n else -math.inf
+        if left >= right:
+            lo -= 1
+        else:
+            hi += 1
+    return lo, hi
+
+
+def fit_vertex(x, y, w, lo, hi):
+    """brittle's stats::fit_vertex: the weighted least-squares parabola's vertex, clamped to the stretch."""
+    k = max(range(lo, hi + 1), key=lambda i: y[i])
+    if hi < lo + 2:
+        return x[k]
+    idx = range(lo, hi + 1)
+    sw = sum(w[i] for i in idx)
+    xm = sum(w[i] * x[i] for i in idx) / sw
+    s = (x[hi] - x[lo]) / 2
+    m = [0.0] * 5
+    r = [0.0] * 3
+    for i in idx:
+        u = (x[i] - xm) / s
+        for p in range(5):
+            m[p] += w[i] * u**p
+            if p < 3:
+                r[p] += w[i] * u**p * y[i]
+    mat = [[m[0], m[1], m[2]], [m[1], m[2], m[3]], [m[2], m[3], m[4]]]
+
+    def det3(a):
+        return (
+            a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+        )
+
+    d = det3(mat)
+    if d == 0 or not math.isfinite(d):
+        return x[k]
+
+    def col(c):
+        a = [row[:] for row in mat]
+        for j in range(3):
+            a[j][c] = r[j]
+        return det3(a) / d
+
+    c0, b, a = col(0), col(1), col(2)
+    if a >= 0 or not math.isfinite(a) or not math.isfinite(b):
+        return x[k]
+    u = min(max(-b / (2 * a), (x[lo] - xm) / s), (x[hi] - xm) / s)
+    return xm + s * u
+
+
+def mean_se(v):
+    n = len(v)
+    mu = sum(v) / n
+    var = sum((a - mu) ** 2 for a in v) / (n - 1) if n > 1 else 0.0
+    return mu, math.sqrt(var / n)
+
+
+def read_runs(runs, times):
+    """{radius: {energy: [(seed, m_tot, m_2/m_tot at each of times)]}} of the finished runs."""
+    by_radius = defaultdict(lambda: defaultdict(list))
+    for f in sorted(glob.glob(os.path.join(runs, "*", "summary.json"))):
+        with open(f) as fh:
+            s = json.load(fh)
+        by_radius[s["radius"]][s["energy"]].append((s["seed"], s["total_mass"], *[m2_frac_at(s, k) for k in times]))
+    return by_radius
+
+
+class Curve:
+    """One radius's m_2/m_tot over energy at one time (column j of its runs), ready to resample."""
+
+    def __init__(self, pts, j):
+        self.energies = sorted(pts)
+        self.x = [math.log(e) for e in self.energies]
+        self.cols = [sorted(pts[e]) for e in self.energies]
+        self.w = [len(c) for c in self.cols]
+        self.j = j
+        ms = [mean_se([r[j] for r in c]) for c in self.cols]
+        self.lo, self.hi = top_stretch([a for a, _ in ms], [b for _, b in ms])
+        self.ln_ec = fit_vertex(self.x, [a for a, _ in ms], self.w, self.lo, self.hi)
+        self.mass = sum(r[1] for c in self.cols for r in c) / sum(self.w)
+
+    def draw(self, rng):
+        return [[rng.randrange(len(c)) for _ in c] for c in self.cols]
+
+    def ln_ec_of(self, picks, j=None):
+        j = self.j if j is None else j
+        y = [sum(c[i][j] for i in p) / len(p) for c, p in zip(self.cols, picks)]
+        return fit_vertex(self.x, y, self.w, self.lo, self.hi)
+
+
+def percent_interval(shifts):
+    shifts = sorted(shifts)
+    n = len(shifts)
+    return math.expm1(shifts[int(0.025 * n)]), math.expm1(shifts[int(0.975 * n) - 1])
+
+
+def times(runs, k1, k2, resamples):
+    rng = random.Random(33)
+    for radius, pts in sorted(read_runs(runs, [k1, k2]).items()):
+        c1, c2 = Curve(pts, 2), Curve(pts, 3)
+        shifts = []
+        for _ in range(resamples):
+            picks = c1.draw(rng)
+            shifts.append(c2.ln_ec_of(picks) - c1.ln_ec_of(picks))
+        lo, hi = percent_interval(shifts)
+        print(
+            f"R = {radius:g} cm: E_c {math.exp(c1.ln_ec):.3e} erg at {k1:g} s/cm, {math.exp(c2.ln_ec):.3e} at {k2:g}; "
+            f"shift {math.expm1(c2.ln_ec - c1.ln_ec):+.1%} [{lo:+.1%}, {hi:+.1%}] "
+            f"(paired, {resamples} resamples, {sum(c1.w)} runs)"
+        )
+
+
+def radii(runs, r1, r2, k, resamples):
+    by_radius = read_runs(runs, [k])
+    for r in (r1, r2):
+        if r not in by_radius:
+            raise SystemExit(f"error: no finished runs at R = {r:g} cm in {runs} (radii: {sorted(by_radius)})")
+    rng = random.Random(33)
+    a, b = Curve(by_radius[r1], 2), Curve(by_radius[r2], 2)
+    # e_c = E_c / m_tot: ln e_c(R2) − ln e_c(R1).
+    offset = math.log(a.mass) - math.log(b.mass)
+    shifts = [b.ln_ec_of(b.draw(rng)) - a.ln_ec_of(a.draw(rng)) + offset for _ in range(resamples)]
+    lo, hi = percent_interval(shifts)
+    ea, eb = math.exp(a.ln_ec) / a.mass, math.exp(b.ln_ec) / b.mass
+    print(
+        f"at {k:g} s/cm: e_c {ea:.4g} erg/g at R = {r1:g} cm ({sum(a.w)} runs), {eb:.4g} at R = {r2:g} ({sum(b.w)} runs); "
+        f"shift {eb / ea - 1:+.1%} [{lo:+.1%}, {hi:+.1%}] ({resamples} resamples)"
+    )
+
+
+def main():
+    args = sys.argv[1:]
+    try:
+        if len(args) >= 4 and args[0] == "times":
+            return times(args[1], float(args[2]), float(args[3]), int(args[4]) if len(args) > 4 else 2000)
+        if len(args) >= 5 and args[0] == "radii":
+            return radii(args[1], float(args[2]), float(args[3]), float(args[4]), int(args[5]) if len(args) > 5 else 2000)
+    except ValueError as e:
+        raise SystemExit(f"error: {e}\n{__doc__}")
+    raise SystemExit(__doc__)
+
+
+if __name__ == "__main__":
+    main()
