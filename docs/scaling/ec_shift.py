@@ -13,6 +13,9 @@ its own interval:
   the shift of the specific energy e_c = E_c/m_tot (erg/g) from R1 to R2,
   read at K (the question of the paper's "E_c/m_tot falls by ≈ 9% from
   R = 20 to 30").
+* `late RUNS K`: how much breaking is left after K: per radius, the beams
+  broken per run in each window between the runs' observations, and how
+  many runs break, change their largest or their second fragment after K.
 
 E_c is the fit of the top as `brittle analyze --ec fit` has it: the
 least-squares parabola in ln E_0 through the top of m_2/m_tot at half
@@ -25,6 +28,7 @@ end (summary.json's own m_second). Standard library only.
 Usage:
     python3 ec_shift.py times RUNS_DIR K1 K2 [RESAMPLES]
     python3 ec_shift.py radii RUNS_DIR R1 R2 K [RESAMPLES]
+    python3 ec_shift.py late RUNS_DIR K
 """
 
 import glob
@@ -200,11 +204,50 @@ def radii(runs, r1, r2, k, resamples):
     )
 
 
+def late(runs, k):
+    by_radius = defaultdict(list)
+    for f in sorted(glob.glob(os.path.join(runs, "*", "summary.json"))):
+        with open(f) as fh:
+            by_radius[None].append(json.load(fh))
+    per = defaultdict(list)
+    for s in by_radius[None]:
+        per[s["radius"]].append(s)
+    for radius, ss in sorted(per.items()):
+        windows = defaultdict(float)
+        broke = largest = second = 0
+        for s in ss:
+            obs = sorted(s["observations"], key=lambda o: o["time_per_radius"])
+            at = [o for o in obs if abs(o["time_per_radius"] - k) < 1e-12]
+            if not at:
+                raise SystemExit(f"error: run seed {s['seed']} E {s['energy']} has no observation at {k} s/cm")
+            at = at[0]
+            previous = (0.0, 0)
+            for o in obs + [{"time_per_radius": s["duration"] / s["radius"], "n_broken": s["n_broken"]}]:
+                windows[(previous[0], o["time_per_radius"])] += o["n_broken"] - previous[1]
+                previous = (o["time_per_radius"], o["n_broken"])
+            broke += s["n_broken"] > at["n_broken"]
+            largest += s["m_max"] != at["m_max"]
+            second += s["m_second"] != at["m_second"]
+        n = len(ss)
+        # Windows keyed by their ends in ms/cm, rounded so that runs' ends a step apart merge.
+        merged = defaultdict(float)
+        for (a, b), v in windows.items():
+            merged[(round(a * 1e3, 3), round(b * 1e3, 3))] += v
+        cells = ", ".join(f"{a:g}–{b:g}: {v / n:.3g}" for (a, b), v in sorted(merged.items()))
+        print(f"R = {radius:g} cm, {n} runs: beams broken per run in each window (ms/cm) {cells}")
+        print(
+            f"    after {k * 1e3:g} ms/cm: {broke} runs break again, {largest} change their largest "
+            f"fragment, {second} their second"
+        )
+
+
 def main():
     args = sys.argv[1:]
     try:
         if len(args) >= 4 and args[0] == "times":
             return times(args[1], float(args[2]), float(args[3]), int(args[4]) if len(args) > 4 else 2000)
+        if len(args) == 3 and args[0] == "late":
+            return late(args[1], float(args[2]))
         if len(args) >= 5 and args[0] == "radii":
             return radii(args[1], float(args[2]), float(args[3]), float(args[4]), int(args[5]) if len(args) > 5 else 2000)
     except ValueError as e:
