@@ -942,18 +942,26 @@ fn estimator(key: &str, name: &str) -> PyResult<EcEstimator> {
     }
 }
 
-/// `brittle analyze DIR [--observed-at K]`: writes DIR/analysis/ (or
-/// DIR/analysis-at-K/) and returns the path of its summary.json.
+/// `brittle analyze DIR [--observed-at K] [--radii R,...]`: writes
+/// DIR/analysis/ (or DIR/analysis-at-K/, each with `-R10-R20` for a choice of
+/// radii) and returns the path of its summary.json.
 #[pyfunction]
-#[pyo3(signature = (dir, ec = "parabola", observed_at = None))]
-fn analyze(py: Python<'_>, dir: PathBuf, ec: &str, observed_at: Option<f64>) -> PyResult<PathBuf> {
-    let ec_from = estimator("ec", ec)?;
+#[pyo3(signature = (dir, ec = "parabola", observed_at = None, radii = None))]
+fn analyze(
+    py: Python<'_>,
+    dir: PathBuf,
+    ec: &str,
+    observed_at: Option<f64>,
+    radii: Option<Vec<f64>>,
+) -> PyResult<PathBuf> {
+    let opts = brittle::analysis::AnalyzeOptions {
+        ec_from: estimator("ec", ec)?,
+        observed_at,
+        radii: radii.unwrap_or_default(),
+    };
     let d: &Path = &dir;
-    let out = py
-        .detach(|| match observed_at {
-            Some(k) => brittle::analysis::analyze_at(d, ec_from, k).map(|(_, out)| out),
-            None => brittle::analysis::analyze(d, ec_from).map(|_| d.join("analysis")),
-        })
+    let (_, out) = py
+        .detach(|| brittle::analysis::analyze(d, &opts))
         .map_err(run_error)?;
     Ok(out.join("summary.json"))
 }

@@ -329,6 +329,12 @@ def test_sweep_status_and_analyze_mirror_the_cli(tmp_path):
     # These runs observed nothing: a time they did not observe is refused.
     with pytest.raises(ValueError, match="observed_at.*observe_per_radius"):
         brittle.analyze(tmp_path / "s", observed_at=5e-4)
+    # Only some radii: the folder is named with them; a radius without runs is refused.
+    only = brittle.analyze(tmp_path / "s", radii=[6])
+    assert only["only_radii"] == [6.0] and only["radii"] == a["radii"]
+    assert (tmp_path / "s" / "analysis-R6" / "summary.json").exists()
+    with pytest.raises(ValueError, match="radii.*7.*finished runs: 6"):
+        brittle.analyze(tmp_path / "s", radii=[7.0])
 
 
 def test_analyze_observed_at_reads_the_runs_earlier(tmp_path):

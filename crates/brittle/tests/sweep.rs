@@ -1379,6 +1379,52 @@ fn a_locate_sweep_on_a_small_disc_adds_rounds_and_shards_reach_the_same() {
     assert!(runs_csv(&both).lines().any(|l| l.starts_with("3.0,")));
 }
 
+/// A lean sweep of small discs at `radii`, energies 5e6, 1e7 and 2e7 erg,
+/// `seeds` seeds, each run lasting `duration_per_radius` × R and observed at
+/// `observe` (a TOML list of s/cm), made in `out`.
+fn observed_sweep(out: &Path, radii: &str, seeds: &str, duration_per_radius: &str, observe: &str) {
+    let made = Command::new(env!("CARGO_BIN_EXE_brittle"))
+        .args(["sweep", "--out"])
+        .arg(out)
+        .args([
+            "--radii",
+            radii,
+            "--energies",
+            "5e6,1e7,2e7",
+            "--seeds",
+            seeds,
+            "--lean",
+        ])
+        .args([
+            "--set",
+            &format!("duration_per_radius={duration_per_radius}"),
+        ])
+        .args(["--set", &format!("observe_per_radius={observe}")])
+        .output()
+        .unwrap();
+    assert!(
+        made.status.success(),
+        "{}",
+        String::from_utf8_lossy(&made.stderr)
+    );
+}
+
+/// `brittle analyze OUT EXTRA...`.
+fn analyze_sweep(out: &Path, extra: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_brittle"))
+        .arg("analyze")
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+/// `OUT/SUB/summary.json` of an analysis.
+fn analysis_summary(out: &Path, sub: &str) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join(sub).join("summary.json")).unwrap())
+        .unwrap()
+}
+
 /// A sweep read by `--observed-at` at the time its runs end is its own
 /// analysis (the observation's fragments against the end's, by another
 /// path: the beams intact then, fragments.csv's rows); read earlier it
@@ -1387,41 +1433,9 @@ fn a_locate_sweep_on_a_small_disc_adds_rounds_and_shards_reach_the_same() {
 fn a_sweep_observed_at_its_end_is_its_analysis() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("s");
-    let made = Command::new(env!("CARGO_BIN_EXE_brittle"))
-        .args(["sweep", "--out"])
-        .arg(&out)
-        .args([
-            "--radii",
-            "3",
-            "--energies",
-            "5e6,1e7,2e7",
-            "--seeds",
-            "3",
-            "--lean",
-            "--set",
-            "duration_per_radius=1e-3",
-            "--set",
-            "observe_per_radius=[2e-4,1e-3]",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        made.status.success(),
-        "{}",
-        String::from_utf8_lossy(&made.stderr)
-    );
-    let analyse = |extra: &[&str]| {
-        Command::new(env!("CARGO_BIN_EXE_brittle"))
-            .arg("analyze")
-            .arg(&out)
-            .args(extra)
-            .output()
-            .unwrap()
-    };
-    let read = |sub: &str| -> serde_json::Value {
-        serde_json::from_str(&std::fs::read_to_string(out.join(sub).join("summary.json")).unwrap())
-            .unwrap()
-    };
+    observed_sweep(&out, "3", "3", "1e-3", "[2e-4,1e-3]");
+    let analyse = |extra: &[&str]| analyze_sweep(&out, extra);
+    let read = |sub: &str| analysis_summary(&out, sub);
     for extra in [
         &[][..],
         &["--observed-at", "1e-3"],
@@ -1490,6 +1504,51 @@ fn a_sweep_observed_at_its_end_is_its_analysis() {
     let err = String::from_utf8_lossy(&damaged.stderr);
     assert!(
         !damaged.status.success() && err.contains("observations.csv"),
+        "{err}"
+    );
+}
+
+/// `analyze --radii` reads only the runs at those radii: each radius's
+/// numbers are the whole folder's analysis's, the others are left out (the
+/// plan's count too), the folder is named with them, and a radius without
+/// runs is refused, naming the ones there are.
+#[test]
+fn analyze_of_some_radii_is_the_whole_analysis_at_those_radii() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    observed_sweep(&out, "3,4", "2", "5e-4", "[2e-4]");
+    let analyse = |extra: &[&str]| analyze_sweep(&out, extra);
+    let read = |sub: &str| analysis_summary(&out, sub);
+    for extra in [
+        &[][..],
+        &["--radii", "4"],
+        &["--observed-at", "2e-4"],
+        &["--observed-at", "2e-4", "--radii", "3"],
+    ] {
+        let o = analyse(extra);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let (all, four) = (read("analysis"), read("analysis-R4"));
+    assert_eq!(all["radii"].as_array().unwrap().len(), 2);
+    assert_eq!(four["radii"].as_array().unwrap().len(), 1);
+    assert_eq!(four["radii"][0], all["radii"][1]);
+    assert_eq!(four["only_radii"], serde_json::json!([4.0]));
+    assert!(all.get("only_radii").is_none());
+    assert_eq!(
+        (four["n_runs"].as_u64(), four["n_planned"].as_u64()),
+        (Some(6), Some(6))
+    );
+    assert!(out.join("analysis-R4/fig3_largest_fragments.png").is_file());
+    let (all_early, three_early) = (read("analysis-at-2e-4"), read("analysis-at-2e-4-R3"));
+    assert_eq!(three_early["radii"][0], all_early["radii"][0]);
+    assert_eq!(three_early["observed_at"], 2e-4);
+    let report = std::fs::read_to_string(out.join("analysis-R4/report.md")).unwrap();
+    assert!(report.contains("Only the runs at R = 4 cm"), "{report}");
+    let refused = analyse(&["--radii", "3,5"]);
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert_eq!(refused.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--radii") && err.contains("5") && err.contains("3, 4"),
         "{err}"
     );
 }

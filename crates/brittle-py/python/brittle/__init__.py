@@ -303,14 +303,21 @@ def sweep(
     )
 
 
-def analyze(dir: PathLike, ec: str = "parabola", observed_at: Optional[float] = None) -> dict[str, Any]:
+def analyze(
+    dir: PathLike,
+    ec: str = "parabola",
+    observed_at: Optional[float] = None,
+    radii: Optional[Sequence[float]] = None,
+) -> dict[str, Any]:
     """``brittle analyze DIR``: the figures, report.md and summary.json of a
     sweep folder, written to ``DIR/analysis``; returns that summary.json as a
     dict. ``ec`` is the estimator of E_c: "parabola", "top-centre" or "fit".
     With ``observed_at`` (s/cm), the runs as they were at that time × R, one
     of their ``observe_per_radius`` (``--observed-at``), written to
-    ``DIR/analysis-at-K`` without figures."""
-    path = _brittle.analyze(os.fspath(dir), ec, observed_at)
+    ``DIR/analysis-at-K`` without figures. With ``radii`` (cm), only the runs
+    at those radii (``--radii``; each must have finished runs), written to a
+    folder named with them (``DIR/analysis-R10-R20``)."""
+    path = _brittle.analyze(os.fspath(dir), ec, observed_at, None if radii is None else [float(r) for r in radii])
     with open(path) as f:
         summary: dict[str, Any] = json.load(f)
     return summary

@@ -176,7 +176,9 @@ def sweep(
     locate_max_runs: int | None = None,
     locate_estimator: str | None = None,
 ) -> list[Any]: ...
-def analyze(dir: _StrPath, ec: str = "parabola", observed_at: float | None = None) -> Path:
-    """`brittle analyze DIR [--observed-at K]`: writes DIR/analysis/ (or DIR/analysis-at-K/) and returns the path of its summary.json."""
+def analyze(
+    dir: _StrPath, ec: str = "parabola", observed_at: float | None = None, radii: list[float] | None = None
+) -> Path:
+    """`brittle analyze DIR [--observed-at K] [--radii R,...]`: writes DIR/analysis/ (or DIR/analysis-at-K/, each with `-R10-R20` for a choice of radii) and returns the path of its summary.json."""
 def material(config: Config, seeds: int = 10, strengths: bool = False) -> dict[str, Any]:
     """`brittle material`: the lattice of `config` as an elastic material over seeds 1..=seeds (material.json as a dict); with `strengths`, the platen tests' strengths too."""

@@ -1134,6 +1134,7 @@ mod tests {
     fn empty() -> Analysis {
         Analysis {
             observed_at: None,
+            only_radii: None,
             version: String::new(),
             n_runs: 0,
             n_planned: None,

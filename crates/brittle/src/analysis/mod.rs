@@ -35,7 +35,7 @@ use serde::Serialize;
 use stats::{
     bootstrap, linear_fit, log_binned_density, mean_stderr, peak, power_law_fit, top_centre,
 };
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Bins per decade of the log-binned densities (Figs. 6 and 9, the τ fit).
 const DENSITY_BINS_PER_DECADE: usize = 5;
@@ -1073,9 +1073,13 @@ pub struct Analysis {
     /// The E_c estimator that β, τ and the figures at E_c use.
     pub ec_estimator: EcEstimator,
     /// With `--observed-at`: the time per radius (s/cm) the runs were read
-    /// at ([`analyze_at`]); absent for the runs' ends.
+    /// at ([`AnalyzeOptions::observed_at`]); absent for the runs' ends.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub observed_at: Option<f64>,
+    /// With `--radii`: the radii (cm) read, of a folder that has more;
+    /// absent when every radius is.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub only_radii: Option<Vec<f64>>,
     /// One entry per radius, ascending.
     pub radii: Vec<RadiusResult>,
     /// Finite-size scaling of the transition, for three or more radii
@@ -1083,34 +1087,91 @@ pub struct Analysis {
     pub finite_size: Option<scaling::FiniteSize>,
 }
 
-/// Run the analysis of `dir` and write `dir/analysis/`, with E_c located by
-/// `ec_from` for everything measured at or above it. The folder is written
-/// under a temporary name (`.analysis.tmp-PID`), flushed to the disk and
-/// swapped in whole ([`crate::files::swap_in`]): `analysis/` is always the
-/// whole old analysis or the whole new one, even if the analysis is killed
-/// or the disk fills; the temporary is removed if anything fails.
-pub fn analyze(dir: &Path, ec_from: EcEstimator) -> Result<Analysis, RunError> {
-    let out = dir.join("analysis");
-    // `analysis` is replaced only if it is a folder (the last analysis): a
-    // file of that name is a user's, refused before anything is computed.
+/// What an analysis of a sweep folder reads and how it locates E_c
+/// (`brittle analyze`'s flags).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct AnalyzeOptions {
+    /// How E_c is located for everything measured at or above it.
+    pub ec_from: EcEstimator,
+    /// Read the runs as they were at K × R (s/cm), one of the times of
+    /// their `observe_per_radius` ([`observed_at`]); their ends if `None`.
+    pub observed_at: Option<f64>,
+    /// Only the runs at these radii (cm), each of which must have finished
+    /// runs; every radius if empty. For a sweep still running at its
+    /// largest radius, or the scaling without some sizes.
+    pub radii: Vec<f64>,
+}
+
+impl AnalyzeOptions {
+    /// The folder of the sweep folder the analysis is written to:
+    /// `analysis`, `analysis-at-K` (K as given, `{:e}`), each with
+    /// `-R10-R20-R30` appended when only some radii are read.
+    pub fn folder_name(&self) -> String {
+        let mut name = match self.observed_at {
+            Some(k) => format!("analysis-at-{k:e}"),
+            None => "analysis".to_string(),
+        };
+        if !self.radii.is_empty() {
+            let mut radii = self.radii.clone();
+            radii.sort_by(f64::total_cmp);
+            radii.dedup();
+            for r in radii {
+                name.push_str(&format!("-R{r}"));
+            }
+        }
+        name
+    }
+}
+
+/// Run the analysis of the sweep folder `dir` that `opts` asks for and write
+/// it to `dir/NAME/` ([`AnalyzeOptions::folder_name`]): summary.json,
+/// report.md and, for the runs' ends, the figures. Reading the ends first
+/// rebuilds the folder's runs.csv ([`load`]); a reading at an observation
+/// leaves it. The folder is written under a temporary name
+/// (`.NAME.tmp-PID`), flushed to the disk and swapped in whole
+/// ([`crate::files::swap_in`]): `NAME/` is always the whole old analysis or
+/// the whole new one, even if the analysis is killed or the disk fills; the
+/// temporary is removed if anything fails. A file (not a folder) of that
+/// name is the user's and is refused before anything is computed.
+pub fn analyze(dir: &Path, opts: &AnalyzeOptions) -> Result<(Analysis, PathBuf), RunError> {
+    let name = opts.folder_name();
+    let out = dir.join(&name);
     if out.exists() && !out.is_dir() {
         return Err(RunError::Usage(crate::config::ConfigError {
             key: "DIR".into(),
             value: dir.display().to_string(),
             allowed: format!(
-                "a sweep folder whose `analysis` is the folder of an earlier analysis or \
+                "a sweep folder whose `{name}` is the folder of an earlier analysis or \
                  absent: {} is a file (move it to analyse here)",
                 out.display()
             ),
         }));
     }
-    let runs = load(dir)?;
-    let analysis = analysis_of(dir, &runs, ec_from)?;
-    let tmp = dir.join(format!(".analysis.tmp-{}", std::process::id()));
+    let runs = match opts.observed_at {
+        None => load(dir)?,
+        Some(_) => read_runs(dir)?,
+    };
+    if runs.is_empty() {
+        return Err(not_a_sweep(dir));
+    }
+    let runs = of_radii(runs, &opts.radii)?;
+    let runs = match opts.observed_at {
+        Some(k) => observed_at(dir, runs, k)?,
+        None => runs,
+    };
+    let mut analysis = analysis_of(dir, &runs, opts.ec_from)?;
+    analysis.observed_at = opts.observed_at;
+    if !opts.radii.is_empty() {
+        analysis.n_planned = n_planned(dir, Some(&opts.radii));
+        analysis.only_radii = Some(analysis.radii.iter().map(|r| r.radius).collect());
+    }
+    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
     let written = (|| {
         let _ = std::fs::remove_dir_all(&tmp);
         std::fs::create_dir(&tmp)?;
-        write_figures(&tmp, &runs, &analysis)?;
+        if opts.observed_at.is_none() {
+            write_figures(&tmp, &runs, &analysis)?;
+        }
         let mut json = serde_json::to_string_pretty(&analysis).expect("serialises");
         json.push('\n');
         write_atomic(&tmp.join("summary.json"), json.as_bytes())?;
@@ -1120,8 +1181,52 @@ pub fn analyze(dir: &Path, ec_from: EcEstimator) -> Result<Analysis, RunError> {
     if written.is_err() {
         let _ = std::fs::remove_dir_all(&tmp);
     }
-    written.map_err(|source| RunError::Io { path: out, source })?;
-    Ok(analysis)
+    written.map_err(|source| RunError::Io {
+        path: out.clone(),
+        source,
+    })?;
+    Ok((analysis, out))
+}
+
+/// The runs of `runs` at the radii `radii` (cm; all of them if empty). A
+/// radius without finished runs is refused, naming the radii there are.
+fn of_radii(runs: Vec<Run>, radii: &[f64]) -> Result<Vec<Run>, RunError> {
+    if radii.is_empty() {
+        return Ok(runs);
+    }
+    let mut have: Vec<f64> = runs.iter().map(|r| r.row.radius).collect();
+    have.sort_by(f64::total_cmp);
+    have.dedup();
+    if let Some(&missing) = radii.iter().find(|r| !have.contains(r)) {
+        let listed: Vec<String> = have.iter().map(|r| r.to_string()).collect();
+        return Err(RunError::Usage(crate::config::ConfigError {
+            key: "--radii".into(),
+            value: missing.to_string(),
+            allowed: format!(
+                "radii (cm) of the sweep's finished runs: {}",
+                listed.join(", ")
+            ),
+        }));
+    }
+    Ok(runs
+        .into_iter()
+        .filter(|r| radii.contains(&r.row.radius))
+        .collect())
+}
+
+/// The runs the folder's `plan.toml` lists (at the radii `only`, if given),
+/// when it has one.
+fn n_planned(dir: &Path, only: Option<&[f64]>) -> Option<usize> {
+    // The whole plan, not a shard of it: shards write the same plan.toml.
+    std::fs::read_to_string(dir.join("plan.toml"))
+        .ok()
+        .and_then(|t| toml::from_str::<crate::sweep::Plan>(&t).ok())
+        .map(|p| {
+            p.jobs()
+                .iter()
+                .filter(|j| only.is_none_or(|radii| radii.contains(&j.radius)))
+                .count()
+        })
 }
 
 /// The runs `runs` of the sweep folder `dir` as they were at
@@ -1213,56 +1318,6 @@ pub fn observed_at(dir: &Path, runs: Vec<Run>, time_per_radius: f64) -> Result<V
         .collect()
 }
 
-/// [`analyze`] of the runs as they were at `time_per_radius` × R (s/cm,
-/// [`observed_at`]), written to `dir/analysis-at-K/` (K as given) the same
-/// way: its summary.json and report.md, without figures (the fragments'
-/// velocities and energies then are not kept). runs.csv is not rewritten.
-pub fn analyze_at(
-    dir: &Path,
-    ec_from: EcEstimator,
-    time_per_radius: f64,
-) -> Result<(Analysis, std::path::PathBuf), RunError> {
-    let runs = read_runs(dir)?;
-    if runs.is_empty() {
-        return Err(not_a_sweep(dir));
-    }
-    let runs = observed_at(dir, runs, time_per_radius)?;
-    let analysis = Analysis {
-        observed_at: Some(time_per_radius),
-        ..analysis_of(dir, &runs, ec_from)?
-    };
-    let out = dir.join(format!("analysis-at-{time_per_radius:e}"));
-    if out.exists() && !out.is_dir() {
-        return Err(RunError::Usage(crate::config::ConfigError {
-            key: "DIR".into(),
-            value: dir.display().to_string(),
-            allowed: format!(
-                "a sweep folder whose {} is the folder of an earlier analysis or absent \
-                 (it is a file: move it to analyse here)",
-                out.display()
-            ),
-        }));
-    }
-    let tmp = dir.join(format!(".analysis-at.tmp-{}", std::process::id()));
-    let written = (|| {
-        let _ = std::fs::remove_dir_all(&tmp);
-        std::fs::create_dir(&tmp)?;
-        let mut json = serde_json::to_string_pretty(&analysis).expect("serialises");
-        json.push('\n');
-        write_atomic(&tmp.join("summary.json"), json.as_bytes())?;
-        write_atomic(&tmp.join("report.md"), report(&analysis).as_bytes())?;
-        crate::files::swap_in(&tmp, &out)
-    })();
-    if written.is_err() {
-        let _ = std::fs::remove_dir_all(&tmp);
-    }
-    written.map_err(|source| RunError::Io {
-        path: out.clone(),
-        source,
-    })?;
-    Ok((analysis, out))
-}
-
 /// The analysis of the runs `runs` loaded from the sweep folder `dir`
 /// ([`load`]), written nowhere.
 pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Analysis, RunError> {
@@ -1298,11 +1353,7 @@ pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Ana
             analyze_radius(radius, &rs, &cfg_of(rs[0]), stopped_at_cap, ec_from)
         })
         .collect();
-    // The whole plan, not a shard of it: shards write the same plan.toml.
-    let n_planned = std::fs::read_to_string(dir.join("plan.toml"))
-        .ok()
-        .and_then(|t| toml::from_str::<crate::sweep::Plan>(&t).ok())
-        .map(|p| p.jobs().len());
+    let n_planned = n_planned(dir, None);
     let arithmetic = crate::study::recorded_fingerprint(dir)
         .map(|f| std::iter::once(f.arithmetic).chain(f.mixed).collect())
         .unwrap_or_default();
@@ -1313,6 +1364,7 @@ pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Ana
         arithmetic,
         ec_estimator: ec_from,
         observed_at: None,
+        only_radii: None,
         finite_size: finite_size(runs, &results, ec_from),
         radii: results,
     };

@@ -67,6 +67,15 @@ pub fn report(a: &Analysis) -> String {
              the projectile are the runs' ends'.\n"
         );
     }
+    if let Some(radii) = &a.only_radii {
+        let listed: Vec<String> = radii.iter().map(|r| format!("{r}")).collect();
+        let _ = writeln!(
+            s,
+            "> **Only the runs at R = {} cm** (`brittle analyze --radii`); the folder has \
+             runs at other radii too, which this analysis and its finite-size scaling leave out.\n",
+            listed.join(", ")
+        );
+    }
     let planned = match a.n_planned {
         Some(n) if n > a.n_runs => format!(
             " of the {n} the plan lists: **the sweep is unfinished**, and these are interim \

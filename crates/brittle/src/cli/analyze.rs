@@ -58,13 +58,12 @@ pub(crate) fn cmd_compare(args: CompareArgs) -> Result<(), RunError> {
 
 pub(crate) fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
     let ec_from = args.ec.estimator();
-    let (a, out) = match args.observed_at {
-        Some(k) => brittle::analysis::analyze_at(&args.dir, ec_from, k)?,
-        None => (
-            brittle::analysis::analyze(&args.dir, ec_from)?,
-            args.dir.join("analysis"),
-        ),
+    let opts = brittle::analysis::AnalyzeOptions {
+        ec_from,
+        observed_at: args.observed_at,
+        radii: args.radii.clone(),
     };
+    let (a, out) = brittle::analysis::analyze(&args.dir, &opts)?;
     let planned = match a.n_planned {
         Some(n) if n > a.n_runs => format!(" of {n} planned (unfinished sweep: interim figures)"),
         _ => String::new(),

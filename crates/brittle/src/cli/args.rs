@@ -219,6 +219,12 @@ pub(crate) struct AnalyzeArgs {
     /// observation is refused, naming it.
     #[arg(long, value_name = "K")]
     pub(crate) observed_at: Option<f64>,
+    /// Only the runs at these radii (cm, comma-separated; each must have
+    /// finished runs): for a sweep still running at its largest radius, or
+    /// the scaling without some sizes. Written to DIR/analysis-R10-R20-R30/
+    /// (DIR/analysis-at-K-R10-R20-R30/ with --observed-at).
+    #[arg(long, value_delimiter = ',', value_name = "R,...")]
+    pub(crate) radii: Vec<f64>,
 }
 
 #[derive(Args)]
