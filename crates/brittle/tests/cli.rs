@@ -408,11 +408,13 @@ fn a_run_folders_config_repeats_the_run_it_made() {
     let path = dir.path().join("made/config.toml");
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("time_step_safety = 0.375"), "{text}");
-    let old: String = text
-        .lines()
-        .filter(|l| !l.starts_with("time_step_safety"))
-        .map(|l| format!("{l}\n"))
-        .collect();
+    let without = |text: &str, key: &str| -> String {
+        text.lines()
+            .filter(|l| !l.starts_with(key))
+            .map(|l| format!("{l}\n"))
+            .collect()
+    };
+    let old = without(&text, "time_step_safety");
     std::fs::write(&path, &old).unwrap();
     std::fs::write(dir.path().join("copy.toml"), &old).unwrap();
     let again = run(&["run", "--config", "made/config.toml", "--out", "again"]);
@@ -429,11 +431,7 @@ fn a_run_folders_config_repeats_the_run_it_made() {
     let written = std::fs::read_to_string(dir.path().join("copied/config.toml")).unwrap();
     assert!(written.contains("time_step_safety = 0.375"), "{written}");
     // Without `integrator` too: Gear, as every build before it.
-    let older: String = old
-        .lines()
-        .filter(|l| !l.starts_with("integrator"))
-        .map(|l| format!("{l}\n"))
-        .collect();
+    let older = without(&old, "integrator");
     std::fs::write(&path, older).unwrap();
     let gear = run(&["run", "--config", "made/config.toml", "--out", "gear"]);
     assert!(gear.status.success());

@@ -35,6 +35,30 @@ fn corrupt(path: &Path, line: Option<u64>, why: impl Into<String>) -> RunError {
     }
 }
 
+/// A CSV error of the file `path` as a damaged file, naming its line.
+fn csv_corrupt(path: &Path, e: csv::Error) -> RunError {
+    let line = e.position().map(|p| p.line());
+    corrupt(path, line, e.to_string())
+}
+
+/// The CSV file `path` opened, with the index of each of `columns` in its
+/// header; a missing column is a damaged file, named.
+fn open_columns<const N: usize>(
+    path: &Path,
+    columns: [&str; N],
+) -> Result<(csv::Reader<std::fs::File>, csv::StringRecord, [usize; N]), RunError> {
+    let mut rd = csv::Reader::from_path(path).map_err(|e| csv_corrupt(path, e))?;
+    let h = rd.headers().map_err(|e| csv_corrupt(path, e))?.clone();
+    let mut at = [0; N];
+    for (k, name) in at.iter_mut().zip(columns) {
+        *k = h
+            .iter()
+            .position(|c| c == name)
+            .ok_or_else(|| corrupt(path, Some(1), format!("no column `{name}`")))?;
+    }
+    Ok((rd, h, at))
+}
+
 /// The run folder `dir`'s `summary.json`.
 pub fn read_summary(dir: &Path) -> Result<Summary, RunError> {
     let path = dir.join("summary.json");
@@ -61,21 +85,10 @@ pub fn same_observation(a: f64, b: f64) -> bool {
 /// file has no rows at that time.
 pub fn read_observed_masses(dir: &Path, time_per_radius: f64) -> Result<Vec<f64>, RunError> {
     let path = dir.join("observations.csv");
-    let csv_err = |e: csv::Error| {
-        let line = e.position().map(|p| p.line());
-        corrupt(&path, line, e.to_string())
-    };
-    let mut rd = csv::Reader::from_path(&path).map_err(csv_err)?;
-    let h = rd.headers().map_err(csv_err)?.clone();
-    let col = |n: &str| {
-        h.iter()
-            .position(|c| c == n)
-            .ok_or_else(|| corrupt(&path, Some(1), format!("no column `{n}`")))
-    };
-    let (ck, cm) = (col("time_per_radius")?, col("mass")?);
+    let (mut rd, _, [ck, cm]) = open_columns(&path, ["time_per_radius", "mass"])?;
     let mut masses = Vec::new();
     for rec in rd.records() {
-        let rec = rec.map_err(csv_err)?;
+        let rec = rec.map_err(|e| csv_corrupt(&path, e))?;
         let line = rec.position().map(|p| p.line());
         let field = |k: usize| rec.get(k).and_then(|v| v.trim().parse::<f64>().ok());
         let (Some(k), Some(m)) = (field(ck), field(cm)) else {
@@ -100,22 +113,12 @@ pub fn read_observed_masses(dir: &Path, time_per_radius: f64) -> Result<Vec<f64>
 /// velocity and energy finite.
 pub fn read_fragments(dir: &Path) -> Result<Vec<Frag>, RunError> {
     let path = dir.join("fragments.csv");
-    let csv_err = |e: csv::Error| {
-        let line = e.position().map(|p| p.line());
-        corrupt(&path, line, e.to_string())
-    };
-    let mut rd = csv::Reader::from_path(&path).map_err(csv_err)?;
-    let h = rd.headers().map_err(csv_err)?.clone();
-    let col = |n: &str| {
-        h.iter()
-            .position(|c| c == n)
-            .ok_or_else(|| corrupt(&path, Some(1), format!("no column `{n}`")))
-    };
-    let (cm, cx, cy, ce) = (col("mass")?, col("vx")?, col("vy")?, col("kinetic_energy")?);
+    let (mut rd, h, [cm, cx, cy, ce]) =
+        open_columns(&path, ["mass", "vx", "vy", "kinetic_energy"])?;
     let cd = h.iter().position(|c| c == "disc");
     let mut frags = Vec::new();
     for rec in rd.records() {
-        let rec = rec.map_err(csv_err)?;
+        let rec = rec.map_err(|e| csv_corrupt(&path, e))?;
         let line = rec.position().map(|p| p.line());
         let field = |k: usize, name: &str| {
             rec.get(k)
@@ -221,14 +224,10 @@ pub fn check_run_folder(dir: &Path) -> Result<(Summary, Vec<Frag>), RunError> {
 /// ignored), errors naming the file and the line.
 fn read_rows<T: serde::de::DeserializeOwned>(dir: &Path, name: &str) -> Result<Vec<T>, RunError> {
     let path = dir.join(name);
-    let csv_err = |e: csv::Error| {
-        let line = e.position().map(|p| p.line());
-        corrupt(&path, line, e.to_string())
-    };
     csv::Reader::from_path(&path)
-        .map_err(csv_err)?
+        .map_err(|e| csv_corrupt(&path, e))?
         .deserialize()
-        .map(|r| r.map_err(csv_err))
+        .map(|r| r.map_err(|e| csv_corrupt(&path, e)))
         .collect()
 }
 
