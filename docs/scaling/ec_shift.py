@@ -19,8 +19,9 @@ its own interval:
 
 E_c is the fit of the top as `brittle analyze --ec fit` has it: the
 least-squares parabola in ln E_0 through the top of m_2/m_tot at half
-maximum, the stretch found on the means and kept for the resamples, the
-vertex clamped to the stretch; the script reproduces analyze's values.
+maximum, the stretch found on the means and found again on every
+resample (from session 32, as analyze), the vertex clamped to the stretch;
+the script reproduces analyze's values.
 Intervals are 95% percentile intervals. K is in s/cm as in
 `observe_per_radius`; a K at the run's end (within 0.1%) reads the run's
 end (summary.json's own m_second). Standard library only.
@@ -159,9 +160,12 @@ class Curve:
         return [[rng.randrange(len(c)) for _ in c] for c in self.cols]
 
     def ln_ec_of(self, picks, j=None):
+        """ln E_c of one resample (`picks`: per energy, the indices of its runs drawn), its stretch found again on it."""
         j = self.j if j is None else j
-        y = [sum(c[i][j] for i in p) / len(p) for c, p in zip(self.cols, picks)]
-        return fit_vertex(self.x, y, self.w, self.lo, self.hi)
+        ms = [mean_se([c[i][j] for i in p]) for c, p in zip(self.cols, picks)]
+        y = [a for a, _ in ms]
+        lo, hi = top_stretch(y, [b for _, b in ms])
+        return fit_vertex(self.x, y, self.w, lo, hi)
 
 
 def percent_interval(shifts):

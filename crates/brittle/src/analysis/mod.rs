@@ -72,8 +72,9 @@ pub enum EcEstimator {
     TopCentre,
     /// The vertex of the least-squares parabola in ln E_0 through every point
     /// of the top above [`FIT_LEVEL`] × its maximum, each weighted by its
-    /// runs ([`stats::fit_vertex`]); the stretch is found on the means and
-    /// kept for the bootstrap resamples. On a grid that a locating sweep has
+    /// runs ([`stats::fit_vertex`]); the stretch is found on the means, and
+    /// found again on every bootstrap resample (which points are the top is
+    /// part of the estimate, and its noise part of the interval). On a grid that a locating sweep has
     /// made fine, its interval narrows as 1/√(runs in the top), where the
     /// three-point vertex's does not (docs/locate/README.md). The peak spans a
     /// factor of 2–3 in E_0 and is nearer symmetric in ln E_0, hence ln.
@@ -669,37 +670,40 @@ pub fn peak_estimates(x: &[f64], values: &[Vec<f64>], seed: u64) -> PeakEstimate
     let centre = |y: &[f64]| top_centre(x, y, TOP_LEVEL);
     let ln_x: Vec<f64> = x.iter().map(|e| e.ln()).collect();
     let runs: Vec<f64> = values.iter().map(|v| v.len() as f64).collect();
-    let stretch = stats::top_stretch(&y, &se, FIT_LEVEL);
-    let fit = |y: &[f64]| stats::fit_vertex(&ln_x, y, &runs, stretch).exp();
+    // The stretch is part of the estimator: found again on every resample
+    // (its means and standard errors), so the interval holds the noise of
+    // which points count as the top.
+    let fit = |y: &[f64], se: &[f64]| {
+        stats::fit_vertex(&ln_x, y, &runs, stats::top_stretch(y, se, FIT_LEVEL)).exp()
+    };
     let mut rng = Stream::new(seed, Purpose::Bootstrap);
     let mut vals = [Vec::new(), Vec::new(), Vec::new()];
     for _ in 0..RESAMPLES {
-        let yb = resampled_means(values, &mut rng);
+        let (yb, seb) = resampled_mean_stderr(values, &mut rng);
         vals[0].push(peak(x, &yb));
         vals[1].push(centre(&yb));
-        vals[2].push(fit(&yb));
+        vals[2].push(fit(&yb, &seb));
     }
     let [vals_p, vals_c, vals_f] = vals;
     PeakEstimates {
         parabola: Some(bootstrap_interval(peak(x, &y), vals_p)),
         top_centre: Some(bootstrap_interval(centre(&y), vals_c)),
-        fit: Some(bootstrap_interval(fit(&y), vals_f)),
+        fit: Some(bootstrap_interval(fit(&y, &se), vals_f)),
     }
 }
 
 /// One bootstrap resample: at each point, its values drawn with
-/// replacement, and their mean.
-fn resampled_means(values: &[Vec<f64>], rng: &mut Stream) -> Vec<f64> {
+/// replacement; their means and standard errors of the mean.
+fn resampled_mean_stderr(values: &[Vec<f64>], rng: &mut Stream) -> (Vec<f64>, Vec<f64>) {
     values
         .iter()
         .map(|v| {
-            let n = v.len();
-            (0..n)
-                .map(|_| v[(rng.uniform() * n as f64) as usize])
-                .sum::<f64>()
-                / n as f64
+            let drawn: Vec<f64> = (0..v.len())
+                .map(|_| v[(rng.uniform() * v.len() as f64) as usize])
+                .collect();
+            stats::mean_stderr(&drawn)
         })
-        .collect()
+        .unzip()
 }
 
 /// `value` with the 95% interval (2.5% and 97.5% quantiles) of its bootstrap
@@ -885,7 +889,7 @@ fn beta_reading(
             let m1_values = values_of(groups, Run::m1_frac);
             let vals = (0..RESAMPLES)
                 .filter_map(|_| {
-                    let yb = resampled_means(&m1_values, &mut rng);
+                    let (yb, _) = resampled_mean_stderr(&m1_values, &mut rng);
                     beta_fit(energies, &yb, ec.value).ok().map(|r| r.beta)
                 })
                 .collect();
@@ -1477,6 +1481,76 @@ mod tests {
         }
         assert_eq!(tau_mle_above(&[3.0; 19], 2.0), None);
         assert!(tau_mle_above(&[3.0, 4.0].repeat(10), 2.0).is_some());
+    }
+
+    /// The fit's 95% interval covers what it estimates at about its nominal
+    /// rate because its stretch is found again on every resample. A
+    /// surrogate: a Gaussian top in ln E_0 (height 0.25, σ = 0.4) on 13
+    /// energies 0.25 apart in ln E_0, 20 runs each with Gaussian noise 0.1
+    /// (clipped at 0, as a fraction is), 300 data sets. The target is the
+    /// estimator on the noiseless curve. With the stretch found once on the
+    /// means and kept (the estimator before session 32) the same data sets
+    /// cover it 0.91 of the time; found again, 0.98. The bound 0.93 lies
+    /// 3 binomial standard errors (1.5 points at 0.95) under 0.95: it fails
+    /// an interval that misses twice as often as it should, not one that is
+    /// a point or two short.
+    #[test]
+    fn the_fits_interval_covers_its_peak_with_the_stretch_found_again() {
+        let ln_x: Vec<f64> = (0..13).map(|i| 1.0 + 0.25 * f64::from(i)).collect();
+        let x: Vec<f64> = ln_x.iter().map(|l| l.exp()).collect();
+        let top = |ln_e: f64| 0.25 * (-(ln_e - 2.57_f64).powi(2) / (2.0 * 0.16)).exp();
+        let truth: Vec<f64> = ln_x.iter().map(|&l| top(l)).collect();
+        let runs = vec![20.0; 13];
+        let target = stats::fit_vertex(
+            &ln_x,
+            &truth,
+            &runs,
+            stats::top_stretch(&truth, &[0.0; 13], FIT_LEVEL),
+        )
+        .exp();
+        let mut rng = Stream::new(33, Purpose::Bootstrap);
+        let (mut found_again, mut kept) = (0, 0);
+        let sets = 300;
+        for set in 0..sets {
+            let values: Vec<Vec<f64>> = truth
+                .iter()
+                .map(|&t| {
+                    (0..20)
+                        .map(|_| (t + 0.1 * stats::normal(&mut rng)).max(0.0))
+                        .collect()
+                })
+                .collect();
+            let fit = peak_estimates(&x, &values, set + 1).fit.unwrap();
+            found_again += usize::from(fit.lo.unwrap() <= target && target <= fit.hi.unwrap());
+            // The same data sets, the stretch of the means kept.
+            let (y, se): (Vec<f64>, Vec<f64>) = values.iter().map(|v| mean_stderr(v)).unzip();
+            let stretch = stats::top_stretch(&y, &se, FIT_LEVEL);
+            let mut boot = Stream::new(set + 1, Purpose::Bootstrap);
+            let reps: Vec<f64> = (0..RESAMPLES)
+                .map(|_| {
+                    let (yb, _) = resampled_mean_stderr(&values, &mut boot);
+                    stats::fit_vertex(&ln_x, &yb, &runs, stretch).exp()
+                })
+                .collect();
+            let kept_interval = bootstrap_interval(target, reps);
+            kept += usize::from(
+                kept_interval.lo.unwrap() <= target && target <= kept_interval.hi.unwrap(),
+            );
+        }
+        let rate = |n: usize| n as f64 / sets as f64;
+        assert!(
+            rate(found_again) >= 0.93,
+            "found again: {}",
+            rate(found_again)
+        );
+        // The surrogate is one where the choice of stretch matters: kept,
+        // the interval covers less often.
+        assert!(
+            rate(kept) < rate(found_again) - 0.03,
+            "kept {} found again {}",
+            rate(kept),
+            rate(found_again)
+        );
     }
 
     /// A run that records only its crack paths: radial and transverse

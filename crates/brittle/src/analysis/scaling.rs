@@ -161,12 +161,10 @@ pub fn at_critical(
     if peak.len() < MIN_RADII || peak.len() != value.len() {
         return None;
     }
-    let stretches: Vec<(usize, usize)> = peak.iter().map(fit_stretch).collect();
     let read = |p: &[SizeCurve], v: &[SizeCurve]| -> Vec<(f64, f64)> {
         p.iter()
             .zip(v)
-            .zip(&stretches)
-            .map(|((p, v), &s)| (p.size, v.mean_at(curve_peak_shape(p, by, s).position)))
+            .map(|(p, v)| (p.size, v.mean_at(curve_peak_shape(p, by).position)))
             .collect()
     };
     let data = read(peak, value);
@@ -236,26 +234,22 @@ pub enum PeakBy {
     Fit,
 }
 
-/// The peak of `curve` located as `by` says; for the fit, over `stretch`
-/// (the data's [`fit_stretch`], kept for its bootstrap replicates).
-pub fn curve_peak_shape(curve: &SizeCurve, by: PeakBy, stretch: (usize, usize)) -> PeakShape {
-    let (y, _) = curve.means();
+/// The peak of `curve` located as `by` says; for the fit, over the top's
+/// stretch found on this curve ([`stats::top_stretch`] at
+/// [`super::FIT_LEVEL`]; on a bootstrap replicate found again on it, as
+/// [`crate::analysis::peak_estimates`] does).
+pub fn curve_peak_shape(curve: &SizeCurve, by: PeakBy) -> PeakShape {
+    let (y, se) = curve.means();
     match by {
         PeakBy::Parabola => peak_shape(&curve.e, &y),
         PeakBy::Fit => {
             let ln_e: Vec<f64> = curve.e.iter().map(|e| e.ln()).collect();
             let runs: Vec<f64> = curve.samples.iter().map(|s| s.len() as f64).collect();
+            let stretch = stats::top_stretch(&y, &se, super::FIT_LEVEL);
             let (ln_position, height) = stats::fit_peak_point(&ln_e, &y, &runs, stretch);
             shape_at(&curve.e, &y, ln_position.exp(), height)
         }
     }
-}
-
-/// The stretch of `curve`'s top the fit takes ([`stats::top_stretch`] at
-/// [`super::FIT_LEVEL`]).
-pub fn fit_stretch(curve: &SizeCurve) -> (usize, usize) {
-    let (y, se) = curve.means();
-    stats::top_stretch(&y, &se, super::FIT_LEVEL)
 }
 
 /// The peak of `y(x)` (x ascending, at least one point).
@@ -805,19 +799,10 @@ enum Search<'a> {
     From([f64; 3]),
 }
 
-/// The shapes (located as `by` says, the fit over `stretches`), power laws
+/// The shapes (located as `by` says), power laws
 /// and the collapse of `curves` (searched as `search` says).
-fn measure(
-    curves: &[SizeCurve],
-    search: Search,
-    by: PeakBy,
-    stretches: &[(usize, usize)],
-) -> Measured {
-    let shapes: Vec<PeakShape> = curves
-        .iter()
-        .zip(stretches)
-        .map(|(c, &s)| curve_peak_shape(c, by, s))
-        .collect();
+fn measure(curves: &[SizeCurve], search: Search, by: PeakBy) -> Measured {
+    let shapes: Vec<PeakShape> = curves.iter().map(|c| curve_peak_shape(c, by)).collect();
     let radii = curves.iter().map(|c| c.size);
     let heights: Vec<(f64, f64)> = radii.clone().zip(shapes.iter().map(|s| s.height)).collect();
     let widths: Vec<(f64, f64)> = radii
@@ -872,13 +857,12 @@ pub fn observable_scaling(
     if curves.len() < MIN_RADII || curves.iter().any(|c| c.e.is_empty()) {
         return None;
     }
-    let stretches: Vec<(usize, usize)> = curves.iter().map(fit_stretch).collect();
     let class_collapses = class_collapses(observable, curves);
     let class_starts: Vec<[f64; 3]> = class_collapses
         .iter()
         .map(|k| [k.a, k.b, k.e_c_inf])
         .collect();
-    let data = measure(curves, Search::Box(&class_starts), by, &stretches);
+    let data = measure(curves, Search::Box(&class_starts), by);
     let start = data
         .collapse
         .map_or(Search::Skip, |c| Search::From([c.a, c.b, c.ec]));
@@ -890,7 +874,7 @@ pub fn observable_scaling(
                 Purpose::Bootstrap,
             );
             let rep: Vec<SizeCurve> = curves.iter().map(|c| c.resample(&mut rng)).collect();
-            measure(&rep, start, by, &stretches)
+            measure(&rep, start, by)
         })
         .collect();
     let per_radius = curves
@@ -1076,11 +1060,7 @@ pub fn collapsed(curves: &[SizeCurve], c: &Collapse) -> Collapsed {
 mod tests {
     use super::*;
 
-    /// A standard normal deviate (Box–Muller) from the analysis stream.
-    fn normal(rng: &mut Stream) -> f64 {
-        let (u, v) = (rng.uniform().max(1e-300), rng.uniform());
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-    }
+    use crate::analysis::stats::normal;
 
     /// The curve `mean(e)` at radius `r` over the energies `e`, `seeds`
     /// samples each with Gaussian noise of standard deviation `noise`.

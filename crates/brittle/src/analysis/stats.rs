@@ -5,6 +5,14 @@
 
 use crate::rng::{Purpose, Stream};
 
+/// A standard normal deviate (Box–Muller) from `rng`: the noise of the
+/// analysis's tests on synthetic data.
+#[cfg(test)]
+pub(crate) fn normal(rng: &mut Stream) -> f64 {
+    let (u, v) = (rng.uniform().max(1e-300), rng.uniform());
+    (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+}
+
 /// Mean and standard error of the mean (0 for fewer than two values).
 pub fn mean_stderr(x: &[f64]) -> (f64, f64) {
     let n = x.len() as f64;
