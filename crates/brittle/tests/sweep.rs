@@ -1341,6 +1341,16 @@ fn a_locate_sweep_on_a_small_disc_adds_rounds_and_shards_reach_the_same() {
     let status = locate(&one, "4", &["--status"]).output().unwrap();
     let text = String::from_utf8_lossy(&status.stdout);
     assert!(text.contains("round") && text.contains("E_c = "), "{text}");
+    // Its analysis counts the runs of its rounds, not the grid's 6.
+    let analysed = analyze_sweep(&one, &[]);
+    assert!(
+        analysed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&analysed.stderr)
+    );
+    let report = std::fs::read_to_string(one.join("analysis/report.md")).unwrap();
+    let counted = format!("{spent} finished runs of the {spent} its located rounds have so far,");
+    assert!(report.contains(&counted), "{report}");
     // Two shards at once, one worker each.
     let two = dir.path().join("two");
     let shards: Vec<_> = ["1/2", "2/2"]

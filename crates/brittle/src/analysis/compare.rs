@@ -1138,6 +1138,7 @@ mod tests {
             version: String::new(),
             n_runs: 0,
             n_planned: None,
+            located: false,
             arithmetic: vec![],
             ec_estimator: EcEstimator::Parabola,
             radii: vec![],

@@ -1067,9 +1067,14 @@ pub struct Analysis {
     pub version: String,
     /// Finished runs analysed.
     pub n_runs: usize,
-    /// Runs the folder's `plan.toml` lists, when it has one: more than
-    /// `n_runs` while the sweep is unfinished.
+    /// Runs the folder's `plan.toml` lists, when it has one (for a locating
+    /// plan, the runs of the rounds decided so far): more than `n_runs`
+    /// while the sweep is unfinished.
     pub n_planned: Option<usize>,
+    /// Whether the folder's plan locates E_c (`[locate]`): the report then
+    /// counts `n_planned` as its rounds' runs (not in summary.json).
+    #[serde(skip)]
+    pub located: bool,
     /// The arithmetic fingerprints of the builds that made the runs, from the
     /// folder's `fingerprint.toml` (the first build's, then any mixed in
     /// with `--allow-mixed-builds`); empty if it has none.
@@ -1166,7 +1171,7 @@ pub fn analyze(dir: &Path, opts: &AnalyzeOptions) -> Result<(Analysis, PathBuf),
     let mut analysis = analysis_of(dir, &runs, opts.ec_from)?;
     analysis.observed_at = opts.observed_at;
     if !opts.radii.is_empty() {
-        analysis.n_planned = n_planned(dir, Some(&opts.radii));
+        analysis.n_planned = n_planned(dir, Some(&opts.radii)).map(|p| p.0);
         analysis.only_radii = Some(analysis.radii.iter().map(|r| r.radius).collect());
     }
     let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
@@ -1219,18 +1224,27 @@ fn of_radii(runs: Vec<Run>, radii: &[f64]) -> Result<Vec<Run>, RunError> {
 }
 
 /// The runs the folder's `plan.toml` lists (at the radii `only`, if given),
-/// when it has one.
-fn n_planned(dir: &Path, only: Option<&[f64]>) -> Option<usize> {
+/// when it has one; for a locating plan (`[locate]`), the runs of the rounds
+/// it has decided so far (its grid and every round after,
+/// [`crate::sweep::locate::locations`]), since its grid alone is not what it
+/// runs; and whether the plan locates.
+fn n_planned(dir: &Path, only: Option<&[f64]>) -> Option<(usize, bool)> {
     // The whole plan, not a shard of it: shards write the same plan.toml.
-    std::fs::read_to_string(dir.join("plan.toml"))
+    let plan = std::fs::read_to_string(dir.join("plan.toml"))
         .ok()
-        .and_then(|t| toml::from_str::<crate::sweep::Plan>(&t).ok())
-        .map(|p| {
-            p.jobs()
-                .iter()
-                .filter(|j| only.is_none_or(|radii| radii.contains(&j.radius)))
-                .count()
-        })
+        .and_then(|t| toml::from_str::<crate::sweep::Plan>(&t).ok())?;
+    let counted = |radius: f64| only.is_none_or(|radii| radii.contains(&radius));
+    let n = match &plan.locate {
+        Some(locate) => crate::sweep::locate::locations(&plan, locate, dir)
+            .iter()
+            .filter(|l| counted(l.radius))
+            .flat_map(|l| &l.rounds)
+            .flat_map(|r| &r.runs)
+            .map(|(_, seeds)| seeds.len())
+            .sum(),
+        None => plan.jobs().iter().filter(|j| counted(j.radius)).count(),
+    };
+    Some((n, plan.locate.is_some()))
 }
 
 /// The runs `runs` of the sweep folder `dir` as they were at
@@ -1357,14 +1371,15 @@ pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Ana
             analyze_radius(radius, &rs, &cfg_of(rs[0]), stopped_at_cap, ec_from)
         })
         .collect();
-    let n_planned = n_planned(dir, None);
+    let planned = n_planned(dir, None);
     let arithmetic = crate::study::recorded_fingerprint(dir)
         .map(|f| std::iter::once(f.arithmetic).chain(f.mixed).collect())
         .unwrap_or_default();
     let analysis = Analysis {
         version: crate::VERSION.into(),
         n_runs: runs.len(),
-        n_planned,
+        n_planned: planned.map(|p| p.0),
+        located: planned.is_some_and(|p| p.1),
         arithmetic,
         ec_estimator: ec_from,
         observed_at: None,

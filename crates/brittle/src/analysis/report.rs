@@ -76,12 +76,17 @@ pub fn report(a: &Analysis) -> String {
             listed.join(", ")
         );
     }
+    let listed = if a.located {
+        "its located rounds have so far"
+    } else {
+        "the plan lists"
+    };
     let planned = match a.n_planned {
         Some(n) if n > a.n_runs => format!(
-            " of the {n} the plan lists: **the sweep is unfinished**, and these are interim \
+            " of the {n} {listed}: **the sweep is unfinished**, and these are interim \
              figures (see the runs column per energy)"
         ),
-        Some(n) => format!(" of the {n} the plan lists"),
+        Some(n) => format!(" of the {n} {listed}"),
         None => String::new(),
     };
     let made_by = match a.arithmetic.as_slice() {
