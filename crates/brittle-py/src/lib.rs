@@ -942,22 +942,34 @@ fn estimator(key: &str, name: &str) -> PyResult<EcEstimator> {
     }
 }
 
-/// `brittle analyze DIR [--observed-at K] [--radii R,...]`: writes
-/// DIR/analysis/ (or DIR/analysis-at-K/, each with `-R10-R20` for a choice of
-/// radii) and returns the path of its summary.json.
+/// `brittle analyze DIR [--observed-at K] [--radii R,...] [--bootstrap
+/// seeds|runs]`: writes DIR/analysis/ (or DIR/analysis-at-K/, each with
+/// `-R10-R20` for a choice of radii and `-by-runs` for `bootstrap = "runs"`)
+/// and returns the path of its summary.json.
 #[pyfunction]
-#[pyo3(signature = (dir, ec = "parabola", observed_at = None, radii = None))]
+#[pyo3(signature = (dir, ec = "parabola", observed_at = None, radii = None, bootstrap = "seeds"))]
 fn analyze(
     py: Python<'_>,
     dir: PathBuf,
     ec: &str,
     observed_at: Option<f64>,
     radii: Option<Vec<f64>>,
+    bootstrap: &str,
 ) -> PyResult<PathBuf> {
+    let resampling = match bootstrap {
+        "seeds" => brittle::analysis::Resampling::Seeds,
+        "runs" => brittle::analysis::Resampling::Runs,
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "invalid `bootstrap` = {bootstrap}: must be \"seeds\" or \"runs\""
+            )));
+        }
+    };
     let opts = brittle::analysis::AnalyzeOptions {
         ec_from: estimator("ec", ec)?,
         observed_at,
         radii: radii.unwrap_or_default(),
+        resampling,
     };
     let d: &Path = &dir;
     let (_, out) = py

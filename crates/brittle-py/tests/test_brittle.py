@@ -335,6 +335,12 @@ def test_sweep_status_and_analyze_mirror_the_cli(tmp_path):
     assert (tmp_path / "s" / "analysis-R6" / "summary.json").exists()
     with pytest.raises(ValueError, match="radii.*7.*finished runs: 6"):
         brittle.analyze(tmp_path / "s", radii=[7.0])
+    # Seeds resampled by default; each energy's runs apart on request, in a folder of its own.
+    assert a["resampling"] == "seeds"
+    by_runs = brittle.analyze(tmp_path / "s", bootstrap="runs")
+    assert by_runs["resampling"] == "runs" and (tmp_path / "s" / "analysis-by-runs" / "summary.json").exists()
+    with pytest.raises(ValueError, match="bootstrap.*seeds.*runs"):
+        brittle.analyze(tmp_path / "s", bootstrap="energies")
 
 
 def test_analyze_observed_at_reads_the_runs_earlier(tmp_path):

@@ -1561,4 +1561,25 @@ fn analyze_of_some_radii_is_the_whole_analysis_at_those_radii() {
         err.contains("--radii") && err.contains("5") && err.contains("3, 4"),
         "{err}"
     );
+    // Each energy's runs resampled apart: its own folder, said so; the
+    // default resamples seeds. The point estimates do not depend on it.
+    let by_runs = analyse(&["--radii", "4", "--bootstrap", "runs"]);
+    assert!(
+        by_runs.status.success(),
+        "{}",
+        String::from_utf8_lossy(&by_runs.stderr)
+    );
+    let runs = read("analysis-R4-by-runs");
+    assert_eq!(
+        (runs["resampling"].as_str(), four["resampling"].as_str()),
+        (Some("runs"), Some("seeds"))
+    );
+    let value = |a: &serde_json::Value| a["radii"][0]["ec_m2"]["parabola"]["value"].clone();
+    assert!(value(&four).is_number(), "{four}");
+    assert_eq!(value(&runs), value(&four));
+    let report = std::fs::read_to_string(out.join("analysis-R4-by-runs/report.md")).unwrap();
+    assert!(report.contains("`--bootstrap runs`"), "{report}");
+    let bad = analyse(&["--bootstrap", "energies"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--bootstrap"));
 }

@@ -308,6 +308,7 @@ def analyze(
     ec: str = "parabola",
     observed_at: Optional[float] = None,
     radii: Optional[Sequence[float]] = None,
+    bootstrap: str = "seeds",
 ) -> dict[str, Any]:
     """``brittle analyze DIR``: the figures, report.md and summary.json of a
     sweep folder, written to ``DIR/analysis``; returns that summary.json as a
@@ -316,8 +317,13 @@ def analyze(
     of their ``observe_per_radius`` (``--observed-at``), written to
     ``DIR/analysis-at-K`` without figures. With ``radii`` (cm), only the runs
     at those radii (``--radii``; each must have finished runs), written to a
-    folder named with them (``DIR/analysis-R10-R20``)."""
-    path = _brittle.analyze(os.fspath(dir), ec, observed_at, None if radii is None else [float(r) for r in radii])
+    folder named with them (``DIR/analysis-R10-R20``). ``bootstrap`` is how
+    every interval's replicates are drawn (``--bootstrap``): "seeds" (each
+    drawn seed brings its runs at every energy) or "runs" (each energy's
+    runs apart; the folder's name then ends in ``-by-runs``)."""
+    path = _brittle.analyze(
+        os.fspath(dir), ec, observed_at, None if radii is None else [float(r) for r in radii], bootstrap
+    )
     with open(path) as f:
         summary: dict[str, Any] = json.load(f)
     return summary

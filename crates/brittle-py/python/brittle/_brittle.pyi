@@ -177,8 +177,12 @@ def sweep(
     locate_estimator: str | None = None,
 ) -> list[Any]: ...
 def analyze(
-    dir: _StrPath, ec: str = "parabola", observed_at: float | None = None, radii: list[float] | None = None
+    dir: _StrPath,
+    ec: str = "parabola",
+    observed_at: float | None = None,
+    radii: list[float] | None = None,
+    bootstrap: str = "seeds",
 ) -> Path:
-    """`brittle analyze DIR [--observed-at K] [--radii R,...]`: writes DIR/analysis/ (or DIR/analysis-at-K/, each with `-R10-R20` for a choice of radii) and returns the path of its summary.json."""
+    """`brittle analyze DIR [--observed-at K] [--radii R,...] [--bootstrap seeds|runs]`: writes DIR/analysis/ (or DIR/analysis-at-K/, each with `-R10-R20` for a choice of radii and `-by-runs` for `bootstrap = "runs"`) and returns the path of its summary.json."""
 def material(config: Config, seeds: int = 10, strengths: bool = False) -> dict[str, Any]:
     """`brittle material`: the lattice of `config` as an elastic material over seeds 1..=seeds (material.json as a dict); with `strengths`, the platen tests' strengths too."""

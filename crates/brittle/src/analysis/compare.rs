@@ -35,7 +35,7 @@
 
 use super::figures::write_chart;
 use super::stats::{holm, ks_two_sample, wilcoxon_signed_rank};
-use super::{Analysis, EcEstimator, Interval, Run, analysis_of, read_runs};
+use super::{Analysis, EcEstimator, Interval, Resampling, Run, analysis_of, read_runs};
 use crate::config::Control;
 use crate::error::RunError;
 use crate::files::write_atomic;
@@ -256,8 +256,8 @@ pub fn compare(
                 .filter(|r| ours.contains(&key(r)))
                 .cloned()
                 .collect();
-            let r_analysis = analysis_of(r_dir, &mine, ec_from)?;
-            let o_analysis = analysis_of(dir, &other, ec_from)?;
+            let r_analysis = analysis_of(r_dir, &mine, ec_from, Resampling::Seeds)?;
+            let o_analysis = analysis_of(dir, &other, ec_from, Resampling::Seeds)?;
             Ok(compare_two(
                 r_dir,
                 &mine,
@@ -1141,6 +1141,7 @@ mod tests {
             located: false,
             arithmetic: vec![],
             ec_estimator: EcEstimator::Parabola,
+            resampling: Resampling::Seeds,
             radii: vec![],
             finite_size: None,
         }

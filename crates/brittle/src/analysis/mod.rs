@@ -104,6 +104,7 @@ impl PeakEstimates {
 }
 
 pub use crate::output::read::Frag;
+pub use stats::Resampling;
 
 /// One run: its row of `runs.csv`, its fragments and its crack paths.
 #[derive(Clone, Debug)]
@@ -647,18 +648,45 @@ fn peak_with_interval(
     groups: &[(f64, Vec<&Run>)],
     f: &dyn Fn(&Run) -> f64,
     seed: u64,
+    how: Resampling,
 ) -> PeakEstimates {
     let x: Vec<f64> = groups.iter().map(|g| g.0).collect();
-    peak_estimates(&x, &values_of(groups, f), seed)
+    peak_estimates_resampled(&x, &values_of(groups, f), &seeds_of(groups), seed, how)
+}
+
+/// The seeds of the runs at each energy of `groups`, in their order.
+fn seeds_of(groups: &[(f64, Vec<&Run>)]) -> Vec<Vec<u64>> {
+    groups
+        .iter()
+        .map(|g| g.1.iter().map(|r| r.row.seed).collect())
+        .collect()
 }
 
 /// Where the mean of the values peaks over `x` (ascending; `values[i]` the
 /// runs' values at `x[i]`, at least one each), by both estimators, each
-/// with its bootstrap interval: runs resampled within each point, the same
-/// resamples for both, from the bootstrap stream `seed`. None with fewer
-/// than three points. `brittle analyze` and the locating sweep
-/// ([`crate::sweep::locate`]) both read E_c through it.
+/// with its bootstrap interval: runs resampled within each point
+/// ([`Resampling::Runs`]), the same resamples for both, from the bootstrap
+/// stream `seed`. None with fewer than three points. The locating sweep
+/// ([`crate::sweep::locate`]) reads E_c through it; `brittle analyze`
+/// through [`peak_estimates_resampled`], its seeds resampled by default.
 pub fn peak_estimates(x: &[f64], values: &[Vec<f64>], seed: u64) -> PeakEstimates {
+    // Per energy the seeds do not matter: any labels will do.
+    let labels: Vec<Vec<u64>> = values
+        .iter()
+        .map(|v| (0..v.len() as u64).collect())
+        .collect();
+    peak_estimates_resampled(x, values, &labels, seed, Resampling::Runs)
+}
+
+/// [`peak_estimates`] with `seeds[i]` the seeds of the runs `values[i]`
+/// and the replicates drawn as `how` says ([`stats::bootstrap_draws`]).
+pub fn peak_estimates_resampled(
+    x: &[f64],
+    values: &[Vec<f64>],
+    seeds: &[Vec<u64>],
+    seed: u64,
+    how: Resampling,
+) -> PeakEstimates {
     if x.len() < 3 {
         return PeakEstimates {
             parabola: None,
@@ -679,7 +707,8 @@ pub fn peak_estimates(x: &[f64], values: &[Vec<f64>], seed: u64) -> PeakEstimate
     let mut rng = Stream::new(seed, Purpose::Bootstrap);
     let mut vals = [Vec::new(), Vec::new(), Vec::new()];
     for _ in 0..RESAMPLES {
-        let (yb, seb) = resampled_mean_stderr(values, &mut rng);
+        let draw = stats::bootstrap_draws(seeds, how, &mut rng);
+        let (yb, seb) = drawn_mean_stderr(values, &draw);
         vals[0].push(peak(x, &yb));
         vals[1].push(centre(&yb));
         vals[2].push(fit(&yb, &seb));
@@ -692,15 +721,15 @@ pub fn peak_estimates(x: &[f64], values: &[Vec<f64>], seed: u64) -> PeakEstimate
     }
 }
 
-/// One bootstrap resample: at each point, its values drawn with
-/// replacement; their means and standard errors of the mean.
-fn resampled_mean_stderr(values: &[Vec<f64>], rng: &mut Stream) -> (Vec<f64>, Vec<f64>) {
+/// One bootstrap replicate: at each point, the values at the indices
+/// `draw` ([`stats::bootstrap_draws`]) gives it; their means and standard
+/// errors of the mean.
+fn drawn_mean_stderr(values: &[Vec<f64>], draw: &[Vec<usize>]) -> (Vec<f64>, Vec<f64>) {
     values
         .iter()
-        .map(|v| {
-            let drawn: Vec<f64> = (0..v.len())
-                .map(|_| v[(rng.uniform() * v.len() as f64) as usize])
-                .collect();
+        .zip(draw)
+        .map(|(v, d)| {
+            let drawn: Vec<f64> = d.iter().map(|&k| v[k]).collect();
             stats::mean_stderr(&drawn)
         })
         .unzip()
@@ -870,12 +899,14 @@ struct BetaReading {
     beta_note: Option<&'static str>,
 }
 
-/// β of m_max/m_tot (`m1`, means at `energies`) above `ec` ([`beta_fit`]).
+/// β of m_max/m_tot (`m1`, means at `energies`) above `ec` ([`beta_fit`]),
+/// its interval from replicates drawn as `how` says.
 fn beta_reading(
     groups: &[(f64, Vec<&Run>)],
     energies: &[f64],
     m1: &[f64],
     ec: Option<Interval>,
+    how: Resampling,
 ) -> BetaReading {
     let (mut beta, mut ec_beta, mut beta_line, mut beta_note) = (None, None, None, None);
     match ec.map(|ec| (ec, beta_fit(energies, m1, ec.value))) {
@@ -884,12 +915,13 @@ fn beta_reading(
             ec_beta = Some(line.ec);
             let b = line.beta;
             beta_line = Some(line);
-            // Bootstrap: runs resampled within each energy.
             let mut rng = Stream::new(3, Purpose::Bootstrap);
             let m1_values = values_of(groups, Run::m1_frac);
+            let seeds = seeds_of(groups);
             let vals = (0..RESAMPLES)
                 .filter_map(|_| {
-                    let (yb, _) = resampled_mean_stderr(&m1_values, &mut rng);
+                    let draw = stats::bootstrap_draws(&seeds, how, &mut rng);
+                    let (yb, _) = drawn_mean_stderr(&m1_values, &draw);
                     beta_fit(energies, &yb, ec.value).ok().map(|r| r.beta)
                 })
                 .collect();
@@ -966,7 +998,7 @@ fn analyze_radius(
     runs: &[&Run],
     cfg: &crate::config::Config,
     stopped_at_cap: usize,
-    ec_from: EcEstimator,
+    (ec_from, how): (EcEstimator, Resampling),
 ) -> RadiusResult {
     let groups = by_energy(runs);
     let total_mass = runs.iter().map(|r| r.row.total_mass).sum::<f64>() / runs.len() as f64;
@@ -975,7 +1007,7 @@ fn analyze_radius(
     let m_cell = cfg.density * cfg.thickness * cfg.cell_size * cfg.cell_size;
     let tau_lsq_range = (2.0 * m_cell, 0.05 * total_mass);
     let points = energy_points(&groups, tau_lsq_range);
-    let ec_m2 = peak_with_interval(&groups, &Run::m2_frac, 1);
+    let ec_m2 = peak_with_interval(&groups, &Run::m2_frac, 1, how);
     let ec = ec_m2.by(ec_from);
     let m2_means: Vec<f64> = points.iter().map(|p| p.m_second_frac.mean).collect();
     let k_max = (0..m2_means.len()).max_by(|&a, &b| m2_means[a].total_cmp(&m2_means[b]));
@@ -983,7 +1015,7 @@ fn analyze_radius(
     let m2_se: Vec<f64> = points.iter().map(|p| p.m_second_frac.stderr).collect();
     let (top_lo, top_hi) = stats::top_within_errors(&m2_means, &m2_se);
     let m2_top_span = (points[top_lo].energy, points[top_hi].energy);
-    let ec_mbar = peak_with_interval(&groups, &Run::mbar, 2);
+    let ec_mbar = peak_with_interval(&groups, &Run::mbar, 2, how);
     let energies: Vec<f64> = points.iter().map(|p| p.energy).collect();
     let m1: Vec<f64> = points.iter().map(|p| p.m_max_frac.mean).collect();
     let BetaReading {
@@ -991,7 +1023,7 @@ fn analyze_radius(
         ec_beta,
         beta_line,
         beta_note,
-    } = beta_reading(&groups, &energies, &m1, ec);
+    } = beta_reading(&groups, &energies, &m1, ec, how);
     let TauAtEc {
         energy: tau_energy,
         lsq: tau_at_ec,
@@ -1081,6 +1113,9 @@ pub struct Analysis {
     pub arithmetic: Vec<String>,
     /// The E_c estimator that β, τ and the figures at E_c use.
     pub ec_estimator: EcEstimator,
+    /// How every bootstrap interval's replicates were drawn: `seeds` (the
+    /// cluster bootstrap, the default) or `runs` (per energy).
+    pub resampling: Resampling,
     /// With `--observed-at`: the time per radius (s/cm) the runs were read
     /// at ([`AnalyzeOptions::observed_at`]); absent for the runs' ends.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -1109,12 +1144,16 @@ pub struct AnalyzeOptions {
     /// runs; every radius if empty. For a sweep still running at its
     /// largest radius, or the scaling without some sizes.
     pub radii: Vec<f64>,
+    /// How the bootstrap replicates are drawn: seeds with all their runs
+    /// (the default) or each energy's runs apart.
+    pub resampling: Resampling,
 }
 
 impl AnalyzeOptions {
     /// The folder of the sweep folder the analysis is written to:
     /// `analysis`, `analysis-at-K` (K as given, `{:e}`), each with
-    /// `-R10-R20-R30` appended when only some radii are read.
+    /// `-R10-R20-R30` appended when only some radii are read, then
+    /// `-by-runs` when each energy's runs are resampled apart.
     pub fn folder_name(&self) -> String {
         let mut name = match self.observed_at {
             Some(k) => format!("analysis-at-{k:e}"),
@@ -1127,6 +1166,9 @@ impl AnalyzeOptions {
             for r in radii {
                 name.push_str(&format!("-R{r}"));
             }
+        }
+        if self.resampling == Resampling::Runs {
+            name.push_str("-by-runs");
         }
         name
     }
@@ -1168,7 +1210,7 @@ pub fn analyze(dir: &Path, opts: &AnalyzeOptions) -> Result<(Analysis, PathBuf),
         Some(k) => observed_at(dir, runs, k)?,
         None => runs,
     };
-    let mut analysis = analysis_of(dir, &runs, opts.ec_from)?;
+    let mut analysis = analysis_of(dir, &runs, opts.ec_from, opts.resampling)?;
     analysis.observed_at = opts.observed_at;
     if !opts.radii.is_empty() {
         analysis.n_planned = n_planned(dir, Some(&opts.radii)).map(|p| p.0);
@@ -1337,8 +1379,14 @@ pub fn observed_at(dir: &Path, runs: Vec<Run>, time_per_radius: f64) -> Result<V
 }
 
 /// The analysis of the runs `runs` loaded from the sweep folder `dir`
-/// ([`load`]), written nowhere.
-pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Analysis, RunError> {
+/// ([`load`]), written nowhere: E_c located by `ec_from`, every bootstrap
+/// interval's replicates drawn as `how` says.
+pub fn analysis_of(
+    dir: &Path,
+    runs: &[Run],
+    ec_from: EcEstimator,
+    how: Resampling,
+) -> Result<Analysis, RunError> {
     if runs.is_empty() {
         return Err(not_a_sweep(dir));
     }
@@ -1368,7 +1416,7 @@ pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Ana
                 })
             };
             let stopped_at_cap = rs.iter().filter(capped).count();
-            analyze_radius(radius, &rs, &cfg_of(rs[0]), stopped_at_cap, ec_from)
+            analyze_radius(radius, &rs, &cfg_of(rs[0]), stopped_at_cap, (ec_from, how))
         })
         .collect();
     let planned = n_planned(dir, None);
@@ -1382,9 +1430,10 @@ pub fn analysis_of(dir: &Path, runs: &[Run], ec_from: EcEstimator) -> Result<Ana
         located: planned.is_some_and(|p| p.1),
         arithmetic,
         ec_estimator: ec_from,
+        resampling: how,
         observed_at: None,
         only_radii: None,
-        finite_size: finite_size(runs, &results, ec_from),
+        finite_size: finite_size(runs, &results, ec_from, how),
         radii: results,
     };
     Ok(analysis)
@@ -1413,6 +1462,7 @@ fn size_curves(
                     .iter()
                     .map(|g| g.1.iter().map(|r| f(r) / u).collect())
                     .collect(),
+                seeds: seeds_of(&groups),
             }
         })
         .collect()
@@ -1426,6 +1476,7 @@ fn finite_size(
     runs: &[Run],
     results: &[RadiusResult],
     ec_from: EcEstimator,
+    how: Resampling,
 ) -> Option<scaling::FiniteSize> {
     let by = match ec_from {
         EcEstimator::Fit => scaling::PeakBy::Fit,
@@ -1446,8 +1497,8 @@ fn finite_size(
         m2_over_m1: &mbar,
         m1_frac: &m1,
     };
-    let sizes = scaling::size_scaling(curves, RESAMPLES / 2, by)?;
-    let without_smallest = scaling::size_scaling(curves.without_smallest(), RESAMPLES / 2, by);
+    let sizes = scaling::size_scaling(curves, RESAMPLES / 2, by, how)?;
+    let without_smallest = scaling::size_scaling(curves.without_smallest(), RESAMPLES / 2, by, how);
     let tau = results
         .iter()
         .filter_map(|r| {
@@ -1541,9 +1592,11 @@ mod tests {
             let (y, se): (Vec<f64>, Vec<f64>) = values.iter().map(|v| mean_stderr(v)).unzip();
             let stretch = stats::top_stretch(&y, &se, FIT_LEVEL);
             let mut boot = Stream::new(set + 1, Purpose::Bootstrap);
+            let labels: Vec<Vec<u64>> = vec![(0..20).collect(); 13];
             let reps: Vec<f64> = (0..RESAMPLES)
                 .map(|_| {
-                    let (yb, _) = resampled_mean_stderr(&values, &mut boot);
+                    let draw = stats::bootstrap_draws(&labels, Resampling::Runs, &mut boot);
+                    let (yb, _) = drawn_mean_stderr(&values, &draw);
                     stats::fit_vertex(&ln_x, &yb, &runs, stretch).exp()
                 })
                 .collect();
@@ -1565,6 +1618,58 @@ mod tests {
             "kept {} found again {}",
             rate(kept),
             rate(found_again)
+        );
+    }
+
+    /// A seed that carries over from energy to energy (each seed's top
+    /// shifted in ln E_0 by its own δ ~ N(0, 0.3²), as a lattice that breaks
+    /// early or late at every energy would; a Gaussian top of height 0.25,
+    /// σ = 0.4, on 13 energies 0.25 apart, 20 seeds at every energy, per-run
+    /// noise 0.05, 300 data sets): the fit's interval with seeds resampled
+    /// covers the peak of the mean curve (a Gaussian of σ² = 0.4² + 0.3²
+    /// about the same centre, so the centre itself) at about its nominal
+    /// rate, where runs resampled per energy, which break up each seed's
+    /// shift, cover it less often (0.94 against 0.88 on these data sets).
+    /// The bound 0.92 is 2.3 binomial standard errors (1.3 points at 0.95)
+    /// under 0.95.
+    #[test]
+    fn seeds_resampled_cover_a_peak_that_seeds_shift_together() {
+        let ln_x: Vec<f64> = (0..13).map(|i| 1.0 + 0.25 * f64::from(i)).collect();
+        let x: Vec<f64> = ln_x.iter().map(|l| l.exp()).collect();
+        let centre = 2.57_f64;
+        let top = |u: f64| 0.25 * (-u * u / (2.0 * 0.16)).exp();
+        let mut rng = Stream::new(34, Purpose::Bootstrap);
+        let seeds: Vec<Vec<u64>> = vec![(1..=20).collect(); 13];
+        let (mut by_seed, mut by_run) = (0, 0);
+        let sets = 300;
+        for set in 0..sets {
+            let shifts: Vec<f64> = (0..20).map(|_| 0.3 * stats::normal(&mut rng)).collect();
+            let values: Vec<Vec<f64>> = ln_x
+                .iter()
+                .map(|&l| {
+                    shifts
+                        .iter()
+                        .map(|d| (top(l - centre - d) + 0.05 * stats::normal(&mut rng)).max(0.0))
+                        .collect()
+                })
+                .collect();
+            let covers = |how| {
+                let fit = peak_estimates_resampled(&x, &values, &seeds, set + 1, how)
+                    .fit
+                    .unwrap();
+                let (lo, hi) = (fit.lo.unwrap().ln(), fit.hi.unwrap().ln());
+                usize::from(lo <= centre && centre <= hi)
+            };
+            by_seed += covers(Resampling::Seeds);
+            by_run += covers(Resampling::Runs);
+        }
+        let rate = |n: usize| n as f64 / sets as f64;
+        assert!(rate(by_seed) >= 0.92, "seeds resampled: {}", rate(by_seed));
+        assert!(
+            rate(by_run) < rate(by_seed) - 0.03,
+            "runs {} seeds {}",
+            rate(by_run),
+            rate(by_seed)
         );
     }
 

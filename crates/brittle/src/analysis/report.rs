@@ -101,9 +101,17 @@ pub fn report(a: &Analysis) -> String {
                 .join(", ")
         ),
     };
+    let drawn = match a.resampling {
+        super::Resampling::Seeds => {
+            "seeds, each drawn seed bringing its runs at every energy (`--bootstrap seeds`)"
+        }
+        super::Resampling::Runs => {
+            "runs, each energy's drawn apart from the others' (`--bootstrap runs`)"
+        }
+    };
     let _ = writeln!(
         s,
-        "{} finished runs{planned}{made_by}; analysed by brittle {}. Intervals are 95% bootstrap intervals over seeds (or fragments, for τ).\n",
+        "{} finished runs{planned}{made_by}; analysed by brittle {}. Intervals are 95% bootstrap intervals over {drawn} (or over fragments, for τ).\n",
         a.n_runs, a.version
     );
     let _ = writeln!(

@@ -21,7 +21,7 @@
 //! intervals of exponents carry the scatter of all radii at once.
 
 use super::Interval;
-use super::stats::{self, linear_fit, mean_stderr, peak_point};
+use super::stats::{self, Resampling, linear_fit, mean_stderr, peak_point};
 use crate::rng::{Purpose, Stream};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -65,6 +65,9 @@ pub struct SizeCurve {
     pub e: Vec<f64>,
     /// The runs' values at each energy (one per seed).
     pub samples: Vec<Vec<f64>>,
+    /// The seed of each of those runs, in their order (a bootstrap over
+    /// seeds draws a seed's runs at every energy together).
+    pub seeds: Vec<Vec<u64>>,
 }
 
 impl SizeCurve {
@@ -73,35 +76,17 @@ impl SizeCurve {
         self.samples.iter().map(|s| mean_stderr(s)).unzip()
     }
 
-    /// A bootstrap replicate: at each energy its runs drawn with replacement.
-    fn resample(&self, rng: &mut Stream) -> SizeCurve {
-        let samples = self
-            .samples
-            .iter()
-            .map(|s| {
-                (0..s.len())
-                    .map(|_| s[(rng.uniform() * s.len() as f64) as usize])
-                    .collect()
-            })
-            .collect();
-        SizeCurve {
-            samples,
-            ..self.clone()
-        }
+    /// A bootstrap replicate, its runs drawn as `how` says.
+    fn resample(&self, how: Resampling, rng: &mut Stream) -> SizeCurve {
+        self.drawn(&draws(self, how, rng))
     }
 }
 
-/// Draws for a bootstrap replicate of curves made of the same runs: at each
-/// energy of `c`, as many run indices drawn with replacement as it has runs.
-fn draws(c: &SizeCurve, rng: &mut Stream) -> Vec<Vec<usize>> {
-    c.samples
-        .iter()
-        .map(|s| {
-            (0..s.len())
-                .map(|_| (rng.uniform() * s.len() as f64) as usize)
-                .collect()
-        })
-        .collect()
+/// Draws for a bootstrap replicate of curves made of the same runs
+/// ([`stats::bootstrap_draws`] of `c`'s seeds): per energy of `c`, the run
+/// indices drawn.
+fn draws(c: &SizeCurve, how: Resampling, rng: &mut Stream) -> Vec<Vec<usize>> {
+    stats::bootstrap_draws(&c.seeds, how, rng)
 }
 
 impl SizeCurve {
@@ -111,6 +96,12 @@ impl SizeCurve {
         SizeCurve {
             samples: self
                 .samples
+                .iter()
+                .zip(draws)
+                .map(|(s, d)| d.iter().map(|&k| s[k]).collect())
+                .collect(),
+            seeds: self
+                .seeds
                 .iter()
                 .zip(draws)
                 .map(|(s, d)| d.iter().map(|&k| s[k]).collect())
@@ -156,7 +147,7 @@ pub fn at_critical(
     value: &[SizeCurve],
     resamples: usize,
     seed: u64,
-    by: PeakBy,
+    (by, how): (PeakBy, Resampling),
 ) -> Option<AtCritical> {
     if peak.len() < MIN_RADII || peak.len() != value.len() {
         return None;
@@ -179,7 +170,7 @@ pub fn at_critical(
                 .iter()
                 .zip(value)
                 .map(|(p, v)| {
-                    let d = draws(p, &mut rng);
+                    let d = draws(p, how, &mut rng);
                     (p.drawn(&d), v.drawn(&d))
                 })
                 .unzip();
@@ -852,7 +843,7 @@ pub fn observable_scaling(
     curves: &[SizeCurve],
     resamples: usize,
     seed: u64,
-    by: PeakBy,
+    (by, how): (PeakBy, Resampling),
 ) -> Option<ObservableScaling> {
     if curves.len() < MIN_RADII || curves.iter().any(|c| c.e.is_empty()) {
         return None;
@@ -873,7 +864,7 @@ pub fn observable_scaling(
                 seed.wrapping_mul(1_000_003).wrapping_add(k as u64),
                 Purpose::Bootstrap,
             );
-            let rep: Vec<SizeCurve> = curves.iter().map(|c| c.resample(&mut rng)).collect();
+            let rep: Vec<SizeCurve> = curves.iter().map(|c| c.resample(how, &mut rng)).collect();
             measure(&rep, start, by)
         })
         .collect();
@@ -1000,15 +991,27 @@ impl SweepCurves<'_> {
 
 /// The scaling of `curves` ([`observable_scaling`] of each peaked
 /// observable, [`at_critical`] of m_max/m_tot at m_2's peak) with
-/// `resamples` replicates, each quantity from its own stream; `None` for
-/// fewer than [`MIN_RADII`] radii.
-pub fn size_scaling(curves: SweepCurves, resamples: usize, by: PeakBy) -> Option<SizeScaling> {
+/// `resamples` replicates drawn as `how` says, each quantity from its own
+/// stream; `None` for fewer than [`MIN_RADII`] radii.
+pub fn size_scaling(
+    curves: SweepCurves,
+    resamples: usize,
+    by: PeakBy,
+    how: Resampling,
+) -> Option<SizeScaling> {
+    let reading = (by, how);
     Some(SizeScaling {
         radii: curves.m2_frac.iter().map(|c| c.radius).collect(),
         sizes: curves.m2_frac.iter().map(|c| c.size).collect(),
-        m2_frac: observable_scaling(Observable::M2Frac, curves.m2_frac, resamples, 5, by)?,
-        m2_over_m1: observable_scaling(Observable::M2OverM1, curves.m2_over_m1, resamples, 6, by)?,
-        m_max_at_ec: at_critical(curves.m2_frac, curves.m1_frac, resamples, 7, by),
+        m2_frac: observable_scaling(Observable::M2Frac, curves.m2_frac, resamples, 5, reading)?,
+        m2_over_m1: observable_scaling(
+            Observable::M2OverM1,
+            curves.m2_over_m1,
+            resamples,
+            6,
+            reading,
+        )?,
+        m_max_at_ec: at_critical(curves.m2_frac, curves.m1_frac, resamples, 7, reading),
     })
 }
 
@@ -1062,6 +1065,13 @@ mod tests {
 
     use crate::analysis::stats::normal;
 
+    /// m_2/m_tot's scaling of `curves` by the three-point parabola, seeds
+    /// resampled, from bootstrap stream 1.
+    fn m2_scaling(curves: &[SizeCurve], resamples: usize) -> ObservableScaling {
+        let reading = (PeakBy::Parabola, Resampling::Seeds);
+        observable_scaling(Observable::M2Frac, curves, resamples, 1, reading).unwrap()
+    }
+
     /// The curve `mean(e)` at radius `r` over the energies `e`, `seeds`
     /// samples each with Gaussian noise of standard deviation `noise`.
     fn gaussian_curve(
@@ -1079,11 +1089,13 @@ mod tests {
                 (0..seeds).map(|_| y + noise * normal(rng)).collect()
             })
             .collect();
+        let seed_labels = vec![(1..=seeds as u64).collect(); e.len()];
         SizeCurve {
             radius: r,
             size: r,
             e,
             samples,
+            seeds: seed_labels,
         }
     }
 
@@ -1165,7 +1177,7 @@ mod tests {
     fn collapse_recovers_known_exponents_within_its_intervals() {
         let (a, b, ec) = (0.3, 0.5, 1.0);
         let curves = synthetic(a, b, ec, 0.05, 20);
-        let fs = observable_scaling(Observable::M2Frac, &curves, 100, 1, PeakBy::Parabola).unwrap();
+        let fs = m2_scaling(&curves, 100);
         let c = fs.collapse.unwrap();
         let within = |i: Interval, v: f64| i.lo.unwrap() <= v && v <= i.hi.unwrap();
         assert!(within(c.a, a), "{:?}", c.a);
@@ -1190,9 +1202,7 @@ mod tests {
             .num_threads(1)
             .build()
             .unwrap();
-        let again = one.install(|| {
-            observable_scaling(Observable::M2Frac, &curves, 100, 1, PeakBy::Parabola).unwrap()
-        });
+        let again = one.install(|| m2_scaling(&curves, 100));
         assert_eq!(again, fs);
     }
 
@@ -1211,7 +1221,7 @@ mod tests {
                 }
             }
         }
-        let fs = observable_scaling(Observable::M2Frac, &curves, 20, 1, PeakBy::Parabola).unwrap();
+        let fs = m2_scaling(&curves, 20);
         assert!(fs.collapse.unwrap().spread > 10.0, "{:?}", fs.collapse);
     }
 
@@ -1299,7 +1309,9 @@ mod tests {
             .flat_map(|nu| [(nu, PeakBy::Parabola), (nu, PeakBy::Fit)])
         {
             let curves = shifting_shaped(nu, 0.125, 0.0, 0.05, 20, by == PeakBy::Fit);
-            let fs = observable_scaling(Observable::M2Frac, &curves, 100, 3, by).unwrap();
+            let fs =
+                observable_scaling(Observable::M2Frac, &curves, 100, 3, (by, Resampling::Seeds))
+                    .unwrap();
             let shift = fs.shift_law.unwrap();
             assert!(within(shift.nu, nu), "ν = {nu}: {:?}", shift.nu);
             assert!(within(shift.e_c_inf, 1.0), "{:?}", shift.e_c_inf);
@@ -1365,14 +1377,30 @@ mod tests {
                 }
             })
             .collect();
-        let at = at_critical(&peaks, &values, 100, 2, PeakBy::Parabola).unwrap();
+        let at = at_critical(
+            &peaks,
+            &values,
+            100,
+            2,
+            (PeakBy::Parabola, Resampling::Seeds),
+        )
+        .unwrap();
         let s = at.law.unwrap().exponent;
         assert!(
             s.lo.unwrap() <= -beta_nu && -beta_nu <= s.hi.unwrap(),
             "{s:?}"
         );
         assert_eq!(at.per_radius.len(), peaks.len());
-        assert!(at_critical(&peaks[..2], &values[..2], 10, 2, PeakBy::Parabola).is_none());
+        assert!(
+            at_critical(
+                &peaks[..2],
+                &values[..2],
+                10,
+                2,
+                (PeakBy::Parabola, Resampling::Seeds)
+            )
+            .is_none()
+        );
     }
 
     /// Curves made with each scenario's exponents (the M2/M1 peak ∝
@@ -1387,8 +1415,14 @@ mod tests {
         let within = |i: Interval, v: f64| i.lo.unwrap() <= v && v <= i.hi.unwrap();
         for truth in &CLASSES {
             let curves = shifting(truth.nu, -truth.gamma_nu, 0.0, 0.05, 20);
-            let fs =
-                observable_scaling(Observable::M2OverM1, &curves, 40, 4, PeakBy::Parabola).unwrap();
+            let fs = observable_scaling(
+                Observable::M2OverM1,
+                &curves,
+                40,
+                4,
+                (PeakBy::Parabola, Resampling::Seeds),
+            )
+            .unwrap();
             let spread_of = |name: &str| {
                 fs.class_collapses
                     .iter()
@@ -1447,8 +1481,14 @@ mod tests {
             m2_over_m1: &curves,
             m1_frac: &curves,
         };
-        let all = size_scaling(sweep, 4, PeakBy::Parabola).unwrap();
-        let large = size_scaling(sweep.without_smallest(), 4, PeakBy::Parabola).unwrap();
+        let all = size_scaling(sweep, 4, PeakBy::Parabola, Resampling::Seeds).unwrap();
+        let large = size_scaling(
+            sweep.without_smallest(),
+            4,
+            PeakBy::Parabola,
+            Resampling::Seeds,
+        )
+        .unwrap();
         assert_eq!(large.radii, all.radii[1..].to_vec());
         let nu = |s: &SizeScaling| s.m2_over_m1.shift_law.unwrap().nu.value;
         assert!(
@@ -1462,15 +1502,30 @@ mod tests {
             m2_over_m1: &curves[..3],
             m1_frac: &curves[..3],
         };
-        assert!(size_scaling(three, 4, PeakBy::Parabola).is_some());
-        assert!(size_scaling(three.without_smallest(), 4, PeakBy::Parabola).is_none());
+        assert!(size_scaling(three, 4, PeakBy::Parabola, Resampling::Seeds).is_some());
+        assert!(
+            size_scaling(
+                three.without_smallest(),
+                4,
+                PeakBy::Parabola,
+                Resampling::Seeds
+            )
+            .is_none()
+        );
     }
 
     #[test]
     fn too_few_radii_give_no_scaling() {
         let curves = synthetic(0.3, 0.5, 1.0, 0.05, 5);
         assert!(
-            observable_scaling(Observable::M2Frac, &curves[..2], 10, 1, PeakBy::Parabola).is_none()
+            observable_scaling(
+                Observable::M2Frac,
+                &curves[..2],
+                10,
+                1,
+                (PeakBy::Parabola, Resampling::Seeds)
+            )
+            .is_none()
         );
     }
 }

@@ -13,6 +13,78 @@ pub(crate) fn normal(rng: &mut Stream) -> f64 {
     (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
 }
 
+/// How a bootstrap replicate redraws the runs of a curve (values at several
+/// energies, each run one seed's).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Resampling {
+    /// Seeds drawn with replacement from every seed the curve has, each
+    /// drawn seed bringing its runs at every energy (the cluster bootstrap):
+    /// a seed's lattice carries over from energy to energy
+    /// (docs/SCALING.md, "Seeds carry over"), so the seeds, not the runs,
+    /// are the independent units.
+    #[default]
+    Seeds,
+    /// At each energy its runs drawn with replacement, apart from the other
+    /// energies' (the analysis's intervals before session 32; the locating
+    /// sweep's stop rule).
+    Runs,
+}
+
+/// One bootstrap replicate's draw of a curve whose energy i has runs of
+/// the seeds `seeds[i]`: per energy, the indices of its runs drawn (with
+/// repeats), as `how` says. [`Resampling::Runs`]: at each energy in turn
+/// as many indices as it has runs, each ⌊u n⌋. [`Resampling::Seeds`]: as
+/// many seeds as the curve has distinct ones, drawn from them (sorted)
+/// with replacement, each of an energy's runs taken as often as its seed
+/// was drawn; a draw that leaves an energy without a run is drawn again
+/// (after 100 such draws those energies take a draw of their own runs).
+pub fn bootstrap_draws(seeds: &[Vec<u64>], how: Resampling, rng: &mut Stream) -> Vec<Vec<usize>> {
+    let per_energy = |n: usize, rng: &mut Stream| -> Vec<usize> {
+        (0..n)
+            .map(|_| (rng.uniform() * n as f64) as usize)
+            .collect()
+    };
+    if how == Resampling::Runs {
+        return seeds.iter().map(|s| per_energy(s.len(), rng)).collect();
+    }
+    let mut all: Vec<u64> = seeds.iter().flatten().copied().collect();
+    all.sort_unstable();
+    all.dedup();
+    let mut draw = Vec::new();
+    for _ in 0..100 {
+        let mut times = vec![0_usize; all.len()];
+        for _ in 0..all.len() {
+            times[(rng.uniform() * all.len() as f64) as usize] += 1;
+        }
+        draw = seeds
+            .iter()
+            .map(|s| {
+                s.iter()
+                    .enumerate()
+                    .flat_map(|(i, seed)| {
+                        let k = all.binary_search(seed).expect("a seed of the curve");
+                        std::iter::repeat_n(i, times[k])
+                    })
+                    .collect::<Vec<usize>>()
+            })
+            .collect();
+        if draw
+            .iter()
+            .zip(seeds)
+            .all(|(d, s)| !d.is_empty() || s.is_empty())
+        {
+            return draw;
+        }
+    }
+    for (d, s) in draw.iter_mut().zip(seeds) {
+        if d.is_empty() {
+            *d = per_energy(s.len(), rng);
+        }
+    }
+    draw
+}
+
 /// Mean and standard error of the mean (0 for fewer than two values).
 pub fn mean_stderr(x: &[f64]) -> (f64, f64) {
     let n = x.len() as f64;
@@ -727,6 +799,37 @@ mod tests {
         assert!((even - (-b / (2.0 * a))).abs() < 1e-12, "{even}");
         let pinned = fit_vertex(&x, &y, &[1.0, 1.0, 1.0, 1e6, 1.0], (0, 4));
         assert!(even > 2.0 && pinned > even, "{even} {pinned}");
+    }
+
+    /// Runs resampled per energy are ⌊u n⌋ of the stream, energy after
+    /// energy; seeds resampled keep a seed's runs together: a seed drawn k
+    /// times brings k copies of its run at every energy that has it, and
+    /// as many seeds are drawn as the curve has.
+    #[test]
+    fn bootstrap_draws_by_runs_and_by_seeds() {
+        let seeds = vec![vec![1, 2, 3], vec![1, 2, 3, 4, 5], vec![3, 4]];
+        let mut a = Stream::new(9, Purpose::Bootstrap);
+        let mut b = Stream::new(9, Purpose::Bootstrap);
+        let by_runs = bootstrap_draws(&seeds, Resampling::Runs, &mut a);
+        for (d, s) in by_runs.iter().zip(&seeds) {
+            let n = s.len();
+            let expected: Vec<usize> = (0..n).map(|_| (b.uniform() * n as f64) as usize).collect();
+            assert_eq!(*d, expected);
+        }
+        let mut rng = Stream::new(10, Purpose::Bootstrap);
+        for _ in 0..200 {
+            let draw = bootstrap_draws(&seeds, Resampling::Seeds, &mut rng);
+            let mut times = std::collections::BTreeMap::new();
+            for (d, s) in draw.iter().zip(&seeds) {
+                assert!(!d.is_empty());
+                for (i, seed) in s.iter().enumerate() {
+                    let k = d.iter().filter(|&&j| j == i).count();
+                    // The same multiplicity wherever the seed was run.
+                    assert_eq!(*times.entry(*seed).or_insert(k), k, "{draw:?}");
+                }
+            }
+            assert_eq!(times.values().sum::<usize>(), 5, "{draw:?}");
+        }
     }
 
     #[test]

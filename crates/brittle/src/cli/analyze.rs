@@ -62,6 +62,7 @@ pub(crate) fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
         ec_from,
         observed_at: args.observed_at,
         radii: args.radii.clone(),
+        resampling: args.bootstrap.resampling(),
     };
     let (a, out) = brittle::analysis::analyze(&args.dir, &opts)?;
     let planned = match a.n_planned {

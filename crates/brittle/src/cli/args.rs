@@ -1,7 +1,7 @@
 //! The command line's flags and subcommands (clap): every flag with its unit
 //! and default, as `brittle <command> --help` prints them.
 
-use brittle::analysis::EcEstimator;
+use brittle::analysis::{EcEstimator, Resampling};
 use brittle::cracks::paths::PathOptions;
 use brittle::sweep::Shard;
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -225,6 +225,30 @@ pub(crate) struct AnalyzeArgs {
     /// (DIR/analysis-at-K-R10-R20-R30/ with --observed-at).
     #[arg(long, value_delimiter = ',', value_name = "R,...")]
     pub(crate) radii: Vec<f64>,
+    /// How every bootstrap interval's replicates are drawn: `seeds` draws
+    /// seeds with replacement, each bringing its runs at every energy (a
+    /// seed's lattice carries over from energy to energy, so the seeds are
+    /// the independent units); `runs` draws each energy's runs apart (the
+    /// intervals before session 32, and the locate's stop rule), written
+    /// to DIR/analysis-by-runs/ (or the folder above with -by-runs).
+    #[arg(long, value_enum, default_value_t = BootstrapArg::Seeds)]
+    pub(crate) bootstrap: BootstrapArg,
+}
+
+/// `--bootstrap` values.
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum BootstrapArg {
+    Seeds,
+    Runs,
+}
+
+impl BootstrapArg {
+    pub(crate) fn resampling(self) -> Resampling {
+        match self {
+            BootstrapArg::Seeds => Resampling::Seeds,
+            BootstrapArg::Runs => Resampling::Runs,
+        }
+    }
 }
 
 #[derive(Args)]

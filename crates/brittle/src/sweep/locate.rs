@@ -19,9 +19,12 @@
 //!   estimates of E_c with their intervals.
 //!
 //! Estimates are [`crate::analysis::peak_estimates`], the numbers `brittle
-//! analyze` reports, with the same bootstrap streams (1 for m_2/m_tot, 2 for
-//! M2/M1), so the interval the locate stops at is the one the analysis of
-//! the folder then shows.
+//! analyze --bootstrap runs` reports, with the same bootstrap streams (1 for
+//! m_2/m_tot, 2 for M2/M1): each energy's runs resampled apart, so the
+//! interval the locate stops at is that analysis's. `analyze`'s default
+//! resamples seeds with all their runs (a seed carries over from energy to
+//! energy), which gives somewhat different intervals; the locate keeps its
+//! own so that its rounds replay as they were decided.
 
 use super::{Job, Outcome, Plan, Shard};
 use crate::analysis::stats::{self, top_within_errors};
