@@ -22,13 +22,15 @@ least-squares parabola in ln E_0 through the top of m_2/m_tot at half
 maximum, the stretch found on the means and found again on every
 resample (from session 32, as analyze), the vertex clamped to the stretch;
 the script reproduces analyze's values.
-Intervals are 95% percentile intervals. K is in s/cm as in
+Intervals are 95% percentile intervals; the resamples draw seeds, each
+bringing its runs at every energy (as `analyze --bootstrap seeds`), or,
+with `--by-runs` anywhere on the line, each energy's runs apart. K is in s/cm as in
 `observe_per_radius`; a K at the run's end (within 0.1%) reads the run's
 end (summary.json's own m_second). Standard library only.
 
 Usage:
-    python3 ec_shift.py times RUNS_DIR K1 K2 [RESAMPLES]
-    python3 ec_shift.py radii RUNS_DIR R1 R2 K [RESAMPLES]
+    python3 ec_shift.py times RUNS_DIR K1 K2 [RESAMPLES] [--by-runs]
+    python3 ec_shift.py radii RUNS_DIR R1 R2 K [RESAMPLES] [--by-runs]
     python3 ec_shift.py late RUNS_DIR K
 """
 
@@ -157,7 +159,20 @@ class Curve:
         self.mass = sum(r[1] for c in self.cols for r in c) / sum(self.w)
 
     def draw(self, rng):
-        return [[rng.randrange(len(c)) for _ in c] for c in self.cols]
+        """One resample: per energy, the indices of its runs drawn. By seeds (the
+        default, as `analyze --bootstrap seeds`): seeds drawn with replacement from
+        all the curve's seeds, each bringing its runs at every energy (a draw that
+        leaves an energy empty is drawn again); with --by-runs each energy's runs
+        apart."""
+        if BY_RUNS:
+            return [[rng.randrange(len(c)) for _ in c] for c in self.cols]
+        seeds = sorted({r[0] for c in self.cols for r in c})
+        while True:
+            drawn = [rng.choice(seeds) for _ in seeds]
+            times = {s: drawn.count(s) for s in set(drawn)}
+            picks = [[i for i, r in enumerate(c) for _ in range(times.get(r[0], 0))] for c in self.cols]
+            if all(picks):
+                return picks
 
     def ln_ec_of(self, picks, j=None):
         """ln E_c of one resample (`picks`: per energy, the indices of its runs drawn), its stretch found again on it."""
@@ -245,8 +260,15 @@ def late(runs, k):
         )
 
 
+BY_RUNS = False
+
+
 def main():
+    global BY_RUNS
     args = sys.argv[1:]
+    if "--by-runs" in args:
+        BY_RUNS = True
+        args.remove("--by-runs")
     try:
         if len(args) >= 4 and args[0] == "times":
             return times(args[1], float(args[2]), float(args[3]), int(args[4]) if len(args) > 4 else 2000)
