@@ -180,7 +180,7 @@ class Curve:
         ms = [mean_se([c[i][j] for i in p]) for c, p in zip(self.cols, picks)]
         y = [a for a, _ in ms]
         lo, hi = top_stretch(y, [b for _, b in ms])
-        return fit_vertex(self.x, y, self.w, lo, hi)
+        return fit_vertex(self.x, y, [len(p) for p in picks], lo, hi)
 
 
 def percent_interval(shifts):

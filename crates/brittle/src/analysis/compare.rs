@@ -12,8 +12,9 @@
 //!   pairs at one energy cannot;
 //! * Holm's correction over every test of one comparison, so that "no test
 //!   rejects" holds at a family-wise level α;
-//! * per radius, E_c, β and τ with their bootstrap intervals, each side
-//!   analysed on the paired runs only (a sweep of 10 seeds against the
+//! * per radius, E_c, β and τ with their bootstrap intervals (seeds
+//!   resampled, as `analyze`'s default), each side analysed on the paired
+//!   runs only (a sweep of 10 seeds against the
 //!   reference's same 10), and whether the intervals overlap; the largest
 //!   ledger error and the run time.
 //!

@@ -700,9 +700,10 @@ pub fn peak_estimates_resampled(
     let runs: Vec<f64> = values.iter().map(|v| v.len() as f64).collect();
     // The stretch is part of the estimator: found again on every resample
     // (its means and standard errors), so the interval holds the noise of
-    // which points count as the top.
-    let fit = |y: &[f64], se: &[f64]| {
-        stats::fit_vertex(&ln_x, y, &runs, stats::top_stretch(y, se, FIT_LEVEL)).exp()
+    // which points count as the top; the points weighted by the runs each
+    // has in it (with seeds resampled their number changes).
+    let fit = |y: &[f64], se: &[f64], w: &[f64]| {
+        stats::fit_vertex(&ln_x, y, w, stats::top_stretch(y, se, FIT_LEVEL)).exp()
     };
     let mut rng = Stream::new(seed, Purpose::Bootstrap);
     let mut vals = [Vec::new(), Vec::new(), Vec::new()];
@@ -711,13 +712,14 @@ pub fn peak_estimates_resampled(
         let (yb, seb) = drawn_mean_stderr(values, &draw);
         vals[0].push(peak(x, &yb));
         vals[1].push(centre(&yb));
-        vals[2].push(fit(&yb, &seb));
+        let wb: Vec<f64> = draw.iter().map(|d| d.len() as f64).collect();
+        vals[2].push(fit(&yb, &seb, &wb));
     }
     let [vals_p, vals_c, vals_f] = vals;
     PeakEstimates {
         parabola: Some(bootstrap_interval(peak(x, &y), vals_p)),
         top_centre: Some(bootstrap_interval(centre(&y), vals_c)),
-        fit: Some(bootstrap_interval(fit(&y, &se), vals_f)),
+        fit: Some(bootstrap_interval(fit(&y, &se, &runs), vals_f)),
     }
 }
 
@@ -1104,8 +1106,7 @@ pub struct Analysis {
     /// while the sweep is unfinished.
     pub n_planned: Option<usize>,
     /// Whether the folder's plan locates E_c (`[locate]`): the report then
-    /// counts `n_planned` as its rounds' runs (not in summary.json).
-    #[serde(skip)]
+    /// counts `n_planned` as its rounds' runs.
     pub located: bool,
     /// The arithmetic fingerprints of the builds that made the runs, from the
     /// folder's `fingerprint.toml` (the first build's, then any mixed in
@@ -1626,9 +1627,8 @@ mod tests {
     /// early or late at every energy would; a Gaussian top of height 0.25,
     /// σ = 0.4, on 13 energies 0.25 apart, 20 seeds at every energy, per-run
     /// noise 0.05, 300 data sets): the fit's interval with seeds resampled
-    /// covers the peak of the mean curve (a Gaussian of σ² = 0.4² + 0.3²
-    /// about the same centre, so the centre itself) at about its nominal
-    /// rate, where runs resampled per energy, which break up each seed's
+    /// covers the estimator's value on the mean curve (a Gaussian of
+    /// σ² = 0.4² + 0.3² about the same centre) at about its nominal rate, where runs resampled per energy, which break up each seed's
     /// shift, cover it less often (0.94 against 0.88 on these data sets).
     /// The bound 0.92 is 2.3 binomial standard errors (1.3 points at 0.95)
     /// under 0.95.
@@ -1638,6 +1638,18 @@ mod tests {
         let x: Vec<f64> = ln_x.iter().map(|l| l.exp()).collect();
         let centre = 2.57_f64;
         let top = |u: f64| 0.25 * (-u * u / (2.0 * 0.16)).exp();
+        // The mean over seeds: the top convolved with the shifts' Gaussian.
+        let mean: Vec<f64> = ln_x
+            .iter()
+            .map(|l| 0.25 * (0.16_f64 / 0.25).sqrt() * (-(l - centre).powi(2) / (2.0 * 0.25)).exp())
+            .collect();
+        let runs = vec![20.0; 13];
+        let target = stats::fit_vertex(
+            &ln_x,
+            &mean,
+            &runs,
+            stats::top_stretch(&mean, &[0.0; 13], FIT_LEVEL),
+        );
         let mut rng = Stream::new(34, Purpose::Bootstrap);
         let seeds: Vec<Vec<u64>> = vec![(1..=20).collect(); 13];
         let (mut by_seed, mut by_run) = (0, 0);
@@ -1658,7 +1670,7 @@ mod tests {
                     .fit
                     .unwrap();
                 let (lo, hi) = (fit.lo.unwrap().ln(), fit.hi.unwrap().ln());
-                usize::from(lo <= centre && centre <= hi)
+                usize::from(lo <= target && target <= hi)
             };
             by_seed += covers(Resampling::Seeds);
             by_run += covers(Resampling::Runs);

@@ -134,7 +134,7 @@ pub fn report(a: &Analysis) -> String {
         s.push_str(&crack_section(a));
     }
     if let Some(fs) = &a.finite_size {
-        s.push_str(&finite_size_section(fs));
+        s.push_str(&finite_size_section(fs, drawn));
     }
     s
 }
@@ -648,7 +648,7 @@ fn class_collapse_section(fs: &scaling::SizeScaling) -> String {
     s
 }
 
-fn finite_size_section(fs: &scaling::FiniteSize) -> String {
+fn finite_size_section(fs: &scaling::FiniteSize, drawn: &str) -> String {
     let located = match fs.peak_by {
         scaling::PeakBy::Parabola => "the three-point parabola",
         scaling::PeakBy::Fit => {
@@ -660,7 +660,7 @@ fn finite_size_section(fs: &scaling::FiniteSize) -> String {
         "\n## Finite-size scaling\n\n\
          Each curve against the specific energy e = E_0/m_tot (erg/g); the peak's \
          position ({located}), height (its value there) and full width \
-         at half maximum, each with its 95% bootstrap interval over seeds \
+         at half maximum, each with its 95% bootstrap interval over {drawn} \
          (docs/SCALING.md says how each is measured).\n\n\
          | R (cm) | L = R/a | e_c by m_2 (erg/g) | peak of m_2/m_tot | FWHM of m_2 (erg/g) \
          | e_c by M2/M1 (erg/g) | peak of M2/M1 (ρha²) | FWHM of M2/M1 (erg/g) \

@@ -15,10 +15,11 @@
 //! exponents are those of grams and R (constant factors), so R below reads
 //! as L.
 //!
-//! Every interval is a bootstrap over seeds: at each radius and energy the
-//! runs are drawn with replacement, and every quantity (shapes, both power
-//! laws, the collapse) is measured again on the same replicate, so the
-//! intervals of exponents carry the scatter of all radii at once.
+//! Every interval is a bootstrap: at each radius the runs are drawn as
+//! [`Resampling`] says (seeds with all their runs, or each energy's runs
+//! apart), and every quantity (shapes, both power laws, the collapse) is
+//! measured again on the same replicate, so the intervals of exponents
+//! carry the scatter of all radii at once.
 
 use super::Interval;
 use super::stats::{self, Resampling, linear_fit, mean_stderr, peak_point};
@@ -136,8 +137,8 @@ pub struct AtCritical {
     pub law: Option<PowerLaw>,
 }
 
-/// The mean of `value` at the peak of `peak` (the three-point parabola's
-/// position on the mean curve), radius by radius, curves of the same runs
+/// The mean of `value` at the peak of `peak` (its position on the mean
+/// curve, located as `by` says), radius by radius, curves of the same runs
 /// (one per radius, the same energies and runs in the same order), and its
 /// power law; intervals from `resamples` replicates in which both curves
 /// are redrawn with the same runs (replicate k from its own stream of

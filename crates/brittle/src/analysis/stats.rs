@@ -26,8 +26,9 @@ pub enum Resampling {
     #[default]
     Seeds,
     /// At each energy its runs drawn with replacement, apart from the other
-    /// energies' (the analysis's intervals before session 32; the locating
-    /// sweep's stop rule).
+    /// energies' (the analysis's resampling before session 32, and the
+    /// locating sweep's stop rule; the fit's stretch is found again on every
+    /// replicate either way).
     Runs,
 }
 
@@ -829,6 +830,17 @@ mod tests {
                 }
             }
             assert_eq!(times.values().sum::<usize>(), 5, "{draw:?}");
+        }
+        // One seed per energy: most draws leave an energy empty, and after
+        // 100 of them those energies take a draw of their own runs.
+        let single = vec![vec![1], vec![2], vec![3], vec![4], vec![5], vec![6]];
+        for _ in 0..50 {
+            let draw = bootstrap_draws(&single, Resampling::Seeds, &mut rng);
+            assert!(
+                draw.iter()
+                    .all(|d| !d.is_empty() && d.iter().all(|&i| i == 0)),
+                "{draw:?}"
+            );
         }
     }
 

@@ -229,7 +229,7 @@ pub(crate) struct AnalyzeArgs {
     /// seeds with replacement, each bringing its runs at every energy (a
     /// seed's lattice carries over from energy to energy, so the seeds are
     /// the independent units); `runs` draws each energy's runs apart (the
-    /// intervals before session 32, and the locate's stop rule), written
+    /// resampling before session 32, and the locate's stop rule), written
     /// to DIR/analysis-by-runs/ (or the folder above with -by-runs).
     #[arg(long, value_enum, default_value_t = BootstrapArg::Seeds)]
     pub(crate) bootstrap: BootstrapArg,
