@@ -1342,12 +1342,7 @@ fn a_locate_sweep_on_a_small_disc_adds_rounds_and_shards_reach_the_same() {
     let text = String::from_utf8_lossy(&status.stdout);
     assert!(text.contains("round") && text.contains("E_c = "), "{text}");
     // Its analysis counts the runs of its rounds, not the grid's 6.
-    let analysed = analyze_sweep(&one, &[]);
-    assert!(
-        analysed.status.success(),
-        "{}",
-        String::from_utf8_lossy(&analysed.stderr)
-    );
+    analyze_ok(&one, &[]);
     let report = std::fs::read_to_string(one.join("analysis/report.md")).unwrap();
     let counted = format!("{spent} finished runs of the {spent} its located rounds have so far,");
     assert!(report.contains(&counted), "{report}");
@@ -1429,6 +1424,12 @@ fn analyze_sweep(out: &Path, extra: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// `brittle analyze OUT EXTRA...`, which must succeed.
+fn analyze_ok(out: &Path, extra: &[&str]) {
+    let o = analyze_sweep(out, extra);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
 /// `OUT/SUB/summary.json` of an analysis.
 fn analysis_summary(out: &Path, sub: &str) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(out.join(sub).join("summary.json")).unwrap())
@@ -1451,8 +1452,7 @@ fn a_sweep_observed_at_its_end_is_its_analysis() {
         &["--observed-at", "1e-3"],
         &["--observed-at", "2e-4"],
     ] {
-        let o = analyse(extra);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        analyze_ok(&out, extra);
     }
     let (end, at_end, early) = (
         read("analysis"),
@@ -1535,8 +1535,7 @@ fn analyze_of_some_radii_is_the_whole_analysis_at_those_radii() {
         &["--observed-at", "2e-4"],
         &["--observed-at", "2e-4", "--radii", "3"],
     ] {
-        let o = analyse(extra);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        analyze_ok(&out, extra);
     }
     let (all, four) = (read("analysis"), read("analysis-R4"));
     assert_eq!(all["radii"].as_array().unwrap().len(), 2);
@@ -1563,12 +1562,7 @@ fn analyze_of_some_radii_is_the_whole_analysis_at_those_radii() {
     );
     // Each energy's runs resampled apart: its own folder, said so; the
     // default resamples seeds. The point estimates do not depend on it.
-    let by_runs = analyse(&["--radii", "4", "--bootstrap", "runs"]);
-    assert!(
-        by_runs.status.success(),
-        "{}",
-        String::from_utf8_lossy(&by_runs.stderr)
-    );
+    analyze_ok(&out, &["--radii", "4", "--bootstrap", "runs"]);
     let runs = read("analysis-R4-by-runs");
     assert_eq!(
         (runs["resampling"].as_str(), four["resampling"].as_str()),

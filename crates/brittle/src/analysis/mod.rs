@@ -1550,6 +1550,13 @@ mod tests {
         assert!(tau_mle_above(&[3.0, 4.0].repeat(10), 2.0).is_some());
     }
 
+    /// The fit of the top (ln of its vertex) on a noiseless curve `y` over
+    /// `ln_x`, every point of equal weight: what the fit estimates.
+    fn noiseless_fit(ln_x: &[f64], y: &[f64]) -> f64 {
+        let stretch = stats::top_stretch(y, &vec![0.0; y.len()], FIT_LEVEL);
+        stats::fit_vertex(ln_x, y, &vec![1.0; y.len()], stretch)
+    }
+
     /// The fit's 95% interval covers what it estimates at about its nominal
     /// rate because its stretch is found again on every resample. A
     /// surrogate: a Gaussian top in ln E_0 (height 0.25, σ = 0.4) on 13
@@ -1568,13 +1575,7 @@ mod tests {
         let top = |ln_e: f64| 0.25 * (-(ln_e - 2.57_f64).powi(2) / (2.0 * 0.16)).exp();
         let truth: Vec<f64> = ln_x.iter().map(|&l| top(l)).collect();
         let runs = vec![20.0; 13];
-        let target = stats::fit_vertex(
-            &ln_x,
-            &truth,
-            &runs,
-            stats::top_stretch(&truth, &[0.0; 13], FIT_LEVEL),
-        )
-        .exp();
+        let target = noiseless_fit(&ln_x, &truth).exp();
         let mut rng = Stream::new(33, Purpose::Bootstrap);
         let (mut found_again, mut kept) = (0, 0);
         let sets = 300;
@@ -1643,13 +1644,7 @@ mod tests {
             .iter()
             .map(|l| 0.25 * (0.16_f64 / 0.25).sqrt() * (-(l - centre).powi(2) / (2.0 * 0.25)).exp())
             .collect();
-        let runs = vec![20.0; 13];
-        let target = stats::fit_vertex(
-            &ln_x,
-            &mean,
-            &runs,
-            stats::top_stretch(&mean, &[0.0; 13], FIT_LEVEL),
-        );
+        let target = noiseless_fit(&ln_x, &mean);
         let mut rng = Stream::new(34, Purpose::Bootstrap);
         let seeds: Vec<Vec<u64>> = vec![(1..=20).collect(); 13];
         let (mut by_seed, mut by_run) = (0, 0);
