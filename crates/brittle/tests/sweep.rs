@@ -314,6 +314,39 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
     assert!(
         report.contains("8 finished runs of the 9 the plan lists: **the sweep is unfinished**")
     );
+    // The same run failed instead: the sweep is finished, one run short.
+    let summary = |name: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(a.join(name)).unwrap()).unwrap()
+    };
+    let removed = first.file_name().to_string_lossy().into_owned();
+    let record = |seed: u64| {
+        let fields: Vec<&str> = removed.split('_').collect();
+        format!(
+            "{{\"radius\": {}, \"energy\": {}, \"seed\": {seed}, \"failure\": \"numerical blow-up (test)\"}}",
+            &fields[0][1..],
+            &fields[1][1..],
+        )
+    };
+    let seed: u64 = removed.rsplit("seed").next().unwrap().parse().unwrap();
+    let failed = merged.join(format!("runs/{removed}.failed.json"));
+    std::fs::write(&failed, record(seed)).unwrap();
+    // A record of a run the plan does not list is not counted.
+    let stray = merged.join(format!("runs/{removed}0.failed.json"));
+    std::fs::write(&stray, record(seed * 10)).unwrap();
+    let said = analyze(&merged);
+    assert!(
+        said.contains("8 runs and 1 failed of 9 planned;") && !said.contains("unfinished"),
+        "{said}"
+    );
+    let report = std::fs::read_to_string(a.join("report.md")).unwrap();
+    assert!(
+        report.contains("8 finished runs and 1 failed (a numerical blow-up each")
+            && !report.contains("unfinished"),
+        "{report}"
+    );
+    assert_eq!(summary("summary.json")["n_failed"], 1);
+    std::fs::remove_file(&failed).unwrap();
+    std::fs::remove_file(&stray).unwrap();
     // With runs at one energy only, the report says why there is no E_c
     // yet rather than blaming the grid.
     let energy_of = |p: &Path| {

@@ -1139,6 +1139,7 @@ mod tests {
             version: String::new(),
             n_runs: 0,
             n_planned: None,
+            n_failed: 0,
             located: false,
             arithmetic: vec![],
             ec_estimator: EcEstimator::Parabola,

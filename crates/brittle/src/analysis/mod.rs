@@ -1105,6 +1105,10 @@ pub struct Analysis {
     /// plan, the runs of the rounds decided so far): more than `n_runs`
     /// while the sweep is unfinished.
     pub n_planned: Option<usize>,
+    /// Runs of those planned that failed (a numerical blow-up, recorded as
+    /// `runs/<name>.failed.json`): a sweep whose finished and failed runs
+    /// make up `n_planned` is finished, with that many fewer runs.
+    pub n_failed: usize,
     /// Whether the folder's plan locates E_c (`[locate]`): the report then
     /// counts `n_planned` as its rounds' runs.
     pub located: bool,
@@ -1214,7 +1218,9 @@ pub fn analyze(dir: &Path, opts: &AnalyzeOptions) -> Result<(Analysis, PathBuf),
     let mut analysis = analysis_of(dir, &runs, opts.ec_from, opts.resampling)?;
     analysis.observed_at = opts.observed_at;
     if !opts.radii.is_empty() {
-        analysis.n_planned = n_planned(dir, Some(&opts.radii)).map(|p| p.0);
+        let planned = planned_jobs(dir, Some(&opts.radii));
+        analysis.n_planned = planned.as_ref().map(|p| p.0.len());
+        analysis.n_failed = n_failed(dir, planned.as_ref());
         analysis.only_radii = Some(analysis.radii.iter().map(|r| r.radius).collect());
     }
     let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
@@ -1271,23 +1277,39 @@ fn of_radii(runs: Vec<Run>, radii: &[f64]) -> Result<Vec<Run>, RunError> {
 /// it has decided so far (its grid and every round after,
 /// [`crate::sweep::locate::locations`]), since its grid alone is not what it
 /// runs; and whether the plan locates.
-fn n_planned(dir: &Path, only: Option<&[f64]>) -> Option<(usize, bool)> {
+fn planned_jobs(dir: &Path, only: Option<&[f64]>) -> Option<(Vec<crate::study::Job>, bool)> {
     // The whole plan, not a shard of it: shards write the same plan.toml.
     let plan = std::fs::read_to_string(dir.join("plan.toml"))
         .ok()
         .and_then(|t| toml::from_str::<crate::sweep::Plan>(&t).ok())?;
     let counted = |radius: f64| only.is_none_or(|radii| radii.contains(&radius));
-    let n = match &plan.locate {
+    let jobs = match &plan.locate {
         Some(locate) => crate::sweep::locate::locations(&plan, locate, dir)
             .iter()
             .filter(|l| counted(l.radius))
-            .flat_map(|l| &l.rounds)
-            .flat_map(|r| &r.runs)
-            .map(|(_, seeds)| seeds.len())
-            .sum(),
-        None => plan.jobs().iter().filter(|j| counted(j.radius)).count(),
+            .flat_map(|l| l.rounds.iter().flat_map(|r| r.jobs(l.radius)))
+            .collect(),
+        None => plan
+            .jobs()
+            .into_iter()
+            .filter(|j| counted(j.radius))
+            .collect(),
     };
-    Some((n, plan.locate.is_some()))
+    Some((jobs, plan.locate.is_some()))
+}
+
+/// How many of the jobs `planned` ([`planned_jobs`]) have a failure record
+/// in the sweep folder `dir` (none without a plan, or if the records cannot
+/// be read: they then count as not run).
+fn n_failed(dir: &Path, planned: Option<&(Vec<crate::study::Job>, bool)>) -> usize {
+    let Some((jobs, _)) = planned else {
+        return 0;
+    };
+    crate::study::failed_runs(dir)
+        .unwrap_or_default()
+        .iter()
+        .filter(|f| jobs.contains(&f.job()))
+        .count()
 }
 
 /// The runs `runs` of the sweep folder `dir` as they were at
@@ -1420,15 +1442,16 @@ pub fn analysis_of(
             analyze_radius(radius, &rs, &cfg_of(rs[0]), stopped_at_cap, (ec_from, how))
         })
         .collect();
-    let planned = n_planned(dir, None);
+    let planned = planned_jobs(dir, None);
     let arithmetic = crate::study::recorded_fingerprint(dir)
         .map(|f| std::iter::once(f.arithmetic).chain(f.mixed).collect())
         .unwrap_or_default();
     let analysis = Analysis {
         version: crate::VERSION.into(),
         n_runs: runs.len(),
-        n_planned: planned.map(|p| p.0),
-        located: planned.is_some_and(|p| p.1),
+        n_planned: planned.as_ref().map(|p| p.0.len()),
+        n_failed: n_failed(dir, planned.as_ref()),
+        located: planned.as_ref().is_some_and(|p| p.1),
         arithmetic,
         ec_estimator: ec_from,
         resampling: how,

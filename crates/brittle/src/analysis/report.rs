@@ -81,12 +81,19 @@ pub fn report(a: &Analysis) -> String {
     } else {
         "the plan lists"
     };
+    let failed = match a.n_failed {
+        0 => String::new(),
+        f => format!(
+            " and {f} failed (a numerical blow-up each, recorded in `runs/*.failed.json`, \
+             left out)"
+        ),
+    };
     let planned = match a.n_planned {
-        Some(n) if n > a.n_runs => format!(
-            " of the {n} {listed}: **the sweep is unfinished**, and these are interim \
+        Some(n) if n > a.n_runs + a.n_failed => format!(
+            "{failed} of the {n} {listed}: **the sweep is unfinished**, and these are interim \
              figures (see the runs column per energy)"
         ),
-        Some(n) => format!(" of the {n} {listed}"),
+        Some(n) => format!("{failed} of the {n} {listed}"),
         None => String::new(),
     };
     let made_by = match a.arithmetic.as_slice() {

@@ -65,9 +65,16 @@ pub(crate) fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
         resampling: args.bootstrap.resampling(),
     };
     let (a, out) = brittle::analysis::analyze(&args.dir, &opts)?;
+    let failed = match a.n_failed {
+        0 => String::new(),
+        f => format!(" and {f} failed"),
+    };
     let planned = match a.n_planned {
-        Some(n) if n > a.n_runs => format!(" of {n} planned (unfinished sweep: interim figures)"),
-        _ => String::new(),
+        Some(n) if n > a.n_runs + a.n_failed => {
+            format!("{failed} of {n} planned (unfinished sweep: interim figures)")
+        }
+        Some(n) => format!("{failed} of {n} planned"),
+        None => String::new(),
     };
     let at = args.observed_at.map_or(String::new(), |k| {
         format!(" as they were at {k:e} s/cm × R")
