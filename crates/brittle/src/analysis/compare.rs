@@ -40,7 +40,7 @@ use super::{Analysis, EcEstimator, Interval, Resampling, Run, analysis_of, read_
 use crate::config::Control;
 use crate::error::RunError;
 use crate::files::write_atomic;
-use crate::output::plots::{LineChart, Series, Style, palette};
+use crate::output::plots::{LineChart, Series, Style, palette, symmetric};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -762,14 +762,14 @@ fn write_figure(out: &Path, sweeps: &[(&Path, &[Run])]) -> std::io::Result<()> {
                 color: palette(k),
                 style: Style::LinePoints,
                 points: m1,
-                y_err: e1,
+                y_err: symmetric(e1),
             });
             series.push(Series {
                 label: format!("{label}: m_2/m_tot"),
                 color: palette(k),
                 style: Style::Points,
                 points: m2,
-                y_err: e2,
+                y_err: symmetric(e2),
             });
         }
         panels.push(LineChart {
@@ -855,12 +855,12 @@ fn write_plate_figure(out: &Path, sweeps: &[(&Path, &[Run])]) -> std::io::Result
                 dmg.len() as f64,
             ]);
         }
-        let series = |points, y_err| Series {
+        let series = |points, se: Vec<f64>| Series {
             label: label.clone(),
             color: palette(k),
             style: Style::LinePoints,
             points,
-            y_err,
+            y_err: symmetric(se),
         };
         damage.push(series(d, de));
         counts.push(series(c, ce));

@@ -5,7 +5,7 @@ use super::report::fmt_plain;
 use super::*;
 use crate::files::write_atomic;
 use crate::output::plots::{
-    LineChart, RGBColor, Series, Style, palette, panels_to_png, panels_to_svg,
+    LineChart, RGBColor, Series, Style, palette, panels_to_png, panels_to_svg, symmetric,
 };
 
 /// Points (x, y) of a curve, x ascending.
@@ -202,7 +202,7 @@ fn point_series(
         .iter()
         .map(|p| {
             let (x, y, e) = f(p);
-            ((x, y), e)
+            ((x, y), (e, e))
         })
         .unzip();
     Series {
@@ -337,7 +337,7 @@ fn fig5_order_parameter(out: &Path, a: &Analysis) -> std::io::Result<()> {
             label: format!("R = {r} cm"),
             color: palette(k),
             style: Style::Points,
-            y_err: fitted.iter().map(|p| p.m_max_frac.stderr).collect(),
+            y_err: symmetric(fitted.iter().map(|p| p.m_max_frac.stderr)),
             points: fitted
                 .iter()
                 .map(|p| (p.energy - c, p.m_max_frac.mean))
@@ -663,14 +663,6 @@ fn fig9_energy_distribution(out: &Path, runs: &[Run], a: &Analysis) -> std::io::
     )
 }
 
-/// The half-width of the error bar drawn for an interval: its larger side,
-/// so that the bar covers the whole 95% interval.
-fn bar(i: &Interval) -> f64 {
-    let lo = i.lo.map_or(0.0, |lo| i.value - lo);
-    let hi = i.hi.map_or(0.0, |hi| hi - i.value);
-    lo.max(hi).max(0.0)
-}
-
 /// The line c L^s over the sizes `rs` (L = R/a).
 fn power_law_points(law: &scaling::PowerLaw, rs: &[f64]) -> Curve {
     rs.iter()
@@ -702,7 +694,9 @@ fn finite_size_observables(
 }
 
 /// Fig. 10: each peak's height, full width at half maximum and position
-/// against R, with their power laws and the collapse's e_c^∞.
+/// against L, with their power laws and the shift law (or, with fewer
+/// radii than it needs, the collapse's e_c^∞); bars are the 95% intervals,
+/// asymmetric as they are.
 fn write_fig10(out: &Path, fs: &scaling::FiniteSize) -> std::io::Result<()> {
     let (head, rows) = fig10_table(fs);
     let head: Vec<&str> = head.iter().map(String::as_str).collect();
@@ -729,7 +723,10 @@ fn fig10_panels(fs: &scaling::FiniteSize) -> Vec<LineChart> {
             color,
             style: Style::Points,
             points: pts.iter().map(|(i, r)| (*r, i.value)).collect(),
-            y_err: pts.iter().map(|(i, _)| bar(i)).collect(),
+            y_err: pts
+                .iter()
+                .map(|(i, _)| Series::interval_bar(i.value, i.lo, i.hi))
+                .collect(),
         }
     };
     let rs: Vec<f64> = fs.sizes.sizes.clone();
@@ -768,7 +765,23 @@ fn fig10_panels(fs: &scaling::FiniteSize) -> Vec<LineChart> {
         positions.push(peaks(o, palette(k), &format!("peak of {name}"), |p| {
             Some(p.position)
         }));
-        if let Some(c) = &o.collapse {
+        // The shift law e_c(L) = e_c^∞ + A L^(−1/ν) where it was fitted
+        // (four radii or more), else the collapse's e_c^∞.
+        if let Some(l) = &o.shift_law {
+            let (lo, hi) = (rs[0], rs[rs.len() - 1]);
+            let at = |size: f64| l.e_c_inf.value + l.amplitude * size.powf(-1.0 / l.nu.value);
+            positions.push(Series::line(
+                format!(
+                    "{name}: shift law, ν = {:.2}, e_c^∞ = {:.3e} erg/g",
+                    l.nu.value, l.e_c_inf.value
+                ),
+                palette(k),
+                (0..=40)
+                    .map(|i| lo * (hi / lo).powf(f64::from(i) / 40.0))
+                    .map(|size| (size, at(size)))
+                    .collect(),
+            ));
+        } else if let Some(c) = &o.collapse {
             positions.push(Series::line(
                 format!("{name}: e_c^∞ of the collapse"),
                 palette(k),
@@ -915,7 +928,7 @@ fn fig11_row(
                 color: energy_color(j),
                 style: Style::LinePoints,
                 points: c.e.iter().copied().zip(m).collect(),
-                y_err: se,
+                y_err: symmetric(se),
             }
         })
         .collect();
@@ -989,7 +1002,7 @@ fn crack_panels(radius: f64, pts: &[(f64, &CrackPoint)]) -> [LineChart; 2] {
             .iter()
             .enumerate()
             .map(|(k, (name, color))| {
-                let (points, y_err): (Vec<(f64, f64)>, Vec<f64>) = pts
+                let (points, se): (Vec<(f64, f64)>, Vec<f64>) = pts
                     .iter()
                     .filter_map(|(e, c)| f(c, k).map(|(m, se)| ((*e, m * scale), se * scale)))
                     .unzip();
@@ -998,7 +1011,7 @@ fn crack_panels(radius: f64, pts: &[(f64, &CrackPoint)]) -> [LineChart; 2] {
                     color: *color,
                     style: Style::LinePoints,
                     points,
-                    y_err,
+                    y_err: symmetric(se),
                 }
             })
             .collect::<Vec<_>>()

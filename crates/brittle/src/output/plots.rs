@@ -29,9 +29,16 @@ pub struct Series {
     pub style: Style,
     /// Points (x, y).
     pub points: Vec<(f64, f64)>,
-    /// Vertical error bars: half-width at each point (y units), drawn as
-    /// y ± err with caps; empty for none.
-    pub y_err: Vec<f64>,
+    /// Vertical error bars: at each point, how far the bar reaches below
+    /// and above it (y units, ≥ 0), drawn from y − below to y + above with
+    /// caps; empty for none. [`symmetric`] makes them from half-widths (a
+    /// standard error), [`Series::interval_bar`] from an interval's ends.
+    pub y_err: Vec<(f64, f64)>,
+}
+
+/// Error bars of half-widths `half` (a standard error: y ± half).
+pub fn symmetric(half: impl IntoIterator<Item = f64>) -> Vec<(f64, f64)> {
+    half.into_iter().map(|h| (h, h)).collect()
 }
 
 impl Series {
@@ -44,6 +51,15 @@ impl Series {
             points,
             y_err: vec![],
         }
+    }
+
+    /// The bar of the interval [lo, hi] around the value y: its extents
+    /// below and above y (none on a side without an end), so that an
+    /// asymmetric interval is drawn as it is.
+    pub fn interval_bar(y: f64, lo: Option<f64>, hi: Option<f64>) -> (f64, f64) {
+        let below = lo.map_or(0.0, |lo| (y - lo).max(0.0));
+        let above = hi.map_or(0.0, |hi| (hi - y).max(0.0));
+        (below, above)
     }
 }
 
@@ -172,8 +188,8 @@ impl LineChart {
         // Every point, and the ends of its error bar, should be in view.
         let ends = self.series.iter().flat_map(|s| {
             s.points.iter().enumerate().flat_map(|(k, &(x, y))| {
-                let err = s.y_err.get(k).copied().unwrap_or(0.0).max(0.0);
-                [(x, y), (x, y - err), (x, y + err)]
+                let (below, above) = s.y_err.get(k).copied().unwrap_or((0.0, 0.0));
+                [(x, y), (x, y - below.max(0.0)), (x, y + above.max(0.0))]
             })
         });
         for (x, y) in ends {
@@ -213,15 +229,91 @@ impl LineChart {
             let ticks = log_ticks(y0, y1, decades(y0, y1) * 25.0 / 450.0);
             (y0..y1).log_scale().with_key_points(ticks)
         };
+        let b = ((x0, x1), (y0, y1));
         match (self.log_x, self.log_y) {
-            (false, false) => self.draw_on(root, x0..x1, y0..y1),
-            (true, false) => self.draw_on(root, log_x(), y0..y1),
-            (false, true) => self.draw_on(root, x0..x1, log_y()),
-            (true, true) => self.draw_on(root, log_x(), log_y()),
+            (false, false) => self.draw_on(root, x0..x1, y0..y1, b),
+            (true, false) => self.draw_on(root, log_x(), y0..y1, b),
+            (false, true) => self.draw_on(root, x0..x1, log_y(), b),
+            (true, true) => self.draw_on(root, log_x(), log_y(), b),
         }
     }
 
-    fn draw_on<DB, X, Y>(&self, root: &DrawingArea<DB, Shift>, x: X, y: Y) -> Result<(), String>
+    /// Where the legend goes within the view `((x0, x1), (y0, y1))`: the
+    /// corner whose legend box (its size estimated from the labels: 20 px a
+    /// row, 9 px a character, of a plot area of about 780 × 450 px) hides
+    /// the fewest markers, bar ends and points along the lines; the upper
+    /// right on a tie, then the upper left, lower right, lower left.
+    fn legend_corner(&self, ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64))) -> SeriesLabelPosition {
+        let labels: Vec<&str> = self
+            .series
+            .iter()
+            .map(|s| s.label.as_str())
+            .filter(|l| !l.is_empty())
+            .collect();
+        let widest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+        let w = ((widest as f64 * 9.0 + 50.0) / 780.0).min(1.0);
+        let h = ((labels.len() as f64 * 20.0 + 12.0) / 450.0).min(1.0);
+        let frac = |v: f64, lo: f64, hi: f64, log: bool| {
+            if log {
+                (v.ln() - lo.ln()) / (hi.ln() - lo.ln())
+            } else {
+                (v - lo) / (hi - lo)
+            }
+        };
+        let ok = |x: f64, y: f64| {
+            x.is_finite() && y.is_finite() && (!self.log_x || x > 0.0) && (!self.log_y || y > 0.0)
+        };
+        // Every place something is drawn, in fractions of the view.
+        let mut drawn: Vec<(f64, f64)> = vec![];
+        for s in &self.series {
+            let at = |&(x, y): &(f64, f64)| {
+                ok(x, y).then(|| (frac(x, x0, x1, self.log_x), frac(y, y0, y1, self.log_y)))
+            };
+            let pts: Vec<(f64, f64)> = s.points.iter().filter_map(at).collect();
+            drawn.extend(&pts);
+            for (k, &(x, y)) in s.points.iter().enumerate() {
+                if let Some(&(below, above)) = s.y_err.get(k) {
+                    drawn.extend(at(&(x, y - below)));
+                    drawn.extend(at(&(x, y + above)));
+                }
+            }
+            if s.style != Style::Points {
+                for pair in pts.windows(2) {
+                    let ((ua, va), (ub, vb)) = (pair[0], pair[1]);
+                    drawn.extend((1..20).map(|i| {
+                        let t = f64::from(i) / 20.0;
+                        (ua + t * (ub - ua), va + t * (vb - va))
+                    }));
+                }
+            }
+        }
+        let hidden = |right: bool, upper: bool| {
+            drawn
+                .iter()
+                .filter(|&&(u, v)| {
+                    (if right { u >= 1.0 - w } else { u <= w })
+                        && (if upper { v >= 1.0 - h } else { v <= h })
+                })
+                .count()
+        };
+        [
+            (SeriesLabelPosition::UpperRight, hidden(true, true)),
+            (SeriesLabelPosition::UpperLeft, hidden(false, true)),
+            (SeriesLabelPosition::LowerRight, hidden(true, false)),
+            (SeriesLabelPosition::LowerLeft, hidden(false, false)),
+        ]
+        .into_iter()
+        .min_by_key(|&(_, n)| n)
+        .map_or(SeriesLabelPosition::UpperRight, |(p, _)| p)
+    }
+
+    fn draw_on<DB, X, Y>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        x: X,
+        y: Y,
+        bounds: ((f64, f64), (f64, f64)),
+    ) -> Result<(), String>
     where
         DB: DrawingBackend,
         X: AsRangedCoord<Value = f64>,
@@ -256,11 +348,15 @@ impl LineChart {
         };
         for s in &self.series {
             let color = s.color;
-            let bars = s.points.iter().zip(&s.y_err).filter_map(|(&(x, y), &err)| {
-                let (lo, hi) = (y - err, y + err);
-                let ok = err > 0.0 && usable(&&(x, hi)) && (!self.log_y || lo > 0.0);
-                ok.then(|| ErrorBar::new_vertical(x, lo, y, hi, color.stroke_width(1), 8))
-            });
+            let bars = s
+                .points
+                .iter()
+                .zip(&s.y_err)
+                .filter_map(|(&(x, y), &(below, above))| {
+                    let (lo, hi) = (y - below.max(0.0), y + above.max(0.0));
+                    let ok = hi > lo && usable(&&(x, hi)) && (!self.log_y || lo > 0.0);
+                    ok.then(|| ErrorBar::new_vertical(x, lo, y, hi, color.stroke_width(1), 8))
+                });
             chart.draw_series(bars).map_err(e)?;
             let pts: Vec<(f64, f64)> = s.points.iter().filter(usable).copied().collect();
             let markers = || pts.iter().map(|p| Circle::new(*p, 4, color.filled()));
@@ -291,7 +387,7 @@ impl LineChart {
                 .background_style(WHITE.mix(0.9))
                 .border_style(BLACK)
                 .label_font(("sans-serif", 16))
-                .position(SeriesLabelPosition::UpperRight)
+                .position(self.legend_corner(bounds))
                 .draw()
                 .map_err(e)?;
         }
@@ -371,7 +467,7 @@ mod tests {
     #[test]
     fn the_view_holds_every_error_bar() {
         let mut s = Series::line("", palette(0), vec![(1.0, 0.5), (2.0, 0.6)]);
-        s.y_err = vec![0.3, 0.1];
+        s.y_err = symmetric([0.3, 0.1]);
         let chart = LineChart {
             title: String::new(),
             x_label: String::new(),
@@ -383,6 +479,80 @@ mod tests {
         let (_, (y0, y1)) = chart.bounds();
         assert!(y0 < 0.2 && y1 > 0.8, "{y0} {y1}");
         assert!(chart.to_svg().unwrap().contains("<svg"));
+    }
+
+    /// An asymmetric bar is drawn as it is: the view holds its two ends,
+    /// not the larger side mirrored.
+    #[test]
+    fn an_asymmetric_bar_reaches_its_own_ends() {
+        let mut s = Series::line("", palette(0), vec![(1.0, 1.0), (2.0, 1.0)]);
+        s.style = Style::Points;
+        s.y_err = vec![
+            Series::interval_bar(1.0, Some(0.9), Some(3.0)),
+            Series::interval_bar(1.0, None, Some(1.5)),
+        ];
+        assert_eq!(s.y_err, vec![(0.09999999999999998, 2.0), (0.0, 0.5)]);
+        let chart = LineChart {
+            title: String::new(),
+            x_label: String::new(),
+            y_label: String::new(),
+            series: vec![s],
+            log_x: false,
+            log_y: false,
+        };
+        let (_, (y0, y1)) = chart.bounds();
+        // The data span 0.9–3.0; 5% padding on each side.
+        assert!((y0 - (0.9 - 0.105)).abs() < 1e-12, "{y0}");
+        assert!((y1 - (3.0 + 0.105)).abs() < 1e-12, "{y1}");
+    }
+
+    /// The legend goes to the corner that hides the fewest points.
+    #[test]
+    fn the_legend_avoids_the_data() {
+        // One series of points and five more labels, as a figure of six
+        // radii has: a legend box of about 0.17 × 0.29 of the view.
+        let chart = |pts: Vec<(f64, f64)>| {
+            let mut series = vec![Series {
+                label: "R = 10 cm".into(),
+                color: palette(0),
+                style: Style::Points,
+                points: pts,
+                y_err: vec![],
+            }];
+            series.extend((1..6).map(|k| Series::line(format!("R = {k}0 cm"), palette(k), vec![])));
+            LineChart {
+                title: String::new(),
+                x_label: String::new(),
+                y_label: String::new(),
+                series,
+                log_x: true,
+                log_y: true,
+            }
+        };
+        let corner = |c: &LineChart| format!("{:?}", c.legend_corner(c.bounds()));
+        // Rising data fill the upper right and the lower left.
+        let rising = chart(
+            (1..=20)
+                .map(|k| (f64::from(k), f64::from(k).powi(2)))
+                .collect(),
+        );
+        assert_eq!(corner(&rising), "UpperLeft");
+        // Falling data leave the upper right free.
+        let falling = chart(
+            (1..=20)
+                .map(|k| (f64::from(k), 1.0 / f64::from(k)))
+                .collect(),
+        );
+        assert_eq!(corner(&falling), "UpperRight");
+        // Points only near the top: a lower corner.
+        let top = chart(vec![
+            (1.0, 10.0),
+            (10.0, 10.0),
+            (5.0, 9.0),
+            (2.0, 9.5),
+            (1.0, 1.0),
+        ]);
+        assert_eq!(corner(&top), "LowerRight");
     }
 
     #[test]
