@@ -464,18 +464,24 @@ pub fn panels_to_svg(panels: &[LineChart], columns: usize) -> std::io::Result<St
 mod tests {
     use super::*;
 
+    /// A chart of `series` without title or axis labels, both axes
+    /// logarithmic or both linear.
+    fn untitled(series: Vec<Series>, log: bool) -> LineChart {
+        LineChart {
+            title: String::new(),
+            x_label: String::new(),
+            y_label: String::new(),
+            series,
+            log_x: log,
+            log_y: log,
+        }
+    }
+
     #[test]
     fn the_view_holds_every_error_bar() {
         let mut s = Series::line("", palette(0), vec![(1.0, 0.5), (2.0, 0.6)]);
         s.y_err = symmetric([0.3, 0.1]);
-        let chart = LineChart {
-            title: String::new(),
-            x_label: String::new(),
-            y_label: String::new(),
-            series: vec![s],
-            log_x: false,
-            log_y: false,
-        };
+        let chart = untitled(vec![s], false);
         let (_, (y0, y1)) = chart.bounds();
         assert!(y0 < 0.2 && y1 > 0.8, "{y0} {y1}");
         assert!(chart.to_svg().unwrap().contains("<svg"));
@@ -492,14 +498,7 @@ mod tests {
             Series::interval_bar(1.0, None, Some(1.5)),
         ];
         assert_eq!(s.y_err, vec![(0.09999999999999998, 2.0), (0.0, 0.5)]);
-        let chart = LineChart {
-            title: String::new(),
-            x_label: String::new(),
-            y_label: String::new(),
-            series: vec![s],
-            log_x: false,
-            log_y: false,
-        };
+        let chart = untitled(vec![s], false);
         let (_, (y0, y1)) = chart.bounds();
         // The data span 0.9–3.0; 5% padding on each side.
         assert!((y0 - (0.9 - 0.105)).abs() < 1e-12, "{y0}");
@@ -520,14 +519,7 @@ mod tests {
                 y_err: vec![],
             }];
             series.extend((1..6).map(|k| Series::line(format!("R = {k}0 cm"), palette(k), vec![])));
-            LineChart {
-                title: String::new(),
-                x_label: String::new(),
-                y_label: String::new(),
-                series,
-                log_x: true,
-                log_y: true,
-            }
+            untitled(series, true)
         };
         let corner = |c: &LineChart| format!("{:?}", c.legend_corner(c.bounds()));
         // Rising data fill the upper right and the lower left.
