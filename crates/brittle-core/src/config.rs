@@ -696,7 +696,7 @@ pub struct Config {
     pub duration: Option<f64>,
     /// Simulated time as a multiple of the specimen's extent R (s/cm): the
     /// run lasts this × R from t = 0, in place of the stop rule, so every
-    /// size is read at the same time in units of R (docs/SCALING.md, "One
+    /// size is read at the same time in units of R (docs/scaling/HISTORY.md, "One
     /// end at every size"). Not with `duration`. Read the resolved length
     /// with [`Config::fixed_duration`].
     #[serde(skip_serializing_if = "Option::is_none")]

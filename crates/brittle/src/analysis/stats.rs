@@ -21,7 +21,7 @@ pub enum Resampling {
     /// Seeds drawn with replacement from every seed the curve has, each
     /// drawn seed bringing its runs at every energy (the cluster bootstrap):
     /// a seed's lattice carries over from energy to energy
-    /// (docs/SCALING.md, "Seeds carry over"), so the seeds, not the runs,
+    /// (docs/scaling/HISTORY.md, "Seeds carry over"), so the seeds, not the runs,
     /// are the independent units.
     #[default]
     Seeds,
