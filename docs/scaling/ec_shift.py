@@ -8,7 +8,7 @@ its own interval:
 * `times RUNS K1 K2`: the same runs read at two times. Each energy's runs
   are resampled once and both times read from the same resample (paired),
   so the shift's interval is much narrower than the two intervals' overlap
-  suggests. Printed per radius: ln E_c(K2) − ln E_c(K1) as a percentage.
+  suggests. Printed per radius: E_c(K2)/E_c(K1) − 1 as a percentage.
 * `radii RUNS R1 R2 K`: two radii's runs (independent), resampled apart;
   the shift of the specific energy e_c = E_c/m_tot (erg/g) from R1 to R2,
   read at K (the question of the paper's "E_c/m_tot falls by ≈ 9% from
