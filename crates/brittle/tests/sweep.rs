@@ -330,9 +330,15 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
     let seed: u64 = removed.rsplit("seed").next().unwrap().parse().unwrap();
     let failed = merged.join(format!("runs/{removed}.failed.json"));
     std::fs::write(&failed, record(seed)).unwrap();
-    // A record of a run the plan does not list is not counted.
+    // A record of a run the plan does not list is not counted, nor a stale
+    // record beside a run that finished (made again, or merged in).
     let stray = merged.join(format!("runs/{removed}0.failed.json"));
     std::fs::write(&stray, record(seed * 10)).unwrap();
+    let other_seed = if seed == 1 { 2 } else { 1 };
+    let other = removed.replace(&format!("seed{seed}"), &format!("seed{other_seed}"));
+    assert!(merged.join("runs").join(&other).is_dir(), "{other}");
+    let stale = merged.join(format!("runs/{other}.failed.json"));
+    std::fs::write(&stale, record(other_seed)).unwrap();
     let said = analyze(&merged);
     assert!(
         said.contains("8 runs and 1 failed of 9 planned;") && !said.contains("unfinished"),
@@ -347,6 +353,7 @@ fn shards_union_is_the_whole_and_workers_do_not_matter() {
     assert_eq!(summary("summary.json")["n_failed"], 1);
     std::fs::remove_file(&failed).unwrap();
     std::fs::remove_file(&stray).unwrap();
+    std::fs::remove_file(&stale).unwrap();
     // With runs at one energy only, the report says why there is no E_c
     // yet rather than blaming the grid.
     let energy_of = |p: &Path| {
@@ -976,9 +983,22 @@ fn the_slurm_example_resubmits_and_merges_again() {
     for p in &names[1..] {
         std::fs::remove_dir_all(p).unwrap();
     }
-    assert!(merge(&["study-shard-1", "study-shard-2"]).contains("merged 6 new runs"));
+    // One lost run left a failure record (as a blow-up would): it is
+    // merged, and removed again once the run finishes.
+    let lost = names[1].file_name().unwrap().to_string_lossy().into_owned();
+    let record = format!("{lost}.failed.json");
+    std::fs::write(shard2.join(&record), "{}").unwrap();
+    let said = merge(&["study-shard-1", "study-shard-2"]);
+    assert!(
+        said.contains("merged 6 new runs") && said.contains("1 failure records"),
+        "{said}"
+    );
+    let merged_record = dir.path().join("study/runs").join(&record);
+    assert!(merged_record.is_file());
+    std::fs::remove_file(shard2.join(&record)).unwrap();
     task("2"); // resubmitted alone, with the same N
     assert!(merge(&["study-shard-2"]).contains("merged 3 new runs into study/runs (9 in all)"));
+    assert!(!merged_record.exists());
     brittle::sweep::write_runs_csv(&dir.path().join("study")).unwrap();
     let whole = dir.path().join("whole");
     assert!(sweep_cmd(&whole, &[]).output().unwrap().status.success());

@@ -772,8 +772,14 @@ fn fig10_panels(fs: &scaling::FiniteSize) -> Vec<LineChart> {
             let at = |size: f64| l.e_c_inf.value + l.amplitude * size.powf(-1.0 / l.nu.value);
             positions.push(Series::line(
                 format!(
-                    "{name}: shift law, ν = {:.2}, e_c^∞ = {:.3e} erg/g",
-                    l.nu.value, l.e_c_inf.value
+                    "{name}: shift law, ν = {:.2}{}, e_c^∞ = {:.3e} erg/g",
+                    l.nu.value,
+                    if l.at_search_edge {
+                        " (its search's end)"
+                    } else {
+                        ""
+                    },
+                    l.e_c_inf.value
                 ),
                 palette(k),
                 (0..=40)

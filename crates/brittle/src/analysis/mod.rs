@@ -1298,9 +1298,11 @@ fn planned_jobs(dir: &Path, only: Option<&[f64]>) -> Option<(Vec<crate::study::J
     Some((jobs, plan.locate.is_some()))
 }
 
-/// How many of the jobs `planned` ([`planned_jobs`]) have a failure record
-/// in the sweep folder `dir` (none without a plan, or if the records cannot
-/// be read: they then count as not run).
+/// How many of the jobs `planned` ([`planned_jobs`]) failed: a failure
+/// record in the sweep folder `dir` and no finished run folder (a run made
+/// again by hand, or merged in from a shard, beside a stale record counts
+/// as finished, as the locate takes it). None without a plan, or if the
+/// records cannot be read: they then count as not run.
 fn n_failed(dir: &Path, planned: Option<&(Vec<crate::study::Job>, bool)>) -> usize {
     let Some((jobs, _)) = planned else {
         return 0;
@@ -1308,7 +1310,8 @@ fn n_failed(dir: &Path, planned: Option<&(Vec<crate::study::Job>, bool)>) -> usi
     crate::study::failed_runs(dir)
         .unwrap_or_default()
         .iter()
-        .filter(|f| jobs.contains(&f.job()))
+        .map(|f| f.job())
+        .filter(|j| jobs.contains(j) && !dir.join("runs").join(j.name()).is_dir())
         .count()
 }
 

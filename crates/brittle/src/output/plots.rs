@@ -30,8 +30,10 @@ pub struct Series {
     /// Points (x, y).
     pub points: Vec<(f64, f64)>,
     /// Vertical error bars: at each point, how far the bar reaches below
-    /// and above it (y units, ≥ 0), drawn from y − below to y + above with
-    /// caps; empty for none. [`symmetric`] makes them from half-widths (a
+    /// and above it (y units), drawn from y − below to y + above with caps
+    /// where that span is positive; empty for none. A side is negative
+    /// only for an interval that leaves out its own point (a percentile
+    /// bootstrap's can): the bar is then the interval, beside the marker. [`symmetric`] makes them from half-widths (a
     /// standard error), [`Series::interval_bar`] from an interval's ends.
     pub y_err: Vec<(f64, f64)>,
 }
@@ -53,13 +55,23 @@ impl Series {
         }
     }
 
-    /// The bar of the interval [lo, hi] around the value y: its extents
-    /// below and above y (none on a side without an end), so that an
-    /// asymmetric interval is drawn as it is.
+    /// The bar of the interval [lo, hi] of the value y: its extents below
+    /// and above y (none on a side without an end), so that the bar spans
+    /// the interval as it is, asymmetric, or beside y if it leaves y out.
     pub fn interval_bar(y: f64, lo: Option<f64>, hi: Option<f64>) -> (f64, f64) {
-        let below = lo.map_or(0.0, |lo| (y - lo).max(0.0));
-        let above = hi.map_or(0.0, |hi| (hi - y).max(0.0));
+        let below = lo.map_or(0.0, |lo| y - lo);
+        let above = hi.map_or(0.0, |hi| hi - y);
         (below, above)
+    }
+
+    /// The ends (lo, hi) of the bar at point k, if it has one to draw: a
+    /// positive span, and on a logarithmic axis a positive lower end.
+    fn bar_ends(&self, k: usize, log_y: bool) -> Option<(f64, f64)> {
+        let (x, y) = *self.points.get(k)?;
+        let (below, above) = *self.y_err.get(k)?;
+        let (lo, hi) = (y - below, y + above);
+        let ok = x.is_finite() && lo.is_finite() && hi.is_finite() && hi > lo;
+        (ok && (!log_y || lo > 0.0)).then_some((lo, hi))
     }
 }
 
@@ -188,8 +200,8 @@ impl LineChart {
         // Every point, and the ends of its error bar, should be in view.
         let ends = self.series.iter().flat_map(|s| {
             s.points.iter().enumerate().flat_map(|(k, &(x, y))| {
-                let (below, above) = s.y_err.get(k).copied().unwrap_or((0.0, 0.0));
-                [(x, y), (x, y - below.max(0.0)), (x, y + above.max(0.0))]
+                let (lo, hi) = s.bar_ends(k, self.log_y).unwrap_or((y, y));
+                [(x, y), (x, lo), (x, hi)]
             })
         });
         for (x, y) in ends {
@@ -271,10 +283,10 @@ impl LineChart {
             };
             let pts: Vec<(f64, f64)> = s.points.iter().filter_map(at).collect();
             drawn.extend(&pts);
-            for (k, &(x, y)) in s.points.iter().enumerate() {
-                if let Some(&(below, above)) = s.y_err.get(k) {
-                    drawn.extend(at(&(x, y - below)));
-                    drawn.extend(at(&(x, y + above)));
+            for (k, &(x, _)) in s.points.iter().enumerate() {
+                if let Some((lo, hi)) = s.bar_ends(k, self.log_y) {
+                    drawn.extend(at(&(x, lo)));
+                    drawn.extend(at(&(x, hi)));
                 }
             }
             if s.style != Style::Points {
@@ -348,15 +360,15 @@ impl LineChart {
         };
         for s in &self.series {
             let color = s.color;
-            let bars = s
-                .points
-                .iter()
-                .zip(&s.y_err)
-                .filter_map(|(&(x, y), &(below, above))| {
-                    let (lo, hi) = (y - below.max(0.0), y + above.max(0.0));
-                    let ok = hi > lo && usable(&&(x, hi)) && (!self.log_y || lo > 0.0);
-                    ok.then(|| ErrorBar::new_vertical(x, lo, y, hi, color.stroke_width(1), 8))
-                });
+            // The bar's middle is only mapped, not drawn: the marker's value,
+            // kept inside the bar so that it maps on a logarithmic axis too.
+            let bars = (0..s.points.len()).filter_map(|k| {
+                let (x, y) = s.points[k];
+                let (lo, hi) = s.bar_ends(k, self.log_y)?;
+                let mid = y.clamp(lo, hi);
+                usable(&&(x, hi))
+                    .then(|| ErrorBar::new_vertical(x, lo, mid, hi, color.stroke_width(1), 8))
+            });
             chart.draw_series(bars).map_err(e)?;
             let pts: Vec<(f64, f64)> = s.points.iter().filter(usable).copied().collect();
             let markers = || pts.iter().map(|p| Circle::new(*p, 4, color.filled()));
@@ -498,6 +510,11 @@ mod tests {
             Series::interval_bar(1.0, None, Some(1.5)),
         ];
         assert_eq!(s.y_err, vec![(0.09999999999999998, 2.0), (0.0, 0.5)]);
+        // An interval that leaves its point out is drawn where it is.
+        assert_eq!(
+            Series::interval_bar(1.0, Some(1.25), Some(2.0)),
+            (-0.25, 1.0)
+        );
         let chart = untitled(vec![s], false);
         let (_, (y0, y1)) = chart.bounds();
         // The data span 0.9–3.0; 5% padding on each side.
