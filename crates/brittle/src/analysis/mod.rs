@@ -1136,6 +1136,15 @@ pub struct Analysis {
     pub finite_size: Option<scaling::FiniteSize>,
 }
 
+impl Analysis {
+    /// Whether the folder's plan lists runs that neither finished nor
+    /// failed: its figures are then interim.
+    pub fn unfinished(&self) -> bool {
+        self.n_planned
+            .is_some_and(|n| n > self.n_runs + self.n_failed)
+    }
+}
+
 /// What an analysis of a sweep folder reads and how it locates E_c
 /// (`brittle analyze`'s flags).
 #[derive(Clone, Debug, Default, PartialEq)]

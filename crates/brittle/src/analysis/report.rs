@@ -89,7 +89,7 @@ pub fn report(a: &Analysis) -> String {
         ),
     };
     let planned = match a.n_planned {
-        Some(n) if n > a.n_runs + a.n_failed => format!(
+        Some(n) if a.unfinished() => format!(
             "{failed} of the {n} {listed}: **the sweep is unfinished**, and these are interim \
              figures (see the runs column per energy)"
         ),

@@ -70,7 +70,7 @@ pub(crate) fn cmd_analyze(args: AnalyzeArgs) -> Result<(), RunError> {
         f => format!(" and {f} failed"),
     };
     let planned = match a.n_planned {
-        Some(n) if n > a.n_runs + a.n_failed => {
+        Some(n) if a.unfinished() => {
             format!("{failed} of {n} planned (unfinished sweep: interim figures)")
         }
         Some(n) => format!("{failed} of {n} planned"),

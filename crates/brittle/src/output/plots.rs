@@ -33,8 +33,9 @@ pub struct Series {
     /// and above it (y units), drawn from y − below to y + above with caps
     /// where that span is positive; empty for none. A side is negative
     /// only for an interval that leaves out its own point (a percentile
-    /// bootstrap's can): the bar is then the interval, beside the marker. [`symmetric`] makes them from half-widths (a
-    /// standard error), [`Series::interval_bar`] from an interval's ends.
+    /// bootstrap's can): the bar is then the interval, beside the marker.
+    /// [`symmetric`] makes them from half-widths (a standard error),
+    /// [`Series::interval_bar`] from an interval's ends.
     pub y_err: Vec<(f64, f64)>,
 }
 
@@ -188,9 +189,14 @@ pub fn log_ticks(lo: f64, hi: f64, min_gap: f64) -> Vec<f64> {
 }
 
 impl LineChart {
+    /// Whether (x, y) can be drawn on the chart's axes: finite, and positive
+    /// on a logarithmic one.
+    fn in_view(&self, x: f64, y: f64) -> bool {
+        x.is_finite() && y.is_finite() && (!self.log_x || x > 0.0) && (!self.log_y || y > 0.0)
+    }
+
     /// Data bounds of the points usable on the axes (positive where logarithmic).
     fn bounds(&self) -> ((f64, f64), (f64, f64)) {
-        let ok = |v: f64, log: bool| v.is_finite() && (!log || v > 0.0);
         let (mut x0, mut x1, mut y0, mut y1) = (
             f64::INFINITY,
             f64::NEG_INFINITY,
@@ -205,7 +211,7 @@ impl LineChart {
             })
         });
         for (x, y) in ends {
-            if ok(x, self.log_x) && ok(y, self.log_y) {
+            if self.in_view(x, y) {
                 (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
             }
         }
@@ -272,14 +278,12 @@ impl LineChart {
                 (v - lo) / (hi - lo)
             }
         };
-        let ok = |x: f64, y: f64| {
-            x.is_finite() && y.is_finite() && (!self.log_x || x > 0.0) && (!self.log_y || y > 0.0)
-        };
         // Every place something is drawn, in fractions of the view.
         let mut drawn: Vec<(f64, f64)> = vec![];
         for s in &self.series {
             let at = |&(x, y): &(f64, f64)| {
-                ok(x, y).then(|| (frac(x, x0, x1, self.log_x), frac(y, y0, y1, self.log_y)))
+                self.in_view(x, y)
+                    .then(|| (frac(x, x0, x1, self.log_x), frac(y, y0, y1, self.log_y)))
             };
             let pts: Vec<(f64, f64)> = s.points.iter().filter_map(at).collect();
             drawn.extend(&pts);
@@ -352,12 +356,7 @@ impl LineChart {
             .light_line_style(WHITE.mix(0.0))
             .draw()
             .map_err(e)?;
-        let usable = |p: &&(f64, f64)| {
-            p.0.is_finite()
-                && p.1.is_finite()
-                && (!self.log_x || p.0 > 0.0)
-                && (!self.log_y || p.1 > 0.0)
-        };
+        let usable = |p: &&(f64, f64)| self.in_view(p.0, p.1);
         for s in &self.series {
             let color = s.color;
             // The bar's middle is only mapped, not drawn: the marker's value,
